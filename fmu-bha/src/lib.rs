@@ -1,0 +1,1 @@
+//! bha unit: physics (no FMI) and, later, its FMU adapter.

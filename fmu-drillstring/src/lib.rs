@@ -1,0 +1,1 @@
+//! drillstring unit: physics (no FMI) and, later, its FMU adapter.

@@ -1,0 +1,1 @@
+//! topdrive unit: physics (no FMI) and, later, its FMU adapter.
