@@ -1,0 +1,164 @@
+//! What a unit implements to become an FMU: the [`Model`] trait and its variable table.
+//!
+//! The table is the single source of truth: the value references, `modelDescription.xml`, the
+//! start values (read back from a freshly built model) and the get/set glue all come from it.
+
+use serde::{de::DeserializeOwned, Serialize};
+
+pub use model_description::{Causality, Variability};
+
+/// Static facts about a unit, used for `modelDescription.xml` and the FMU file name.
+#[derive(Debug, Clone, Copy)]
+pub struct UnitInfo {
+    /// `modelName` in the description.
+    pub model_name: &'static str,
+    /// `modelIdentifier`: the binary's file name and the `.fmu`'s name.
+    pub model_identifier: &'static str,
+    /// One sentence on what the unit is.
+    pub description: &'static str,
+    /// `DefaultExperiment`: start, stop and communication step [s].
+    pub default_start: f64,
+    pub default_stop: f64,
+    pub default_step: f64,
+}
+
+/// Why a step could not be completed. The wrapper logs the message and returns
+/// `fmi2Discard` or `fmi2Error`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// The step was not taken (state unchanged); a smaller step may succeed.
+    Discard(String),
+    /// The instance is unusable until reset or restored from a saved state.
+    Error(String),
+}
+
+/// A unit's physics seen from FMI. Physics crates implement this in one small adapter file.
+///
+/// The whole model value (parameters, inputs, state, outputs) is what `fmi2GetFMUstate` saves
+/// (a clone) and what `fmi2SerializeFMUstate` writes (serde), so it must hold no pointers into
+/// itself and nothing that is not plain data.
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// What the exporter writes into `resources/<modelIdentifier>.json` from the scenario
+    /// (section sizes, parameter values). `Default` gives the thesis's default case, used when
+    /// the importer passes no resource location.
+    type Config: Serialize + DeserializeOwned + Default;
+
+    const INFO: UnitInfo;
+
+    /// Build the model at its start values. Refuse an impossible configuration with a message
+    /// that names the field and the value.
+    fn new(config: &Self::Config) -> Result<Self, String>;
+
+    /// The variable table. Called once per instance (and by the exporter).
+    fn variables(config: &Self::Config) -> Vec<Variable<Self>>;
+
+    /// Leaving initialization mode: parameters are now fixed. Check them together (e.g. OD > ID)
+    /// and compute the initial state and outputs.
+    fn exit_initialization(&mut self) -> Result<(), String>;
+
+    /// Recompute the outputs from the state and the current inputs. The wrapper calls this
+    /// before outputs are read whenever inputs or parameters changed since the last call.
+    fn calculate_outputs(&mut self);
+
+    /// Advance from `time` by `step` seconds with the inputs held (or extrapolated from the
+    /// velocity inputs) and leave the outputs at `time + step`.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError>;
+}
+
+/// Access to one value inside the model. Every variable, output or not, is a field of the model
+/// so one accessor serves both get and set.
+pub type Accessor<M, T> = Box<dyn for<'a> Fn(&'a mut M) -> &'a mut T + Send + Sync>;
+
+/// The typed part of a variable.
+pub enum Value<M> {
+    Real { unit: &'static str, min: Option<f64>, max: Option<f64>, access: Accessor<M, f64> },
+    Integer { min: Option<i32>, max: Option<i32>, access: Accessor<M, i32> },
+    Boolean { access: Accessor<M, bool> },
+}
+
+/// One row of the variable table. Its value reference is its index in the table.
+pub struct Variable<M> {
+    pub name: String,
+    pub description: String,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub value: Value<M>,
+    /// For outputs: the inputs (by name) this output depends on directly within a step
+    /// (feedthrough). Empty: it depends only on the state.
+    pub depends_on: Vec<String>,
+}
+
+impl<M> Variable<M> {
+    fn new(name: impl Into<String>, description: impl Into<String>, causality: Causality, variability: Variability, value: Value<M>) -> Self {
+        Variable { name: name.into(), description: description.into(), causality, variability, value, depends_on: Vec::new() }
+    }
+
+    /// A continuous real input [unit]. Its start value is the model's value after `new`.
+    pub fn input(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Input, Variability::Continuous, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    }
+
+    /// A real output, continuous in time.
+    pub fn output(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Output, Variability::Continuous, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    }
+
+    /// A real parameter, fixed after initialization. Add `.tunable()` to allow changes between
+    /// steps and `.range(min, max)` for its physical range (checked on every set).
+    pub fn parameter(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    }
+
+    /// An integer parameter (fixed), e.g. a mode switch.
+    pub fn integer_parameter(name: impl Into<String>, description: impl Into<String>, min: i32, max: i32, access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Integer { min: Some(min), max: Some(max), access: Box::new(access) })
+    }
+
+    /// A boolean parameter (fixed).
+    pub fn boolean_parameter(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Boolean { access: Box::new(access) })
+    }
+
+    /// A boolean input, e.g. pumps on/off.
+    pub fn boolean_input(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Input, Variability::Discrete, Value::Boolean { access: Box::new(access) })
+    }
+
+    /// An integer output (discrete), e.g. a controller state.
+    pub fn integer_output(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Output, Variability::Discrete, Value::Integer { min: None, max: None, access: Box::new(access) })
+    }
+
+    /// A boolean output (discrete), e.g. a stuck/sliding flag.
+    pub fn boolean_output(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
+        Self::new(name, description, Causality::Output, Variability::Discrete, Value::Boolean { access: Box::new(access) })
+    }
+
+    /// Parameter may be changed between steps.
+    pub fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Physical range of a real or integer variable, written to the XML and checked on set.
+    pub fn range(mut self, lo: f64, hi: f64) -> Self {
+        match &mut self.value {
+            Value::Real { min, max, .. } => {
+                *min = lo.is_finite().then_some(lo);
+                *max = hi.is_finite().then_some(hi);
+            }
+            Value::Integer { min, max, .. } => {
+                *min = Some(lo as i32);
+                *max = Some(hi as i32);
+            }
+            Value::Boolean { .. } => {}
+        }
+        self
+    }
+
+    /// Outputs: the inputs this output depends on directly (feedthrough).
+    pub fn depends_on(mut self, inputs: &[&str]) -> Self {
+        self.depends_on = inputs.iter().map(|s| s.to_string()).collect();
+        self
+    }
+}
