@@ -1,1 +1,189 @@
+//! The one place that turns a unit's variable table into FMI 2.0 `modelDescription.xml`.
+//!
+//! The `initial` attribute is derived from causality and variability (always a legal
+//! combination of FMI 2.0 §2.2.7), units are declared in `UnitDefinitions` from their SI base
+//! exponents, and the GUID is a name-based UUID of the description's own content, so it changes
+//! exactly when the description changes.
 
+mod units;
+mod xml;
+
+pub use units::{base_unit, BaseUnit};
+
+/// FMI 2.0 `causality`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+/// FMI 2.0 `variability`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial`, derived from causality (see [`ScalarVariable::initial`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+/// The typed part of a scalar variable with its start value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Kind {
+    Real { unit: Option<String>, min: Option<f64>, max: Option<f64>, start: f64 },
+    Integer { min: Option<i32>, max: Option<i32>, start: i32 },
+    Boolean { start: bool },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub description: String,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub kind: Kind,
+}
+
+impl ScalarVariable {
+    /// Parameters and inputs carry an exact start value (inputs have no `initial` attribute);
+    /// everything else is calculated by the FMU and carries no start.
+    pub fn initial(&self) -> Option<Initial> {
+        match self.causality {
+            Causality::Parameter => Some(Initial::Exact),
+            Causality::Input => None,
+            Causality::CalculatedParameter | Causality::Output | Causality::Local => Some(Initial::Calculated),
+        }
+    }
+
+    /// Whether the XML carries this variable's start value.
+    pub fn has_start(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+}
+
+/// `CoSimulation` capability flags. They must tell the truth about what the binary does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoSimulation {
+    pub model_identifier: String,
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+    pub can_interpolate_inputs: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// One `Unknown` of `ModelStructure`: a 1-based index into `ModelVariables` and the 1-based
+/// indices it depends on. `None` writes no `dependencies` attribute (depends on all knowns);
+/// `Some(vec![])` writes `dependencies=""` (depends on none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    pub index: usize,
+    pub dependencies: Option<Vec<usize>>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription {
+    pub model_name: String,
+    pub description: String,
+    pub generation_tool: String,
+    pub version: String,
+    pub co_simulation: CoSimulation,
+    /// Log categories with their descriptions, in the order the FMU declares them.
+    pub log_categories: Vec<(String, String)>,
+    pub default_experiment: Option<DefaultExperiment>,
+    pub variables: Vec<ScalarVariable>,
+    /// For each output: the inputs it depends on directly (by 0-based variable index).
+    pub output_dependencies: Vec<(usize, Vec<usize>)>,
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DescriptionError {
+    #[error("variable '{0}' is declared twice")]
+    DuplicateName(String),
+    #[error("variable '{name}' has unit '{unit}', which has no SI definition here")]
+    UnknownUnit { name: String, unit: String },
+    #[error("variable '{name}': causality {causality:?} with variability {variability:?} is not allowed by FMI 2.0")]
+    IllegalCombination { name: String, causality: Causality, variability: Variability },
+    #[error("variable '{name}': start value {start} is not finite or outside [{min:?}, {max:?}]")]
+    BadStart { name: String, start: f64, min: Option<f64>, max: Option<f64> },
+    #[error("output '{output}' depends on '{input}', which is not an input")]
+    BadDependency { output: String, input: String },
+}
+
+impl ModelDescription {
+    /// Check what FMI 2.0 requires of the table.
+    pub fn validate(&self) -> Result<(), DescriptionError> {
+        let mut seen = std::collections::HashSet::new();
+        for v in &self.variables {
+            if !seen.insert(v.name.as_str()) {
+                return Err(DescriptionError::DuplicateName(v.name.clone()));
+            }
+            use Causality as C;
+            use Variability as V;
+            let legal = match v.causality {
+                C::Parameter | C::CalculatedParameter => matches!(v.variability, V::Fixed | V::Tunable),
+                C::Input | C::Output | C::Local => matches!(v.variability, V::Discrete | V::Continuous),
+            };
+            let real_ok = !matches!(v.kind, Kind::Real { .. }) || v.variability != V::Discrete || v.causality != C::Input;
+            if !legal || !real_ok {
+                return Err(DescriptionError::IllegalCombination { name: v.name.clone(), causality: v.causality, variability: v.variability });
+            }
+            if let Kind::Real { unit, min, max, start } = &v.kind {
+                if let Some(u) = unit {
+                    if base_unit(u).is_none() {
+                        return Err(DescriptionError::UnknownUnit { name: v.name.clone(), unit: u.clone() });
+                    }
+                }
+                let outside = min.is_some_and(|m| *start < m) || max.is_some_and(|m| *start > m);
+                if v.has_start() && (!start.is_finite() || outside) {
+                    return Err(DescriptionError::BadStart { name: v.name.clone(), start: *start, min: *min, max: *max });
+                }
+            }
+        }
+        for (output, inputs) in &self.output_dependencies {
+            for i in inputs {
+                if self.variables.get(*i).map(|v| v.causality) != Some(Causality::Input) {
+                    return Err(DescriptionError::BadDependency {
+                        output: self.variables[*output].name.clone(),
+                        input: self.variables.get(*i).map_or_else(|| format!("#{i}"), |v| v.name.clone()),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The GUID: a name-based (v5) UUID of the XML written with an empty GUID.
+    pub fn guid(&self) -> String {
+        let body = xml::write(self, "");
+        let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, body.as_bytes());
+        format!("{{{id}}}")
+    }
+
+    /// The complete `modelDescription.xml`.
+    pub fn to_xml(&self) -> String {
+        xml::write(self, &self.guid())
+    }
+
+    /// `documentation/index.html`: what the unit is and every variable with unit and meaning.
+    pub fn documentation_html(&self) -> String {
+        xml::documentation(self)
+    }
+}

@@ -1,0 +1,124 @@
+//! The written XML read back by an independent FMI 2.0 parser (fmi-schema).
+
+use std::str::FromStr;
+
+use fmi_schema::fmi2::Fmi2ModelDescription;
+use model_description::*;
+
+fn sample() -> ModelDescription {
+    let real = |name: &str, causality, variability, unit: &str, start| ScalarVariable {
+        name: name.into(),
+        description: format!("the {name}"),
+        causality,
+        variability,
+        kind: Kind::Real { unit: Some(unit.into()), min: None, max: None, start },
+    };
+    ModelDescription {
+        model_name: "sample".into(),
+        description: "a test unit".into(),
+        generation_tool: "drillsim test".into(),
+        version: "0.1.0".into(),
+        co_simulation: CoSimulation {
+            model_identifier: "sample".into(),
+            can_handle_variable_communication_step_size: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+            can_interpolate_inputs: false,
+        },
+        log_categories: vec![("logStatusError".into(), "errors".into()), ("logAll".into(), "everything".into())],
+        default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 2.0, step_size: 1e-4 }),
+        variables: vec![
+            real("stiffness", Causality::Parameter, Variability::Fixed, "N/m", 1.16e9),
+            real("bit_position", Causality::Input, Variability::Continuous, "m", 0.0),
+            real("bit_force", Causality::Output, Variability::Continuous, "N", 0.0),
+            real("hole_depth", Causality::Output, Variability::Continuous, "m", 0.0),
+            ScalarVariable {
+                name: "mode".into(),
+                description: "a switch".into(),
+                causality: Causality::Parameter,
+                variability: Variability::Fixed,
+                kind: Kind::Integer { min: Some(0), max: Some(2), start: 1 },
+            },
+        ],
+        output_dependencies: vec![(2, vec![1]), (3, vec![])],
+    }
+}
+
+#[test]
+fn fmi_schema_reads_what_we_write() {
+    let md = sample();
+    md.validate().unwrap();
+    let xml = md.to_xml();
+    let parsed = Fmi2ModelDescription::from_str(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
+    assert_eq!(parsed.fmi_version, "2.0");
+    assert_eq!(parsed.guid, md.guid());
+    assert_eq!(parsed.num_variables(), 5);
+    let force = parsed.model_variable_by_name("bit_force").unwrap();
+    assert_eq!(force.value_reference, 2);
+    let outputs = &parsed.model_structure.outputs.unknowns;
+    assert_eq!(outputs.len(), 2);
+    assert_eq!(parsed.model_structure.initial_unknowns.unknowns.len(), 2);
+    let units = parsed.unit_definitions.unwrap();
+    let names: Vec<_> = units.units.iter().map(|u| u.name.as_str()).collect();
+    assert_eq!(names, ["N", "N/m", "m"]);
+    assert_eq!(parsed.default_experiment.unwrap().step_size, Some(1e-4));
+}
+
+#[test]
+fn empty_dependencies_are_written_and_derivatives_are_not() {
+    let xml = sample().to_xml();
+    assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#), "{xml}");
+    assert!(xml.contains(r#"<Unknown index="3" dependencies="2"/>"#), "{xml}");
+    assert!(!xml.contains("Derivatives"));
+    // XSD order of the top-level elements.
+    let order = ["<CoSimulation", "<UnitDefinitions", "<LogCategories", "<DefaultExperiment", "<ModelVariables", "<ModelStructure"];
+    let positions: Vec<_> = order.iter().map(|tag| xml.find(tag).unwrap()).collect();
+    assert!(positions.windows(2).all(|p| p[0] < p[1]), "{positions:?}");
+    // Outputs carry no start, parameters and inputs do.
+    assert!(xml.contains(r#"start="1160000000""#));
+    let after_force = &xml[xml.find(r#"name="bit_force""#).unwrap()..];
+    assert!(after_force.contains("initial=\"calculated\">\n      <Real unit=\"N\"/>"), "{xml}");
+}
+
+#[test]
+fn guid_follows_the_content() {
+    let a = sample();
+    let mut b = sample();
+    assert_eq!(a.guid(), b.guid());
+    b.variables[0].kind = Kind::Real { unit: Some("N/m".into()), min: None, max: None, start: 1.0e9 };
+    assert_ne!(a.guid(), b.guid());
+}
+
+#[test]
+fn invalid_tables_are_refused_by_name() {
+    let mut md = sample();
+    md.variables[3].name = "bit_force".into();
+    assert_eq!(md.validate(), Err(DescriptionError::DuplicateName("bit_force".into())));
+
+    let mut md = sample();
+    md.variables[1].kind = Kind::Real { unit: Some("furlong".into()), min: None, max: None, start: 0.0 };
+    let e = md.validate().unwrap_err().to_string();
+    assert!(e.contains("bit_position") && e.contains("furlong"), "{e}");
+
+    let mut md = sample();
+    md.variables[0].variability = Variability::Continuous;
+    assert!(matches!(md.validate(), Err(DescriptionError::IllegalCombination { .. })));
+
+    let mut md = sample();
+    md.output_dependencies = vec![(2, vec![0])];
+    assert!(matches!(md.validate(), Err(DescriptionError::BadDependency { .. })));
+
+    let mut md = sample();
+    md.variables[0].kind = Kind::Real { unit: Some("N/m".into()), min: Some(0.0), max: None, start: -1.0 };
+    assert!(matches!(md.validate(), Err(DescriptionError::BadStart { .. })));
+}
+
+#[test]
+fn documentation_lists_every_variable_with_unit() {
+    let html = sample().documentation_html();
+    for name in ["stiffness", "bit_position", "bit_force", "hole_depth", "mode"] {
+        assert!(html.contains(&format!("<code>{name}</code>")), "{name}");
+    }
+    assert!(html.contains("<td>N/m</td>"));
+}
