@@ -1,1 +1,476 @@
-//! topdrive unit: physics (no FMI) and, later, its FMU adapter.
+//! Top drive: the surface system of the drilling-vibration model (thesis §3.3–3.4, SPEC §2).
+//!
+//! A three-phase induction motor ([`motor`]) fed direct-on-line or by a V/f drive with a PI
+//! speed controller ([`supply`]) turns the quill through a gearbox ([`gearbox`]); the quill hangs
+//! from the travelling block on the cable-and-derrick spring, whose line the drawworks pays out
+//! under manual or auto-driller control ([`hoist`]); the mud pumps set the flow ([`pumps`]).
+//! This crate knows nothing of FMI; the adapter is a separate file.
+//!
+//! Ports (PORTS.md, lower port `quill_*`): the quill's motion goes down (position downhole +,
+//! angle clockwise from above +); `quill_force` (positive in compression) and `quill_torque`
+//! (positive resisting rotation) come back from the drill string, which owns the spring between
+//! the two. Here the quill is rigid with the block (axially) and with the gear train (in rotation).
+//!
+//! # Integration
+//!
+//! [`TopDrive::step`] advances one communication step with the inputs held, using classical RK4
+//! on sub-steps no longer than [`Params::max_internal_step`] (default 1e-4 s). The electrical
+//! dynamics set that step, not stiffness: the fastest eigenvalues are the supply's 377 rad/s and
+//! the leakage decay (R_s + R_r)/(L_ls + L_lr) ≈ 70 1/s, so RK4 would be stable up to ≈ 7 ms,
+//! but resolving the 60 Hz flux waves accurately needs ≲ 5e-4 s; at 1e-4 s (ω_e h = 0.038,
+//! 167 steps per cycle) the steady torque error is far below 0.1 % and one RK4 step costs well
+//! under a microsecond, so the default communication step (1e-4 s) is a single sub-step. The
+//! axial block mode (√(k/M) = 36 rad/s) is much slower.
+
+pub mod error;
+pub mod gearbox;
+pub mod hoist;
+pub mod integrator;
+pub mod motor;
+pub mod pumps;
+pub mod supply;
+
+use serde::{Deserialize, Serialize};
+
+pub use error::{ParamError, StepError};
+use gearbox::GearboxParams;
+use hoist::{AutoDrillerParams, AutoDrillerState, FeedDemand, HoistMode, HoistParams};
+use motor::MotorParams;
+use pumps::PumpParams;
+use supply::{DriveFeedback, DriveMode, DriveOutput, VfdParams};
+
+/// All parameters. `Default` is the thesis's case (Table B.1, Appx C).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Params {
+    pub motor: MotorParams,
+    pub drive_mode: DriveMode,
+    pub vfd: VfdParams,
+    pub gearbox: GearboxParams,
+    pub hoist: HoistParams,
+    pub hoist_mode: HoistMode,
+    pub autodriller: AutoDrillerParams,
+    pub pumps: PumpParams,
+    /// Longest internal RK4 step [s]; see the crate docs for why 1e-4 s.
+    pub max_internal_step: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            motor: MotorParams::default(),
+            drive_mode: DriveMode::DirectOnLine,
+            vfd: VfdParams::default(),
+            gearbox: GearboxParams::default(),
+            hoist: HoistParams::default(),
+            hoist_mode: HoistMode::PrescribedVelocity,
+            autodriller: AutoDrillerParams::default(),
+            pumps: PumpParams::default(),
+            max_internal_step: 1e-4,
+        }
+    }
+}
+
+impl Params {
+    /// Check every parameter; the error names the first bad one and its value.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.motor.validate()?;
+        self.vfd.validate(&self.motor)?;
+        self.gearbox.validate()?;
+        self.hoist.validate()?;
+        self.autodriller.validate()?;
+        self.pumps.validate()?;
+        if !(self.max_internal_step.is_finite() && self.max_internal_step > 0.0 && self.max_internal_step <= 1e-3) {
+            return Err(ParamError::new("max_internal_step", self.max_internal_step, "must be in (0, 1e-3] s"));
+        }
+        Ok(())
+    }
+}
+
+/// Inputs, held over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Inputs {
+    /// Axial force from the string at the quill [N], positive in compression.
+    pub quill_force: f64,
+    /// Torque from the string on the quill [N·m], positive resisting clockwise rotation.
+    pub quill_torque: f64,
+    /// Quill speed setpoint for the V/f drive [rad/s].
+    pub speed_setpoint: f64,
+    /// Drawworks line speed in manual mode [m/s], downhole +.
+    pub block_velocity_setpoint: f64,
+    /// Auto-driller WOB setpoint [N]; > 0 switches the WOB loop on (and tares the hook load).
+    pub wob_setpoint: f64,
+    /// Auto-driller feed rate in ROP mode [m/s].
+    pub rop_setpoint: f64,
+    /// Mud pumps running.
+    pub pumps_on: bool,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Inputs {
+            quill_force: 0.0,
+            quill_torque: 0.0,
+            speed_setpoint: gearbox::THESIS_DESIRED_QUILL_SPEED,
+            block_velocity_setpoint: 0.0,
+            wob_setpoint: 0.0,
+            rop_setpoint: 0.0,
+            pumps_on: true,
+        }
+    }
+}
+
+/// What the unit shows after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Outputs {
+    pub quill_position: f64,
+    pub quill_velocity: f64,
+    pub quill_angle: f64,
+    pub quill_speed: f64,
+    /// Cable tension less the block weight [N] (weight indicator zeroed with the empty block).
+    pub hook_load: f64,
+    /// Torque in the string at surface [N·m] (the connection torque, `quill_torque`).
+    pub surface_torque: f64,
+    pub motor_speed_rpm: f64,
+    pub electromagnetic_torque: f64,
+    pub current_a: f64,
+    pub current_b: f64,
+    pub current_c: f64,
+    /// (ω_s − p ω_r)/ω_s [-]; 0 when the stator frequency is 0.
+    pub slip: f64,
+    /// Electrical input power v_α i_α + v_β i_β [W].
+    pub electrical_power: f64,
+    /// Stator frequency [Hz].
+    pub supply_frequency: f64,
+    pub block_position: f64,
+    pub block_velocity: f64,
+    pub drawworks_velocity: f64,
+    pub autodriller_state: AutoDrillerState,
+    /// WOB the auto-driller sees (off-bottom hook load − filtered hook load) [N]; 0 when off.
+    pub wob_estimate: f64,
+    pub mud_flow_rate: f64,
+}
+
+// State layout. Flux linkages first so `motor` functions take a slice of them.
+const LAMBDA_S_ALPHA: usize = 0;
+const LAMBDA_R_ALPHA: usize = 2;
+const LAMBDA_R_BETA: usize = 3;
+const ROTOR_SPEED: usize = 4;
+const ROTOR_ANGLE: usize = 5;
+const SUPPLY_ANGLE: usize = 6;
+const SPEED_INTEGRATOR: usize = 7;
+const CURRENT_FILTERED: usize = 8;
+const LINE_POSITION: usize = 9;
+const BLOCK_POSITION: usize = 10;
+const BLOCK_VELOCITY: usize = 11;
+const FEED_INTEGRATOR: usize = 12;
+const HOOK_LOAD_FILTERED: usize = 13;
+const NX: usize = 14;
+const STATE_NAMES: [&str; NX] = [
+    "stator_flux_alpha",
+    "stator_flux_beta",
+    "rotor_flux_alpha",
+    "rotor_flux_beta",
+    "rotor_speed",
+    "rotor_angle",
+    "supply_angle",
+    "speed_controller_integrator",
+    "current_filtered",
+    "drawworks_line_position",
+    "block_position",
+    "block_velocity",
+    "autodriller_integrator",
+    "hook_load_filtered",
+];
+
+/// Algebraic quantities of one model evaluation.
+#[derive(Debug, Clone, Copy)]
+struct Signals {
+    currents: motor::Currents,
+    torque: f64,
+    v_alpha: f64,
+    v_beta: f64,
+    drive: DriveOutput,
+    line_velocity: f64,
+    cable_tension: f64,
+    wob_estimate: f64,
+    autodriller_state: AutoDrillerState,
+}
+
+/// The top drive unit: parameters, inputs, state, outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TopDrive {
+    pub params: Params,
+    pub inputs: Inputs,
+    state: [f64; NX],
+    time: f64,
+    /// Cable tension at zero stretch [N], set so the block starts at rest (see `initialize`).
+    cable_pretension: f64,
+    /// Off-bottom hook load the auto-driller tared [N].
+    off_bottom_hook_load: f64,
+    wob_loop_on: bool,
+    outputs: Outputs,
+}
+
+impl TopDrive {
+    /// Build at rest: motor unpowered (zero flux, standstill), block at rest for the current
+    /// inputs (see [`TopDrive::initialize`]).
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        params.validate()?;
+        let mut td = TopDrive {
+            params,
+            inputs: Inputs::default(),
+            state: [0.0; NX],
+            time: 0.0,
+            cable_pretension: 0.0,
+            off_bottom_hook_load: 0.0,
+            wob_loop_on: false,
+            outputs: Outputs::default(),
+        };
+        td.initialize(0.0)?;
+        Ok(td)
+    }
+
+    /// Reset to the start state at `time` for the present parameters and inputs: motor at rest
+    /// with zero flux, block in static equilibrium with the present `quill_force` (the cable
+    /// carries block weight plus string), drawworks at zero.
+    pub fn initialize(&mut self, time: f64) -> Result<(), ParamError> {
+        self.params.validate()?;
+        let h = &self.params.hoist;
+        self.state = [0.0; NX];
+        self.time = time;
+        self.cable_pretension = (h.block_mass * h.gravity - self.inputs.quill_force).max(0.0);
+        self.state[HOOK_LOAD_FILTERED] = self.cable_pretension - h.block_mass * h.gravity;
+        self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
+        self.wob_loop_on = false;
+        self.update_outputs();
+        Ok(())
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    /// Set the communication time (the FMU adapter keeps it as t0 + n·h).
+    pub fn set_time(&mut self, time: f64) {
+        self.time = time;
+    }
+
+    /// Recompute the outputs from the state and the present inputs.
+    pub fn update_outputs(&mut self) {
+        let (_, s) = self.evaluate(&self.state);
+        let x = &self.state;
+        let p = &self.params;
+        let pole_pairs = f64::from(p.motor.pole_pairs);
+        let [i_a, i_b, i_c] = motor::phase_currents(s.currents[0], s.currents[1]);
+        let fs = s.drive.stator_frequency;
+        self.outputs = Outputs {
+            quill_position: x[BLOCK_POSITION],
+            quill_velocity: x[BLOCK_VELOCITY],
+            quill_angle: p.gearbox.to_quill(x[ROTOR_ANGLE]),
+            quill_speed: p.gearbox.to_quill(x[ROTOR_SPEED]),
+            hook_load: s.cable_tension - p.hoist.block_mass * p.hoist.gravity,
+            surface_torque: self.inputs.quill_torque,
+            motor_speed_rpm: x[ROTOR_SPEED] * 60.0 / (2.0 * std::f64::consts::PI),
+            electromagnetic_torque: s.torque,
+            current_a: i_a,
+            current_b: i_b,
+            current_c: i_c,
+            slip: if fs.abs() > 1e-9 { (fs - pole_pairs * x[ROTOR_SPEED]) / fs } else { 0.0 },
+            electrical_power: s.v_alpha * s.currents[0] + s.v_beta * s.currents[1],
+            supply_frequency: fs / (2.0 * std::f64::consts::PI),
+            block_position: x[BLOCK_POSITION],
+            block_velocity: x[BLOCK_VELOCITY],
+            drawworks_velocity: s.line_velocity,
+            autodriller_state: s.autodriller_state,
+            wob_estimate: if self.wob_loop_on { s.wob_estimate } else { 0.0 },
+            mud_flow_rate: p.pumps.flow_rate(self.inputs.pumps_on, self.time),
+        };
+    }
+
+    /// Advance by `h` seconds with the inputs held. On error the state is left as it was.
+    pub fn step(&mut self, h: f64) -> Result<(), StepError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StepError::BadStepSize(h));
+        }
+        self.check_inputs()?;
+        self.update_wob_tare();
+        let saved = self.state;
+        let substeps = (h / self.params.max_internal_step).ceil().max(1.0);
+        let dt = h / substeps;
+        let t0 = self.time;
+        let mut x = self.state;
+        for k in 0..substeps as u64 {
+            integrator::rk4_step(&mut x, t0 + k as f64 * dt, dt, |_, s| self.evaluate(s).0);
+        }
+        x[SUPPLY_ANGLE] = x[SUPPLY_ANGLE].rem_euclid(2.0 * std::f64::consts::PI);
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            self.state = saved;
+            return Err(StepError::NonFiniteState { name: STATE_NAMES[i], value: x[i], time: t0 + h });
+        }
+        self.state = x;
+        self.time = t0 + h;
+        self.update_outputs();
+        Ok(())
+    }
+
+    fn check_inputs(&self) -> Result<(), StepError> {
+        let i = &self.inputs;
+        for (name, value) in [
+            ("quill_force", i.quill_force),
+            ("quill_torque", i.quill_torque),
+            ("speed_setpoint", i.speed_setpoint),
+            ("block_velocity_setpoint", i.block_velocity_setpoint),
+            ("wob_setpoint", i.wob_setpoint),
+            ("rop_setpoint", i.rop_setpoint),
+        ] {
+            if !value.is_finite() {
+                return Err(StepError::NonFiniteInput { name, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// Switching the WOB setpoint on tares the off-bottom hook load and resets the loop, as a
+    /// driller zeroes the weight indicator before tagging bottom.
+    fn update_wob_tare(&mut self) {
+        let wants = self.params.hoist_mode != HoistMode::PrescribedVelocity && self.inputs.wob_setpoint > 0.0;
+        if wants && !self.wob_loop_on {
+            self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
+            self.state[FEED_INTEGRATOR] = 0.0;
+        }
+        self.wob_loop_on = wants;
+    }
+
+    /// dx/dt and the algebraic signals at state `x` with the present inputs.
+    fn evaluate(&self, x: &[f64; NX]) -> ([f64; NX], Signals) {
+        let p = &self.params;
+        let u = &self.inputs;
+        let flux: motor::Flux = [x[0], x[1], x[2], x[3]];
+        let currents = motor::currents(&p.motor, &flux);
+        let torque = motor::electromagnetic_torque(&p.motor, &flux, &currents);
+        let current_rms = currents[0].hypot(currents[1]) / 3.0_f64.sqrt();
+        let drive = match p.drive_mode {
+            DriveMode::DirectOnLine => supply::direct_on_line(&p.motor),
+            DriveMode::VariableFrequency => supply::variable_frequency(
+                &p.vfd,
+                &p.motor,
+                &DriveFeedback {
+                    speed_setpoint: u.speed_setpoint * p.gearbox.ratio,
+                    rotor_speed: x[ROTOR_SPEED],
+                    integrator: x[SPEED_INTEGRATOR],
+                    rotor_flux: x[LAMBDA_R_ALPHA].hypot(x[LAMBDA_R_BETA]),
+                    current: x[CURRENT_FILTERED],
+                },
+            ),
+        };
+        let (v_alpha, v_beta) = supply::clarke(supply::phase_voltages(drive.line_voltage, x[SUPPLY_ANGLE]));
+        let dflux = motor::flux_derivatives(&p.motor, &flux, &currents, v_alpha, v_beta, x[ROTOR_SPEED]);
+
+        let inertia = p.gearbox.inertia_at_motor(p.motor.inertia);
+        let load = p.gearbox.torque_at_motor(u.quill_torque);
+        let rotor_accel = (torque - p.motor.damping * x[ROTOR_SPEED] - load) / inertia;
+
+        let wob_estimate = self.off_bottom_hook_load - x[HOOK_LOAD_FILTERED];
+        let demand = FeedDemand {
+            block_velocity_setpoint: u.block_velocity_setpoint,
+            wob_setpoint: u.wob_setpoint,
+            rop_setpoint: u.rop_setpoint,
+            wob_estimate,
+            integrator: x[FEED_INTEGRATOR],
+            wob_loop_on: self.wob_loop_on,
+        };
+        let (line_velocity, feed_rate, autodriller_state) =
+            hoist::drawworks_command(p.hoist_mode, &p.autodriller, &demand);
+        let h = &p.hoist;
+        let cable_tension = h.cable_tension(
+            self.cable_pretension,
+            x[BLOCK_POSITION] - x[LINE_POSITION],
+            x[BLOCK_VELOCITY] - line_velocity,
+        );
+        let hook_load = cable_tension - h.block_mass * h.gravity;
+
+        let mut dx = [0.0; NX];
+        dx[LAMBDA_S_ALPHA..LAMBDA_S_ALPHA + 4].copy_from_slice(&dflux);
+        dx[ROTOR_SPEED] = rotor_accel;
+        dx[ROTOR_ANGLE] = x[ROTOR_SPEED];
+        dx[SUPPLY_ANGLE] = drive.stator_frequency;
+        dx[SPEED_INTEGRATOR] = drive.integrator_rate;
+        dx[CURRENT_FILTERED] = (current_rms - x[CURRENT_FILTERED]) / p.vfd.current_filter_time;
+        dx[LINE_POSITION] = line_velocity;
+        dx[BLOCK_POSITION] = x[BLOCK_VELOCITY];
+        dx[BLOCK_VELOCITY] = h.block_acceleration(cable_tension, u.quill_force);
+        dx[FEED_INTEGRATOR] = feed_rate;
+        dx[HOOK_LOAD_FILTERED] = (hook_load - x[HOOK_LOAD_FILTERED]) / h.hook_load_filter_time;
+        let signals = Signals {
+            currents,
+            torque,
+            v_alpha,
+            v_beta,
+            drive,
+            line_velocity,
+            cable_tension,
+            wob_estimate,
+            autodriller_state,
+        };
+        (dx, signals)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_params_validate_and_bad_ones_are_named() {
+        assert!(Params::default().validate().is_ok());
+        let p = Params { max_internal_step: 0.0, ..Default::default() };
+        let e = TopDrive::new(p).unwrap_err().to_string();
+        assert!(e.contains("max_internal_step") && e.contains('0'), "{e}");
+        let mut p = Params::default();
+        p.hoist.block_mass = f64::NAN;
+        assert!(TopDrive::new(p).unwrap_err().to_string().contains("hoist.block_mass"));
+    }
+
+    #[test]
+    fn hanging_string_is_in_equilibrium_and_reads_as_hook_load() {
+        let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+        td.inputs.quill_force = -800e3;
+        td.initialize(0.0).expect("valid");
+        for _ in 0..1000 {
+            td.step(1e-3).expect("finite");
+        }
+        let o = td.outputs();
+        assert!((o.hook_load - 800e3).abs() < 1.0, "hook load {}", o.hook_load);
+        assert!(o.block_position.abs() < 1e-9 && o.block_velocity.abs() < 1e-9);
+    }
+
+    #[test]
+    fn nan_input_is_refused_and_state_kept() {
+        let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+        td.step(1e-3).expect("finite");
+        let before = td.clone();
+        td.inputs.quill_torque = f64::NAN;
+        let err = td.step(1e-3).unwrap_err();
+        assert!(matches!(err, StepError::NonFiniteInput { name: "quill_torque", .. }), "{err}");
+        td.inputs.quill_torque = 0.0;
+        assert_eq!(td.time(), before.time());
+        assert!(td.step(-1.0).is_err());
+    }
+
+    #[test]
+    fn serde_round_trip_is_exact() {
+        let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+        for _ in 0..100 {
+            td.step(1e-4).expect("finite");
+        }
+        let json = serde_json::to_string(&td).expect("serializable");
+        let back: TopDrive = serde_json::from_str(&json).expect("deserializable");
+        assert_eq!(back, td);
+    }
+}

@@ -1,0 +1,187 @@
+//! Hoisting: drawworks, cable-and-derrick spring and travelling block (thesis §3.4, Fig 3.21,
+//! Table B.1), and the auto-driller that drives the drawworks.
+//!
+//! Axis positive downhole. The drawworks pays out line at `v_line`; the line position is its
+//! integral. The cable-and-derrick spring joins the line to the block:
+//! T_c = max(0, T_0 + k (x_b − x_line) + c (v_b − v_line)), a rope that can go slack but never
+//! push. The block (swivel, travelling block, top drive, quill) is a mass:
+//! M dv_b/dt = M g − T_c − F_q, with F_q the quill force from the string (positive in
+//! compression, so a hanging string, F_q < 0, pulls the block down).
+//!
+//! Hook load is what a weight indicator zeroed with the empty block shows: T_c − M g, filtered.
+//! The auto-driller estimates WOB as the drop of hook load below its off-bottom value, tared when
+//! the WOB setpoint is switched on (as a driller zeroes the indicator off bottom).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_non_negative, check_positive, ParamError};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct HoistParams {
+    /// Cable-and-derrick spring constant [N/m] (Table B.1).
+    pub cable_stiffness: f64,
+    /// Cable damping [N·s/m]. The thesis gives none; default ≈ 5 % of critical with the block
+    /// mass (2·0.05·√(k M) ≈ 2.6e4), wire rope's internal friction.
+    pub cable_damping: f64,
+    /// Swivel and travelling block mass [kg] (Table B.1).
+    pub block_mass: f64,
+    /// Gravitational acceleration [m/s²].
+    pub gravity: f64,
+    /// Time constant of the hook-load (weight indicator) filter [s].
+    pub hook_load_filter_time: f64,
+}
+
+impl Default for HoistParams {
+    fn default() -> Self {
+        HoistParams {
+            cable_stiffness: 9.3e6,
+            cable_damping: 2.6e4,
+            block_mass: 7031.0,
+            gravity: 9.81,
+            hook_load_filter_time: 0.2,
+        }
+    }
+}
+
+impl HoistParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("hoist.cable_stiffness", self.cable_stiffness)?;
+        check_non_negative("hoist.cable_damping", self.cable_damping)?;
+        check_positive("hoist.block_mass", self.block_mass)?;
+        check_non_negative("hoist.gravity", self.gravity)?;
+        check_positive("hoist.hook_load_filter_time", self.hook_load_filter_time)
+    }
+
+    /// Cable tension [N], never negative (slack rope).
+    pub fn cable_tension(&self, pretension: f64, stretch: f64, stretch_rate: f64) -> f64 {
+        (pretension + self.cable_stiffness * stretch + self.cable_damping * stretch_rate).max(0.0)
+    }
+
+    /// Block acceleration [m/s², downhole +] from the cable tension and the quill force.
+    pub fn block_acceleration(&self, cable_tension: f64, quill_force: f64) -> f64 {
+        self.gravity - (cable_tension + quill_force) / self.block_mass
+    }
+}
+
+/// What drives the drawworks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum HoistMode {
+    /// The drawworks follows `block_velocity_setpoint` (tripping, lowering to bottom).
+    #[default]
+    PrescribedVelocity,
+    /// Auto-driller holds `wob_setpoint` while it is > 0; otherwise as `PrescribedVelocity`.
+    Wob,
+    /// Auto-driller feeds at `rop_setpoint`, limited by `wob_setpoint` when that is > 0
+    /// (the lower demand wins, as in a rig's auto-driller).
+    Rop,
+}
+
+/// What the auto-driller is doing (output `autodriller_state`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum AutoDrillerState {
+    /// Drawworks follows the prescribed block velocity.
+    #[default]
+    Manual = 0,
+    /// WOB loop in control.
+    WobControl = 1,
+    /// Feeding at the ROP setpoint.
+    RopControl = 2,
+    /// In ROP mode, the WOB limit has taken over.
+    WobLimited = 3,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AutoDrillerParams {
+    /// Proportional gain of the WOB loop [(m/s)/N]. With a 4 km string (axial stiffness
+    /// ≈ 1.3e5 N/m) 1e-6 gives a WOB time constant of ≈ 8 s, a typical auto-driller response.
+    pub wob_gain: f64,
+    /// Integral time of the WOB loop [s]; the integral removes the offset that drilling
+    /// (the bit moving away at ROP) would otherwise leave.
+    pub wob_integral_time: f64,
+    /// Largest feed (lowering or raising) speed the auto-driller commands [m/s].
+    pub max_feed_velocity: f64,
+}
+
+impl Default for AutoDrillerParams {
+    fn default() -> Self {
+        AutoDrillerParams { wob_gain: 1e-6, wob_integral_time: 10.0, max_feed_velocity: 0.05 }
+    }
+}
+
+impl AutoDrillerParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("autodriller.wob_gain", self.wob_gain)?;
+        check_positive("autodriller.wob_integral_time", self.wob_integral_time)?;
+        check_positive("autodriller.max_feed_velocity", self.max_feed_velocity)
+    }
+}
+
+/// Setpoints and measurements the drawworks command depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeedDemand {
+    pub block_velocity_setpoint: f64,
+    pub wob_setpoint: f64,
+    pub rop_setpoint: f64,
+    /// WOB estimate from the hook-load drop [N] (meaningful only when `wob_loop_on`).
+    pub wob_estimate: f64,
+    /// WOB loop integrator [m/s].
+    pub integrator: f64,
+    /// The WOB setpoint is on and the hook load has been tared.
+    pub wob_loop_on: bool,
+}
+
+/// Drawworks line speed [m/s, downhole +], the integrator rate and the auto-driller state.
+pub fn drawworks_command(mode: HoistMode, ad: &AutoDrillerParams, d: &FeedDemand) -> (f64, f64, AutoDrillerState) {
+    let vmax = ad.max_feed_velocity;
+    let error = d.wob_setpoint - d.wob_estimate;
+    let unlimited = ad.wob_gain * error + d.integrator;
+    let wob_feed = unlimited.clamp(-vmax, vmax);
+    let saturated = (unlimited > vmax && error > 0.0) || (unlimited < -vmax && error < 0.0);
+    let rate = if saturated { 0.0 } else { ad.wob_gain * error / ad.wob_integral_time };
+    match mode {
+        HoistMode::PrescribedVelocity => (d.block_velocity_setpoint, 0.0, AutoDrillerState::Manual),
+        HoistMode::Wob if d.wob_loop_on => (wob_feed, rate, AutoDrillerState::WobControl),
+        HoistMode::Wob => (d.block_velocity_setpoint, 0.0, AutoDrillerState::Manual),
+        HoistMode::Rop => {
+            let rop_feed = d.rop_setpoint.clamp(-vmax, vmax);
+            if d.wob_loop_on && wob_feed < rop_feed {
+                (wob_feed, rate, AutoDrillerState::WobLimited)
+            } else {
+                // Hold the WOB integrator where it would take over bumplessly.
+                (rop_feed, 0.0, AutoDrillerState::RopControl)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rope_never_pushes() {
+        let h = HoistParams::default();
+        assert_eq!(h.cable_tension(1000.0, -1.0, 0.0), 0.0);
+        assert!((h.cable_tension(1000.0, 1e-3, 0.0) - (1000.0 + 9.3e3)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rop_mode_hands_over_to_wob_limit() {
+        let ad = AutoDrillerParams::default();
+        let d = FeedDemand {
+            block_velocity_setpoint: 0.0,
+            wob_setpoint: 100e3,
+            rop_setpoint: 0.01,
+            wob_estimate: 150e3,
+            integrator: 0.0,
+            wob_loop_on: true,
+        };
+        let (v, _, s) = drawworks_command(HoistMode::Rop, &ad, &d);
+        assert_eq!(s, AutoDrillerState::WobLimited);
+        assert!((v - (-0.05)).abs() < 1e-12);
+        let (v, _, s) = drawworks_command(HoistMode::Rop, &ad, &FeedDemand { wob_estimate: 50e3, ..d });
+        assert_eq!((v, s), (0.01, AutoDrillerState::RopControl));
+    }
+}
