@@ -1,0 +1,300 @@
+//! What the scenario fixes about the string: sections, well path, fluid, friction, agitator.
+//!
+//! `Config::default()` is the thesis's default string (SPEC §3, Appx C "Drillstring
+//! dimensions", "Vertical/Curved/Horizontal drillstring portion constants") in its default well.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agitator::AgitatorConfig;
+use crate::friction::FrictionConfig;
+use crate::hydro::FluidConfig;
+use crate::survey::{default_well, SurveyStation};
+
+/// Elastic and inertial properties of the pipe steel.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    /// Young's modulus [Pa]
+    pub youngs_modulus: f64,
+    /// shear modulus [Pa]
+    pub shear_modulus: f64,
+    /// density [kg/m³]
+    pub density: f64,
+}
+
+impl Material {
+    /// Appx C "Material properties".
+    pub const STEEL: Material = Material { youngs_modulus: 2.11e11, shear_modulus: 8e10, density: 7860.0 };
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material::STEEL
+    }
+}
+
+/// Material damping of a section's springs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Damping {
+    /// The thesis's form (Appx C): a damper R = r·Δx beside each spring, so the damping
+    /// depends on the discretization. axial r [N·s/m²], torsional r [N·m·s/(rad·m)].
+    PerLength { axial: f64, torsional: f64 },
+    /// Kelvin–Voigt: R = τ·k for every spring, independent of the mesh. The loss factor at
+    /// angular frequency ω is ω·τ. retardation time τ [s].
+    KelvinVoigt { retardation_time: f64 },
+}
+
+/// One string section, listed top down.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    /// e.g. "kelly", "DP", "HWDP", "agitator"
+    pub name: String,
+    /// length [m]
+    pub length: f64,
+    /// outer diameter [m]
+    pub outer_diameter: f64,
+    /// inner diameter [m] (0 for solid)
+    pub inner_diameter: f64,
+    pub material: Material,
+    pub damping: Damping,
+    /// number of lumped segments
+    pub segments: usize,
+}
+
+impl Section {
+    fn new(name: &str, length: f64, od: f64, id: f64, damping: Damping, segments: usize) -> Self {
+        Section {
+            name: name.to_string(),
+            length,
+            outer_diameter: od,
+            inner_diameter: id,
+            material: Material::STEEL,
+            damping,
+            segments,
+        }
+    }
+}
+
+/// Appx C material damping of kelly and drill pipe.
+pub const DP_DAMPING: Damping = Damping::PerLength { axial: 2000.0, torsional: 100.0 };
+/// Appx C material damping of heavy-weight drill pipe (and the agitator sub).
+pub const HWDP_DAMPING: Damping = Damping::PerLength { axial: 3000.0, torsional: 150.0 };
+
+/// Everything the scenario decides about the drill string.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Config {
+    /// string sections from the top (quill) down to the BHA
+    pub sections: Vec<Section>,
+    /// survey stations, MD increasing; the string's top is at MD 0
+    pub survey: Vec<SurveyStation>,
+    /// wellbore radius [m] (Appx C 0.10)
+    pub wellbore_radius: f64,
+    /// gravitational acceleration [m/s²]
+    pub gravity: f64,
+    pub fluid: FluidConfig,
+    pub friction: FrictionConfig,
+    pub agitator: AgitatorConfig,
+    /// length from the string's bottom port down to the bit [m] (the BHA), used to place
+    /// the agitator by its distance behind the bit
+    pub bha_length: f64,
+    /// internal integration step limit [s]; the step used is the smaller of this and the
+    /// stability limit estimated from the stiffest segment
+    pub max_internal_step: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let (dp_od, dp_id) = (0.101, 0.082);
+        let (hw_od, hw_id) = (0.132, 0.060);
+        let sections = vec![
+            Section::new("kelly", 10.0, dp_od, dp_id, DP_DAMPING, 1),
+            Section::new("DP vertical", 1300.0, dp_od, dp_id, DP_DAMPING, 6),
+            Section::new("HWDP vertical", 390.0, hw_od, hw_id, HWDP_DAMPING, 3),
+            Section::new("HWDP curved", 171.0, hw_od, hw_id, HWDP_DAMPING, 7),
+            Section::new("DP curved", 289.0, dp_od, dp_id, DP_DAMPING, 13),
+            Section::new("DP horizontal", 1520.0, dp_od, dp_id, DP_DAMPING, 15),
+            // Appx C: the agitator sub has HWDP dimensions and damping
+            Section::new("agitator", 9.0, hw_od, hw_id, HWDP_DAMPING, 1),
+            Section::new("DP below agitator", 600.0, dp_od, dp_id, DP_DAMPING, 6),
+        ];
+        let bha_length = 56.2; // SPEC §4: bit 0.2 + motor 8 + collars 36 + sub 1 + DP 10 + sub 1
+        let string_length: f64 = sections.iter().map(|s| s.length).sum();
+        Config {
+            sections,
+            survey: default_well(string_length + bha_length),
+            wellbore_radius: 0.10,
+            gravity: 9.81,
+            fluid: FluidConfig::default(),
+            friction: FrictionConfig::default(),
+            agitator: AgitatorConfig::default(),
+            bha_length,
+            max_internal_step: 1e-3,
+        }
+    }
+}
+
+/// Why a configuration cannot describe a drill string. Every variant names the field and value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    #[error("sections: the string has no sections")]
+    NoSections,
+    #[error("sections[{index}] ({name}).{field} = {value}: {why}")]
+    Section { index: usize, name: String, field: &'static str, value: f64, why: &'static str },
+    #[error("survey: needs at least one station")]
+    NoSurvey,
+    #[error("survey[{index}].md = {value} does not increase (previous station at {previous})")]
+    SurveyNotIncreasing { index: usize, value: f64, previous: f64 },
+    #[error("survey[{index}].{field} = {value}: not finite")]
+    SurveyNotFinite { index: usize, field: &'static str, value: f64 },
+    #[error("survey ends at MD {end} m, above the string's bottom at {bottom} m")]
+    SurveyTooShort { end: f64, bottom: f64 },
+    #[error("{field} = {value}: {why}")]
+    Field { field: &'static str, value: f64, why: &'static str },
+}
+
+fn positive(field: &'static str, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::Field { field, value, why: "must be finite and > 0" })
+    }
+}
+
+pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::Field { field, value, why: "must be finite and >= 0" })
+    }
+}
+
+impl Config {
+    /// Total string length [m].
+    pub fn string_length(&self) -> f64 {
+        self.sections.iter().map(|s| s.length).sum()
+    }
+
+    /// Total number of segments.
+    pub fn segment_count(&self) -> usize {
+        self.sections.iter().map(|s| s.segments).sum()
+    }
+
+    /// Checks every field; the error names the first bad one and its value.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.sections.is_empty() {
+            return Err(ConfigError::NoSections);
+        }
+        positive("wellbore_radius", self.wellbore_radius)?;
+        for (index, s) in self.sections.iter().enumerate() {
+            let bad = |field, value, why| ConfigError::Section { index, name: s.name.clone(), field, value, why };
+            let finite_pos = |field, value: f64| {
+                if value.is_finite() && value > 0.0 {
+                    Ok(())
+                } else {
+                    Err(bad(field, value, "must be finite and > 0"))
+                }
+            };
+            finite_pos("length", s.length)?;
+            finite_pos("outer_diameter", s.outer_diameter)?;
+            if !(s.inner_diameter.is_finite() && s.inner_diameter >= 0.0) {
+                return Err(bad("inner_diameter", s.inner_diameter, "must be finite and >= 0"));
+            }
+            if s.outer_diameter <= s.inner_diameter {
+                return Err(bad("outer_diameter", s.outer_diameter, "must exceed inner_diameter"));
+            }
+            if s.outer_diameter >= 2.0 * self.wellbore_radius {
+                return Err(bad("outer_diameter", s.outer_diameter, "must be smaller than the wellbore diameter"));
+            }
+            if s.segments == 0 {
+                return Err(bad("segments", 0.0, "needs at least one segment"));
+            }
+            finite_pos("material.youngs_modulus", s.material.youngs_modulus)?;
+            finite_pos("material.shear_modulus", s.material.shear_modulus)?;
+            finite_pos("material.density", s.material.density)?;
+            match s.damping {
+                Damping::PerLength { axial, torsional } => {
+                    if !(axial.is_finite() && axial >= 0.0) {
+                        return Err(bad("damping.axial", axial, "must be finite and >= 0"));
+                    }
+                    if !(torsional.is_finite() && torsional >= 0.0) {
+                        return Err(bad("damping.torsional", torsional, "must be finite and >= 0"));
+                    }
+                }
+                Damping::KelvinVoigt { retardation_time } => {
+                    if !(retardation_time.is_finite() && retardation_time >= 0.0) {
+                        return Err(bad("damping.retardation_time", retardation_time, "must be finite and >= 0"));
+                    }
+                }
+            }
+        }
+        if self.survey.is_empty() {
+            return Err(ConfigError::NoSurvey);
+        }
+        for (index, st) in self.survey.iter().enumerate() {
+            for (field, value) in [("md", st.md), ("inclination", st.inclination), ("azimuth", st.azimuth)] {
+                if !value.is_finite() {
+                    return Err(ConfigError::SurveyNotFinite { index, field, value });
+                }
+            }
+            if index > 0 && st.md <= self.survey[index - 1].md {
+                return Err(ConfigError::SurveyNotIncreasing { index, value: st.md, previous: self.survey[index - 1].md });
+            }
+        }
+        let bottom = self.string_length();
+        let end = self.survey[self.survey.len() - 1].md;
+        if end < bottom {
+            return Err(ConfigError::SurveyTooShort { end, bottom });
+        }
+        positive("gravity", self.gravity)?;
+        non_negative("bha_length", self.bha_length)?;
+        positive("max_internal_step", self.max_internal_step)?;
+        self.fluid.validate()?;
+        self.friction.validate()?;
+        self.agitator.validate()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_has_the_thesis_segment_count() {
+        let c = Config::default();
+        assert_eq!(c.validate(), Ok(()));
+        assert_eq!(c.segment_count(), 52);
+        assert!((c.string_length() - 4289.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn impossible_strings_are_refused_by_name() {
+        let mut c = Config::default();
+        c.sections[1].inner_diameter = 0.2;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("sections[1]") && e.contains("outer_diameter"), "{e}");
+
+        let mut c = Config::default();
+        c.sections[2].segments = 0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("sections[2]") && e.contains("segments"), "{e}");
+
+        let mut c = Config::default();
+        c.survey[2].md = 100.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("survey[2].md = 100"), "{e}");
+
+        let mut c = Config::default();
+        c.sections[0].length = -1.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("sections[0] (kelly).length = -1"), "{e}");
+    }
+
+    #[test]
+    fn config_round_trips_through_json() {
+        let c = Config::default();
+        let json = serde_json::to_string(&c).expect("serializes");
+        let back: Config = serde_json::from_str(&json).expect("parses");
+        assert_eq!(back, c);
+    }
+}

@@ -1,0 +1,414 @@
+//! Lumped axial and torsional string dynamics (SPEC §3; thesis eq 3.15–3.24, 4.8–4.27).
+//!
+//! Node i (segment i), downhole and clockwise positive, with T_j the tension in link j (link 0
+//! joins the quill, link n is the BHA's, T_n = −bottom_force) and τ_j the torque in link j
+//! (positive when the upper side leads, τ_n = bottom_torque):
+//!
+//!   M_i dV_i/dt = −T_i + T_{i+1} + W_i cos θ̄_i + F_p − F_A − F_f + F_agitator   (eq 4.8)
+//!   J_i dω_i/dt =  τ_i − τ_{i+1} − R_visc Δx ω_i − F_t r_o                     (eq 4.12)
+//!
+//! Integrated with semi-implicit (symplectic) Euler: v ← v + h·a(x, v), x ← x + h·v. One force
+//! evaluation per sub-step keeps the stick-slip elements' logic simple, and the scheme is
+//! stable for h²ω² + 2hγ < 4 (ω the highest natural frequency, γ the damping rate), which sets
+//! the sub-step from the stiffest node (see [`DrillString::stable_step`]).
+
+use serde::{Deserialize, Serialize};
+
+use crate::agitator::{AgitatorConfig, AgitatorState};
+use crate::config::{Config, ConfigError};
+use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
+use crate::section::{Link, Segments};
+
+/// Values set from outside before a step (the port inputs).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Inputs {
+    /// quill displacement from its initial position, downhole + [m]
+    pub top_position: f64,
+    /// [m/s]
+    pub top_velocity: f64,
+    /// quill rotation, clockwise from above + [rad]
+    pub top_angle: f64,
+    /// [rad/s]
+    pub top_speed: f64,
+    /// force of the BHA link on the last segment, positive in compression [N]
+    pub bottom_force: f64,
+    /// torque of the BHA link, positive when it resists positive rotation [N·m]
+    pub bottom_torque: f64,
+    /// mud flow rate, down the pipe and up the annulus [m³/s]
+    pub mud_flow_rate: f64,
+}
+
+/// What the unit shows.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Outputs {
+    /// force in the top link, positive in compression (hanging string: negative) [N]
+    pub top_force: f64,
+    /// torque in the top link, positive when resisting the quill's rotation [N·m]
+    pub top_torque: f64,
+    /// last segment's displacement from its initial position [m]
+    pub bottom_position: f64,
+    pub bottom_velocity: f64,
+    /// last segment's rotation from its initial angle [rad]
+    pub bottom_angle: f64,
+    pub bottom_speed: f64,
+    /// tension at the top, −top_force [N]
+    pub hook_load: f64,
+    /// torque at the top [N·m]
+    pub surface_torque: f64,
+    /// agitator force now [N]
+    pub agitator_force: f64,
+    /// per segment, at its centre: tension (+ in tension) [N]
+    pub tension: Vec<f64>,
+    /// torque [N·m]
+    pub torque: Vec<f64>,
+    /// displacement from the initial position [m]
+    pub displacement: Vec<f64>,
+    /// axial velocity [m/s]
+    pub velocity: Vec<f64>,
+    /// angular speed [rad/s]
+    pub speed: Vec<f64>,
+    /// wall normal contact force [N]
+    pub normal_force: Vec<f64>,
+    /// axial friction force, opposing downhole motion when positive [N]
+    pub friction_force: Vec<f64>,
+    /// friction torque, opposing positive rotation when positive [N·m]
+    pub friction_torque: Vec<f64>,
+    /// contact stuck (true) or sliding
+    pub stuck: Vec<bool>,
+}
+
+/// A value went non-finite: which and where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("non-finite {what} at segment {segment} (t = {time} s)")]
+pub struct NonFinite {
+    pub what: &'static str,
+    pub segment: usize,
+    pub time: f64,
+}
+
+/// Dynamic state, apart from the fixed segments.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct State {
+    /// axial displacement of each node from the unstrained string [m]
+    x: Vec<f64>,
+    v: Vec<f64>,
+    /// rotation of each node [rad]
+    theta: Vec<f64>,
+    omega: Vec<f64>,
+    /// stick-slip elements: axial (or the combined one) and tangential
+    axial_contact: Vec<StickSlip>,
+    tangential_contact: Vec<StickSlip>,
+    agitator: AgitatorState,
+}
+
+/// The drill string between the quill and the BHA.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DrillString {
+    pub layout: Segments,
+    friction: FrictionConfig,
+    agitator: AgitatorConfig,
+    state: State,
+    /// node positions and angles the outputs are measured from
+    x_ref: Vec<f64>,
+    theta_ref: Vec<f64>,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+    /// sub-step limit [s]
+    max_step: f64,
+    /// scratch: link tensions and torques, n + 1 entries
+    tension: Vec<f64>,
+    torque: Vec<f64>,
+    time: f64,
+}
+
+impl DrillString {
+    /// Builds the string unstrained and at rest (see [`DrillString::settle_static`]).
+    pub fn new(config: &Config) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let layout = Segments::new(config);
+        let n = layout.segments.len();
+        if config.agitator.enabled && layout.agitator_segment.is_none() {
+            return Err(ConfigError::Field {
+                field: "agitator.distance_behind_bit",
+                value: config.agitator.distance_behind_bit,
+                why: "lies outside the string (in the BHA or above the top)",
+            });
+        }
+        let zeros = vec![0.0; n];
+        let stable = Self::stable_step(&layout, &config.friction);
+        let mut s = DrillString {
+            layout,
+            friction: config.friction,
+            agitator: config.agitator.clone(),
+            state: State {
+                x: zeros.clone(),
+                v: zeros.clone(),
+                theta: zeros.clone(),
+                omega: zeros.clone(),
+                axial_contact: vec![StickSlip::new(); n],
+                tangential_contact: vec![StickSlip::new(); n],
+                agitator: AgitatorState::default(),
+            },
+            x_ref: zeros.clone(),
+            theta_ref: zeros.clone(),
+            inputs: Inputs::default(),
+            outputs: Outputs {
+                tension: zeros.clone(),
+                torque: zeros.clone(),
+                displacement: zeros.clone(),
+                velocity: zeros.clone(),
+                speed: zeros.clone(),
+                normal_force: zeros.clone(),
+                friction_force: zeros.clone(),
+                friction_torque: zeros,
+                stuck: vec![true; n],
+                ..Outputs::default()
+            },
+            max_step: config.max_internal_step.min(stable),
+            tension: vec![0.0; n + 1],
+            torque: vec![0.0; n + 1],
+            time: 0.0,
+        };
+        s.update_outputs(0.0);
+        Ok(s)
+    }
+
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.layout.segments.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.layout.segments.is_empty()
+    }
+
+    /// Time since construction [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The internal sub-step limit in use [s].
+    pub fn internal_step(&self) -> f64 {
+        self.max_step
+    }
+
+    /// Largest stable semi-implicit Euler step [s] with a 0.8 margin: per node, Gershgorin
+    /// bounds ω² ≤ (2Σk + K_stick)/M and γ ≤ (2Σc + C_stick)/M, axially and torsionally
+    /// (tangential stick spring seen at r_o), and h = (√(γ² + 4ω²) − γ)/ω².
+    pub fn stable_step(layout: &Segments, friction: &FrictionConfig) -> f64 {
+        let n = layout.segments.len();
+        let mut h = f64::INFINITY;
+        let limit = |w2: f64, g: f64| if w2 > 0.0 { ((g * g + 4.0 * w2).sqrt() - g) / w2 } else { f64::INFINITY };
+        for (i, s) in layout.segments.iter().enumerate() {
+            let (up, down) = (&layout.links[i], layout.links.get(i + 1).filter(|_| i + 1 < n));
+            let sum = |f: fn(&Link) -> f64| f(up) + down.map_or(0.0, f);
+            let (kst, cst) = if s.friction { (friction.stick_stiffness, friction.stick_damping) } else { (0.0, 0.0) };
+            let w2 = (2.0 * sum(|l| l.axial_stiffness) + kst) / s.mass;
+            let g = (2.0 * sum(|l| l.axial_damping) + cst) / s.mass;
+            h = h.min(limit(w2, g));
+            let r2 = s.outer_radius * s.outer_radius;
+            let w2 = (2.0 * sum(|l| l.torsional_stiffness) + kst * r2) / s.inertia;
+            let g = (2.0 * sum(|l| l.torsional_damping) + cst * r2 + 2.0 * s.hydraulics.rotational_damping) / s.inertia;
+            h = h.min(limit(w2, g));
+        }
+        0.8 * h
+    }
+
+    /// Puts every node where the string hangs at rest under gravity, the flow `mud_flow_rate`
+    /// and the bottom load of `inputs` (frictionless balance: at rest the stuck contacts carry
+    /// nothing), with the quill at `inputs.top_position`/`top_angle`. Positions and angles are
+    /// measured from here on.
+    pub fn settle_static(&mut self) {
+        let n = self.len();
+        let q = self.inputs.mud_flow_rate;
+        self.tension[n] = -self.inputs.bottom_force;
+        self.torque[n] = self.inputs.bottom_torque;
+        for i in (0..n).rev() {
+            let s = &self.layout.segments[i];
+            // node balance at rest: T_i = T_{i+1} + W cos θ̄ + F_p − F_A
+            self.tension[i] = self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, 0.0);
+            self.torque[i] = self.torque[i + 1];
+        }
+        let st = &mut self.state;
+        let (mut x, mut th) = (self.inputs.top_position, self.inputs.top_angle);
+        for i in 0..n {
+            let l = &self.layout.links[i];
+            x += self.tension[i] / l.axial_stiffness;
+            th -= self.torque[i] / l.torsional_stiffness;
+            st.x[i] = x;
+            st.theta[i] = th;
+            st.v[i] = self.inputs.top_velocity;
+            st.omega[i] = self.inputs.top_speed;
+            st.axial_contact[i] = StickSlip::new();
+            st.tangential_contact[i] = StickSlip::new();
+        }
+        self.x_ref.copy_from_slice(&st.x);
+        self.theta_ref.copy_from_slice(&st.theta);
+        self.update_outputs(0.0);
+    }
+
+    /// Advances `h` seconds with the inputs held, the quill position and angle extrapolated
+    /// from its velocity and speed; leaves the outputs at the end of the step.
+    pub fn step(&mut self, h: f64) -> Result<(), NonFinite> {
+        if h <= 0.0 {
+            self.update_outputs(0.0);
+            return Ok(());
+        }
+        let substeps = (h / self.max_step).ceil().max(1.0);
+        let dt = h / substeps;
+        for k in 0..substeps as usize {
+            self.substep(k as f64 * dt, dt);
+        }
+        self.time += h;
+        self.update_outputs(h);
+        self.check_finite()
+    }
+
+    /// Link tensions and torques now, with the quill `age` seconds past the inputs.
+    fn link_forces(&mut self, age: f64) {
+        let n = self.len();
+        let inp = &self.inputs;
+        let st = &self.state;
+        let (xq, vq) = (inp.top_position + inp.top_velocity * age, inp.top_velocity);
+        let (tq, wq) = (inp.top_angle + inp.top_speed * age, inp.top_speed);
+        for j in 0..n {
+            let l = &self.layout.links[j];
+            let (xa, va, ta, wa) = if j == 0 { (xq, vq, tq, wq) } else { (st.x[j - 1], st.v[j - 1], st.theta[j - 1], st.omega[j - 1]) };
+            self.tension[j] = l.axial_stiffness * (st.x[j] - xa) + l.axial_damping * (st.v[j] - va);
+            self.torque[j] = l.torsional_stiffness * (ta - st.theta[j]) + l.torsional_damping * (wa - st.omega[j]);
+        }
+        self.tension[n] = -inp.bottom_force;
+        self.torque[n] = inp.bottom_torque;
+    }
+
+    fn substep(&mut self, age: f64, dt: f64) {
+        self.link_forces(age);
+        let q = self.inputs.mud_flow_rate;
+        let agitator_force = self.state.agitator.force(&self.agitator);
+        let law = |c| ElementLaw {
+            coefficients: c,
+            stiffness: self.friction.stick_stiffness,
+            damping: self.friction.stick_damping,
+            stick_velocity: self.friction.stick_velocity,
+        };
+        let (axial_law, rotating_law, combined_law) = (law(self.friction.axial), law(self.friction.rotating), law(self.friction.combined));
+        let combined = self.friction.mode == FrictionMode::Combined;
+        let st = &mut self.state;
+        for (i, s) in self.layout.segments.iter().enumerate() {
+            let (v, w) = (st.v[i], st.omega[i]);
+            let (ff, ft) = if s.friction {
+                let normal = s.contact.normal_force(0.5 * (self.tension[i] + self.tension[i + 1]));
+                let tangential = w * s.outer_radius;
+                if combined {
+                    let f = st.axial_contact[i].force(&combined_law, normal, [v, tangential], dt);
+                    (f[0], f[1])
+                } else {
+                    let fa = st.axial_contact[i].force(&axial_law, normal, [v, 0.0], dt);
+                    let fr = st.tangential_contact[i].force(&rotating_law, normal, [tangential, 0.0], dt);
+                    (fa[0], fr[0])
+                }
+            } else {
+                (0.0, 0.0)
+            };
+            let mut force = -self.tension[i] + self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, v) - ff;
+            if self.layout.agitator_segment == Some(i) {
+                force += agitator_force;
+            }
+            let moment = self.torque[i] - self.torque[i + 1] - s.hydraulics.torque(w) - ft * s.outer_radius;
+            st.v[i] = v + dt * force / s.mass;
+            st.omega[i] = w + dt * moment / s.inertia;
+            st.x[i] += dt * st.v[i];
+            st.theta[i] += dt * st.omega[i];
+        }
+        st.agitator.advance(&self.agitator, q, dt);
+    }
+
+    /// Recomputes the outputs from the state, with the quill `age` seconds past the inputs.
+    pub fn update_outputs(&mut self, age: f64) {
+        self.link_forces(age);
+        let n = self.len();
+        let st = &self.state;
+        let o = &mut self.outputs;
+        let combined = self.friction.mode == FrictionMode::Combined;
+        for (i, s) in self.layout.segments.iter().enumerate() {
+            let tension = 0.5 * (self.tension[i] + self.tension[i + 1]);
+            o.tension[i] = tension;
+            o.torque[i] = 0.5 * (self.torque[i] + self.torque[i + 1]);
+            o.displacement[i] = st.x[i] - self.x_ref[i];
+            o.velocity[i] = st.v[i];
+            o.speed[i] = st.omega[i];
+            o.normal_force[i] = if s.friction { s.contact.normal_force(tension) } else { 0.0 };
+            let (a, t) = (&st.axial_contact[i], &st.tangential_contact[i]);
+            // the force the elements carry now, without advancing them
+            let (fa, ft) = if !s.friction {
+                (0.0, 0.0)
+            } else {
+                let (mut a, mut t) = (*a, *t);
+                let law = |c| ElementLaw {
+                    coefficients: c,
+                    stiffness: self.friction.stick_stiffness,
+                    damping: self.friction.stick_damping,
+                    stick_velocity: self.friction.stick_velocity,
+                };
+                let tangential = st.omega[i] * s.outer_radius;
+                if combined {
+                    let f = a.force(&law(self.friction.combined), o.normal_force[i], [st.v[i], tangential], 0.0);
+                    (f[0], f[1])
+                } else {
+                    let fa = a.force(&law(self.friction.axial), o.normal_force[i], [st.v[i], 0.0], 0.0);
+                    let ft = t.force(&law(self.friction.rotating), o.normal_force[i], [tangential, 0.0], 0.0);
+                    (fa[0], ft[0])
+                }
+            };
+            o.friction_force[i] = fa;
+            o.friction_torque[i] = ft * s.outer_radius;
+            o.stuck[i] = s.friction && (a.stuck || (!combined && t.stuck));
+        }
+        o.top_force = -self.tension[0];
+        o.top_torque = self.torque[0];
+        o.hook_load = self.tension[0];
+        o.surface_torque = self.torque[0];
+        o.bottom_position = st.x[n - 1] - self.x_ref[n - 1];
+        o.bottom_velocity = st.v[n - 1];
+        o.bottom_angle = st.theta[n - 1] - self.theta_ref[n - 1];
+        o.bottom_speed = st.omega[n - 1];
+        o.agitator_force = if self.layout.agitator_segment.is_some() { st.agitator.force(&self.agitator) } else { 0.0 };
+    }
+
+    fn check_finite(&self) -> Result<(), NonFinite> {
+        let st = &self.state;
+        for i in 0..self.len() {
+            for (what, value) in [("axial displacement", st.x[i]), ("axial velocity", st.v[i]), ("angle", st.theta[i]), ("angular speed", st.omega[i])] {
+                if !value.is_finite() {
+                    return Err(NonFinite { what, segment: i, time: self.time });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Axial and torsional accelerations for the current state and inputs, without touching
+    /// the friction elements' state (for linearization and tests).
+    pub fn accelerations(&mut self, axial: &mut [f64], angular: &mut [f64]) {
+        let saved = (self.state.axial_contact.clone(), self.state.tangential_contact.clone(), self.state.agitator);
+        let (x, v, th, w) = (self.state.x.clone(), self.state.v.clone(), self.state.theta.clone(), self.state.omega.clone());
+        self.substep(0.0, 1.0);
+        for i in 0..self.len() {
+            axial[i] = self.state.v[i] - v[i];
+            angular[i] = self.state.omega[i] - w[i];
+        }
+        self.state.x = x;
+        self.state.v = v;
+        self.state.theta = th;
+        self.state.omega = w;
+        self.state.axial_contact = saved.0;
+        self.state.tangential_contact = saved.1;
+        self.state.agitator = saved.2;
+    }
+
+    /// Sets node displacements and angles relative to the reference (for linearization).
+    pub fn perturb(&mut self, segment: usize, dx: f64, dtheta: f64) {
+        self.state.x[segment] += dx;
+        self.state.theta[segment] += dtheta;
+    }
+}
