@@ -13,7 +13,11 @@ pub struct ParamError {
 
 impl ParamError {
     pub fn new(name: &'static str, value: f64, reason: &'static str) -> Self {
-        ParamError { name, value, reason }
+        ParamError {
+            name,
+            value,
+            reason,
+        }
     }
 }
 
@@ -25,7 +29,11 @@ pub enum StepError {
     #[error("step size {0} s must be finite and > 0")]
     BadStepSize(f64),
     #[error("state `{name}` became {value} at t = {time} s")]
-    NonFiniteState { name: &'static str, value: f64, time: f64 },
+    NonFiniteState {
+        name: &'static str,
+        value: f64,
+        time: f64,
+    },
 }
 
 pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<(), ParamError> {

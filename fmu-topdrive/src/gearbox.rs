@@ -22,7 +22,10 @@ pub const THESIS_DESIRED_QUILL_SPEED: f64 = 5.2;
 
 impl Default for GearboxParams {
     fn default() -> Self {
-        GearboxParams { ratio: GearboxParams::ratio_for(THESIS_DESIRED_QUILL_SPEED), quill_inertia: 0.0 }
+        GearboxParams {
+            ratio: GearboxParams::ratio_for(THESIS_DESIRED_QUILL_SPEED),
+            quill_inertia: 0.0,
+        }
     }
 }
 

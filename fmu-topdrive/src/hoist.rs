@@ -106,7 +106,11 @@ pub struct AutoDrillerParams {
 
 impl Default for AutoDrillerParams {
     fn default() -> Self {
-        AutoDrillerParams { wob_gain: 1e-6, wob_integral_time: 10.0, max_feed_velocity: 0.05 }
+        AutoDrillerParams {
+            wob_gain: 1e-6,
+            wob_integral_time: 10.0,
+            max_feed_velocity: 0.05,
+        }
     }
 }
 
@@ -133,13 +137,21 @@ pub struct FeedDemand {
 }
 
 /// Drawworks line speed [m/s, downhole +], the integrator rate and the auto-driller state.
-pub fn drawworks_command(mode: HoistMode, ad: &AutoDrillerParams, d: &FeedDemand) -> (f64, f64, AutoDrillerState) {
+pub fn drawworks_command(
+    mode: HoistMode,
+    ad: &AutoDrillerParams,
+    d: &FeedDemand,
+) -> (f64, f64, AutoDrillerState) {
     let vmax = ad.max_feed_velocity;
     let error = d.wob_setpoint - d.wob_estimate;
     let unlimited = ad.wob_gain * error + d.integrator;
     let wob_feed = unlimited.clamp(-vmax, vmax);
     let saturated = (unlimited > vmax && error > 0.0) || (unlimited < -vmax && error < 0.0);
-    let rate = if saturated { 0.0 } else { ad.wob_gain * error / ad.wob_integral_time };
+    let rate = if saturated {
+        0.0
+    } else {
+        ad.wob_gain * error / ad.wob_integral_time
+    };
     match mode {
         HoistMode::PrescribedVelocity => (d.block_velocity_setpoint, 0.0, AutoDrillerState::Manual),
         HoistMode::Wob if d.wob_loop_on => (wob_feed, rate, AutoDrillerState::WobControl),
@@ -181,7 +193,14 @@ mod tests {
         let (v, _, s) = drawworks_command(HoistMode::Rop, &ad, &d);
         assert_eq!(s, AutoDrillerState::WobLimited);
         assert!((v - (-0.05)).abs() < 1e-12);
-        let (v, _, s) = drawworks_command(HoistMode::Rop, &ad, &FeedDemand { wob_estimate: 50e3, ..d });
+        let (v, _, s) = drawworks_command(
+            HoistMode::Rop,
+            &ad,
+            &FeedDemand {
+                wob_estimate: 50e3,
+                ..d
+            },
+        );
         assert_eq!((v, s), (0.01, AutoDrillerState::RopControl));
     }
 }

@@ -1,7 +1,12 @@
 //! Classical fourth-order Runge–Kutta on a fixed-size state (no allocation).
 
 /// One RK4 step of size `h` from `(t, x)` for dx/dt = f(t, x).
-pub fn rk4_step<const N: usize>(x: &mut [f64; N], t: f64, h: f64, mut f: impl FnMut(f64, &[f64; N]) -> [f64; N]) {
+pub fn rk4_step<const N: usize>(
+    x: &mut [f64; N],
+    t: f64,
+    h: f64,
+    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+) {
     let k1 = f(t, x);
     let k2 = f(t + 0.5 * h, &axpy(x, 0.5 * h, &k1));
     let k3 = f(t + 0.5 * h, &axpy(x, 0.5 * h, &k2));

@@ -80,8 +80,15 @@ impl Params {
         self.hoist.validate()?;
         self.autodriller.validate()?;
         self.pumps.validate()?;
-        if !(self.max_internal_step.is_finite() && self.max_internal_step > 0.0 && self.max_internal_step <= 1e-3) {
-            return Err(ParamError::new("max_internal_step", self.max_internal_step, "must be in (0, 1e-3] s"));
+        if !(self.max_internal_step.is_finite()
+            && self.max_internal_step > 0.0
+            && self.max_internal_step <= 1e-3)
+        {
+            return Err(ParamError::new(
+                "max_internal_step",
+                self.max_internal_step,
+                "must be in (0, 1e-3] s",
+            ));
         }
         Ok(())
     }
@@ -281,14 +288,22 @@ impl TopDrive {
             current_a: i_a,
             current_b: i_b,
             current_c: i_c,
-            slip: if fs.abs() > 1e-9 { (fs - pole_pairs * x[ROTOR_SPEED]) / fs } else { 0.0 },
+            slip: if fs.abs() > 1e-9 {
+                (fs - pole_pairs * x[ROTOR_SPEED]) / fs
+            } else {
+                0.0
+            },
             electrical_power: s.v_alpha * s.currents[0] + s.v_beta * s.currents[1],
             supply_frequency: fs / (2.0 * std::f64::consts::PI),
             block_position: x[BLOCK_POSITION],
             block_velocity: x[BLOCK_VELOCITY],
             drawworks_velocity: s.line_velocity,
             autodriller_state: s.autodriller_state,
-            wob_estimate: if self.wob_loop_on { s.wob_estimate } else { 0.0 },
+            wob_estimate: if self.wob_loop_on {
+                s.wob_estimate
+            } else {
+                0.0
+            },
             mud_flow_rate: p.pumps.flow_rate(self.inputs.pumps_on, self.time),
         };
     }
@@ -311,7 +326,11 @@ impl TopDrive {
         x[SUPPLY_ANGLE] = x[SUPPLY_ANGLE].rem_euclid(2.0 * std::f64::consts::PI);
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             self.state = saved;
-            return Err(StepError::NonFiniteState { name: STATE_NAMES[i], value: x[i], time: t0 + h });
+            return Err(StepError::NonFiniteState {
+                name: STATE_NAMES[i],
+                value: x[i],
+                time: t0 + h,
+            });
         }
         self.state = x;
         self.time = t0 + h;
@@ -339,7 +358,8 @@ impl TopDrive {
     /// Switching the WOB setpoint on tares the off-bottom hook load and resets the loop, as a
     /// driller zeroes the weight indicator before tagging bottom.
     fn update_wob_tare(&mut self) {
-        let wants = self.params.hoist_mode != HoistMode::PrescribedVelocity && self.inputs.wob_setpoint > 0.0;
+        let wants = self.params.hoist_mode != HoistMode::PrescribedVelocity
+            && self.inputs.wob_setpoint > 0.0;
         if wants && !self.wob_loop_on {
             self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
             self.state[FEED_INTEGRATOR] = 0.0;
@@ -369,8 +389,10 @@ impl TopDrive {
                 },
             ),
         };
-        let (v_alpha, v_beta) = supply::clarke(supply::phase_voltages(drive.line_voltage, x[SUPPLY_ANGLE]));
-        let dflux = motor::flux_derivatives(&p.motor, &flux, &currents, v_alpha, v_beta, x[ROTOR_SPEED]);
+        let (v_alpha, v_beta) =
+            supply::clarke(supply::phase_voltages(drive.line_voltage, x[SUPPLY_ANGLE]));
+        let dflux =
+            motor::flux_derivatives(&p.motor, &flux, &currents, v_alpha, v_beta, x[ROTOR_SPEED]);
 
         let inertia = p.gearbox.inertia_at_motor(p.motor.inertia);
         let load = p.gearbox.torque_at_motor(u.quill_torque);
@@ -429,12 +451,18 @@ mod tests {
     #[test]
     fn default_params_validate_and_bad_ones_are_named() {
         assert!(Params::default().validate().is_ok());
-        let p = Params { max_internal_step: 0.0, ..Default::default() };
+        let p = Params {
+            max_internal_step: 0.0,
+            ..Default::default()
+        };
         let e = TopDrive::new(p).unwrap_err().to_string();
         assert!(e.contains("max_internal_step") && e.contains('0'), "{e}");
         let mut p = Params::default();
         p.hoist.block_mass = f64::NAN;
-        assert!(TopDrive::new(p).unwrap_err().to_string().contains("hoist.block_mass"));
+        assert!(TopDrive::new(p)
+            .unwrap_err()
+            .to_string()
+            .contains("hoist.block_mass"));
     }
 
     #[test]
@@ -446,7 +474,11 @@ mod tests {
             td.step(1e-3).expect("finite");
         }
         let o = td.outputs();
-        assert!((o.hook_load - 800e3).abs() < 1.0, "hook load {}", o.hook_load);
+        assert!(
+            (o.hook_load - 800e3).abs() < 1.0,
+            "hook load {}",
+            o.hook_load
+        );
         assert!(o.block_position.abs() < 1e-9 && o.block_velocity.abs() < 1e-9);
     }
 
@@ -457,7 +489,16 @@ mod tests {
         let before = td.clone();
         td.inputs.quill_torque = f64::NAN;
         let err = td.step(1e-3).unwrap_err();
-        assert!(matches!(err, StepError::NonFiniteInput { name: "quill_torque", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                StepError::NonFiniteInput {
+                    name: "quill_torque",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         td.inputs.quill_torque = 0.0;
         assert_eq!(td.time(), before.time());
         assert!(td.step(-1.0).is_err());

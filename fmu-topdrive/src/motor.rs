@@ -62,13 +62,23 @@ impl MotorParams {
         check_positive("motor.rated_frequency", self.rated_frequency)?;
         check_positive("motor.stator_resistance", self.stator_resistance)?;
         check_positive("motor.rotor_resistance", self.rotor_resistance)?;
-        check_positive("motor.stator_leakage_inductance", self.stator_leakage_inductance)?;
-        check_positive("motor.rotor_leakage_inductance", self.rotor_leakage_inductance)?;
+        check_positive(
+            "motor.stator_leakage_inductance",
+            self.stator_leakage_inductance,
+        )?;
+        check_positive(
+            "motor.rotor_leakage_inductance",
+            self.rotor_leakage_inductance,
+        )?;
         check_positive("motor.magnetizing_inductance", self.magnetizing_inductance)?;
         check_positive("motor.inertia", self.inertia)?;
         check_non_negative("motor.damping", self.damping)?;
         if self.pole_pairs == 0 || self.pole_pairs > 64 {
-            return Err(ParamError::new("motor.pole_pairs", f64::from(self.pole_pairs), "must be 1..=64"));
+            return Err(ParamError::new(
+                "motor.pole_pairs",
+                f64::from(self.pole_pairs),
+                "must be 1..=64",
+            ));
         }
         Ok(())
     }
@@ -91,7 +101,8 @@ impl MotorParams {
     /// Rated rotor flux magnitude [Wb] at rated V/f in steady no-load: |λ_s| ≈ V/ω_e and
     /// λ_r = (L_m/L_s) λ_s at zero rotor current. Used by the drive to turn torque into slip.
     pub fn rated_rotor_flux(&self) -> f64 {
-        self.rated_voltage / self.rated_frequency * self.magnetizing_inductance / self.stator_inductance()
+        self.rated_voltage / self.rated_frequency * self.magnetizing_inductance
+            / self.stator_inductance()
     }
 }
 
@@ -169,10 +180,20 @@ mod tests {
         let ls = p.stator_inductance();
         let lr = p.rotor_inductance();
         let lm = p.magnetizing_inductance;
-        let flux = [ls * i[0] + lm * i[2], ls * i[1] + lm * i[3], lr * i[2] + lm * i[0], lr * i[3] + lm * i[1]];
+        let flux = [
+            ls * i[0] + lm * i[2],
+            ls * i[1] + lm * i[3],
+            lr * i[2] + lm * i[0],
+            lr * i[3] + lm * i[1],
+        ];
         let back = currents(&p, &flux);
         for k in 0..4 {
-            assert!((back[k] - i[k]).abs() < 1e-9, "{k}: {} vs {}", back[k], i[k]);
+            assert!(
+                (back[k] - i[k]).abs() < 1e-9,
+                "{k}: {} vs {}",
+                back[k],
+                i[k]
+            );
         }
     }
 
@@ -188,8 +209,14 @@ mod tests {
 
     #[test]
     fn rejects_bad_parameter_by_name() {
-        let p = MotorParams { rotor_resistance: -1.0, ..Default::default() };
+        let p = MotorParams {
+            rotor_resistance: -1.0,
+            ..Default::default()
+        };
         let err = p.validate().unwrap_err().to_string();
-        assert!(err.contains("motor.rotor_resistance") && err.contains("-1"), "{err}");
+        assert!(
+            err.contains("motor.rotor_resistance") && err.contains("-1"),
+            "{err}"
+        );
     }
 }

@@ -18,7 +18,11 @@ pub struct PumpParams {
 
 impl Default for PumpParams {
     fn default() -> Self {
-        PumpParams { mean_flow_rate: 0.022, pulsation_amplitude: 0.002, pulsation_frequency: 25.13 }
+        PumpParams {
+            mean_flow_rate: 0.022,
+            pulsation_amplitude: 0.002,
+            pulsation_frequency: 25.13,
+        }
     }
 }
 

@@ -69,7 +69,11 @@ impl VfdParams {
         check_positive("vfd.base_frequency", self.base_frequency)?;
         check_non_negative("vfd.boost_voltage", self.boost_voltage)?;
         if self.boost_voltage >= motor.rated_voltage {
-            return Err(ParamError::new("vfd.boost_voltage", self.boost_voltage, "must be below motor.rated_voltage"));
+            return Err(ParamError::new(
+                "vfd.boost_voltage",
+                self.boost_voltage,
+                "must be below motor.rated_voltage",
+            ));
         }
         check_non_negative("vfd.speed_gain", self.speed_gain)?;
         check_positive("vfd.speed_integral_time", self.speed_integral_time)?;
@@ -97,7 +101,10 @@ pub fn phase_voltages(line_voltage_rms: f64, electrical_angle: f64) -> [f64; 3] 
 pub fn clarke(phase: [f64; 3]) -> (f64, f64) {
     let k = (2.0_f64 / 3.0).sqrt();
     let half_sqrt3 = 0.5 * 3.0_f64.sqrt();
-    (k * (phase[0] - 0.5 * phase[1] - 0.5 * phase[2]), k * half_sqrt3 * (phase[1] - phase[2]))
+    (
+        k * (phase[0] - 0.5 * phase[1] - 0.5 * phase[2]),
+        k * half_sqrt3 * (phase[1] - phase[2]),
+    )
 }
 
 /// What the drive applies during one evaluation of the model.
@@ -145,22 +152,36 @@ pub struct DriveFeedback {
 pub fn variable_frequency(vfd: &VfdParams, motor: &MotorParams, fb: &DriveFeedback) -> DriveOutput {
     let p = f64::from(motor.pole_pairs);
     let error = fb.speed_setpoint - fb.rotor_speed;
-    let current_fold_back = if fb.current > vfd.current_limit { vfd.current_limit / fb.current } else { 1.0 };
+    let current_fold_back = if fb.current > vfd.current_limit {
+        vfd.current_limit / fb.current
+    } else {
+        1.0
+    };
     let limit = vfd.torque_limit * current_fold_back;
     let unlimited = vfd.speed_gain * error + fb.integrator;
     let torque_demand = unlimited.clamp(-limit, limit);
     // Conditional integration (anti-windup): stop integrating while the output is saturated
     // and the error would push it further into saturation.
     let saturated = (unlimited > limit && error > 0.0) || (unlimited < -limit && error < 0.0);
-    let integrator_rate = if saturated { 0.0 } else { vfd.speed_gain * error / vfd.speed_integral_time };
+    let integrator_rate = if saturated {
+        0.0
+    } else {
+        vfd.speed_gain * error / vfd.speed_integral_time
+    };
     // Floor on the flux: at start-up λ_r = 0 and the slip limit takes over.
     let flux = fb.rotor_flux.max(0.05 * motor.rated_rotor_flux());
-    let slip_frequency = (torque_demand * motor.rotor_resistance / (p * flux * flux)).clamp(-vfd.slip_limit, vfd.slip_limit);
+    let slip_frequency = (torque_demand * motor.rotor_resistance / (p * flux * flux))
+        .clamp(-vfd.slip_limit, vfd.slip_limit);
     let stator_frequency = p * fb.rotor_speed + slip_frequency;
     let line_voltage = (vfd.boost_voltage
         + (motor.rated_voltage - vfd.boost_voltage) * stator_frequency.abs() / vfd.base_frequency)
         .min(motor.rated_voltage);
-    DriveOutput { stator_frequency, line_voltage, torque_demand, integrator_rate }
+    DriveOutput {
+        stator_frequency,
+        line_voltage,
+        torque_demand,
+        integrator_rate,
+    }
 }
 
 #[cfg(test)]
@@ -183,11 +204,24 @@ mod tests {
     fn vfd_saturates_at_torque_limit_and_holds_integrator() {
         let vfd = VfdParams::default();
         let motor = MotorParams::default();
-        let fb = DriveFeedback { speed_setpoint: 200.0, rotor_speed: 0.0, integrator: 0.0, rotor_flux: 6.0, current: 0.0 };
+        let fb = DriveFeedback {
+            speed_setpoint: 200.0,
+            rotor_speed: 0.0,
+            integrator: 0.0,
+            rotor_flux: 6.0,
+            current: 0.0,
+        };
         let out = variable_frequency(&vfd, &motor, &fb);
         assert_eq!(out.torque_demand, vfd.torque_limit);
         assert_eq!(out.integrator_rate, 0.0);
-        let folded = variable_frequency(&vfd, &motor, &DriveFeedback { current: 2.0 * vfd.current_limit, ..fb });
+        let folded = variable_frequency(
+            &vfd,
+            &motor,
+            &DriveFeedback {
+                current: 2.0 * vfd.current_limit,
+                ..fb
+            },
+        );
         assert!((folded.torque_demand - 0.5 * vfd.torque_limit).abs() < 1e-9);
     }
 }

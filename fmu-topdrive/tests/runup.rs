@@ -17,7 +17,12 @@ fn run(quill_torque: f64, duration: f64) -> (TopDrive, Trace) {
     td.inputs.quill_torque = quill_torque;
     let h = 1e-3;
     let n = (duration / h).round() as usize;
-    let mut tr = Trace { time: vec![], rpm: vec![], torque: vec![], current_a: vec![] };
+    let mut tr = Trace {
+        time: vec![],
+        rpm: vec![],
+        torque: vec![],
+        current_a: vec![],
+    };
     for _ in 0..n {
         td.step(h).expect("finite");
         let o = td.outputs();
@@ -35,7 +40,8 @@ fn no_load_run_up_reaches_equivalent_circuit_speed() {
     let m = p.motor;
     let (td, tr) = run(0.0, 3.0);
     let predicted_slip = common::equilibrium_slip(&m, |w| m.damping * w);
-    let predicted_rpm = (1.0 - predicted_slip) * m.synchronous_speed() * 60.0 / (2.0 * std::f64::consts::PI);
+    let predicted_rpm =
+        (1.0 - predicted_slip) * m.synchronous_speed() * 60.0 / (2.0 * std::f64::consts::PI);
     let final_rpm = td.outputs().motor_speed_rpm;
     let err = (final_rpm - predicted_rpm) / predicted_rpm;
     let slip = td.outputs().slip;
@@ -45,7 +51,11 @@ fn no_load_run_up_reaches_equivalent_circuit_speed() {
     let (early_min, early_max) = early.fold((f64::MAX, f64::MIN), |(a, b), t| (a.min(t), b.max(t)));
     let late = tr.torque[tr.torque.len() - 500..].iter().copied();
     let (late_min, late_max) = late.fold((f64::MAX, f64::MIN), |(a, b), t| (a.min(t), b.max(t)));
-    let t90 = tr.time[tr.rpm.iter().position(|&r| r > 0.9 * predicted_rpm).expect("reaches 90 %")];
+    let t90 = tr.time[tr
+        .rpm
+        .iter()
+        .position(|&r| r > 0.9 * predicted_rpm)
+        .expect("reaches 90 %")];
     let starting_torque = common::equivalent_circuit_torque(&m, 1.0);
     println!(
         "no-load run-up: final {final_rpm:.3} rpm, equivalent circuit {predicted_rpm:.3} rpm, error {:+.5} %; \
@@ -55,9 +65,18 @@ fn no_load_run_up_reaches_equivalent_circuit_speed() {
         err * 100.0
     );
     assert!(err.abs() < 0.002, "speed error {err}");
-    assert!((slip - predicted_slip).abs() < 0.05 * predicted_slip, "slip {slip} vs {predicted_slip}");
-    assert!(early_max - early_min > 2.0 * starting_torque, "no start-up pulsation");
-    assert!(late_max - late_min < 1.0, "torque still pulsating at the end");
+    assert!(
+        (slip - predicted_slip).abs() < 0.05 * predicted_slip,
+        "slip {slip} vs {predicted_slip}"
+    );
+    assert!(
+        early_max - early_min > 2.0 * starting_torque,
+        "no start-up pulsation"
+    );
+    assert!(
+        late_max - late_min < 1.0,
+        "torque still pulsating at the end"
+    );
     plot(&tr);
 }
 
@@ -88,7 +107,12 @@ fn plot(tr: &Trace) {
     use plotters::prelude::*;
     let font = std::fs::read("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf").ok();
     let have_text = match font {
-        Some(bytes) => plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(bytes.into_boxed_slice())).is_ok(),
+        Some(bytes) => plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            Box::leak(bytes.into_boxed_slice()),
+        )
+        .is_ok(),
         None => false,
     };
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/dol_runup.png");
@@ -106,17 +130,27 @@ fn plot(tr: &Trace) {
         let mut b = ChartBuilder::on(panel);
         b.margin(10);
         if have_text {
-            b.caption(format!("DOL no-load run-up: {label}"), ("sans-serif", 18)).x_label_area_size(30).y_label_area_size(60);
+            b.caption(format!("DOL no-load run-up: {label}"), ("sans-serif", 18))
+                .x_label_area_size(30)
+                .y_label_area_size(60);
         }
         let mut chart = b.build_cartesian_2d(0.0..3.0, lo..hi).expect("chart");
         let mut mesh = chart.configure_mesh();
         if have_text {
             mesh.x_desc("time [s]");
         } else {
-            mesh.disable_x_mesh().disable_y_mesh().x_labels(0).y_labels(0);
+            mesh.disable_x_mesh()
+                .disable_y_mesh()
+                .x_labels(0)
+                .y_labels(0);
         }
         mesh.draw().expect("mesh");
-        chart.draw_series(LineSeries::new(tr.time.iter().copied().zip(ys.iter().copied()), color)).expect("series");
+        chart
+            .draw_series(LineSeries::new(
+                tr.time.iter().copied().zip(ys.iter().copied()),
+                color,
+            ))
+            .expect("series");
     }
     root.present().expect("write png");
 }

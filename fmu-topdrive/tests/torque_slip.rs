@@ -49,7 +49,10 @@ fn internal_step_accuracy() {
     let ec = common::equivalent_circuit_torque(&m, s);
     for h in [1e-4, 2.5e-4, 5e-4, 1e-3, 2e-3] {
         let err = (simulated_torque_at_slip(&m, s, h) - ec) / ec;
-        println!("internal step {h:.1e} s: torque error at 1 % slip {:+.5} %", err * 100.0);
+        println!(
+            "internal step {h:.1e} s: torque error at 1 % slip {:+.5} %",
+            err * 100.0
+        );
         if h <= 1e-4 {
             assert!(err.abs() < 1e-4, "h {h}: {err}");
         }

@@ -17,7 +17,10 @@ impl C {
     }
     pub fn div(self, o: C) -> C {
         let d = o.0 * o.0 + o.1 * o.1;
-        C((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
+        C(
+            (self.0 * o.0 + self.1 * o.1) / d,
+            (self.1 * o.0 - self.0 * o.1) / d,
+        )
     }
     pub fn abs2(self) -> f64 {
         self.0 * self.0 + self.1 * self.1
@@ -46,7 +49,10 @@ pub fn equilibrium_slip(m: &MotorParams, load: impl Fn(f64) -> f64) -> f64 {
     let sync = m.rated_frequency / f64::from(m.pole_pairs);
     let excess = |s: f64| equivalent_circuit_torque(m, s) - load((1.0 - s) * sync);
     let (mut lo, mut hi) = (1e-9, 0.05);
-    assert!(excess(lo) < 0.0 && excess(hi) > 0.0, "load outside the stable branch");
+    assert!(
+        excess(lo) < 0.0 && excess(hi) > 0.0,
+        "load outside the stable branch"
+    );
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if excess(mid) > 0.0 {

@@ -1,0 +1,131 @@
+//! Auto-driller against a stand-in string written here: one lumped string mass hanging from the
+//! quill on a spring-damper (≈ 4 km of 4" drill pipe: 1.5e5 N/m), landing on a rock
+//! spring-damper whose bottom advances with an ROP proportional to WOB.
+
+use fmu_topdrive::hoist::{AutoDrillerState, HoistMode};
+use fmu_topdrive::{Params, TopDrive};
+
+struct StandInString {
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    rock_stiffness: f64,
+    rock_damping: f64,
+    /// ROP per unit WOB [m/s per N].
+    drillability: f64,
+    position: f64,
+    velocity: f64,
+    hole_bottom: f64,
+}
+
+impl StandInString {
+    /// Force in the quill connection, positive in compression (hanging: negative).
+    fn top_force(&self, quill_position: f64, quill_velocity: f64) -> f64 {
+        self.stiffness * (quill_position - self.position)
+            + self.damping * (quill_velocity - self.velocity)
+    }
+
+    fn wob(&self) -> f64 {
+        let penetration = self.position - self.hole_bottom;
+        if penetration > 0.0 {
+            (self.rock_stiffness * penetration + self.rock_damping * self.velocity).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Semi-implicit Euler with the quill moving at constant velocity over `h`.
+    fn advance(&mut self, quill_position: f64, quill_velocity: f64, h: f64, substeps: usize) {
+        let dt = h / substeps as f64;
+        for k in 0..substeps {
+            let xq = quill_position + quill_velocity * k as f64 * dt;
+            let wob = self.wob();
+            let accel = 9.81 + (self.top_force(xq, quill_velocity) - wob) / self.mass;
+            self.velocity += accel * dt;
+            self.position += self.velocity * dt;
+            self.hole_bottom += self.drillability * wob * dt;
+        }
+    }
+}
+
+#[test]
+fn autodriller_holds_100_kn_within_5_percent() {
+    let params = Params {
+        hoist_mode: HoistMode::Wob,
+        ..Default::default()
+    };
+    let mut td = TopDrive::new(params).expect("valid");
+    let mass = 50e3;
+    let stiffness = 1.5e5;
+    let static_stretch = mass * 9.81 / stiffness;
+    let mut string = StandInString {
+        mass,
+        stiffness,
+        damping: 1.7e4,
+        rock_stiffness: 5e7,
+        rock_damping: 2e5,
+        drillability: 30.0 / 3600.0 / 100e3,
+        position: static_stretch,
+        velocity: 0.0,
+        hole_bottom: static_stretch + 0.5,
+    };
+    td.inputs.quill_force = string.top_force(0.0, 0.0);
+    td.initialize(0.0).expect("valid");
+    let off_bottom = td.outputs().hook_load;
+    let h = 1e-3;
+    let setpoint = 100e3;
+    let mut wob_tail = Vec::new();
+    let mut estimate_tail = Vec::new();
+    let mut tag_time = None;
+    let mut peak_wob: f64 = 0.0;
+    let mut last_outside = 0.0;
+    let total = 150.0;
+    let steps = (total / h) as usize;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        td.inputs.wob_setpoint = if t >= 1.0 { setpoint } else { 0.0 };
+        let (xq, vq) = (td.outputs().quill_position, td.outputs().quill_velocity);
+        td.inputs.quill_force = string.top_force(xq, vq);
+        td.step(h).expect("finite");
+        string.advance(xq, vq, h, 10);
+        if tag_time.is_none() && string.wob() > 0.0 {
+            tag_time = Some(t);
+        }
+        peak_wob = peak_wob.max(string.wob());
+        if t >= 1.0 && (string.wob() - setpoint).abs() > 0.05 * setpoint {
+            last_outside = t;
+        }
+        if t >= total - 60.0 {
+            wob_tail.push(string.wob());
+            estimate_tail.push(td.outputs().wob_estimate);
+        }
+    }
+    let o = td.outputs();
+    assert_eq!(o.autodriller_state, AutoDrillerState::WobControl);
+    let lo = wob_tail.iter().copied().fold(f64::MAX, f64::min);
+    let hi = wob_tail.iter().copied().fold(f64::MIN, f64::max);
+    let mean = wob_tail.iter().sum::<f64>() / wob_tail.len() as f64;
+    let est = estimate_tail.iter().sum::<f64>() / estimate_tail.len() as f64;
+    let rop = string.drillability * mean * 3600.0;
+    println!(
+        "auto-driller: off-bottom hook load {:.1} kN; tagged bottom at {:.2} s; last 60 s WOB {:.2}..{:.2} kN, mean {:.3} kN \
+         (error {:+.3} %, worst {:.3} %); peak WOB {:.1} kN; within ±5 % from {:.1} s on; auto-driller estimate {:.3} kN; ROP {rop:.2} m/h; hook load {:.1} kN",
+        off_bottom / 1e3,
+        tag_time.unwrap_or(f64::NAN),
+        lo / 1e3,
+        hi / 1e3,
+        mean / 1e3,
+        (mean - setpoint) / setpoint * 100.0,
+        ((lo - setpoint).abs().max((hi - setpoint).abs())) / setpoint * 100.0,
+        peak_wob / 1e3,
+        last_outside,
+        est / 1e3,
+        o.hook_load / 1e3
+    );
+    assert!((off_bottom - mass * 9.81).abs() < 1.0);
+    assert!(tag_time.is_some(), "never reached bottom");
+    assert!(
+        lo > 0.95 * setpoint && hi < 1.05 * setpoint,
+        "WOB {lo}..{hi}"
+    );
+}
