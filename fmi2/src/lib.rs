@@ -1,3 +1,35 @@
 //! The FMI 2.0 Co-Simulation C API, written once.
+//!
+//! A unit implements [`Model`] (physics crates know nothing of FMI; the adapter is one small
+//! file) and a `cdylib` crate calls [`export_fmu!`] once. Call flow:
+//!
+//! ```text
+//! fmi2DoStep (export_fmu! shim) → api::do_step (pointer checks, panic guard, status + log)
+//!                              → Instance::do_step (state machine, time checks)
+//!                              → Model::do_step (the unit's physics)
+//! ```
+//!
+//! `describe` turns the variable table into `modelDescription.xml` for both the FMU (GUID
+//! check) and the exporter; `pack` (feature `pack`) zips an `.fmu`.
+
+pub mod api;
+pub mod describe;
+mod export;
+pub mod instance;
+pub mod logger;
 pub mod model;
+#[cfg(feature = "pack")]
+pub mod pack;
+pub mod resources;
+pub mod status;
+
+pub use describe::{describe, describe_config};
 pub use model::{Model, StepError, UnitInfo, Value, Variable};
+
+/// The FMI 2.0 C types, for the exported shims.
+pub mod ffi {
+    pub use fmi_sys::fmi2::{
+        fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind,
+        fmi2String, fmi2Type, fmi2ValueReference,
+    };
+}

@@ -1,0 +1,421 @@
+//! The C ABI layer: pointer checks, the panic guard and status/log conversion. Each function
+//! here is generic over the model; `export_fmu!` instantiates them under the `fmi2*` names.
+//!
+//! Call flow: exported shim (macro) → function here (pointers → slices, guard) → safe method of
+//! [`Instance`] returning a `CallResult`.
+
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use fmi_sys::fmi2::*;
+
+use crate::describe::describe;
+use crate::instance::{Instance, Phase};
+use crate::logger::{log_raw, Logger};
+use crate::model::Model;
+use crate::resources::load_config;
+use crate::status::{CallResult, Fail, Status};
+
+const TYPES_PLATFORM: &[u8] = b"default\0";
+const VERSION: &[u8] = b"2.0\0";
+
+pub fn types_platform() -> *const c_char {
+    TYPES_PLATFORM.as_ptr() as *const c_char
+}
+
+pub fn version() -> *const c_char {
+    VERSION.as_ptr() as *const c_char
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// The one guard every instance call goes through: NULL check, panic catch, result → status
+/// plus a log line.
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by [`instantiate`] for the same model and not yet freed.
+unsafe fn guard<M: Model>(c: fmi2Component, name: &str, f: impl FnOnce(&mut Instance<M>) -> CallResult) -> fmi2Status {
+    if c.is_null() {
+        return Status::Error as fmi2Status;
+    }
+    let instance = c as *mut Instance<M>;
+    // SAFETY: per the contract above, `c` points to a live Instance<M>; FMI forbids concurrent
+    // calls on one instance, so this is the only reference.
+    let result = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *instance })));
+    let instance = unsafe { &mut *instance };
+    match result {
+        Ok(Ok(())) => {
+            instance.logger.trace(|| format!("{name}: ok"));
+            Status::Ok as fmi2Status
+        }
+        Ok(Err(fail)) => {
+            instance.logger.log(fail.status, &fail.message);
+            fail.status as fmi2Status
+        }
+        Err(payload) => {
+            instance.phase = Phase::Error;
+            instance.logger.log(Status::Error, &format!("{name}: internal error (a bug, please report): {}", panic_message(&*payload)));
+            Status::Error as fmi2Status
+        }
+    }
+}
+
+/// A C array as a slice; NULL is an error unless the length is 0.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(Fail::error(format!("{what} is NULL but its length is {n}")));
+    }
+    // SAFETY: the importer promises `n` valid elements at `ptr`.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(Fail::error(format!("{what} is NULL but its length is {n}")));
+    }
+    // SAFETY: the importer promises `n` writable elements at `ptr`.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+unsafe fn string<'a>(ptr: fmi2String) -> Option<&'a str> {
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: non-NULL FMI strings are NUL-terminated.
+    unsafe { CStr::from_ptr(ptr) }.to_str().ok()
+}
+
+/// fmi2Instantiate: NULL with a logged reason for anything it cannot accept.
+///
+/// # Safety
+/// Pointers are NULL or valid per the FMI 2.0 standard.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // SAFETY: non-NULL, and the importer keeps it valid while the instance lives; we copy it.
+    let functions = unsafe { *functions };
+    let name = unsafe { string(instance_name) }.unwrap_or("");
+    let refuse = |message: String| {
+        let cname = CString::new(name).unwrap_or_default();
+        log_raw(functions.logger, functions.componentEnvironment, &cname, Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+        std::ptr::null_mut()
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
+        if name.is_empty() {
+            return Err("instanceName is NULL or empty".into());
+        }
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return Err(format!("fmuType = {fmu_type}: this FMU supports Co-Simulation (fmi2CoSimulation = 1) only"));
+        }
+        let given_guid = unsafe { string(guid) }.ok_or("fmuGUID is NULL")?;
+        let location = unsafe { string(resource_location) };
+        let config = load_config::<M::Config>(location, M::INFO.model_identifier)?;
+        let mut model = M::new(&config)?;
+        let variables = M::variables(&config);
+        let description = describe(&mut model, &variables)?;
+        let guid = description.guid();
+        if given_guid != guid {
+            return Err(format!(
+                "fmuGUID {given_guid} does not match this binary's {guid} (is the modelDescription.xml from another build or scenario?)"
+            ));
+        }
+        let logger = Logger::new(functions.logger, functions.componentEnvironment, name, logging_on != 0);
+        Ok(Instance::new(logger, model, variables, guid))
+    }));
+    match result {
+        Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi2Component,
+        Ok(Err(message)) => refuse(message),
+        Err(payload) => refuse(format!("internal error (a bug, please report): {}", panic_message(&*payload))),
+    }
+}
+
+/// # Safety
+/// `c` is NULL or from [`instantiate`]; it must not be used afterwards.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    // Dropping plain data cannot reasonably panic; guard anyway so nothing unwinds into C.
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) })));
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetDebugLogging", |i| {
+            let names = slice(categories, n, "categories[]")?;
+            let mut list = Vec::with_capacity(n);
+            for &p in names {
+                list.push(string(p).ok_or_else(|| Fail::error("fmi2SetDebugLogging: a category name is NULL or not UTF-8"))?.to_string());
+            }
+            i.logger.set_debug_logging(on != 0, &list).map_err(|e| Fail::error(format!("fmi2SetDebugLogging: {e}")))
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn setup_experiment<M: Model>(c: fmi2Component, _tol_defined: fmi2Boolean, _tol: f64, start: f64, stop_defined: fmi2Boolean, stop: f64) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2SetupExperiment", |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop))) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization()) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization()) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2Terminate", |i| i.terminate()) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2Reset", |i| i.reset()) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut f64) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2GetReal", |i| i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2GetInteger", |i| i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2GetBoolean", |i| {
+            let out = slice_mut(value, n, "value[]")?;
+            let mut flags = vec![false; n];
+            i.get_boolean(slice(vr, n, "vr[]")?, &mut flags)?;
+            for (o, f) in out.iter_mut().zip(flags) {
+                *o = f as fmi2Boolean;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// This FMU has no String variables; any value reference is unknown.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _value: *mut fmi2String) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2GetString", |i| {
+            i.check(crate::instance::Call::Get, "fmi2GetString")?;
+            match slice(vr, n, "vr[]")?.first() {
+                None => Ok(()),
+                Some(vr) => Err(Fail::error(format!("fmi2GetString: value reference {vr} is not a String (this FMU has none)"))),
+            }
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const f64) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2SetReal", |i| i.set_real(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2SetInteger", |i| i.set_integer(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetBoolean", |i| {
+            let flags: Vec<bool> = slice(value, n, "value[]")?.iter().map(|&b| b != 0).collect();
+            i.set_boolean(slice(vr, n, "vr[]")?, &flags)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _value: *const fmi2String) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetString", |i| {
+            i.check(crate::instance::Call::SetOther, "fmi2SetString")?;
+            match slice(vr, n, "vr[]")?.first() {
+                None => Ok(()),
+                Some(vr) => Err(Fail::error(format!("fmi2SetString: value reference {vr} is not a String (this FMU has none)"))),
+            }
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2GetFMUstate", |i| {
+            if state.is_null() {
+                return Err(Fail::error("fmi2GetFMUstate: FMUstate pointer is NULL"));
+            }
+            let handle = i.get_state(*state as usize)?;
+            *state = handle as fmi2FMUstate;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2SetFMUstate", |i| i.set_state(state as usize)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2FreeFMUstate", |i| {
+            if state.is_null() {
+                return Ok(());
+            }
+            i.free_state(*state as usize)?;
+            *state = std::ptr::null_mut();
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SerializedFMUstateSize", |i| {
+            if size.is_null() {
+                return Err(Fail::error("fmi2SerializedFMUstateSize: size pointer is NULL"));
+            }
+            *size = i.serialize_state(state as usize)?.len();
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SerializeFMUstate", |i| {
+            let data = i.serialize_state(state as usize)?;
+            if data.len() != size {
+                return Err(Fail::error(format!("fmi2SerializeFMUstate: buffer has {size} bytes, the state needs {}", data.len())));
+            }
+            let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
+            out.copy_from_slice(&data);
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2DeSerializeFMUstate", |i| {
+            if state.is_null() {
+                return Err(Fail::error("fmi2DeSerializeFMUstate: FMUstate pointer is NULL"));
+            }
+            let data = slice(bytes as *const u8, size, "serializedState[]")?;
+            let handle = i.deserialize_state(data, *state as usize)?;
+            *state = handle as fmi2FMUstate;
+            Ok(())
+        })
+    }
+}
+
+/// Capability not offered (the description says so); refused with a reason.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn unsupported<M: Model>(c: fmi2Component, name: &str, why: &str) -> fmi2Status {
+    unsafe { guard::<M>(c, name, |_| Err(Fail::error(format!("{name} is not supported: {why}")))) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn do_step<M: Model>(c: fmi2Component, current: f64, step: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2DoStep", |i| i.do_step(current, step)) }
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { guard::<M>(c, "fmi2CancelStep", |i| Err(Fail::error(format!("fmi2CancelStep: no step in progress (doStep is synchronous; state {:?})", i.phase)))) }
+}
+
+/// Status queries: only what a synchronous slave knows. Anything else is Discard with a
+/// reason, as FMI 2.0 §4.2.3 prescribes for unavailable status.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_status<M: Model, T>(c: fmi2Component, name: &str, kind: fmi2StatusKind, value: *mut T, answer: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, name, |i| {
+            i.check(crate::instance::Call::GetStatus, name)?;
+            if value.is_null() {
+                return Err(Fail::error(format!("{name}: value pointer is NULL")));
+            }
+            match answer(i, kind) {
+                Some(v) => {
+                    *value = v;
+                    Ok(())
+                }
+                None => Err(Fail::discard(format!("{name}: status kind {kind} is not available from this synchronous slave"))),
+            }
+        })
+    }
+}
+
+pub fn real_status<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<f64> {
+    (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(i.last_successful_time)
+}
+
+pub fn boolean_status<M: Model>(_i: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
+    // The slave never asks the master to end the simulation.
+    (kind == fmi2StatusKind_fmi2Terminated).then_some(0)
+}

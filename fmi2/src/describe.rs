@@ -1,0 +1,81 @@
+//! The unit's variable table turned into a [`ModelDescription`]. The FMU (to check the GUID it
+//! is instantiated with) and the exporter (to write `modelDescription.xml`) both call this, so
+//! the two cannot disagree.
+
+use model_description::{CoSimulation, DefaultExperiment, Kind, ModelDescription, ScalarVariable};
+
+use crate::logger::CATEGORIES;
+use crate::model::{Model, Value, Variable};
+
+/// `generationTool` in every description.
+pub const GENERATION_TOOL: &str = concat!("drillsim ", env!("CARGO_PKG_VERSION"));
+
+/// Describe a model built from `config`, with start values read from `model` (a freshly built
+/// instance) through the same accessors the FMU uses.
+pub fn describe<M: Model>(model: &mut M, variables: &[Variable<M>]) -> Result<ModelDescription, String> {
+    let info = M::INFO;
+    let mut scalars = Vec::with_capacity(variables.len());
+    for v in variables {
+        let kind = match &v.value {
+            Value::Real { unit, min, max, access } => Kind::Real {
+                unit: (!unit.is_empty()).then(|| unit.to_string()),
+                min: *min,
+                max: *max,
+                start: *access(model),
+            },
+            Value::Integer { min, max, access } => Kind::Integer { min: *min, max: *max, start: *access(model) },
+            Value::Boolean { access } => Kind::Boolean { start: *access(model) },
+        };
+        scalars.push(ScalarVariable {
+            name: v.name.clone(),
+            description: v.description.clone(),
+            causality: v.causality,
+            variability: v.variability,
+            kind,
+        });
+    }
+    let index_of = |name: &str| variables.iter().position(|v| v.name == name);
+    let mut output_dependencies = Vec::new();
+    for (i, v) in variables.iter().enumerate() {
+        if v.causality != model_description::Causality::Output {
+            continue;
+        }
+        let mut deps = Vec::with_capacity(v.depends_on.len());
+        for name in &v.depends_on {
+            deps.push(index_of(name).ok_or_else(|| format!("output '{}' depends on '{name}', which is not a variable", v.name))?);
+        }
+        deps.sort_unstable();
+        output_dependencies.push((i, deps));
+    }
+    let description = ModelDescription {
+        model_name: info.model_name.to_string(),
+        description: info.description.to_string(),
+        generation_tool: GENERATION_TOOL.to_string(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        co_simulation: CoSimulation {
+            model_identifier: info.model_identifier.to_string(),
+            can_handle_variable_communication_step_size: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+            can_interpolate_inputs: false,
+        },
+        log_categories: CATEGORIES.iter().map(|(n, d)| (n.to_string(), d.to_string())).collect(),
+        default_experiment: Some(DefaultExperiment {
+            start_time: info.default_start,
+            stop_time: info.default_stop,
+            step_size: info.default_step,
+        }),
+        variables: scalars,
+        output_dependencies,
+    };
+    description.validate().map_err(|e| e.to_string())?;
+    Ok(description)
+}
+
+/// Build the model from a configuration and describe it: what the exporter calls.
+pub fn describe_config<M: Model>(config: &M::Config) -> Result<ModelDescription, String> {
+    let mut model = M::new(config)?;
+    let variables = M::variables(config);
+    describe(&mut model, &variables)
+}

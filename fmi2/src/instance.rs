@@ -1,0 +1,472 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine around a [`Model`].
+//!
+//! Every method is safe Rust and returns a [`CallResult`]; the C shims in `api.rs` turn that
+//! into a status and a log line. A call in the wrong state is refused without changing the state
+//! (as the Modelica Reference-FMUs do); a failed step moves the instance to `Error`, where only
+//! the calls the standard allows (get, state restore, reset, free, …) still work.
+
+use serde::{Deserialize, Serialize};
+
+use crate::logger::Logger;
+use crate::model::{Model, StepError, Value, Variable};
+use crate::status::{CallResult, Fail};
+use model_description::{Causality, Variability};
+
+/// The states of FMI 2.0 §4.2.4 that a synchronous slave can be in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+/// The calls whose legality depends on the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    Get,
+    SetReal,
+    SetOther,
+    State,
+    DoStep,
+    GetStatus,
+    SetDebugLogging,
+}
+
+impl Call {
+    /// The legal call sequence as data (FMI 2.0 Table in §4.2.4, as in the Reference-FMUs).
+    fn allowed_in(self, phase: Phase) -> bool {
+        use Phase::*;
+        match self {
+            Call::SetupExperiment | Call::EnterInitializationMode => phase == Instantiated,
+            Call::ExitInitializationMode => phase == InitializationMode,
+            Call::Terminate => matches!(phase, StepComplete | StepFailed),
+            // Every state this slave can be in, Error included: that is how one recovers.
+            Call::Reset | Call::State => true,
+            Call::Get => !matches!(phase, Instantiated),
+            Call::SetReal | Call::SetOther => matches!(phase, Instantiated | InitializationMode | StepComplete),
+            Call::DoStep => phase == StepComplete,
+            Call::GetStatus => matches!(phase, StepComplete | StepFailed | Terminated),
+            Call::SetDebugLogging => true,
+        }
+    }
+}
+
+/// What `fmi2GetFMUstate` keeps: everything that determines the continuation.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Snapshot<M: Model> {
+    pub phase: Phase,
+    pub time: f64,
+    pub last_successful_time: f64,
+    pub stop_time: Option<f64>,
+    pub outputs_stale: bool,
+    pub model: M,
+}
+
+pub struct Instance<M: Model> {
+    pub logger: Logger,
+    pub phase: Phase,
+    pub time: f64,
+    pub last_successful_time: f64,
+    pub stop_time: Option<f64>,
+    /// Inputs or parameters changed since the outputs were last calculated.
+    pub outputs_stale: bool,
+    pub model: M,
+    /// The model at its start values, for fmi2Reset.
+    pub start_model: M,
+    pub variables: Vec<Variable<M>>,
+    /// States handed out by fmi2GetFMUstate, addressed by slot + 1 (never a raw pointer, so a
+    /// stale or foreign handle is refused instead of dereferenced).
+    pub snapshots: Vec<Option<Box<Snapshot<M>>>>,
+    pub guid: String,
+}
+
+/// Communication points within this much of each other are the same point (FMI masters compute
+/// `t + h` in floating point).
+fn same_time(a: f64, b: f64, step: f64) -> bool {
+    (a - b).abs() <= 1e-9 * step.abs().max(1.0) + 4.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(logger: Logger, model: M, variables: Vec<Variable<M>>, guid: String) -> Self {
+        Instance {
+            logger,
+            phase: Phase::Instantiated,
+            time: 0.0,
+            last_successful_time: 0.0,
+            stop_time: None,
+            outputs_stale: true,
+            start_model: model.clone(),
+            model,
+            variables,
+            snapshots: Vec::new(),
+            guid,
+        }
+    }
+
+    pub fn check(&self, call: Call, name: &str) -> CallResult {
+        if call.allowed_in(self.phase) {
+            Ok(())
+        } else {
+            Err(Fail::error(format!("{name}: illegal call sequence, not allowed in state {:?}", self.phase)))
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
+        self.check(Call::SetupExperiment, "fmi2SetupExperiment")?;
+        if !start.is_finite() {
+            return Err(Fail::error(format!("fmi2SetupExperiment: startTime = {start} is not finite")));
+        }
+        if let Some(stop) = stop {
+            if !(stop >= start) {
+                return Err(Fail::error(format!("fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}")));
+            }
+        }
+        self.time = start;
+        self.last_successful_time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization(&mut self) -> CallResult {
+        self.check(Call::EnterInitializationMode, "fmi2EnterInitializationMode")?;
+        self.phase = Phase::InitializationMode;
+        Ok(())
+    }
+
+    pub fn exit_initialization(&mut self) -> CallResult {
+        self.check(Call::ExitInitializationMode, "fmi2ExitInitializationMode")?;
+        self.model.exit_initialization().map_err(|e| Fail::error(format!("fmi2ExitInitializationMode: {e}")))?;
+        self.model.calculate_outputs();
+        self.outputs_stale = false;
+        self.check_outputs_finite("fmi2ExitInitializationMode")?;
+        self.phase = Phase::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> CallResult {
+        self.check(Call::Terminate, "fmi2Terminate")?;
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> CallResult {
+        self.check(Call::Reset, "fmi2Reset")?;
+        self.model = self.start_model.clone();
+        self.phase = Phase::Instantiated;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        self.stop_time = None;
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32, want: &str, call: &str) -> CallResult<usize> {
+        let i = vr as usize;
+        let Some(v) = self.variables.get(i) else {
+            return Err(Fail::error(format!("{call}: unknown value reference {vr} (this FMU has {} variables)", self.variables.len())));
+        };
+        let kind = match v.value {
+            Value::Real { .. } => "Real",
+            Value::Integer { .. } => "Integer",
+            Value::Boolean { .. } => "Boolean",
+        };
+        if kind != want {
+            return Err(Fail::error(format!("{call}: value reference {vr} ('{}') is {kind}, not {want}", v.name)));
+        }
+        Ok(i)
+    }
+
+    fn refresh_outputs(&mut self) {
+        if self.outputs_stale && self.phase != Phase::Instantiated {
+            self.model.calculate_outputs();
+            self.outputs_stale = false;
+        }
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        self.check(Call::Get, "fmi2GetReal")?;
+        self.refresh_outputs();
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            let i = self.variable(*vr, "Real", "fmi2GetReal")?;
+            let Value::Real { access, .. } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            let value = *access(&mut self.model);
+            if !value.is_finite() {
+                return Err(Fail::error(format!("fmi2GetReal: '{}' is {value}; the model state is not finite", self.variables[i].name)));
+            }
+            *out = value;
+        }
+        Ok(())
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> CallResult {
+        self.check(Call::Get, "fmi2GetInteger")?;
+        self.refresh_outputs();
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            let i = self.variable(*vr, "Integer", "fmi2GetInteger")?;
+            let Value::Integer { access, .. } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            *out = *access(&mut self.model);
+        }
+        Ok(())
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> CallResult {
+        self.check(Call::Get, "fmi2GetBoolean")?;
+        self.refresh_outputs();
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            let i = self.variable(*vr, "Boolean", "fmi2GetBoolean")?;
+            let Value::Boolean { access } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            *out = *access(&mut self.model);
+        }
+        Ok(())
+    }
+
+    /// Who may set a variable now: parameters and inputs before initialization ends; then
+    /// inputs and tunable parameters only.
+    fn settable(&self, i: usize, call: &str) -> CallResult {
+        let v = &self.variables[i];
+        let ok = match v.causality {
+            Causality::Input => true,
+            Causality::Parameter => v.variability == Variability::Tunable || matches!(self.phase, Phase::Instantiated | Phase::InitializationMode),
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(Fail::error(format!(
+                "{call}: '{}' ({:?}, {:?}) cannot be set in state {:?}",
+                v.name, v.causality, v.variability, self.phase
+            )))
+        }
+    }
+
+    /// Set reals. The whole call is checked first, so a refused value changes nothing.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        self.check(Call::SetReal, "fmi2SetReal")?;
+        for (vr, value) in vrs.iter().zip(values) {
+            let i = self.variable(*vr, "Real", "fmi2SetReal")?;
+            self.settable(i, "fmi2SetReal")?;
+            let v = &self.variables[i];
+            let Value::Real { unit, min, max, .. } = &v.value else { unreachable!("checked by variable()") };
+            if !value.is_finite() {
+                return Err(Fail::error(format!("fmi2SetReal: '{}' = {value} [{unit}] is not a finite number; value not applied", v.name)));
+            }
+            if min.is_some_and(|m| *value < m) || max.is_some_and(|m| *value > m) {
+                return Err(Fail::error(format!(
+                    "fmi2SetReal: '{}' = {value} [{unit}] is outside its range [{}, {}]; value not applied",
+                    v.name,
+                    min.map_or("-inf".into(), |m| m.to_string()),
+                    max.map_or("inf".into(), |m| m.to_string())
+                )));
+            }
+        }
+        for (vr, value) in vrs.iter().zip(values) {
+            if let Value::Real { access, .. } = &self.variables[*vr as usize].value {
+                *access(&mut self.model) = *value;
+            }
+        }
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+        self.check(Call::SetOther, "fmi2SetInteger")?;
+        for (vr, value) in vrs.iter().zip(values) {
+            let i = self.variable(*vr, "Integer", "fmi2SetInteger")?;
+            self.settable(i, "fmi2SetInteger")?;
+            let v = &self.variables[i];
+            let Value::Integer { min, max, .. } = &v.value else { unreachable!("checked by variable()") };
+            if min.is_some_and(|m| *value < m) || max.is_some_and(|m| *value > m) {
+                return Err(Fail::error(format!("fmi2SetInteger: '{}' = {value} is outside its range [{min:?}, {max:?}]; value not applied", v.name)));
+            }
+        }
+        for (vr, value) in vrs.iter().zip(values) {
+            if let Value::Integer { access, .. } = &self.variables[*vr as usize].value {
+                *access(&mut self.model) = *value;
+            }
+        }
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
+        self.check(Call::SetOther, "fmi2SetBoolean")?;
+        for vr in vrs {
+            let i = self.variable(*vr, "Boolean", "fmi2SetBoolean")?;
+            self.settable(i, "fmi2SetBoolean")?;
+        }
+        for (vr, value) in vrs.iter().zip(values) {
+            if let Value::Boolean { access } = &self.variables[*vr as usize].value {
+                *access(&mut self.model) = *value;
+            }
+        }
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    fn check_outputs_finite(&mut self, call: &str) -> CallResult {
+        for v in &self.variables {
+            if let Value::Real { access, .. } = &v.value {
+                if v.causality == Causality::Output && !access(&mut self.model).is_finite() {
+                    return Err(Fail::error(format!("{call}: output '{}' became {}; the model state is not finite", v.name, access(&mut self.model))));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, current: f64, step: f64) -> CallResult {
+        self.check(Call::DoStep, "fmi2DoStep")?;
+        if !(step > 0.0) || !step.is_finite() {
+            return Err(Fail::error(format!("fmi2DoStep: communicationStepSize = {step} must be positive and finite")));
+        }
+        if !same_time(current, self.time, step) {
+            return Err(Fail::error(format!(
+                "fmi2DoStep: expected currentCommunicationPoint = {:.16e} but was {:.16e}",
+                self.time, current
+            )));
+        }
+        if let Some(stop) = self.stop_time {
+            if current + step > stop && !same_time(current + step, stop, step) {
+                return Err(Fail::error(format!("fmi2DoStep: step to {:.16e} passes stopTime = {stop:.16e}", current + step)));
+            }
+        }
+        self.refresh_outputs();
+        match self.model.do_step(current, step) {
+            Ok(()) => {}
+            Err(StepError::Discard(message)) => {
+                self.phase = Phase::StepFailed;
+                return Err(Fail::discard(format!("fmi2DoStep at t = {current}: {message}")));
+            }
+            Err(StepError::Error(message)) => {
+                self.phase = Phase::Error;
+                return Err(Fail::error(format!("fmi2DoStep at t = {current}: {message}")));
+            }
+        }
+        if let Err(fail) = self.check_outputs_finite("fmi2DoStep") {
+            self.phase = Phase::Error;
+            return Err(fail);
+        }
+        self.outputs_stale = false;
+        self.time = current + step;
+        self.last_successful_time = self.time;
+        Ok(())
+    }
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            phase: self.phase,
+            time: self.time,
+            last_successful_time: self.last_successful_time,
+            stop_time: self.stop_time,
+            outputs_stale: self.outputs_stale,
+            model: self.model.clone(),
+        }
+    }
+
+    /// fmi2GetFMUstate: a new handle, or the given one updated in place.
+    pub fn get_state(&mut self, handle: usize) -> CallResult<usize> {
+        self.check(Call::State, "fmi2GetFMUstate")?;
+        let snapshot = Box::new(self.snapshot());
+        if handle != 0 {
+            let slot = self.slot(handle, "fmi2GetFMUstate")?;
+            self.snapshots[slot] = Some(snapshot);
+            return Ok(handle);
+        }
+        if let Some(slot) = self.snapshots.iter().position(|s| s.is_none()) {
+            self.snapshots[slot] = Some(snapshot);
+            Ok(slot + 1)
+        } else {
+            self.snapshots.push(Some(snapshot));
+            Ok(self.snapshots.len())
+        }
+    }
+
+    fn slot(&self, handle: usize, call: &str) -> CallResult<usize> {
+        match self.snapshots.get(handle.wrapping_sub(1)) {
+            Some(Some(_)) => Ok(handle - 1),
+            _ => Err(Fail::error(format!("{call}: FMU state handle {handle:#x} was not made by this instance or was freed"))),
+        }
+    }
+
+    pub fn set_state(&mut self, handle: usize) -> CallResult {
+        self.check(Call::State, "fmi2SetFMUstate")?;
+        let slot = self.slot(handle, "fmi2SetFMUstate")?;
+        let s = self.snapshots[slot].as_deref().cloned().ok_or_else(|| Fail::error("fmi2SetFMUstate: empty state"))?;
+        self.restore(s);
+        Ok(())
+    }
+
+    fn restore(&mut self, s: Snapshot<M>) {
+        self.phase = s.phase;
+        self.time = s.time;
+        self.last_successful_time = s.last_successful_time;
+        self.stop_time = s.stop_time;
+        self.outputs_stale = s.outputs_stale;
+        self.model = s.model;
+    }
+
+    pub fn free_state(&mut self, handle: usize) -> CallResult {
+        self.check(Call::State, "fmi2FreeFMUstate")?;
+        if handle == 0 {
+            return Ok(()); // freeing NULL is a no-op
+        }
+        let slot = self.slot(handle, "fmi2FreeFMUstate")?;
+        self.snapshots[slot] = None;
+        Ok(())
+    }
+
+    /// Serialized form: magic, format version, GUID, then the snapshot (postcard). Plain bytes,
+    /// no pointers, so it can be written to disk and read by another process.
+    pub fn serialize_state(&self, handle: usize) -> CallResult<Vec<u8>> {
+        self.check(Call::State, "fmi2SerializeFMUstate")?;
+        let slot = self.slot(handle, "fmi2SerializeFMUstate")?;
+        let mut bytes = Vec::new();
+        bytes.extend_from_slice(STATE_MAGIC);
+        bytes.extend_from_slice(&STATE_FORMAT.to_le_bytes());
+        bytes.extend_from_slice(&(self.guid.len() as u32).to_le_bytes());
+        bytes.extend_from_slice(self.guid.as_bytes());
+        let payload = postcard::to_stdvec(self.snapshots[slot].as_deref().ok_or_else(|| Fail::error("fmi2SerializeFMUstate: empty state"))?)
+            .map_err(|e| Fail::error(format!("fmi2SerializeFMUstate: {e}")))?;
+        bytes.extend_from_slice(&payload);
+        Ok(bytes)
+    }
+
+    pub fn deserialize_state(&mut self, bytes: &[u8], handle: usize) -> CallResult<usize> {
+        self.check(Call::State, "fmi2DeSerializeFMUstate")?;
+        let call = "fmi2DeSerializeFMUstate";
+        let header = STATE_MAGIC.len() + 2 + 4;
+        if bytes.len() < header || &bytes[..STATE_MAGIC.len()] != STATE_MAGIC {
+            return Err(Fail::error(format!("{call}: these {} bytes are not a serialized state of this FMU", bytes.len())));
+        }
+        let format = u16::from_le_bytes([bytes[4], bytes[5]]);
+        if format != STATE_FORMAT {
+            return Err(Fail::error(format!("{call}: state format version {format}, this FMU reads {STATE_FORMAT}")));
+        }
+        let guid_len = u32::from_le_bytes([bytes[6], bytes[7], bytes[8], bytes[9]]) as usize;
+        let guid = bytes.get(header..header + guid_len).ok_or_else(|| Fail::error(format!("{call}: truncated state")))?;
+        if guid != self.guid.as_bytes() {
+            return Err(Fail::error(format!("{call}: state was saved by FMU {} but this is {}", String::from_utf8_lossy(guid), self.guid)));
+        }
+        let snapshot: Snapshot<M> = postcard::from_bytes(&bytes[header + guid_len..]).map_err(|e| Fail::error(format!("{call}: {e}")))?;
+        let boxed = Some(Box::new(snapshot));
+        if handle != 0 {
+            let slot = self.slot(handle, call)?;
+            self.snapshots[slot] = boxed;
+            return Ok(handle);
+        }
+        self.snapshots.push(boxed);
+        Ok(self.snapshots.len())
+    }
+}
+
+const STATE_MAGIC: &[u8; 4] = b"DSFM";
+const STATE_FORMAT: u16 = 1;

@@ -1,0 +1,374 @@
+//! Bit–rock interaction (thesis §3.6, §4.5, Appx C "TOB effort source", "Rock compliance";
+//! SPEC §5): WOB from the rock spring against the bottom-hole profile, torque on bit from a
+//! velocity-dependent friction law plus a cutting term, rate of penetration from WOB and speed.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Model constants of SPEC §5; every one is a tunable FMU parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BitRockParams {
+    /// Rock contact stiffness k_c [N/m] (Appx C "Rock compliance" 1/k_c).
+    pub rock_stiffness: f64,
+    /// Rock contact damping c_r [N·s/m].
+    pub rock_damping: f64,
+    /// Bottom-hole profile amplitude s_0 [m] (eq 3.26; Appx C 1e-4, Table B.1 lists 1e-3).
+    pub profile_amplitude: f64,
+    /// Bottom-hole profile lobes b per revolution [1] (eq 3.26, b = 1).
+    pub profile_lobes: f64,
+    /// Bit radius r_b [m].
+    pub bit_radius: f64,
+    /// Friction law μ(φ̇) = μ0 (tanh φ̇ + α φ̇/(1 + β |φ̇|^{2γ}) + ν φ̇) (eq 3.32).
+    pub friction_mu0: f64,
+    pub friction_alpha: f64,
+    pub friction_beta: f64,
+    pub friction_gamma: f64,
+    pub friction_nu: f64,
+    /// Cutting coefficient ξ [1] (eq 3.29).
+    pub cutting_xi: f64,
+    /// ROP = C1 · WOB · √φ̇ + C2 (eq 3.34): C1 [m/(s·N·√(rad/s))].
+    pub rop_c1: f64,
+    /// C2 [m/s]; negative: a threshold WOB below which the bit does not penetrate.
+    pub rop_c2: f64,
+    /// W_fs [N]: below this WOB the bit only rubs (no cutting torque, eq 3.31).
+    pub cutting_threshold_wob: f64,
+    /// Distance between the bit and the hole bottom at bit_position = 0 [m]: the bit starts
+    /// off bottom by this much.
+    pub initial_gap: f64,
+    /// Measured depth of the hole bottom at the start [m]; `hole_depth` grows from it.
+    pub initial_hole_depth: f64,
+}
+
+impl Default for BitRockParams {
+    fn default() -> Self {
+        BitRockParams {
+            rock_stiffness: 1.16e9,
+            rock_damping: 1.5e5,
+            profile_amplitude: 1e-4,
+            profile_lobes: 1.0,
+            bit_radius: 0.0795,
+            friction_mu0: 0.06,
+            friction_alpha: 2.0,
+            friction_beta: 1.0,
+            friction_gamma: 1.0,
+            friction_nu: 0.01,
+            cutting_xi: 1.0,
+            rop_c1: 1.35e-8,
+            rop_c2: -1.9e-4,
+            cutting_threshold_wob: 10e3,
+            initial_gap: 0.0,
+            initial_hole_depth: 4340.0,
+        }
+    }
+}
+
+/// One model constant: name (as the FMU parameter), unit, meaning, physical range, field.
+/// The table below is the only place each constant is declared; validation and the FMU's
+/// parameters both come from it.
+pub struct ParameterSpec {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub field: fn(&mut BitRockParams) -> &mut f64,
+}
+
+const POSITIVE: f64 = f64::MIN_POSITIVE;
+const INF: f64 = f64::INFINITY;
+
+#[rustfmt::skip]
+pub const PARAMETERS: [ParameterSpec; 16] = [
+    ParameterSpec { name: "rock_stiffness", unit: "N/m", description: "Rock contact stiffness k_c", min: POSITIVE, max: INF, field: |p| &mut p.rock_stiffness },
+    ParameterSpec { name: "rock_damping", unit: "N.s/m", description: "Rock contact damping c_r", min: 0.0, max: INF, field: |p| &mut p.rock_damping },
+    ParameterSpec { name: "profile_amplitude", unit: "m", description: "Bottom-hole profile amplitude s_0 (eq 3.26)", min: 0.0, max: INF, field: |p| &mut p.profile_amplitude },
+    ParameterSpec { name: "profile_lobes", unit: "1", description: "Bottom-hole profile lobes b per revolution (eq 3.26)", min: POSITIVE, max: INF, field: |p| &mut p.profile_lobes },
+    ParameterSpec { name: "bit_radius", unit: "m", description: "Bit radius r_b", min: POSITIVE, max: INF, field: |p| &mut p.bit_radius },
+    ParameterSpec { name: "friction_mu0", unit: "1", description: "Friction law mu_0 (eq 3.32)", min: 0.0, max: INF, field: |p| &mut p.friction_mu0 },
+    ParameterSpec { name: "friction_alpha", unit: "", description: "Friction law alpha [s/rad] (eq 3.32)", min: 0.0, max: INF, field: |p| &mut p.friction_alpha },
+    ParameterSpec { name: "friction_beta", unit: "", description: "Friction law beta [(s/rad)^(2 gamma)] (eq 3.32)", min: 0.0, max: INF, field: |p| &mut p.friction_beta },
+    ParameterSpec { name: "friction_gamma", unit: "1", description: "Friction law exponent gamma (eq 3.32)", min: POSITIVE, max: INF, field: |p| &mut p.friction_gamma },
+    ParameterSpec { name: "friction_nu", unit: "", description: "Friction law nu [s/rad] (eq 3.32)", min: 0.0, max: INF, field: |p| &mut p.friction_nu },
+    ParameterSpec { name: "cutting_xi", unit: "1", description: "Cutting torque coefficient xi (eq 3.29)", min: 0.0, max: INF, field: |p| &mut p.cutting_xi },
+    ParameterSpec { name: "rop_c1", unit: "", description: "ROP coefficient C1 [m/(s N sqrt(rad/s))] in ROP = C1 WOB sqrt(speed) + C2 (eq 3.34)", min: 0.0, max: INF, field: |p| &mut p.rop_c1 },
+    ParameterSpec { name: "rop_c2", unit: "m/s", description: "ROP offset C2 (eq 3.34); negative gives a threshold WOB", min: -INF, max: INF, field: |p| &mut p.rop_c2 },
+    ParameterSpec { name: "cutting_threshold_wob", unit: "N", description: "W_fs: below this WOB the bit only rubs, no cutting torque", min: 0.0, max: INF, field: |p| &mut p.cutting_threshold_wob },
+    ParameterSpec { name: "initial_gap", unit: "m", description: "Gap between bit and hole bottom at bit_position = 0 (start off bottom)", min: 0.0, max: INF, field: |p| &mut p.initial_gap },
+    ParameterSpec { name: "initial_hole_depth", unit: "m", description: "Measured depth of the hole bottom at the start", min: 0.0, max: INF, field: |p| &mut p.initial_hole_depth },
+];
+
+impl BitRockParams {
+    /// Refuse values outside the physical range, naming the parameter and the value.
+    pub fn validate(&self) -> Result<(), String> {
+        let mut p = self.clone();
+        for spec in &PARAMETERS {
+            let value = *(spec.field)(&mut p);
+            if !value.is_finite() || value < spec.min || value > spec.max {
+                return Err(format!("bit-rock parameter {} = {value} is outside its physical range [{}, {}]", spec.name, spec.min, spec.max));
+            }
+        }
+        Ok(())
+    }
+
+    /// μ(φ̇) of eq 3.32; odd in φ̇, so it always opposes the rotation.
+    pub fn friction_coefficient(&self, speed: f64) -> f64 {
+        let w = speed;
+        self.friction_mu0 * (w.tanh() + self.friction_alpha * w / (1.0 + self.friction_beta * w.abs().powf(2.0 * self.friction_gamma)) + self.friction_nu * w)
+    }
+}
+
+/// The bit's motion as the bit–rock law sees it (the FMU's inputs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BitMotion {
+    /// Axial displacement from the start, downhole positive [m].
+    pub position: f64,
+    pub velocity: f64,
+    /// Rotation, clockwise from above positive [rad].
+    pub angle: f64,
+    pub speed: f64,
+}
+
+/// Everything the law gives at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BitRockForces {
+    /// Weight on bit [N], ≥ 0.
+    pub wob: f64,
+    /// Torque on bit [N·m], positive resisting clockwise rotation.
+    pub tob: f64,
+    pub torque_friction: f64,
+    pub torque_cutting: f64,
+    /// Rate of penetration [m/s], ≥ 0.
+    pub rop: f64,
+    /// Depth of cut per revolution [m] (eq 3.33).
+    pub depth_of_cut: f64,
+    /// Penetration of the bit into the rock spring [m]; negative: off bottom.
+    pub penetration: f64,
+    /// Mechanical specific energy [Pa]; 0 while the bit is not cutting (undefined there).
+    pub mse: f64,
+    pub on_bottom: bool,
+}
+
+/// WOB, ROP and torques for a given motion and drilled depth.
+///
+/// WOB = k δ + c dδ/dt (eq 4.28) with dδ/dt = v − ṡ − ROP and ROP = C1·WOB·√φ̇ + C2 (eq 3.34):
+/// WOB appears on both sides, so the pair is solved in closed form instead of lagging ROP.
+pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces {
+    let profile = p.profile_amplitude * (p.profile_lobes * m.angle).sin();
+    let profile_rate = p.profile_amplitude * p.profile_lobes * (p.profile_lobes * m.angle).cos() * m.speed;
+    let penetration = m.position - p.initial_gap - profile - drilled;
+    let mut out = BitRockForces { penetration, ..Default::default() };
+    if penetration <= 0.0 {
+        return out;
+    }
+    let elastic = p.rock_stiffness * penetration + p.rock_damping * (m.velocity - profile_rate);
+    if elastic <= 0.0 {
+        // In contact but separating faster than the rock relaxes: no pull.
+        return out;
+    }
+    // A bit that does not turn clockwise does not cut (√φ̇ undefined below zero).
+    let root_speed = if m.speed > 0.0 { m.speed.sqrt() } else { 0.0 };
+    let (wob, rop) = if root_speed > 0.0 {
+        let wob = (elastic - p.rock_damping * p.rop_c2) / (1.0 + p.rock_damping * p.rop_c1 * root_speed);
+        let rop = p.rop_c1 * wob * root_speed + p.rop_c2;
+        if wob > 0.0 && rop > 0.0 {
+            (wob, rop)
+        } else {
+            (elastic, 0.0)
+        }
+    } else {
+        (elastic, 0.0)
+    };
+    let r = p.bit_radius;
+    let torque_friction = wob * r * p.friction_coefficient(m.speed);
+    // eq 3.33, capped at the bit radius: deeper cuts per turn are not physical.
+    let depth_of_cut = if m.speed > 0.0 { (2.0 * PI * rop / m.speed).min(r) } else { 0.0 };
+    // eq 3.27–3.31 with the SPEC §5 erratum: cutting adds to friction when WOB > W_fs, φ̇ > 0.
+    let torque_cutting = if wob > p.cutting_threshold_wob && m.speed > 0.0 { wob * r * p.cutting_xi * (depth_of_cut / r).sqrt() } else { 0.0 };
+    let tob = torque_friction + torque_cutting;
+    let area = PI * r * r;
+    let mse = if rop > 0.0 { wob / area + m.speed * tob / (area * rop) } else { 0.0 };
+    out.wob = wob;
+    out.rop = rop;
+    out.tob = tob;
+    out.torque_friction = torque_friction;
+    out.torque_cutting = torque_cutting;
+    out.depth_of_cut = depth_of_cut;
+    out.mse = mse;
+    out.on_bottom = true;
+    out
+}
+
+/// The closed-form steady state for a bit advancing at `velocity` while turning at `speed`
+/// with the profile flat: the hole is drilled as fast as the bit advances, ROP = v, so
+/// WOB = (v − C2)/(C1 √φ̇) and δ = WOB/k. Used by the tests as the analytic reference.
+pub fn steady_state(p: &BitRockParams, velocity: f64, speed: f64) -> BitRockForces {
+    let wob = (velocity - p.rop_c2) / (p.rop_c1 * speed.sqrt());
+    let drilled_at_zero = -wob / p.rock_stiffness - p.initial_gap;
+    evaluate(&BitRockParams { profile_amplitude: 0.0, ..p.clone() }, &BitMotion { position: 0.0, velocity, angle: 0.0, speed }, drilled_at_zero)
+}
+
+/// Largest internal step [s]: RK4 on dd/dt = ROP(d) is stable for h·λ < 2.78 with
+/// λ = C1 √φ̇ k/(1 + c C1 √φ̇) ≈ 200 1/s at the thesis's largest C1 and 20 rad/s, and the
+/// profile (period 2π/(b φ̇) ≈ 0.3 s) is resolved many times over.
+pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+
+/// The bit–rock unit: parameters, inputs, the drilled depth (its only state) and outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BitRock {
+    pub params: BitRockParams,
+    pub motion: BitMotion,
+    /// Depth drilled since the start, ∫ROP dt [m].
+    pub drilled: f64,
+    pub forces: BitRockForces,
+    /// Measured depth of the hole bottom [m].
+    pub hole_depth: f64,
+}
+
+impl BitRock {
+    pub fn new(params: BitRockParams) -> Result<Self, String> {
+        params.validate()?;
+        let mut unit = BitRock { hole_depth: params.initial_hole_depth, params, motion: BitMotion::default(), drilled: 0.0, forces: BitRockForces::default() };
+        unit.update_outputs();
+        Ok(unit)
+    }
+
+    pub fn update_outputs(&mut self) {
+        self.forces = evaluate(&self.params, &self.motion, self.drilled);
+        self.hole_depth = self.params.initial_hole_depth + self.drilled;
+    }
+
+    /// Advance by `h` with the bit's velocity and speed held and its position and angle
+    /// extrapolated from them (PORTS.md), classic RK4 on the drilled depth. The motion is left
+    /// at its extrapolated value at the end of the step, so the outputs belong to `t + h`.
+    pub fn step(&mut self, h: f64) {
+        let n = (h / MAX_INTERNAL_STEP).ceil().max(1.0);
+        let dt = h / n;
+        let start = self.motion;
+        let rate = |tau: f64, drilled: f64| {
+            let m = BitMotion { position: start.position + start.velocity * tau, angle: start.angle + start.speed * tau, ..start };
+            evaluate(&self.params, &m, drilled).rop
+        };
+        let mut d = self.drilled;
+        for k in 0..n as usize {
+            let tau = k as f64 * dt;
+            let k1 = rate(tau, d);
+            let k2 = rate(tau + 0.5 * dt, d + 0.5 * dt * k1);
+            let k3 = rate(tau + 0.5 * dt, d + 0.5 * dt * k2);
+            let k4 = rate(tau + dt, d + dt * k3);
+            d += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        self.drilled = d;
+        self.motion.position = start.position + start.velocity * h;
+        self.motion.angle = start.angle + start.speed * h;
+        self.update_outputs();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(unit: &mut BitRock, seconds: f64, h: f64) {
+        for _ in 0..(seconds / h).round() as usize {
+            unit.step(h);
+        }
+    }
+
+    #[test]
+    fn settles_at_the_closed_form_steady_state() {
+        let params = BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let (velocity, speed) = (5e-3, 18.9);
+        let expect = steady_state(&params, velocity, speed);
+        let mut unit = BitRock::new(params).unwrap();
+        unit.motion = BitMotion { velocity, speed, ..Default::default() };
+        run(&mut unit, 3.0, 1e-4);
+        let got = unit.forces;
+        for (name, g, e) in [("WOB", got.wob, expect.wob), ("TOB", got.tob, expect.tob), ("ROP", got.rop, expect.rop)] {
+            assert!(((g - e) / e).abs() < 1e-3, "{name}: {g} vs closed form {e}");
+        }
+        assert!((expect.rop - velocity).abs() < 1e-12);
+    }
+
+    #[test]
+    fn torque_at_the_table_3_3_operating_point() {
+        // WOB 100 kN, bit speed 14.76 rad/s; thesis Table 3.3 (coupled simulation) values.
+        let thesis = [(1e-8, 1850.0), (2e-8, 2360.0), (3e-8, 2750.0), (4e-8, 3000.0)];
+        for (c1, torque) in thesis {
+            let p = BitRockParams { rop_c1: c1, ..Default::default() };
+            let velocity = c1 * 1e5 * 14.76_f64.sqrt() + p.rop_c2;
+            let s = steady_state(&p, velocity, 14.76);
+            assert!((s.wob - 1e5).abs() < 1e-6 * 1e5);
+            let error = (s.tob - torque) / torque;
+            assert!(error.abs() < 0.10, "C1 = {c1}: TOB {} vs thesis {torque} ({:+.1} %)", s.tob, 100.0 * error);
+        }
+    }
+
+    #[test]
+    fn wob_is_never_negative_and_zero_off_bottom() {
+        let p = BitRockParams::default();
+        for (position, velocity) in [(-1e-3, 0.0), (1e-6, -1.0), (0.0, 0.0)] {
+            let f = evaluate(&p, &BitMotion { position, velocity, speed: 10.0, ..Default::default() }, 0.0);
+            assert_eq!(f.wob, 0.0);
+            assert_eq!(f.rop, 0.0);
+            assert_eq!(f.tob, 0.0);
+        }
+    }
+
+    #[test]
+    fn torque_resists_reverse_rotation_without_cutting() {
+        let p = BitRockParams::default();
+        let f = evaluate(&p, &BitMotion { position: 1e-4, speed: -2.0, ..Default::default() }, 0.0);
+        assert!(f.wob > 0.0);
+        assert!(f.tob < 0.0, "TOB {} must oppose negative rotation", f.tob);
+        assert_eq!(f.torque_cutting, 0.0);
+        assert_eq!(f.rop, 0.0);
+    }
+
+    #[test]
+    fn below_the_threshold_only_friction_acts() {
+        let p = BitRockParams::default();
+        let position = 5e3 / p.rock_stiffness; // 5 kN < W_fs = 10 kN
+        let f = evaluate(&p, &BitMotion { position, speed: 10.0, ..Default::default() }, 0.0);
+        assert!(f.wob > 0.0 && f.wob < p.cutting_threshold_wob);
+        assert_eq!(f.torque_cutting, 0.0);
+        assert!((f.tob - f.wob * p.bit_radius * p.friction_coefficient(10.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_initial_gap_keeps_the_bit_off_bottom_until_it_closes() {
+        let p = BitRockParams { initial_gap: 0.01, profile_amplitude: 0.0, ..Default::default() };
+        let mut unit = BitRock::new(p).unwrap();
+        unit.motion = BitMotion { velocity: 0.02, speed: 10.0, ..Default::default() };
+        run(&mut unit, 0.4, 1e-4);
+        assert_eq!(unit.forces.wob, 0.0, "gap 10 mm, 8 mm travelled");
+        run(&mut unit, 0.2, 1e-4);
+        assert!(unit.forces.wob > 0.0);
+    }
+
+    #[test]
+    fn the_profile_makes_wob_oscillate_at_the_rotation_frequency() {
+        // s0 = 1e-4 m against k_c = 1.16e9 N/m: ±116 kN of forcing at φ̇ (SPEC §5).
+        let p = BitRockParams::default();
+        let (velocity, speed) = (5e-3, 18.9);
+        let mean = steady_state(&p, velocity, speed).wob;
+        let mut unit = BitRock::new(p).unwrap();
+        unit.motion = BitMotion { velocity, speed, ..Default::default() };
+        run(&mut unit, 3.0, 1e-4);
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        for _ in 0..3400 {
+            unit.step(1e-4);
+            lo = lo.min(unit.forces.wob);
+            hi = hi.max(unit.forces.wob);
+        }
+        assert!(hi - lo > 0.05 * mean, "WOB range {lo}..{hi} around {mean}");
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_by_name() {
+        let e = BitRock::new(BitRockParams { bit_radius: -0.1, ..Default::default() }).unwrap_err();
+        assert!(e.contains("bit_radius") && e.contains("-0.1"), "{e}");
+        let e = BitRock::new(BitRockParams { rock_damping: f64::NAN, ..Default::default() }).unwrap_err();
+        assert!(e.contains("rock_damping"), "{e}");
+    }
+}
