@@ -201,3 +201,46 @@ impl WellPath {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_well_has_the_thesis_geometry() {
+        let path = WellPath::new(&default_well(4346.2));
+        let (kop, r) = (1720.0, 294.1);
+        let eob = kop + r * std::f64::consts::FRAC_PI_2;
+        let p = path.at(eob);
+        assert!((p.position[2] - (kop + r)).abs() < 1e-9, "TVD at end of build {}", p.position[2]);
+        assert!((p.position[0] - r).abs() < 1e-9);
+        assert!((p.tangent[0] - 1.0).abs() < 1e-12);
+        // halfway round the build: TVD = KOP + R sin 45°, north = R (1 − cos 45°)
+        let m = path.at(kop + r * std::f64::consts::FRAC_PI_4);
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((m.position[2] - (kop + r * s)).abs() < 1e-9);
+        assert!((m.position[0] - r * (1.0 - s)).abs() < 1e-9);
+        let span = path.span(kop, eob);
+        assert!((span.dogleg - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!((span.tvd_span - r).abs() < 1e-9);
+    }
+
+    #[test]
+    fn three_d_interval_matches_the_ratio_factor_formula() {
+        // a turning and dropping interval; the station positions are the textbook formula and
+        // interpolation must land on them and stay on the arc (|p − centre| = R)
+        let s = [SurveyStation::from_degrees(1000.0, 30.0, 40.0), SurveyStation::from_degrees(1100.0, 50.0, 80.0)];
+        let path = WellPath::new(&s);
+        let end = path.at(1100.0 - 1e-9);
+        let (t1, t2) = (s[0].tangent(), s[1].tangent());
+        let beta = dogleg(t1, t2);
+        let rf = 2.0 / beta * (beta / 2.0).tan();
+        let expected = add_scaled(add_scaled([0.0, 0.0, 1000.0], 50.0 * rf, t1), 50.0 * rf, t2);
+        assert!(norm(sub(end.position, expected)) < 1e-6, "{:?} vs {:?}", end.position, expected);
+        assert!(norm(sub(end.tangent, t2)) < 1e-9);
+        // the span's tangent change is the curvature vector times the length: |Δt| = 2 sin(β/2)
+        let span = path.span(1000.0, 1100.0);
+        assert!((norm(span.tangent_change) - 2.0 * (beta / 2.0).sin()).abs() < 1e-9);
+        assert!((span.dogleg - beta).abs() < 1e-9);
+    }
+}
