@@ -1,0 +1,153 @@
+//! Waves: natural frequencies of a uniform vertical string, clamped at the top (quill held)
+//! and free at the bottom, against f_n = (2n − 1)c/(4L) (issue 4 "What it must show").
+//!
+//! The model is linearized numerically through its own force evaluation (damping, friction and
+//! fluid off), which gives A = M⁻¹K; its similar symmetric tridiagonal (off-diagonal
+//! √(A_{i,i+1}A_{i+1,i})) is solved by Sturm bisection. A free-vibration run checks that the integrator rings at the same frequency.
+
+mod common;
+use common::*;
+use fmu_drillstring::{Config, Damping, DrillString};
+
+const LENGTH: f64 = 1000.0;
+
+fn uniform_string(segments: usize) -> DrillString {
+    let mut c = Config::default();
+    c.sections = vec![pipe("DP", LENGTH, 0.1016, 0.0848, segments, Damping::PerLength { axial: 0.0, torsional: 0.0 })];
+    c.survey = vertical_survey(LENGTH + 10.0);
+    c.fluid.rotational_viscosity = 0.0;
+    c.fluid.friction_factor_inner = 0.0;
+    c.fluid.friction_factor_outer = 0.0;
+    let mut s = DrillString::new(&c).expect("valid");
+    s.settle_static();
+    s
+}
+
+/// Number of eigenvalues below `x` of the symmetric tridiagonal (d, e) (Sturm sequence).
+fn count_below(d: &[f64], e: &[f64], x: f64) -> usize {
+    let mut count = 0;
+    let mut q = 1.0;
+    for i in 0..d.len() {
+        let off = if i == 0 { 0.0 } else { e[i - 1] * e[i - 1] };
+        q = d[i] - x - if i == 0 { 0.0 } else { off / q };
+        if q == 0.0 {
+            q = -1e-300;
+        }
+        if q < 0.0 {
+            count += 1;
+        }
+    }
+    count
+}
+
+/// The k-th smallest eigenvalue (k from 0) by bisection.
+fn eigenvalue(d: &[f64], e: &[f64], k: usize) -> f64 {
+    let bound = d.iter().zip(0..).map(|(di, i)| di.abs() + e.get(i).map_or(0.0, |x: &f64| x.abs()) + if i > 0 { e[i - 1].abs() } else { 0.0 }).fold(0.0, f64::max);
+    let (mut lo, mut hi) = (-bound, bound);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if count_below(d, e, mid) > k {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// First three natural frequencies [Hz], axial and torsional, of the linearized model.
+fn linearized_frequencies(s: &mut DrillString) -> ([f64; 3], [f64; 3]) {
+    let n = s.len();
+    let (mut a0, mut w0) = (vec![0.0; n], vec![0.0; n]);
+    s.accelerations(&mut a0, &mut w0);
+    // columns of −∂a/∂x (axial) and −∂α/∂θ (torsional)
+    let (mut ka, mut kt) = (vec![vec![0.0; n]; n], vec![vec![0.0; n]; n]);
+    let (mut a, mut w) = (vec![0.0; n], vec![0.0; n]);
+    let (dx, dth) = (1e-4, 1e-4);
+    for j in 0..n {
+        s.perturb(j, dx, dth);
+        s.accelerations(&mut a, &mut w);
+        s.perturb(j, -dx, -dth);
+        for i in 0..n {
+            ka[i][j] = -(a[i] - a0[i]) / dx;
+            kt[i][j] = -(w[i] - w0[i]) / dth;
+        }
+    }
+    let solve = |k: &Vec<Vec<f64>>| {
+        for i in 0..n {
+            for j in 0..n {
+                if i.abs_diff(j) > 1 {
+                    assert!(k[i][j].abs() < 1e-9 * k[i][i].abs(), "coupling beyond neighbours at ({i},{j})");
+                }
+            }
+        }
+        let d: Vec<f64> = (0..n).map(|i| k[i][i]).collect();
+        // symmetrized off-diagonal: sqrt(A_{i,i+1} A_{i+1,i}) = K_{i,i+1}/sqrt(m_i m_{i+1})
+        let e: Vec<f64> = (0..n - 1).map(|i| -(k[i][i + 1] * k[i + 1][i]).sqrt()).collect();
+        let mut f = [0.0; 3];
+        for (mode, fm) in f.iter_mut().enumerate() {
+            *fm = eigenvalue(&d, &e, mode).sqrt() / std::f64::consts::TAU;
+        }
+        f
+    };
+    (solve(&ka), solve(&kt))
+}
+
+#[test]
+fn first_three_axial_and_torsional_frequencies_converge_to_the_rod() {
+    let steel = fmu_drillstring::Material::STEEL;
+    let (ca, ct) = ((steel.youngs_modulus / steel.density).sqrt(), (steel.shear_modulus / steel.density).sqrt());
+    let exact = |c: f64, n: usize| (2 * n - 1) as f64 * c / (4.0 * LENGTH);
+    let mut previous = [f64::INFINITY; 6];
+    for segments in [5, 10, 20, 45, 90, 180] {
+        let mut s = uniform_string(segments);
+        let (fa, ft) = linearized_frequencies(&mut s);
+        let mut errors = [0.0; 6];
+        for m in 0..3 {
+            errors[m] = (fa[m] - exact(ca, m + 1)) / exact(ca, m + 1);
+            errors[3 + m] = (ft[m] - exact(ct, m + 1)) / exact(ct, m + 1);
+        }
+        println!(
+            "N = {segments:3}: axial {:.4} {:.4} {:.4} Hz (exact {:.4} {:.4} {:.4}) errors {:+.3}% {:+.3}% {:+.3}%; torsional {:.4} {:.4} {:.4} Hz (exact {:.4} {:.4} {:.4}) errors {:+.3}% {:+.3}% {:+.3}%",
+            fa[0], fa[1], fa[2], exact(ca, 1), exact(ca, 2), exact(ca, 3),
+            100.0 * errors[0], 100.0 * errors[1], 100.0 * errors[2],
+            ft[0], ft[1], ft[2], exact(ct, 1), exact(ct, 2), exact(ct, 3),
+            100.0 * errors[3], 100.0 * errors[4], 100.0 * errors[5],
+        );
+        for k in 0..6 {
+            assert!(errors[k].abs() < previous[k], "error must shrink with more segments (N = {segments}, entry {k})");
+            if segments >= 20 {
+                assert!(errors[k].abs() < 0.02, "N = {segments}: error {:.3}% in entry {k}", 100.0 * errors[k]);
+            }
+        }
+        previous = errors.map(f64::abs);
+    }
+}
+
+#[test]
+fn free_vibration_rings_at_the_linearized_frequency() {
+    // hang 45 segments with an extra 100 kN pull at the bottom, release it, and time the
+    // bottom's oscillation about the new rest position over ten periods
+    let segments = 45;
+    let mut s = uniform_string(segments);
+    let (fa, _) = linearized_frequencies(&mut s);
+    s.inputs.bottom_force = -100e3;
+    s.settle_static();
+    s.inputs.bottom_force = 0.0;
+    let rest = -100e3 / (fmu_drillstring::Material::STEEL.youngs_modulus * std::f64::consts::PI / 4.0 * (0.1016f64.powi(2) - 0.0848f64.powi(2))) * (LENGTH - LENGTH / segments as f64 / 2.0);
+    let h = 1e-4;
+    let mut crossings = Vec::new();
+    let mut last = f64::NAN;
+    run(&mut s, 10.0 / fa[0] + 0.5, h, |_, _| {}, |t, s| {
+        let y = s.outputs.bottom_position - rest;
+        if last < 0.0 && y >= 0.0 {
+            crossings.push(t - h * y / (y - last));
+        }
+        last = y;
+    });
+    assert!(crossings.len() >= 10, "{} up-crossings", crossings.len());
+    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (1.0 / period - fa[0]) / fa[0];
+    println!("free vibration, N = {segments}: {:.5} Hz from {} periods vs linearized {:.5} Hz ({:+.3}%)", 1.0 / period, crossings.len() - 1, fa[0], 100.0 * err);
+    assert!(err.abs() < 5e-3);
+}
