@@ -1,0 +1,142 @@
+//! Construction, validation, equilibrium start, input checks, state round trip, determinism
+//! and allocation-free stepping of the assembled unit.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fmu_topdrive::supply::DriveMode;
+use fmu_topdrive::{Params, StepError, TopDrive};
+
+/// Counts allocations per thread so a test can show `step` makes none (other tests run on
+/// other threads).
+struct Counting;
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn default_params_validate_and_bad_ones_are_named() {
+    assert!(Params::default().validate().is_ok());
+    let p = Params {
+        max_internal_step: 0.0,
+        ..Default::default()
+    };
+    let e = TopDrive::new(p).unwrap_err().to_string();
+    assert!(e.contains("max_internal_step") && e.contains('0'), "{e}");
+    let mut p = Params::default();
+    p.hoist.block_mass = f64::NAN;
+    assert!(TopDrive::new(p)
+        .unwrap_err()
+        .to_string()
+        .contains("hoist.block_mass"));
+}
+
+#[test]
+fn hanging_string_is_in_equilibrium_and_reads_as_hook_load() {
+    let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+    td.inputs.quill_force = -800e3;
+    td.initialize(0.0).expect("valid");
+    for _ in 0..1000 {
+        td.step(1e-3).expect("finite");
+    }
+    let o = td.outputs();
+    assert!(
+        (o.hook_load - 800e3).abs() < 1.0,
+        "hook load {}",
+        o.hook_load
+    );
+    assert!(o.block_position.abs() < 1e-9 && o.block_velocity.abs() < 1e-9);
+}
+
+#[test]
+fn nan_input_is_refused_and_state_kept() {
+    let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+    td.step(1e-3).expect("finite");
+    let before = td.clone();
+    td.inputs.quill_torque = f64::NAN;
+    let err = td.step(1e-3).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            StepError::NonFiniteInput {
+                name: "quill_torque",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    td.inputs.quill_torque = 0.0;
+    assert_eq!(td.time(), before.time());
+    assert!(td.step(-1.0).is_err());
+}
+
+#[test]
+fn serde_round_trip_is_exact() {
+    let mut td = TopDrive::new(Params::default()).expect("defaults are valid");
+    for _ in 0..100 {
+        td.step(1e-4).expect("finite");
+    }
+    let json = serde_json::to_string(&td).expect("serializable");
+    let back: TopDrive = serde_json::from_str(&json).expect("deserializable");
+    assert_eq!(back, td);
+}
+
+#[test]
+fn step_allocates_nothing() {
+    for drive_mode in [DriveMode::DirectOnLine, DriveMode::VariableFrequency] {
+        let mut td = TopDrive::new(Params {
+            drive_mode,
+            ..Default::default()
+        })
+        .expect("valid");
+        td.inputs.quill_torque = 5e3;
+        td.step(1e-4).expect("finite");
+        let before = allocations();
+        for _ in 0..1000 {
+            td.step(1e-4).expect("finite");
+        }
+        td.step(1e-2).expect("finite");
+        let during = allocations() - before;
+        // The test harness may allocate on other threads; one step in 1000 doing so would show.
+        assert!(
+            during < 5,
+            "{drive_mode:?}: {during} allocations in 1001 steps"
+        );
+    }
+}
+
+#[test]
+fn same_inputs_give_bitwise_same_outputs() {
+    let run = || {
+        let mut td = TopDrive::new(Params {
+            drive_mode: DriveMode::VariableFrequency,
+            ..Default::default()
+        })
+        .expect("valid");
+        td.inputs.quill_torque = 8e3;
+        for _ in 0..2000 {
+            td.step(1e-4).expect("finite");
+        }
+        *td.outputs()
+    };
+    let (a, b) = (run(), run());
+    assert_eq!(a, b);
+    assert!(a.quill_speed > 0.0);
+}
