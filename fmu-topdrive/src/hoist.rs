@@ -94,9 +94,13 @@ pub enum AutoDrillerState {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct AutoDrillerParams {
-    /// Proportional gain of the WOB loop [(m/s)/N]. With a 4 km string (axial stiffness
-    /// ≈ 1.3e5 N/m) 1e-6 gives a WOB time constant of ≈ 8 s, a typical auto-driller response.
-    pub wob_gain: f64,
+    /// Axial stiffness of the string the WOB loop is tuned for [N/m]: 4 km of 4" drill pipe,
+    /// E A / L ≈ 1.5e5 N/m. Between the block and the rock the string is what gives.
+    pub design_string_stiffness: f64,
+    /// WOB response time the loop is tuned for [s]: the proportional gain is
+    /// 1 / (design_string_stiffness · wob_response_time) [(m/s)/N], so on the design string a
+    /// WOB error decays with this time constant (≈ 7 s, a typical auto-driller response).
+    pub wob_response_time: f64,
     /// Integral time of the WOB loop [s]; the integral removes the offset that drilling
     /// (the bit moving away at ROP) would otherwise leave.
     pub wob_integral_time: f64,
@@ -107,7 +111,8 @@ pub struct AutoDrillerParams {
 impl Default for AutoDrillerParams {
     fn default() -> Self {
         AutoDrillerParams {
-            wob_gain: 1e-6,
+            design_string_stiffness: 1.5e5,
+            wob_response_time: 6.7,
             wob_integral_time: 10.0,
             max_feed_velocity: 0.05,
         }
@@ -115,8 +120,17 @@ impl Default for AutoDrillerParams {
 }
 
 impl AutoDrillerParams {
+    /// Proportional gain of the WOB loop [(m/s)/N].
+    pub fn wob_gain(&self) -> f64 {
+        1.0 / (self.design_string_stiffness * self.wob_response_time)
+    }
+
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("autodriller.wob_gain", self.wob_gain)?;
+        check_positive(
+            "autodriller.design_string_stiffness",
+            self.design_string_stiffness,
+        )?;
+        check_positive("autodriller.wob_response_time", self.wob_response_time)?;
         check_positive("autodriller.wob_integral_time", self.wob_integral_time)?;
         check_positive("autodriller.max_feed_velocity", self.max_feed_velocity)
     }
@@ -144,13 +158,13 @@ pub fn drawworks_command(
 ) -> (f64, f64, AutoDrillerState) {
     let vmax = ad.max_feed_velocity;
     let error = d.wob_setpoint - d.wob_estimate;
-    let unlimited = ad.wob_gain * error + d.integrator;
+    let unlimited = ad.wob_gain() * error + d.integrator;
     let wob_feed = unlimited.clamp(-vmax, vmax);
     let saturated = (unlimited > vmax && error > 0.0) || (unlimited < -vmax && error < 0.0);
     let rate = if saturated {
         0.0
     } else {
-        ad.wob_gain * error / ad.wob_integral_time
+        ad.wob_gain() * error / ad.wob_integral_time
     };
     match mode {
         HoistMode::PrescribedVelocity => (d.block_velocity_setpoint, 0.0, AutoDrillerState::Manual),
