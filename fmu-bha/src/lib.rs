@@ -1,1 +1,38 @@
-//! bha unit: physics (no FMI) and, later, its FMU adapter.
+//! Bottom-hole assembly unit: a 3-D multibody model of the BHA (thesis §5.2–5.5, Table 5.3,
+//! Appx C "3D segment constants") — rigid cylinders with 6 DOF joined by zero-free-length
+//! springs, wellbore contact with stick-slip friction that lets the BHA roll (backward whirl)
+//! or slide (forward whirl), gravity, fluid damping, the mud motor and the two ports.
+//!
+//! The physics knows nothing of FMI: build a [`Bha`] from a [`Config`], set `inputs`, call
+//! [`Bha::step`], read `outputs`.
+
+pub mod bha;
+pub mod body;
+pub mod config;
+pub mod friction;
+pub mod joint;
+pub mod math;
+pub mod modal;
+pub mod mud_motor;
+pub mod outputs;
+pub mod stability;
+pub mod wall;
+
+pub use bha::Bha;
+pub use config::{Component, Config, FrictionMode, Material, ProbeSpec, TopBoundary, TopConnection};
+pub use mud_motor::{MotorMode, MudMotorConfig};
+pub use outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput};
+pub use stability::StabilityBound;
+
+/// Why the BHA cannot be built or stepped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BhaError {
+    #[error("invalid configuration: {field} = {value}: {reason}")]
+    Config { field: String, value: String, reason: String },
+    #[error("communication step {0} must be finite and > 0 s")]
+    BadStep(f64),
+    #[error("input {name} = {value} is not finite")]
+    NonFiniteInput { name: &'static str, value: f64 },
+    #[error("state of body {body} became non-finite at t = {time} s")]
+    NonFinite { body: usize, time: f64 },
+}

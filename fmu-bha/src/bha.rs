@@ -1,0 +1,448 @@
+//! The assembled BHA: bodies from the components bit upward, joints, wall contact and friction,
+//! gravity, fluid damping, mud motor, the top connection and the bit loads, and `step(h)`.
+//!
+//! Integrator: leapfrog (kick–drift–kick, velocity Verlet) with the attitude drifted by the
+//! exact exponential map. It is symplectic, so with damping off the energy error stays bounded
+//! (second order) instead of drifting, and it costs one load evaluation per internal step. The
+//! internal step is fixed at build time just under the explicit stability limit of the stiffest
+//! mode (see [`crate::stability`]) and a communication step is split into equal sub-steps.
+//! Loads are evaluated into a workspace sized once; `step` allocates nothing.
+
+use serde::{Deserialize, Serialize};
+
+use crate::body::{BodyProps, BodyState};
+use crate::config::{Config, FrictionMode, TopBoundary};
+use crate::friction::{friction_force, FrictionState};
+use crate::joint::{self, JointParams, Side};
+use crate::math::{self, Mat3, Quat, Vec3, ZERO};
+use crate::mud_motor::{motor_torque, MotorMode, MudMotorState};
+use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput};
+use crate::wall;
+use crate::BhaError;
+
+/// Resolved top-connection springs and dampers (inertial frame: the port is on the hole axis).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub(crate) struct TopSprings {
+    pub lateral: f64,
+    pub axial: f64,
+    pub bending: f64,
+    pub torsion: f64,
+    pub lateral_damping: f64,
+    pub axial_damping: f64,
+    pub bending_damping: f64,
+    pub torsion_damping: f64,
+}
+
+/// The BHA model: parameters, state, workspace, inputs and outputs in one plain-data value.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Bha {
+    pub(crate) config: Config,
+    pub(crate) props: Vec<BodyProps>,
+    /// r_w − r_o per body [m].
+    pub(crate) clearance: Vec<f64>,
+    /// Joint j between body j (lower) and j + 1 (upper).
+    pub(crate) joints: Vec<JointParams>,
+    /// Constant-speed motor spring and damper [N·m/rad, N·m·s/rad].
+    pub(crate) motor_spring: (f64, f64),
+    pub(crate) top: Option<TopSprings>,
+    /// Buoyed gravity, inertial [m/s²].
+    pub(crate) gravity: Vec3,
+    pub state: Vec<BodyState>,
+    pub(crate) friction: Vec<[FrictionState; 2]>,
+    pub(crate) motor: MudMotorState,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Start of the current communication step: inputs are extrapolated from here [s].
+    pub(crate) step_start: f64,
+    /// Internal step bound [s].
+    pub internal_step: f64,
+    pub stability: crate::stability::StabilityBound,
+    /// Port point and bit centre at the start, axial [m].
+    pub(crate) top_z0: f64,
+    pub(crate) bit_z0: f64,
+    // Workspace: loads of the last evaluation (internal, then boundary), rotations.
+    pub(crate) force: Vec<Vec3>,
+    pub(crate) torque: Vec<Vec3>,
+    pub(crate) rot: Vec<Mat3>,
+    pub(crate) top_load: (Vec3, Vec3),
+    pub(crate) bit_load: (Vec3, Vec3),
+}
+
+impl Bha {
+    /// Build the BHA at rest (straight, on the hole axis or resting on the low side) and fix its
+    /// internal step from the stability bound.
+    pub fn new(config: &Config) -> Result<Self, BhaError> {
+        config.validate()?;
+        let m = &config.material;
+        let mut props = Vec::with_capacity(config.body_count());
+        for c in &config.components {
+            let dz = c.length / c.bodies as f64;
+            let mass = c.mass.map(|total| total / c.bodies as f64);
+            for _ in 0..c.bodies {
+                props.push(BodyProps::cylinder(dz, c.outer_diameter, c.inner_diameter, m.density, m.poisson_ratio, mass));
+            }
+        }
+        let n = props.len();
+        let damping = (config.joint_damping, config.joint_rotational_damping);
+        let mut joints: Vec<JointParams> =
+            (0..n.saturating_sub(1)).map(|j| JointParams::between(&props[j], Some(&props[j + 1]), m.youngs_modulus, m.shear_modulus, damping)).collect();
+        let motor_spring = match joints.first_mut() {
+            Some(j) if config.mud_motor.mode != MotorMode::None => {
+                let k = j.rotational_stiffness[2];
+                *j = j.as_bearing();
+                (k, config.joint_rotational_damping)
+            }
+            _ => (0.0, 0.0),
+        };
+        let top = match config.top.boundary {
+            TopBoundary::Free => None,
+            TopBoundary::Port => {
+                let half = JointParams::between(&props[n - 1], None, m.youngs_modulus, m.shear_modulus, damping);
+                let t = &config.top;
+                Some(TopSprings {
+                    lateral: t.lateral_stiffness.unwrap_or(half.translational_stiffness[0]),
+                    axial: t.axial_stiffness.unwrap_or(half.translational_stiffness[2]),
+                    bending: t.bending_stiffness.unwrap_or(half.rotational_stiffness[0]),
+                    torsion: t.torsional_stiffness.unwrap_or(half.rotational_stiffness[2]),
+                    lateral_damping: t.lateral_damping,
+                    axial_damping: t.axial_damping,
+                    bending_damping: t.bending_damping,
+                    torsion_damping: t.torsional_damping,
+                })
+            }
+        };
+        let g = config.gravity * config.buoyancy_factor;
+        let gravity = [0.0, -g * config.inclination.sin(), g * config.inclination.cos()];
+        let clearance: Vec<f64> = props.iter().map(|p| config.wellbore_radius - p.outer_radius).collect();
+        // Straight, on the axis: the top point at z = 0, bodies below it.
+        let mut state = vec![BodyState::default(); n];
+        let mut z = 0.0;
+        for i in (0..n).rev() {
+            z += props[i].half_length;
+            state[i].position = [0.0, 0.0, z];
+            z += props[i].half_length;
+        }
+        let probes = config
+            .probes
+            .iter()
+            .map(|p| {
+                let face = state[0].position[2] + props[0].half_length;
+                let body = (0..n).min_by(|&a, &b| {
+                    let da = (face - state[a].position[2] - p.distance_behind_bit).abs();
+                    let db = (face - state[b].position[2] - p.distance_behind_bit).abs();
+                    da.total_cmp(&db)
+                });
+                ProbeOutput { body: body.unwrap_or(0), ..Default::default() }
+            })
+            .collect();
+        let mut bha = Bha {
+            config: config.clone(),
+            clearance,
+            joints,
+            motor_spring,
+            top,
+            gravity,
+            friction: vec![[FrictionState::default(); 2]; n],
+            motor: MudMotorState::default(),
+            inputs: Inputs::default(),
+            outputs: Outputs { bodies: vec![BodyOutput::default(); n], joints: vec![JointOutput::default(); n.saturating_sub(1)], probes, ..Default::default() },
+            time: 0.0,
+            step_start: 0.0,
+            internal_step: 0.0,
+            stability: Default::default(),
+            top_z0: 0.0,
+            bit_z0: state[0].position[2],
+            force: vec![ZERO; n],
+            torque: vec![ZERO; n],
+            rot: vec![[[0.0; 3]; 3]; n],
+            top_load: (ZERO, ZERO),
+            bit_load: (ZERO, ZERO),
+            props,
+            state,
+        };
+        bha.stability = crate::stability::bound(&mut bha);
+        bha.internal_step = config.max_internal_step.map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
+        if config.start_on_low_side && config.wall_contact && bha.gravity[1] < 0.0 {
+            bha.lay_on_low_side();
+        }
+        for s in &mut bha.state {
+            s.angular_velocity[2] = config.initial_spin;
+        }
+        bha.evaluate_internal(0.0);
+        bha.evaluate_boundary();
+        bha.update_outputs();
+        Ok(bha)
+    }
+
+    /// Put each body on the low side at its static wall penetration, blending from the hole
+    /// axis at the top connection (which holds the top on the axis) over the first 3 m: a start
+    /// near the static shape, so a run does not begin with the BHA falling onto the wall.
+    fn lay_on_low_side(&mut self) {
+        let n = self.props.len();
+        let lift = 3.0;
+        let g_lat = -self.gravity[1];
+        let held = self.top.is_some();
+        for i in 0..n {
+            let depth = self.state[i].position[2];
+            let xi = if held { (depth / lift).min(1.0) } else { 1.0 };
+            let blend = xi * xi * (3.0 - 2.0 * xi);
+            let sag = self.clearance[i] + self.props[i].mass * g_lat / self.config.wall.stiffness;
+            self.state[i].position[1] = -sag * blend;
+        }
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    pub fn body_props(&self) -> &[BodyProps] {
+        &self.props
+    }
+
+    /// Advance by `h` seconds with the inputs held (port motion extrapolated with its velocity).
+    pub fn step(&mut self, h: f64) -> Result<(), BhaError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(BhaError::BadStep(h));
+        }
+        if let Some((name, value)) = self.inputs.first_non_finite() {
+            return Err(BhaError::NonFiniteInput { name, value });
+        }
+        let substeps = (h / self.internal_step - 1e-9).ceil().max(1.0) as usize;
+        let dt = h / substeps as f64;
+        let t0 = self.time;
+        self.step_start = t0;
+        // The inputs changed at the communication point: refresh the boundary loads.
+        self.evaluate_boundary();
+        for k in 0..substeps {
+            self.kick(0.5 * dt);
+            for s in &mut self.state {
+                s.drift(dt);
+            }
+            self.time = t0 + (k + 1) as f64 * dt;
+            self.evaluate_internal(dt);
+            self.evaluate_boundary();
+            self.kick(0.5 * dt);
+        }
+        self.time = t0 + h;
+        self.step_start = self.time;
+        if let Some(i) = self.state.iter().position(|s| !s.is_finite()) {
+            return Err(BhaError::NonFinite { body: i, time: self.time });
+        }
+        self.update_outputs();
+        Ok(())
+    }
+
+    fn kick(&mut self, h: f64) {
+        let n = self.state.len();
+        for i in 0..n {
+            let (mut f, mut t) = (self.force[i], self.torque[i]);
+            if i == 0 {
+                math::add_assign(&mut f, self.bit_load.0);
+                math::add_assign(&mut t, self.bit_load.1);
+            }
+            if i == n - 1 {
+                math::add_assign(&mut f, self.top_load.0);
+                math::add_assign(&mut t, self.top_load.1);
+            }
+            self.state[i].kick(&self.props[i], f, t, h);
+        }
+    }
+
+    /// Loads that do not depend on the inputs, at the current state. `h` is the time the
+    /// friction springs and the motor reference advance over (0: evaluate only).
+    pub(crate) fn evaluate_internal(&mut self, h: f64) {
+        let cfg = &self.config;
+        let n = self.state.len();
+        for i in 0..n {
+            let s = &self.state[i];
+            let p = &self.props[i];
+            let r = s.attitude.to_matrix();
+            self.rot[i] = r;
+            let mut f = math::scale(p.mass, self.gravity);
+            // Fluid damping in the body frame (Appx C Rfluid = diag(4, 4, 5), Rfluid_tor 0.1).
+            let vb = math::mat_t_vec(&r, s.velocity);
+            let fluid = [-cfg.fluid_lateral_damping * vb[0], -cfg.fluid_lateral_damping * vb[1], -cfg.fluid_axial_damping * vb[2]];
+            math::add_assign(&mut f, math::mat_vec(&r, fluid));
+            let mut t = [0.0, 0.0, -cfg.fluid_spin_damping * s.angular_velocity[2]];
+            let out = &mut self.outputs.bodies[i];
+            out.contact_force = 0.0;
+            out.in_contact = false;
+            let touching = if cfg.wall_contact { wall::contact(&cfg.wall, self.clearance[i], s.position, s.velocity) } else { None };
+            match touching {
+                Some(c) if c.normal_force > 0.0 => {
+                    out.contact_force = c.normal_force;
+                    out.in_contact = true;
+                    math::sub_assign(&mut f, math::scale(c.normal_force, c.normal));
+                    if cfg.friction_mode != FrictionMode::Off {
+                        // Contact point velocity: whirl of the centre plus r_o × spin (§5.3).
+                        let lever = math::scale(p.outer_radius, c.normal);
+                        let w_in = math::mat_vec(&r, s.angular_velocity);
+                        let vc = math::add(s.velocity, math::cross(w_in, lever));
+                        let tangent = [-c.normal[1], c.normal[0], 0.0];
+                        let (vt, va) = (math::dot(vc, tangent), vc[2]);
+                        let fr = &mut self.friction[i];
+                        let (ft, fa) = match cfg.friction_mode {
+                            FrictionMode::Combined => {
+                                let f2 = friction_force(&cfg.tangential_friction, &mut fr[0], c.normal_force, [vt, va], 2, h);
+                                (f2[0], f2[1])
+                            }
+                            _ => (
+                                friction_force(&cfg.tangential_friction, &mut fr[0], c.normal_force, [vt, 0.0], 1, h)[0],
+                                friction_force(&cfg.axial_friction, &mut fr[1], c.normal_force, [va, 0.0], 1, h)[0],
+                            ),
+                        };
+                        let ff = [ft * tangent[0], ft * tangent[1], fa];
+                        math::add_assign(&mut f, ff);
+                        math::add_assign(&mut t, math::mat_t_vec(&r, math::cross(lever, ff)));
+                    }
+                }
+                _ => {
+                    if h > 0.0 {
+                        self.friction[i] = [FrictionState::default(); 2];
+                    }
+                }
+            }
+            self.force[i] = f;
+            self.torque[i] = t;
+        }
+        for j in 0..n.saturating_sub(1) {
+            let loads = joint::evaluate(
+                &self.joints[j],
+                &Side { props: &self.props[j], state: &self.state[j], rot: &self.rot[j] },
+                &Side { props: &self.props[j + 1], state: &self.state[j + 1], rot: &self.rot[j + 1] },
+            );
+            math::add_assign(&mut self.force[j], loads.lower_force);
+            math::add_assign(&mut self.torque[j], loads.lower_torque);
+            math::add_assign(&mut self.force[j + 1], loads.upper_force);
+            math::add_assign(&mut self.torque[j + 1], loads.upper_torque);
+            self.outputs.joints[j] = JointOutput { bending_moment: loads.bending_moment, axial_force: loads.axial_force };
+        }
+        if cfg.mud_motor.mode != MotorMode::None && n >= 2 {
+            // Motor torque about the housing axis: +T on the bit, −T on the housing.
+            let axis = math::column_z(&self.rot[1]);
+            let w_bit = math::mat_vec(&self.rot[0], self.state[0].angular_velocity);
+            let w_housing = math::mat_vec(&self.rot[1], self.state[1].angular_velocity);
+            let rel = (self.state[0].spin_angle - self.state[1].spin_angle, math::dot(math::sub(w_bit, w_housing), axis));
+            let torque = motor_torque(&cfg.mud_motor, &mut self.motor, rel, self.inputs.mud_flow_rate, self.motor_spring, h);
+            let t_in = math::scale(torque, axis);
+            math::add_assign(&mut self.torque[0], math::mat_t_vec(&self.rot[0], t_in));
+            math::sub_assign(&mut self.torque[1], math::mat_t_vec(&self.rot[1], t_in));
+            self.outputs.motor_torque = torque;
+            self.outputs.motor_speed = rel.1;
+        }
+    }
+
+    /// Loads from the inputs: the top connection (port motion extrapolated from the start of
+    /// the communication step) and the bit force and torque. Needs `rot` of the current state.
+    pub(crate) fn evaluate_boundary(&mut self) {
+        let n = self.state.len();
+        let inp = self.inputs;
+        // Bit: WOB pushes the bit face uphole, TOB resists the spin (PORTS.md signs).
+        let r0 = &self.rot[0];
+        let face = math::scale(self.props[0].half_length, math::column_z(r0));
+        let wob = [0.0, 0.0, -inp.bit_force];
+        let mut t_bit = math::mat_t_vec(r0, math::cross(face, wob));
+        t_bit[2] += inp.bit_drive_torque - inp.bit_torque;
+        self.bit_load = (wob, t_bit);
+        let Some(k) = self.top else {
+            self.top_load = (ZERO, ZERO);
+            return;
+        };
+        let dt = self.time - self.step_start;
+        let s = &self.state[n - 1];
+        let r = &self.rot[n - 1];
+        let lever = math::scale(-self.props[n - 1].half_length, math::column_z(r));
+        let port = [0.0, 0.0, self.top_z0 + inp.top_position + inp.top_velocity * dt];
+        let d = math::sub(math::add(s.position, lever), port);
+        let w_in = math::mat_vec(r, s.angular_velocity);
+        let v = math::sub(math::add(s.velocity, math::cross(w_in, lever)), [0.0, 0.0, inp.top_velocity]);
+        let pull = [
+            k.lateral * d[0] + k.lateral_damping * v[0],
+            k.lateral * d[1] + k.lateral_damping * v[1],
+            k.axial * d[2] + k.axial_damping * v[2],
+        ];
+        let f = math::scale(-1.0, pull);
+        let mut t = math::mat_t_vec(r, math::cross(lever, f));
+        // Parasitic bending spring holding the top body's axis on the hole axis (potential
+        // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints), and its damper.
+        let q = s.attitude;
+        let kv = [k.bending * q.v[0], k.bending * q.v[1], 0.0];
+        math::sub_assign(&mut t, math::scale(2.0, math::add(math::scale(q.w, kv), math::cross(kv, q.v))));
+        t[0] -= k.bending_damping * s.angular_velocity[0];
+        t[1] -= k.bending_damping * s.angular_velocity[1];
+        let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
+        let torque = k.torsion * twist + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
+        t[2] += torque;
+        self.top_load = (f, t);
+        // Compression positive: the string pushes the BHA downhole (f_z > 0).
+        self.outputs.top_force = f[2];
+        self.outputs.top_torque = torque;
+    }
+
+    fn update_outputs(&mut self) {
+        let s0 = &self.state[0];
+        self.outputs.bit_position = s0.position[2] - self.bit_z0;
+        self.outputs.bit_velocity = s0.velocity[2];
+        self.outputs.bit_angle = s0.spin_angle;
+        self.outputs.bit_speed = s0.angular_velocity[2];
+        for (s, out) in self.state.iter().zip(self.outputs.bodies.iter_mut()) {
+            let [x, y, _] = s.position;
+            let r2 = x * x + y * y;
+            out.x = x;
+            out.y = y;
+            out.radial_offset = r2.sqrt();
+            out.whirl_angle = y.atan2(x);
+            out.whirl_speed = if r2 > 1e-18 { (x * s.velocity[1] - y * s.velocity[0]) / r2 } else { 0.0 };
+            out.spin_speed = s.angular_velocity[2];
+        }
+        for p in &mut self.outputs.probes {
+            let b = &self.outputs.bodies[p.body];
+            (p.x, p.y, p.radial_offset, p.whirl_speed, p.contact_force) = (b.x, b.y, b.radial_offset, b.whirl_speed, b.contact_force);
+        }
+    }
+
+    /// Recompute the outputs that depend on the inputs (top force and torque) without
+    /// advancing; call after changing inputs to read consistent outputs.
+    pub fn refresh_outputs(&mut self) {
+        self.step_start = self.time;
+        self.evaluate_boundary();
+        self.update_outputs();
+    }
+
+    /// Mechanical energy [J]: kinetic + joint springs + top connection + wall + gravity (with
+    /// the port at its input position). Friction stick springs are not included.
+    pub fn mechanical_energy(&self) -> f64 {
+        let mut e = 0.0;
+        let n = self.state.len();
+        for i in 0..n {
+            let s = &self.state[i];
+            e += s.kinetic_energy(&self.props[i]) - self.props[i].mass * math::dot(self.gravity, s.position);
+            if self.config.wall_contact {
+                let r = (s.position[0].powi(2) + s.position[1].powi(2)).sqrt();
+                let pen = r - self.clearance[i];
+                if pen > 0.0 {
+                    e += 0.5 * self.config.wall.stiffness * pen * pen;
+                }
+            }
+        }
+        let rot: Vec<Mat3> = self.state.iter().map(|s| s.attitude.to_matrix()).collect();
+        for j in 0..n.saturating_sub(1) {
+            let lower = Side { props: &self.props[j], state: &self.state[j], rot: &rot[j] };
+            let upper = Side { props: &self.props[j + 1], state: &self.state[j + 1], rot: &rot[j + 1] };
+            e += joint::evaluate(&self.joints[j], &lower, &upper).potential_energy;
+        }
+        if let Some(k) = self.top {
+            let s = &self.state[n - 1];
+            let lever = math::scale(-self.props[n - 1].half_length, math::column_z(&rot[n - 1]));
+            let port = [0.0, 0.0, self.top_z0 + self.inputs.top_position];
+            let d = math::sub(math::add(s.position, lever), port);
+            let twist = self.inputs.top_angle - s.spin_angle;
+            let q: Quat = s.attitude;
+            e += 0.5 * (k.lateral * (d[0] * d[0] + d[1] * d[1]) + k.axial * d[2] * d[2] + k.torsion * twist * twist)
+                + 2.0 * k.bending * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+        }
+        e
+    }
+}

@@ -1,0 +1,348 @@
+//! What a BHA is made of. `Default` is the thesis's horizontal-well BHA (Table 5.3, Appx C
+//! "3D segment constants", "Contact spring-damper constants", §4.2/§4.6.2 friction).
+
+use serde::{Deserialize, Serialize};
+
+use crate::friction::FrictionParams;
+use crate::mud_motor::MudMotorConfig;
+use crate::wall::WallParams;
+use crate::BhaError;
+
+/// One component of the BHA, listed bit upward.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Component {
+    /// e.g. "bit", "motor housing", "collars".
+    pub name: String,
+    /// [m]
+    pub length: f64,
+    /// Number of rigid bodies it is split into.
+    pub bodies: usize,
+    /// [m]
+    pub outer_diameter: f64,
+    /// [m], 0 for solid.
+    pub inner_diameter: f64,
+    /// Total mass when not ρ·A·L (the bit) [kg].
+    pub mass: Option<f64>,
+}
+
+impl Component {
+    pub fn new(name: &str, length: f64, bodies: usize, outer_diameter: f64, inner_diameter: f64) -> Self {
+        Component { name: name.into(), length, bodies, outer_diameter, inner_diameter, mass: None }
+    }
+}
+
+/// Steel (Appx C "Material properties").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    /// E [Pa]
+    pub youngs_modulus: f64,
+    /// G [Pa]
+    pub shear_modulus: f64,
+    /// ρ [kg/m³]
+    pub density: f64,
+    /// ν [-] (only in the shear coefficient)
+    pub poisson_ratio: f64,
+}
+
+/// Wall friction: separate tangential/axial elements (thesis) or one combined element.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FrictionMode {
+    Off,
+    /// Thesis: tangential (whirl) and axial friction as two independent elements.
+    Separate,
+    /// One 2-D element on the resultant slip velocity of the contact point (uses the
+    /// tangential coefficients): rotation reduces axial drag.
+    Combined,
+}
+
+/// How the top of the BHA is held.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TopBoundary {
+    /// Joined to the drill-string port: axial and torsional springs to `top_*`, lateral
+    /// position and bending held by parasitic spring-dampers.
+    Port,
+    /// Nothing attached (test rigs: the rolling shaft).
+    Free,
+}
+
+/// The top connection. Stiffnesses left `None` are those of the top body's upper half (a
+/// half-length boundary joint, i.e. double the body's own stiffness), the choice that puts the
+/// clamp where beam theory has it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TopConnection {
+    pub boundary: TopBoundary,
+    /// [N/m]
+    pub axial_stiffness: Option<f64>,
+    /// [N·s/m]
+    pub axial_damping: f64,
+    /// [N·m/rad]
+    pub torsional_stiffness: Option<f64>,
+    /// [N·m·s/rad]
+    pub torsional_damping: f64,
+    /// Parasitic lateral spring [N/m] and damper [N·s/m].
+    pub lateral_stiffness: Option<f64>,
+    pub lateral_damping: f64,
+    /// Parasitic bending spring [N·m/rad] and damper [N·m·s/rad].
+    pub bending_stiffness: Option<f64>,
+    pub bending_damping: f64,
+}
+
+impl Default for TopConnection {
+    fn default() -> Self {
+        TopConnection {
+            boundary: TopBoundary::Port,
+            axial_stiffness: None,
+            axial_damping: 1e4,
+            torsional_stiffness: None,
+            torsional_damping: 500.0,
+            lateral_stiffness: None,
+            lateral_damping: 1e4,
+            bending_stiffness: None,
+            bending_damping: 500.0,
+        }
+    }
+}
+
+/// A named output point, a distance behind the bit face.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProbeSpec {
+    pub name: String,
+    /// [m]
+    pub distance_behind_bit: f64,
+}
+
+/// Everything the BHA unit is built from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Config {
+    /// Bit upward. The first is the bit; with a motor the second is the motor housing.
+    pub components: Vec<Component>,
+    pub material: Material,
+    /// [m]
+    pub wellbore_radius: f64,
+    /// Hole inclination at the bit [rad]: 0 vertical, π/2 horizontal.
+    pub inclination: f64,
+    /// [m/s²]
+    pub gravity: f64,
+    /// Weight in mud / weight in air [-] (Appx C uses 0.85 for the string).
+    pub buoyancy_factor: f64,
+    /// Joint dampers, translational [N·s/m] and rotational [N·m·s/rad] (Appx C 1e4, 500).
+    pub joint_damping: f64,
+    pub joint_rotational_damping: f64,
+    /// Fluid damping per body, lateral and axial [N·s/m], spin [N·m·s/rad] (Appx C 4, 5, 0.1).
+    pub fluid_lateral_damping: f64,
+    pub fluid_axial_damping: f64,
+    pub fluid_spin_damping: f64,
+    pub wall_contact: bool,
+    pub wall: WallParams,
+    pub friction_mode: FrictionMode,
+    /// Tangential (whirl) friction (§4.6.2 rotational: μ_s 0.25, μ_k 0.20).
+    pub tangential_friction: FrictionParams,
+    /// Axial friction (§4.6.2: μ_s 0.40, μ_k 0.35).
+    pub axial_friction: FrictionParams,
+    pub mud_motor: MudMotorConfig,
+    pub top: TopConnection,
+    /// Spin of every body at start [rad/s].
+    pub initial_spin: f64,
+    /// Start the bodies resting on the low side of the hole instead of on its axis.
+    pub start_on_low_side: bool,
+    pub probes: Vec<ProbeSpec>,
+    /// Cap on the internal step [s]; `None`: 0.9 × the stability bound computed at build.
+    pub max_internal_step: Option<f64>,
+}
+
+fn thesis_friction(mu_s: f64, mu_k: f64) -> FrictionParams {
+    // Appx C "friction constants": K = 1e7, C = 1e5, v_threshold = 5e-4.
+    FrictionParams { static_coefficient: mu_s, kinetic_coefficient: mu_k, stick_stiffness: 1e7, stick_damping: 1e5, stick_velocity: 5e-4 }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let bit = Component { mass: Some(65.0), ..Component::new("bit", 0.2, 1, 0.159, 0.0) };
+        Config {
+            components: vec![
+                bit,
+                Component::new("motor housing", 8.0, 8, 0.121, 0.0),
+                Component::new("collars", 36.0, 20, 0.125, 0.06),
+                Component::new("sub", 1.0, 1, 0.136, 0.057),
+                Component::new("drill pipe", 10.0, 4, 0.101, 0.082),
+                Component::new("sub", 1.0, 1, 0.136, 0.057),
+            ],
+            material: Material { youngs_modulus: 2.11e11, shear_modulus: 8e10, density: 7860.0, poisson_ratio: 0.3 },
+            wellbore_radius: 0.10,
+            inclination: std::f64::consts::FRAC_PI_2,
+            gravity: 9.81,
+            buoyancy_factor: 0.85,
+            joint_damping: 1e4,
+            joint_rotational_damping: 500.0,
+            fluid_lateral_damping: 4.0,
+            fluid_axial_damping: 5.0,
+            fluid_spin_damping: 0.1,
+            wall_contact: true,
+            wall: WallParams { stiffness: 1e9, damping: 3e5 },
+            friction_mode: FrictionMode::Separate,
+            tangential_friction: thesis_friction(0.25, 0.20),
+            axial_friction: thesis_friction(0.40, 0.35),
+            mud_motor: MudMotorConfig::default(),
+            top: TopConnection::default(),
+            initial_spin: 0.0,
+            start_on_low_side: true,
+            probes: [("bit", 0.0), ("motor_4m", 4.0), ("collar_17m", 17.0), ("collar_28m", 28.0)]
+                .iter()
+                .map(|(n, d)| ProbeSpec { name: n.to_string(), distance_behind_bit: *d })
+                .collect(),
+            max_internal_step: None,
+        }
+    }
+}
+
+fn bad(field: impl Into<String>, value: impl std::fmt::Display, reason: &str) -> BhaError {
+    BhaError::Config { field: field.into(), value: value.to_string(), reason: reason.into() }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), BhaError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, "must be finite and > 0"))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), BhaError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, "must be finite and ≥ 0"))
+    }
+}
+
+fn check_friction(field: &str, f: &FrictionParams) -> Result<(), BhaError> {
+    non_negative(&format!("{field}.kinetic_coefficient"), f.kinetic_coefficient)?;
+    if !(f.static_coefficient.is_finite() && f.static_coefficient >= f.kinetic_coefficient) {
+        return Err(bad(format!("{field}.static_coefficient"), f.static_coefficient, "must be finite and ≥ kinetic_coefficient"));
+    }
+    positive(&format!("{field}.stick_stiffness"), f.stick_stiffness)?;
+    non_negative(&format!("{field}.stick_damping"), f.stick_damping)?;
+    positive(&format!("{field}.stick_velocity"), f.stick_velocity)
+}
+
+impl Config {
+    /// Check every field; the error names the field and the value.
+    pub fn validate(&self) -> Result<(), BhaError> {
+        if self.components.is_empty() {
+            return Err(bad("components", "[]", "needs at least the bit"));
+        }
+        for (i, c) in self.components.iter().enumerate() {
+            let f = |n: &str| format!("components[{i}].{n}");
+            positive(&f("length"), c.length)?;
+            if c.bodies == 0 {
+                return Err(bad(f("bodies"), 0, "must be ≥ 1"));
+            }
+            positive(&f("outer_diameter"), c.outer_diameter)?;
+            if !(c.inner_diameter.is_finite() && c.inner_diameter >= 0.0 && c.inner_diameter < c.outer_diameter) {
+                return Err(bad(f("inner_diameter"), c.inner_diameter, "must be ≥ 0 and < outer_diameter"));
+            }
+            if let Some(m) = c.mass {
+                positive(&f("mass"), m)?;
+            }
+            if !(0.5 * c.outer_diameter < self.wellbore_radius) {
+                return Err(bad(f("outer_diameter"), c.outer_diameter, "must be < 2 × wellbore_radius"));
+            }
+        }
+        positive("material.youngs_modulus", self.material.youngs_modulus)?;
+        positive("material.shear_modulus", self.material.shear_modulus)?;
+        positive("material.density", self.material.density)?;
+        let nu = self.material.poisson_ratio;
+        if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
+            return Err(bad("material.poisson_ratio", nu, "must be in (−1, 0.5)"));
+        }
+        positive("wellbore_radius", self.wellbore_radius)?;
+        if !(self.inclination.is_finite() && (0.0..=std::f64::consts::PI).contains(&self.inclination)) {
+            return Err(bad("inclination", self.inclination, "must be in [0, π] rad"));
+        }
+        non_negative("gravity", self.gravity)?;
+        non_negative("buoyancy_factor", self.buoyancy_factor)?;
+        for (name, v) in [
+            ("joint_damping", self.joint_damping),
+            ("joint_rotational_damping", self.joint_rotational_damping),
+            ("fluid_lateral_damping", self.fluid_lateral_damping),
+            ("fluid_axial_damping", self.fluid_axial_damping),
+            ("fluid_spin_damping", self.fluid_spin_damping),
+            ("wall.damping", self.wall.damping),
+            ("top.axial_damping", self.top.axial_damping),
+            ("top.torsional_damping", self.top.torsional_damping),
+            ("top.lateral_damping", self.top.lateral_damping),
+            ("top.bending_damping", self.top.bending_damping),
+            ("mud_motor.speed_per_flow", self.mud_motor.speed_per_flow),
+            ("mud_motor.torque_per_speed", self.mud_motor.torque_per_speed),
+        ] {
+            non_negative(name, v)?;
+        }
+        positive("wall.stiffness", self.wall.stiffness)?;
+        for (name, v) in [
+            ("top.axial_stiffness", self.top.axial_stiffness),
+            ("top.torsional_stiffness", self.top.torsional_stiffness),
+            ("top.lateral_stiffness", self.top.lateral_stiffness),
+            ("top.bending_stiffness", self.top.bending_stiffness),
+            ("max_internal_step", self.max_internal_step),
+        ] {
+            if let Some(v) = v {
+                positive(name, v)?;
+            }
+        }
+        check_friction("tangential_friction", &self.tangential_friction)?;
+        check_friction("axial_friction", &self.axial_friction)?;
+        if !self.mud_motor.speed.is_finite() {
+            return Err(bad("mud_motor.speed", self.mud_motor.speed, "must be finite"));
+        }
+        if self.mud_motor.mode != crate::mud_motor::MotorMode::None && self.components.len() < 2 {
+            return Err(bad("mud_motor.mode", format!("{:?}", self.mud_motor.mode), "needs a motor housing above the bit (components[1])"));
+        }
+        if !self.initial_spin.is_finite() {
+            return Err(bad("initial_spin", self.initial_spin, "must be finite"));
+        }
+        for (i, p) in self.probes.iter().enumerate() {
+            non_negative(&format!("probes[{i}].distance_behind_bit"), p.distance_behind_bit)?;
+        }
+        Ok(())
+    }
+
+    /// Number of rigid bodies.
+    pub fn body_count(&self) -> usize {
+        self.components.iter().map(|c| c.bodies).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_table_5_3() {
+        let c = Config::default();
+        assert_eq!(c.body_count(), 35);
+        assert!(c.validate().is_ok());
+        let total: f64 = c.components.iter().map(|c| c.length).sum();
+        assert!((total - 56.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_field_and_value() {
+        let mut c = Config::default();
+        c.components[2].inner_diameter = 0.2;
+        let e = c.validate().expect_err("ID > OD").to_string();
+        assert!(e.contains("components[2].inner_diameter") && e.contains("0.2"), "{e}");
+        let mut c = Config::default();
+        c.wall.stiffness = f64::NAN;
+        assert!(c.validate().expect_err("NaN").to_string().contains("wall.stiffness"));
+    }
+
+    #[test]
+    fn round_trips_through_json() {
+        let c = Config::default();
+        let json = serde_json::to_string(&c).expect("serialise");
+        let back: Config = serde_json::from_str(&json).expect("parse");
+        assert_eq!(back, c);
+    }
+}

@@ -1,0 +1,88 @@
+//! The mud motor between the motor housing and the bit (thesis §5.5: "Motor HS … rotates the
+//! drill bit with respect to the rest of the string"; §6.3.5 for the PDM refinement).
+//!
+//! The joint between the two is a bearing (no torsional spring); the motor gives the torque
+//! about the housing axis, +T on the bit and −T on the housing (the reaction goes up the string).
+
+use serde::{Deserialize, Serialize};
+
+/// How the motor turns the bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MotorMode {
+    /// No motor: the bit joint is an ordinary torsional joint.
+    None,
+    /// The thesis: a constant relative speed, enforced by a stiff torsional spring-damper whose
+    /// reference angle advances at `speed` (a flow source made causal).
+    ConstantSpeed,
+    /// Positive-displacement motor: no-load speed proportional to the mud flow, dropping
+    /// linearly with torque (leakage past the rotor/stator seal grows with differential
+    /// pressure, which is proportional to torque); torque capped at the stall torque.
+    Pdm,
+}
+
+/// Mud motor parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MudMotorConfig {
+    pub mode: MotorMode,
+    /// Constant relative speed bit − housing [rad/s] (thesis 13.7).
+    pub speed: f64,
+    /// PDM no-load speed per unit flow [rad/s per m³/s]. Default 13.7 / 0.022: the thesis's
+    /// speed at the Appx C mean flow.
+    pub speed_per_flow: f64,
+    /// PDM torque per unit speed below no-load [N·m·s/rad]: stall torque = this × no-load
+    /// speed (730 → 10 kN·m at 13.7 rad/s, a 4¾–6¾" motor).
+    pub torque_per_speed: f64,
+}
+
+impl Default for MudMotorConfig {
+    fn default() -> Self {
+        MudMotorConfig { mode: MotorMode::ConstantSpeed, speed: 13.7, speed_per_flow: 13.7 / 0.022, torque_per_speed: 730.0 }
+    }
+}
+
+/// The motor's own state.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct MudMotorState {
+    /// Reference relative angle of the constant-speed mode [rad].
+    pub reference_angle: f64,
+}
+
+/// Torque the motor puts on the bit (positive drives the bit clockwise from above) for relative
+/// angle and speed bit − housing. `stiffness`/`damping` are the constant-speed spring; `h`
+/// advances the reference angle (0 evaluates without changing the state).
+#[inline]
+pub fn motor_torque(cfg: &MudMotorConfig, state: &mut MudMotorState, (relative_angle, relative_speed): (f64, f64), flow: f64, (stiffness, damping): (f64, f64), h: f64) -> f64 {
+    match cfg.mode {
+        MotorMode::None => 0.0,
+        MotorMode::ConstantSpeed => {
+            state.reference_angle += h * cfg.speed;
+            stiffness * (state.reference_angle - relative_angle) + damping * (cfg.speed - relative_speed)
+        }
+        MotorMode::Pdm => {
+            let no_load = cfg.speed_per_flow * flow.max(0.0);
+            let stall = cfg.torque_per_speed * no_load;
+            (cfg.torque_per_speed * (no_load - relative_speed)).clamp(-stall, stall)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pdm_speed_follows_flow_and_drops_with_torque() {
+        let cfg = MudMotorConfig { mode: MotorMode::Pdm, ..Default::default() };
+        let mut s = MudMotorState::default();
+        // No load at the default flow: the thesis's 13.7 rad/s.
+        assert!(motor_torque(&cfg, &mut s, (0.0, 13.7), 0.022, (0.0, 0.0), 0.0).abs() < 1e-9);
+        // Steady speed under 3 kN·m: 13.7 − 3000/730.
+        let w = 13.7 - 3000.0 / 730.0;
+        assert!((motor_torque(&cfg, &mut s, (0.0, w), 0.022, (0.0, 0.0), 0.0) - 3000.0).abs() < 1e-6);
+        // Half the flow, half the no-load speed.
+        assert!(motor_torque(&cfg, &mut s, (0.0, 6.85), 0.011, (0.0, 0.0), 0.0).abs() < 1e-9);
+        // Stalled: capped at the stall torque.
+        assert!((motor_torque(&cfg, &mut s, (0.0, -5.0), 0.022, (0.0, 0.0), 0.0) - 730.0 * 13.7).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,174 @@
+//! The internal step: just under the explicit stability limit of the stiffest mode.
+//!
+//! The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while h ≤ (√(4ω² + γ²) − γ)/ω²
+//! (2/ω undamped). ω_max² is the largest eigenvalue of M⁻¹K of the joints and the top
+//! connection, found by power iteration on finite differences of the loads around the
+//! straight BHA (one load evaluation per iteration, no matrix); the wall (k_w/m) and the stick
+//! springs (K (1/m + r_o²/I_z)) are added as bounds, since λ_max(A + B) ≤ λ_max(A) + λ_max(B).
+//! γ is found the same way from the dampers. Using both maxima together is conservative.
+
+use serde::{Deserialize, Serialize};
+
+use crate::bha::Bha;
+use crate::body::BodyState;
+use crate::config::FrictionMode;
+use crate::math::Quat;
+
+/// What limits the internal step, and the step chosen.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StabilityBound {
+    /// Largest natural frequency of the joint and top springs [rad/s].
+    pub joint_omega: f64,
+    /// Bound added by the wall and stick springs: √(max k/m) [rad/s].
+    pub contact_omega: f64,
+    /// Largest damping rate γ of the dampers (joints, wall, stick, motor) [1/s].
+    pub damping_rate: f64,
+    /// Body (0 = bit) and DOF (0–2 translation x, y, z; 3–5 rotation) with the largest share
+    /// of the stiffest joint mode.
+    pub limiting_body: usize,
+    pub limiting_dof: usize,
+    /// The explicit stability limit and the internal step (0.85 of it) [s].
+    pub critical_step: f64,
+    pub step: f64,
+}
+
+/// Generalised loads (force inertial, torque body frame) on every body, 6 per body, at the
+/// current state without advancing any internal state.
+pub(crate) fn generalized_loads(bha: &mut Bha, out: &mut [f64]) {
+    bha.evaluate_internal(0.0);
+    bha.evaluate_boundary();
+    let n = bha.state.len();
+    for i in 0..n {
+        let (mut f, mut t) = (bha.force[i], bha.torque[i]);
+        if i == 0 {
+            crate::math::add_assign(&mut f, bha.bit_load.0);
+            crate::math::add_assign(&mut t, bha.bit_load.1);
+        }
+        if i == n - 1 {
+            crate::math::add_assign(&mut f, bha.top_load.0);
+            crate::math::add_assign(&mut t, bha.top_load.1);
+        }
+        out[6 * i..6 * i + 3].copy_from_slice(&f);
+        out[6 * i + 3..6 * i + 6].copy_from_slice(&t);
+    }
+}
+
+/// Diagonal of the mass matrix in the coordinates (translation, body-frame rotation).
+pub(crate) fn mass_diagonal(bha: &Bha) -> Vec<f64> {
+    bha.props.iter().flat_map(|p| [p.mass, p.mass, p.mass, p.inertia[0], p.inertia[1], p.inertia[2]]).collect()
+}
+
+/// What a perturbation moves: positions/attitudes (stiffness) or velocities (damping).
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) enum Perturb {
+    Displacement,
+    Velocity,
+}
+
+/// Set the state to `base` moved by `u` (6 per body).
+pub(crate) fn apply(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Perturb) {
+    for (i, s) in bha.state.iter_mut().enumerate() {
+        *s = base[i];
+        let d = &u[6 * i..6 * i + 6];
+        match what {
+            Perturb::Displacement => {
+                for k in 0..3 {
+                    s.position[k] += d[k];
+                }
+                s.attitude = s.attitude.mul(Quat::from_rotation_vector([d[3], d[4], d[5]]));
+                s.spin_angle += d[5];
+            }
+            Perturb::Velocity => {
+                for k in 0..3 {
+                    s.velocity[k] += d[k];
+                    s.angular_velocity[k] += d[3 + k];
+                }
+            }
+        }
+    }
+}
+
+/// Matrix-free −∂Q/∂u · u by central differences around `base`.
+pub(crate) fn directional(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Perturb, out: &mut [f64]) {
+    let umax = u.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+    let eps = 1e-7 / umax;
+    let dim = u.len();
+    let mut plus = vec![0.0; dim];
+    let mut minus = vec![0.0; dim];
+    let scaled: Vec<f64> = u.iter().map(|x| eps * x).collect();
+    apply(bha, base, &scaled, what);
+    generalized_loads(bha, &mut plus);
+    let neg: Vec<f64> = scaled.iter().map(|x| -x).collect();
+    apply(bha, base, &neg, what);
+    generalized_loads(bha, &mut minus);
+    for k in 0..dim {
+        out[k] = -(plus[k] - minus[k]) / (2.0 * eps);
+    }
+    bha.state.copy_from_slice(base);
+}
+
+/// Largest eigenvalue of M^{-1/2} A M^{-1/2} (A = K or C) by power iteration; returns it with
+/// its eigenvector (in M^{1/2}-scaled coordinates).
+fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
+    let base = bha.state.clone();
+    let m = mass_diagonal(bha);
+    let dim = m.len();
+    // A deterministic start with a share of every DOF and no symmetry.
+    let mut y: Vec<f64> = (0..dim).map(|k| ((k as f64 + 1.0) * 0.618_033_988_75).fract() - 0.5).collect();
+    let (mut u, mut ku) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut lambda = 0.0;
+    for _ in 0..iterations {
+        let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            break;
+        }
+        for k in 0..dim {
+            y[k] /= norm;
+            u[k] = y[k] / m[k].sqrt();
+        }
+        directional(bha, &base, &u, what, &mut ku);
+        lambda = 0.0;
+        for k in 0..dim {
+            ku[k] /= m[k].sqrt();
+            lambda += y[k] * ku[k];
+        }
+        std::mem::swap(&mut y, &mut ku);
+    }
+    bha.state.copy_from_slice(&base);
+    (lambda.max(0.0), y)
+}
+
+/// The stability bound of `bha` in its current (straight, resting) state.
+pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
+    let (lambda_k, mode) = largest(bha, Perturb::Displacement, 300);
+    let (lambda_c, _) = largest(bha, Perturb::Velocity, 200);
+    let cfg = bha.config.clone();
+    let (mut k_add, mut c_add) = (0.0f64, 0.0f64);
+    if cfg.wall_contact {
+        for p in &bha.props {
+            let mut k = cfg.wall.stiffness / p.mass;
+            let mut c = cfg.wall.damping / p.mass;
+            if cfg.friction_mode != FrictionMode::Off {
+                let inv = 1.0 / p.mass + p.outer_radius * p.outer_radius / p.inertia[2];
+                let f = cfg.tangential_friction;
+                k += f.stick_stiffness * inv;
+                c += f.stick_damping * inv;
+            }
+            k_add = k_add.max(k);
+            c_add = c_add.max(c);
+        }
+    }
+    let omega2 = lambda_k + k_add;
+    let gamma = lambda_c + c_add;
+    let critical = if omega2 > 0.0 { ((4.0 * omega2 + gamma * gamma).sqrt() - gamma) / omega2 } else { f64::INFINITY };
+    let (arg, _) = mode.iter().enumerate().fold((0, 0.0f64), |(ai, am), (k, x)| if x.abs() > am { (k, x.abs()) } else { (ai, am) });
+    StabilityBound {
+        joint_omega: lambda_k.sqrt(),
+        contact_omega: k_add.sqrt(),
+        damping_rate: gamma,
+        limiting_body: arg / 6,
+        limiting_dof: arg % 6,
+        critical_step: critical,
+        step: (0.85 * critical).min(1e-3),
+    }
+}
