@@ -48,7 +48,11 @@ impl AgitatorConfig {
             AgitatorFrequency::Fixed(w) => non_negative("agitator.frequency", *w)?,
             AgitatorFrequency::FromFlowRate(table) => {
                 if table.is_empty() {
-                    return Err(ConfigError::Field { field: "agitator.frequency", value: 0.0, why: "flow-rate table is empty" });
+                    return Err(ConfigError::Field {
+                        field: "agitator.frequency",
+                        value: 0.0,
+                        why: "flow-rate table is empty",
+                    });
                 }
                 for (i, &(q, w)) in table.iter().enumerate() {
                     non_negative("agitator.frequency (flow rate)", q)?;
@@ -117,7 +121,8 @@ impl AgitatorState {
     #[inline]
     pub fn advance(&mut self, config: &AgitatorConfig, q: f64, h: f64) {
         // keep φ bounded so long runs lose no precision in sin
-        self.phase = (self.phase + config.angular_frequency(q) * h).rem_euclid(std::f64::consts::TAU);
+        self.phase =
+            (self.phase + config.angular_frequency(q) * h).rem_euclid(std::f64::consts::TAU);
     }
 }
 
@@ -129,7 +134,10 @@ mod tests {
     fn frequency_follows_the_flow_table() {
         // Fig 4.42 shape: 20 Hz at 70 gpm (0.004416 m³/s)
         let c = AgitatorConfig {
-            frequency: AgitatorFrequency::FromFlowRate(vec![(0.002, 2.0 * std::f64::consts::PI * 10.0), (0.004416, 2.0 * std::f64::consts::PI * 20.0)]),
+            frequency: AgitatorFrequency::FromFlowRate(vec![
+                (0.002, 2.0 * std::f64::consts::PI * 10.0),
+                (0.004416, 2.0 * std::f64::consts::PI * 20.0),
+            ]),
             ..AgitatorConfig::default()
         };
         assert!((c.angular_frequency(0.004416) - 125.66).abs() < 0.01);

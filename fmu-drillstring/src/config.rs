@@ -23,7 +23,11 @@ pub struct Material {
 
 impl Material {
     /// Appx C "Material properties".
-    pub const STEEL: Material = Material { youngs_modulus: 2.11e11, shear_modulus: 8e10, density: 7860.0 };
+    pub const STEEL: Material = Material {
+        youngs_modulus: 2.11e11,
+        shear_modulus: 8e10,
+        density: 7860.0,
+    };
 }
 
 impl Default for Material {
@@ -75,9 +79,15 @@ impl Section {
 }
 
 /// Appx C material damping of kelly and drill pipe.
-pub const DP_DAMPING: Damping = Damping::PerLength { axial: 2000.0, torsional: 100.0 };
+pub const DP_DAMPING: Damping = Damping::PerLength {
+    axial: 2000.0,
+    torsional: 100.0,
+};
 /// Appx C material damping of heavy-weight drill pipe (and the agitator sub).
-pub const HWDP_DAMPING: Damping = Damping::PerLength { axial: 3000.0, torsional: 150.0 };
+pub const HWDP_DAMPING: Damping = Damping::PerLength {
+    axial: 3000.0,
+    torsional: 150.0,
+};
 
 /// Everything the scenario decides about the drill string.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -139,24 +149,46 @@ pub enum ConfigError {
     #[error("sections: the string has no sections")]
     NoSections,
     #[error("sections[{index}] ({name}).{field} = {value}: {why}")]
-    Section { index: usize, name: String, field: &'static str, value: f64, why: &'static str },
+    Section {
+        index: usize,
+        name: String,
+        field: &'static str,
+        value: f64,
+        why: &'static str,
+    },
     #[error("survey: needs at least one station")]
     NoSurvey,
     #[error("survey[{index}].md = {value} does not increase (previous station at {previous})")]
-    SurveyNotIncreasing { index: usize, value: f64, previous: f64 },
+    SurveyNotIncreasing {
+        index: usize,
+        value: f64,
+        previous: f64,
+    },
     #[error("survey[{index}].{field} = {value}: not finite")]
-    SurveyNotFinite { index: usize, field: &'static str, value: f64 },
+    SurveyNotFinite {
+        index: usize,
+        field: &'static str,
+        value: f64,
+    },
     #[error("survey ends at MD {end} m, above the string's bottom at {bottom} m")]
     SurveyTooShort { end: f64, bottom: f64 },
     #[error("{field} = {value}: {why}")]
-    Field { field: &'static str, value: f64, why: &'static str },
+    Field {
+        field: &'static str,
+        value: f64,
+        why: &'static str,
+    },
 }
 
 fn positive(field: &'static str, value: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::Field { field, value, why: "must be finite and > 0" })
+        Err(ConfigError::Field {
+            field,
+            value,
+            why: "must be finite and > 0",
+        })
     }
 }
 
@@ -164,7 +196,11 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), Config
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::Field { field, value, why: "must be finite and >= 0" })
+        Err(ConfigError::Field {
+            field,
+            value,
+            why: "must be finite and >= 0",
+        })
     }
 }
 
@@ -186,7 +222,13 @@ impl Config {
         }
         positive("wellbore_radius", self.wellbore_radius)?;
         for (index, s) in self.sections.iter().enumerate() {
-            let bad = |field, value, why| ConfigError::Section { index, name: s.name.clone(), field, value, why };
+            let bad = |field, value, why| ConfigError::Section {
+                index,
+                name: s.name.clone(),
+                field,
+                value,
+                why,
+            };
             let finite_pos = |field, value: f64| {
                 if value.is_finite() && value > 0.0 {
                     Ok(())
@@ -197,13 +239,25 @@ impl Config {
             finite_pos("length", s.length)?;
             finite_pos("outer_diameter", s.outer_diameter)?;
             if !(s.inner_diameter.is_finite() && s.inner_diameter >= 0.0) {
-                return Err(bad("inner_diameter", s.inner_diameter, "must be finite and >= 0"));
+                return Err(bad(
+                    "inner_diameter",
+                    s.inner_diameter,
+                    "must be finite and >= 0",
+                ));
             }
             if s.outer_diameter <= s.inner_diameter {
-                return Err(bad("outer_diameter", s.outer_diameter, "must exceed inner_diameter"));
+                return Err(bad(
+                    "outer_diameter",
+                    s.outer_diameter,
+                    "must exceed inner_diameter",
+                ));
             }
             if s.outer_diameter >= 2.0 * self.wellbore_radius {
-                return Err(bad("outer_diameter", s.outer_diameter, "must be smaller than the wellbore diameter"));
+                return Err(bad(
+                    "outer_diameter",
+                    s.outer_diameter,
+                    "must be smaller than the wellbore diameter",
+                ));
             }
             if s.segments == 0 {
                 return Err(bad("segments", 0.0, "needs at least one segment"));
@@ -217,12 +271,20 @@ impl Config {
                         return Err(bad("damping.axial", axial, "must be finite and >= 0"));
                     }
                     if !(torsional.is_finite() && torsional >= 0.0) {
-                        return Err(bad("damping.torsional", torsional, "must be finite and >= 0"));
+                        return Err(bad(
+                            "damping.torsional",
+                            torsional,
+                            "must be finite and >= 0",
+                        ));
                     }
                 }
                 Damping::KelvinVoigt { retardation_time } => {
                     if !(retardation_time.is_finite() && retardation_time >= 0.0) {
-                        return Err(bad("damping.retardation_time", retardation_time, "must be finite and >= 0"));
+                        return Err(bad(
+                            "damping.retardation_time",
+                            retardation_time,
+                            "must be finite and >= 0",
+                        ));
                     }
                 }
             }
@@ -231,13 +293,25 @@ impl Config {
             return Err(ConfigError::NoSurvey);
         }
         for (index, st) in self.survey.iter().enumerate() {
-            for (field, value) in [("md", st.md), ("inclination", st.inclination), ("azimuth", st.azimuth)] {
+            for (field, value) in [
+                ("md", st.md),
+                ("inclination", st.inclination),
+                ("azimuth", st.azimuth),
+            ] {
                 if !value.is_finite() {
-                    return Err(ConfigError::SurveyNotFinite { index, field, value });
+                    return Err(ConfigError::SurveyNotFinite {
+                        index,
+                        field,
+                        value,
+                    });
                 }
             }
             if index > 0 && st.md <= self.survey[index - 1].md {
-                return Err(ConfigError::SurveyNotIncreasing { index, value: st.md, previous: self.survey[index - 1].md });
+                return Err(ConfigError::SurveyNotIncreasing {
+                    index,
+                    value: st.md,
+                    previous: self.survey[index - 1].md,
+                });
             }
         }
         let bottom = self.string_length();
@@ -272,7 +346,10 @@ mod tests {
         let mut c = Config::default();
         c.sections[1].inner_diameter = 0.2;
         let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("sections[1]") && e.contains("outer_diameter"), "{e}");
+        assert!(
+            e.contains("sections[1]") && e.contains("outer_diameter"),
+            "{e}"
+        );
 
         let mut c = Config::default();
         c.sections[2].segments = 0;

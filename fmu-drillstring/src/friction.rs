@@ -35,7 +35,10 @@ pub struct Coefficients {
 
 impl Coefficients {
     pub const fn new(static_coefficient: f64, kinetic_coefficient: f64) -> Self {
-        Coefficients { static_coefficient, kinetic_coefficient }
+        Coefficients {
+            static_coefficient,
+            kinetic_coefficient,
+        }
     }
 }
 
@@ -80,7 +83,11 @@ impl Default for FrictionConfig {
 
 impl FrictionConfig {
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
-        for (field, c) in [("friction.axial", self.axial), ("friction.rotating", self.rotating), ("friction.combined", self.combined)] {
+        for (field, c) in [
+            ("friction.axial", self.axial),
+            ("friction.rotating", self.rotating),
+            ("friction.combined", self.combined),
+        ] {
             non_negative(field, c.static_coefficient)?;
             non_negative(field, c.kinetic_coefficient)?;
             if c.kinetic_coefficient > c.static_coefficient {
@@ -92,11 +99,18 @@ impl FrictionConfig {
             }
         }
         if !(self.stick_stiffness.is_finite() && self.stick_stiffness > 0.0) {
-            return Err(ConfigError::Field { field: "friction.stick_stiffness", value: self.stick_stiffness, why: "must be finite and > 0" });
+            return Err(ConfigError::Field {
+                field: "friction.stick_stiffness",
+                value: self.stick_stiffness,
+                why: "must be finite and > 0",
+            });
         }
         non_negative("friction.stick_damping", self.stick_damping)?;
         non_negative("friction.stick_velocity", self.stick_velocity)?;
-        non_negative("friction.vertical_inclination_limit", self.vertical_inclination_limit)?;
+        non_negative(
+            "friction.vertical_inclination_limit",
+            self.vertical_inclination_limit,
+        )?;
         Ok(())
     }
 }
@@ -132,7 +146,11 @@ fn scaled(a: [f64; 2], s: f64) -> [f64; 2] {
 impl StickSlip {
     /// A new element, stuck with a relaxed spring.
     pub fn new() -> Self {
-        StickSlip { deflection: [0.0; 2], stuck: true, slip_direction: [1.0, 0.0] }
+        StickSlip {
+            deflection: [0.0; 2],
+            stuck: true,
+            slip_direction: [1.0, 0.0],
+        }
     }
 
     /// Friction force [N] (each component opposes the matching velocity component, so it is
@@ -171,7 +189,11 @@ impl StickSlip {
                 return scaled(self.slip_direction, kinetic);
             }
             // saturated: hold the deflection so the force stays at μ_s·F_n
-            f = if magnitude > 0.0 { scaled(f, limit / magnitude) } else { f };
+            f = if magnitude > 0.0 {
+                scaled(f, limit / magnitude)
+            } else {
+                f
+            };
             for k in 0..2 {
                 self.deflection[k] = (f[k] - law.damping * v[k]) / law.stiffness;
             }
@@ -179,8 +201,8 @@ impl StickSlip {
                 self.slip_direction = scaled(f, 1.0 / limit.max(f64::MIN_POSITIVE));
             }
         }
-        for k in 0..2 {
-            self.deflection[k] += h * v[k];
+        for (z, vk) in self.deflection.iter_mut().zip(v) {
+            *z += h * vk;
         }
         f
     }
@@ -191,7 +213,12 @@ mod tests {
     use super::*;
 
     fn law(mus: f64, muk: f64) -> ElementLaw {
-        ElementLaw { coefficients: Coefficients::new(mus, muk), stiffness: 1e7, damping: 1e5, stick_velocity: 5e-4 }
+        ElementLaw {
+            coefficients: Coefficients::new(mus, muk),
+            stiffness: 1e7,
+            damping: 1e5,
+            stick_velocity: 5e-4,
+        }
     }
 
     /// Thesis §4.2 V3: a 10 kg block pushed by F = 35 sin(50 t) N, μ_s 0.3, μ_k 0.2: the block
@@ -221,7 +248,10 @@ mod tests {
         let (frac35, max35) = stuck_fraction(35.0);
         let (frac40, _) = stuck_fraction(40.0);
         let (frac25, _) = stuck_fraction(25.0);
-        assert!(frac35 > 0.05 && frac35 < 0.95, "35 N: stuck fraction {frac35}");
+        assert!(
+            frac35 > 0.05 && frac35 < 0.95,
+            "35 N: stuck fraction {frac35}"
+        );
         assert!(frac40 < frac35, "40 N sticks {frac40}, 35 N {frac35}");
         // 25 N < μ_s m g = 29.4 N: it never breaks loose
         assert!(frac25 > 0.999, "25 N: stuck fraction {frac25}");

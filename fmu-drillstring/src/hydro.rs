@@ -41,7 +41,11 @@ impl FluidConfig {
         non_negative("fluid.rotational_viscosity", self.rotational_viscosity)?;
         if let Some(bf) = self.buoyancy_factor {
             if !(bf.is_finite() && (0.0..=1.0).contains(&bf)) {
-                return Err(ConfigError::Field { field: "fluid.buoyancy_factor", value: bf, why: "must be in [0, 1]" });
+                return Err(ConfigError::Field {
+                    field: "fluid.buoyancy_factor",
+                    value: bf,
+                    why: "must be in [0, 1]",
+                });
             }
         }
         Ok(())
@@ -66,15 +70,21 @@ pub struct SegmentHydraulics {
 impl SegmentHydraulics {
     pub fn new(fluid: &FluidConfig, r_o: f64, r_i: f64, r_w: f64, dx: f64) -> Self {
         use std::f64::consts::PI;
-        let pipe_velocity_per_flow = if r_i > 0.0 { 1.0 / (PI * r_i * r_i) } else { 0.0 };
+        let pipe_velocity_per_flow = if r_i > 0.0 {
+            1.0 / (PI * r_i * r_i)
+        } else {
+            0.0
+        };
         SegmentHydraulics {
             pipe_velocity_per_flow,
             annulus_velocity_per_flow: 1.0 / (PI * (r_w * r_w - r_o * r_o)),
             pipe_drag: fluid.friction_factor_inner * fluid.mud_density * PI * r_i * dx / 4.0,
             // Eq 3.13 uses r_w + r_o: the whole annular pressure loss ΔP·π(r_w² − r_o²) of
             // eq 3.12 is taken by the moving pipe, as in Eronini's model.
-            annulus_drag: fluid.friction_factor_outer * fluid.mud_density * PI * (r_w + r_o) * dx / 4.0,
-            rotational_damping: 2.0 * PI * fluid.rotational_viscosity * r_o.powi(3) / (r_w - r_o) * dx,
+            annulus_drag: fluid.friction_factor_outer * fluid.mud_density * PI * (r_w + r_o) * dx
+                / 4.0,
+            rotational_damping: 2.0 * PI * fluid.rotational_viscosity * r_o.powi(3) / (r_w - r_o)
+                * dx,
         }
     }
 
@@ -109,7 +119,11 @@ mod tests {
         let down = 0.017 * 1198.0 * std::f64::consts::PI * 0.041 * 100.0 / 4.0 * v_p * v_p;
         let up = 0.017 * 1198.0 * std::f64::consts::PI * (0.1 + 0.0505) * 100.0 / 4.0 * v_a * v_a;
         let f = h.axial_force(q, 0.0);
-        assert!((f - (down - up)).abs() < 1e-9 * down, "{f} vs {}", down - up);
+        assert!(
+            (f - (down - up)).abs() < 1e-9 * down,
+            "{f} vs {}",
+            down - up
+        );
         // a pipe moving down faster than the inner flow feels the inner fluid holding it back
         assert!(h.axial_force(0.0, 1.0) < 0.0);
         assert_eq!(h.axial_force(0.0, 0.0), 0.0);

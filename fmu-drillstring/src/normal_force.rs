@@ -29,7 +29,10 @@ impl ContactGeometry {
             weight * (down[1] - along * mean_tangent[1]),
             weight * (down[2] - along * mean_tangent[2]),
         ];
-        ContactGeometry { tangent_change, lateral_weight }
+        ContactGeometry {
+            tangent_change,
+            lateral_weight,
+        }
     }
 
     /// Normal contact force [N] for effective tension `tension` [N] (positive in tension).
@@ -71,7 +74,10 @@ mod tests {
         ] {
             let fnorm = g.normal_force(ft);
             // Δt⃗ is not exactly normal to t̄ for a finite arc: compare to 1e-3
-            assert!((fnorm - expected).abs() < 1e-3 * expected.abs(), "F_t {ft}: {fnorm} vs {expected}");
+            assert!(
+                (fnorm - expected).abs() < 1e-3 * expected.abs(),
+                "F_t {ft}: {fnorm} vs {expected}"
+            );
         }
         // horizontal, straight: F_n = W (§4.3.1)
         let h = build(std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2, w);

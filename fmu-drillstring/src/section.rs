@@ -81,7 +81,8 @@ fn half_of(s: &Section, dx: f64) -> Half {
 fn link(halves: &[Half]) -> Link {
     let axial_compliance: f64 = halves.iter().map(|h| h.axial_compliance).sum();
     let torsional_compliance: f64 = halves.iter().map(|h| h.torsional_compliance).sum();
-    let (axial_stiffness, torsional_stiffness) = (1.0 / axial_compliance, 1.0 / torsional_compliance);
+    let (axial_stiffness, torsional_stiffness) =
+        (1.0 / axial_compliance, 1.0 / torsional_compliance);
     // Damping: the thesis's per-length dampers R = r·Δx of the segments the link spans are
     // averaged (a link spans half of each); Kelvin–Voigt scales the link's own stiffness.
     let (mut axial_damping, mut torsional_damping) = (0.0, 0.0);
@@ -98,7 +99,12 @@ fn link(halves: &[Half]) -> Link {
             }
         }
     }
-    Link { axial_stiffness, axial_damping, torsional_stiffness, torsional_damping }
+    Link {
+        axial_stiffness,
+        axial_damping,
+        torsional_stiffness,
+        torsional_damping,
+    }
 }
 
 /// The discretized string.
@@ -125,13 +131,17 @@ impl Segments {
             let dx = s.length / s.segments as f64;
             let (ro, ri) = (s.outer_diameter / 2.0, s.inner_diameter / 2.0);
             let area = std::f64::consts::PI * (ro * ro - ri * ri);
-            let bf = config.fluid.buoyancy_factor.unwrap_or(1.0 - config.fluid.mud_density / s.material.density);
+            let bf = config
+                .fluid
+                .buoyancy_factor
+                .unwrap_or(1.0 - config.fluid.mud_density / s.material.density);
             for k in 0..s.segments {
                 let (top, bottom) = (md + k as f64 * dx, md + (k + 1) as f64 * dx);
                 let geometry = path.span(top, bottom);
                 let mass = s.material.density * area * dx;
                 let weight = mass * config.gravity * bf;
-                let vertical = geometry.max_inclination < config.friction.vertical_inclination_limit;
+                let vertical =
+                    geometry.max_inclination < config.friction.vertical_inclination_limit;
                 segments.push(Segment {
                     section: index,
                     md_top: top,
@@ -142,7 +152,11 @@ impl Segments {
                     weight,
                     axial_weight: weight * geometry.tvd_span / dx,
                     geometry,
-                    contact: ContactGeometry::new(geometry.tangent_change, geometry.mean_tangent, weight),
+                    contact: ContactGeometry::new(
+                        geometry.tangent_change,
+                        geometry.mean_tangent,
+                        weight,
+                    ),
                     friction: config.friction.vertical_section_friction || !vertical,
                     hydraulics: SegmentHydraulics::new(&config.fluid, ro, ri, rw, dx),
                 });
@@ -157,12 +171,20 @@ impl Segments {
         }
         let bottom_half_link = link(&halves[halves.len() - 1..]);
         let agitator_segment = if config.agitator.enabled {
-            let at = config.string_length() + config.bha_length - config.agitator.distance_behind_bit;
-            segments.iter().position(|s| at >= s.md_top && at <= s.md_bottom)
+            let at =
+                config.string_length() + config.bha_length - config.agitator.distance_behind_bit;
+            segments
+                .iter()
+                .position(|s| at >= s.md_top && at <= s.md_bottom)
         } else {
             None
         };
-        Segments { segments, links, bottom_half_link, agitator_segment }
+        Segments {
+            segments,
+            links,
+            bottom_half_link,
+            agitator_segment,
+        }
     }
 }
 
@@ -187,7 +209,10 @@ mod tests {
         assert!(!kelly.friction);
         let horizontal = &s.segments[40];
         assert!(horizontal.friction);
-        assert!((horizontal.contact.normal_force(1e5) - horizontal.weight).abs() < 1e-6 * horizontal.weight);
+        assert!(
+            (horizontal.contact.normal_force(1e5) - horizontal.weight).abs()
+                < 1e-6 * horizontal.weight
+        );
         assert!(horizontal.axial_weight.abs() < 1e-9 * horizontal.weight);
     }
 

@@ -198,17 +198,33 @@ impl DrillString {
     pub fn stable_step(layout: &Segments, friction: &FrictionConfig) -> f64 {
         let n = layout.segments.len();
         let mut h = f64::INFINITY;
-        let limit = |w2: f64, g: f64| if w2 > 0.0 { ((g * g + 4.0 * w2).sqrt() - g) / w2 } else { f64::INFINITY };
+        let limit = |w2: f64, g: f64| {
+            if w2 > 0.0 {
+                ((g * g + 4.0 * w2).sqrt() - g) / w2
+            } else {
+                f64::INFINITY
+            }
+        };
         for (i, s) in layout.segments.iter().enumerate() {
-            let (up, down) = (&layout.links[i], layout.links.get(i + 1).filter(|_| i + 1 < n));
+            let (up, down) = (
+                &layout.links[i],
+                layout.links.get(i + 1).filter(|_| i + 1 < n),
+            );
             let sum = |f: fn(&Link) -> f64| f(up) + down.map_or(0.0, f);
-            let (kst, cst) = if s.friction { (friction.stick_stiffness, friction.stick_damping) } else { (0.0, 0.0) };
+            let (kst, cst) = if s.friction {
+                (friction.stick_stiffness, friction.stick_damping)
+            } else {
+                (0.0, 0.0)
+            };
             let w2 = (2.0 * sum(|l| l.axial_stiffness) + kst) / s.mass;
             let g = (2.0 * sum(|l| l.axial_damping) + cst) / s.mass;
             h = h.min(limit(w2, g));
             let r2 = s.outer_radius * s.outer_radius;
             let w2 = (2.0 * sum(|l| l.torsional_stiffness) + kst * r2) / s.inertia;
-            let g = (2.0 * sum(|l| l.torsional_damping) + cst * r2 + 2.0 * s.hydraulics.rotational_damping) / s.inertia;
+            let g = (2.0 * sum(|l| l.torsional_damping)
+                + cst * r2
+                + 2.0 * s.hydraulics.rotational_damping)
+                / s.inertia;
             h = h.min(limit(w2, g));
         }
         0.8 * h
@@ -226,7 +242,8 @@ impl DrillString {
         for i in (0..n).rev() {
             let s = &self.layout.segments[i];
             // node balance at rest: T_i = T_{i+1} + W cos θ̄ + F_p − F_A
-            self.tension[i] = self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, 0.0);
+            self.tension[i] =
+                self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, 0.0);
             self.torque[i] = self.torque[i + 1];
         }
         let st = &mut self.state;
@@ -273,9 +290,14 @@ impl DrillString {
         let (tq, wq) = (inp.top_angle + inp.top_speed * age, inp.top_speed);
         for j in 0..n {
             let l = &self.layout.links[j];
-            let (xa, va, ta, wa) = if j == 0 { (xq, vq, tq, wq) } else { (st.x[j - 1], st.v[j - 1], st.theta[j - 1], st.omega[j - 1]) };
+            let (xa, va, ta, wa) = if j == 0 {
+                (xq, vq, tq, wq)
+            } else {
+                (st.x[j - 1], st.v[j - 1], st.theta[j - 1], st.omega[j - 1])
+            };
             self.tension[j] = l.axial_stiffness * (st.x[j] - xa) + l.axial_damping * (st.v[j] - va);
-            self.torque[j] = l.torsional_stiffness * (ta - st.theta[j]) + l.torsional_damping * (wa - st.omega[j]);
+            self.torque[j] = l.torsional_stiffness * (ta - st.theta[j])
+                + l.torsional_damping * (wa - st.omega[j]);
         }
         self.tension[n] = -inp.bottom_force;
         self.torque[n] = inp.bottom_torque;
@@ -291,30 +313,46 @@ impl DrillString {
             damping: self.friction.stick_damping,
             stick_velocity: self.friction.stick_velocity,
         };
-        let (axial_law, rotating_law, combined_law) = (law(self.friction.axial), law(self.friction.rotating), law(self.friction.combined));
+        let (axial_law, rotating_law, combined_law) = (
+            law(self.friction.axial),
+            law(self.friction.rotating),
+            law(self.friction.combined),
+        );
         let combined = self.friction.mode == FrictionMode::Combined;
         let st = &mut self.state;
         for (i, s) in self.layout.segments.iter().enumerate() {
             let (v, w) = (st.v[i], st.omega[i]);
             let (ff, ft) = if s.friction {
-                let normal = s.contact.normal_force(0.5 * (self.tension[i] + self.tension[i + 1]));
+                let normal = s
+                    .contact
+                    .normal_force(0.5 * (self.tension[i] + self.tension[i + 1]));
                 let tangential = w * s.outer_radius;
                 if combined {
                     let f = st.axial_contact[i].force(&combined_law, normal, [v, tangential], dt);
                     (f[0], f[1])
                 } else {
                     let fa = st.axial_contact[i].force(&axial_law, normal, [v, 0.0], dt);
-                    let fr = st.tangential_contact[i].force(&rotating_law, normal, [tangential, 0.0], dt);
+                    let fr = st.tangential_contact[i].force(
+                        &rotating_law,
+                        normal,
+                        [tangential, 0.0],
+                        dt,
+                    );
                     (fa[0], fr[0])
                 }
             } else {
                 (0.0, 0.0)
             };
-            let mut force = -self.tension[i] + self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, v) - ff;
+            let mut force = -self.tension[i]
+                + self.tension[i + 1]
+                + s.axial_weight
+                + s.hydraulics.axial_force(q, v)
+                - ff;
             if self.layout.agitator_segment == Some(i) {
                 force += agitator_force;
             }
-            let moment = self.torque[i] - self.torque[i + 1] - s.hydraulics.torque(w) - ft * s.outer_radius;
+            let moment =
+                self.torque[i] - self.torque[i + 1] - s.hydraulics.torque(w) - ft * s.outer_radius;
             st.v[i] = v + dt * force / s.mass;
             st.omega[i] = w + dt * moment / s.inertia;
             st.x[i] += dt * st.v[i];
@@ -337,7 +375,11 @@ impl DrillString {
             o.displacement[i] = st.x[i] - self.x_ref[i];
             o.velocity[i] = st.v[i];
             o.speed[i] = st.omega[i];
-            o.normal_force[i] = if s.friction { s.contact.normal_force(tension) } else { 0.0 };
+            o.normal_force[i] = if s.friction {
+                s.contact.normal_force(tension)
+            } else {
+                0.0
+            };
             let (a, t) = (&st.axial_contact[i], &st.tangential_contact[i]);
             // the force the elements carry now, without advancing them
             let (fa, ft) = if !s.friction {
@@ -352,11 +394,26 @@ impl DrillString {
                 };
                 let tangential = st.omega[i] * s.outer_radius;
                 if combined {
-                    let f = a.force(&law(self.friction.combined), o.normal_force[i], [st.v[i], tangential], 0.0);
+                    let f = a.force(
+                        &law(self.friction.combined),
+                        o.normal_force[i],
+                        [st.v[i], tangential],
+                        0.0,
+                    );
                     (f[0], f[1])
                 } else {
-                    let fa = a.force(&law(self.friction.axial), o.normal_force[i], [st.v[i], 0.0], 0.0);
-                    let ft = t.force(&law(self.friction.rotating), o.normal_force[i], [tangential, 0.0], 0.0);
+                    let fa = a.force(
+                        &law(self.friction.axial),
+                        o.normal_force[i],
+                        [st.v[i], 0.0],
+                        0.0,
+                    );
+                    let ft = t.force(
+                        &law(self.friction.rotating),
+                        o.normal_force[i],
+                        [tangential, 0.0],
+                        0.0,
+                    );
                     (fa[0], ft[0])
                 }
             };
@@ -372,15 +429,28 @@ impl DrillString {
         o.bottom_velocity = st.v[n - 1];
         o.bottom_angle = st.theta[n - 1] - self.theta_ref[n - 1];
         o.bottom_speed = st.omega[n - 1];
-        o.agitator_force = if self.layout.agitator_segment.is_some() { st.agitator.force(&self.agitator) } else { 0.0 };
+        o.agitator_force = if self.layout.agitator_segment.is_some() {
+            st.agitator.force(&self.agitator)
+        } else {
+            0.0
+        };
     }
 
     fn check_finite(&self) -> Result<(), NonFinite> {
         let st = &self.state;
         for i in 0..self.len() {
-            for (what, value) in [("axial displacement", st.x[i]), ("axial velocity", st.v[i]), ("angle", st.theta[i]), ("angular speed", st.omega[i])] {
+            for (what, value) in [
+                ("axial displacement", st.x[i]),
+                ("axial velocity", st.v[i]),
+                ("angle", st.theta[i]),
+                ("angular speed", st.omega[i]),
+            ] {
                 if !value.is_finite() {
-                    return Err(NonFinite { what, segment: i, time: self.time });
+                    return Err(NonFinite {
+                        what,
+                        segment: i,
+                        time: self.time,
+                    });
                 }
             }
         }
@@ -390,8 +460,17 @@ impl DrillString {
     /// Axial and torsional accelerations for the current state and inputs, without touching
     /// the friction elements' state (for linearization and tests).
     pub fn accelerations(&mut self, axial: &mut [f64], angular: &mut [f64]) {
-        let saved = (self.state.axial_contact.clone(), self.state.tangential_contact.clone(), self.state.agitator);
-        let (x, v, th, w) = (self.state.x.clone(), self.state.v.clone(), self.state.theta.clone(), self.state.omega.clone());
+        let saved = (
+            self.state.axial_contact.clone(),
+            self.state.tangential_contact.clone(),
+            self.state.agitator,
+        );
+        let (x, v, th, w) = (
+            self.state.x.clone(),
+            self.state.v.clone(),
+            self.state.theta.clone(),
+            self.state.omega.clone(),
+        );
         self.substep(0.0, 1.0);
         for i in 0..self.len() {
             axial[i] = self.state.v[i] - v[i];

@@ -39,7 +39,11 @@ pub struct SurveyStation {
 impl SurveyStation {
     /// A station given in the units of a survey sheet (m, degrees, degrees).
     pub fn from_degrees(md: f64, inclination_deg: f64, azimuth_deg: f64) -> Self {
-        SurveyStation { md, inclination: inclination_deg.to_radians(), azimuth: azimuth_deg.to_radians() }
+        SurveyStation {
+            md,
+            inclination: inclination_deg.to_radians(),
+            azimuth: azimuth_deg.to_radians(),
+        }
     }
 
     fn tangent(&self) -> Vec3 {
@@ -92,12 +96,19 @@ impl WellPath {
             let ds = w[1].md - w[0].md;
             let dogleg = dogleg(t1, t2);
             // ratio factor RF = 2/β·tan(β/2) → 1 for a straight interval
-            let rf = if dogleg < 1e-9 { 1.0 } else { 2.0 / dogleg * (dogleg / 2.0).tan() };
+            let rf = if dogleg < 1e-9 {
+                1.0
+            } else {
+                2.0 / dogleg * (dogleg / 2.0).tan()
+            };
             let half = 0.5 * ds * rf;
             p = add_scaled(add_scaled(p, half, t1), half, t2);
             positions.push(p);
         }
-        WellPath { stations: stations.to_vec(), positions }
+        WellPath {
+            stations: stations.to_vec(),
+            positions,
+        }
     }
 
     /// Measured depth of the last station [m].
@@ -110,19 +121,28 @@ impl WellPath {
     pub fn at(&self, md: f64) -> PathPoint {
         let n = self.stations.len();
         if n == 0 {
-            return PathPoint { position: [0.0, 0.0, md], tangent: [0.0, 0.0, 1.0] };
+            return PathPoint {
+                position: [0.0, 0.0, md],
+                tangent: [0.0, 0.0, 1.0],
+            };
         }
         // interval index k such that stations[k].md <= md < stations[k+1].md
         let k = match self.stations.iter().rposition(|s| s.md <= md) {
             None => {
                 let s = &self.stations[0];
                 let t = s.tangent();
-                return PathPoint { position: add_scaled(self.positions[0], md - s.md, t), tangent: t };
+                return PathPoint {
+                    position: add_scaled(self.positions[0], md - s.md, t),
+                    tangent: t,
+                };
             }
             Some(k) if k + 1 == n => {
                 let s = &self.stations[k];
                 let t = s.tangent();
-                return PathPoint { position: add_scaled(self.positions[k], md - s.md, t), tangent: t };
+                return PathPoint {
+                    position: add_scaled(self.positions[k], md - s.md, t),
+                    tangent: t,
+                };
             }
             Some(k) => k,
         };
@@ -132,16 +152,23 @@ impl WellPath {
         let f = (md - s1.md) / ds;
         let beta = dogleg(t1, t2);
         if beta < 1e-9 {
-            return PathPoint { position: add_scaled(self.positions[k], md - s1.md, t1), tangent: t1 };
+            return PathPoint {
+                position: add_scaled(self.positions[k], md - s1.md, t1),
+                tangent: t1,
+            };
         }
         // On the arc: t(φ) = [sin(β−φ) t1 + sin φ t2] / sin β, and the position is the integral
         // of t over the arc length ds·φ/β.
         let phi = f * beta;
         let sb = beta.sin();
         let (a, b) = (((beta - phi).sin()) / sb, phi.sin() / sb);
-        let tangent = [a * t1[0] + b * t2[0], a * t1[1] + b * t2[1], a * t1[2] + b * t2[2]];
+        let tangent = [
+            a * t1[0] + b * t2[0],
+            a * t1[1] + b * t2[1],
+            a * t1[2] + b * t2[2],
+        ];
         let r = ds / beta; // radius of the arc
-        // p(φ) = p1 + r/sin β·[(cos(β−φ) − cos β) t1 + (1 − cos φ) t2]
+                           // p(φ) = p1 + r/sin β·[(cos(β−φ) − cos β) t1 + (1 − cos φ) t2]
         let c1 = r * ((beta - phi).cos() - beta.cos()) / sb;
         let c2 = r * (1.0 - phi.cos()) / sb;
         let position = add_scaled(add_scaled(self.positions[k], c1, t1), c2, t2);
@@ -152,7 +179,11 @@ impl WellPath {
 /// Angle between two unit tangents [rad], robust near 0.
 pub fn dogleg(t1: Vec3, t2: Vec3) -> f64 {
     // atan2(|t1×t2|, t1·t2) keeps precision for small doglegs where acos does not.
-    let c = [t1[1] * t2[2] - t1[2] * t2[1], t1[2] * t2[0] - t1[0] * t2[2], t1[0] * t2[1] - t1[1] * t2[0]];
+    let c = [
+        t1[1] * t2[2] - t1[2] * t2[1],
+        t1[2] * t2[0] - t1[0] * t2[2],
+        t1[0] * t2[1] - t1[1] * t2[0],
+    ];
     norm(c).atan2(dot(t1, t2))
 }
 
@@ -187,7 +218,9 @@ impl WellPath {
             a.tangent
         };
         let inclination = mean_tangent[2].clamp(-1.0, 1.0).acos();
-        let azimuth = mean_tangent[1].atan2(mean_tangent[0]).rem_euclid(std::f64::consts::TAU);
+        let azimuth = mean_tangent[1]
+            .atan2(mean_tangent[0])
+            .rem_euclid(std::f64::consts::TAU);
         let inc_a = a.tangent[2].clamp(-1.0, 1.0).acos();
         let inc_b = b.tangent[2].clamp(-1.0, 1.0).acos();
         SpanGeometry {
@@ -212,7 +245,11 @@ mod tests {
         let (kop, r) = (1720.0, 294.1);
         let eob = kop + r * std::f64::consts::FRAC_PI_2;
         let p = path.at(eob);
-        assert!((p.position[2] - (kop + r)).abs() < 1e-9, "TVD at end of build {}", p.position[2]);
+        assert!(
+            (p.position[2] - (kop + r)).abs() < 1e-9,
+            "TVD at end of build {}",
+            p.position[2]
+        );
         assert!((p.position[0] - r).abs() < 1e-9);
         assert!((p.tangent[0] - 1.0).abs() < 1e-12);
         // halfway round the build: TVD = KOP + R sin 45°, north = R (1 − cos 45°)
@@ -229,14 +266,22 @@ mod tests {
     fn three_d_interval_matches_the_ratio_factor_formula() {
         // a turning and dropping interval; the station positions are the textbook formula and
         // interpolation must land on them and stay on the arc (|p − centre| = R)
-        let s = [SurveyStation::from_degrees(1000.0, 30.0, 40.0), SurveyStation::from_degrees(1100.0, 50.0, 80.0)];
+        let s = [
+            SurveyStation::from_degrees(1000.0, 30.0, 40.0),
+            SurveyStation::from_degrees(1100.0, 50.0, 80.0),
+        ];
         let path = WellPath::new(&s);
         let end = path.at(1100.0 - 1e-9);
         let (t1, t2) = (s[0].tangent(), s[1].tangent());
         let beta = dogleg(t1, t2);
         let rf = 2.0 / beta * (beta / 2.0).tan();
         let expected = add_scaled(add_scaled([0.0, 0.0, 1000.0], 50.0 * rf, t1), 50.0 * rf, t2);
-        assert!(norm(sub(end.position, expected)) < 1e-6, "{:?} vs {:?}", end.position, expected);
+        assert!(
+            norm(sub(end.position, expected)) < 1e-6,
+            "{:?} vs {:?}",
+            end.position,
+            expected
+        );
         assert!(norm(sub(end.tangent, t2)) < 1e-9);
         // the span's tangent change is the curvature vector times the length: |Δt| = 2 sin(β/2)
         let span = path.span(1000.0, 1100.0);

@@ -1,6 +1,8 @@
 //! Agitator: 200 kN at 125 rad/s, 650 m behind the bit in the default string (thesis §4.8).
 //! The tool's force must oscillate at the set frequency and amplitude, and the string around it
 //! must respond at that frequency (and not without the tool).
+// Scenarios are written as edits of the default configuration, and matrices by index.
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 mod common;
 use common::*;
@@ -43,7 +45,11 @@ fn simulate(enabled: bool) -> Record {
     let layout = DrillString::new(&probe).expect("valid").layout;
     let tool = layout.agitator_segment.expect("inside the string");
     let bit = c.string_length() + c.bha_length;
-    let at_350 = layout.segments.iter().position(|s| s.md_top <= bit - 350.0 && bit - 350.0 <= s.md_bottom).expect("350 m behind the bit");
+    let at_350 = layout
+        .segments
+        .iter()
+        .position(|s| s.md_top <= bit - 350.0 && bit - 350.0 <= s.md_bottom)
+        .expect("350 m behind the bit");
     let far = tool - 10; // ≈1000 m further up the horizontal
     let mut s = DrillString::new(&c).expect("valid");
     s.settle_static();
@@ -62,15 +68,21 @@ fn simulate(enabled: bool) -> Record {
         at_350,
         far,
     };
-    run(&mut s, start + samples as f64 * h, h, |_, _| {}, |t, s| {
-        if t > start + 0.5 * h {
-            r.force.push(s.outputs.agitator_force);
-            r.near_tension.push(s.outputs.tension[tool - 1]);
-            r.tool_displacement.push(s.outputs.displacement[tool]);
-            r.displacement_350.push(s.outputs.displacement[at_350]);
-            r.far_tension.push(s.outputs.tension[far]);
-        }
-    });
+    run(
+        &mut s,
+        start + samples as f64 * h,
+        h,
+        |_, _| {},
+        |t, s| {
+            if t > start + 0.5 * h {
+                r.force.push(s.outputs.agitator_force);
+                r.near_tension.push(s.outputs.tension[tool - 1]);
+                r.tool_displacement.push(s.outputs.displacement[tool]);
+                r.displacement_350.push(s.outputs.displacement[at_350]);
+                r.far_tension.push(s.outputs.tension[far]);
+            }
+        },
+    );
     r
 }
 
@@ -88,7 +100,8 @@ fn agitator_oscillates_as_set_and_the_string_responds() {
             crossings.push((k as f64 - b / (b - a)) * h);
         }
     }
-    let measured = std::f64::consts::TAU * (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0]);
+    let measured = std::f64::consts::TAU * (crossings.len() - 1) as f64
+        / (crossings[crossings.len() - 1] - crossings[0]);
     let force_amplitude = amplitude_at(&on.force, h);
     println!("tool force: peak {peak:.0} N, amplitude at ω {force_amplitude:.0} N (set {AMPLITUDE}), frequency {measured:.3} rad/s (set {OMEGA})");
     assert!((peak - AMPLITUDE).abs() < 0.005 * AMPLITUDE);
@@ -99,7 +112,10 @@ fn agitator_oscillates_as_set_and_the_string_responds() {
     let far = amplitude_at(&on.far_tension, h);
     let tool_disp = amplitude_at(&on.tool_displacement, h);
     let disp_350 = amplitude_at(&on.displacement_350, h);
-    let (near_off, disp_off) = (amplitude_at(&off.near_tension, h), amplitude_at(&off.tool_displacement, h));
+    let (near_off, disp_off) = (
+        amplitude_at(&off.near_tension, h),
+        amplitude_at(&off.tool_displacement, h),
+    );
     println!(
         "response at ω: tension above the tool (segment {}) {near:.0} N, ≈1000 m up (segment {}) {far:.1} N; displacement of the tool {:.3} mm, 350 m behind the bit (segment {}) {:.3} mm; without the tool {near_off:.2e} N, {:.2e} mm",
         on.tool - 1,
@@ -109,8 +125,17 @@ fn agitator_oscillates_as_set_and_the_string_responds() {
         1e3 * disp_350,
         1e3 * disp_off
     );
-    assert!(near > 0.05 * AMPLITUDE, "the segment above the tool must carry the oscillation");
-    assert!(far < near && far > 0.0, "the response must decay along the string");
+    assert!(
+        near > 0.05 * AMPLITUDE,
+        "the segment above the tool must carry the oscillation"
+    );
+    assert!(
+        far < near && far > 0.0,
+        "the response must decay along the string"
+    );
     assert!(tool_disp > 0.0 && disp_350 > 0.0);
-    assert!(near_off < 1e-6 * near && disp_off < 1e-6 * tool_disp, "no response at ω without the tool");
+    assert!(
+        near_off < 1e-6 * near && disp_off < 1e-6 * tool_disp,
+        "no response at ω without the tool"
+    );
 }

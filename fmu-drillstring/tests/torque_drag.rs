@@ -10,6 +10,8 @@
 //! the build; with the 2.1 km horizontal of the full string and a free bottom, the compression
 //! that run-in friction builds at the heel presses the build section harder than pull-out
 //! tension does, and the reference and the model both give drag down > drag up there.
+// Scenarios are written as edits of the default configuration, and matrices by index.
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 mod common;
 use common::*;
@@ -29,10 +31,18 @@ fn config(length: f64) -> Config {
     c.sections = vec![pipe("DP vertical", KOP, OD, ID, 10, d)];
     if length > eob {
         c.sections.push(pipe("DP build", eob - KOP, OD, ID, 20, d));
-        c.sections.push(pipe("DP horizontal", length - eob, OD, ID, 25, d));
+        c.sections
+            .push(pipe("DP horizontal", length - eob, OD, ID, 25, d));
     } else {
         let build = length - KOP;
-        c.sections.push(pipe("DP build", build, OD, ID, (20.0 * build / (eob - KOP)).ceil() as usize, d));
+        c.sections.push(pipe(
+            "DP build",
+            build,
+            OD,
+            ID,
+            (20.0 * build / (eob - KOP)).ceil() as usize,
+            d,
+        ));
     }
     c.survey = fmu_drillstring::survey::default_well(4340.0);
     c.friction.mode = FrictionMode::Combined;
@@ -50,14 +60,19 @@ fn johancsik(length: f64, axial: f64, w: f64) -> (f64, f64) {
     let (mut f, mut torque) = (0.0, 0.0);
     for k in (0..steps).rev() {
         let (lower, upper) = ((k + 1) as f64 * ds, k as f64 * ds);
-        let (th_lo, th_up) = (default_well_inclination(lower), default_well_inclination(upper));
+        let (th_lo, th_up) = (
+            default_well_inclination(lower),
+            default_well_inclination(upper),
+        );
         let theta = 0.5 * (th_lo + th_up);
         // Δθ: inclination increase over the element in the direction of integration (upwards),
         // so a build section under tension lifts the pipe off the low side (Fig 4.1 FBD)
         let dtheta = th_up - th_lo;
         let dalpha = 0.0; // the default well does not turn
         let weight = w * ds;
-        let normal = ((f * dalpha * theta.sin()).powi(2) + (f * dtheta + weight * theta.sin()).powi(2)).sqrt();
+        let normal = ((f * dalpha * theta.sin()).powi(2)
+            + (f * dtheta + weight * theta.sin()).powi(2))
+        .sqrt();
         f += weight * theta.cos() + axial * MU * normal; // eq 4.2
         if axial == 0.0 {
             torque += MU * normal * OD / 2.0; // eq 4.3
@@ -71,13 +86,22 @@ fn johancsik(length: f64, axial: f64, w: f64) -> (f64, f64) {
 fn model(length: f64, velocity: f64, speed: f64, seconds: f64) -> (f64, f64) {
     let mut s = DrillString::new(&config(length)).expect("valid");
     s.settle_static();
-    let mut quill = QuillProfile::new(|t| velocity * smooth_step(t, 0.0, 2.0), |t| speed * smooth_step(t, 0.0, 5.0));
+    let mut quill = QuillProfile::new(
+        |t| velocity * smooth_step(t, 0.0, 2.0),
+        |t| speed * smooth_step(t, 0.0, 5.0),
+    );
     let (mut hook, mut torque) = (Mean::after(seconds - 5.0), Mean::after(seconds - 5.0));
     let h = 2e-3;
-    run(&mut s, seconds, h, |t, s| quill.drive(t, h, s), |t, s| {
-        hook.add(t, s.outputs.hook_load);
-        torque.add(t, s.outputs.surface_torque);
-    });
+    run(
+        &mut s,
+        seconds,
+        h,
+        |t, s| quill.drive(t, h, s),
+        |t, s| {
+            hook.add(t, s.outputs.hook_load);
+            torque.add(t, s.outputs.surface_torque);
+        },
+    );
     let sliding = s.outputs.stuck.iter().filter(|&&x| x).count();
     let friction_segments = s.layout.segments.iter().filter(|g| g.friction).count();
     println!("  quill {velocity} m/s, {speed} rad/s: {sliding} of {friction_segments} contacts stuck at the end");
@@ -86,7 +110,10 @@ fn model(length: f64, velocity: f64, speed: f64, seconds: f64) -> (f64, f64) {
 
 /// (pick-up, slack-off, rotating hook load, rotating torque) from the model and the reference.
 fn compare(length: f64) -> ([f64; 4], [f64; 4]) {
-    let bf = config(length).fluid.buoyancy_factor.expect("default fixes BF");
+    let bf = config(length)
+        .fluid
+        .buoyancy_factor
+        .expect("default fixes BF");
     let w = buoyed_weight_per_length(&config(length).sections[0], bf);
     let (ref_up, _) = johancsik(length, 1.0, w);
     let (ref_down, _) = johancsik(length, -1.0, w);
@@ -96,15 +123,41 @@ fn compare(length: f64) -> ([f64; 4], [f64; 4]) {
     let (down, _) = model(length, 0.3, 0.0, 40.0);
     let (rot, torque) = model(length, 0.0, 5.2, 60.0);
     let rel = |a: f64, b: f64| (a - b) / b;
-    println!("  pull-out hook load   {up:.0} N vs Johancsik {ref_up:.0} N ({:+.2}%)", 100.0 * rel(up, ref_up));
-    println!("  run-in hook load     {down:.0} N vs Johancsik {ref_down:.0} N ({:+.2}%)", 100.0 * rel(down, ref_down));
-    println!("  rotating hook load   {rot:.0} N vs Johancsik {ref_rot:.0} N ({:+.2}%)", 100.0 * rel(rot, ref_rot));
-    println!("  rotating torque      {torque:.0} N·m vs Johancsik {ref_torque:.0} N·m ({:+.2}%)", 100.0 * rel(torque, ref_torque));
-    println!("  drag up {:.0} N, drag down {:.0} N (reference {:.0} / {:.0})", up - rot, rot - down, ref_up - ref_rot, ref_rot - ref_down);
-    for (name, a, b) in [("pull-out", up, ref_up), ("run-in", down, ref_down), ("rotating", rot, ref_rot), ("torque", torque, ref_torque)] {
+    println!(
+        "  pull-out hook load   {up:.0} N vs Johancsik {ref_up:.0} N ({:+.2}%)",
+        100.0 * rel(up, ref_up)
+    );
+    println!(
+        "  run-in hook load     {down:.0} N vs Johancsik {ref_down:.0} N ({:+.2}%)",
+        100.0 * rel(down, ref_down)
+    );
+    println!(
+        "  rotating hook load   {rot:.0} N vs Johancsik {ref_rot:.0} N ({:+.2}%)",
+        100.0 * rel(rot, ref_rot)
+    );
+    println!(
+        "  rotating torque      {torque:.0} N·m vs Johancsik {ref_torque:.0} N·m ({:+.2}%)",
+        100.0 * rel(torque, ref_torque)
+    );
+    println!(
+        "  drag up {:.0} N, drag down {:.0} N (reference {:.0} / {:.0})",
+        up - rot,
+        rot - down,
+        ref_up - ref_rot,
+        ref_rot - ref_down
+    );
+    for (name, a, b) in [
+        ("pull-out", up, ref_up),
+        ("run-in", down, ref_down),
+        ("rotating", rot, ref_rot),
+        ("torque", torque, ref_torque),
+    ] {
         assert!(rel(a, b).abs() < 0.03, "{length} m, {name}: {a} vs {b}");
     }
-    ([up, down, rot, torque], [ref_up, ref_down, ref_rot, ref_torque])
+    (
+        [up, down, rot, torque],
+        [ref_up, ref_down, ref_rot, ref_torque],
+    )
 }
 
 #[test]
@@ -117,6 +170,12 @@ fn full_string_matches_the_soft_string_reference() {
 #[test]
 fn string_ending_in_the_build_drags_more_up_than_down() {
     let (m, r) = compare(IN_BUILD_LENGTH);
-    assert!(r[0] - r[2] > r[2] - r[1], "reference: drag up must exceed drag down");
-    assert!(m[0] - m[2] > m[2] - m[1], "model: drag up must exceed drag down (thesis §4.6)");
+    assert!(
+        r[0] - r[2] > r[2] - r[1],
+        "reference: drag up must exceed drag down"
+    );
+    assert!(
+        m[0] - m[2] > m[2] - m[1],
+        "model: drag up must exceed drag down (thesis §4.6)"
+    );
 }

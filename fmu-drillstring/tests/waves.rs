@@ -4,6 +4,8 @@
 //! The model is linearized numerically through its own force evaluation (damping, friction and
 //! fluid off), which gives A = M⁻¹K; its similar symmetric tridiagonal (off-diagonal
 //! √(A_{i,i+1}A_{i+1,i})) is solved by Sturm bisection. A free-vibration run checks that the integrator rings at the same frequency.
+// Scenarios are written as edits of the default configuration, and matrices by index.
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 mod common;
 use common::*;
@@ -13,7 +15,17 @@ const LENGTH: f64 = 1000.0;
 
 fn uniform_string(segments: usize) -> DrillString {
     let mut c = Config::default();
-    c.sections = vec![pipe("DP", LENGTH, 0.1016, 0.0848, segments, Damping::PerLength { axial: 0.0, torsional: 0.0 })];
+    c.sections = vec![pipe(
+        "DP",
+        LENGTH,
+        0.1016,
+        0.0848,
+        segments,
+        Damping::PerLength {
+            axial: 0.0,
+            torsional: 0.0,
+        },
+    )];
     c.survey = vertical_survey(LENGTH + 10.0);
     c.fluid.rotational_viscosity = 0.0;
     c.fluid.friction_factor_inner = 0.0;
@@ -42,7 +54,15 @@ fn count_below(d: &[f64], e: &[f64], x: f64) -> usize {
 
 /// The k-th smallest eigenvalue (k from 0) by bisection.
 fn eigenvalue(d: &[f64], e: &[f64], k: usize) -> f64 {
-    let bound = d.iter().zip(0..).map(|(di, i)| di.abs() + e.get(i).map_or(0.0, |x: &f64| x.abs()) + if i > 0 { e[i - 1].abs() } else { 0.0 }).fold(0.0, f64::max);
+    let bound = d
+        .iter()
+        .zip(0..)
+        .map(|(di, i)| {
+            di.abs()
+                + e.get(i).map_or(0.0, |x: &f64| x.abs())
+                + if i > 0 { e[i - 1].abs() } else { 0.0 }
+        })
+        .fold(0.0, f64::max);
     let (mut lo, mut hi) = (-bound, bound);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -77,13 +97,18 @@ fn linearized_frequencies(s: &mut DrillString) -> ([f64; 3], [f64; 3]) {
         for i in 0..n {
             for j in 0..n {
                 if i.abs_diff(j) > 1 {
-                    assert!(k[i][j].abs() < 1e-9 * k[i][i].abs(), "coupling beyond neighbours at ({i},{j})");
+                    assert!(
+                        k[i][j].abs() < 1e-9 * k[i][i].abs(),
+                        "coupling beyond neighbours at ({i},{j})"
+                    );
                 }
             }
         }
         let d: Vec<f64> = (0..n).map(|i| k[i][i]).collect();
         // symmetrized off-diagonal: sqrt(A_{i,i+1} A_{i+1,i}) = K_{i,i+1}/sqrt(m_i m_{i+1})
-        let e: Vec<f64> = (0..n - 1).map(|i| -(k[i][i + 1] * k[i + 1][i]).sqrt()).collect();
+        let e: Vec<f64> = (0..n - 1)
+            .map(|i| -(k[i][i + 1] * k[i + 1][i]).sqrt())
+            .collect();
         let mut f = [0.0; 3];
         for (mode, fm) in f.iter_mut().enumerate() {
             *fm = eigenvalue(&d, &e, mode).sqrt() / std::f64::consts::TAU;
@@ -96,7 +121,10 @@ fn linearized_frequencies(s: &mut DrillString) -> ([f64; 3], [f64; 3]) {
 #[test]
 fn first_three_axial_and_torsional_frequencies_converge_to_the_rod() {
     let steel = fmu_drillstring::Material::STEEL;
-    let (ca, ct) = ((steel.youngs_modulus / steel.density).sqrt(), (steel.shear_modulus / steel.density).sqrt());
+    let (ca, ct) = (
+        (steel.youngs_modulus / steel.density).sqrt(),
+        (steel.shear_modulus / steel.density).sqrt(),
+    );
     let exact = |c: f64, n: usize| (2 * n - 1) as f64 * c / (4.0 * LENGTH);
     let mut previous = [f64::INFINITY; 6];
     for segments in [5, 10, 20, 45, 90, 180] {
@@ -115,9 +143,16 @@ fn first_three_axial_and_torsional_frequencies_converge_to_the_rod() {
             100.0 * errors[3], 100.0 * errors[4], 100.0 * errors[5],
         );
         for k in 0..6 {
-            assert!(errors[k].abs() < previous[k], "error must shrink with more segments (N = {segments}, entry {k})");
+            assert!(
+                errors[k].abs() < previous[k],
+                "error must shrink with more segments (N = {segments}, entry {k})"
+            );
             if segments >= 20 {
-                assert!(errors[k].abs() < 0.02, "N = {segments}: error {:.3}% in entry {k}", 100.0 * errors[k]);
+                assert!(
+                    errors[k].abs() < 0.02,
+                    "N = {segments}: error {:.3}% in entry {k}",
+                    100.0 * errors[k]
+                );
             }
         }
         previous = errors.map(f64::abs);
@@ -134,20 +169,35 @@ fn free_vibration_rings_at_the_linearized_frequency() {
     s.inputs.bottom_force = -100e3;
     s.settle_static();
     s.inputs.bottom_force = 0.0;
-    let rest = -100e3 / (fmu_drillstring::Material::STEEL.youngs_modulus * std::f64::consts::PI / 4.0 * (0.1016f64.powi(2) - 0.0848f64.powi(2))) * (LENGTH - LENGTH / segments as f64 / 2.0);
+    let rest = -100e3
+        / (fmu_drillstring::Material::STEEL.youngs_modulus * std::f64::consts::PI / 4.0
+            * (0.1016f64.powi(2) - 0.0848f64.powi(2)))
+        * (LENGTH - LENGTH / segments as f64 / 2.0);
     let h = 1e-4;
     let mut crossings = Vec::new();
     let mut last = f64::NAN;
-    run(&mut s, 10.0 / fa[0] + 0.5, h, |_, _| {}, |t, s| {
-        let y = s.outputs.bottom_position - rest;
-        if last < 0.0 && y >= 0.0 {
-            crossings.push(t - h * y / (y - last));
-        }
-        last = y;
-    });
+    run(
+        &mut s,
+        10.0 / fa[0] + 0.5,
+        h,
+        |_, _| {},
+        |t, s| {
+            let y = s.outputs.bottom_position - rest;
+            if last < 0.0 && y >= 0.0 {
+                crossings.push(t - h * y / (y - last));
+            }
+            last = y;
+        },
+    );
     assert!(crossings.len() >= 10, "{} up-crossings", crossings.len());
     let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let err = (1.0 / period - fa[0]) / fa[0];
-    println!("free vibration, N = {segments}: {:.5} Hz from {} periods vs linearized {:.5} Hz ({:+.3}%)", 1.0 / period, crossings.len() - 1, fa[0], 100.0 * err);
+    println!(
+        "free vibration, N = {segments}: {:.5} Hz from {} periods vs linearized {:.5} Hz ({:+.3}%)",
+        1.0 / period,
+        crossings.len() - 1,
+        fa[0],
+        100.0 * err
+    );
     assert!(err.abs() < 5e-3);
 }

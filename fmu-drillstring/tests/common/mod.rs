@@ -27,11 +27,21 @@ pub fn default_well_inclination(md: f64) -> f64 {
 
 /// A vertical hole to `td`.
 pub fn vertical_survey(td: f64) -> Vec<SurveyStation> {
-    vec![SurveyStation::from_degrees(0.0, 0.0, 0.0), SurveyStation::from_degrees(td, 0.0, 0.0)]
+    vec![
+        SurveyStation::from_degrees(0.0, 0.0, 0.0),
+        SurveyStation::from_degrees(td, 0.0, 0.0),
+    ]
 }
 
 /// A uniform steel pipe section.
-pub fn pipe(name: &str, length: f64, od: f64, id: f64, segments: usize, damping: Damping) -> Section {
+pub fn pipe(
+    name: &str,
+    length: f64,
+    od: f64,
+    id: f64,
+    segments: usize,
+    damping: Damping,
+) -> Section {
     Section {
         name: name.to_string(),
         length,
@@ -76,7 +86,11 @@ pub struct Mean {
 
 impl Mean {
     pub fn after(from: f64) -> Self {
-        Mean { from, sum: 0.0, count: 0 }
+        Mean {
+            from,
+            sum: 0.0,
+            count: 0,
+        }
     }
     pub fn add(&mut self, t: f64, value: f64) {
         if t >= self.from {
@@ -101,12 +115,24 @@ pub struct QuillMotion {
 
 impl QuillMotion {
     pub fn new(velocity: f64, speed: f64, ramp: f64) -> Self {
-        QuillMotion { velocity, speed, ramp, position: 0.0, angle: 0.0 }
+        QuillMotion {
+            velocity,
+            speed,
+            ramp,
+            position: 0.0,
+            angle: 0.0,
+        }
     }
 
     /// Sets the top inputs for the step from `t` to `t + h`.
     pub fn drive(&mut self, t: f64, h: f64, s: &mut DrillString) {
-        let f = |t: f64| if t >= self.ramp { 1.0 } else { 0.5 - 0.5 * (std::f64::consts::PI * t / self.ramp).cos() };
+        let f = |t: f64| {
+            if t >= self.ramp {
+                1.0
+            } else {
+                0.5 - 0.5 * (std::f64::consts::PI * t / self.ramp).cos()
+            }
+        };
         let (v, w) = (self.velocity * f(t), self.speed * f(t));
         s.inputs.top_position = self.position;
         s.inputs.top_angle = self.angle;
@@ -138,7 +164,12 @@ pub struct QuillProfile<V: Fn(f64) -> f64, W: Fn(f64) -> f64> {
 
 impl<V: Fn(f64) -> f64, W: Fn(f64) -> f64> QuillProfile<V, W> {
     pub fn new(velocity: V, speed: W) -> Self {
-        QuillProfile { velocity, speed, position: 0.0, angle: 0.0 }
+        QuillProfile {
+            velocity,
+            speed,
+            position: 0.0,
+            angle: 0.0,
+        }
     }
 
     pub fn drive(&mut self, t: f64, h: f64, s: &mut DrillString) {
