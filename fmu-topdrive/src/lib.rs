@@ -4,7 +4,8 @@
 //! speed controller ([`supply`]) turns the quill through a gearbox ([`gearbox`]); the quill hangs
 //! from the travelling block on the cable-and-derrick spring, whose line the drawworks pays out
 //! under manual or auto-driller control ([`hoist`]); the mud pumps set the flow ([`pumps`]).
-//! This crate knows nothing of FMI; the adapter is a separate file.
+//! The physics modules know nothing of FMI; [`fmu`] is the adapter (variable table and glue),
+//! exported as `topdrive.fmu` by the thin `cdylib/` crate.
 //!
 //! Ports (PORTS.md, lower port `quill_*`): the quill's motion goes down (position downhole +,
 //! angle clockwise from above +); `quill_force` (positive in compression) and `quill_torque`
@@ -23,6 +24,7 @@
 //! axial block mode (√(k/M) = 36 rad/s) is much slower.
 
 pub mod error;
+pub mod fmu;
 pub mod gearbox;
 pub mod hoist;
 pub mod integrator;
@@ -261,6 +263,12 @@ impl TopDrive {
 
     pub fn outputs(&self) -> &Outputs {
         &self.outputs
+    }
+
+    /// The outputs by `&mut`, for an adapter whose variable accessors hand out `&mut f64`;
+    /// anything written here is overwritten by the next [`TopDrive::update_outputs`].
+    pub fn outputs_mut(&mut self) -> &mut Outputs {
+        &mut self.outputs
     }
 
     /// Set the communication time (the FMU adapter keeps it as t0 + n·h).

@@ -1,0 +1,266 @@
+//! The top-drive FMU adapter: the variable table and the glue to [`TopDrive`]. Nothing else.
+
+use fmi2::{Model, StepError, UnitInfo, Variable};
+use serde::{Deserialize, Serialize};
+
+use crate::hoist::HoistMode;
+use crate::supply::DriveMode;
+use crate::{Params, TopDrive};
+
+/// The model value the FMU holds: the physics plus integer mirrors of its enum-valued
+/// parameters and outputs (FMI integers need an `i32` to point at).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TopDriveFmu {
+    pub unit: TopDrive,
+    drive_mode: i32,
+    hoist_mode: i32,
+    pole_pairs: i32,
+    autodriller_state: i32,
+}
+
+/// A real parameter of [`Params`] as the FMU shows it.
+struct ParameterSpec {
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    min: f64,
+    max: f64,
+    tunable: bool,
+    field: fn(&mut Params) -> &mut f64,
+}
+
+const POS: f64 = f64::MIN_POSITIVE;
+const INF: f64 = f64::INFINITY;
+
+#[rustfmt::skip]
+const PARAMETERS: [ParameterSpec; 32] = [
+    ParameterSpec { name: "motor_rated_voltage", unit: "V", description: "Rated supply voltage, line-to-line RMS (Table B.1: 2300 V)", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rated_voltage },
+    ParameterSpec { name: "motor_rated_frequency", unit: "rad/s", description: "Rated supply angular frequency; the direct-on-line frequency (377 rad/s = 60 Hz)", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rated_frequency },
+    ParameterSpec { name: "motor_stator_resistance", unit: "Ohm", description: "Stator resistance R_s", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.stator_resistance },
+    ParameterSpec { name: "motor_rotor_resistance", unit: "Ohm", description: "Rotor resistance referred to the stator R_r", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rotor_resistance },
+    ParameterSpec { name: "motor_stator_leakage_inductance", unit: "H", description: "Stator leakage inductance L_ls", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.stator_leakage_inductance },
+    ParameterSpec { name: "motor_rotor_leakage_inductance", unit: "H", description: "Rotor leakage inductance L_lr", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rotor_leakage_inductance },
+    ParameterSpec { name: "motor_magnetizing_inductance", unit: "H", description: "Magnetizing inductance L_m", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.magnetizing_inductance },
+    ParameterSpec { name: "motor_inertia", unit: "kg.m2", description: "Rotor inertia J_m", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.inertia },
+    ParameterSpec { name: "motor_damping", unit: "N.m.s/rad", description: "Rotor viscous damping R_m", min: 0.0, max: INF, tunable: false, field: |p| &mut p.motor.damping },
+    ParameterSpec { name: "vfd_base_frequency", unit: "rad/s", description: "V/f drive: stator frequency at which rated voltage is reached (field weakening above)", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.base_frequency },
+    ParameterSpec { name: "vfd_boost_voltage", unit: "V", description: "V/f drive: low-frequency voltage boost, line-to-line RMS", min: 0.0, max: INF, tunable: true, field: |p| &mut p.vfd.boost_voltage },
+    ParameterSpec { name: "vfd_speed_gain", unit: "N.m.s/rad", description: "V/f drive: proportional gain of the PI speed controller, motor side", min: 0.0, max: INF, tunable: true, field: |p| &mut p.vfd.speed_gain },
+    ParameterSpec { name: "vfd_speed_integral_time", unit: "s", description: "V/f drive: integral time of the PI speed controller", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.speed_integral_time },
+    ParameterSpec { name: "vfd_torque_limit", unit: "N.m", description: "V/f drive: motor torque limit", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.torque_limit },
+    ParameterSpec { name: "vfd_current_limit", unit: "A", description: "V/f drive: stator current limit, phase RMS (folds the torque limit back)", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.current_limit },
+    ParameterSpec { name: "vfd_current_filter_time", unit: "s", description: "V/f drive: time constant of the current measurement filter", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.current_filter_time },
+    ParameterSpec { name: "vfd_slip_limit", unit: "rad/s", description: "V/f drive: largest commanded slip frequency (electrical), below breakdown", min: POS, max: INF, tunable: true, field: |p| &mut p.vfd.slip_limit },
+    ParameterSpec { name: "gear_ratio", unit: "1", description: "Gearbox reduction, motor speed / quill speed (thesis: 188.4 / desired quill speed)", min: POS, max: INF, tunable: false, field: |p| &mut p.gearbox.ratio },
+    ParameterSpec { name: "quill_inertia", unit: "kg.m2", description: "Quill, output shaft and main gear inertia, quill side", min: 0.0, max: INF, tunable: false, field: |p| &mut p.gearbox.quill_inertia },
+    ParameterSpec { name: "cable_stiffness", unit: "N/m", description: "Cable-and-derrick spring constant (Table B.1: 9.3e6 N/m)", min: POS, max: INF, tunable: false, field: |p| &mut p.hoist.cable_stiffness },
+    ParameterSpec { name: "cable_damping", unit: "N.s/m", description: "Cable damping (not in the thesis; about 5 % of critical with the block)", min: 0.0, max: INF, tunable: false, field: |p| &mut p.hoist.cable_damping },
+    ParameterSpec { name: "block_mass", unit: "kg", description: "Swivel, travelling block and top drive mass (Table B.1: 7031 kg)", min: POS, max: INF, tunable: false, field: |p| &mut p.hoist.block_mass },
+    ParameterSpec { name: "gravity", unit: "m/s2", description: "Gravitational acceleration", min: 0.0, max: INF, tunable: false, field: |p| &mut p.hoist.gravity },
+    ParameterSpec { name: "hook_load_filter_time", unit: "s", description: "Time constant of the weight-indicator filter the auto-driller reads", min: POS, max: INF, tunable: true, field: |p| &mut p.hoist.hook_load_filter_time },
+    ParameterSpec { name: "autodriller_design_string_stiffness", unit: "N/m", description: "Auto-driller: axial string stiffness the WOB loop is tuned for (gain = 1/(stiffness x response time))", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.design_string_stiffness },
+    ParameterSpec { name: "autodriller_wob_response_time", unit: "s", description: "Auto-driller: WOB time constant on the design string", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.wob_response_time },
+    ParameterSpec { name: "autodriller_wob_integral_time", unit: "s", description: "Auto-driller: integral time of the WOB loop", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.wob_integral_time },
+    ParameterSpec { name: "autodriller_max_feed_velocity", unit: "m/s", description: "Auto-driller: largest line speed it commands, lowering or raising", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.max_feed_velocity },
+    ParameterSpec { name: "mud_flow_mean", unit: "m3/s", description: "Mud pumps: mean flow rate Q_m (Appx C: 0.022)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.mean_flow_rate },
+    ParameterSpec { name: "mud_flow_pulsation_amplitude", unit: "m3/s", description: "Mud pumps: flow pulsation amplitude Q_a (Appx C: 0.002)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.pulsation_amplitude },
+    ParameterSpec { name: "mud_flow_pulsation_frequency", unit: "rad/s", description: "Mud pumps: flow pulsation frequency q (Appx C: 25.13)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.pulsation_frequency },
+    ParameterSpec { name: "max_internal_step", unit: "s", description: "Longest internal RK4 step; 1e-4 s resolves the 60 Hz electrical dynamics to < 0.001 % torque error", min: POS, max: 1e-3, tunable: false, field: |p| &mut p.max_internal_step },
+];
+
+fn drive_mode_from(code: i32) -> Result<DriveMode, String> {
+    match code {
+        0 => Ok(DriveMode::DirectOnLine),
+        1 => Ok(DriveMode::VariableFrequency),
+        _ => Err(format!(
+            "parameter drive_mode = {code}: must be 0 (direct-on-line) or 1 (V/f drive)"
+        )),
+    }
+}
+
+fn hoist_mode_from(code: i32) -> Result<HoistMode, String> {
+    match code {
+        0 => Ok(HoistMode::PrescribedVelocity),
+        1 => Ok(HoistMode::Wob),
+        2 => Ok(HoistMode::Rop),
+        _ => Err(format!(
+            "parameter hoist_mode = {code}: must be 0 (prescribed velocity), 1 (WOB) or 2 (ROP)"
+        )),
+    }
+}
+
+impl TopDriveFmu {
+    /// Copy the integer mirrors into the physics parameters.
+    fn apply_integer_parameters(&mut self) -> Result<(), String> {
+        let p = &mut self.unit.params;
+        p.drive_mode = drive_mode_from(self.drive_mode)?;
+        p.hoist_mode = hoist_mode_from(self.hoist_mode)?;
+        p.motor.pole_pairs = u32::try_from(self.pole_pairs).map_err(|_| {
+            format!(
+                "parameter motor_pole_pairs = {}: must be >= 1",
+                self.pole_pairs
+            )
+        })?;
+        Ok(())
+    }
+
+    fn mirror_outputs(&mut self) {
+        self.autodriller_state = self.unit.outputs().autodriller_state as i32;
+    }
+}
+
+impl Model for TopDriveFmu {
+    type Config = Params;
+
+    const INFO: UnitInfo = UnitInfo {
+        model_name: "topdrive",
+        model_identifier: "topdrive",
+        description: "Top drive: induction motor (direct-on-line or V/f drive with speed control), gearbox, hoisting with auto-driller, mud pumps (thesis §3.3-3.4)",
+        default_start: 0.0,
+        default_stop: 10.0,
+        default_step: 1e-4,
+    };
+
+    fn new(config: &Params) -> Result<Self, String> {
+        let unit = TopDrive::new(*config).map_err(|e| e.to_string())?;
+        let drive_mode = match config.drive_mode {
+            DriveMode::DirectOnLine => 0,
+            DriveMode::VariableFrequency => 1,
+        };
+        let hoist_mode = match config.hoist_mode {
+            HoistMode::PrescribedVelocity => 0,
+            HoistMode::Wob => 1,
+            HoistMode::Rop => 2,
+        };
+        let pole_pairs = i32::try_from(config.motor.pole_pairs).map_err(|e| e.to_string())?;
+        let mut m = TopDriveFmu {
+            unit,
+            drive_mode,
+            hoist_mode,
+            pole_pairs,
+            autodriller_state: 0,
+        };
+        m.mirror_outputs();
+        Ok(m)
+    }
+
+    #[rustfmt::skip]
+    fn variables(_config: &Params) -> Vec<Variable<Self>> {
+        type M = TopDriveFmu;
+        const DRAWWORKS: [&str; 3] = ["block_velocity_setpoint", "wob_setpoint", "rop_setpoint"];
+        let mut v = vec![
+            Variable::input("quill_force", "N", "Axial force from the drill string on the quill, positive in compression (a hanging string gives a negative value)", |m: &mut M| &mut m.unit.inputs.quill_force),
+            Variable::input("quill_torque", "N.m", "Torque from the drill string on the quill, positive when it resists clockwise rotation", |m: &mut M| &mut m.unit.inputs.quill_torque),
+            Variable::input("speed_setpoint", "rad/s", "Quill speed setpoint of the V/f drive (ignored direct-on-line)", |m: &mut M| &mut m.unit.inputs.speed_setpoint),
+            Variable::input("block_velocity_setpoint", "m/s", "Drawworks line speed in manual hoisting, downhole positive (lowering)", |m: &mut M| &mut m.unit.inputs.block_velocity_setpoint),
+            Variable::input("wob_setpoint", "N", "Auto-driller WOB setpoint; switching it above 0 tares the off-bottom hook load and starts the WOB loop (hoist_mode 1, and as a limit in hoist_mode 2)", |m: &mut M| &mut m.unit.inputs.wob_setpoint),
+            Variable::input("rop_setpoint", "m/s", "Auto-driller feed rate in hoist_mode 2", |m: &mut M| &mut m.unit.inputs.rop_setpoint),
+            Variable::boolean_input("pumps_on", "Mud pumps running", |m: &mut M| &mut m.unit.inputs.pumps_on),
+            Variable::output("quill_position", "m", "Axial displacement of the quill (block) from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_position),
+            Variable::output("quill_velocity", "m/s", "Axial velocity of the quill, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_velocity),
+            Variable::output("quill_angle", "rad", "Rotation of the quill, clockwise from above positive, unbounded", |m: &mut M| &mut m.unit.outputs_mut().quill_angle),
+            Variable::output("quill_speed", "rad/s", "Angular speed of the quill, clockwise from above positive", |m: &mut M| &mut m.unit.outputs_mut().quill_speed),
+            Variable::output("hook_load", "N", "Hook load: cable tension less the block weight (weight indicator zeroed with the empty block)", |m: &mut M| &mut m.unit.outputs_mut().hook_load).depends_on(&DRAWWORKS),
+            Variable::output("surface_torque", "N.m", "Torque in the string at the quill", |m: &mut M| &mut m.unit.outputs_mut().surface_torque).depends_on(&["quill_torque"]),
+            Variable::output("motor_speed_rpm", "rpm", "Motor speed", |m: &mut M| &mut m.unit.outputs_mut().motor_speed_rpm),
+            Variable::output("electromagnetic_torque", "N.m", "Electromagnetic torque of the motor (eq 3.11 corrected)", |m: &mut M| &mut m.unit.outputs_mut().electromagnetic_torque),
+            Variable::output("current_a", "A", "Stator phase current i_a", |m: &mut M| &mut m.unit.outputs_mut().current_a),
+            Variable::output("current_b", "A", "Stator phase current i_b", |m: &mut M| &mut m.unit.outputs_mut().current_b),
+            Variable::output("current_c", "A", "Stator phase current i_c", |m: &mut M| &mut m.unit.outputs_mut().current_c),
+            Variable::output("slip", "1", "Slip (stator frequency - electrical rotor speed) / stator frequency", |m: &mut M| &mut m.unit.outputs_mut().slip).depends_on(&["speed_setpoint"]),
+            Variable::output("electrical_power", "W", "Electrical input power of the motor", |m: &mut M| &mut m.unit.outputs_mut().electrical_power).depends_on(&["speed_setpoint"]),
+            Variable::output("supply_frequency", "Hz", "Stator supply frequency", |m: &mut M| &mut m.unit.outputs_mut().supply_frequency).depends_on(&["speed_setpoint"]),
+            Variable::output("block_position", "m", "Travelling block displacement from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().block_position),
+            Variable::output("block_velocity", "m/s", "Travelling block velocity, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().block_velocity),
+            Variable::output("drawworks_velocity", "m/s", "Drawworks line speed, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().drawworks_velocity).depends_on(&DRAWWORKS),
+            Variable::integer_output("autodriller_state", "Auto-driller: 0 manual, 1 WOB control, 2 ROP control, 3 ROP limited by WOB", |m: &mut M| &mut m.autodriller_state).depends_on(&DRAWWORKS),
+            Variable::output("wob_estimate", "N", "WOB the auto-driller sees: off-bottom hook load - filtered hook load (0 while its WOB loop is off)", |m: &mut M| &mut m.unit.outputs_mut().wob_estimate),
+            Variable::output("mud_flow_rate", "m3/s", "Mud flow rate into the string, Q_m + Q_a sin(q t) while the pumps run", |m: &mut M| &mut m.unit.outputs_mut().mud_flow_rate).depends_on(&["pumps_on"]),
+            Variable::integer_parameter("drive_mode", "Motor supply: 0 direct-on-line at the rated grid, 1 V/f drive with PI speed control", 0, 1, |m: &mut M| &mut m.drive_mode),
+            Variable::integer_parameter("hoist_mode", "Drawworks: 0 prescribed block velocity, 1 auto-driller WOB, 2 auto-driller ROP (WOB-limited)", 0, 2, |m: &mut M| &mut m.hoist_mode).tunable(),
+            Variable::integer_parameter("motor_pole_pairs", "Motor pole pairs (4 poles: 2)", 1, 64, |m: &mut M| &mut m.pole_pairs),
+        ];
+        for spec in &PARAMETERS {
+            let field = spec.field;
+            let var = Variable::parameter(spec.name, spec.unit, spec.description, move |m: &mut M| field(&mut m.unit.params)).range(spec.min, spec.max);
+            v.push(if spec.tunable { var.tunable() } else { var });
+        }
+        v
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.apply_integer_parameters()?;
+        let time = self.unit.time();
+        self.unit.initialize(time).map_err(|e| e.to_string())?;
+        self.mirror_outputs();
+        Ok(())
+    }
+
+    fn calculate_outputs(&mut self) {
+        // Ranges are checked on set, so the mirrors are valid; keep the last good modes if not.
+        let _ = self.apply_integer_parameters();
+        self.unit.update_outputs();
+        self.mirror_outputs();
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
+        self.apply_integer_parameters().map_err(StepError::Error)?;
+        self.unit.set_time(time);
+        self.unit.step(step).map_err(|e| match e {
+            crate::StepError::NonFiniteInput { .. } | crate::StepError::BadStepSize(_) => {
+                StepError::Discard(e.to_string())
+            }
+            crate::StepError::NonFiniteState { .. } => StepError::Error(e.to_string()),
+        })?;
+        self.mirror_outputs();
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn description_is_valid_and_has_the_ports() {
+        let d =
+            fmi2::describe_config::<TopDriveFmu>(&Params::default()).expect("valid description");
+        let xml = d.to_xml();
+        for name in [
+            "quill_position",
+            "quill_velocity",
+            "quill_angle",
+            "quill_speed",
+            "quill_force",
+            "quill_torque",
+            "mud_flow_rate",
+            "hook_load",
+        ] {
+            assert!(xml.contains(&format!("name=\"{name}\"")), "{name} missing");
+        }
+    }
+
+    #[test]
+    fn steps_through_the_trait_and_rejects_bad_modes() {
+        let mut m = TopDriveFmu::new(&Params::default()).expect("valid");
+        m.drive_mode = 1;
+        m.unit.inputs.quill_force = -300e3;
+        m.exit_initialization().expect("valid");
+        for k in 0..20_000 {
+            m.do_step(k as f64 * 1e-4, 1e-4).expect("finite");
+        }
+        let o = *m.unit.outputs();
+        assert!(
+            (o.quill_speed - 5.2).abs() < 0.01 * 5.2,
+            "quill speed {}",
+            o.quill_speed
+        );
+        assert!((o.hook_load - 300e3).abs() < 1.0);
+        m.hoist_mode = 7;
+        let err = m.do_step(2.0, 1e-4).unwrap_err();
+        assert!(
+            matches!(err, StepError::Error(ref s) if s.contains("hoist_mode = 7")),
+            "{err:?}"
+        );
+    }
+}
