@@ -101,56 +101,17 @@ fn dol_under_10_knm_settles_at_equivalent_circuit_slip() {
     assert!(err.abs() < 0.01, "slip {slip} vs {predicted}");
 }
 
-/// Speed and torque against time, written to `docs/dol_runup.png` (text only where the DejaVu
-/// font is installed).
+/// Speed, torque and current against time, written to `docs/dol_runup.png`.
 fn plot(tr: &Trace) {
-    use plotters::prelude::*;
-    let font = std::fs::read("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf").ok();
-    let have_text = match font {
-        Some(bytes) => plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            Box::leak(bytes.into_boxed_slice()),
-        )
-        .is_ok(),
-        None => false,
-    };
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/dol_runup.png");
-    let root = BitMapBackend::new(path, (1000, 900)).into_drawing_area();
-    root.fill(&WHITE).expect("draw");
-    let panels = root.split_evenly((3, 1));
-    let series: [(&str, &Vec<f64>, RGBColor); 3] = [
-        ("motor speed [rpm]", &tr.rpm, BLUE),
-        ("electromagnetic torque [N·m]", &tr.torque, RED),
-        ("phase current i_a [A]", &tr.current_a, BLACK),
-    ];
-    for (panel, (label, ys, color)) in panels.iter().zip(series) {
-        let lo = ys.iter().copied().fold(f64::MAX, f64::min);
-        let hi = ys.iter().copied().fold(f64::MIN, f64::max);
-        let mut b = ChartBuilder::on(panel);
-        b.margin(10);
-        if have_text {
-            b.caption(format!("DOL no-load run-up: {label}"), ("sans-serif", 18))
-                .x_label_area_size(30)
-                .y_label_area_size(60);
-        }
-        let mut chart = b.build_cartesian_2d(0.0..3.0, lo..hi).expect("chart");
-        let mut mesh = chart.configure_mesh();
-        if have_text {
-            mesh.x_desc("time [s]");
-        } else {
-            mesh.disable_x_mesh()
-                .disable_y_mesh()
-                .x_labels(0)
-                .y_labels(0);
-        }
-        mesh.draw().expect("mesh");
-        chart
-            .draw_series(LineSeries::new(
-                tr.time.iter().copied().zip(ys.iter().copied()),
-                color,
-            ))
-            .expect("series");
-    }
-    root.present().expect("write png");
+    use plotters::style::{BLACK, BLUE, RED};
+    common::plot::panels(
+        "dol_runup.png",
+        "DOL no-load run-up",
+        &tr.time,
+        &[
+            ("motor speed [rpm]", &tr.rpm, BLUE),
+            ("electromagnetic torque [N·m]", &tr.torque, RED),
+            ("phase current i_a [A]", &tr.current_a, BLACK),
+        ],
+    );
 }

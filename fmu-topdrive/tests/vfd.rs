@@ -1,6 +1,8 @@
 //! V/f drive with PI speed control: setpoint step 5.2 → 6.28 rad/s at the quill under a
 //! constant 10 kN·m string torque.
 
+mod common;
+
 use fmu_topdrive::supply::DriveMode;
 use fmu_topdrive::{Params, TopDrive};
 
@@ -27,12 +29,16 @@ fn vfd_tracks_speed_step_within_1_percent() {
     td.inputs.speed_setpoint = HIGH_SPEED;
     let (from, to) = (before, HIGH_SPEED);
     let mut speeds = Vec::new();
+    let (mut time, mut torque, mut current) = (Vec::new(), Vec::new(), Vec::new());
     let mut peak_current: f64 = 0.0;
     let mut peak_torque: f64 = 0.0;
     for _ in 0..4000 {
         td.step(h).expect("finite");
         let o = td.outputs();
         speeds.push(o.quill_speed);
+        time.push(td.time());
+        torque.push(o.electromagnetic_torque);
+        current.push(o.current_a);
         peak_current = peak_current.max(o.current_a.abs());
         peak_torque = peak_torque.max(o.electromagnetic_torque);
     }
@@ -60,6 +66,19 @@ fn vfd_tracks_speed_step_within_1_percent() {
         td.outputs().slip,
         td.outputs().supply_frequency
     );
+    {
+        use plotters::style::{BLACK, BLUE, RED};
+        common::plot::panels(
+            "vfd_step.png",
+            "V/f drive, quill setpoint 5.2 -> 6.28 rad/s at 10 kN·m",
+            &time,
+            &[
+                ("quill speed [rad/s]", &speeds, BLUE),
+                ("electromagnetic torque [N·m]", &torque, RED),
+                ("phase current i_a [A]", &current, BLACK),
+            ],
+        );
+    }
     assert!(
         start_err.abs() < 0.01,
         "not settled at 5.2 before the step: {before}"

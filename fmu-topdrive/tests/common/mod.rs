@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod plot;
+
 use fmu_topdrive::motor::MotorParams;
 
 #[derive(Clone, Copy, Debug)]
