@@ -7,7 +7,7 @@
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi_sys::fmi2::*;
+use crate::ffi::*;
 
 use crate::describe::describe;
 use crate::instance::{Instance, Phase};
@@ -125,7 +125,7 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return Err("instanceName is NULL or empty".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
+        if fmu_type != fmi2CoSimulation {
             return Err(format!("fmuType = {fmu_type}: this FMU supports Co-Simulation (fmi2CoSimulation = 1) only"));
         }
         let given_guid = unsafe { string(guid) }.ok_or("fmuGUID is NULL")?;
@@ -412,10 +412,10 @@ pub unsafe fn get_status<M: Model, T>(c: fmi2Component, name: &str, kind: fmi2St
 }
 
 pub fn real_status<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<f64> {
-    (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(i.last_successful_time)
+    (kind == fmi2LastSuccessfulTime).then_some(i.last_successful_time)
 }
 
 pub fn boolean_status<M: Model>(_i: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
     // The slave never asks the master to end the simulation.
-    (kind == fmi2StatusKind_fmi2Terminated).then_some(0)
+    (kind == fmi2Terminated).then_some(0)
 }

@@ -26,10 +26,5 @@ pub mod status;
 pub use describe::{describe, describe_config};
 pub use model::{Model, StepError, UnitInfo, Value, Variable};
 
-/// The FMI 2.0 C types, for the exported shims.
-pub mod ffi {
-    pub use fmi_sys::fmi2::{
-        fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind,
-        fmi2String, fmi2Type, fmi2ValueReference,
-    };
-}
+#[allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
+pub mod ffi;

@@ -3,7 +3,7 @@
 
 use std::ffi::{c_char, CString};
 
-use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 
 use crate::status::Status;
 

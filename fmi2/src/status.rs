@@ -1,15 +1,15 @@
 //! fmi2Status and the error type that the safe layer returns.
 
-use fmi_sys::fmi2 as sys;
+use crate::ffi as sys;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 #[repr(u32)]
 pub enum Status {
-    Ok = sys::fmi2Status_fmi2OK,
-    Warning = sys::fmi2Status_fmi2Warning,
-    Discard = sys::fmi2Status_fmi2Discard,
-    Error = sys::fmi2Status_fmi2Error,
-    Fatal = sys::fmi2Status_fmi2Fatal,
+    Ok = sys::fmi2OK,
+    Warning = sys::fmi2Warning,
+    Discard = sys::fmi2Discard,
+    Error = sys::fmi2Error,
+    Fatal = sys::fmi2Fatal,
 }
 
 /// A refused or failed call: the status to return and the message to log.

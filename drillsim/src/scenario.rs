@@ -1,0 +1,540 @@
+//! The scenario file: one TOML document describing a drilling case end to end (rig, fluid,
+//! well path, string, BHA, bit and rock, simulation settings). SI units throughout, except
+//! survey angles in degrees as surveys are written. Unknown keys and missing sections are
+//! refused by the parser; physically impossible values by [`Scenario::validate`], with the
+//! field and the value in the message.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub meta: Meta,
+    pub simulation: Simulation,
+    pub rig: Rig,
+    pub fluid: Fluid,
+    pub well: Well,
+    pub string: DrillString,
+    pub bha: Bha,
+    pub bit_rock: BitRockSection,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    pub name: String,
+    pub description: String,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Simulated time [s].
+    pub stop_time: f64,
+    /// Communication step of the co-simulation [s].
+    pub step: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rig {
+    pub top_drive: TopDrive,
+    pub hoist: Hoist,
+    pub pumps: Pumps,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveMode {
+    /// Motor on the fixed supply (the thesis).
+    DirectOnLine,
+    /// V/f variable-frequency drive with a PI speed controller.
+    Vfd,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TopDrive {
+    pub drive: DriveMode,
+    /// Desired string (quill) speed [rad/s]; also sets the gear ratio n = 188.4 / speed (Appx C).
+    pub speed_setpoint: f64,
+    /// Motor: stator/rotor leakage and magnetizing inductance [H], resistances [Ω], inertia
+    /// [kg·m²], rotor damping [N·m·s], pole pairs, supply frequency [rad/s] and line voltage [V].
+    pub stator_leakage_inductance: f64,
+    pub rotor_leakage_inductance: f64,
+    pub magnetizing_inductance: f64,
+    pub stator_resistance: f64,
+    pub rotor_resistance: f64,
+    pub rotor_inertia: f64,
+    pub rotor_damping: f64,
+    pub pole_pairs: u32,
+    pub supply_frequency: f64,
+    pub line_voltage: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HoistMode {
+    /// The block moves at `block_velocity`.
+    PrescribedVelocity,
+    /// The auto-driller holds `wob_setpoint`.
+    AutoDrillerWob,
+    /// The auto-driller holds `rop_setpoint`.
+    AutoDrillerRop,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hoist {
+    pub mode: HoistMode,
+    /// [m/s], downhole positive.
+    pub block_velocity: f64,
+    /// [N].
+    pub wob_setpoint: f64,
+    /// [m/s].
+    pub rop_setpoint: f64,
+    /// Travelling block and swivel [kg] (Table B.1).
+    pub block_mass: f64,
+    /// Cable and derrick [N/m] (Table B.1).
+    pub cable_stiffness: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pumps {
+    pub on: bool,
+    /// Q(t) = mean + amplitude · sin(frequency · t) [m³/s, m³/s, rad/s] (Appx C).
+    pub flow_rate_mean: f64,
+    pub flow_rate_amplitude: f64,
+    pub flow_rate_frequency: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Mud density [kg/m³].
+    pub density: f64,
+    /// Effective viscosity μ_e for the torsional viscous damping [Pa·s].
+    pub viscosity: f64,
+    /// Darcy–Weisbach friction factors for the pipe and annular flow [1] (α_p, α_a).
+    pub pipe_friction_factor: f64,
+    pub annulus_friction_factor: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurveyStation {
+    /// Measured depth [m].
+    pub md: f64,
+    /// Inclination from vertical [deg].
+    pub inclination: f64,
+    /// Azimuth from north [deg].
+    pub azimuth: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Well {
+    /// Hole (wellbore) radius [m].
+    pub hole_radius: f64,
+    pub survey: Vec<SurveyStation>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Young's modulus [Pa], shear modulus [Pa], density [kg/m³], Poisson's ratio [1].
+    pub young_modulus: f64,
+    pub shear_modulus: f64,
+    pub density: f64,
+    pub poisson_ratio: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StringSection {
+    pub name: String,
+    /// [m].
+    pub length: f64,
+    /// Outer and inner diameter [m].
+    pub od: f64,
+    pub id: f64,
+    pub segments: u32,
+    /// Material damping per unit length, axial [N·s/m²] and torsional [N·m·s/m] (Appx C; the
+    /// thesis multiplies by the segment length).
+    pub axial_damping: f64,
+    pub torsional_damping: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionMode {
+    /// Axial and rotational friction each with their own coefficients (the thesis).
+    Separate,
+    /// One pair of coefficients opposing the resultant sliding velocity of the contact point.
+    Combined,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Friction {
+    pub mode: FrictionMode,
+    pub axial_static: f64,
+    pub axial_kinetic: f64,
+    pub rotating_static: f64,
+    pub rotating_kinetic: f64,
+    /// Friction in the vertical part of the well (the thesis neglects it).
+    pub in_vertical: bool,
+    /// Stick spring and damper of the friction element [N/m, N·s/m], and the speed below which
+    /// a sliding contact sticks again [m/s] (§4.2).
+    pub stick_stiffness: f64,
+    pub stick_damping: f64,
+    pub stick_velocity: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Agitator {
+    pub enabled: bool,
+    /// Force amplitude [N] and frequency [rad/s].
+    pub amplitude: f64,
+    pub frequency: f64,
+    /// Distance of the tool behind the bit [m].
+    pub distance_behind_bit: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrillString {
+    pub material: Material,
+    pub friction: Friction,
+    pub agitator: Agitator,
+    /// Sections top down.
+    pub section: Vec<StringSection>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BhaComponent {
+    pub name: String,
+    pub length: f64,
+    pub od: f64,
+    /// 0 for a solid body.
+    pub id: f64,
+    pub bodies: u32,
+    /// Mass of the whole component [kg]; omitted: from the steel section.
+    pub mass: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MudMotorMode {
+    None,
+    /// Fixed speed of the bit relative to the motor housing (the thesis).
+    ConstantSpeed,
+    /// Positive-displacement motor: speed follows the flow and drops with torque.
+    PositiveDisplacement,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MudMotor {
+    pub mode: MudMotorMode,
+    /// Relative speed [rad/s] (constant) or at the mean flow rate and no load (PDM).
+    pub speed: f64,
+    /// PDM: speed drop per torque [rad/(s·N·m)].
+    pub speed_drop_per_torque: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bha {
+    pub material: Material,
+    /// Wall contact stiffness [N/m] and damping [N·s/m] (eq 5.15–5.18, Appx C).
+    pub wall_stiffness: f64,
+    pub wall_damping: f64,
+    /// Contact friction static/kinetic [1].
+    pub wall_friction_static: f64,
+    pub wall_friction_kinetic: f64,
+    pub mud_motor: MudMotor,
+    /// Components bit upward; the first is the bit.
+    pub component: Vec<BhaComponent>,
+}
+
+/// Bit–rock constants of SPEC §5 (bit radius: half the OD of the first BHA component).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BitRockSection {
+    pub rock_stiffness: f64,
+    pub rock_damping: f64,
+    pub profile_amplitude: f64,
+    pub profile_lobes: f64,
+    pub friction_mu0: f64,
+    pub friction_alpha: f64,
+    pub friction_beta: f64,
+    pub friction_gamma: f64,
+    pub friction_nu: f64,
+    pub cutting_xi: f64,
+    pub rop_c1: f64,
+    pub rop_c2: f64,
+    pub cutting_threshold_wob: f64,
+    /// Bit above the hole bottom at the start [m].
+    pub off_bottom: f64,
+}
+
+/// Collects "field = value: why" problems, so one run reports all of them.
+struct Checker(Vec<String>);
+
+impl Checker {
+    fn positive(&mut self, field: impl AsRef<str>, value: f64) {
+        if !(value > 0.0 && value.is_finite()) {
+            self.0.push(format!("{} = {value}: must be a positive number", field.as_ref()));
+        }
+    }
+    fn non_negative(&mut self, field: impl AsRef<str>, value: f64) {
+        if !(value >= 0.0 && value.is_finite()) {
+            self.0.push(format!("{} = {value}: must be zero or positive", field.as_ref()));
+        }
+    }
+    fn finite(&mut self, field: impl AsRef<str>, value: f64) {
+        if !value.is_finite() {
+            self.0.push(format!("{} = {value}: must be a finite number", field.as_ref()));
+        }
+    }
+    fn that(&mut self, ok: bool, message: impl FnOnce() -> String) {
+        if !ok {
+            self.0.push(message());
+        }
+    }
+    fn material(&mut self, at: &str, m: &Material) {
+        self.positive(format!("{at}.young_modulus"), m.young_modulus);
+        self.positive(format!("{at}.shear_modulus"), m.shear_modulus);
+        self.positive(format!("{at}.density"), m.density);
+        self.that((0.0..0.5).contains(&m.poisson_ratio), || format!("{at}.poisson_ratio = {}: must be in [0, 0.5)", m.poisson_ratio));
+    }
+}
+
+impl Scenario {
+    /// Read and check a scenario file. Errors name the file, the field and the value.
+    pub fn load(path: &Path) -> Result<Scenario, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+        Self::parse(&text).map_err(|e| format!("scenario {}: {e}", path.display()))
+    }
+
+    pub fn parse(text: &str) -> Result<Scenario, String> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| e.to_string())?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Measured depth of the bit at the start: string plus BHA [m].
+    pub fn bit_depth(&self) -> f64 {
+        self.string.section.iter().map(|s| s.length).sum::<f64>() + self.bha.component.iter().map(|c| c.length).sum::<f64>()
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        let mut c = Checker(Vec::new());
+        c.positive("simulation.stop_time", self.simulation.stop_time);
+        c.positive("simulation.step", self.simulation.step);
+        c.that(self.simulation.step <= self.simulation.stop_time, || {
+            format!("simulation.step = {} is longer than simulation.stop_time = {}", self.simulation.step, self.simulation.stop_time)
+        });
+
+        let td = &self.rig.top_drive;
+        c.positive("rig.top_drive.speed_setpoint", td.speed_setpoint);
+        for (f, v) in [
+            ("stator_leakage_inductance", td.stator_leakage_inductance),
+            ("rotor_leakage_inductance", td.rotor_leakage_inductance),
+            ("magnetizing_inductance", td.magnetizing_inductance),
+            ("stator_resistance", td.stator_resistance),
+            ("rotor_resistance", td.rotor_resistance),
+            ("rotor_inertia", td.rotor_inertia),
+            ("supply_frequency", td.supply_frequency),
+            ("line_voltage", td.line_voltage),
+        ] {
+            c.positive(format!("rig.top_drive.{f}"), v);
+        }
+        c.non_negative("rig.top_drive.rotor_damping", td.rotor_damping);
+        c.that(td.pole_pairs >= 1, || format!("rig.top_drive.pole_pairs = {}: must be at least 1", td.pole_pairs));
+
+        let h = &self.rig.hoist;
+        c.finite("rig.hoist.block_velocity", h.block_velocity);
+        c.non_negative("rig.hoist.wob_setpoint", h.wob_setpoint);
+        c.non_negative("rig.hoist.rop_setpoint", h.rop_setpoint);
+        c.positive("rig.hoist.block_mass", h.block_mass);
+        c.positive("rig.hoist.cable_stiffness", h.cable_stiffness);
+
+        let p = &self.rig.pumps;
+        c.non_negative("rig.pumps.flow_rate_mean", p.flow_rate_mean);
+        c.non_negative("rig.pumps.flow_rate_amplitude", p.flow_rate_amplitude);
+        c.non_negative("rig.pumps.flow_rate_frequency", p.flow_rate_frequency);
+        c.that(p.flow_rate_amplitude <= p.flow_rate_mean, || {
+            format!("rig.pumps.flow_rate_amplitude = {} exceeds flow_rate_mean = {}: the pumps would run backwards", p.flow_rate_amplitude, p.flow_rate_mean)
+        });
+
+        c.positive("fluid.density", self.fluid.density);
+        c.non_negative("fluid.viscosity", self.fluid.viscosity);
+        c.non_negative("fluid.pipe_friction_factor", self.fluid.pipe_friction_factor);
+        c.non_negative("fluid.annulus_friction_factor", self.fluid.annulus_friction_factor);
+
+        let w = &self.well;
+        c.positive("well.hole_radius", w.hole_radius);
+        c.that(w.survey.len() >= 2, || format!("well.survey has {} stations: at least 2 are needed", w.survey.len()));
+        for (i, s) in w.survey.iter().enumerate() {
+            c.non_negative(format!("well.survey[{i}].md"), s.md);
+            c.that((0.0..=180.0).contains(&s.inclination), || format!("well.survey[{i}].inclination = {}: must be in [0, 180] degrees", s.inclination));
+            c.that((0.0..360.0).contains(&s.azimuth), || format!("well.survey[{i}].azimuth = {}: must be in [0, 360) degrees", s.azimuth));
+            if i > 0 {
+                let prev = w.survey[i - 1].md;
+                c.that(s.md > prev, || format!("well.survey[{i}].md = {}: measured depth must increase (previous station {prev})", s.md));
+            }
+        }
+
+        let s = &self.string;
+        c.material("string.material", &s.material);
+        let f = &s.friction;
+        for (name, v) in [("axial_static", f.axial_static), ("axial_kinetic", f.axial_kinetic), ("rotating_static", f.rotating_static), ("rotating_kinetic", f.rotating_kinetic)] {
+            c.non_negative(format!("string.friction.{name}"), v);
+        }
+        c.that(f.axial_kinetic <= f.axial_static, || format!("string.friction.axial_kinetic = {} exceeds axial_static = {}", f.axial_kinetic, f.axial_static));
+        c.that(f.rotating_kinetic <= f.rotating_static, || {
+            format!("string.friction.rotating_kinetic = {} exceeds rotating_static = {}", f.rotating_kinetic, f.rotating_static)
+        });
+        c.positive("string.friction.stick_stiffness", f.stick_stiffness);
+        c.non_negative("string.friction.stick_damping", f.stick_damping);
+        c.positive("string.friction.stick_velocity", f.stick_velocity);
+        let a = &s.agitator;
+        c.non_negative("string.agitator.amplitude", a.amplitude);
+        c.non_negative("string.agitator.frequency", a.frequency);
+        c.non_negative("string.agitator.distance_behind_bit", a.distance_behind_bit);
+        c.that(!s.section.is_empty(), || "string.section: at least one section is needed".into());
+        for (i, sec) in s.section.iter().enumerate() {
+            let at = format!("string.section[{i}] ({})", sec.name);
+            c.positive(format!("{at}.length"), sec.length);
+            c.positive(format!("{at}.od"), sec.od);
+            c.non_negative(format!("{at}.id"), sec.id);
+            c.that(sec.od > sec.id, || format!("{at}.od = {} must be greater than id = {}", sec.od, sec.id));
+            c.that(sec.od < 2.0 * w.hole_radius, || format!("{at}.od = {} does not fit the hole (diameter {})", sec.od, 2.0 * w.hole_radius));
+            c.that(sec.segments >= 1, || format!("{at}.segments = {}: at least 1", sec.segments));
+            c.non_negative(format!("{at}.axial_damping"), sec.axial_damping);
+            c.non_negative(format!("{at}.torsional_damping"), sec.torsional_damping);
+        }
+
+        let b = &self.bha;
+        c.material("bha.material", &b.material);
+        c.positive("bha.wall_stiffness", b.wall_stiffness);
+        c.non_negative("bha.wall_damping", b.wall_damping);
+        c.non_negative("bha.wall_friction_static", b.wall_friction_static);
+        c.non_negative("bha.wall_friction_kinetic", b.wall_friction_kinetic);
+        c.that(b.wall_friction_kinetic <= b.wall_friction_static, || {
+            format!("bha.wall_friction_kinetic = {} exceeds wall_friction_static = {}", b.wall_friction_kinetic, b.wall_friction_static)
+        });
+        c.non_negative("bha.mud_motor.speed", b.mud_motor.speed);
+        c.non_negative("bha.mud_motor.speed_drop_per_torque", b.mud_motor.speed_drop_per_torque);
+        c.that(!b.component.is_empty(), || "bha.component: at least the bit is needed".into());
+        for (i, comp) in b.component.iter().enumerate() {
+            let at = format!("bha.component[{i}] ({})", comp.name);
+            c.positive(format!("{at}.length"), comp.length);
+            c.positive(format!("{at}.od"), comp.od);
+            c.non_negative(format!("{at}.id"), comp.id);
+            c.that(comp.od > comp.id, || format!("{at}.od = {} must be greater than id = {}", comp.od, comp.id));
+            c.that(comp.od < 2.0 * w.hole_radius, || format!("{at}.od = {} does not fit the hole (diameter {})", comp.od, 2.0 * w.hole_radius));
+            c.that(comp.bodies >= 1, || format!("{at}.bodies = {}: at least 1", comp.bodies));
+            if let Some(m) = comp.mass {
+                c.positive(format!("{at}.mass"), m);
+            }
+        }
+
+        let r = &self.bit_rock;
+        c.positive("bit_rock.rock_stiffness", r.rock_stiffness);
+        for (name, v) in [
+            ("rock_damping", r.rock_damping),
+            ("profile_amplitude", r.profile_amplitude),
+            ("friction_mu0", r.friction_mu0),
+            ("friction_alpha", r.friction_alpha),
+            ("friction_beta", r.friction_beta),
+            ("friction_nu", r.friction_nu),
+            ("cutting_xi", r.cutting_xi),
+            ("rop_c1", r.rop_c1),
+            ("cutting_threshold_wob", r.cutting_threshold_wob),
+            ("off_bottom", r.off_bottom),
+        ] {
+            c.non_negative(format!("bit_rock.{name}"), v);
+        }
+        c.positive("bit_rock.profile_lobes", r.profile_lobes);
+        c.positive("bit_rock.friction_gamma", r.friction_gamma);
+        c.finite("bit_rock.rop_c2", r.rop_c2);
+
+        if let Some(last) = w.survey.last() {
+            let depth = self.bit_depth() + r.off_bottom;
+            c.that(depth <= last.md + 1e-6, || format!("well.survey ends at md = {} but the string and BHA reach {depth:.2} m", last.md));
+        }
+        if c.0.is_empty() {
+            Ok(())
+        } else {
+            Err(format!("{} problem(s):\n  {}", c.0.len(), c.0.join("\n  ")))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DEFAULT: &str = include_str!("../../scenarios/septimus-horizontal.toml");
+
+    #[test]
+    fn the_default_scenario_is_valid() {
+        let s = Scenario::parse(DEFAULT).unwrap();
+        assert_eq!(s.string.section.iter().map(|s| s.segments).sum::<u32>(), 45, "Table 5.2");
+        assert_eq!(s.bha.component.iter().map(|c| c.bodies).sum::<u32>(), 35, "Table 5.3");
+        assert!((s.bha.component.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
+    }
+
+    fn broken(from: &str, to: &str) -> String {
+        assert!(DEFAULT.contains(from), "{from}");
+        let err = Scenario::parse(&DEFAULT.replacen(from, to, 1)).unwrap_err();
+        err
+    }
+
+    #[test]
+    fn od_not_above_id_is_refused_by_name() {
+        let e = broken("od = 0.132\nid = 0.060", "od = 0.05\nid = 0.060");
+        assert!(e.contains("string.section[2] (HWDP vertical).od = 0.05 must be greater than id = 0.06"), "{e}");
+    }
+
+    #[test]
+    fn negative_length_is_refused_by_name() {
+        let e = broken("length = 1300.0", "length = -1300.0");
+        assert!(e.contains("string.section[1] (DP vertical).length = -1300"), "{e}");
+    }
+
+    #[test]
+    fn unknown_key_is_refused_by_name() {
+        let e = broken("[rig.pumps]\n", "[rig.pumps]\nflow_rat = 1.0\n");
+        assert!(e.contains("unknown field `flow_rat`"), "{e}");
+    }
+
+    #[test]
+    fn missing_section_is_refused_by_name() {
+        let start = DEFAULT.find("[fluid]").unwrap();
+        let end = DEFAULT[start..].find("\n[").unwrap() + start + 1;
+        let text = format!("{}{}", &DEFAULT[..start], &DEFAULT[end..]);
+        let e = Scenario::parse(&text).unwrap_err();
+        assert!(e.contains("missing field `fluid`"), "{e}");
+    }
+
+    #[test]
+    fn survey_md_must_increase() {
+        let e = broken("md = 1720.0", "md = 0.0");
+        assert!(e.contains("well.survey[1].md = 0: measured depth must increase"), "{e}");
+    }
+
+    #[test]
+    fn zero_segments_are_refused() {
+        let e = broken("segments = 6", "segments = 0");
+        assert!(e.contains("(DP vertical).segments = 0"), "{e}");
+    }
+}

@@ -1,0 +1,256 @@
+"""The FMI 2.0 Co-Simulation contract, checked through fmpy for every FMU the exporter writes:
+validation, exported symbols, instantiation refusals, the state machine, bad input, FMU state
+save/restore and serialization, independent instances, reset and step-size checks."""
+
+import math
+import pathlib
+import shutil
+import subprocess
+import threading
+
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2CoSimulation, fmi2LastSuccessfulTime, fmi2ModelExchange
+from fmpy.validation import validate_fmu
+
+from conftest import EXERCISE
+
+FMI2_CS_FUNCTIONS = {
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
+    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString",
+    "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString",
+    "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
+    "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+}
+SYSTEM_LIBRARIES = ("linux-vdso", "libc.so", "libm.so", "libgcc_s.so", "ld-linux", "libpthread.so", "libdl.so", "librt.so")
+
+
+@pytest.fixture
+def unit(units, unit_name):
+    return units[unit_name]
+
+
+def step_size(unit):
+    return float(unit.md.defaultExperiment.stepSize)
+
+
+def run(unit, fmu, t, n, record=None):
+    """n steps from t; returns the new time and, if asked, every Real output after each step."""
+    h = step_size(unit)
+    outputs = [v.valueReference for v in unit.outputs()]
+    rows = []
+    for _ in range(n):
+        fmu.doStep(t, h)
+        t += h
+        if record:
+            rows.append(fmu.getReal(outputs))
+    return t, rows
+
+
+def test_fmpy_validate_finds_no_problem(unit):
+    problems = validate_fmu(str(unit.path))
+    assert problems == [], problems
+
+
+def test_exports_exactly_the_fmi2_functions_and_needs_only_system_libraries(unit):
+    if shutil.which("nm") is None:
+        pytest.skip("nm (binutils) is not installed")
+    library = pathlib.Path(unit.dir, "binaries", "linux64", f"{unit.md.coSimulation.modelIdentifier}.so")
+    nm = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True).stdout
+    exported = {line.split()[-1] for line in nm.splitlines() if line.strip()}
+    assert exported == FMI2_CS_FUNCTIONS, f"missing {FMI2_CS_FUNCTIONS - exported}, extra {exported - FMI2_CS_FUNCTIONS}"
+    ldd = subprocess.run(["ldd", str(library)], capture_output=True, text=True, check=True).stdout
+    for line in ldd.splitlines():
+        name = pathlib.Path(line.split()[0]).name
+        assert name.startswith(SYSTEM_LIBRARIES), f"{library.name} depends on {name}"
+
+
+def test_wrong_guid_gives_null_and_a_log_line(unit):
+    fmu, log = unit.slave(guid="{00000000-0000-0000-0000-000000000000}")
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        fmu.instantiate(callbacks=log.callbacks)
+    assert any("fmuGUID" in m and "does not match" in m for _, _, m in log.messages), log.text()
+
+
+def raw_instantiate(unit, name=b"raw", kind=fmi2CoSimulation, resources=None):
+    fmu, log = unit.slave()
+    location = resources if resources is not None else pathlib.Path(unit.dir, "resources").as_uri().encode()
+    component = fmu.fmi2Instantiate(name, kind, unit.md.guid.encode(), location, log.callbacks, 0, 0)
+    return fmu, log, component
+
+
+def test_model_exchange_and_empty_name_are_refused(unit):
+    fmu, log, component = raw_instantiate(unit, kind=fmi2ModelExchange)
+    assert component is None
+    assert any("Co-Simulation" in m for _, _, m in log.messages), log.text()
+    fmu, log, component = raw_instantiate(unit, name=b"")
+    assert component is None
+    assert any("instanceName" in m for _, _, m in log.messages), log.text()
+
+
+def test_resource_location_forms_are_accepted(unit):
+    resources = pathlib.Path(unit.dir, "resources").resolve()
+    uri = resources.as_uri()
+    for location in [uri, uri + "/", "file:" + str(resources), "file:" + str(resources) + "/"]:
+        fmu, log, component = raw_instantiate(unit, resources=location.encode())
+        assert component is not None, (location, log.text())
+        fmu.fmi2FreeInstance(component)
+
+
+def test_do_step_before_initialization_is_an_error(unit):
+    fmu, log = unit.slave()
+    fmu.instantiate(callbacks=log.callbacks)
+    with pytest.raises(FMICallException) as e:
+        fmu.doStep(0.0, step_size(unit))
+    assert e.value.status == 3
+    assert any("illegal call sequence" in m for _, _, m in log.messages), log.text()
+    fmu.freeInstance()
+
+
+def test_nan_input_is_refused_by_name_and_the_instance_survives(unit):
+    fmu, log = unit.started()
+    t, _ = run(unit, fmu, 0.0, 10)
+    name = next(v.name for v in unit.md.modelVariables if v.causality == "input" and v.type == "Real")
+    before = fmu.getReal([unit.vr[name]])[0]
+    with pytest.raises(FMICallException) as e:
+        fmu.setReal([unit.vr[name]], [math.nan])
+    assert e.value.status == 3
+    assert any(name in m and "not a finite number" in m for _, _, m in log.messages), log.text()
+    assert fmu.getReal([unit.vr[name]])[0] == before, "the refused value must not be applied"
+    t, rows = run(unit, fmu, t, 10, record=True)
+    assert all(math.isfinite(x) for x in rows[-1])
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_fmu_state_get_set_and_serialize_reproduce_the_continuation_bitwise(unit):
+    fmu, _ = unit.started()
+    t, _ = run(unit, fmu, 0.0, 200)
+    state = fmu.getFMUstate()
+    _, first = run(unit, fmu, t, 100, record=True)
+    fmu.setFMUstate(state)
+    _, again = run(unit, fmu, t, 100, record=True)
+    assert again == first
+    serialized = fmu.serializeFMUstate(state)
+    fmu.freeFMUstate(state)
+
+    other, _ = unit.started("other", inputs={})
+    restored = other.deSerializeFMUstate(serialized)
+    other.setFMUstate(restored)
+    _, from_bytes = run(unit, other, t, 100, record=True)
+    assert from_bytes == first
+    assert other.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(t + 100 * step_size(unit), rel=1e-12)
+    for f in (fmu, other):
+        f.terminate()
+        f.freeInstance()
+
+
+def test_corrupt_serialized_state_is_refused(unit):
+    fmu, log = unit.started()
+    with pytest.raises(FMICallException):
+        fmu.deSerializeFMUstate(b"not a state at all")
+    assert any("not a serialized state" in m for _, _, m in log.messages), log.text()
+    fmu.freeInstance()
+
+
+def reference_run(unit, name, inputs, n=300):
+    fmu, _ = unit.started(name, inputs=inputs)
+    _, rows = run(unit, fmu, 0.0, n, record=True)
+    fmu.terminate()
+    fmu.freeInstance()
+    return rows
+
+
+def test_two_instances_side_by_side_and_in_threads_are_independent(unit):
+    a_inputs = EXERCISE.get(unit.name, {})
+    b_inputs = {k: 0.5 * v for k, v in a_inputs.items()}
+    a_alone = reference_run(unit, "a", a_inputs)
+    b_alone = reference_run(unit, "b", b_inputs)
+    # Interleaved in one thread.
+    a, _ = unit.started("a", inputs=a_inputs)
+    b, _ = unit.started("b", inputs=b_inputs)
+    outputs = [v.valueReference for v in unit.outputs()]
+    h = step_size(unit)
+    rows_a, rows_b, t = [], [], 0.0
+    for _ in range(300):
+        a.doStep(t, h)
+        b.doStep(t, h)
+        t += h
+        rows_a.append(a.getReal(outputs))
+        rows_b.append(b.getReal(outputs))
+    assert rows_a == a_alone and rows_b == b_alone
+    # Concurrently in two threads.
+    results = {}
+
+    def worker(name, inputs):
+        results[name] = reference_run(unit, name + "-thread", inputs)
+
+    threads = [threading.Thread(target=worker, args=("a", a_inputs)), threading.Thread(target=worker, args=("b", b_inputs))]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert results["a"] == a_alone and results["b"] == b_alone
+
+
+def test_reset_restores_the_start_values(unit):
+    fresh = reference_run(unit, "fresh", EXERCISE.get(unit.name, {}), n=50)
+    fmu, _ = unit.started()
+    run(unit, fmu, 0.0, 120)
+    fmu.reset()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    unit.set(fmu, EXERCISE.get(unit.name, {}))
+    fmu.exitInitializationMode()
+    _, rows = run(unit, fmu, 0.0, 50, record=True)
+    assert rows == fresh
+
+
+def test_bad_steps_are_refused_and_stop_time_is_honoured(unit):
+    h = step_size(unit)
+    fmu, log = unit.started(stop_time=10 * h)
+    for bad in (0.0, -h):
+        with pytest.raises(FMICallException):
+            fmu.doStep(0.0, bad)
+    assert any("communicationStepSize" in m for _, _, m in log.messages), log.text()
+    with pytest.raises(FMICallException):
+        fmu.doStep(5 * h, h)
+    assert any("expected currentCommunicationPoint" in m for _, _, m in log.messages), log.text()
+    # Rounding in the communication point is tolerated.
+    t = 0.0
+    for _ in range(10):
+        fmu.doStep(t * (1 + 1e-15), h)
+        t += h
+    with pytest.raises(FMICallException):
+        fmu.doStep(t, h)
+    assert any("stopTime" in m for _, _, m in log.messages), log.text()
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_outputs_cannot_be_set_and_log_categories_are_checked(unit):
+    fmu, log = unit.started()
+    output = unit.outputs()[0]
+    with pytest.raises(FMICallException):
+        fmu.setReal([output.valueReference], [1.0])
+    assert any(output.name in m and "cannot be set" in m for _, _, m in log.messages), log.text()
+    with pytest.raises(FMICallException):
+        fmu.setDebugLogging(True, ["logNonsense"])
+    assert any("logNonsense" in m for _, _, m in log.messages), log.text()
+    fmu.setDebugLogging(True, ["logCalls"])
+    run(unit, fmu, 0.0, 1)
+    assert any(c == "logCalls" and "fmi2DoStep" in m for _, c, m in log.messages), log.text()
+    fmu.freeInstance()
+
+
+def test_unsupported_calls_say_so(unit):
+    fmu, log = unit.started()
+    with pytest.raises(FMICallException):
+        fmu.getDirectionalDerivative([unit.outputs()[0].valueReference], [0], [1.0])
+    with pytest.raises(FMICallException):
+        fmu.setRealInputDerivatives([0], [1], [0.0])
+    assert any("not supported" in m for _, _, m in log.messages), log.text()
+    fmu.freeInstance()
