@@ -200,7 +200,7 @@ mod tests {
             block_velocity_setpoint: 0.0,
             wob_setpoint: 100e3,
             rop_setpoint: 0.01,
-            wob_estimate: 150e3,
+            wob_estimate: 200e3,
             integrator: 0.0,
             wob_loop_on: true,
         };
