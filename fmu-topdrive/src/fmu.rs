@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::hoist::HoistMode;
 use crate::supply::DriveMode;
-use crate::{Params, TopDrive};
+use crate::{Inputs, Params, TopDrive};
 
 /// The model value the FMU holds: the physics plus integer mirrors of its enum-valued
 /// parameters and outputs (FMI integers need an `i32` to point at).
@@ -16,6 +16,16 @@ pub struct TopDriveFmu {
     hoist_mode: i32,
     pole_pairs: i32,
     autodriller_state: i32,
+}
+
+/// What the exporter writes into `resources/topdrive.json` from the scenario: the parameters
+/// and the start values of the inputs (an unconnected input keeps its start value, so the
+/// scenario's setpoints go here).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TopDriveConfig {
+    pub params: Params,
+    pub inputs: Inputs,
 }
 
 /// A real parameter of [`Params`] as the FMU shows it.
@@ -33,7 +43,7 @@ const POS: f64 = f64::MIN_POSITIVE;
 const INF: f64 = f64::INFINITY;
 
 #[rustfmt::skip]
-const PARAMETERS: [ParameterSpec; 32] = [
+const PARAMETERS: [ParameterSpec; 33] = [
     ParameterSpec { name: "motor_rated_voltage", unit: "V", description: "Rated supply voltage, line-to-line RMS (Table B.1: 2300 V)", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rated_voltage },
     ParameterSpec { name: "motor_rated_frequency", unit: "rad/s", description: "Rated supply angular frequency; the direct-on-line frequency (377 rad/s = 60 Hz)", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.rated_frequency },
     ParameterSpec { name: "motor_stator_resistance", unit: "Ohm", description: "Stator resistance R_s", min: POS, max: INF, tunable: false, field: |p| &mut p.motor.stator_resistance },
@@ -62,6 +72,7 @@ const PARAMETERS: [ParameterSpec; 32] = [
     ParameterSpec { name: "autodriller_wob_response_time", unit: "s", description: "Auto-driller: WOB time constant on the design string", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.wob_response_time },
     ParameterSpec { name: "autodriller_wob_integral_time", unit: "s", description: "Auto-driller: integral time of the WOB loop", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.wob_integral_time },
     ParameterSpec { name: "autodriller_max_feed_velocity", unit: "m/s", description: "Auto-driller: largest line speed it commands, lowering or raising", min: POS, max: INF, tunable: true, field: |p| &mut p.autodriller.max_feed_velocity },
+    ParameterSpec { name: "autodriller_tare_delay", unit: "s", description: "Auto-driller: time the WOB setpoint must be on before the hook load is tared and the WOB loop starts", min: 0.0, max: INF, tunable: true, field: |p| &mut p.autodriller.tare_delay },
     ParameterSpec { name: "mud_flow_mean", unit: "m3/s", description: "Mud pumps: mean flow rate Q_m (Appx C: 0.022)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.mean_flow_rate },
     ParameterSpec { name: "mud_flow_pulsation_amplitude", unit: "m3/s", description: "Mud pumps: flow pulsation amplitude Q_a (Appx C: 0.002)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.pulsation_amplitude },
     ParameterSpec { name: "mud_flow_pulsation_frequency", unit: "rad/s", description: "Mud pumps: flow pulsation frequency q (Appx C: 25.13)", min: 0.0, max: INF, tunable: true, field: |p| &mut p.pumps.pulsation_frequency },
@@ -110,7 +121,7 @@ impl TopDriveFmu {
 }
 
 impl Model for TopDriveFmu {
-    type Config = Params;
+    type Config = TopDriveConfig;
 
     const INFO: UnitInfo = UnitInfo {
         model_name: "topdrive",
@@ -121,8 +132,11 @@ impl Model for TopDriveFmu {
         default_step: 1e-4,
     };
 
-    fn new(config: &Params) -> Result<Self, String> {
-        let unit = TopDrive::new(*config).map_err(|e| e.to_string())?;
+    fn new(config: &TopDriveConfig) -> Result<Self, String> {
+        let mut unit = TopDrive::new(config.params).map_err(|e| e.to_string())?;
+        unit.inputs = config.inputs;
+        unit.initialize(0.0).map_err(|e| e.to_string())?;
+        let config = &config.params;
         let drive_mode = match config.drive_mode {
             DriveMode::DirectOnLine => 0,
             DriveMode::VariableFrequency => 1,
@@ -145,7 +159,7 @@ impl Model for TopDriveFmu {
     }
 
     #[rustfmt::skip]
-    fn variables(_config: &Params) -> Vec<Variable<Self>> {
+    fn variables(_config: &TopDriveConfig) -> Vec<Variable<Self>> {
         type M = TopDriveFmu;
         const DRAWWORKS: [&str; 3] = ["block_velocity_setpoint", "wob_setpoint", "rop_setpoint"];
         let mut v = vec![
@@ -223,8 +237,8 @@ mod tests {
 
     #[test]
     fn description_is_valid_and_has_the_ports() {
-        let d =
-            fmi2::describe_config::<TopDriveFmu>(&Params::default()).expect("valid description");
+        let d = fmi2::describe_config::<TopDriveFmu>(&TopDriveConfig::default())
+            .expect("valid description");
         let xml = d.to_xml();
         for name in [
             "quill_position",
@@ -242,7 +256,7 @@ mod tests {
 
     #[test]
     fn steps_through_the_trait_and_rejects_bad_modes() {
-        let mut m = TopDriveFmu::new(&Params::default()).expect("valid");
+        let mut m = TopDriveFmu::new(&TopDriveConfig::default()).expect("valid");
         m.drive_mode = 1;
         m.unit.inputs.quill_force = -300e3;
         m.exit_initialization().expect("valid");

@@ -106,6 +106,9 @@ pub struct AutoDrillerParams {
     pub wob_integral_time: f64,
     /// Largest feed (lowering or raising) speed the auto-driller commands [m/s].
     pub max_feed_velocity: f64,
+    /// Time the WOB setpoint must have been on before the hook load is tared and the WOB loop
+    /// starts [s]. 0: tare at once. Give the string time to settle when it starts unloaded.
+    pub tare_delay: f64,
 }
 
 impl Default for AutoDrillerParams {
@@ -115,6 +118,7 @@ impl Default for AutoDrillerParams {
             wob_response_time: 6.7,
             wob_integral_time: 10.0,
             max_feed_velocity: 0.05,
+            tare_delay: 0.0,
         }
     }
 }
@@ -132,7 +136,8 @@ impl AutoDrillerParams {
         )?;
         check_positive("autodriller.wob_response_time", self.wob_response_time)?;
         check_positive("autodriller.wob_integral_time", self.wob_integral_time)?;
-        check_positive("autodriller.max_feed_velocity", self.max_feed_velocity)
+        check_positive("autodriller.max_feed_velocity", self.max_feed_velocity)?;
+        check_non_negative("autodriller.tare_delay", self.tare_delay)
     }
 }
 

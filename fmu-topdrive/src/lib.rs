@@ -219,6 +219,8 @@ pub struct TopDrive {
     /// Off-bottom hook load the auto-driller tared [N].
     off_bottom_hook_load: f64,
     wob_loop_on: bool,
+    /// When the WOB setpoint was switched on [s] (for the tare delay).
+    wob_requested_at: Option<f64>,
     outputs: Outputs,
 }
 
@@ -235,6 +237,7 @@ impl TopDrive {
             cable_pretension: 0.0,
             off_bottom_hook_load: 0.0,
             wob_loop_on: false,
+            wob_requested_at: None,
             outputs: Outputs::default(),
         };
         td.initialize(0.0)?;
@@ -253,6 +256,7 @@ impl TopDrive {
         self.state[HOOK_LOAD_FILTERED] = self.cable_pretension - h.block_mass * h.gravity;
         self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
         self.wob_loop_on = false;
+        self.wob_requested_at = None;
         self.update_outputs();
         Ok(())
     }
@@ -364,15 +368,23 @@ impl TopDrive {
     }
 
     /// Switching the WOB setpoint on tares the off-bottom hook load and resets the loop, as a
-    /// driller zeroes the weight indicator before tagging bottom.
+    /// driller zeroes the weight indicator before tagging bottom. With a tare delay the loop
+    /// waits that long after the switch (the string settling), the drawworks meanwhile manual.
     fn update_wob_tare(&mut self) {
         let wants = self.params.hoist_mode != HoistMode::PrescribedVelocity
             && self.inputs.wob_setpoint > 0.0;
-        if wants && !self.wob_loop_on {
+        if !wants {
+            self.wob_requested_at = None;
+            self.wob_loop_on = false;
+            return;
+        }
+        let since = *self.wob_requested_at.get_or_insert(self.time);
+        let delay = self.params.autodriller.tare_delay;
+        if !self.wob_loop_on && self.time - since >= delay - 1e-9 * delay.max(1.0) {
             self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
             self.state[FEED_INTEGRATOR] = 0.0;
+            self.wob_loop_on = true;
         }
-        self.wob_loop_on = wants;
     }
 
     /// dx/dt and the algebraic signals at state `x` with the present inputs.

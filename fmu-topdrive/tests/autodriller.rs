@@ -129,3 +129,42 @@ fn autodriller_holds_100_kn_within_5_percent() {
         "WOB {lo}..{hi}"
     );
 }
+
+#[test]
+fn tare_waits_for_the_delay_and_zeroes_the_estimate() {
+    let mut params = Params {
+        hoist_mode: HoistMode::Wob,
+        ..Default::default()
+    };
+    params.autodriller.tare_delay = 2.0;
+    let mut td = TopDrive::new(params).expect("valid");
+    td.inputs.wob_setpoint = 100e3;
+    // The string's weight arrives after start (a string that starts unloaded and sags).
+    td.inputs.quill_force = -400e3;
+    let h = 1e-3;
+    let mut states = Vec::new();
+    for _ in 0..3000 {
+        td.step(h).expect("finite");
+        states.push((
+            td.time(),
+            td.outputs().autodriller_state,
+            td.outputs().wob_estimate,
+        ));
+    }
+    for &(t, s, _) in &states {
+        let expected = if t < 2.0 + 0.5 * h {
+            AutoDrillerState::Manual
+        } else {
+            AutoDrillerState::WobControl
+        };
+        assert_eq!(s, expected, "t = {t}");
+    }
+    // Tared after the hook load had settled at the string weight, so the estimate starts near
+    // 0 instead of −400 kN.
+    let (_, _, first) = states
+        .iter()
+        .find(|(_, s, _)| *s == AutoDrillerState::WobControl)
+        .copied()
+        .expect("switched on");
+    assert!(first.abs() < 5e3, "estimate right after tare {first}");
+}
