@@ -7,10 +7,12 @@
 //!   M_i dV_i/dt = −T_i + T_{i+1} + W_i cos θ̄_i + F_p − F_A − F_f + F_agitator   (eq 4.8)
 //!   J_i dω_i/dt =  τ_i − τ_{i+1} − R_visc Δx ω_i − F_t r_o                     (eq 4.12)
 //!
-//! Integrated with semi-implicit (symplectic) Euler: v ← v + h·a(x, v), x ← x + h·v. One force
-//! evaluation per sub-step keeps the stick-slip elements' logic simple, and the scheme is
-//! stable for h²ω² + 2hγ < 4 (ω the highest natural frequency, γ the damping rate), which sets
-//! the sub-step from the stiffest node (see [`DrillString::stable_step`]).
+//! Integrated with semi-implicit (symplectic) Euler, v ← v + h·a(x, v), x ← x + h·v, with the
+//! link dampers (and the fluid's viscous torque) taken implicitly: one tridiagonal solve per
+//! sub-step for the new velocities, linear in the segment count. The Appx C material damping
+//! R = r·Δx on the light kelly would otherwise force sub-steps of ~3e-5 s; implicit, only the
+//! springs and the stick-slip elements limit the step (see [`DrillString::stable_step`]). One
+//! force evaluation per sub-step keeps the stick-slip elements' logic simple.
 
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +120,12 @@ pub struct DrillString {
     /// scratch: link tensions and torques, n + 1 entries
     tension: Vec<f64>,
     torque: Vec<f64>,
+    /// scratch: the springs' share of the link tensions and torques, n entries
+    spring_tension: Vec<f64>,
+    spring_torque: Vec<f64>,
+    /// scratch: the two tridiagonal systems of the implicit damping
+    axial_system: Tridiagonal,
+    torsional_system: Tridiagonal,
     time: f64,
 }
 
@@ -167,6 +175,10 @@ impl DrillString {
             max_step: config.max_internal_step.min(stable),
             tension: vec![0.0; n + 1],
             torque: vec![0.0; n + 1],
+            spring_tension: vec![0.0; n],
+            spring_torque: vec![0.0; n],
+            axial_system: Tridiagonal::new(n),
+            torsional_system: Tridiagonal::new(n),
             time: 0.0,
         };
         s.update_outputs(0.0);
@@ -192,9 +204,11 @@ impl DrillString {
         self.max_step
     }
 
-    /// Largest stable semi-implicit Euler step [s] with a 0.8 margin: per node, Gershgorin
-    /// bounds ω² ≤ (2Σk + K_stick)/M and γ ≤ (2Σc + C_stick)/M, axially and torsionally
-    /// (tangential stick spring seen at r_o), and h = (√(γ² + 4ω²) − γ)/ω².
+    /// Largest stable step [s] with a 0.8 margin. The link dampers and the fluid's viscous
+    /// torque are implicit and do not limit it; what remains is semi-implicit Euler on the
+    /// springs and the explicit stick damper, stable for h²ω² + 2hγ < 4. Per node, Gershgorin
+    /// bounds ω² ≤ (2Σk + K_stick)/M and γ = C_stick/M, axially and torsionally (the
+    /// tangential stick spring seen at r_o), so h = (√(γ² + 4ω²) − γ)/ω².
     pub fn stable_step(layout: &Segments, friction: &FrictionConfig) -> f64 {
         let n = layout.segments.len();
         let mut h = f64::INFINITY;
@@ -217,15 +231,10 @@ impl DrillString {
                 (0.0, 0.0)
             };
             let w2 = (2.0 * sum(|l| l.axial_stiffness) + kst) / s.mass;
-            let g = (2.0 * sum(|l| l.axial_damping) + cst) / s.mass;
-            h = h.min(limit(w2, g));
+            h = h.min(limit(w2, cst / s.mass));
             let r2 = s.outer_radius * s.outer_radius;
             let w2 = (2.0 * sum(|l| l.torsional_stiffness) + kst * r2) / s.inertia;
-            let g = (2.0 * sum(|l| l.torsional_damping)
-                + cst * r2
-                + 2.0 * s.hydraulics.rotational_damping)
-                / s.inertia;
-            h = h.min(limit(w2, g));
+            h = h.min(limit(w2, cst * r2 / s.inertia));
         }
         0.8 * h
     }
@@ -295,9 +304,10 @@ impl DrillString {
             } else {
                 (st.x[j - 1], st.v[j - 1], st.theta[j - 1], st.omega[j - 1])
             };
-            self.tension[j] = l.axial_stiffness * (st.x[j] - xa) + l.axial_damping * (st.v[j] - va);
-            self.torque[j] = l.torsional_stiffness * (ta - st.theta[j])
-                + l.torsional_damping * (wa - st.omega[j]);
+            self.spring_tension[j] = l.axial_stiffness * (st.x[j] - xa);
+            self.spring_torque[j] = l.torsional_stiffness * (ta - st.theta[j]);
+            self.tension[j] = self.spring_tension[j] + l.axial_damping * (st.v[j] - va);
+            self.torque[j] = self.spring_torque[j] + l.torsional_damping * (wa - st.omega[j]);
         }
         self.tension[n] = -inp.bottom_force;
         self.torque[n] = inp.bottom_torque;
@@ -343,18 +353,51 @@ impl DrillString {
             } else {
                 (0.0, 0.0)
             };
-            let mut force = -self.tension[i]
-                + self.tension[i + 1]
-                + s.axial_weight
-                + s.hydraulics.axial_force(q, v)
-                - ff;
+            // everything but the link dampers, which are implicit below
+            let n = self.spring_tension.len();
+            let below = if i + 1 < n {
+                self.spring_tension[i + 1]
+            } else {
+                self.tension[n]
+            };
+            let mut force =
+                -self.spring_tension[i] + below + s.axial_weight + s.hydraulics.axial_force(q, v)
+                    - ff;
             if self.layout.agitator_segment == Some(i) {
                 force += agitator_force;
             }
-            let moment =
-                self.torque[i] - self.torque[i + 1] - s.hydraulics.torque(w) - ft * s.outer_radius;
-            st.v[i] = v + dt * force / s.mass;
-            st.omega[i] = w + dt * moment / s.inertia;
+            let below = if i + 1 < n {
+                self.spring_torque[i + 1]
+            } else {
+                self.torque[n]
+            };
+            let moment = self.spring_torque[i] - below - ft * s.outer_radius;
+            // (M + h Σc) v' − h c v'_above − h c v'_below = M v + h F  (and likewise in torsion,
+            // with the fluid's viscous torque on the diagonal)
+            let (up, down) = (
+                &self.layout.links[i],
+                self.layout.links.get(i + 1).filter(|_| i + 1 < n),
+            );
+            let (ca, ct) = (up.axial_damping, up.torsional_damping);
+            let (cb, cbt) = down.map_or((0.0, 0.0), |l| (l.axial_damping, l.torsional_damping));
+            let (ax, tq) = (&mut self.axial_system, &mut self.torsional_system);
+            ax.lower[i] = -dt * ca;
+            ax.diag[i] = s.mass + dt * (ca + cb);
+            ax.upper[i] = -dt * cb;
+            ax.rhs[i] = s.mass * v + dt * force;
+            tq.lower[i] = -dt * ct;
+            tq.diag[i] = s.inertia + dt * (ct + cbt + s.hydraulics.rotational_damping);
+            tq.upper[i] = -dt * cbt;
+            tq.rhs[i] = s.inertia * w + dt * moment;
+            if i == 0 {
+                // the quill's side of the top link is known
+                ax.rhs[0] += dt * ca * self.inputs.top_velocity;
+                tq.rhs[0] += dt * ct * self.inputs.top_speed;
+            }
+        }
+        self.axial_system.solve(&mut st.v);
+        self.torsional_system.solve(&mut st.omega);
+        for i in 0..st.x.len() {
             st.x[i] += dt * st.v[i];
             st.theta[i] += dt * st.omega[i];
         }
@@ -471,10 +514,13 @@ impl DrillString {
             self.state.theta.clone(),
             self.state.omega.clone(),
         );
-        self.substep(0.0, 1.0);
+        // the implicit dampers make a sub-step's velocity change (v' − v)/h the explicit
+        // acceleration only as h → 0
+        let h = 1e-7;
+        self.substep(0.0, h);
         for i in 0..self.len() {
-            axial[i] = self.state.v[i] - v[i];
-            angular[i] = self.state.omega[i] - w[i];
+            axial[i] = (self.state.v[i] - v[i]) / h;
+            angular[i] = (self.state.omega[i] - w[i]) / h;
         }
         self.state.x = x;
         self.state.v = v;
@@ -489,5 +535,40 @@ impl DrillString {
     pub fn perturb(&mut self, segment: usize, dx: f64, dtheta: f64) {
         self.state.x[segment] += dx;
         self.state.theta[segment] += dtheta;
+    }
+}
+
+/// A tridiagonal system held for reuse; solved in place by the Thomas algorithm (the matrices
+/// here are diagonally dominant, so no pivoting is needed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Tridiagonal {
+    lower: Vec<f64>,
+    diag: Vec<f64>,
+    upper: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+impl Tridiagonal {
+    fn new(n: usize) -> Self {
+        Tridiagonal {
+            lower: vec![0.0; n],
+            diag: vec![0.0; n],
+            upper: vec![0.0; n],
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// Writes the solution into `out`; overwrites `diag` and `rhs`.
+    fn solve(&mut self, out: &mut [f64]) {
+        let n = self.diag.len();
+        for i in 1..n {
+            let m = self.lower[i] / self.diag[i - 1];
+            self.diag[i] -= m * self.upper[i - 1];
+            self.rhs[i] -= m * self.rhs[i - 1];
+        }
+        out[n - 1] = self.rhs[n - 1] / self.diag[n - 1];
+        for i in (0..n - 1).rev() {
+            out[i] = (self.rhs[i] - self.upper[i] * out[i + 1]) / self.diag[i];
+        }
     }
 }
