@@ -1,0 +1,176 @@
+"""Top drive physics through fmpy, against the steady-state equivalent circuit of the induction
+motor (SPEC §2) written here independently of the Rust code; plus the low-level FMI checks on
+this unit with its electrical transients running (NaN input, wrong state, state save/restore,
+two instances). The generic contract checks run on it too (test_fmi_contract.py)."""
+
+import math
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+# Table B.1 / Appx C motor, power-invariant frame, 60 Hz as 377 rad/s.
+V_LL, W_E, P = 2300.0, 377.0, 2
+R_S, R_R, L_LS, L_LR, L_M = 0.262, 0.187, 0.0032, 0.0032, 0.14329
+J_M, R_M = 11.06, 0.05
+GEAR = 188.4 / 5.2
+SYNC_RPM = W_E / P * 60 / (2 * math.pi)
+
+
+def ec_torque(s):
+    """Per-phase T-circuit: T = 3 |I_r|^2 (R_r/s) / (w_e/p)."""
+    zs = complex(R_S, W_E * L_LS)
+    zm = complex(0.0, W_E * L_M)
+    zr = complex(R_R / s, W_E * L_LR)
+    i_s = (V_LL / math.sqrt(3)) / (zs + zm * zr / (zm + zr))
+    i_r = i_s * zm / (zm + zr)
+    return 3 * abs(i_r) ** 2 * (R_R / s) / (W_E / P)
+
+
+def ec_slip(load_at_motor):
+    """Slip where the circuit torque meets damping + load (bisection on the stable branch)."""
+    lo, hi = 1e-9, 0.05
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if ec_torque(mid) - R_M * (1 - mid) * W_E / P - load_at_motor > 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+@pytest.fixture
+def topdrive(units):
+    if "topdrive" not in units:
+        pytest.skip("topdrive.fmu not exported")
+    return units["topdrive"]
+
+
+def simulate(unit, stop, start_values=None, signals=None, output=None, step=1e-3):
+    return simulate_fmu(
+        str(unit.path),
+        stop_time=stop,
+        step_size=step,
+        output_interval=step,
+        start_values=start_values or {},
+        input=signals,
+        output=output or ["motor_speed_rpm", "electromagnetic_torque", "slip", "quill_speed", "hook_load", "mud_flow_rate"],
+    )
+
+
+def test_fmpy_validate(topdrive):
+    assert validate_fmu(str(topdrive.path)) == []
+
+
+def test_no_load_run_up_reaches_the_equivalent_circuit_speed_with_start_up_pulsation(topdrive):
+    r = simulate(topdrive, 3.0)
+    predicted_rpm = (1 - ec_slip(0.0)) * SYNC_RPM
+    assert r["motor_speed_rpm"][-1] == pytest.approx(predicted_rpm, rel=2e-3)
+    assert r["motor_speed_rpm"][-1] == pytest.approx(1800.0, rel=2e-3)
+    early = r["electromagnetic_torque"][r["time"] < 0.1]
+    assert early.max() - early.min() > 2 * ec_torque(1.0)  # Fig 3.18's start-up pulsation
+    late = r["electromagnetic_torque"][r["time"] > 2.5]
+    assert np.ptp(late) < 1.0
+
+
+def test_direct_on_line_under_10_knm_settles_at_the_equivalent_circuit_slip(topdrive):
+    r = simulate(topdrive, 3.0, start_values={"quill_torque": 10e3})
+    predicted = ec_slip(10e3 / GEAR)
+    assert r["slip"][-1] == pytest.approx(predicted, rel=0.01)
+    assert r["quill_speed"][-1] == pytest.approx((1 - predicted) * W_E / P / GEAR, rel=1e-4)
+
+
+def test_vfd_tracks_a_speed_step_within_one_percent(topdrive):
+    t = np.array([0.0, 3.0, 3.0, 6.0])
+    signals = np.array(list(zip(t, [5.2, 5.2, 6.28, 6.28])), dtype=[("time", float), ("speed_setpoint", float)])
+    r = simulate(topdrive, 6.0, start_values={"drive_mode": 1, "quill_torque": 10e3}, signals=signals)
+    before = r["quill_speed"][(r["time"] > 2.5) & (r["time"] < 3.0)]
+    after = r["quill_speed"][r["time"] > 5.0]
+    assert np.abs(before / 5.2 - 1).max() < 0.01
+    assert np.abs(after / 6.28 - 1).max() < 0.01
+
+
+def test_hanging_string_reads_as_hook_load_and_pumps_follow_appx_c(topdrive):
+    r = simulate(topdrive, 1.0, start_values={"quill_force": -500e3})
+    assert np.abs(r["hook_load"] - 500e3).max() < 1.0
+    expected = 0.022 + 0.002 * np.sin(25.13 * r["time"])
+    assert np.abs(r["mud_flow_rate"] - expected).max() < 1e-12
+    off = simulate(topdrive, 0.1, start_values={"pumps_on": False})
+    assert np.all(off["mud_flow_rate"] == 0.0)
+
+
+def test_nan_input_and_wrong_state_are_refused_and_the_instance_survives(topdrive):
+    fmu, log = topdrive.slave()
+    fmu.instantiate(callbacks=log.callbacks)
+    fmu.setupExperiment(startTime=0.0)
+    with pytest.raises(Exception):
+        fmu.doStep(0.0, 1e-4)  # before initialization
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    t = 0.0
+    for _ in range(100):
+        fmu.doStep(t, 1e-4)
+        t += 1e-4
+    with pytest.raises(Exception):
+        fmu.setReal([topdrive.vr["quill_torque"]], [math.nan])
+    assert any("quill_torque" in m for _, _, m in log.messages), log.text()
+    fmu.doStep(t, 1e-4)
+    (rpm,) = fmu.getReal([topdrive.vr["motor_speed_rpm"]])
+    assert math.isfinite(rpm) and rpm > 0
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_state_restore_mid_run_up_reproduces_the_continuation_bitwise(topdrive):
+    fmu, log = topdrive.started()
+    vrs = [v.valueReference for v in topdrive.outputs()]
+    t, h = 0.0, 1e-4
+    for _ in range(2000):  # inside the start-up transient
+        fmu.doStep(t, h)
+        t += h
+    state = fmu.getFMUstate()
+    blob = fmu.serializeFMUstate(state)
+    t0 = t
+    first = []
+    for _ in range(500):
+        fmu.doStep(t, h)
+        t += h
+        first.append(fmu.getReal(vrs))
+    for restore in (state, fmu.deSerializeFMUstate(blob)):
+        fmu.setFMUstate(restore)
+        t = t0
+        again = []
+        for _ in range(500):
+            fmu.doStep(t, h)
+            t += h
+            again.append(fmu.getReal(vrs))
+        assert again == first
+    fmu.freeFMUstate(state)
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_two_instances_with_different_drives_are_independent(topdrive):
+    dol, _ = topdrive.started("dol", inputs={"quill_torque": 10e3})
+    vfd, _ = topdrive.slave("vfd")
+    vfd.instantiate()
+    vfd.setupExperiment(startTime=0.0)
+    vfd.enterInitializationMode()
+    vfd.setInteger([topdrive.vr["drive_mode"]], [1])
+    vfd.setReal([topdrive.vr["quill_torque"], topdrive.vr["speed_setpoint"]], [10e3, 6.28])
+    vfd.exitInitializationMode()
+    alone, _ = topdrive.started("alone", inputs={"quill_torque": 10e3})
+    t, h = 0.0, 1e-3
+    for _ in range(3000):
+        for fmu in (dol, vfd, alone):
+            fmu.doStep(t, h)
+        t += h
+    q = topdrive.vr["quill_speed"]
+    (w_dol,), (w_vfd,), (w_alone,) = dol.getReal([q]), vfd.getReal([q]), alone.getReal([q])
+    assert w_dol == w_alone  # the VFD instance beside it changed nothing
+    assert w_dol == pytest.approx((1 - ec_slip(10e3 / GEAR)) * W_E / P / GEAR, rel=1e-4)
+    assert w_vfd == pytest.approx(6.28, rel=0.01)
+    for fmu in (dol, vfd, alone):
+        fmu.terminate()
+        fmu.freeInstance()
