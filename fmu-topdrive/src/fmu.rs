@@ -277,4 +277,19 @@ mod tests {
             "{err:?}"
         );
     }
+
+    #[test]
+    fn config_reads_the_scenario_words_and_fills_the_rest_with_defaults() {
+        let json = r#"{"params": {"drive_mode": "vfd", "hoist_mode": "auto_driller_wob",
+                       "gearbox": {"ratio": 30.0}}, "inputs": {"wob_setpoint": 1e5}}"#;
+        let c: TopDriveConfig = serde_json::from_str(json).expect("parses");
+        assert_eq!(c.params.drive_mode, DriveMode::VariableFrequency);
+        assert_eq!(c.params.hoist_mode, HoistMode::Wob);
+        assert_eq!(c.params.gearbox.ratio, 30.0);
+        assert_eq!(c.params.motor, crate::motor::MotorParams::default());
+        assert_eq!(c.inputs.wob_setpoint, 1e5);
+        assert_eq!(c.inputs.speed_setpoint, 5.2);
+        let m = TopDriveFmu::new(&c).expect("valid");
+        assert_eq!((m.drive_mode, m.hoist_mode), (1, 1));
+    }
 }

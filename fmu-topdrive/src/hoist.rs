@@ -66,19 +66,23 @@ impl HoistParams {
 
 /// What drives the drawworks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum HoistMode {
     /// The drawworks follows `block_velocity_setpoint` (tripping, lowering to bottom).
     #[default]
     PrescribedVelocity,
     /// Auto-driller holds `wob_setpoint` while it is > 0; otherwise as `PrescribedVelocity`.
+    #[serde(rename = "auto_driller_wob")]
     Wob,
     /// Auto-driller feeds at `rop_setpoint`, limited by `wob_setpoint` when that is > 0
     /// (the lower demand wins, as in a rig's auto-driller).
+    #[serde(rename = "auto_driller_rop")]
     Rop,
 }
 
 /// What the auto-driller is doing (output `autodriller_state`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum AutoDrillerState {
     /// Drawworks follows the prescribed block velocity.
     #[default]

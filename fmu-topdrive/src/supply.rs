@@ -15,11 +15,13 @@ use crate::motor::MotorParams;
 
 /// How the motor is fed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum DriveMode {
     /// Fixed rated voltage and frequency from t = 0 (the thesis's run-up, Figs 3.15–3.20).
     #[default]
     DirectOnLine,
     /// V/f drive; the PI speed controller tracks the quill speed setpoint.
+    #[serde(alias = "vfd")]
     VariableFrequency,
 }
 
