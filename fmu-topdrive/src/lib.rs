@@ -193,6 +193,9 @@ const STATE_NAMES: [&str; NX] = [
     "hook_load_filtered",
 ];
 
+/// Most internal steps one call of [`TopDrive::step`] takes.
+const MAX_SUBSTEPS: f64 = 1e7;
+
 /// Algebraic quantities of one model evaluation.
 #[derive(Debug, Clone, Copy)]
 struct Signals {
@@ -322,13 +325,15 @@ impl TopDrive {
 
     /// Advance by `h` seconds with the inputs held. On error the state is left as it was.
     pub fn step(&mut self, h: f64) -> Result<(), StepError> {
-        if !(h.is_finite() && h > 0.0) {
+        let substeps = (h / self.params.max_internal_step).ceil().max(1.0);
+        // A step of more than MAX_SUBSTEPS internal steps (1000 s at 1e-4 s) would hang the
+        // importer for minutes; refuse it so the master can take smaller ones.
+        if !(h.is_finite() && h > 0.0) || substeps > MAX_SUBSTEPS {
             return Err(StepError::BadStepSize(h));
         }
         self.check_inputs()?;
         self.update_wob_tare();
         let saved = self.state;
-        let substeps = (h / self.params.max_internal_step).ceil().max(1.0);
         let dt = h / substeps;
         let t0 = self.time;
         let mut x = self.state;
