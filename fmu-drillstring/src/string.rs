@@ -274,7 +274,8 @@ impl DrillString {
     }
 
     /// Advances `h` seconds with the inputs held, the quill position and angle extrapolated
-    /// from its velocity and speed; leaves the outputs at the end of the step.
+    /// from its velocity and speed (and left advanced in `inputs`, so an input that is not set
+    /// again goes on moving); leaves the outputs at the end of the step.
     pub fn step(&mut self, h: f64) -> Result<(), NonFinite> {
         if h <= 0.0 {
             self.update_outputs(0.0);
@@ -286,7 +287,10 @@ impl DrillString {
             self.substep(k as f64 * dt, dt);
         }
         self.time += h;
-        self.update_outputs(h);
+        // the quill goes on at its velocity until its inputs are set again (PORTS.md)
+        self.inputs.top_position += self.inputs.top_velocity * h;
+        self.inputs.top_angle += self.inputs.top_speed * h;
+        self.update_outputs(0.0);
         self.check_finite()
     }
 

@@ -1,0 +1,297 @@
+//! The drill-string FMU adapter: the variable table and the glue to [`DrillString`]. Nothing else.
+//!
+//! The sections, segment counts and survey come from the [`Config`] the exporter writes into the
+//! FMU's resources, so the per-segment variables (`segment[i].tension`, …) are fixed at export.
+//! The scalar parameters below edit that configuration before `fmi2ExitInitializationMode`,
+//! which rebuilds the string from it and, by default, settles it to its static equilibrium
+//! under the bottom load then on the inputs, so a coupled run starts at rest.
+
+use fmi2::{Model, StepError, UnitInfo, Variable};
+use serde::{Deserialize, Serialize};
+
+use crate::config::Config;
+use crate::friction::FrictionMode;
+use crate::string::DrillString;
+
+/// The unit as an FMU: its configuration (parameters edit it) and the running string.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DrillStringUnit {
+    pub config: Config,
+    pub string: DrillString,
+    /// friction mode switch: 0 separate (thesis), 1 combined
+    friction_mode: i32,
+    /// start from the static hanging solution for the initial inputs
+    start_at_static_equilibrium: bool,
+}
+
+/// One real parameter: a field of the configuration.
+struct ParameterSpec {
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    min: f64,
+    max: f64,
+    field: fn(&mut Config) -> &mut f64,
+}
+
+const INF: f64 = f64::INFINITY;
+const POSITIVE: f64 = f64::MIN_POSITIVE;
+
+const PARAMETERS: [ParameterSpec; 17] = [
+    ParameterSpec { name: "wellbore_radius", unit: "m", description: "Wellbore radius r_w (Appx C 0.10)", min: POSITIVE, max: INF, field: |c| &mut c.wellbore_radius },
+    ParameterSpec { name: "gravity", unit: "m/s2", description: "Gravitational acceleration", min: POSITIVE, max: INF, field: |c| &mut c.gravity },
+    ParameterSpec { name: "bha_length", unit: "m", description: "Length from the bottom port to the bit, to place the agitator behind the bit", min: 0.0, max: INF, field: |c| &mut c.bha_length },
+    ParameterSpec { name: "max_internal_step", unit: "s", description: "Upper limit of the internal integration step (the stability limit may set a smaller one)", min: POSITIVE, max: INF, field: |c| &mut c.max_internal_step },
+    ParameterSpec { name: "mud_density", unit: "kg/m3", description: "Mud density rho_m", min: 0.0, max: INF, field: |c| &mut c.fluid.mud_density },
+    ParameterSpec { name: "friction_factor_inner", unit: "1", description: "Weisbach friction factor of the pipe flow alpha_p (eq 3.14)", min: 0.0, max: INF, field: |c| &mut c.fluid.friction_factor_inner },
+    ParameterSpec { name: "friction_factor_outer", unit: "1", description: "Weisbach friction factor of the annular flow alpha_a (eq 3.13)", min: 0.0, max: INF, field: |c| &mut c.fluid.friction_factor_outer },
+    ParameterSpec { name: "rotational_viscosity", unit: "Pa.s", description: "Equivalent viscosity of the fluid resistance to rotation mu_e (eq 3.20)", min: 0.0, max: INF, field: |c| &mut c.fluid.rotational_viscosity },
+    ParameterSpec { name: "axial_static_friction", unit: "1", description: "Axial static friction coefficient, separate mode (thesis 0.40)", min: 0.0, max: INF, field: |c| &mut c.friction.axial.static_coefficient },
+    ParameterSpec { name: "axial_kinetic_friction", unit: "1", description: "Axial kinetic friction coefficient, separate mode (thesis 0.35)", min: 0.0, max: INF, field: |c| &mut c.friction.axial.kinetic_coefficient },
+    ParameterSpec { name: "rotating_static_friction", unit: "1", description: "Rotating static friction coefficient, separate mode (thesis 0.25)", min: 0.0, max: INF, field: |c| &mut c.friction.rotating.static_coefficient },
+    ParameterSpec { name: "rotating_kinetic_friction", unit: "1", description: "Rotating kinetic friction coefficient, separate mode (thesis 0.20)", min: 0.0, max: INF, field: |c| &mut c.friction.rotating.kinetic_coefficient },
+    ParameterSpec { name: "combined_static_friction", unit: "1", description: "Static friction coefficient, combined mode", min: 0.0, max: INF, field: |c| &mut c.friction.combined.static_coefficient },
+    ParameterSpec { name: "combined_kinetic_friction", unit: "1", description: "Kinetic friction coefficient, combined mode", min: 0.0, max: INF, field: |c| &mut c.friction.combined.kinetic_coefficient },
+    ParameterSpec { name: "stick_stiffness", unit: "N/m", description: "Stick-spring stiffness of the friction element K (Appx C 1e7)", min: POSITIVE, max: INF, field: |c| &mut c.friction.stick_stiffness },
+    ParameterSpec { name: "stick_damping", unit: "N.s/m", description: "Stick damper of the friction element C (Appx C 1e5)", min: 0.0, max: INF, field: |c| &mut c.friction.stick_damping },
+    ParameterSpec { name: "stick_velocity", unit: "m/s", description: "Stick band: the contact sticks below this sliding speed (Appx C 5e-4)", min: 0.0, max: INF, field: |c| &mut c.friction.stick_velocity },
+];
+
+const TOP: [&str; 4] = ["top_position", "top_velocity", "top_angle", "top_speed"];
+const BOTTOM: [&str; 2] = ["bottom_force", "bottom_torque"];
+
+impl Model for DrillStringUnit {
+    type Config = Config;
+
+    const INFO: UnitInfo = UnitInfo {
+        model_name: "drillstring",
+        model_identifier: "drillstring",
+        description: "Drill string from the quill to the BHA: lumped axial/torsional segments over a 3-D well path with mud drag, wellbore stick-slip friction and an agitator (thesis §3.4-3.5, §4.2-4.8)",
+        default_start: 0.0,
+        default_stop: 10.0,
+        default_step: 1e-4,
+    };
+
+    fn new(config: &Config) -> Result<Self, String> {
+        let string =
+            DrillString::new(config).map_err(|e| format!("drillstring configuration: {e}"))?;
+        let friction_mode = match config.friction.mode {
+            FrictionMode::Separate => 0,
+            FrictionMode::Combined => 1,
+        };
+        Ok(DrillStringUnit {
+            config: config.clone(),
+            string,
+            friction_mode,
+            start_at_static_equilibrium: true,
+        })
+    }
+
+    fn variables(config: &Config) -> Vec<Variable<Self>> {
+        type U = DrillStringUnit;
+        let advanced = " Held over a step, advanced by the velocity/speed x step until set again.";
+        let mut v = vec![
+            Variable::input("top_position", "m", format!("Quill displacement from its initial position, downhole positive.{advanced}"), |m: &mut U| &mut m.string.inputs.top_position),
+            Variable::input("top_velocity", "m/s", "Quill velocity, downhole positive", |m: &mut U| &mut m.string.inputs.top_velocity),
+            Variable::input("top_angle", "rad", format!("Quill rotation, clockwise from above positive, unbounded.{advanced}"), |m: &mut U| &mut m.string.inputs.top_angle),
+            Variable::input("top_speed", "rad/s", "Quill angular speed, clockwise from above positive", |m: &mut U| &mut m.string.inputs.top_speed),
+            Variable::input("bottom_force", "N", "Axial force in the BHA's top link, positive in compression (hanging BHA: negative)", |m: &mut U| &mut m.string.inputs.bottom_force),
+            Variable::input("bottom_torque", "N.m", "Torque of the BHA on the string, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.inputs.bottom_torque),
+            Variable::input("mud_flow_rate", "m3/s", "Mud flow rate, down the pipe and up the annulus", |m: &mut U| &mut m.string.inputs.mud_flow_rate),
+            Variable::output("top_force", "N", "Axial force in the top link (quill to first segment), positive in compression; a hanging string gives a negative value", |m: &mut U| &mut m.string.outputs.top_force).depends_on(&TOP),
+            Variable::output("top_torque", "N.m", "Torque of the string on the quill, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.outputs.top_torque).depends_on(&TOP),
+            Variable::output("bottom_position", "m", "Axial displacement of the last segment from its initial position, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_position),
+            Variable::output("bottom_velocity", "m/s", "Axial velocity of the last segment, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_velocity),
+            Variable::output("bottom_angle", "rad", "Rotation of the last segment from its initial angle, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_angle),
+            Variable::output("bottom_speed", "rad/s", "Angular speed of the last segment, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_speed),
+            Variable::output("hook_load", "N", "Tension at the top of the string (-top_force), without the travelling block", |m: &mut U| &mut m.string.outputs.hook_load).depends_on(&TOP),
+            Variable::output("surface_torque", "N.m", "Torque at the top of the string", |m: &mut U| &mut m.string.outputs.surface_torque).depends_on(&TOP),
+            Variable::output("agitator_force", "N", "Axial force of the agitator on its segment, downhole positive", |m: &mut U| &mut m.string.outputs.agitator_force),
+        ];
+        let n = config.segment_count();
+        for i in 0..n {
+            // the first and last segments' centre values include the top link and the BHA's
+            let feed: &[&str] = if i == 0 && n == 1 {
+                &[
+                    "top_position",
+                    "top_velocity",
+                    "top_angle",
+                    "top_speed",
+                    "bottom_force",
+                    "bottom_torque",
+                ]
+            } else if i == 0 {
+                &TOP
+            } else if i + 1 == n {
+                &BOTTOM
+            } else {
+                &[]
+            };
+            let name = |q: &str| format!("segment[{}].{q}", i + 1);
+            v.push(
+                Variable::output(
+                    name("tension"),
+                    "N",
+                    format!(
+                        "Tension at the centre of segment {}, positive in tension",
+                        i + 1
+                    ),
+                    move |m: &mut U| &mut m.string.outputs.tension[i],
+                )
+                .depends_on(feed),
+            );
+            v.push(Variable::output(name("torque"), "N.m", "Torque at the segment's centre, positive when the part above drives it clockwise", move |m: &mut U| &mut m.string.outputs.torque[i]).depends_on(feed));
+            v.push(Variable::output(
+                name("displacement"),
+                "m",
+                "Axial displacement of the segment from its initial position, downhole positive",
+                move |m: &mut U| &mut m.string.outputs.displacement[i],
+            ));
+            v.push(Variable::output(
+                name("velocity"),
+                "m/s",
+                "Axial velocity of the segment, downhole positive",
+                move |m: &mut U| &mut m.string.outputs.velocity[i],
+            ));
+            v.push(Variable::output(
+                name("speed"),
+                "rad/s",
+                "Angular speed of the segment, clockwise from above positive",
+                move |m: &mut U| &mut m.string.outputs.speed[i],
+            ));
+            v.push(
+                Variable::output(
+                    name("normal_force"),
+                    "N",
+                    "Wellbore normal contact force on the segment (soft string)",
+                    move |m: &mut U| &mut m.string.outputs.normal_force[i],
+                )
+                .depends_on(feed),
+            );
+            v.push(
+                Variable::output(
+                    name("friction_force"),
+                    "N",
+                    "Axial wall friction on the segment, positive when it opposes downhole motion",
+                    move |m: &mut U| &mut m.string.outputs.friction_force[i],
+                )
+                .depends_on(feed),
+            );
+            v.push(Variable::output(name("friction_torque"), "N.m", "Wall friction torque on the segment, positive when it opposes clockwise rotation", move |m: &mut U| &mut m.string.outputs.friction_torque[i]).depends_on(feed));
+            v.push(Variable::boolean_output(
+                name("stuck"),
+                "The segment's wall contact sticks (true) or slides",
+                move |m: &mut U| &mut m.string.outputs.stuck[i],
+            ));
+        }
+        for spec in &PARAMETERS {
+            let field = spec.field;
+            v.push(
+                Variable::parameter(spec.name, spec.unit, spec.description, move |m: &mut U| {
+                    field(&mut m.config)
+                })
+                .range(spec.min, spec.max),
+            );
+        }
+        v.push(
+            Variable::parameter(
+                "agitator_amplitude",
+                "N",
+                "Agitator force amplitude A (thesis §4.8: 200 kN)",
+                |m: &mut U| &mut m.config.agitator.amplitude,
+            )
+            .range(0.0, INF),
+        );
+        v.push(
+            Variable::parameter(
+                "agitator_distance_behind_bit",
+                "m",
+                "Distance from the bit up to the agitator (thesis §4.8: 650 m)",
+                |m: &mut U| &mut m.config.agitator.distance_behind_bit,
+            )
+            .range(0.0, INF),
+        );
+        v.push(Variable::integer_parameter("friction_mode", "Wall friction: 0 separate axial and rotating coefficients (thesis), 1 combined, opposing the contact point's resultant sliding velocity", 0, 1, |m: &mut U| &mut m.friction_mode));
+        v.push(Variable::boolean_parameter(
+            "vertical_section_friction",
+            "Apply wall friction in vertical segments too (the thesis neglects it there)",
+            |m: &mut U| &mut m.config.friction.vertical_section_friction,
+        ));
+        v.push(Variable::boolean_parameter(
+            "agitator_enabled",
+            "Switch the agitator on",
+            |m: &mut U| &mut m.config.agitator.enabled,
+        ));
+        v.push(Variable::boolean_parameter("start_at_static_equilibrium", "Start every segment where the string hangs at rest under the initial inputs (bottom_force, mud_flow_rate)", |m: &mut U| &mut m.start_at_static_equilibrium));
+        v
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.config.friction.mode = match self.friction_mode {
+            0 => FrictionMode::Separate,
+            1 => FrictionMode::Combined,
+            other => {
+                return Err(format!(
+                    "friction_mode = {other}: must be 0 (separate) or 1 (combined)"
+                ))
+            }
+        };
+        let inputs = self.string.inputs;
+        self.string =
+            DrillString::new(&self.config).map_err(|e| format!("drillstring parameters: {e}"))?;
+        self.string.inputs = inputs;
+        if self.start_at_static_equilibrium {
+            self.string.settle_static();
+        }
+        Ok(())
+    }
+
+    fn calculate_outputs(&mut self) {
+        self.string.update_outputs(0.0);
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), StepError> {
+        self.string
+            .step(step)
+            .map_err(|e| StepError::Error(format!("drillstring: {e}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn variable_table_describes_every_segment() {
+        let config = Config::default();
+        let vars = DrillStringUnit::variables(&config);
+        let n = config.segment_count();
+        assert_eq!(
+            vars.iter().filter(|v| v.name.ends_with(".tension")).count(),
+            n
+        );
+        assert!(vars.iter().any(|v| v.name == format!("segment[{n}].stuck")));
+        let description = fmi2::describe_config::<DrillStringUnit>(&config).expect("describes");
+        let _ = description;
+    }
+
+    #[test]
+    fn exit_initialization_settles_to_the_hanging_load() {
+        let mut unit = DrillStringUnit::new(&Config::default()).expect("default is valid");
+        unit.string.inputs.bottom_force = -50e3;
+        unit.exit_initialization().expect("valid parameters");
+        let bottom_tension = *unit.string.outputs.tension.last().expect("segments");
+        assert!(
+            bottom_tension > 50e3,
+            "the BHA's pull reaches the last segment: {bottom_tension}"
+        );
+        let before = unit.string.outputs.hook_load;
+        unit.do_step(0.0, 1e-4).expect("finite");
+        assert!((unit.string.outputs.hook_load - before).abs() < 1e-6 * before);
+        unit.friction_mode = 7;
+        assert!(unit
+            .exit_initialization()
+            .unwrap_err()
+            .contains("friction_mode = 7"));
+    }
+}
