@@ -174,3 +174,44 @@ def test_two_instances_with_different_drives_are_independent(topdrive):
     for fmu in (dol, vfd, alone):
         fmu.terminate()
         fmu.freeInstance()
+
+
+def test_hangs_and_turns_the_drillstring_fmu(units, topdrive):
+    """Co-simulation with the drill-string unit (PORTS.md wiring, Jacobi at 1e-4 s, bottom
+    free): the block stays in equilibrium under the string's static weight, both units report
+    the same hook load, and the V/f drive brings the quill to its setpoint against the string."""
+    if "drillstring" not in units:
+        pytest.skip("drillstring.fmu not exported")
+    string = units["drillstring"]
+    td, _ = topdrive.slave("td")
+    ds, _ = string.slave("ds")
+    for fmu in (td, ds):
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+    td.setInteger([topdrive.vr["drive_mode"]], [1])
+    ds.exitInitializationMode()
+    force_torque = [string.vr["top_force"], string.vr["top_torque"]]
+    quill_inputs = [topdrive.vr["quill_force"], topdrive.vr["quill_torque"]]
+    td.setReal(quill_inputs, ds.getReal(force_torque))
+    td.exitInitializationMode()
+    motion_out = [topdrive.vr[f"quill_{k}"] for k in ("position", "velocity", "angle", "speed")]
+    motion_in = [string.vr[f"top_{k}"] for k in ("position", "velocity", "angle", "speed")]
+    t, h = 0.0, 1e-4
+    weight = -ds.getReal([string.vr["top_force"]])[0]
+    assert weight > 1e5  # a real string hangs from the hook
+    for _ in range(20000):
+        ds.setReal(motion_in, td.getReal(motion_out))
+        td.setReal(quill_inputs, ds.getReal(force_torque))
+        td.doStep(t, h)
+        ds.doStep(t, h)
+        t += h
+    hook_td, position, speed = td.getReal([topdrive.vr["hook_load"], topdrive.vr["quill_position"], topdrive.vr["quill_speed"]])
+    (hook_ds,) = ds.getReal([string.vr["hook_load"]])
+    assert hook_td == pytest.approx(weight, rel=1e-3)
+    assert hook_td == pytest.approx(hook_ds, rel=1e-3)
+    assert abs(position) < 1e-3
+    assert speed == pytest.approx(5.2, rel=0.01)
+    for fmu in (td, ds):
+        fmu.terminate()
+        fmu.freeInstance()
