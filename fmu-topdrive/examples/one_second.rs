@@ -10,11 +10,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("vfd") => DriveMode::VariableFrequency,
         _ => DriveMode::DirectOnLine,
     };
-    let mut td = TopDrive::new(Params { drive_mode, ..Default::default() })?;
+    let mut td = TopDrive::new(Params {
+        drive_mode,
+        ..Default::default()
+    })?;
     td.inputs.quill_torque = 10e3;
     for _ in 0..10_000 {
         td.step(1e-4)?;
     }
-    println!("{drive_mode:?}: quill speed after 1 s {:.4} rad/s", td.outputs().quill_speed);
+    println!(
+        "{drive_mode:?}: quill speed after 1 s {:.4} rad/s",
+        td.outputs().quill_speed
+    );
     Ok(())
 }

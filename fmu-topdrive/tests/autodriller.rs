@@ -19,6 +19,24 @@ struct StandInString {
 }
 
 impl StandInString {
+    /// 50 t hanging at rest on `stiffness` [N/m], `gap` [m] above the hole bottom; ROP 30 m/h
+    /// at 100 kN.
+    fn hanging(stiffness: f64, gap: f64) -> Self {
+        let mass = 50e3;
+        let static_stretch = mass * 9.81 / stiffness;
+        StandInString {
+            mass,
+            stiffness,
+            damping: 1.7e4,
+            rock_stiffness: 5e7,
+            rock_damping: 2e5,
+            drillability: 30.0 / 3600.0 / 100e3,
+            position: static_stretch,
+            velocity: 0.0,
+            hole_bottom: static_stretch + gap,
+        }
+    }
+
     /// Force in the quill connection, positive in compression (hanging: negative).
     fn top_force(&self, quill_position: f64, quill_velocity: f64) -> f64 {
         self.stiffness * (quill_position - self.position)
@@ -55,20 +73,8 @@ fn autodriller_holds_100_kn_within_5_percent() {
         ..Default::default()
     };
     let mut td = TopDrive::new(params).expect("valid");
-    let mass = 50e3;
-    let stiffness = 1.5e5;
-    let static_stretch = mass * 9.81 / stiffness;
-    let mut string = StandInString {
-        mass,
-        stiffness,
-        damping: 1.7e4,
-        rock_stiffness: 5e7,
-        rock_damping: 2e5,
-        drillability: 30.0 / 3600.0 / 100e3,
-        position: static_stretch,
-        velocity: 0.0,
-        hole_bottom: static_stretch + 0.5,
-    };
+    let mut string = StandInString::hanging(1.5e5, 0.5);
+    let mass = string.mass;
     td.inputs.quill_force = string.top_force(0.0, 0.0);
     td.initialize(0.0).expect("valid");
     let off_bottom = td.outputs().hook_load;
@@ -167,4 +173,74 @@ fn tare_waits_for_the_delay_and_zeroes_the_estimate() {
         .copied()
         .expect("switched on");
     assert!(first.abs() < 5e3, "estimate right after tare {first}");
+}
+
+/// Co-simulate the top drive with a short stand-in string (1.5e6 N/m, ≈ 400 m of drill pipe,
+/// 5 cm off bottom; the WOB loop tuned for it) for `total` s at 1 ms; returns the mean true WOB
+/// and ROP over the last 30 s and the final auto-driller state. On the 4 km string the ROP
+/// loop's WOB builds with τ = 1/(k · drillability) ≈ 80 s, too slow for a unit test.
+fn drill(
+    mut params: Params,
+    wob_setpoint: f64,
+    rop_setpoint: f64,
+    total: f64,
+) -> (f64, f64, AutoDrillerState) {
+    let stiffness = 1.5e6;
+    params.autodriller.design_string_stiffness = stiffness;
+    let mut td = TopDrive::new(params).expect("valid");
+    let mut string = StandInString::hanging(stiffness, 0.05);
+    td.inputs.quill_force = string.top_force(0.0, 0.0);
+    td.initialize(0.0).expect("valid");
+    td.inputs.wob_setpoint = wob_setpoint;
+    td.inputs.rop_setpoint = rop_setpoint;
+    let h = 1e-3;
+    let steps = (total / h) as usize;
+    let (mut wob_sum, mut count, mut bottom_start) = (0.0, 0, None);
+    for k in 0..steps {
+        let (xq, vq) = (td.outputs().quill_position, td.outputs().quill_velocity);
+        td.inputs.quill_force = string.top_force(xq, vq);
+        td.step(h).expect("finite");
+        string.advance(xq, vq, h, 10);
+        if (k as f64) * h >= total - 30.0 {
+            bottom_start.get_or_insert(string.hole_bottom);
+            wob_sum += string.wob();
+            count += 1;
+        }
+    }
+    let rop = (string.hole_bottom - bottom_start.unwrap_or(string.hole_bottom)) / 30.0;
+    (wob_sum / count as f64, rop, td.outputs().autodriller_state)
+}
+
+#[test]
+fn rop_mode_feeds_at_the_setpoint_below_the_wob_limit_and_is_limited_above_it() {
+    let params = Params {
+        hoist_mode: HoistMode::Rop,
+        ..Default::default()
+    };
+    let drillability = StandInString::hanging(1.5e6, 0.05).drillability;
+    // 20 m/h needs 66.7 kN on this rock: below the 100 kN limit, the ROP loop rules.
+    let slow = 20.0 / 3600.0;
+    let (wob, rop, state) = drill(params, 100e3, slow, 100.0);
+    println!(
+        "ROP mode 20 m/h: WOB {:.2} kN (rock needs {:.2}), ROP {:.3} m/h, {state:?}",
+        wob / 1e3,
+        slow / drillability / 1e3,
+        rop * 3600.0
+    );
+    assert_eq!(state, AutoDrillerState::RopControl);
+    assert!((rop - slow).abs() < 0.02 * slow, "ROP {rop}");
+    assert!(
+        (wob - slow / drillability).abs() < 0.02 * slow / drillability,
+        "WOB {wob}"
+    );
+    // 40 m/h would need 133 kN: the WOB limit takes over and holds 100 kN.
+    let fast = 40.0 / 3600.0;
+    let (wob, rop, state) = drill(params, 100e3, fast, 100.0);
+    println!(
+        "ROP mode 40 m/h, 100 kN limit: WOB {:.2} kN, ROP {:.3} m/h, {state:?}",
+        wob / 1e3,
+        rop * 3600.0
+    );
+    assert_eq!(state, AutoDrillerState::WobLimited);
+    assert!((wob - 100e3).abs() < 0.05 * 100e3, "WOB {wob}");
 }
