@@ -140,3 +140,35 @@ fn same_inputs_give_bitwise_same_outputs() {
     assert_eq!(a, b);
     assert!(a.quill_speed > 0.0);
 }
+
+#[test]
+fn prescribed_block_velocity_lowers_the_string_at_that_speed() {
+    let mut td = TopDrive::new(Params::default()).expect("valid");
+    td.inputs.quill_force = -300e3;
+    td.initialize(0.0).expect("valid");
+    td.inputs.block_velocity_setpoint = 0.1;
+    let mut peak_dev: f64 = 0.0;
+    for _ in 0..8000 {
+        td.step(1e-3).expect("finite");
+        peak_dev = peak_dev.max((td.outputs().hook_load - 300e3).abs());
+    }
+    let o = td.outputs();
+    // The cable-block mode (√(k/M) = 36 rad/s, ζ ≈ 5 %) rings after the start and dies out.
+    assert!(
+        (o.block_velocity - 0.1).abs() < 1e-4,
+        "velocity {}",
+        o.block_velocity
+    );
+    assert!(
+        (o.block_position - 0.8).abs() < 1e-3,
+        "position {}",
+        o.block_position
+    );
+    assert!(
+        (o.hook_load - 300e3).abs() < 50.0,
+        "hook load {}",
+        o.hook_load
+    );
+    assert!(peak_dev > 1e3, "no dynamic overshoot at start: {peak_dev}");
+    assert_eq!(o.drawworks_velocity, 0.1);
+}
