@@ -18,10 +18,11 @@
 //! on sub-steps no longer than [`Params::max_internal_step`] (default 1e-4 s). The electrical
 //! dynamics set that step, not stiffness: the fastest eigenvalues are the supply's 377 rad/s and
 //! the leakage decay (R_s + R_r)/(L_ls + L_lr) ≈ 70 1/s, so RK4 would be stable up to ≈ 7 ms,
-//! but resolving the 60 Hz flux waves accurately needs ≲ 5e-4 s; at 1e-4 s (ω_e h = 0.038,
-//! 167 steps per cycle) the steady torque error is far below 0.1 % and one RK4 step costs well
-//! under a microsecond, so the default communication step (1e-4 s) is a single sub-step. The
-//! axial block mode (√(k/M) = 36 rad/s) is much slower.
+//! but resolving the 60 Hz flux waves accurately needs ≲ 5e-4 s. Measured steady torque error
+//! at 1 % slip against the equivalent circuit (tests/torque_slip.rs): 0.0002 % at 1e-4 s
+//! (ω_e h = 0.038, 167 steps per cycle), 0.006 % at 2.5e-4, 0.1 % at 5e-4, 1.5 % at 1e-3, 19 %
+//! at 2e-3. One RK4 step costs well under a microsecond, so the default communication step
+//! (1e-4 s) is a single sub-step. The axial block mode (√(k/M) = 36 rad/s) is much slower.
 
 pub mod error;
 pub mod fmu;
