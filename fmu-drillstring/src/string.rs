@@ -75,7 +75,7 @@ pub struct Outputs {
     pub friction_force: Vec<f64>,
     /// friction torque, opposing positive rotation when positive [N·m]
     pub friction_torque: Vec<f64>,
-    /// contact stuck (true) or sliding
+    /// the contact point is at rest on the wall (every element stuck) or slides
     pub stuck: Vec<bool>,
 }
 
@@ -466,7 +466,7 @@ impl DrillString {
             };
             o.friction_force[i] = fa;
             o.friction_torque[i] = ft * s.outer_radius;
-            o.stuck[i] = s.friction && (a.stuck || (!combined && t.stuck));
+            o.stuck[i] = s.friction && a.stuck && (combined || t.stuck);
         }
         o.top_force = -self.tension[0];
         o.top_torque = self.torque[0];
