@@ -6,7 +6,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod export;
+mod platforms;
+mod master;
+mod plots;
+mod results;
+mod run;
 mod scenario;
+mod ssp;
 
 use scenario::Scenario;
 
@@ -34,6 +40,67 @@ enum Command {
     Check {
         scenario: Option<PathBuf>,
     },
+    /// Export the FMUs and co-simulate them: results.csv, summary.json and plots in --out.
+    Run {
+        scenario: Option<PathBuf>,
+        #[command(flatten)]
+        run: RunFlags,
+        /// Step the physics crates in this process instead of the FMUs (the reference).
+        #[arg(long)]
+        monolithic: bool,
+        /// No PNG plots.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Real-time factors of the Rust master, the fmpy master and the monolithic run.
+    Bench {
+        scenario: Option<PathBuf>,
+        #[command(flatten)]
+        run: RunFlags,
+    },
+}
+
+#[derive(clap::Args)]
+struct RunFlags {
+    /// Simulated time [s] (default: the scenario's stop_time).
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Communication step [s] (default: the scenario's step).
+    #[arg(long)]
+    step: Option<f64>,
+    /// Output directory.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Use the .fmu files in this directory instead of exporting them.
+    #[arg(long)]
+    fmus: Option<PathBuf>,
+    /// Leave a unit out of the chain (repeatable), e.g. --skip bha wires the string to the bit.
+    #[arg(long)]
+    skip: Vec<String>,
+    /// Output interval of results.csv [s].
+    #[arg(long, default_value_t = 1e-3)]
+    record: f64,
+    /// Indicators over the last this many seconds (default: half the run, at most 5 s).
+    #[arg(long)]
+    window: Option<f64>,
+}
+
+impl RunFlags {
+    fn args(self, monolithic: bool, plots: bool) -> run::RunArgs {
+        use std::io::IsTerminal;
+        run::RunArgs {
+            stop: self.stop,
+            step: self.step,
+            out: self.out,
+            monolithic,
+            fmus: self.fmus,
+            skip: self.skip,
+            record: self.record,
+            window: self.window,
+            plots,
+            progress: std::io::stderr().is_terminal(),
+        }
+    }
 }
 
 fn load(path: Option<PathBuf>) -> Result<Scenario, String> {
@@ -43,7 +110,9 @@ fn load(path: Option<PathBuf>) -> Result<Scenario, String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Build { scenario, out } => load(scenario).and_then(|s| export::build(&s, &out)),
+        Command::Build { scenario, out } => load(scenario).and_then(|s| export::build(&s, &out).and_then(|()| ssp::write(&s, &out).map(|_| ()))),
+        Command::Run { scenario, run, monolithic, no_plots } => load(scenario).and_then(|s| run::run(&s, &run.args(monolithic, !no_plots))),
+        Command::Bench { scenario, run } => load(scenario).and_then(|s| run::bench(&s, &run.args(false, false))),
         Command::Check { scenario } => load(scenario).map(|s| {
             println!(
                 "{}: {} string sections ({} segments), {} BHA components ({} bodies), bit at {:.1} m MD",

@@ -1,0 +1,267 @@
+//! The stepping loop: fixed communication step, Gauss–Seidel from the bottom of the chain up.
+//!
+//! Order per step (t → t + h): bitrock, bha, drillstring, topdrive (a source last). Each unit
+//! takes its inputs from the latest outputs: the lower unit gets the motion of the upper one at
+//! `t` (and extrapolates it with the velocity inside the step, PORTS.md), the upper unit gets
+//! the force the lower one computed for `t + h`.
+//!
+//! Why Gauss–Seidel and why this order (DESIGN.md "Co-simulation"): with Jacobi both sides use
+//! values from `t`, so each force is held over the step it lags, which for a spring k adds a
+//! negative damping ≈ k·h/2; against the rock damping (1.5e5 N·s/m) that limits h to
+//! ≈ 2·c/k ≈ 2.6e-4 s and any undamped contact spring is unstable at every h. Bottom-up, the upper
+//! mass m sees the spring force at the *predicted end* of the step, F = −k(x + h·v): the
+//! one-step map of an undamped m–k pair then has determinant 1 − (ωh)²/2 < 1 — numerical
+//! damping instead of negative damping — and stays stable up to ω·h < √2 without needing any
+//! physical damping. Motion still flows down at `t`, as the velocity extrapolation expects.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Once;
+use std::time::Instant;
+
+use super::slave::{Kind, Slave};
+use super::system::System;
+
+/// Set by Ctrl-C; the loop stops at the next step and keeps what it has.
+static STOP: AtomicBool = AtomicBool::new(false);
+static HANDLER: Once = Once::new();
+
+/// Install the Ctrl-C handler (once per process).
+pub fn stop_on_ctrl_c() {
+    HANDLER.call_once(|| {
+        if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
+            eprintln!("drillsim: Ctrl-C handler not installed ({e}); the run cannot be stopped cleanly");
+        }
+    });
+}
+
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    /// Record every this many seconds (rounded to whole steps).
+    pub record_interval: f64,
+    pub progress: bool,
+}
+
+/// The recorded time series: `columns[0]` is `time`, then `unit.variable`.
+#[derive(Debug, Clone, Default)]
+pub struct Results {
+    pub columns: Vec<String>,
+    pub units: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+    /// Why the run ended early (Ctrl-C, a failed step), if it did.
+    pub stopped: Option<String>,
+    /// Wall-clock seconds of the stepping loop and the simulated time it covered.
+    pub wall_time: f64,
+    pub simulated: f64,
+    pub steps: usize,
+    pub step: f64,
+}
+
+impl Results {
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+    pub fn series(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.column(name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+    pub fn real_time_factor(&self) -> f64 {
+        if self.wall_time > 0.0 {
+            self.simulated / self.wall_time
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// What each slave exchanges, precomputed so a step allocates nothing.
+struct Plan {
+    in_vrs: Vec<u32>,
+    in_signal: Vec<usize>,
+    in_buf: Vec<f64>,
+    out_vrs: Vec<u32>,
+    out_signal: Vec<usize>,
+    out_buf: Vec<f64>,
+    rec_vrs: Vec<u32>,
+    rec_buf: Vec<f64>,
+}
+
+/// Recorded: every Real output (arrays only for probes: `probe[..]`) and every connected input.
+fn recorded(name: &str, causality: &str, connected_input: bool) -> bool {
+    (causality == "output" && (!name.contains('[') || name.starts_with("probe"))) || connected_input
+}
+
+fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>) {
+    let mut signals: Vec<(usize, u32)> = Vec::new();
+    for c in &system.connections {
+        if !signals.contains(&(c.from, c.from_vr)) {
+            signals.push((c.from, c.from_vr));
+        }
+    }
+    let mut columns = vec!["time".to_string()];
+    let mut units = vec!["s".to_string()];
+    let plans = system
+        .slaves
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let inputs: Vec<_> = system.connections.iter().filter(|c| c.to == i).collect();
+            let in_vrs: Vec<u32> = inputs.iter().map(|c| c.to_vr).collect();
+            let in_signal = inputs.iter().map(|c| signals.iter().position(|x| *x == (c.from, c.from_vr)).unwrap_or(0)).collect();
+            let outs: Vec<(usize, u32)> = signals.iter().enumerate().filter(|(_, x)| x.0 == i).map(|(k, x)| (k, x.1)).collect();
+            let mut rec_vrs = Vec::new();
+            for v in s.variables() {
+                if v.kind == Kind::Real && recorded(&v.name, &v.causality, in_vrs.contains(&v.value_reference)) {
+                    rec_vrs.push(v.value_reference);
+                    columns.push(format!("{}.{}", s.name(), v.name));
+                    units.push(v.unit.clone());
+                }
+            }
+            Plan {
+                in_buf: vec![0.0; in_vrs.len()],
+                in_vrs,
+                in_signal,
+                out_buf: vec![0.0; outs.len()],
+                out_vrs: outs.iter().map(|x| x.1).collect(),
+                out_signal: outs.iter().map(|x| x.0).collect(),
+                rec_buf: vec![0.0; rec_vrs.len()],
+                rec_vrs,
+            }
+        })
+        .collect();
+    (plans, signals.len(), columns, units)
+}
+
+fn exchange_in(slave: &mut dyn Slave, p: &mut Plan, signals: &[f64]) -> Result<(), String> {
+    if p.in_vrs.is_empty() {
+        return Ok(());
+    }
+    for (b, k) in p.in_buf.iter_mut().zip(&p.in_signal) {
+        *b = signals[*k];
+    }
+    slave.set_real(&p.in_vrs, &p.in_buf)
+}
+
+fn exchange_out(slave: &mut dyn Slave, p: &mut Plan, signals: &mut [f64]) -> Result<(), String> {
+    if p.out_vrs.is_empty() {
+        return Ok(());
+    }
+    slave.get_real(&p.out_vrs, &mut p.out_buf)?;
+    for (b, k) in p.out_buf.iter().zip(&p.out_signal) {
+        signals[*k] = *b;
+    }
+    Ok(())
+}
+
+fn record(system: &mut System, plans: &mut [Plan], time: f64, rows: &mut Vec<Vec<f64>>) -> Result<(), String> {
+    let mut row = Vec::with_capacity(1 + plans.iter().map(|p| p.rec_vrs.len()).sum::<usize>());
+    row.push(time);
+    for (s, p) in system.slaves.iter_mut().zip(plans.iter_mut()) {
+        s.get_real(&p.rec_vrs, &mut p.rec_buf)?;
+        row.extend_from_slice(&p.rec_buf);
+    }
+    rows.push(row);
+    Ok(())
+}
+
+/// One Gauss–Seidel sweep without stepping, bottom up: inputs from the latest outputs.
+fn sweep(system: &mut System, plans: &mut [Plan], signals: &mut [f64]) -> Result<(), String> {
+    for i in (0..system.slaves.len()).rev() {
+        exchange_in(&mut *system.slaves[i], &mut plans[i], signals)?;
+        exchange_out(&mut *system.slaves[i], &mut plans[i], signals)?;
+    }
+    Ok(())
+}
+
+/// Initialize (start at equilibrium as far as the units allow: the port values are iterated to
+/// a fixed point in initialization mode, so every unit starts from its neighbours' start
+/// values) and step to `options.stop`. A failed step or Ctrl-C ends the run with the results
+/// so far and the reason in `Results::stopped`; an error before the first step is an `Err`.
+pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
+    if !(options.step > 0.0 && options.step.is_finite()) {
+        return Err(format!("communication step {} s must be positive", options.step));
+    }
+    let (mut plans, n_signals, columns, units) = plan(system);
+    let mut signals = vec![0.0; n_signals];
+    for s in system.slaves.iter_mut() {
+        s.enter_initialization(options.start, options.stop)?;
+    }
+    for i in 0..system.slaves.len() {
+        exchange_out(&mut *system.slaves[i], &mut plans[i], &mut signals)?;
+    }
+    let mut previous = signals.clone();
+    for _ in 0..20 {
+        sweep(system, &mut plans, &mut signals)?;
+        let settled = signals.iter().zip(&previous).all(|(a, b)| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300);
+        previous.copy_from_slice(&signals);
+        if settled {
+            break;
+        }
+    }
+    for s in system.slaves.iter_mut() {
+        s.exit_initialization()?;
+    }
+    for _ in 0..3 {
+        sweep(system, &mut plans, &mut signals)?;
+    }
+
+    let steps = ((options.stop - options.start) / options.step).round().max(0.0) as usize;
+    let every = ((options.record_interval / options.step).round() as usize).max(1);
+    let mut rows = Vec::with_capacity(steps / every + 2);
+    record(system, &mut plans, options.start, &mut rows)?;
+    let bar = progress_bar(options.progress, steps);
+    let started = Instant::now();
+    let mut stopped = None;
+    let mut done = 0;
+    for n in 0..steps {
+        if STOP.load(Ordering::Relaxed) {
+            stopped = Some(format!("interrupted (Ctrl-C) at t = {} s", options.start + n as f64 * options.step));
+            break;
+        }
+        let time = options.start + n as f64 * options.step;
+        if let Err(e) = step(system, &mut plans, &mut signals, time, options.step) {
+            stopped = Some(e);
+            break;
+        }
+        done = n + 1;
+        if done % every == 0 || done == steps {
+            if let Err(e) = record(system, &mut plans, options.start + done as f64 * options.step, &mut rows) {
+                stopped = Some(e);
+                break;
+            }
+        }
+        if done % 1000 == 0 {
+            if let Some(b) = &bar {
+                b.set_position(done as u64);
+            }
+        }
+    }
+    let wall_time = started.elapsed().as_secs_f64();
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(Results { columns, units, rows, stopped, wall_time, simulated: done as f64 * options.step, steps: done, step: options.step })
+}
+
+fn step(system: &mut System, plans: &mut [Plan], signals: &mut [f64], time: f64, h: f64) -> Result<(), String> {
+    for i in (0..system.slaves.len()).rev() {
+        let slave = &mut *system.slaves[i];
+        exchange_in(slave, &mut plans[i], signals)?;
+        slave.do_step(time, h)?;
+        exchange_out(slave, &mut plans[i], signals)?;
+    }
+    Ok(())
+}
+
+fn progress_bar(show: bool, steps: usize) -> Option<indicatif::ProgressBar> {
+    if !show {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(steps as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% of {len} steps, eta {eta}") {
+        bar.set_style(style);
+    }
+    Some(bar)
+}

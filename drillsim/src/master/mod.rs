@@ -1,0 +1,52 @@
+//! The co-simulation master: loads the exported `.fmu` files through their C API (like any
+//! importer), connects them as PORTS.md says and steps them with a fixed communication step,
+//! Gauss–Seidel bottom-up (see [`cosim`] for the scheme and why). The same loop drives the
+//! units' `fmi2::Model`s in this process for the monolithic reference ([`monolithic`]).
+
+pub mod cosim;
+pub mod fmu;
+mod logger;
+pub mod monolithic;
+pub mod slave;
+pub mod source;
+pub mod system;
+
+use std::path::Path;
+
+pub use cosim::{run, Options, Results};
+pub use slave::Slave;
+pub use source::Motion;
+pub use system::System;
+
+use crate::scenario::{MudMotorMode, Scenario};
+
+/// Load `<dir>/<unit>.fmu` for every unit of the chain that exists there (except `skip`).
+pub fn load_fmus(dir: &Path, skip: &[String]) -> Result<Vec<Box<dyn Slave>>, String> {
+    let mut units: Vec<Box<dyn Slave>> = Vec::new();
+    for link in &system::CHAIN {
+        let path = dir.join(format!("{}.fmu", link.unit));
+        if path.exists() && !skip.iter().any(|s| s == link.unit) {
+            units.push(Box::new(fmu::FmuSlave::load(&path, link.unit)?));
+        }
+    }
+    if units.is_empty() {
+        return Err(format!("no unit FMUs (topdrive, drillstring, bha, bitrock) in {}", dir.display()));
+    }
+    Ok(units)
+}
+
+/// What the prescribed-motion source gives when the top of the chain is missing: the bit's
+/// speed (top drive plus mud motor) and the steady feed at which the bit–rock law drills at the
+/// WOB setpoint, ROP = C1 · WOB · √ω + C2 (eq 3.34), so a bit–rock unit alone settles at it.
+pub fn source_motion(s: &Scenario, first_unit: &str) -> Motion {
+    let motor = if s.bha.mud_motor.mode == MudMotorMode::None { 0.0 } else { s.bha.mud_motor.speed };
+    let speed = match first_unit {
+        "bitrock" => s.rig.top_drive.speed_setpoint + motor,
+        _ => s.rig.top_drive.speed_setpoint,
+    };
+    let r = &s.bit_rock;
+    let velocity = (r.rop_c1 * s.rig.hoist.wob_setpoint * speed.max(0.0).sqrt() + r.rop_c2).max(0.0);
+    let p = &s.rig.pumps;
+    let on = if p.on { 1.0 } else { 0.0 };
+    Motion { velocity, speed, flow_mean: on * p.flow_rate_mean, flow_amplitude: on * p.flow_rate_amplitude, flow_frequency: p.flow_rate_frequency }
+}

@@ -1,0 +1,128 @@
+//! What the master drives: a co-simulation slave seen through the calls every FMI 2.0 importer
+//! makes (set/get by value reference, initialization mode, `doStep`). Two kinds implement it:
+//! [`crate::master::fmu::FmuSlave`] (a `.fmu` loaded through its C API) and [`InProcess`] (a
+//! unit's `fmi2::Model` stepped in this process: the monolithic reference).
+
+use fmi2::{Model, Value, Variable};
+
+/// FMI 2.0 scalar types the master handles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Other,
+}
+
+/// One scalar variable of a slave, as the model description (or the variable table) lists it.
+#[derive(Debug, Clone)]
+pub struct VarInfo {
+    pub name: String,
+    pub value_reference: u32,
+    /// `input`, `output`, `parameter`, `local`, ...
+    pub causality: String,
+    pub kind: Kind,
+    pub unit: String,
+    pub start: Option<f64>,
+}
+
+/// A co-simulation slave. Errors name the slave and the call that failed.
+pub trait Slave {
+    fn name(&self) -> &str;
+    fn variables(&self) -> &[VarInfo];
+    /// `fmi2SetupExperiment` + `fmi2EnterInitializationMode`.
+    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String>;
+    fn exit_initialization(&mut self) -> Result<(), String>;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String>;
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String>;
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+
+    /// The variable called `name`, if the slave has it.
+    fn var(&self, name: &str) -> Option<&VarInfo> {
+        self.variables().iter().find(|v| v.name == name)
+    }
+}
+
+/// A unit's [`Model`] stepped directly, with the same semantics as its FMU wrapper: outputs are
+/// recalculated before a read whenever inputs changed since the last calculation.
+pub struct InProcess<M: Model> {
+    name: String,
+    model: M,
+    table: Vec<Variable<M>>,
+    infos: Vec<VarInfo>,
+    stale: bool,
+}
+
+impl<M: Model> InProcess<M> {
+    pub fn new(name: &str, config: &M::Config) -> Result<Self, String> {
+        let mut model = M::new(config).map_err(|e| format!("{name}: {e}"))?;
+        let table = M::variables(config);
+        let infos = table
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let (kind, unit, start) = match &v.value {
+                    Value::Real { unit, access, .. } => (Kind::Real, unit.to_string(), Some(*access(&mut model))),
+                    Value::Integer { access, .. } => (Kind::Integer, String::new(), Some(f64::from(*access(&mut model)))),
+                    Value::Boolean { access } => (Kind::Boolean, String::new(), Some(if *access(&mut model) { 1.0 } else { 0.0 })),
+                };
+                VarInfo { name: v.name.clone(), value_reference: i as u32, causality: format!("{:?}", v.causality).to_lowercase(), kind, unit, start }
+            })
+            .collect();
+        Ok(InProcess { name: name.to_string(), model, table, infos, stale: true })
+    }
+
+    fn real(&mut self, vr: u32, call: &str) -> Result<&mut f64, String> {
+        let v = self.table.get(vr as usize).ok_or_else(|| format!("{}: {call}: unknown value reference {vr}", self.name))?;
+        match &v.value {
+            Value::Real { access, .. } => Ok(access(&mut self.model)),
+            _ => Err(format!("{}: {call}: '{}' is not a Real", self.name, v.name)),
+        }
+    }
+}
+
+impl<M: Model> Slave for InProcess<M> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn variables(&self) -> &[VarInfo] {
+        &self.infos
+    }
+    fn enter_initialization(&mut self, _start: f64, _stop: f64) -> Result<(), String> {
+        Ok(())
+    }
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.model.exit_initialization().map_err(|e| format!("{}: exit initialization: {e}", self.name))?;
+        self.model.calculate_outputs();
+        self.stale = false;
+        Ok(())
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        for (vr, value) in vrs.iter().zip(values) {
+            if !value.is_finite() {
+                return Err(format!("{}: set real: value reference {vr} = {value} is not finite", self.name));
+            }
+            *self.real(*vr, "set real")? = *value;
+        }
+        self.stale = true;
+        Ok(())
+    }
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        if self.stale {
+            self.model.calculate_outputs();
+            self.stale = false;
+        }
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            *out = *self.real(*vr, "get real")?;
+        }
+        Ok(())
+    }
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        if self.stale {
+            self.model.calculate_outputs();
+        }
+        self.model.do_step(time, step).map_err(|e| format!("{}: step at t = {time} s: {e:?}", self.name))?;
+        self.stale = false;
+        Ok(())
+    }
+}

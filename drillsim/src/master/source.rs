@@ -1,0 +1,88 @@
+//! A prescribed-motion source: stands in for the missing upper units at the top of the chain
+//! (e.g. drives the bit–rock unit alone). Its outputs are closed-form functions of time, so the
+//! fmpy master (tests/python/master.py) reproduces them bit for bit:
+//! `position = velocity * t`, `angle = speed * t`, `mud_flow_rate = mean + amplitude * sin(frequency * t)`.
+
+use super::slave::{Kind, Slave, VarInfo};
+
+/// What the source prescribes at the port it drives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Axial velocity, downhole positive [m/s].
+    pub velocity: f64,
+    /// Angular speed [rad/s].
+    pub speed: f64,
+    /// Mud flow Q = mean + amplitude sin(frequency t) [m³/s, m³/s, rad/s].
+    pub flow_mean: f64,
+    pub flow_amplitude: f64,
+    pub flow_frequency: f64,
+}
+
+pub struct Prescribed {
+    motion: Motion,
+    vars: Vec<VarInfo>,
+    time: f64,
+}
+
+/// Output value references, in this order.
+const FIELDS: [(&str, &str); 4] = [("position", "m"), ("velocity", "m/s"), ("angle", "rad"), ("speed", "rad/s")];
+
+impl Prescribed {
+    /// A source whose outputs are `<port>_{position,velocity,angle,speed}` and `mud_flow_rate`.
+    pub fn new(port: &str, motion: Motion) -> Self {
+        let mut vars: Vec<VarInfo> = FIELDS
+            .iter()
+            .enumerate()
+            .map(|(i, (f, unit))| VarInfo { name: format!("{port}_{f}"), value_reference: i as u32, causality: "output".into(), kind: Kind::Real, unit: unit.to_string(), start: None })
+            .collect();
+        vars.push(VarInfo { name: "mud_flow_rate".into(), value_reference: 4, causality: "output".into(), kind: Kind::Real, unit: "m3/s".into(), start: None });
+        Prescribed { motion, vars, time: 0.0 }
+    }
+
+    fn value(&self, vr: u32) -> f64 {
+        let (m, t) = (&self.motion, self.time);
+        match vr {
+            0 => m.velocity * t,
+            1 => m.velocity,
+            2 => m.speed * t,
+            3 => m.speed,
+            _ => m.flow_mean + m.flow_amplitude * (m.flow_frequency * t).sin(),
+        }
+    }
+}
+
+impl Slave for Prescribed {
+    fn name(&self) -> &str {
+        "source"
+    }
+    fn variables(&self) -> &[VarInfo] {
+        &self.vars
+    }
+    fn enter_initialization(&mut self, start: f64, _stop: f64) -> Result<(), String> {
+        self.time = start;
+        Ok(())
+    }
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+    fn set_real(&mut self, vrs: &[u32], _values: &[f64]) -> Result<(), String> {
+        if vrs.is_empty() {
+            Ok(())
+        } else {
+            Err("source: has no inputs".into())
+        }
+    }
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            if *vr > 4 {
+                return Err(format!("source: unknown value reference {vr}"));
+            }
+            *out = self.value(*vr);
+        }
+        Ok(())
+    }
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        self.time = time + step;
+        Ok(())
+    }
+}

@@ -1,0 +1,167 @@
+//! `drillsim run` and `drillsim bench`: export (or reuse) the FMUs, co-simulate them with the
+//! Rust master (or step the physics monolithically), write results, summary and plots.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use serde_json::{json, Map};
+
+use crate::master::{self, monolithic, Options, Results, System};
+use crate::scenario::Scenario;
+use crate::{export, plots, results, ssp};
+
+pub struct RunArgs {
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    pub out: PathBuf,
+    pub monolithic: bool,
+    /// Use the `.fmu` files in this directory instead of exporting them.
+    pub fmus: Option<PathBuf>,
+    /// Units to leave out of the chain (e.g. `bha`: the string drives the bit directly).
+    pub skip: Vec<String>,
+    /// Output interval of results.csv [s].
+    pub record: f64,
+    /// Indicators over the last this many seconds (default: half the run, at most 5 s).
+    pub window: Option<f64>,
+    pub plots: bool,
+    pub progress: bool,
+}
+
+/// The FMU directory: the given one, or export into `<out>/fmus` (FMUs plus drilling.ssp).
+pub fn fmu_dir(scenario: &Scenario, given: Option<&Path>, out: &Path) -> Result<PathBuf, String> {
+    if let Some(dir) = given {
+        return Ok(dir.to_path_buf());
+    }
+    let dir = out.join("fmus");
+    export::build(scenario, &dir)?;
+    ssp::write(scenario, &dir)?;
+    Ok(dir)
+}
+
+/// The units that have an FMU in `dir`, in chain order, less `skip`.
+pub fn available(dir: &Path, skip: &[String]) -> Vec<String> {
+    master::system::CHAIN
+        .iter()
+        .map(|c| c.unit.to_string())
+        .filter(|u| dir.join(format!("{u}.fmu")).exists() && !skip.contains(u))
+        .collect()
+}
+
+/// Build the system (FMUs through the C API, or the in-process physics) and run it.
+pub fn simulate(scenario: &Scenario, dir: &Path, skip: &[String], mono: bool, options: &Options) -> Result<Results, String> {
+    let units = if mono { monolithic::units(scenario, &available(dir, skip))? } else { master::load_fmus(dir, skip)? };
+    let first = available(dir, skip).into_iter().next().unwrap_or_default();
+    let mut system = System::assemble(units, master::source_motion(scenario, &first))?;
+    master::run(&mut system, options)
+}
+
+pub fn options(scenario: &Scenario, args: &RunArgs) -> Options {
+    let step = args.step.unwrap_or(scenario.simulation.step);
+    Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress }
+}
+
+pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
+    let options = options(scenario, args);
+    master::cosim::stop_on_ctrl_c();
+    let kind = if args.monolithic { "monolithic" } else { "co-simulation (Rust master, FMI C API)" };
+    let units = available(&dir, &args.skip);
+    eprintln!("drillsim: {} — {kind}, units {}, h = {} s, to t = {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
+    let results = simulate(scenario, &dir, &args.skip, args.monolithic, &options)?;
+    write_outputs(scenario, &results, args, kind, &units)?;
+    eprintln!(
+        "drillsim: {} steps, {:.3} s simulated in {:.2} s wall (real-time factor {:.2}); results in {}",
+        results.steps,
+        results.simulated,
+        results.wall_time,
+        results.real_time_factor(),
+        args.out.display()
+    );
+    match &results.stopped {
+        Some(reason) => Err(format!("run stopped early: {reason} (results so far written)")),
+        None => Ok(()),
+    }
+}
+
+fn write_outputs(scenario: &Scenario, r: &Results, args: &RunArgs, kind: &str, units: &[String]) -> Result<(), String> {
+    results::write_csv(r, &args.out.join("results.csv"))?;
+    let window = args.window.unwrap_or((0.5 * r.simulated).min(5.0));
+    let mut extra = Map::new();
+    extra.insert("scenario".into(), json!(scenario.meta.name));
+    extra.insert("master".into(), json!(kind));
+    extra.insert("units".into(), json!(units));
+    extra.insert("step_s".into(), json!(r.step));
+    extra.insert("simulated_s".into(), json!(r.simulated));
+    extra.insert("wall_time_s".into(), json!(r.wall_time));
+    extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
+    extra.insert("stopped".into(), json!(r.stopped));
+    let summary = results::summary(r, window, extra);
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| format!("summary.json: {e}"))?;
+    let path = args.out.join("summary.json");
+    std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    if args.plots {
+        for file in plots::draw(r, &args.out)? {
+            eprintln!("drillsim: wrote {}", file.display());
+        }
+    }
+    Ok(())
+}
+
+/// `drillsim bench`: the real-time factor of the Rust master, the fmpy master
+/// (tests/python/master.py) and the monolithic run at the same step, in one run.
+pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
+    let options = Options { progress: false, ..options(scenario, args) };
+    let units = available(&dir, &args.skip);
+    println!("scenario {}, units {}, h = {} s, simulated {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
+    let rust = simulate(scenario, &dir, &args.skip, false, &options)?;
+    println!("Rust master (FMI C API):   real-time factor {:10.3}  ({:.3} s wall)", rust.real_time_factor(), rust.wall_time);
+    let mono = simulate(scenario, &dir, &args.skip, true, &options)?;
+    println!("monolithic (in process):   real-time factor {:10.3}  ({:.3} s wall)", mono.real_time_factor(), mono.wall_time);
+    match fmpy_rtf(scenario, &dir, args, &options) {
+        Ok(rtf) => println!("fmpy master (Python):      real-time factor {rtf:10.3}"),
+        Err(e) => println!("fmpy master (Python):      not measured: {e}"),
+    }
+    println!("machine: {} cores, {}", std::thread::available_parallelism().map_or(0, |n| n.get()), cpu_model());
+    Ok(())
+}
+
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into())
+}
+
+fn fmpy_rtf(scenario: &Scenario, dir: &Path, args: &RunArgs, options: &Options) -> Result<f64, String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let python = root.join(".venv/bin/python");
+    let script = root.join("tests/python/master.py");
+    let scenario_json = args.out.join("scenario.json");
+    std::fs::write(&scenario_json, serde_json::to_string(&source_json(scenario, dir, &args.skip)).map_err(|e| e.to_string())?).map_err(|e| format!("cannot write {}: {e}", scenario_json.display()))?;
+    let started = Instant::now();
+    let output = Command::new(&python)
+        .arg(&script)
+        .args(["--fmus", &dir.display().to_string(), "--source", &scenario_json.display().to_string()])
+        .args(["--stop", &options.stop.to_string(), "--step", &options.step.to_string(), "--record", &args.record.to_string()])
+        .args(["--out", &args.out.join("fmpy.csv").display().to_string()])
+        .args(args.skip.iter().flat_map(|s| ["--skip".to_string(), s.clone()]))
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
+    if !output.status.success() {
+        return Err(format!("{} failed: {}", script.display(), String::from_utf8_lossy(&output.stderr).lines().last().unwrap_or("")));
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let reported: Option<f64> = stdout.lines().find_map(|l| l.strip_prefix("real_time_factor ")?.trim().parse().ok());
+    Ok(reported.unwrap_or(options.stop / started.elapsed().as_secs_f64()))
+}
+
+/// What the fmpy master needs to reproduce the source: the prescribed motion as JSON.
+pub fn source_json(scenario: &Scenario, dir: &Path, skip: &[String]) -> serde_json::Value {
+    let first = available(dir, skip).into_iter().next().unwrap_or_default();
+    let m = master::source_motion(scenario, &first);
+    json!({ "velocity": m.velocity, "speed": m.speed, "flow_mean": m.flow_mean, "flow_amplitude": m.flow_amplitude, "flow_frequency": m.flow_frequency })
+}
