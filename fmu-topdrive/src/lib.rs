@@ -24,6 +24,9 @@
 //! at 2e-3. One RK4 step costs well under a microsecond, so the default communication step
 //! (1e-4 s) is a single sub-step. The axial block mode (√(k/M) = 36 rad/s) is much slower.
 
+// Units are written in brackets, `[N/m]` (STYLE.md), which rustdoc would take for links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod error;
 pub mod fmu;
 pub mod gearbox;
