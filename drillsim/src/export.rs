@@ -1,11 +1,11 @@
-//! `drillsim build`: scenario → one `.fmu` per unit. Builds each unit's cdylib with cargo in
-//! release mode, writes its configuration into `resources/`, its `modelDescription.xml` and
-//! documentation from the same variable table the binary uses (`fmi2::describe_config`).
+//! `drillsim build`: scenario → one `.fmu` per unit. Builds each unit's cdylib in release mode
+//! for every platform this machine can (linux64, win64: `platforms`), writes its configuration
+//! into `resources/`, its `modelDescription.xml` and documentation from the same variable table
+//! the binary uses (`fmi2::describe_config`).
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use fmi2::pack::{write_fmu, Binary, FmuContents};
+use fmi2::pack::{write_fmu, FmuContents};
 use fmi2::Model;
 
 use crate::scenario::Scenario;
@@ -36,35 +36,10 @@ pub fn bitrock_config(s: &Scenario) -> fmu_bitrock::BitRockParams {
     }
 }
 
-/// Build a unit's cdylib (release) and return the path of the shared library cargo made.
-fn build_library(package: &str) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let output = Command::new(&cargo)
-        .current_dir(WORKSPACE)
-        .args(["build", "--release", "--message-format=json-render-diagnostics", "-p", package])
-        .stderr(std::process::Stdio::inherit())
-        .output()
-        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
-    if !output.status.success() {
-        return Err(format!("cargo build -p {package} failed ({})", output.status));
-    }
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    for line in stdout.lines() {
-        let Ok(message) = serde_json::from_str::<serde_json::Value>(line) else { continue };
-        if message["reason"] != "compiler-artifact" || !message["target"]["crate_types"].as_array().is_some_and(|t| t.iter().any(|k| k == "cdylib")) {
-            continue;
-        }
-        if let Some(file) = message["filenames"].as_array().and_then(|f| f.iter().filter_map(|x| x.as_str()).find(|x| x.ends_with(".so"))) {
-            return Ok(PathBuf::from(file));
-        }
-    }
-    Err(format!("cargo build -p {package} reported no shared library"))
-}
-
 /// Write one unit's `.fmu`.
 fn export_unit<M: Model>(config: &M::Config, package: &str, out: &Path) -> Result<PathBuf, String> {
     let description = fmi2::describe_config::<M>(config)?;
-    let library = build_library(package)?;
+    let binaries = crate::platforms::binaries(Path::new(WORKSPACE), package)?;
     let id = M::INFO.model_identifier;
     let config_json = serde_json::to_vec_pretty(config).map_err(|e| format!("{id}: {e}"))?;
     let path = out.join(format!("{id}.fmu"));
@@ -74,7 +49,7 @@ fn export_unit<M: Model>(config: &M::Config, package: &str, out: &Path) -> Resul
             model_identifier: id,
             model_description: &description.to_xml(),
             documentation: &description.documentation_html(),
-            binaries: &[Binary { platform: "linux64", source: library }],
+            binaries: &binaries,
             resources: &[(fmi2::resources::config_file_name(id), config_json)],
         },
     )?;
