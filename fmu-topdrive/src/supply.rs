@@ -6,8 +6,6 @@
 //! transform (thesis eq 3.1–3.2, corrected per SPEC §2). The motor's electrical dynamics stay in
 //! the loop: the drive sets voltage and frequency, never the torque directly.
 
-use std::f64::consts::PI;
-
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_non_negative, check_positive, ParamError};
@@ -91,11 +89,13 @@ impl VfdParams {
 /// (thesis eq 3.1 with the amplitude restored per SPEC §2).
 pub fn phase_voltages(line_voltage_rms: f64, electrical_angle: f64) -> [f64; 3] {
     let peak = 2.0_f64.sqrt() * line_voltage_rms / 3.0_f64.sqrt();
-    let shift = 2.0 * PI / 3.0;
+    // sin(θ ∓ 2π/3) = −½ sin θ ∓ (√3/2) cos θ: one sin_cos instead of three sines (hot path).
+    let (sin, cos) = electrical_angle.sin_cos();
+    let half_sqrt3 = 0.5 * 3.0_f64.sqrt();
     [
-        peak * electrical_angle.sin(),
-        peak * (electrical_angle - shift).sin(),
-        peak * (electrical_angle + shift).sin(),
+        peak * sin,
+        peak * (-0.5 * sin - half_sqrt3 * cos),
+        peak * (-0.5 * sin + half_sqrt3 * cos),
     ]
 }
 
@@ -189,6 +189,19 @@ pub fn variable_frequency(vfd: &VfdParams, motor: &MotorParams, fb: &DriveFeedba
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn phase_voltages_are_the_shifted_sines() {
+        let shift = 2.0 * std::f64::consts::PI / 3.0;
+        let peak = 2.0_f64.sqrt() * 2300.0 / 3.0_f64.sqrt();
+        for k in 0..12 {
+            let angle = 0.3 + k as f64 * 0.5;
+            let v = phase_voltages(2300.0, angle);
+            assert!((v[0] - peak * angle.sin()).abs() < 1e-9);
+            assert!((v[1] - peak * (angle - shift).sin()).abs() < 1e-9);
+            assert!((v[2] - peak * (angle + shift).sin()).abs() < 1e-9);
+        }
+    }
 
     #[test]
     fn clarke_of_balanced_supply_has_line_voltage_amplitude() {
