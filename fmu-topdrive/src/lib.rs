@@ -403,7 +403,10 @@ impl TopDrive {
         let flux: motor::Flux = [x[0], x[1], x[2], x[3]];
         let currents = motor::currents(&p.motor, &flux);
         let torque = motor::electromagnetic_torque(&p.motor, &flux, &currents);
-        let current_rms = currents[0].hypot(currents[1]) / 3.0_f64.sqrt();
+        // Plain sqrt, not hypot: the magnitudes are far from overflow and hypot costs 5× more
+        // on this hot path. |i_s| of the power-invariant vector is √3 × the phase RMS.
+        let current_rms =
+            (currents[0] * currents[0] + currents[1] * currents[1]).sqrt() / 3.0_f64.sqrt();
         let drive = match p.drive_mode {
             DriveMode::DirectOnLine => supply::direct_on_line(&p.motor),
             DriveMode::VariableFrequency => supply::variable_frequency(
@@ -413,7 +416,9 @@ impl TopDrive {
                     speed_setpoint: u.speed_setpoint * p.gearbox.ratio,
                     rotor_speed: x[ROTOR_SPEED],
                     integrator: x[SPEED_INTEGRATOR],
-                    rotor_flux: x[LAMBDA_R_ALPHA].hypot(x[LAMBDA_R_BETA]),
+                    rotor_flux: (x[LAMBDA_R_ALPHA] * x[LAMBDA_R_ALPHA]
+                        + x[LAMBDA_R_BETA] * x[LAMBDA_R_BETA])
+                        .sqrt(),
                     current: x[CURRENT_FILTERED],
                 },
             ),
