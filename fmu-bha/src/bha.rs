@@ -165,7 +165,15 @@ impl Bha {
         bha.stability = crate::stability::bound(&mut bha);
         bha.internal_step = config.max_internal_step.map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
         if config.start_on_low_side && config.wall_contact && bha.gravity[1] < 0.0 {
-            bha.lay_on_low_side();
+            // No motor torque while settling: the start has the pumps' flow but no rotation.
+            let mode = bha.config.mud_motor.mode;
+            bha.config.mud_motor.mode = if mode == MotorMode::None { mode } else { MotorMode::Pdm };
+            let flow = bha.inputs.mud_flow_rate;
+            bha.inputs.mud_flow_rate = 0.0;
+            bha.evaluate_internal(0.0);
+            bha.settle()?;
+            bha.config.mud_motor.mode = mode;
+            bha.inputs.mud_flow_rate = flow;
         }
         for s in &mut bha.state {
             s.angular_velocity[2] = config.initial_spin;
@@ -176,21 +184,33 @@ impl Bha {
         Ok(bha)
     }
 
-    /// Put each body on the low side at its static wall penetration, blending from the hole
-    /// axis at the top connection (which holds the top on the axis) over the first 3 m: a start
-    /// near the static shape, so a run does not begin with the BHA falling onto the wall.
-    fn lay_on_low_side(&mut self) {
-        let n = self.props.len();
-        let lift = 3.0;
-        let g_lat = -self.gravity[1];
-        let held = self.top.is_some();
-        for i in 0..n {
-            let depth = self.state[i].position[2];
-            let xi = if held { (depth / lift).min(1.0) } else { 1.0 };
-            let blend = xi * xi * (3.0 - 2.0 * xi);
-            let sag = self.clearance[i] + self.props[i].mass * g_lat / self.config.wall.stiffness;
-            self.state[i].position[1] = -sag * blend;
+    /// Let the BHA come to rest on the low side under gravity with the start inputs (dynamic
+    /// relaxation: the leapfrog plus a velocity decay of 40 /s, about critical for the first
+    /// lateral modes on the wall), then start the clock, the spin and the port references
+    /// from there. Guessing the static shape instead (bodies on the wall, top on the axis, the
+    /// bit's larger OD holding the housing up) puts 10⁷ N into the shear springs.
+    fn settle(&mut self) -> Result<(), BhaError> {
+        let h = self.internal_step;
+        let decay = (-40.0 * h).exp();
+        let steps = (0.5 / h).ceil() as usize;
+        for _ in 0..steps {
+            self.step(h)?;
+            for s in &mut self.state {
+                s.velocity = math::scale(decay, s.velocity);
+                s.angular_velocity = math::scale(decay, s.angular_velocity);
+            }
         }
+        for s in &mut self.state {
+            s.velocity = ZERO;
+            s.angular_velocity = ZERO;
+            s.spin_angle = 0.0;
+        }
+        self.friction.iter_mut().for_each(|f| *f = [FrictionState::default(); 2]);
+        self.motor = MudMotorState::default();
+        self.time = 0.0;
+        self.step_start = 0.0;
+        self.bit_z0 = self.state[0].position[2];
+        Ok(())
     }
 
     pub fn config(&self) -> &Config {
@@ -269,6 +289,7 @@ impl Bha {
             let out = &mut self.outputs.bodies[i];
             out.contact_force = 0.0;
             out.in_contact = false;
+            out.sliding = false;
             let touching = if cfg.wall_contact { wall::contact(&cfg.wall, self.clearance[i], s.position, s.velocity) } else { None };
             match touching {
                 Some(c) if c.normal_force > 0.0 => {
@@ -293,6 +314,7 @@ impl Bha {
                                 friction_force(&cfg.axial_friction, &mut fr[1], c.normal_force, [va, 0.0], 1, h)[0],
                             ),
                         };
+                        out.sliding = fr[0].sliding;
                         let ff = [ft * tangent[0], ft * tangent[1], fa];
                         math::add_assign(&mut f, ff);
                         math::add_assign(&mut t, math::mat_t_vec(&r, math::cross(lever, ff)));

@@ -66,6 +66,9 @@ pub struct BodyOutput {
     /// Wall normal force [N].
     pub contact_force: f64,
     pub in_contact: bool,
+    /// The tangential friction is sliding (forward whirl or skidding); false while it holds
+    /// the contact point (rolling without slip, backward whirl) or out of contact.
+    pub sliding: bool,
 }
 
 /// Loads in one joint.

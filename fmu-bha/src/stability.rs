@@ -5,7 +5,10 @@
 //! connection, found by power iteration on finite differences of the loads around the
 //! straight BHA (one load evaluation per iteration, no matrix); the wall (k_w/m) and the stick
 //! springs (K (1/m + r_o²/I_z)) are added as bounds, since λ_max(A + B) ≤ λ_max(A) + λ_max(B).
-//! γ is found the same way from the dampers. Using both maxima together is conservative.
+//! γ is found the same way from the dampers. The stiffest mode is not the most damped one
+//! (that is torsion of the light drill-pipe bodies against the 500 N·m·s/rad joint dampers), so
+//! the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
+//! (ω of the most damped mode, γ_max) — both maxima together would be 2× too conservative.
 
 use serde::{Deserialize, Serialize};
 
@@ -107,6 +110,16 @@ pub(crate) fn directional(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Pe
     bha.state.copy_from_slice(base);
 }
 
+/// Rayleigh quotient yᵀ M^{-1/2} A M^{-1/2} y of a unit `y`.
+fn rayleigh(bha: &mut Bha, y: &[f64], what: Perturb) -> f64 {
+    let base = bha.state.clone();
+    let m = mass_diagonal(bha);
+    let u: Vec<f64> = y.iter().zip(&m).map(|(y, m)| y / m.sqrt()).collect();
+    let mut au = vec![0.0; u.len()];
+    directional(bha, &base, &u, what, &mut au);
+    u.iter().zip(&au).map(|(u, a)| u * a).sum()
+}
+
 /// Largest eigenvalue of M^{-1/2} A M^{-1/2} (A = K or C) by power iteration; returns it with
 /// its eigenvector (in M^{1/2}-scaled coordinates).
 fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
@@ -135,32 +148,40 @@ fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
         std::mem::swap(&mut y, &mut ku);
     }
     bha.state.copy_from_slice(&base);
+    let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300);
+    y.iter_mut().for_each(|x| *x /= norm);
     (lambda.max(0.0), y)
 }
 
 /// The stability bound of `bha` in its current (straight, resting) state.
 pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let (lambda_k, mode) = largest(bha, Perturb::Displacement, 300);
-    let (lambda_c, _) = largest(bha, Perturb::Velocity, 200);
+    let (lambda_c, damped) = largest(bha, Perturb::Velocity, 200);
+    let gamma_of_stiffest = rayleigh(bha, &mode, Perturb::Velocity).max(0.0);
+    let omega2_of_damped = rayleigh(bha, &damped, Perturb::Displacement).max(0.0);
     let cfg = bha.config.clone();
-    let (mut k_add, mut c_add) = (0.0f64, 0.0f64);
+    // Per-body bounds of the wall (lateral) and of the stick springs (contact point: lateral
+    // and spin), added to the joint operator.
+    let (mut k_wall, mut c_wall, mut k_stick, mut c_stick) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     if cfg.wall_contact {
         for p in &bha.props {
-            let mut k = cfg.wall.stiffness / p.mass;
-            let mut c = cfg.wall.damping / p.mass;
+            k_wall = k_wall.max(cfg.wall.stiffness / p.mass);
+            c_wall = c_wall.max(cfg.wall.damping / p.mass);
             if cfg.friction_mode != FrictionMode::Off {
                 let inv = 1.0 / p.mass + p.outer_radius * p.outer_radius / p.inertia[2];
                 let f = cfg.tangential_friction;
-                k += f.stick_stiffness * inv;
-                c += f.stick_damping * inv;
+                k_stick = k_stick.max(f.stick_stiffness * inv);
+                c_stick = c_stick.max(f.stick_damping * inv);
             }
-            k_add = k_add.max(k);
-            c_add = c_add.max(c);
         }
     }
-    let omega2 = lambda_k + k_add;
+    let (k_add, c_add) = (k_wall + k_stick, c_wall + c_stick);
+    // (√(4ω² + γ²) − γ)/ω² written without the cancellation.
+    let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
+    // Candidates: the stiffest mode with everything a contact can add; the most damped joint
+    // mode (torsion, where the wall does not act but the stick spring does, through the spin).
+    let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add).min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
     let gamma = lambda_c + c_add;
-    let critical = if omega2 > 0.0 { ((4.0 * omega2 + gamma * gamma).sqrt() - gamma) / omega2 } else { f64::INFINITY };
     let (arg, _) = mode.iter().enumerate().fold((0, 0.0f64), |(ai, am), (k, x)| if x.abs() > am { (k, x.abs()) } else { (ai, am) });
     StabilityBound {
         joint_omega: lambda_k.sqrt(),
