@@ -11,14 +11,17 @@ pub mod fmu;
 pub mod friction;
 pub mod hydro;
 pub mod normal_force;
+pub mod ports;
 pub mod section;
 pub mod string;
 pub mod survey;
+mod tridiagonal;
 
 pub use agitator::{AgitatorConfig, AgitatorFrequency};
 pub use config::{Config, ConfigError, Damping, Material, Section};
 pub use fmu::DrillStringUnit;
 pub use friction::{Coefficients, FrictionConfig, FrictionMode};
 pub use hydro::FluidConfig;
-pub use string::{DrillString, Inputs, NonFinite, Outputs};
+pub use ports::{Inputs, Outputs};
+pub use string::{DrillString, NonFinite};
 pub use survey::{SurveyStation, WellPath};

@@ -19,65 +19,9 @@ use serde::{Deserialize, Serialize};
 use crate::agitator::{AgitatorConfig, AgitatorState};
 use crate::config::{Config, ConfigError};
 use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
+use crate::ports::{Inputs, Outputs};
 use crate::section::{Link, Segments};
-
-/// Values set from outside before a step (the port inputs).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Inputs {
-    /// quill displacement from its initial position, downhole + [m]
-    pub top_position: f64,
-    /// [m/s]
-    pub top_velocity: f64,
-    /// quill rotation, clockwise from above + [rad]
-    pub top_angle: f64,
-    /// [rad/s]
-    pub top_speed: f64,
-    /// force of the BHA link on the last segment, positive in compression [N]
-    pub bottom_force: f64,
-    /// torque of the BHA link, positive when it resists positive rotation [N·m]
-    pub bottom_torque: f64,
-    /// mud flow rate, down the pipe and up the annulus [m³/s]
-    pub mud_flow_rate: f64,
-}
-
-/// What the unit shows.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct Outputs {
-    /// force in the top link, positive in compression (hanging string: negative) [N]
-    pub top_force: f64,
-    /// torque in the top link, positive when resisting the quill's rotation [N·m]
-    pub top_torque: f64,
-    /// last segment's displacement from its initial position [m]
-    pub bottom_position: f64,
-    pub bottom_velocity: f64,
-    /// last segment's rotation from its initial angle [rad]
-    pub bottom_angle: f64,
-    pub bottom_speed: f64,
-    /// tension at the top, −top_force [N]
-    pub hook_load: f64,
-    /// torque at the top [N·m]
-    pub surface_torque: f64,
-    /// agitator force now [N]
-    pub agitator_force: f64,
-    /// per segment, at its centre: tension (+ in tension) [N]
-    pub tension: Vec<f64>,
-    /// torque [N·m]
-    pub torque: Vec<f64>,
-    /// displacement from the initial position [m]
-    pub displacement: Vec<f64>,
-    /// axial velocity [m/s]
-    pub velocity: Vec<f64>,
-    /// angular speed [rad/s]
-    pub speed: Vec<f64>,
-    /// wall normal contact force [N]
-    pub normal_force: Vec<f64>,
-    /// axial friction force, opposing downhole motion when positive [N]
-    pub friction_force: Vec<f64>,
-    /// friction torque, opposing positive rotation when positive [N·m]
-    pub friction_torque: Vec<f64>,
-    /// the contact point is at rest on the wall (every element stuck) or slides
-    pub stuck: Vec<bool>,
-}
+use crate::tridiagonal::Tridiagonal;
 
 /// A value went non-finite: which and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -539,40 +483,5 @@ impl DrillString {
     pub fn perturb(&mut self, segment: usize, dx: f64, dtheta: f64) {
         self.state.x[segment] += dx;
         self.state.theta[segment] += dtheta;
-    }
-}
-
-/// A tridiagonal system held for reuse; solved in place by the Thomas algorithm (the matrices
-/// here are diagonally dominant, so no pivoting is needed).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Tridiagonal {
-    lower: Vec<f64>,
-    diag: Vec<f64>,
-    upper: Vec<f64>,
-    rhs: Vec<f64>,
-}
-
-impl Tridiagonal {
-    fn new(n: usize) -> Self {
-        Tridiagonal {
-            lower: vec![0.0; n],
-            diag: vec![0.0; n],
-            upper: vec![0.0; n],
-            rhs: vec![0.0; n],
-        }
-    }
-
-    /// Writes the solution into `out`; overwrites `diag` and `rhs`.
-    fn solve(&mut self, out: &mut [f64]) {
-        let n = self.diag.len();
-        for i in 1..n {
-            let m = self.lower[i] / self.diag[i - 1];
-            self.diag[i] -= m * self.upper[i - 1];
-            self.rhs[i] -= m * self.rhs[i - 1];
-        }
-        out[n - 1] = self.rhs[n - 1] / self.diag[n - 1];
-        for i in (0..n - 1).rev() {
-            out[i] = (self.rhs[i] - self.upper[i] * out[i + 1]) / self.diag[i];
-        }
     }
 }
