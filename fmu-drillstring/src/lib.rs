@@ -1,9 +1,43 @@
 //! Drill-string unit: the lumped axial/torsional string from the quill down to the BHA over a
 //! 3-D well path (SPEC §3), with hydrodynamic drag, wellbore stick-slip friction and an agitator.
 //!
-//! The physics knows nothing of FMI; [`fmu`] is the adapter to the `fmi2` export layer. [`DrillString`] is built from a [`Config`], takes
-//! [`Inputs`] (the top and bottom port variables and the mud flow rate), advances with
-//! [`DrillString::step`] and shows [`Outputs`]. Port signs follow `PORTS.md`.
+//! The physics knows nothing of FMI; [`fmu`] is the adapter to the `fmi2` export layer.
+//! [`DrillString`] is built from a [`Config`], takes [`Inputs`] (the top and bottom port
+//! variables and the mud flow rate), advances with [`DrillString::step`] and shows [`Outputs`].
+//! Port signs follow `PORTS.md`.
+//!
+//! # Model choices
+//!
+//! - **Nodes at segment centres** ([`section`]): each segment's spring is split around its mass,
+//!   the top link is the upper half of the first segment, and the lower half of the last
+//!   segment belongs to the BHA's top link (`Segments::bottom_half_link` gives its stiffness;
+//!   the exporter puts it in series with the BHA's own half body). `bottom_*` is the motion of
+//!   the last segment's centre. A clamped-free rod then converges at second order (tests/waves).
+//! - **Damping**: the thesis's R = r·Δx by default (Appx C), each link taking the mean of the two
+//!   half segments it spans; [`Damping::KelvinVoigt`] (R = τ·k) is mesh independent.
+//! - **Integration** ([`string`]): semi-implicit Euler with the link dampers and the fluid's
+//!   viscous torque implicit (a tridiagonal solve per sub-step, linear in the segment count).
+//!   The sub-step is `min(max_internal_step = 1e-3 s, 0.8 × stability limit)`; the limit comes
+//!   from the springs and the stick-slip elements only: 1e-3 s for the default string (one
+//!   sub-step per 1e-4 s communication step), 4.2e-4 s for a 180-segment string.
+//! - **Gravity along the hole** is W·ΔTVD/Δx, exact for a curved segment; the weight's part
+//!   normal to the pipe enters the soft-string normal force ([`normal_force`]) with the mean
+//!   of the tensions at the segment's ends times t⃗_bottom − t⃗_top.
+//! - **Friction** ([`friction`]): off in segments whose ends are both within 1° of vertical
+//!   unless switched on; `Separate` (thesis) or `Combined` (one pair opposing the contact
+//!   point's resultant velocity). A segment is reported `stuck` when its contact point rests
+//!   on the wall (every element stuck).
+//! - **Mud**: Appx C buoyancy factor 0.85 by default (`None` computes 1 − ρ_mud/ρ_steel);
+//!   annular drag with (r_w + r_o) as in thesis eq 3.13.
+//! - **Agitator**: on the segment that contains the point `distance_behind_bit` above the bit
+//!   (`bha_length` below the bottom port); with the default 56.2 m BHA, 650 m behind the bit is
+//!   the first DP segment under the 9 m agitator sub.
+//! - **Start**: [`DrillString::settle_static`] puts the string where it hangs at rest for the
+//!   current bottom load and flow, so a coupled set starts in equilibrium.
+//! - The FMU names segments from 1 (`segment[1]` is at the top), as FMI structured names do.
+
+// Units are written in brackets, `[N/m]`, as the project's docs do; they are not links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod agitator;
 pub mod config;
