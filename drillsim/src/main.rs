@@ -83,6 +83,10 @@ struct RunFlags {
     /// Indicators over the last this many seconds (default: half the run, at most 5 s).
     #[arg(long)]
     window: Option<f64>,
+    /// Start value of a Real input or parameter, `unit.variable=value` (repeatable),
+    /// e.g. --set topdrive.speed_setpoint=0.
+    #[arg(long)]
+    set: Vec<String>,
 }
 
 impl RunFlags {
@@ -99,6 +103,7 @@ impl RunFlags {
             window: self.window,
             plots,
             progress: std::io::stderr().is_terminal(),
+            set: self.set,
         }
     }
 }

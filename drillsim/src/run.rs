@@ -26,6 +26,16 @@ pub struct RunArgs {
     pub window: Option<f64>,
     pub plots: bool,
     pub progress: bool,
+    /// `unit.variable=value` start values (Real inputs and parameters).
+    pub set: Vec<String>,
+}
+
+/// Parse `unit.variable=value`.
+pub fn parse_set(text: &str) -> Result<(String, String, f64), String> {
+    let (name, value) = text.split_once('=').ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
+    let (unit, var) = name.split_once('.').ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
+    let value: f64 = value.trim().parse().map_err(|e| format!("--set {text}: value '{value}' is not a number ({e})"))?;
+    Ok((unit.trim().to_string(), var.trim().to_string(), value))
 }
 
 /// The FMU directory: the given one, or export into `<out>/fmus` (FMUs plus drilling.ssp).
@@ -56,19 +66,22 @@ pub fn simulate(scenario: &Scenario, dir: &Path, skip: &[String], mono: bool, op
     master::run(&mut system, options)
 }
 
-pub fn options(scenario: &Scenario, args: &RunArgs) -> Options {
+pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
     let step = args.step.unwrap_or(scenario.simulation.step);
-    Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress }
+    let overrides = args.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
+    Ok(Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress, overrides })
 }
 
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
-    let options = options(scenario, args);
+    let options = options(scenario, args)?;
     master::cosim::stop_on_ctrl_c();
     let kind = if args.monolithic { "monolithic" } else { "co-simulation (Rust master, FMI C API)" };
     let units = available(&dir, &args.skip);
     eprintln!("drillsim: {} — {kind}, units {}, h = {} s, to t = {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
+    let source = args.out.join("source.json");
+    std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string()).map_err(|e| format!("cannot write {}: {e}", source.display()))?;
     let results = simulate(scenario, &dir, &args.skip, args.monolithic, &options)?;
     write_outputs(scenario, &results, args, kind, &units)?;
     eprintln!(
@@ -114,7 +127,7 @@ fn write_outputs(scenario: &Scenario, r: &Results, args: &RunArgs, kind: &str, u
 pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
-    let options = Options { progress: false, ..options(scenario, args) };
+    let options = Options { progress: false, ..options(scenario, args)? };
     let units = available(&dir, &args.skip);
     println!("scenario {}, units {}, h = {} s, simulated {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
     let rust = simulate(scenario, &dir, &args.skip, false, &options)?;

@@ -42,6 +42,9 @@ pub struct Options {
     /// Record every this many seconds (rounded to whole steps).
     pub record_interval: f64,
     pub progress: bool,
+    /// Start values set in initialization mode, before the ports are settled:
+    /// (unit, variable, value) for Real inputs and parameters.
+    pub overrides: Vec<(String, String, f64)>,
 }
 
 /// The recorded time series: `columns[0]` is `time`, then `unit.variable`.
@@ -187,6 +190,15 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     let mut signals = vec![0.0; n_signals];
     for s in system.slaves.iter_mut() {
         s.enter_initialization(options.start, options.stop)?;
+    }
+    for (unit, var, value) in &options.overrides {
+        let slave = system.slaves.iter_mut().find(|s| s.name() == unit).ok_or_else(|| format!("--set {unit}.{var}: no unit '{unit}' in this run"))?;
+        let v = slave.var(var).ok_or_else(|| format!("--set {unit}.{var}: {unit} has no variable '{var}'"))?;
+        if v.kind != Kind::Real || !(v.causality == "input" || v.causality == "parameter") {
+            return Err(format!("--set {unit}.{var}: only Real inputs and parameters can be set, this is a {:?} {}", v.kind, v.causality));
+        }
+        let vr = v.value_reference;
+        slave.set_real(&[vr], &[*value])?;
     }
     for i in 0..system.slaves.len() {
         exchange_out(&mut *system.slaves[i], &mut plans[i], &mut signals)?;

@@ -1,0 +1,247 @@
+"""An independent co-simulation master in Python: the same FMUs driven through
+fmpy.fmi2.FMU2Slave with the same scheme as the Rust master (drillsim/src/master/):
+
+- chain topdrive -> drillstring -> bha -> bitrock (PORTS.md), missing units bridged, a
+  prescribed-motion source at the top when the top drive is missing
+  (position = velocity * t, angle = speed * t, Q = mean + amplitude * sin(frequency * t));
+- initialization: Gauss-Seidel sweeps over the ports in initialization mode until the port
+  values stop changing (at most 20), exit, three more sweeps;
+- fixed step, Gauss-Seidel bottom-up: each unit takes its inputs from the latest outputs, steps,
+  and publishes its outputs; the time is t0 + n * h.
+
+Usable as a module (`simulate(...)`) and as a script that writes a CSV and prints
+`real_time_factor X`.
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import shutil
+import sys
+import tempfile
+import time as clock
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+# PORTS.md, top down: unit, upper port, lower port.
+CHAIN = [("topdrive", None, "quill"), ("drillstring", "top", "bottom"), ("bha", "top", "bit"), ("bitrock", "bit", None)]
+MOTION = ["position", "velocity", "angle", "speed"]
+EFFORT = ["force", "torque"]
+
+
+class Source:
+    """Prescribed motion at `port` (the Rust master's master/source.rs)."""
+
+    name = "source"
+
+    def __init__(self, port, motion):
+        self.port = port
+        self.m = motion
+        self.t = 0.0
+        self.outputs = {f"{port}_{f}": f for f in MOTION}
+        self.outputs["mud_flow_rate"] = "flow"
+
+    def value(self, var):
+        m, t = self.m, self.t
+        f = self.outputs[var]
+        if f == "position":
+            return m["velocity"] * t
+        if f == "velocity":
+            return m["velocity"]
+        if f == "angle":
+            return m["speed"] * t
+        if f == "speed":
+            return m["speed"]
+        return m["flow_mean"] + m["flow_amplitude"] * math.sin(m["flow_frequency"] * t)
+
+
+class Unit:
+    def __init__(self, name, path, tmp):
+        self.name = name
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path), unzipdir=str(tmp / name))
+        self.var = {v.name: v for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+
+    def real(self, name, causality):
+        v = self.var.get(name)
+        if v is None or v.type != "Real" or v.causality != causality:
+            raise ValueError(f"{self.name}.{name} must be a Real {causality} (PORTS.md)")
+        return v.valueReference
+
+
+def assemble(fmu_dir, motion, skip=(), tmp=None):
+    """Units in chain order (a source first when the top drive is missing) and connections
+    [(from_index, from_var, to_index, to_var)]."""
+    tmp = pathlib.Path(tmp or tempfile.mkdtemp(prefix="fmpy-master-"))
+    present = [(n, up, low) for n, up, low in CHAIN if (pathlib.Path(fmu_dir) / f"{n}.fmu").exists() and n not in skip]
+    if not present:
+        raise FileNotFoundError(f"no unit FMUs in {fmu_dir}")
+    slaves, links = [], []
+    if present[0][0] != "topdrive":
+        port = present[0][1]
+        slaves.append(Source(port, motion))
+        links.append((None, port))
+    for n, up, low in present:
+        slaves.append(Unit(n, pathlib.Path(fmu_dir) / f"{n}.fmu", tmp))
+        links.append((up, low))
+    connections = []
+    for upper in range(len(slaves) - 1):
+        lower = upper + 1
+        down, up = links[upper][1], links[lower][0]
+        if down is None or up is None:
+            continue
+        for f in MOTION:
+            connections.append((upper, f"{down}_{f}", lower, f"{up}_{f}"))
+        if isinstance(slaves[upper], Source):
+            continue
+        for f in EFFORT:
+            connections.append((lower, f"{up}_{f}", upper, f"{down}_{f}"))
+    for to in range(1, len(slaves)):
+        v = slaves[to].var.get("mud_flow_rate")
+        if v is not None and v.causality == "input":
+            connections.append((0, "mud_flow_rate", to, "mud_flow_rate"))
+    return slaves, connections, tmp
+
+
+def recorded_columns(slaves, connections):
+    cols = []
+    for i, s in enumerate(slaves):
+        if isinstance(s, Source):
+            cols += [(i, n) for n in s.outputs]
+            continue
+        inputs = {c[3] for c in connections if c[2] == i}
+        for v in s.md.modelVariables:
+            if v.type != "Real":
+                continue
+            if (v.causality == "output" and ("[" not in v.name or v.name.startswith("probe"))) or v.name in inputs:
+                cols.append((i, v.name))
+    return cols
+
+
+def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0):
+    """Run and return (columns, rows as a 2-D array, wall seconds of the stepping loop)."""
+    slaves, connections, tmp = assemble(fmu_dir, motion, skip)
+    try:
+        return _run(slaves, connections, stop, step, record, start)
+    finally:
+        for s in slaves:
+            if isinstance(s, Unit):
+                try:
+                    s.fmu.terminate()
+                    s.fmu.freeInstance()
+                except Exception:
+                    pass
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _run(slaves, connections, stop, step, record, start):
+    signals = {}
+
+    def publish(i):
+        s = slaves[i]
+        outs = [c[1] for c in connections if c[0] == i]
+        if not outs:
+            return
+        if isinstance(s, Source):
+            for o in outs:
+                signals[(i, o)] = s.value(o)
+        else:
+            names = list(dict.fromkeys(outs))
+            values = s.fmu.getReal([s.real(n, "output") for n in names])
+            for n, v in zip(names, values):
+                signals[(i, n)] = v
+
+    def take(i):
+        s = slaves[i]
+        ins = [c for c in connections if c[2] == i]
+        if ins and not isinstance(s, Source):
+            s.fmu.setReal([s.real(c[3], "input") for c in ins], [signals[(c[0], c[1])] for c in ins])
+
+    def sweep():
+        for i in reversed(range(len(slaves))):
+            take(i)
+            publish(i)
+
+    for s in slaves:
+        if isinstance(s, Source):
+            s.t = start
+        else:
+            s.fmu.instantiate()
+            s.fmu.setupExperiment(startTime=start, stopTime=stop)
+            s.fmu.enterInitializationMode()
+    for i in range(len(slaves)):
+        publish(i)
+    previous = dict(signals)
+    for _ in range(20):
+        sweep()
+        settled = all(abs(signals[k] - previous[k]) <= 1e-12 * (abs(signals[k]) + abs(previous[k])) + 1e-300 for k in signals)
+        previous = dict(signals)
+        if settled:
+            break
+    for s in slaves:
+        if not isinstance(s, Source):
+            s.fmu.exitInitializationMode()
+    for _ in range(3):
+        sweep()
+
+    cols = recorded_columns(slaves, connections)
+    by_slave = {}
+    for i, n in cols:
+        by_slave.setdefault(i, []).append(n)
+
+    def row(t):
+        r = [t]
+        for i, s in enumerate(slaves):
+            names = by_slave.get(i, [])
+            if isinstance(s, Source):
+                r += [s.value(n) for n in names]
+            elif names:
+                r += list(s.fmu.getReal([s.var[n].valueReference for n in names]))
+        return r
+
+    steps = max(int(round((stop - start) / step)), 0)
+    every = max(int(round(record / step)), 1)
+    rows = [row(start)]
+    began = clock.perf_counter()
+    for n in range(steps):
+        t = start + n * step
+        for i in reversed(range(len(slaves))):
+            take(i)
+            s = slaves[i]
+            if isinstance(s, Source):
+                s.t = t + step
+            else:
+                s.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            publish(i)
+        done = n + 1
+        if done % every == 0 or done == steps:
+            rows.append(row(start + done * step))
+    wall = clock.perf_counter() - began
+    names = ["time"] + [f"{slaves[i].name}.{n}" for i, n in cols]
+    return names, np.array(rows), wall
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--fmus", required=True)
+    p.add_argument("--source", help="JSON with velocity, speed, flow_mean, flow_amplitude, flow_frequency")
+    p.add_argument("--stop", type=float, required=True)
+    p.add_argument("--step", type=float, required=True)
+    p.add_argument("--record", type=float, default=1e-3)
+    p.add_argument("--skip", action="append", default=[])
+    p.add_argument("--out")
+    a = p.parse_args(argv)
+    motion = json.loads(pathlib.Path(a.source).read_text()) if a.source else {"velocity": 0.0, "speed": 0.0, "flow_mean": 0.0, "flow_amplitude": 0.0, "flow_frequency": 0.0}
+    names, rows, wall = simulate(a.fmus, a.stop, a.step, motion, a.record, a.skip)
+    if a.out:
+        np.savetxt(a.out, rows, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
+    print(f"real_time_factor {a.stop / wall if wall > 0 else float('inf')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
