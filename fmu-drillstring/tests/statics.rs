@@ -121,3 +121,40 @@ fn default_well_rotating_off_bottom_hook_load_is_weight_times_tvd_span() {
     );
     assert!(err.abs() < 0.01);
 }
+
+#[test]
+fn separate_friction_keeps_the_trapped_drag_while_rotating() {
+    // The thesis's separate axial and rotating elements: rotation does not free the axial
+    // contact, so the tension trapped by pulling and stopping stays (the contrast to the
+    // combined mode above).
+    let c = Config::default();
+    let mut s = DrillString::new(&c).expect("valid");
+    s.settle_static();
+    let settled = s.outputs.hook_load;
+    let velocity = |t: f64| -0.3 * (smooth_step(t, 0.0, 2.0) - smooth_step(t, 12.0, 14.0));
+    let speed = |t: f64| 5.2 * smooth_step(t, 20.0, 25.0);
+    let mut quill = QuillProfile::new(velocity, speed);
+    let (mut trapped, mut rotating) = (Mean::after(18.0), Mean::after(55.0));
+    let h = 2e-3;
+    run(
+        &mut s,
+        60.0,
+        h,
+        |t, s| quill.drive(t, h, s),
+        |t, s| {
+            if t < 20.0 {
+                trapped.add(t, s.outputs.hook_load);
+            }
+            rotating.add(t, s.outputs.hook_load);
+        },
+    );
+    let stuck = s.outputs.stuck.iter().filter(|&&x| x).count();
+    println!(
+        "separate mode: settled {settled:.0} N, trapped {:.0} N, rotating {:.0} N, {stuck} contacts stuck while rotating",
+        trapped.value(),
+        rotating.value()
+    );
+    assert!(trapped.value() > 1.05 * settled);
+    assert!(rotating.value() > 1.05 * settled, "separate friction must keep the trapped drag");
+    assert_eq!(stuck, 0, "rotating contacts slide (tangentially) even when axially stuck");
+}
