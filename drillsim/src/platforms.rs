@@ -110,7 +110,7 @@ fn linux_toolchain(workspace: &Path, cargo: &str) -> Toolchain {
              `cargo install cargo-zigbuild --locked` and `.venv/bin/pip install ziglang` (tests/requirements.txt)"
         )))
     };
-    if !succeeds(cargo, &["zigbuild", "--version"], workspace) {
+    if !succeeds(cargo, &["zigbuild", "--help"], workspace) {
         return fallback("cargo-zigbuild is not installed");
     }
     match zig_environment(workspace) {
