@@ -1,9 +1,11 @@
-"""Drill-string physics through fmpy: the hanging and rotating string against the soft-string
-statics of SPEC §3 written here from the thesis's default string (Appx C) and well (Appx A),
+"""Drill-string physics through fmpy (communication step = output_interval; the unit sub-steps
+inside): the hanging and rotating string against the soft-string statics of SPEC §3, computed
+here from the section table in the FMU's resources and the default well's geometry (Appx A),
 pull-out drag, the agitator, and impossible strings refused with a message that names them."""
 
 import json
 import math
+import pathlib
 import shutil
 
 import numpy as np
@@ -13,14 +15,7 @@ from fmpy.fmi2 import FMU2Slave
 
 from conftest import Log
 
-G, RHO_STEEL, BF = 9.81, 7860.0, 0.85  # Appx C: buoyancy factor fixed at 0.85
 KOP, RADIUS = 1720.0, 294.1
-DP, HWDP = (0.101, 0.082), (0.132, 0.060)
-# Appx C, top down: (length, (OD, ID), segments)
-DEFAULT_STRING = [
-    (10.0, DP, 1), (1300.0, DP, 6), (390.0, HWDP, 3), (171.0, HWDP, 7),
-    (289.0, DP, 13), (1520.0, DP, 15), (9.0, HWDP, 1), (600.0, DP, 6),
-]
 
 
 def tvd(md):
@@ -30,20 +25,50 @@ def tvd(md):
     return KOP + RADIUS * math.sin(min((md - KOP) / RADIUS, math.pi / 2))
 
 
-def weight_times_tvd_span():
-    """Σ over segments of buoyed weight per length × the segment's TVD span [N]."""
-    total, md = 0.0, 0.0
-    for length, (od, inner), n in DEFAULT_STRING:
-        w = RHO_STEEL * math.pi / 4 * (od**2 - inner**2) * G * BF
+@pytest.fixture
+def unit(units):
+    if "drillstring" not in units:
+        pytest.skip("drillstring.fmu not exported")
+    return units["drillstring"]
+
+
+@pytest.fixture
+def drillstring(unit):
+    return unit.path
+
+
+@pytest.fixture
+def config(unit):
+    """The string the exporter wrote into the FMU's resources."""
+    return json.loads((pathlib.Path(unit.dir) / "resources" / "drillstring.json").read_text())
+
+
+def on_default_well(config):
+    md = [s["md"] for s in config["survey"]]
+    inc = [s["inclination"] for s in config["survey"]]
+    return len(md) >= 3 and md[1] == pytest.approx(KOP) and inc[1] == 0.0 and inc[2] == pytest.approx(math.pi / 2) \
+        and md[2] == pytest.approx(KOP + RADIUS * math.pi / 2, abs=0.05)
+
+
+def weight_times_tvd_span(config):
+    """Σ over segments of buoyed weight per length × the segment's TVD span [N], from the
+    section table (SPEC §3: W = ρ A Δx g BF)."""
+    if not on_default_well(config):
+        pytest.skip("the exported survey is not the default well")
+    fluid, total, md = config["fluid"], 0.0, 0.0
+    for s in config["sections"]:
+        rho = s["material"]["density"]
+        bf = fluid["buoyancy_factor"] if fluid["buoyancy_factor"] is not None else 1.0 - fluid["mud_density"] / rho
+        w = rho * math.pi / 4 * (s["outer_diameter"] ** 2 - s["inner_diameter"] ** 2) * config["gravity"] * bf
+        n, length = s["segments"], s["length"]
         for k in range(n):
             total += w * (tvd(md + (k + 1) * length / n) - tvd(md + k * length / n))
         md += length
     return total
 
 
-@pytest.fixture
-def drillstring(fmu_dir):
-    return fmu_dir / "drillstring.fmu"
+def segment_count(config):
+    return sum(s["segments"] for s in config["sections"])
 
 
 def quill(stop, velocity=0.0, speed=0.0, ramp=2.0):
@@ -58,9 +83,9 @@ def quill(stop, velocity=0.0, speed=0.0, ramp=2.0):
     )
 
 
-def test_hangs_at_rest_with_the_soft_string_hook_load(drillstring):
-    result = simulate_fmu(str(drillstring), stop_time=1.0, step_size=1e-3, output=["hook_load", "top_force", "bottom_velocity", "segment[1].tension"])
-    expected = weight_times_tvd_span()
+def test_hangs_at_rest_with_the_soft_string_hook_load(drillstring, config):
+    result = simulate_fmu(str(drillstring), stop_time=1.0, output_interval=1e-3, output=["hook_load", "top_force", "bottom_velocity", "segment[1].tension"])
+    expected = weight_times_tvd_span(config)
     assert result["hook_load"][0] == pytest.approx(expected, rel=1e-3)
     assert result["hook_load"][-1] == pytest.approx(expected, rel=1e-3)
     # PORTS.md: a hanging string pulls on the quill, top_force is negative
@@ -68,43 +93,60 @@ def test_hangs_at_rest_with_the_soft_string_hook_load(drillstring):
     assert abs(result["bottom_velocity"]).max() < 1e-6
 
 
-def test_rotating_combined_friction_keeps_the_hook_load_and_needs_torque(drillstring):
+def test_rotating_combined_friction_keeps_the_hook_load_and_needs_torque(drillstring, config):
     stop = 40.0
     result = simulate_fmu(
-        str(drillstring), stop_time=stop, step_size=1e-3, input=quill(stop, speed=5.2, ramp=5.0),
+        str(drillstring), stop_time=stop, output_interval=1e-2, input=quill(stop, speed=5.2, ramp=5.0),
         start_values={"friction_mode": 1}, output=["hook_load", "surface_torque", "bottom_speed"],
     )
     tail = result[result["time"] > stop - 5.0]
-    assert tail["hook_load"].mean() == pytest.approx(weight_times_tvd_span(), rel=1e-2)
+    assert tail["hook_load"].mean() == pytest.approx(weight_times_tvd_span(config), rel=1e-2)
     assert tail["bottom_speed"].mean() == pytest.approx(5.2, rel=1e-2)
     # rotating friction over the build and horizontal: kN·m, not N·m
     assert 1e3 < tail["surface_torque"].mean() < 2e4
 
 
-def test_pulling_out_drags_more_than_the_weight(drillstring):
+def test_pulling_out_drags_more_than_the_weight(drillstring, config):
     stop = 20.0
-    result = simulate_fmu(str(drillstring), stop_time=stop, step_size=1e-3, input=quill(stop, velocity=-0.3), output=["hook_load", "bottom_velocity", "segment[40].stuck"])
+    last = f"segment[{segment_count(config)}].stuck"
+    result = simulate_fmu(str(drillstring), stop_time=stop, output_interval=1e-2, input=quill(stop, velocity=-0.3), output=["hook_load", "bottom_velocity", last])
     tail = result[result["time"] > stop - 3.0]
     assert tail["bottom_velocity"].mean() == pytest.approx(-0.3, rel=0.05)
-    assert tail["hook_load"].mean() > 1.1 * weight_times_tvd_span()
-    assert not tail["segment[40].stuck"].any()
+    assert tail["hook_load"].mean() > 1.1 * weight_times_tvd_span(config)
+    assert not tail[last].any()
 
 
-def test_agitator_oscillates_at_the_set_frequency_and_amplitude(drillstring):
+def agitator_segment(config):
+    """1-based index of the segment holding the point 650 m behind the bit."""
+    at = sum(s["length"] for s in config["sections"]) + config["bha_length"] - 650.0
+    index, md = 0, 0.0
+    for s in config["sections"]:
+        for k in range(s["segments"]):
+            index += 1
+            if md + k * s["length"] / s["segments"] <= at <= md + (k + 1) * s["length"] / s["segments"]:
+                return index
+        md += s["length"]
+    pytest.skip("650 m behind the bit is not in the string")
+
+
+def test_agitator_oscillates_at_the_set_frequency_and_amplitude(drillstring, config):
+    tool = agitator_segment(config)
+    near, far = f"segment[{tool}].tension", "segment[2].tension"
     result = simulate_fmu(
-        str(drillstring), stop_time=1.0, step_size=1e-4, output_interval=1e-4,
-        start_values={"agitator_enabled": True, "agitator_amplitude": 100e3},
-        output=["agitator_force", "segment[46].tension", "segment[30].tension"],
+        str(drillstring), stop_time=1.0, output_interval=1e-4,
+        start_values={"agitator_enabled": True, "agitator_amplitude": 100e3, "agitator_distance_behind_bit": 650.0},
+        output=["agitator_force", near, far],
     )
     force = result["agitator_force"]
     assert abs(force).max() == pytest.approx(100e3, rel=5e-3)
     up = np.where((force[:-1] < 0) & (force[1:] >= 0))[0]
     period = (result["time"][up[-1]] - result["time"][up[0]]) / (len(up) - 1)
-    assert 2 * math.pi / period == pytest.approx(125.0, rel=5e-3)
-    # the string next to the tool responds, much more than 700 m up
-    near = np.ptp(result["segment[46].tension"][5000:])
-    far = np.ptp(result["segment[30].tension"][5000:])
-    assert near > 1e4 and far < near
+    # the exporter may set the frequency; the thesis default is 125 rad/s
+    frequency = config["agitator"]["frequency"].get("Fixed", 125.0)
+    assert 2 * math.pi / period == pytest.approx(frequency, rel=5e-3)
+    # the tool's segment carries the oscillation; near the surface it has died out
+    assert np.ptp(result[near][5000:]) > 1e4
+    assert np.ptp(result[far][5000:]) < 0.01 * np.ptp(result[near][5000:])
 
 
 def edited_fmu(unit_dir, tmp_path, edit):
@@ -121,23 +163,21 @@ def edited_fmu(unit_dir, tmp_path, edit):
 @pytest.mark.parametrize(
     "edit, named",
     [
-        (lambda c: c["sections"][1].update(inner_diameter=0.2), "sections[1] (DP vertical).outer_diameter"),
-        (lambda c: c["sections"][2].update(segments=0), "sections[2] (HWDP vertical).segments"),
-        (lambda c: c["survey"][2].update(md=1000.0), "survey[2].md = 1000"),
+        (lambda c: c["sections"][1].update(inner_diameter=0.2), lambda c: f"sections[1] ({c['sections'][1]['name']}).outer_diameter"),
+        (lambda c: c["sections"][2].update(segments=0), lambda c: f"sections[2] ({c['sections'][2]['name']}).segments"),
+        (lambda c: c["survey"][2].update(md=1000.0), lambda c: "survey[2].md = 1000"),
     ],
 )
-def test_impossible_string_is_refused_by_name(units, tmp_path, edit, named):
-    unit = units["drillstring"]
+def test_impossible_string_is_refused_by_name(unit, config, tmp_path, edit, named):
     directory = edited_fmu(unit.dir, tmp_path, edit)
     log = Log()
     fmu = FMU2Slave(guid=unit.md.guid, unzipDirectory=str(directory), modelIdentifier="drillstring", instanceName="bad")
     with pytest.raises(Exception):
         fmu.instantiate(callbacks=log.callbacks)
-    assert named in log.text(), log.text()
+    assert named(config) in log.text(), log.text()
 
 
-def test_parameter_making_the_pipe_too_big_for_the_hole_is_refused(units):
-    unit = units["drillstring"]
+def test_parameter_making_the_pipe_too_big_for_the_hole_is_refused(unit):
     fmu, log = unit.slave()
     fmu.instantiate(callbacks=log.callbacks)
     fmu.setupExperiment(startTime=0.0)
