@@ -74,6 +74,14 @@ impl Bha {
     /// Build the BHA at rest (straight, on the hole axis or resting on the low side) and fix its
     /// internal step from the stability bound.
     pub fn new(config: &Config) -> Result<Self, BhaError> {
+        Self::with_inputs(config, Inputs::default())
+    }
+
+    /// As [`Bha::new`], settling on the low side under the given start inputs (e.g. a WOB).
+    pub fn with_inputs(config: &Config, inputs: Inputs) -> Result<Self, BhaError> {
+        if let Some((name, value)) = inputs.first_non_finite() {
+            return Err(BhaError::NonFiniteInput { name, value });
+        }
         config.validate()?;
         let m = &config.material;
         let mut props = Vec::with_capacity(config.body_count());
@@ -146,7 +154,7 @@ impl Bha {
             gravity,
             friction: vec![[FrictionState::default(); 2]; n],
             motor: MudMotorState::default(),
-            inputs: Inputs::default(),
+            inputs,
             outputs: Outputs { bodies: vec![BodyOutput::default(); n], joints: vec![JointOutput::default(); n.saturating_sub(1)], probes, ..Default::default() },
             time: 0.0,
             step_start: 0.0,

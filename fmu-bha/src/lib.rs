@@ -9,6 +9,7 @@
 pub mod bha;
 pub mod body;
 pub mod config;
+pub mod fmu;
 pub mod friction;
 pub mod joint;
 pub mod math;
