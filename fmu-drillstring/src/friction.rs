@@ -136,7 +136,8 @@ pub struct ElementLaw {
 }
 
 fn length(a: [f64; 2]) -> f64 {
-    a[0].hypot(a[1])
+    // sqrt(x² + y²), not hypot: no overflow risk at these magnitudes and several times faster
+    (a[0] * a[0] + a[1] * a[1]).sqrt()
 }
 
 fn scaled(a: [f64; 2], s: f64) -> [f64; 2] {
