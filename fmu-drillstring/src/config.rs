@@ -164,6 +164,8 @@ pub enum ConfigError {
         value: f64,
         previous: f64,
     },
+    #[error("survey[{index}]: dogleg {dogleg} rad from the previous station reverses the hole")]
+    SurveyReversal { index: usize, dogleg: f64 },
     #[error("survey[{index}].{field} = {value}: not finite")]
     SurveyNotFinite {
         index: usize,
@@ -313,6 +315,17 @@ impl Config {
                     previous: self.survey[index - 1].md,
                 });
             }
+            if index > 0 {
+                // a 180° turn between two stations has no unique minimum-curvature arc
+                let t = |s: &SurveyStation| {
+                    let (si, ci) = s.inclination.sin_cos();
+                    [si * s.azimuth.cos(), si * s.azimuth.sin(), ci]
+                };
+                let dogleg = crate::survey::dogleg(t(&self.survey[index - 1]), t(st));
+                if dogleg > std::f64::consts::PI - 1e-6 {
+                    return Err(ConfigError::SurveyReversal { index, dogleg });
+                }
+            }
         }
         let bottom = self.string_length();
         let end = self.survey[self.survey.len() - 1].md;
@@ -360,6 +373,11 @@ mod tests {
         c.survey[2].md = 100.0;
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("survey[2].md = 100"), "{e}");
+
+        let mut c = Config::default();
+        c.survey[3].inclination = -std::f64::consts::FRAC_PI_2;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("survey[3]") && e.contains("dogleg"), "{e}");
 
         let mut c = Config::default();
         c.sections[0].length = -1.0;

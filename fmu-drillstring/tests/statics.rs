@@ -155,6 +155,12 @@ fn separate_friction_keeps_the_trapped_drag_while_rotating() {
         rotating.value()
     );
     assert!(trapped.value() > 1.05 * settled);
-    assert!(rotating.value() > 1.05 * settled, "separate friction must keep the trapped drag");
-    assert_eq!(stuck, 0, "rotating contacts slide (tangentially) even when axially stuck");
+    assert!(
+        rotating.value() > 1.05 * settled,
+        "separate friction must keep the trapped drag"
+    );
+    assert_eq!(
+        stuck, 0,
+        "rotating contacts slide (tangentially) even when axially stuck"
+    );
 }
