@@ -188,6 +188,16 @@ impl Segments {
     }
 }
 
+/// The lower half of the string's last segment, which the BHA's top link must include (in
+/// series with the BHA's own upper half body) so splitting the string between the two units
+/// does not change its compliance. For the exporter.
+pub fn bottom_half_link(config: &Config) -> Result<Link, crate::config::ConfigError> {
+    config.validate()?;
+    let last = config.sections.len() - 1;
+    let s = &config.sections[last];
+    Ok(link(&[half_of(s, s.length / s.segments as f64)]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -214,6 +224,16 @@ mod tests {
                 < 1e-6 * horizontal.weight
         );
         assert!(horizontal.axial_weight.abs() < 1e-9 * horizontal.weight);
+    }
+
+    #[test]
+    fn bottom_half_link_is_half_the_last_segment() {
+        let c = Config::default();
+        let l = bottom_half_link(&c).expect("valid");
+        let area = std::f64::consts::PI * (0.0505f64.powi(2) - 0.041f64.powi(2));
+        // default: the last section is 600 m of DP in 6 segments, so half a segment is 50 m
+        assert!((l.axial_stiffness - 2.11e11 * area / 50.0).abs() < 1e-6 * l.axial_stiffness);
+        assert_eq!(Segments::new(&c).bottom_half_link, l);
     }
 
     #[test]
