@@ -152,7 +152,7 @@ mod tests {
 
     #[test]
     fn severity_of_a_speed_touching_zero_is_one() {
-        let speed: Vec<f64> = (0..1000).map(|i| 5.0 * (1.0 + (i as f64 * 0.01).sin())).collect();
+        let speed: Vec<f64> = (0..1000).map(|i| 5.0 * (1.0 + (i as f64 * 4.0 * std::f64::consts::PI / 1000.0).sin())).collect();
         let (severity, stuck) = stick_slip(&speed);
         assert!((severity - 1.0).abs() < 1e-3, "{severity}");
         assert!(stuck > 0.0 && stuck < 0.1, "{stuck}");

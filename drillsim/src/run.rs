@@ -178,3 +178,44 @@ pub fn source_json(scenario: &Scenario, dir: &Path, skip: &[String]) -> serde_js
     let m = master::source_motion(scenario, &first);
     json!({ "velocity": m.velocity, "speed": m.speed, "flow_mean": m.flow_mean, "flow_amplitude": m.flow_amplitude, "flow_frequency": m.flow_frequency })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_scenario_file_parses_and_validates() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+        let mut names = Vec::new();
+        for entry in std::fs::read_dir(&dir).expect("scenarios/") {
+            let path = entry.expect("entry").path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(path.file_stem().and_then(|x| x.to_str()), Some(s.meta.name.as_str()), "meta.name matches the file name");
+                names.push(s.meta.name);
+            }
+        }
+        names.sort();
+        for expected in ["horizontal-agitator", "septimus-horizontal", "vertical-14rads", "vertical-50kN", "vertical-mud-motor", "vertical-stick-slip"] {
+            assert!(names.iter().any(|n| n == expected), "{expected} missing from {names:?}");
+        }
+    }
+
+    #[test]
+    fn the_agitator_case_splits_the_horizontal_dp_as_appx_c() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+        let base = Scenario::load(&dir.join("septimus-horizontal.toml")).expect("default");
+        let agitator = Scenario::load(&dir.join("horizontal-agitator.toml")).expect("agitator");
+        assert!((base.bit_depth() - agitator.bit_depth()).abs() < 1e-9);
+        let tail: Vec<(f64, u32)> = agitator.string.section.iter().rev().take(3).map(|s| (s.length, s.segments)).collect();
+        assert_eq!(tail, [(600.0, 6), (9.0, 1), (1520.0, 15)]);
+        assert!(agitator.string.agitator.enabled && !base.string.agitator.enabled);
+    }
+
+    #[test]
+    fn set_parses_unit_variable_value() {
+        assert_eq!(parse_set("topdrive.speed_setpoint=0").expect("ok"), ("topdrive".into(), "speed_setpoint".into(), 0.0));
+        assert!(parse_set("speed=1").unwrap_err().contains("unit.variable=value"));
+        assert!(parse_set("a.b=x").unwrap_err().contains("not a number"));
+    }
+}

@@ -277,3 +277,49 @@ fn progress_bar(show: bool, steps: usize) -> Option<indicatif::ProgressBar> {
     }
     Some(bar)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::master::slave::InProcess;
+    use crate::master::source::Motion;
+
+    fn bitrock_alone(step: f64, stop: f64) -> Results {
+        let params = fmu_bitrock::BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &params).expect("valid");
+        let motion = Motion { velocity: 5e-3, speed: 18.9, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
+        let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
+        let options = Options { start: 0.0, stop, step, record_interval: 1e-2, progress: false, overrides: Vec::new() };
+        run(&mut system, &options).expect("ran")
+    }
+
+    #[test]
+    fn a_source_drives_the_bit_rock_unit_to_its_closed_form_steady_state() {
+        let r = bitrock_alone(1e-4, 3.0);
+        let p = fmu_bitrock::BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let expect = fmu_bitrock::bit_rock::steady_state(&p, 5e-3, 18.9);
+        let wob = r.series("bitrock.bit_force").expect("recorded");
+        let last = wob[wob.len() - 1];
+        assert!(((last - expect.wob) / expect.wob).abs() < 1e-3, "WOB {last} vs {}", expect.wob);
+        assert_eq!(r.rows.len(), 301);
+        assert!(r.stopped.is_none());
+    }
+
+    #[test]
+    fn time_is_start_plus_n_steps() {
+        let r = bitrock_alone(1e-4, 0.05);
+        assert_eq!(r.steps, 500);
+        let t = r.series("time").expect("time");
+        assert_eq!(t[5], 5.0 * 100.0 * 1e-4);
+    }
+
+    #[test]
+    fn an_unknown_override_is_refused_by_name() {
+        let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("valid");
+        let motion = Motion { velocity: 0.0, speed: 1.0, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
+        let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
+        let options = Options { start: 0.0, stop: 0.01, step: 1e-3, record_interval: 1e-3, progress: false, overrides: vec![("bitrock".into(), "bit_force".into(), 1.0)] };
+        let e = run(&mut system, &options).err().expect("refused");
+        assert!(e.contains("bit_force") && e.contains("output"), "{e}");
+    }
+}
