@@ -304,7 +304,7 @@ impl Config {
         }
         for (i, p) in self.probes.iter().enumerate() {
             non_negative(&format!("probes[{i}].distance_behind_bit"), p.distance_behind_bit)?;
-            // The name becomes part of a structured FMI variable name (`probe.<name>.x`).
+            // The name becomes part of a structured FMI variable name (descriptions of `probe[k].x`).
             let ident = p.name.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) && p.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
             if !ident {
                 return Err(bad(format!("probes[{i}].name"), &p.name, "must be an identifier (letters, digits, _)"));

@@ -33,7 +33,7 @@ pub const PARAMETERS: [ParameterSpec; 14] = [
     ParameterSpec { name: "tangential_kinetic_friction", unit: "1", description: "Wall friction mu_k, tangential (whirl)", min: 0.0, max: INF, tunable: true, field: |c| &mut c.tangential_friction.kinetic_coefficient },
     ParameterSpec { name: "axial_static_friction", unit: "1", description: "Wall friction mu_s, axial", min: 0.0, max: INF, tunable: true, field: |c| &mut c.axial_friction.static_coefficient },
     ParameterSpec { name: "axial_kinetic_friction", unit: "1", description: "Wall friction mu_k, axial", min: 0.0, max: INF, tunable: true, field: |c| &mut c.axial_friction.kinetic_coefficient },
-    ParameterSpec { name: "motor_speed", unit: "rad/s", description: "Mud motor relative speed bit - housing (constant-speed mode)", min: -INF, max: INF, tunable: true, field: |c| &mut c.mud_motor.speed },
+    ParameterSpec { name: "motor_speed_setpoint", unit: "rad/s", description: "Mud motor relative speed bit - housing (constant-speed mode)", min: -INF, max: INF, tunable: true, field: |c| &mut c.mud_motor.speed },
     ParameterSpec { name: "motor_speed_per_flow", unit: "", description: "PDM no-load speed per flow [rad/s per m3/s]", min: 0.0, max: INF, tunable: true, field: |c| &mut c.mud_motor.speed_per_flow },
     ParameterSpec { name: "motor_torque_per_speed", unit: "N.m.s/rad", description: "PDM torque per speed below no-load", min: 0.0, max: INF, tunable: true, field: |c| &mut c.mud_motor.torque_per_speed },
     ParameterSpec { name: "top_axial_damping", unit: "N.s/m", description: "Damper of the top axial spring", min: 0.0, max: INF, tunable: false, field: |c| &mut c.top.axial_damping },
@@ -102,7 +102,7 @@ impl Model for Bha {
         }
         for (k, p) in config.probes.iter().enumerate() {
             let at = format!(" at {} ({} m behind the bit)", p.name, p.distance_behind_bit);
-            let name = |q: &str| format!("probe.{}.{q}", p.name);
+            let name = |q: &str| format!("probe[{k}].{q}");
             v.push(Variable::output(name("x"), "m", format!("Lateral x{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].x));
             v.push(Variable::output(name("y"), "m", format!("Lateral y{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].y));
             v.push(Variable::output(name("radial_offset"), "m", format!("Radial offset{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].radial_offset));
