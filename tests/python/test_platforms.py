@@ -58,7 +58,14 @@ def zigbuild_missing():
     """Why the exporter built the linux64 .so with plain cargo (no glibc baseline), or None."""
     if subprocess.run(["cargo", "zigbuild", "--help"], cwd=ROOT, capture_output=True).returncode != 0:
         return "cargo-zigbuild is not installed (cargo install cargo-zigbuild --locked)"
-    probes = [[str(ROOT / ".venv" / "bin" / "python"), "-m", "ziglang", "version"], ["python3", "-m", "ziglang", "version"], ["zig", "version"]]
+    # The exporter's order (drillsim/src/platforms.rs): an explicit zig or python, the .venv's
+    # ziglang, python3's ziglang, zig on PATH.
+    if os.environ.get("CARGO_ZIGBUILD_ZIG_PATH"):
+        probes = [[os.environ["CARGO_ZIGBUILD_ZIG_PATH"], "version"]]
+    elif os.environ.get("CARGO_ZIGBUILD_PYTHON_PATH"):
+        probes = [[os.environ["CARGO_ZIGBUILD_PYTHON_PATH"], "-m", "ziglang", "version"]]
+    else:
+        probes = [[str(ROOT / ".venv" / "bin" / "python"), "-m", "ziglang", "version"], ["python3", "-m", "ziglang", "version"], ["zig", "version"]]
     for probe in probes:
         try:
             if subprocess.run(probe, capture_output=True).returncode == 0:
