@@ -1,0 +1,61 @@
+"""Run `drillsim run` on the exported FMUs and read what it wrote (results.csv, summary.json)."""
+
+import json
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+UNITS = ["topdrive", "drillstring", "bha", "bitrock"]
+
+
+def require(fmu_dir, *units):
+    """Skip (never pass) when a needed unit has not been exported yet."""
+    missing = [u for u in units if not (pathlib.Path(fmu_dir) / f"{u}.fmu").exists()]
+    if missing:
+        pytest.skip(f"needs {', '.join(m + '.fmu' for m in missing)}: not exported by drillsim build yet")
+
+
+class Run:
+    def __init__(self, out):
+        self.out = pathlib.Path(out)
+        self.summary = json.loads((self.out / "summary.json").read_text())
+        data = np.genfromtxt(self.out / "results.csv", delimiter=",", names=True, deletechars="")
+        self.data = data
+        self.names = list(data.dtype.names)
+
+    def __getitem__(self, name):
+        return self.data[name]
+
+    def tail(self, name, seconds):
+        t = self.data["time"]
+        return self.data[name][t >= t[-1] - seconds]
+
+
+def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, check=True):
+    """`drillsim run` with the FMUs in fmu_dir; returns a Run (or the CompletedProcess if check=False and it failed)."""
+    cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run"]
+    if scenario:
+        cmd.append(str(SCENARIOS / f"{scenario}.toml"))
+    cmd += ["--fmus", str(fmu_dir), "--out", str(out), "--no-plots"]
+    if stop is not None:
+        cmd += ["--stop", repr(stop)]
+    if step is not None:
+        cmd += ["--step", repr(step)]
+    if record is not None:
+        cmd += ["--record", repr(record)]
+    if monolithic:
+        cmd.append("--monolithic")
+    for s in skip:
+        cmd += ["--skip", s]
+    for s in sets:
+        cmd += ["--set", s]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if done.returncode != 0:
+        if check:
+            raise AssertionError(f"{' '.join(cmd)} failed:\n{done.stderr[-3000:]}")
+        return done
+    return Run(out)

@@ -1,0 +1,92 @@
+"""Independent masters agree, and other SSP-capable masters load the system file.
+
+Runs for whatever units are exported: with the bit-rock unit alone, both masters drive it from
+the same prescribed-motion source; with all four, the full chain."""
+
+import json
+import pathlib
+import shutil
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import find_components, get_connections, read_ssd
+
+import master
+from drillsim_run import UNITS, drillsim
+
+STOP, STEP = 0.2, 1e-4
+
+
+def present(fmu_dir):
+    return [u for u in UNITS if (pathlib.Path(fmu_dir) / f"{u}.fmu").exists()]
+
+
+def test_fmpy_and_rust_masters_give_the_same_time_series(fmu_dir, tmp_path):
+    rust = drillsim(fmu_dir, tmp_path / "rust", stop=STOP, step=STEP)
+    motion = json.loads((tmp_path / "rust" / "source.json").read_text())
+    names, rows, _ = master.simulate(fmu_dir, STOP, STEP, motion, record=1e-3)
+    assert names == rust.names, "both masters record the same variables"
+    assert len(rows) == len(rust.data) == int(round(STOP / 1e-3)) + 1
+    worst = (0.0, None)
+    for k, name in enumerate(names):
+        a, b = rows[:, k], rust[name]
+        scale = max(np.max(np.abs(a)), np.max(np.abs(b)), 1e-300)
+        diff = np.max(np.abs(a - b)) / scale
+        worst = max(worst, (diff, name), key=lambda x: x[0])
+    assert worst[0] < 1e-9, f"largest relative difference {worst[0]:.3g} in {worst[1]}"
+
+
+@pytest.fixture
+def ssp(fmu_dir):
+    path = pathlib.Path(fmu_dir) / "drilling.ssp"
+    if not path.exists():
+        pytest.fail(f"{path} missing: drillsim build must write it next to the FMUs")
+    return path
+
+
+def test_fmpy_ssp_reads_the_system_file_against_the_ssp_schema(ssp, fmu_dir):
+    ssd = read_ssd(str(ssp))  # validates SystemStructure.ssd against the SSP 1.0 XSD
+    components = {c.name: c for c in find_components(ssd.system)}
+    assert sorted(components) == sorted(present(fmu_dir))
+    for name, c in components.items():
+        assert c.source == f"resources/{name}.fmu"
+        with zipfile.ZipFile(ssp) as z:
+            assert c.source in z.namelist()
+        params = [p for b in c.parameterBindings for s in b.parameterValues for p in s.parameters]
+        assert params, f"{name}: parameter values are bound"
+    connections = get_connections(ssd.system)
+    units = {u.name for u in ssd.units}
+    assert {"m", "N", "rad/s"} <= units
+    if len(components) == 4:
+        # PORTS.md: 3 ports x (4 motion + 2 effort) + mud flow to drillstring and bha.
+        assert len(connections) == 3 * 6 + 2
+    else:
+        assert connections, "the open port of the first unit is a system input"
+
+
+def test_fmpy_ssp_simulates_the_system_file(ssp, fmu_dir):
+    motion = json.loads(json.dumps({"velocity": 5e-3, "speed": 18.9}))
+    inputs = {"bit_position": lambda t: motion["velocity"] * t, "bit_velocity": lambda t: motion["velocity"], "bit_angle": lambda t: motion["speed"] * t, "bit_speed": lambda t: motion["speed"]}
+    result = simulate_ssp(str(ssp), stop_time=0.01, step_size=1e-4, input=inputs)
+    assert len(result) >= 100
+    for name in result.dtype.names:
+        assert np.all(np.isfinite(result[name])), name
+
+
+def test_a_unit_is_swapped_by_editing_one_component_entry(ssp, tmp_path):
+    """Copy the system, point the bitrock Component at another file: it still loads."""
+    swapped = tmp_path / "swapped.ssp"
+    with zipfile.ZipFile(ssp) as src, zipfile.ZipFile(swapped, "w") as dst:
+        for item in src.namelist():
+            data = src.read(item)
+            if item == "SystemStructure.ssd":
+                text = data.decode()
+                assert text.count('source="resources/bitrock.fmu"') == 1
+                data = text.replace('source="resources/bitrock.fmu"', 'source="resources/vendor-bit.fmu"').encode()
+            dst.writestr(item, data)
+            if item == "resources/bitrock.fmu":
+                dst.writestr("resources/vendor-bit.fmu", data)
+    ssd = read_ssd(str(swapped))
+    assert {c.name: c.source for c in find_components(ssd.system)}["bitrock"] == "resources/vendor-bit.fmu"
