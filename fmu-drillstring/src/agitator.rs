@@ -7,16 +7,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{non_negative, ConfigError};
 
-/// How the agitator's frequency is set.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub enum AgitatorFrequency {
-    /// constant angular frequency [rad/s]
-    Fixed(f64),
-    /// piecewise-linear table of (flow rate [m³/s], angular frequency [rad/s]), flow increasing;
-    /// held constant outside the table
-    FromFlowRate(Vec<(f64, f64)>),
-}
-
 /// The agitator tool.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -24,7 +14,11 @@ pub struct AgitatorConfig {
     pub enabled: bool,
     /// force amplitude A [N] (§4.8: 200 kN)
     pub amplitude: f64,
-    pub frequency: AgitatorFrequency,
+    /// angular frequency [rad/s] (§4.8: 125 rad/s), used when `frequency_from_flow` is empty
+    pub frequency: f64,
+    /// piecewise-linear table of (flow rate [m³/s], angular frequency [rad/s]), flow rates
+    /// increasing, held constant outside; when not empty it sets the frequency (Fig 4.42)
+    pub frequency_from_flow: Vec<(f64, f64)>,
     /// distance from the bit up to the tool [m] (§4.8: 650 m)
     pub distance_behind_bit: f64,
 }
@@ -34,7 +28,8 @@ impl Default for AgitatorConfig {
         AgitatorConfig {
             enabled: false,
             amplitude: 200e3,
-            frequency: AgitatorFrequency::Fixed(125.0),
+            frequency: 125.0,
+            frequency_from_flow: Vec::new(),
             distance_behind_bit: 650.0,
         }
     }
@@ -44,27 +39,16 @@ impl AgitatorConfig {
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         non_negative("agitator.amplitude", self.amplitude)?;
         non_negative("agitator.distance_behind_bit", self.distance_behind_bit)?;
-        match &self.frequency {
-            AgitatorFrequency::Fixed(w) => non_negative("agitator.frequency", *w)?,
-            AgitatorFrequency::FromFlowRate(table) => {
-                if table.is_empty() {
-                    return Err(ConfigError::Field {
-                        field: "agitator.frequency",
-                        value: 0.0,
-                        why: "flow-rate table is empty",
-                    });
-                }
-                for (i, &(q, w)) in table.iter().enumerate() {
-                    non_negative("agitator.frequency (flow rate)", q)?;
-                    non_negative("agitator.frequency (angular frequency)", w)?;
-                    if i > 0 && q <= table[i - 1].0 {
-                        return Err(ConfigError::Field {
-                            field: "agitator.frequency (flow rate)",
-                            value: q,
-                            why: "flow rates must increase",
-                        });
-                    }
-                }
+        non_negative("agitator.frequency", self.frequency)?;
+        for (i, &(q, w)) in self.frequency_from_flow.iter().enumerate() {
+            non_negative("agitator.frequency_from_flow (flow rate)", q)?;
+            non_negative("agitator.frequency_from_flow (angular frequency)", w)?;
+            if i > 0 && q <= self.frequency_from_flow[i - 1].0 {
+                return Err(ConfigError::Field {
+                    field: "agitator.frequency_from_flow (flow rate)",
+                    value: q,
+                    why: "flow rates must increase",
+                });
             }
         }
         Ok(())
@@ -72,9 +56,10 @@ impl AgitatorConfig {
 
     /// Angular frequency [rad/s] at flow rate `q` [m³/s].
     pub fn angular_frequency(&self, q: f64) -> f64 {
-        match &self.frequency {
-            AgitatorFrequency::Fixed(w) => *w,
-            AgitatorFrequency::FromFlowRate(table) => interpolate(table, q),
+        if self.frequency_from_flow.is_empty() {
+            self.frequency
+        } else {
+            interpolate(&self.frequency_from_flow, q)
         }
     }
 }
@@ -134,10 +119,10 @@ mod tests {
     fn frequency_follows_the_flow_table() {
         // Fig 4.42 shape: 20 Hz at 70 gpm (0.004416 m³/s)
         let c = AgitatorConfig {
-            frequency: AgitatorFrequency::FromFlowRate(vec![
+            frequency_from_flow: vec![
                 (0.002, 2.0 * std::f64::consts::PI * 10.0),
                 (0.004416, 2.0 * std::f64::consts::PI * 20.0),
-            ]),
+            ],
             ..AgitatorConfig::default()
         };
         assert!((c.angular_frequency(0.004416) - 125.66).abs() < 0.01);

@@ -51,7 +51,7 @@ pub mod string;
 pub mod survey;
 mod tridiagonal;
 
-pub use agitator::{AgitatorConfig, AgitatorFrequency};
+pub use agitator::AgitatorConfig;
 pub use config::{Config, ConfigError, Damping, Material, Section};
 pub use fmu::DrillStringUnit;
 pub use friction::{Coefficients, FrictionConfig, FrictionMode};

@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use fmu_drillstring::{AgitatorFrequency, Config, DrillString};
+use fmu_drillstring::{Config, DrillString};
 
 const AMPLITUDE: f64 = 200e3;
 const OMEGA: f64 = 125.0;
@@ -38,7 +38,7 @@ fn simulate(enabled: bool) -> Record {
     let mut c = Config::default();
     c.agitator.enabled = enabled;
     c.agitator.amplitude = AMPLITUDE;
-    c.agitator.frequency = AgitatorFrequency::Fixed(OMEGA);
+    c.agitator.frequency = OMEGA;
     c.agitator.distance_behind_bit = 650.0;
     let mut probe = c.clone();
     probe.agitator.enabled = true;
@@ -138,4 +138,34 @@ fn agitator_oscillates_as_set_and_the_string_responds() {
         near_off < 1e-6 * near && disp_off < 1e-6 * tool_disp,
         "no response at ω without the tool"
     );
+}
+
+#[test]
+fn agitator_frequency_follows_the_mud_flow() {
+    // a rising frequency–flow table (the shape of Fig 4.42): 0.022 m³/s → 108 rad/s
+    let mut c = Config::default();
+    c.agitator.enabled = true;
+    c.agitator.frequency_from_flow = vec![(0.01, 60.0), (0.03, 140.0)];
+    let mut s = DrillString::new(&c).expect("valid");
+    s.inputs.mud_flow_rate = 0.022;
+    s.settle_static();
+    let h = 1e-4;
+    let (mut last, mut crossings) = (0.0f64, Vec::new());
+    run(
+        &mut s,
+        1.0,
+        h,
+        |_, _| {},
+        |t, s| {
+            let f = s.outputs.agitator_force;
+            if last < 0.0 && f >= 0.0 {
+                crossings.push(t - h * f / (f - last));
+            }
+            last = f;
+        },
+    );
+    let measured = std::f64::consts::TAU * (crossings.len() - 1) as f64
+        / (crossings[crossings.len() - 1] - crossings[0]);
+    println!("flow 0.022 m³/s: agitator at {measured:.3} rad/s (table gives 108)");
+    assert!((measured - 108.0).abs() < 0.005 * 108.0);
 }

@@ -134,16 +134,16 @@ def test_agitator_oscillates_at_the_set_frequency_and_amplitude(drillstring, con
     near, far = f"segment[{tool}].tension", "segment[2].tension"
     result = simulate_fmu(
         str(drillstring), stop_time=1.0, output_interval=1e-4,
-        start_values={"agitator_enabled": True, "agitator_amplitude": 100e3, "agitator_distance_behind_bit": 650.0},
+        start_values={"agitator_enabled": True, "agitator_amplitude": 100e3, "agitator_distance_behind_bit": 650.0, "agitator_frequency": 100.0},
         output=["agitator_force", near, far],
     )
     force = result["agitator_force"]
     assert abs(force).max() == pytest.approx(100e3, rel=5e-3)
     up = np.where((force[:-1] < 0) & (force[1:] >= 0))[0]
     period = (result["time"][up[-1]] - result["time"][up[0]]) / (len(up) - 1)
-    # the exporter may set the frequency; the thesis default is 125 rad/s
-    frequency = config["agitator"]["frequency"].get("Fixed", 125.0)
-    assert 2 * math.pi / period == pytest.approx(frequency, rel=5e-3)
+    if config["agitator"]["frequency_from_flow"]:
+        pytest.skip("the exported agitator follows the flow rate")
+    assert 2 * math.pi / period == pytest.approx(100.0, rel=5e-3)
     # the tool's segment carries the oscillation; near the surface it has died out
     assert np.ptp(result[near][5000:]) > 1e4
     assert np.ptp(result[far][5000:]) < 0.01 * np.ptp(result[near][5000:])
