@@ -8,33 +8,11 @@ use std::path::{Path, PathBuf};
 use fmi2::pack::{write_fmu, FmuContents};
 use fmi2::Model;
 
+use crate::configs::{bitrock_config, topdrive_config};
 use crate::scenario::Scenario;
 
 /// The workspace this binary was built from: the exporter builds the FMU binaries there.
 const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-/// The bit–rock unit's part of the scenario.
-pub fn bitrock_config(s: &Scenario) -> fmu_bitrock::BitRockParams {
-    let r = &s.bit_rock;
-    fmu_bitrock::BitRockParams {
-        rock_stiffness: r.rock_stiffness,
-        rock_damping: r.rock_damping,
-        profile_amplitude: r.profile_amplitude,
-        profile_lobes: r.profile_lobes,
-        bit_radius: s.bha.component[0].od / 2.0,
-        friction_mu0: r.friction_mu0,
-        friction_alpha: r.friction_alpha,
-        friction_beta: r.friction_beta,
-        friction_gamma: r.friction_gamma,
-        friction_nu: r.friction_nu,
-        cutting_xi: r.cutting_xi,
-        rop_c1: r.rop_c1,
-        rop_c2: r.rop_c2,
-        cutting_threshold_wob: r.cutting_threshold_wob,
-        initial_gap: r.off_bottom,
-        initial_hole_depth: s.bit_depth() + r.off_bottom,
-    }
-}
 
 /// Write one unit's `.fmu`.
 fn export_unit<M: Model>(config: &M::Config, package: &str, out: &Path) -> Result<PathBuf, String> {
@@ -58,7 +36,11 @@ fn export_unit<M: Model>(config: &M::Config, package: &str, out: &Path) -> Resul
 
 pub fn build(scenario: &Scenario, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let path = export_unit::<fmu_bitrock::BitRock>(&bitrock_config(scenario), "bitrock-cdylib", out)?;
-    println!("wrote {}", path.display());
+    for path in [
+        export_unit::<fmu_topdrive::fmu::TopDriveFmu>(&topdrive_config(scenario), "topdrive-cdylib", out)?,
+        export_unit::<fmu_bitrock::BitRock>(&bitrock_config(scenario), "bitrock-cdylib", out)?,
+    ] {
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }

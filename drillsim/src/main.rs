@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod configs;
 mod export;
 mod platforms;
 mod master;

@@ -47,13 +47,18 @@ def topdrive(units):
     return units["topdrive"]
 
 
+# The exported FMU carries the default scenario (VFD, auto-driller on); these bench tests run
+# the machine as the thesis's §3.3 checks do: direct-on-line, manual hoist, no WOB loop.
+THESIS_TEST_BENCH = {"drive_mode": 0, "hoist_mode": 0, "wob_setpoint": 0.0}
+
+
 def simulate(unit, stop, start_values=None, signals=None, output=None, step=1e-3):
     return simulate_fmu(
         str(unit.path),
         stop_time=stop,
         step_size=step,
         output_interval=step,
-        start_values=start_values or {},
+        start_values={**THESIS_TEST_BENCH, **(start_values or {})},
         input=signals,
         output=output or ["motor_speed_rpm", "electromagnetic_torque", "slip", "quill_speed", "hook_load", "mud_flow_rate"],
     )
@@ -151,8 +156,19 @@ def test_state_restore_mid_run_up_reproduces_the_continuation_bitwise(topdrive):
     fmu.freeInstance()
 
 
+def started_direct_on_line(topdrive, name):
+    fmu, _ = topdrive.slave(name)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([topdrive.vr["drive_mode"], topdrive.vr["hoist_mode"]], [0, 0])
+    fmu.setReal([topdrive.vr["quill_torque"], topdrive.vr["wob_setpoint"]], [10e3, 0.0])
+    fmu.exitInitializationMode()
+    return fmu
+
+
 def test_two_instances_with_different_drives_are_independent(topdrive):
-    dol, _ = topdrive.started("dol", inputs={"quill_torque": 10e3})
+    dol = started_direct_on_line(topdrive, "dol")
     vfd, _ = topdrive.slave("vfd")
     vfd.instantiate()
     vfd.setupExperiment(startTime=0.0)
@@ -160,7 +176,7 @@ def test_two_instances_with_different_drives_are_independent(topdrive):
     vfd.setInteger([topdrive.vr["drive_mode"]], [1])
     vfd.setReal([topdrive.vr["quill_torque"], topdrive.vr["speed_setpoint"]], [10e3, 6.28])
     vfd.exitInitializationMode()
-    alone, _ = topdrive.started("alone", inputs={"quill_torque": 10e3})
+    alone = started_direct_on_line(topdrive, "alone")
     t, h = 0.0, 1e-3
     for _ in range(3000):
         for fmu in (dol, vfd, alone):

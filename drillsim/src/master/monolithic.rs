@@ -7,7 +7,7 @@
 //! the co-simulation step it measures the cost of the FMI boundary.
 
 use super::slave::{InProcess, Slave};
-use crate::export;
+
 use crate::scenario::Scenario;
 
 /// The in-process units named in `names` (the ones the exporter wrote FMUs for), in any order.
@@ -16,7 +16,7 @@ pub fn units(scenario: &Scenario, names: &[String]) -> Result<Vec<Box<dyn Slave>
     let mut units: Vec<Box<dyn Slave>> = Vec::new();
     for name in names {
         let unit: Box<dyn Slave> = match name.as_str() {
-            "bitrock" => Box::new(InProcess::<fmu_bitrock::BitRock>::new("bitrock", &export::bitrock_config(scenario))?),
+            "bitrock" => Box::new(InProcess::<fmu_bitrock::BitRock>::new("bitrock", &crate::configs::bitrock_config(scenario))?),
             other => return Err(format!("the monolithic reference does not link unit '{other}' yet (add it in drillsim/src/master/monolithic.rs)")),
         };
         units.push(unit);

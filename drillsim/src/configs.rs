@@ -1,0 +1,105 @@
+//! The scenario → each unit's configuration (what `drillsim build` writes into the FMU's
+//! `resources/` and as parameter start values, and what the monolithic run builds from).
+
+use crate::scenario::{DriveMode, HoistMode, Scenario};
+
+/// The bit–rock unit's part of the scenario.
+pub fn bitrock_config(s: &Scenario) -> fmu_bitrock::BitRockParams {
+    let r = &s.bit_rock;
+    fmu_bitrock::BitRockParams {
+        rock_stiffness: r.rock_stiffness,
+        rock_damping: r.rock_damping,
+        profile_amplitude: r.profile_amplitude,
+        profile_lobes: r.profile_lobes,
+        bit_radius: s.bha.component[0].od / 2.0,
+        friction_mu0: r.friction_mu0,
+        friction_alpha: r.friction_alpha,
+        friction_beta: r.friction_beta,
+        friction_gamma: r.friction_gamma,
+        friction_nu: r.friction_nu,
+        cutting_xi: r.cutting_xi,
+        rop_c1: r.rop_c1,
+        rop_c2: r.rop_c2,
+        cutting_threshold_wob: r.cutting_threshold_wob,
+        initial_gap: r.off_bottom,
+        initial_hole_depth: s.bit_depth() + r.off_bottom,
+    }
+}
+
+/// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
+/// design stiffness (WOB per metre of block travel once on bottom).
+fn string_axial_stiffness(s: &Scenario) -> f64 {
+    let area = |od: f64, id: f64| std::f64::consts::FRAC_PI_4 * (od * od - id * id);
+    let compliance: f64 = s.string.section.iter().map(|x| x.length / (s.string.material.young_modulus * area(x.od, x.id))).sum::<f64>()
+        + s.bha.component.iter().map(|x| x.length / (s.bha.material.young_modulus * area(x.od, x.id))).sum::<f64>();
+    1.0 / compliance
+}
+
+/// The top drive's part: motor, drive, gearbox, hoist and pumps, and the setpoints as the
+/// start values of its (normally unconnected) command inputs.
+pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
+    use fmu_topdrive::{gearbox::GearboxParams, hoist, supply};
+    let (td, h, p) = (&s.rig.top_drive, &s.rig.hoist, &s.rig.pumps);
+    let mut c = fmu_topdrive::fmu::TopDriveConfig::default();
+    let m = &mut c.params.motor;
+    m.rated_voltage = td.line_voltage;
+    m.rated_frequency = td.supply_frequency;
+    m.stator_resistance = td.stator_resistance;
+    m.rotor_resistance = td.rotor_resistance;
+    m.stator_leakage_inductance = td.stator_leakage_inductance;
+    m.rotor_leakage_inductance = td.rotor_leakage_inductance;
+    m.magnetizing_inductance = td.magnetizing_inductance;
+    m.inertia = td.rotor_inertia;
+    m.damping = td.rotor_damping;
+    m.pole_pairs = td.pole_pairs;
+    c.params.drive_mode = match td.drive {
+        DriveMode::DirectOnLine => supply::DriveMode::DirectOnLine,
+        DriveMode::Vfd => supply::DriveMode::VariableFrequency,
+    };
+    c.params.gearbox.ratio = GearboxParams::ratio_for(td.speed_setpoint);
+    c.params.hoist.cable_stiffness = h.cable_stiffness;
+    c.params.hoist.block_mass = h.block_mass;
+    c.params.hoist_mode = match h.mode {
+        HoistMode::PrescribedVelocity => hoist::HoistMode::PrescribedVelocity,
+        HoistMode::AutoDrillerWob => hoist::HoistMode::Wob,
+        HoistMode::AutoDrillerRop => hoist::HoistMode::Rop,
+    };
+    c.params.autodriller.design_string_stiffness = string_axial_stiffness(s);
+    c.params.pumps.mean_flow_rate = p.flow_rate_mean;
+    c.params.pumps.pulsation_amplitude = p.flow_rate_amplitude;
+    c.params.pumps.pulsation_frequency = p.flow_rate_frequency;
+    c.inputs.speed_setpoint = td.speed_setpoint;
+    c.inputs.block_velocity_setpoint = h.block_velocity;
+    c.inputs.wob_setpoint = if h.mode == HoistMode::PrescribedVelocity { 0.0 } else { h.wob_setpoint };
+    c.inputs.rop_setpoint = h.rop_setpoint;
+    c.inputs.pumps_on = p.on;
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_scenario() -> Scenario {
+        Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml")).unwrap()
+    }
+
+    #[test]
+    fn unit_configs_of_the_default_scenario_are_valid() {
+        let s = default_scenario();
+        fmu_bitrock::BitRock::new(bitrock_config(&s)).unwrap();
+        let td = topdrive_config(&s);
+        td.params.validate().unwrap();
+        // Appx C: n = 188.4 / desired string speed.
+        assert!((td.params.gearbox.ratio - 188.4 / 5.2).abs() < 1e-9);
+        assert!((bitrock_config(&s).bit_radius - 0.0795).abs() < 1e-12);
+    }
+
+    #[test]
+    fn string_stiffness_is_the_series_sum() {
+        let s = default_scenario();
+        let k = string_axial_stiffness(&s);
+        // 4.3 km of mostly 4 in DP: EA/L of a few 10^5 N/m.
+        assert!((1e5..1e6).contains(&k), "{k}");
+    }
+}
