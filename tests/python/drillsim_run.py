@@ -36,11 +36,16 @@ class Run:
 
 
 def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, check=True):
-    """`drillsim run` with the FMUs in fmu_dir; returns a Run (or the CompletedProcess if check=False and it failed)."""
+    """`drillsim run` with the FMUs in fmu_dir (None: export them from the scenario into
+    out/fmus); scenario is a name in scenarios/ or a path. Returns a Run (or the
+    CompletedProcess if check=False and it failed)."""
     cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run"]
     if scenario:
-        cmd.append(str(SCENARIOS / f"{scenario}.toml"))
-    cmd += ["--fmus", str(fmu_dir), "--out", str(out), "--no-plots"]
+        path = pathlib.Path(scenario)
+        cmd.append(str(path if path.suffix == ".toml" else SCENARIOS / f"{scenario}.toml"))
+    cmd += ["--out", str(out), "--no-plots"]
+    if fmu_dir is not None:
+        cmd += ["--fmus", str(fmu_dir)]
     if stop is not None:
         cmd += ["--stop", repr(stop)]
     if step is not None:

@@ -1,0 +1,153 @@
+"""The coupled system against the thesis (issue 6): equilibrium start, V10, V7, V9,
+co-simulation quality against the monolithic reference. Each test needs all four units and is
+skipped, with the reason, until `drillsim build` exports them. Simulated times are kept short
+for the 2-core CI; DRILLSIM_SYSTEM_SCALE multiplies them for a longer look."""
+
+import math
+import os
+
+import numpy as np
+import pytest
+
+from drillsim_run import SCENARIOS, UNITS, drillsim, require
+
+SCALE = float(os.environ.get("DRILLSIM_SYSTEM_SCALE", "1"))
+
+
+def seconds(t):
+    return t * SCALE
+
+
+@pytest.fixture
+def full_set(fmu_dir):
+    require(fmu_dir, *UNITS)
+    return fmu_dir
+
+
+def scenario_file(tmp_path, name, replacements):
+    text = (SCENARIOS / "septimus-horizontal.toml").read_text()
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    text = text.replace('name = "septimus-horizontal"', f'name = "{name}"', 1)
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+def test_equilibrium_start_stays_at_rest(full_set, tmp_path):
+    """No rotation, block held, pumps off, bit just off bottom: the connected set starts at its
+    static equilibrium and stays there (bit within 1 mm, hook load within 0.5 %) for 2 s."""
+    path = scenario_file(
+        tmp_path,
+        "at-rest",
+        [
+            ('mode = "auto_driller_wob"', 'mode = "prescribed_velocity"'),
+            ("[rig.pumps]\non = true", "[rig.pumps]\non = false"),
+            ('mode = "constant_speed"', 'mode = "none"'),
+            ("off_bottom = 0.0", "off_bottom = 0.05"),
+        ],
+    )
+    run = drillsim(None, tmp_path / "run", scenario=path, stop=2.0, sets=["topdrive.speed_setpoint=0"])
+    bit = run["bitrock.bit_position"]
+    assert np.max(np.abs(bit)) < 1e-3, f"bit moved {np.max(np.abs(bit)) * 1e3:.3f} mm"
+    hook = run["topdrive.hook_load"]
+    drift = np.max(np.abs(hook - hook[0])) / abs(hook[0])
+    assert drift < 5e-3, f"hook load {hook[0]:.0f} N drifted {100 * drift:.2f} %"
+
+
+def test_v10_default_scenario(full_set, tmp_path):
+    """Thesis §5.5.1: bit at top drive + mud motor (5.2 + 13.7 = 18.9 rad/s) within 2 %, WOB
+    about 100 kN under the auto-driller, steady ROP; collars on the low side, motor housing with
+    contact shocks."""
+    stop = seconds(6.0)
+    run = drillsim(None, tmp_path / "run", stop=stop)
+    s = run.summary
+    window = 2.0
+    speed = np.mean(run.tail("bitrock.bit_speed", window))
+    assert speed == pytest.approx(18.9, rel=0.02)
+    assert s["mean_wob"] == pytest.approx(100e3, rel=0.10)
+    rop = run.tail("bitrock.rop", window)
+    half = len(rop) // 2
+    assert np.mean(rop[:half]) == pytest.approx(np.mean(rop[half:]), rel=0.10), "ROP steady"
+    probes = s.get("probes", [])
+    assert probes, "the BHA offers probes (SPEC §4: bit, 4, 17, 28 m behind it)"
+    assert any(p["peak_contact_force"] > 0 for p in probes), "the BHA touches the low side"
+
+
+VERTICAL = ["vertical-stick-slip", "vertical-14rads", "vertical-50kN", "vertical-mud-motor"]
+
+
+@pytest.fixture(scope="module")
+def vertical(request, tmp_path_factory):
+    fmu_dir = request.getfixturevalue("fmu_dir")
+    require(fmu_dir, *UNITS)
+    stop = seconds(20.0)
+    runs = {}
+    for name in VERTICAL:
+        runs[name] = drillsim(None, tmp_path_factory.mktemp(name), scenario=name, stop=stop)
+    return runs
+
+
+def severity(run):
+    return run.summary["stick_slip"]["severity"]
+
+
+def test_v7_stick_slip_without_mud_motor(vertical):
+    """Fig 3.42: 6.28 rad/s, 100 kN, no mud motor: the bit speed reaches zero periodically."""
+    run = vertical["vertical-stick-slip"]
+    assert severity(run) > 0.8, run.summary["stick_slip"]
+    assert run.summary["stick_slip"]["stuck_fraction"] > 0.0
+
+
+def test_v7_higher_speed_removes_stick_slip(vertical):
+    """Fig 3.43: 14 rad/s: none."""
+    assert severity(vertical["vertical-14rads"]) < 0.2
+
+
+def test_v7_lower_wob_reduces_stick_slip(vertical):
+    """Fig 3.44: 50 kN: reduced."""
+    assert severity(vertical["vertical-50kN"]) < severity(vertical["vertical-stick-slip"])
+
+
+def test_v7_mud_motor_turns_the_bit_smoothly(vertical):
+    """Fig 3.34: with the 8.48 rad/s motor the bit turns smoothly at 6.28 + 8.48 = 14.76 rad/s."""
+    run = vertical["vertical-mud-motor"]
+    assert severity(run) < 0.2
+    assert run.summary["bit_speed"]["mean"] == pytest.approx(14.76, rel=0.03)
+
+
+def test_v9_agitator_raises_wob_and_rop(full_set, tmp_path):
+    """§4.8: the agitator (200 kN at 125 rad/s, 650 m behind the bit) raises mean WOB and ROP
+    against the same string without it (thesis: +32.5 % and +30.7 %)."""
+    stop = seconds(6.0)
+    base = drillsim(None, tmp_path / "base", scenario="septimus-horizontal", stop=stop).summary
+    agitated = drillsim(None, tmp_path / "agitator", scenario="horizontal-agitator", stop=stop).summary
+    wob = agitated["mean_wob"] / base["mean_wob"] - 1
+    rop = agitated["mean_rop"] / base["mean_rop"] - 1
+    print(f"V9: WOB {100 * wob:+.1f} %, ROP {100 * rop:+.1f} % (thesis +32.5 %, +30.7 %)")
+    assert wob > 0 and rop > 0
+
+
+def rms_difference(a, b, name, window):
+    x, y = a.tail(name, window), b.tail(name, window)
+    n = min(len(x), len(y))
+    return math.sqrt(np.mean((x[:n] - y[:n]) ** 2)) / abs(np.mean(y[:n]))
+
+
+def test_cosimulation_matches_the_monolithic_reference(full_set, tmp_path):
+    """At the default step, bit speed and WOB differ from the monolithic run (every coupling
+    updated at a tenth of the step) by < 1 % RMS of their means; halving the step changes them
+    by less than that."""
+    stop, window = seconds(1.0), seconds(0.5)
+    h = 1e-4
+    cosim = drillsim(None, tmp_path / "cosim", stop=stop, step=h)
+    fmus = tmp_path / "cosim" / "fmus"
+    half = drillsim(fmus, tmp_path / "half", stop=stop, step=h / 2)
+    mono = drillsim(fmus, tmp_path / "mono", stop=stop, step=h / 10, monolithic=True)
+    for name in ["bitrock.bit_speed", "bitrock.bit_force"]:
+        error = rms_difference(cosim, mono, name, window)
+        change = rms_difference(cosim, half, name, window)
+        print(f"{name}: co-simulation vs monolithic {100 * error:.3f} %, halving the step {100 * change:.3f} %")
+        assert error < 0.01
+        assert change < 0.01
