@@ -204,6 +204,15 @@ impl Model for DrillStringUnit {
         );
         v.push(
             Variable::parameter(
+                "agitator_frequency",
+                "rad/s",
+                "Agitator angular frequency (thesis §4.8: 125 rad/s); a flow-rate table in the configuration overrides it",
+                |m: &mut U| &mut m.config.agitator.frequency,
+            )
+            .range(0.0, INF),
+        );
+        v.push(
+            Variable::parameter(
                 "agitator_distance_behind_bit",
                 "m",
                 "Distance from the bit up to the agitator (thesis §4.8: 650 m)",
