@@ -4,7 +4,8 @@
 //! FMU's resources, so the per-segment variables (`segment[i].tension`, …) are fixed at export.
 //! The scalar parameters below edit that configuration before `fmi2ExitInitializationMode`,
 //! which rebuilds the string from it and, by default, settles it to its static equilibrium
-//! under the bottom load then on the inputs, so a coupled run starts at rest.
+//! under the bottom load then on the inputs, so a coupled run starts at rest. In
+//! initialization mode the outputs already show that static start for the inputs set so far.
 
 use fmi2::{Model, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -22,6 +23,8 @@ pub struct DrillStringUnit {
     friction_mode: i32,
     /// start from the static hanging solution for the initial inputs
     start_at_static_equilibrium: bool,
+    /// past `fmi2ExitInitializationMode`
+    initialized: bool,
 }
 
 /// One real parameter: a field of the configuration.
@@ -79,12 +82,15 @@ impl Model for DrillStringUnit {
             FrictionMode::Separate => 0,
             FrictionMode::Combined => 1,
         };
-        Ok(DrillStringUnit {
+        let mut unit = DrillStringUnit {
             config: config.clone(),
             string,
             friction_mode,
             start_at_static_equilibrium: true,
-        })
+            initialized: false,
+        };
+        unit.string.settle_static();
+        Ok(unit)
     }
 
     fn variables(config: &Config) -> Vec<Variable<Self>> {
@@ -252,11 +258,18 @@ impl Model for DrillStringUnit {
         if self.start_at_static_equilibrium {
             self.string.settle_static();
         }
+        self.initialized = true;
         Ok(())
     }
 
     fn calculate_outputs(&mut self) {
-        self.string.update_outputs(0.0);
+        // In initialization mode the outputs already show the static start for the inputs set
+        // so far, so a master can iterate bottom_force → top_force to a consistent start.
+        if !self.initialized && self.start_at_static_equilibrium {
+            self.string.settle_static();
+        } else {
+            self.string.update_outputs(0.0);
+        }
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> Result<(), StepError> {
@@ -297,6 +310,12 @@ mod tests {
         let before = unit.string.outputs.hook_load;
         unit.do_step(0.0, 1e-4).expect("finite");
         assert!((unit.string.outputs.hook_load - before).abs() < 1e-6 * before);
+        // in initialization mode the outputs follow the bottom load already
+        let mut fresh = DrillStringUnit::new(&Config::default()).expect("default is valid");
+        let hanging = fresh.string.outputs.hook_load;
+        fresh.string.inputs.bottom_force = -50e3;
+        fresh.calculate_outputs();
+        assert!((fresh.string.outputs.hook_load - hanging - 50e3).abs() < 1e-6 * hanging);
         unit.friction_mode = 7;
         assert!(unit
             .exit_initialization()
