@@ -40,7 +40,11 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by [`instantiate`] for the same model and not yet freed.
-unsafe fn guard<M: Model>(c: fmi2Component, name: &str, f: impl FnOnce(&mut Instance<M>) -> CallResult) -> fmi2Status {
+unsafe fn guard<M: Model>(
+    c: fmi2Component,
+    name: &str,
+    f: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> fmi2Status {
     if c.is_null() {
         return Status::Error as fmi2Status;
     }
@@ -60,7 +64,13 @@ unsafe fn guard<M: Model>(c: fmi2Component, name: &str, f: impl FnOnce(&mut Inst
         }
         Err(payload) => {
             instance.phase = Phase::Error;
-            instance.logger.log(Status::Error, &format!("{name}: internal error (a bug, please report): {}", panic_message(&*payload)));
+            instance.logger.log(
+                Status::Error,
+                &format!(
+                    "{name}: internal error (a bug, please report): {}",
+                    panic_message(&*payload)
+                ),
+            );
             Status::Error as fmi2Status
         }
     }
@@ -118,7 +128,14 @@ pub unsafe fn instantiate<M: Model>(
     let name = unsafe { string(instance_name) }.unwrap_or("");
     let refuse = |message: String| {
         let cname = CString::new(name).unwrap_or_default();
-        log_raw(functions.logger, functions.componentEnvironment, &cname, Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+        log_raw(
+            functions.logger,
+            functions.componentEnvironment,
+            &cname,
+            Status::Error,
+            "logStatusError",
+            &format!("fmi2Instantiate: {message}"),
+        );
         std::ptr::null_mut()
     };
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
@@ -126,7 +143,9 @@ pub unsafe fn instantiate<M: Model>(
             return Err("instanceName is NULL or empty".into());
         }
         if fmu_type != fmi2CoSimulation {
-            return Err(format!("fmuType = {fmu_type}: this FMU supports Co-Simulation (fmi2CoSimulation = 1) only"));
+            return Err(format!(
+                "fmuType = {fmu_type}: this FMU supports Co-Simulation (fmi2CoSimulation = 1) only"
+            ));
         }
         let given_guid = unsafe { string(guid) }.ok_or("fmuGUID is NULL")?;
         let location = unsafe { string(resource_location) };
@@ -140,13 +159,21 @@ pub unsafe fn instantiate<M: Model>(
                 "fmuGUID {given_guid} does not match this binary's {guid} (is the modelDescription.xml from another build or scenario?)"
             ));
         }
-        let logger = Logger::new(functions.logger, functions.componentEnvironment, name, logging_on != 0);
+        let logger = Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            name,
+            logging_on != 0,
+        );
         Ok(Instance::new(logger, model, variables, guid))
     }));
     match result {
         Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi2Component,
         Ok(Err(message)) => refuse(message),
-        Err(payload) => refuse(format!("internal error (a bug, please report): {}", panic_message(&*payload))),
+        Err(payload) => refuse(format!(
+            "internal error (a bug, please report): {}",
+            panic_message(&*payload)
+        )),
     }
 }
 
@@ -157,34 +184,64 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         return;
     }
     // Dropping plain data cannot reasonably panic; guard anyway so nothing unwinds into C.
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) })));
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) })
+    }));
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetDebugLogging", |i| {
             let names = slice(categories, n, "categories[]")?;
             let mut list = Vec::with_capacity(n);
             for &p in names {
-                list.push(string(p).ok_or_else(|| Fail::error("fmi2SetDebugLogging: a category name is NULL or not UTF-8"))?.to_string());
+                list.push(
+                    string(p)
+                        .ok_or_else(|| {
+                            Fail::error("fmi2SetDebugLogging: a category name is NULL or not UTF-8")
+                        })?
+                        .to_string(),
+                );
             }
-            i.logger.set_debug_logging(on != 0, &list).map_err(|e| Fail::error(format!("fmi2SetDebugLogging: {e}")))
+            i.logger
+                .set_debug_logging(on != 0, &list)
+                .map_err(|e| Fail::error(format!("fmi2SetDebugLogging: {e}")))
         })
     }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn setup_experiment<M: Model>(c: fmi2Component, _tol_defined: fmi2Boolean, _tol: f64, start: f64, stop_defined: fmi2Boolean, stop: f64) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2SetupExperiment", |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop))) }
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    _tol_defined: fmi2Boolean,
+    _tol: f64,
+    start: f64,
+    stop_defined: fmi2Boolean,
+    stop: f64,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetupExperiment", |i| {
+            i.setup_experiment(start, (stop_defined != 0).then_some(stop))
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization()) }
+    unsafe {
+        guard::<M>(c, "fmi2EnterInitializationMode", |i| {
+            i.enter_initialization()
+        })
+    }
 }
 
 /// # Safety
@@ -207,19 +264,42 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut f64) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2GetReal", |i| i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut f64,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2GetReal", |i| {
+            i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2GetInteger", |i| i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)) }
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2GetInteger", |i| {
+            i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetBoolean", |i| {
             let out = slice_mut(value, n, "value[]")?;
@@ -237,13 +317,20 @@ pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
 ///
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetString", |i| {
             i.check(crate::instance::Call::Get, "fmi2GetString")?;
             match slice(vr, n, "vr[]")?.first() {
                 None => Ok(()),
-                Some(vr) => Err(Fail::error(format!("fmi2GetString: value reference {vr} is not a String (this FMU has none)"))),
+                Some(vr) => Err(Fail::error(format!(
+                    "fmi2GetString: value reference {vr} is not a String (this FMU has none)"
+                ))),
             }
         })
     }
@@ -251,22 +338,48 @@ pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const f64) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2SetReal", |i| i.set_real(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const f64,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetReal", |i| {
+            i.set_real(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2SetInteger", |i| i.set_integer(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)) }
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetInteger", |i| {
+            i.set_integer(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetBoolean", |i| {
-            let flags: Vec<bool> = slice(value, n, "value[]")?.iter().map(|&b| b != 0).collect();
+            let flags: Vec<bool> = slice(value, n, "value[]")?
+                .iter()
+                .map(|&b| b != 0)
+                .collect();
             i.set_boolean(slice(vr, n, "vr[]")?, &flags)
         })
     }
@@ -274,13 +387,20 @@ pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _value: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetString", |i| {
             i.check(crate::instance::Call::SetOther, "fmi2SetString")?;
             match slice(vr, n, "vr[]")?.first() {
                 None => Ok(()),
-                Some(vr) => Err(Fail::error(format!("fmi2SetString: value reference {vr} is not a String (this FMU has none)"))),
+                Some(vr) => Err(Fail::error(format!(
+                    "fmi2SetString: value reference {vr} is not a String (this FMU has none)"
+                ))),
             }
         })
     }
@@ -324,11 +444,17 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SerializedFMUstateSize", |i| {
             if size.is_null() {
-                return Err(Fail::error("fmi2SerializedFMUstateSize: size pointer is NULL"));
+                return Err(Fail::error(
+                    "fmi2SerializedFMUstateSize: size pointer is NULL",
+                ));
             }
             *size = i.serialize_state(state as usize)?.len();
             Ok(())
@@ -338,12 +464,20 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SerializeFMUstate", |i| {
             let data = i.serialize_state(state as usize)?;
             if data.len() != size {
-                return Err(Fail::error(format!("fmi2SerializeFMUstate: buffer has {size} bytes, the state needs {}", data.len())));
+                return Err(Fail::error(format!(
+                    "fmi2SerializeFMUstate: buffer has {size} bytes, the state needs {}",
+                    data.len()
+                )));
             }
             let out = slice_mut(bytes as *mut u8, size, "serializedState[]")?;
             out.copy_from_slice(&data);
@@ -354,11 +488,18 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2DeSerializeFMUstate", |i| {
             if state.is_null() {
-                return Err(Fail::error("fmi2DeSerializeFMUstate: FMUstate pointer is NULL"));
+                return Err(Fail::error(
+                    "fmi2DeSerializeFMUstate: FMUstate pointer is NULL",
+                ));
             }
             let data = slice(bytes as *const u8, size, "serializedState[]")?;
             let handle = i.deserialize_state(data, *state as usize)?;
@@ -373,19 +514,35 @@ pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fm
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn unsupported<M: Model>(c: fmi2Component, name: &str, why: &str) -> fmi2Status {
-    unsafe { guard::<M>(c, name, |_| Err(Fail::error(format!("{name} is not supported: {why}")))) }
+    unsafe {
+        guard::<M>(c, name, |_| {
+            Err(Fail::error(format!("{name} is not supported: {why}")))
+        })
+    }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn do_step<M: Model>(c: fmi2Component, current: f64, step: f64, _no_set_prior: fmi2Boolean) -> fmi2Status {
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current: f64,
+    step: f64,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     unsafe { guard::<M>(c, "fmi2DoStep", |i| i.do_step(current, step)) }
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2CancelStep", |i| Err(Fail::error(format!("fmi2CancelStep: no step in progress (doStep is synchronous; state {:?})", i.phase)))) }
+    unsafe {
+        guard::<M>(c, "fmi2CancelStep", |i| {
+            Err(Fail::error(format!(
+                "fmi2CancelStep: no step in progress (doStep is synchronous; state {:?})",
+                i.phase
+            )))
+        })
+    }
 }
 
 /// Status queries: only what a synchronous slave knows. Anything else is Discard with a
@@ -393,7 +550,13 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_status<M: Model, T>(c: fmi2Component, name: &str, kind: fmi2StatusKind, value: *mut T, answer: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>) -> fmi2Status {
+pub unsafe fn get_status<M: Model, T>(
+    c: fmi2Component,
+    name: &str,
+    kind: fmi2StatusKind,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, name, |i| {
             i.check(crate::instance::Call::GetStatus, name)?;
@@ -405,7 +568,9 @@ pub unsafe fn get_status<M: Model, T>(c: fmi2Component, name: &str, kind: fmi2St
                     *value = v;
                     Ok(())
                 }
-                None => Err(Fail::discard(format!("{name}: status kind {kind} is not available from this synchronous slave"))),
+                None => Err(Fail::discard(format!(
+                    "{name}: status kind {kind} is not available from this synchronous slave"
+                ))),
             }
         })
     }

@@ -12,19 +12,33 @@ pub const GENERATION_TOOL: &str = concat!("drillsim ", env!("CARGO_PKG_VERSION")
 
 /// Describe a model built from `config`, with start values read from `model` (a freshly built
 /// instance) through the same accessors the FMU uses.
-pub fn describe<M: Model>(model: &mut M, variables: &[Variable<M>]) -> Result<ModelDescription, String> {
+pub fn describe<M: Model>(
+    model: &mut M,
+    variables: &[Variable<M>],
+) -> Result<ModelDescription, String> {
     let info = M::INFO;
     let mut scalars = Vec::with_capacity(variables.len());
     for v in variables {
         let kind = match &v.value {
-            Value::Real { unit, min, max, access } => Kind::Real {
+            Value::Real {
+                unit,
+                min,
+                max,
+                access,
+            } => Kind::Real {
                 unit: (!unit.is_empty()).then(|| unit.to_string()),
                 min: *min,
                 max: *max,
                 start: *access(model),
             },
-            Value::Integer { min, max, access } => Kind::Integer { min: *min, max: *max, start: *access(model) },
-            Value::Boolean { access } => Kind::Boolean { start: *access(model) },
+            Value::Integer { min, max, access } => Kind::Integer {
+                min: *min,
+                max: *max,
+                start: *access(model),
+            },
+            Value::Boolean { access } => Kind::Boolean {
+                start: *access(model),
+            },
         };
         scalars.push(ScalarVariable {
             name: v.name.clone(),
@@ -42,7 +56,12 @@ pub fn describe<M: Model>(model: &mut M, variables: &[Variable<M>]) -> Result<Mo
         }
         let mut deps = Vec::with_capacity(v.depends_on.len());
         for name in &v.depends_on {
-            deps.push(index_of(name).ok_or_else(|| format!("output '{}' depends on '{name}', which is not a variable", v.name))?);
+            deps.push(index_of(name).ok_or_else(|| {
+                format!(
+                    "output '{}' depends on '{name}', which is not a variable",
+                    v.name
+                )
+            })?);
         }
         deps.sort_unstable();
         output_dependencies.push((i, deps));
@@ -60,7 +79,10 @@ pub fn describe<M: Model>(model: &mut M, variables: &[Variable<M>]) -> Result<Mo
             provides_directional_derivative: false,
             can_interpolate_inputs: false,
         },
-        log_categories: CATEGORIES.iter().map(|(n, d)| (n.to_string(), d.to_string())).collect(),
+        log_categories: CATEGORIES
+            .iter()
+            .map(|(n, d)| (n.to_string(), d.to_string()))
+            .collect(),
         default_experiment: Some(DefaultExperiment {
             start_time: info.default_start,
             stop_time: info.default_stop,

@@ -36,7 +36,16 @@ pub const fmi2Terminated: fmi2StatusKind = 3;
 
 /// `void (*)(fmi2ComponentEnvironment, fmi2String instanceName, fmi2Status, fmi2String
 /// category, fmi2String message, ...)`
-pub type fmi2CallbackLogger = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>;
+pub type fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    ),
+>;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;
@@ -61,22 +70,46 @@ mod tests {
     fn constants_match_fmi_sys() {
         assert_eq!(
             [fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal],
-            [sys::fmi2Status_fmi2OK, sys::fmi2Status_fmi2Warning, sys::fmi2Status_fmi2Discard, sys::fmi2Status_fmi2Error, sys::fmi2Status_fmi2Fatal]
+            [
+                sys::fmi2Status_fmi2OK,
+                sys::fmi2Status_fmi2Warning,
+                sys::fmi2Status_fmi2Discard,
+                sys::fmi2Status_fmi2Error,
+                sys::fmi2Status_fmi2Fatal
+            ]
         );
         assert_eq!(fmi2CoSimulation, sys::fmi2Type_fmi2CoSimulation);
-        assert_eq!(fmi2LastSuccessfulTime, sys::fmi2StatusKind_fmi2LastSuccessfulTime);
+        assert_eq!(
+            fmi2LastSuccessfulTime,
+            sys::fmi2StatusKind_fmi2LastSuccessfulTime
+        );
         assert_eq!(fmi2Terminated, sys::fmi2StatusKind_fmi2Terminated);
     }
 
     #[test]
     fn layouts_match_fmi_sys() {
-        assert_eq!(size_of::<fmi2CallbackFunctions>(), size_of::<sys::fmi2CallbackFunctions>());
-        assert_eq!(align_of::<fmi2CallbackFunctions>(), align_of::<sys::fmi2CallbackFunctions>());
-        assert_eq!(offset_of!(fmi2CallbackFunctions, logger), offset_of!(sys::fmi2CallbackFunctions, logger));
-        assert_eq!(offset_of!(fmi2CallbackFunctions, componentEnvironment), offset_of!(sys::fmi2CallbackFunctions, componentEnvironment));
+        assert_eq!(
+            size_of::<fmi2CallbackFunctions>(),
+            size_of::<sys::fmi2CallbackFunctions>()
+        );
+        assert_eq!(
+            align_of::<fmi2CallbackFunctions>(),
+            align_of::<sys::fmi2CallbackFunctions>()
+        );
+        assert_eq!(
+            offset_of!(fmi2CallbackFunctions, logger),
+            offset_of!(sys::fmi2CallbackFunctions, logger)
+        );
+        assert_eq!(
+            offset_of!(fmi2CallbackFunctions, componentEnvironment),
+            offset_of!(sys::fmi2CallbackFunctions, componentEnvironment)
+        );
         assert_eq!(size_of::<fmi2Boolean>(), size_of::<sys::fmi2Boolean>());
         assert_eq!(size_of::<fmi2Integer>(), size_of::<sys::fmi2Integer>());
-        assert_eq!(size_of::<fmi2ValueReference>(), size_of::<sys::fmi2ValueReference>());
+        assert_eq!(
+            size_of::<fmi2ValueReference>(),
+            size_of::<sys::fmi2ValueReference>()
+        );
         assert_eq!(size_of::<fmi2Status>(), size_of::<sys::fmi2Status>());
         assert_eq!(size_of::<fmi2Byte>(), size_of::<sys::fmi2Byte>());
     }

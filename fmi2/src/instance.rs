@@ -51,7 +51,9 @@ impl Call {
             // Every state this slave can be in, Error included: that is how one recovers.
             Call::Reset | Call::State => true,
             Call::Get => !matches!(phase, Instantiated),
-            Call::SetReal | Call::SetOther => matches!(phase, Instantiated | InitializationMode | StepComplete),
+            Call::SetReal | Call::SetOther => {
+                matches!(phase, Instantiated | InitializationMode | StepComplete)
+            }
             Call::DoStep => phase == StepComplete,
             Call::GetStatus => matches!(phase, StepComplete | StepFailed | Terminated),
             Call::SetDebugLogging => true,
@@ -116,18 +118,25 @@ impl<M: Model> Instance<M> {
         if call.allowed_in(self.phase) {
             Ok(())
         } else {
-            Err(Fail::error(format!("{name}: illegal call sequence, not allowed in state {:?}", self.phase)))
+            Err(Fail::error(format!(
+                "{name}: illegal call sequence, not allowed in state {:?}",
+                self.phase
+            )))
         }
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
         self.check(Call::SetupExperiment, "fmi2SetupExperiment")?;
         if !start.is_finite() {
-            return Err(Fail::error(format!("fmi2SetupExperiment: startTime = {start} is not finite")));
+            return Err(Fail::error(format!(
+                "fmi2SetupExperiment: startTime = {start} is not finite"
+            )));
         }
         if let Some(stop) = stop {
-            if !(stop >= start) {
-                return Err(Fail::error(format!("fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}")));
+            if stop.is_nan() || stop < start {
+                return Err(Fail::error(format!(
+                    "fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}"
+                )));
             }
         }
         self.time = start;
@@ -144,7 +153,9 @@ impl<M: Model> Instance<M> {
 
     pub fn exit_initialization(&mut self) -> CallResult {
         self.check(Call::ExitInitializationMode, "fmi2ExitInitializationMode")?;
-        self.model.exit_initialization().map_err(|e| Fail::error(format!("fmi2ExitInitializationMode: {e}")))?;
+        self.model
+            .exit_initialization()
+            .map_err(|e| Fail::error(format!("fmi2ExitInitializationMode: {e}")))?;
         self.model.calculate_outputs();
         self.outputs_stale = false;
         self.check_outputs_finite("fmi2ExitInitializationMode")?;
@@ -172,7 +183,10 @@ impl<M: Model> Instance<M> {
     fn variable(&self, vr: u32, want: &str, call: &str) -> CallResult<usize> {
         let i = vr as usize;
         let Some(v) = self.variables.get(i) else {
-            return Err(Fail::error(format!("{call}: unknown value reference {vr} (this FMU has {} variables)", self.variables.len())));
+            return Err(Fail::error(format!(
+                "{call}: unknown value reference {vr} (this FMU has {} variables)",
+                self.variables.len()
+            )));
         };
         let kind = match v.value {
             Value::Real { .. } => "Real",
@@ -180,7 +194,10 @@ impl<M: Model> Instance<M> {
             Value::Boolean { .. } => "Boolean",
         };
         if kind != want {
-            return Err(Fail::error(format!("{call}: value reference {vr} ('{}') is {kind}, not {want}", v.name)));
+            return Err(Fail::error(format!(
+                "{call}: value reference {vr} ('{}') is {kind}, not {want}",
+                v.name
+            )));
         }
         Ok(i)
     }
@@ -197,10 +214,15 @@ impl<M: Model> Instance<M> {
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let i = self.variable(*vr, "Real", "fmi2GetReal")?;
-            let Value::Real { access, .. } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            let Value::Real { access, .. } = &self.variables[i].value else {
+                unreachable!("checked by variable()")
+            };
             let value = *access(&mut self.model);
             if !value.is_finite() {
-                return Err(Fail::error(format!("fmi2GetReal: '{}' is {value}; the model state is not finite", self.variables[i].name)));
+                return Err(Fail::error(format!(
+                    "fmi2GetReal: '{}' is {value}; the model state is not finite",
+                    self.variables[i].name
+                )));
             }
             *out = value;
         }
@@ -212,7 +234,9 @@ impl<M: Model> Instance<M> {
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let i = self.variable(*vr, "Integer", "fmi2GetInteger")?;
-            let Value::Integer { access, .. } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            let Value::Integer { access, .. } = &self.variables[i].value else {
+                unreachable!("checked by variable()")
+            };
             *out = *access(&mut self.model);
         }
         Ok(())
@@ -223,7 +247,9 @@ impl<M: Model> Instance<M> {
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let i = self.variable(*vr, "Boolean", "fmi2GetBoolean")?;
-            let Value::Boolean { access } = &self.variables[i].value else { unreachable!("checked by variable()") };
+            let Value::Boolean { access } = &self.variables[i].value else {
+                unreachable!("checked by variable()")
+            };
             *out = *access(&mut self.model);
         }
         Ok(())
@@ -235,7 +261,10 @@ impl<M: Model> Instance<M> {
         let v = &self.variables[i];
         let ok = match v.causality {
             Causality::Input => true,
-            Causality::Parameter => v.variability == Variability::Tunable || matches!(self.phase, Phase::Instantiated | Phase::InitializationMode),
+            Causality::Parameter => {
+                v.variability == Variability::Tunable
+                    || matches!(self.phase, Phase::Instantiated | Phase::InitializationMode)
+            }
             _ => false,
         };
         if ok {
@@ -255,7 +284,9 @@ impl<M: Model> Instance<M> {
             let i = self.variable(*vr, "Real", "fmi2SetReal")?;
             self.settable(i, "fmi2SetReal")?;
             let v = &self.variables[i];
-            let Value::Real { unit, min, max, .. } = &v.value else { unreachable!("checked by variable()") };
+            let Value::Real { unit, min, max, .. } = &v.value else {
+                unreachable!("checked by variable()")
+            };
             if !value.is_finite() {
                 return Err(Fail::error(format!("fmi2SetReal: '{}' = {value} [{unit}] is not a finite number; value not applied", v.name)));
             }
@@ -283,7 +314,9 @@ impl<M: Model> Instance<M> {
             let i = self.variable(*vr, "Integer", "fmi2SetInteger")?;
             self.settable(i, "fmi2SetInteger")?;
             let v = &self.variables[i];
-            let Value::Integer { min, max, .. } = &v.value else { unreachable!("checked by variable()") };
+            let Value::Integer { min, max, .. } = &v.value else {
+                unreachable!("checked by variable()")
+            };
             if min.is_some_and(|m| *value < m) || max.is_some_and(|m| *value > m) {
                 return Err(Fail::error(format!("fmi2SetInteger: '{}' = {value} is outside its range [{min:?}, {max:?}]; value not applied", v.name)));
             }
@@ -316,7 +349,11 @@ impl<M: Model> Instance<M> {
         for v in &self.variables {
             if let Value::Real { access, .. } = &v.value {
                 if v.causality == Causality::Output && !access(&mut self.model).is_finite() {
-                    return Err(Fail::error(format!("{call}: output '{}' became {}; the model state is not finite", v.name, access(&mut self.model))));
+                    return Err(Fail::error(format!(
+                        "{call}: output '{}' became {}; the model state is not finite",
+                        v.name,
+                        access(&mut self.model)
+                    )));
                 }
             }
         }
@@ -325,8 +362,10 @@ impl<M: Model> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, step: f64) -> CallResult {
         self.check(Call::DoStep, "fmi2DoStep")?;
-        if !(step > 0.0) || !step.is_finite() {
-            return Err(Fail::error(format!("fmi2DoStep: communicationStepSize = {step} must be positive and finite")));
+        if step.is_nan() || step <= 0.0 || !step.is_finite() {
+            return Err(Fail::error(format!(
+                "fmi2DoStep: communicationStepSize = {step} must be positive and finite"
+            )));
         }
         if !same_time(current, self.time, step) {
             return Err(Fail::error(format!(
@@ -336,7 +375,10 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = self.stop_time {
             if current + step > stop && !same_time(current + step, stop, step) {
-                return Err(Fail::error(format!("fmi2DoStep: step to {:.16e} passes stopTime = {stop:.16e}", current + step)));
+                return Err(Fail::error(format!(
+                    "fmi2DoStep: step to {:.16e} passes stopTime = {stop:.16e}",
+                    current + step
+                )));
             }
         }
         self.refresh_outputs();
@@ -344,11 +386,15 @@ impl<M: Model> Instance<M> {
             Ok(()) => {}
             Err(StepError::Discard(message)) => {
                 self.phase = Phase::StepFailed;
-                return Err(Fail::discard(format!("fmi2DoStep at t = {current}: {message}")));
+                return Err(Fail::discard(format!(
+                    "fmi2DoStep at t = {current}: {message}"
+                )));
             }
             Err(StepError::Error(message)) => {
                 self.phase = Phase::Error;
-                return Err(Fail::error(format!("fmi2DoStep at t = {current}: {message}")));
+                return Err(Fail::error(format!(
+                    "fmi2DoStep at t = {current}: {message}"
+                )));
             }
         }
         if let Err(fail) = self.check_outputs_finite("fmi2DoStep") {
@@ -393,14 +439,19 @@ impl<M: Model> Instance<M> {
     fn slot(&self, handle: usize, call: &str) -> CallResult<usize> {
         match self.snapshots.get(handle.wrapping_sub(1)) {
             Some(Some(_)) => Ok(handle - 1),
-            _ => Err(Fail::error(format!("{call}: FMU state handle {handle:#x} was not made by this instance or was freed"))),
+            _ => Err(Fail::error(format!(
+                "{call}: FMU state handle {handle:#x} was not made by this instance or was freed"
+            ))),
         }
     }
 
     pub fn set_state(&mut self, handle: usize) -> CallResult {
         self.check(Call::State, "fmi2SetFMUstate")?;
         let slot = self.slot(handle, "fmi2SetFMUstate")?;
-        let s = self.snapshots[slot].as_deref().cloned().ok_or_else(|| Fail::error("fmi2SetFMUstate: empty state"))?;
+        let s = self.snapshots[slot]
+            .as_deref()
+            .cloned()
+            .ok_or_else(|| Fail::error("fmi2SetFMUstate: empty state"))?;
         self.restore(s);
         Ok(())
     }
@@ -434,8 +485,12 @@ impl<M: Model> Instance<M> {
         bytes.extend_from_slice(&STATE_FORMAT.to_le_bytes());
         bytes.extend_from_slice(&(self.guid.len() as u32).to_le_bytes());
         bytes.extend_from_slice(self.guid.as_bytes());
-        let payload = postcard::to_stdvec(self.snapshots[slot].as_deref().ok_or_else(|| Fail::error("fmi2SerializeFMUstate: empty state"))?)
-            .map_err(|e| Fail::error(format!("fmi2SerializeFMUstate: {e}")))?;
+        let payload = postcard::to_stdvec(
+            self.snapshots[slot]
+                .as_deref()
+                .ok_or_else(|| Fail::error("fmi2SerializeFMUstate: empty state"))?,
+        )
+        .map_err(|e| Fail::error(format!("fmi2SerializeFMUstate: {e}")))?;
         bytes.extend_from_slice(&payload);
         Ok(bytes)
     }
@@ -445,18 +500,30 @@ impl<M: Model> Instance<M> {
         let call = "fmi2DeSerializeFMUstate";
         let header = STATE_MAGIC.len() + 2 + 4;
         if bytes.len() < header || &bytes[..STATE_MAGIC.len()] != STATE_MAGIC {
-            return Err(Fail::error(format!("{call}: these {} bytes are not a serialized state of this FMU", bytes.len())));
+            return Err(Fail::error(format!(
+                "{call}: these {} bytes are not a serialized state of this FMU",
+                bytes.len()
+            )));
         }
         let format = u16::from_le_bytes([bytes[4], bytes[5]]);
         if format != STATE_FORMAT {
-            return Err(Fail::error(format!("{call}: state format version {format}, this FMU reads {STATE_FORMAT}")));
+            return Err(Fail::error(format!(
+                "{call}: state format version {format}, this FMU reads {STATE_FORMAT}"
+            )));
         }
         let guid_len = u32::from_le_bytes([bytes[6], bytes[7], bytes[8], bytes[9]]) as usize;
-        let guid = bytes.get(header..header + guid_len).ok_or_else(|| Fail::error(format!("{call}: truncated state")))?;
+        let guid = bytes
+            .get(header..header + guid_len)
+            .ok_or_else(|| Fail::error(format!("{call}: truncated state")))?;
         if guid != self.guid.as_bytes() {
-            return Err(Fail::error(format!("{call}: state was saved by FMU {} but this is {}", String::from_utf8_lossy(guid), self.guid)));
+            return Err(Fail::error(format!(
+                "{call}: state was saved by FMU {} but this is {}",
+                String::from_utf8_lossy(guid),
+                self.guid
+            )));
         }
-        let snapshot: Snapshot<M> = postcard::from_bytes(&bytes[header + guid_len..]).map_err(|e| Fail::error(format!("{call}: {e}")))?;
+        let snapshot: Snapshot<M> = postcard::from_bytes(&bytes[header + guid_len..])
+            .map_err(|e| Fail::error(format!("{call}: {e}")))?;
         let boxed = Some(Box::new(snapshot));
         if handle != 0 {
             let slot = self.slot(handle, call)?;

@@ -9,9 +9,18 @@ use crate::status::Status;
 
 /// The log categories every unit declares, in `modelDescription.xml` order.
 pub const CATEGORIES: [(&str, &str); 6] = [
-    ("logStatusWarning", "Warnings: the call succeeded but something is doubtful"),
-    ("logStatusDiscard", "A step was not taken; a smaller step may succeed"),
-    ("logStatusError", "Errors: what was refused or failed, and why"),
+    (
+        "logStatusWarning",
+        "Warnings: the call succeeded but something is doubtful",
+    ),
+    (
+        "logStatusDiscard",
+        "A step was not taken; a smaller step may succeed",
+    ),
+    (
+        "logStatusError",
+        "Errors: what was refused or failed, and why",
+    ),
     ("logStatusFatal", "The instance is unusable"),
     ("logCalls", "A line for every fmi2 call (verbose)"),
     ("logAll", "All of the above"),
@@ -32,9 +41,19 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         let instance_name = CString::new(instance_name.replace('\0', "")).unwrap_or_default();
-        Logger { callback, environment, instance_name, enabled: [logging_on; CATEGORIES.len()] }
+        Logger {
+            callback,
+            environment,
+            instance_name,
+            enabled: [logging_on; CATEGORIES.len()],
+        }
     }
 
     /// fmi2SetDebugLogging: no categories means all of them.
@@ -46,7 +65,10 @@ impl Logger {
         for name in categories {
             let Some(i) = CATEGORIES.iter().position(|(c, _)| c == name) else {
                 let known: Vec<_> = CATEGORIES.iter().map(|(c, _)| *c).collect();
-                return Err(format!("unknown log category '{name}'; this FMU declares {}", known.join(", ")));
+                return Err(format!(
+                    "unknown log category '{name}'; this FMU declares {}",
+                    known.join(", ")
+                ));
             };
             if CATEGORIES[i].0 == "logAll" {
                 self.enabled = [on; CATEGORIES.len()];
@@ -68,7 +90,10 @@ impl Logger {
     }
 
     fn enabled(&self, category: &str) -> bool {
-        CATEGORIES.iter().position(|(c, _)| *c == category).is_some_and(|i| self.enabled[i])
+        CATEGORIES
+            .iter()
+            .position(|(c, _)| *c == category)
+            .is_some_and(|i| self.enabled[i])
     }
 
     /// Log a message; `Ok` messages only when their category is enabled.
@@ -77,7 +102,14 @@ impl Logger {
         if status == Status::Ok && !self.enabled(category) {
             return;
         }
-        log_raw(self.callback, self.environment, &self.instance_name, status, category, message);
+        log_raw(
+            self.callback,
+            self.environment,
+            &self.instance_name,
+            status,
+            category,
+            message,
+        );
     }
 
     /// Trace a call (category `logCalls`), formatting only when enabled.
@@ -90,7 +122,14 @@ impl Logger {
 
 /// Call the importer's variadic logger with the message passed through `%s`, so a `%` in the
 /// message cannot be read as a format directive. A NULL logger is tolerated (nothing is said).
-pub fn log_raw(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: &CString, status: Status, category: &str, message: &str) {
+pub(crate) fn log_raw(
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: &CString,
+    status: Status,
+    category: &str,
+    message: &str,
+) {
     let Some(callback) = callback else { return };
     let category = CString::new(category).unwrap_or_default();
     let message = CString::new(message.replace('\0', " ")).unwrap_or_default();

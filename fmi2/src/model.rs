@@ -71,9 +71,20 @@ pub type Accessor<M, T> = Box<dyn for<'a> Fn(&'a mut M) -> &'a mut T + Send + Sy
 
 /// The typed part of a variable.
 pub enum Value<M> {
-    Real { unit: &'static str, min: Option<f64>, max: Option<f64>, access: Accessor<M, f64> },
-    Integer { min: Option<i32>, max: Option<i32>, access: Accessor<M, i32> },
-    Boolean { access: Accessor<M, bool> },
+    Real {
+        unit: &'static str,
+        min: Option<f64>,
+        max: Option<f64>,
+        access: Accessor<M, f64>,
+    },
+    Integer {
+        min: Option<i32>,
+        max: Option<i32>,
+        access: Accessor<M, i32>,
+    },
+    Boolean {
+        access: Accessor<M, bool>,
+    },
 }
 
 /// One row of the variable table. Its value reference is its index in the table.
@@ -89,49 +100,176 @@ pub struct Variable<M> {
 }
 
 impl<M> Variable<M> {
-    fn new(name: impl Into<String>, description: impl Into<String>, causality: Causality, variability: Variability, value: Value<M>) -> Self {
-        Variable { name: name.into(), description: description.into(), causality, variability, value, depends_on: Vec::new() }
+    fn new(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        causality: Causality,
+        variability: Variability,
+        value: Value<M>,
+    ) -> Self {
+        Variable {
+            name: name.into(),
+            description: description.into(),
+            causality,
+            variability,
+            value,
+            depends_on: Vec::new(),
+        }
     }
 
     /// A continuous real input [unit]. Its start value is the model's value after `new`.
-    pub fn input(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Input, Variability::Continuous, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    pub fn input(
+        name: impl Into<String>,
+        unit: &'static str,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Input,
+            Variability::Continuous,
+            Value::Real {
+                unit,
+                min: None,
+                max: None,
+                access: Box::new(access),
+            },
+        )
     }
 
     /// A real output, continuous in time.
-    pub fn output(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Output, Variability::Continuous, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    pub fn output(
+        name: impl Into<String>,
+        unit: &'static str,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Output,
+            Variability::Continuous,
+            Value::Real {
+                unit,
+                min: None,
+                max: None,
+                access: Box::new(access),
+            },
+        )
     }
 
     /// A real parameter, fixed after initialization. Add `.tunable()` to allow changes between
     /// steps and `.range(min, max)` for its physical range (checked on every set).
-    pub fn parameter(name: impl Into<String>, unit: &'static str, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Real { unit, min: None, max: None, access: Box::new(access) })
+    pub fn parameter(
+        name: impl Into<String>,
+        unit: &'static str,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            Value::Real {
+                unit,
+                min: None,
+                max: None,
+                access: Box::new(access),
+            },
+        )
     }
 
     /// An integer parameter (fixed), e.g. a mode switch.
-    pub fn integer_parameter(name: impl Into<String>, description: impl Into<String>, min: i32, max: i32, access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Integer { min: Some(min), max: Some(max), access: Box::new(access) })
+    pub fn integer_parameter(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        min: i32,
+        max: i32,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            Value::Integer {
+                min: Some(min),
+                max: Some(max),
+                access: Box::new(access),
+            },
+        )
     }
 
     /// A boolean parameter (fixed).
-    pub fn boolean_parameter(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Parameter, Variability::Fixed, Value::Boolean { access: Box::new(access) })
+    pub fn boolean_parameter(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            Value::Boolean {
+                access: Box::new(access),
+            },
+        )
     }
 
     /// A boolean input, e.g. pumps on/off.
-    pub fn boolean_input(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Input, Variability::Discrete, Value::Boolean { access: Box::new(access) })
+    pub fn boolean_input(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Input,
+            Variability::Discrete,
+            Value::Boolean {
+                access: Box::new(access),
+            },
+        )
     }
 
     /// An integer output (discrete), e.g. a controller state.
-    pub fn integer_output(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Output, Variability::Discrete, Value::Integer { min: None, max: None, access: Box::new(access) })
+    pub fn integer_output(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut i32 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Output,
+            Variability::Discrete,
+            Value::Integer {
+                min: None,
+                max: None,
+                access: Box::new(access),
+            },
+        )
     }
 
     /// A boolean output (discrete), e.g. a stuck/sliding flag.
-    pub fn boolean_output(name: impl Into<String>, description: impl Into<String>, access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static) -> Self {
-        Self::new(name, description, Causality::Output, Variability::Discrete, Value::Boolean { access: Box::new(access) })
+    pub fn boolean_output(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut bool + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Output,
+            Variability::Discrete,
+            Value::Boolean {
+                access: Box::new(access),
+            },
+        )
     }
 
     /// Parameter may be changed between steps.

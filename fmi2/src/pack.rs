@@ -32,22 +32,35 @@ fn extension(platform: &str) -> &'static str {
 }
 
 pub fn write_fmu(path: &Path, fmu: &FmuContents) -> Result<(), String> {
-    let file = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut add = |name: &str, data: &[u8]| -> Result<(), String> {
-        zip.start_file(name, options).map_err(|e| format!("{}: {name}: {e}", path.display()))?;
-        zip.write_all(data).map_err(|e| format!("{}: {name}: {e}", path.display()))
+        zip.start_file(name, options)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+        zip.write_all(data)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))
     };
     add("modelDescription.xml", fmu.model_description.as_bytes())?;
     add("documentation/index.html", fmu.documentation.as_bytes())?;
     for b in fmu.binaries {
-        let data = std::fs::read(&b.source).map_err(|e| format!("cannot read {}: {e}", b.source.display()))?;
-        add(&format!("binaries/{}/{}.{}", b.platform, fmu.model_identifier, extension(b.platform)), &data)?;
+        let data = std::fs::read(&b.source)
+            .map_err(|e| format!("cannot read {}: {e}", b.source.display()))?;
+        add(
+            &format!(
+                "binaries/{}/{}.{}",
+                b.platform,
+                fmu.model_identifier,
+                extension(b.platform)
+            ),
+            &data,
+        )?;
     }
     for (name, data) in fmu.resources {
         add(&format!("resources/{name}"), data)?;
     }
-    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(())
 }

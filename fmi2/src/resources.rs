@@ -16,10 +16,16 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("resource location '{uri}' is not a file: URI (expected file:///path or file:/path)"))?;
     let decoded = percent_decode_str(&rest)
         .decode_utf8()
-        .map_err(|e| format!("resource location '{uri}' is not valid UTF-8 after percent-decoding: {e}"))?
+        .map_err(|e| {
+            format!("resource location '{uri}' is not valid UTF-8 after percent-decoding: {e}")
+        })?
         .into_owned();
     let bytes = decoded.as_bytes();
-    let path = if bytes.len() >= 3 && bytes[0] == b'/' && bytes[1].is_ascii_alphabetic() && bytes[2] == b':' {
+    let path = if bytes.len() >= 3
+        && bytes[0] == b'/'
+        && bytes[1].is_ascii_alphabetic()
+        && bytes[2] == b':'
+    {
         decoded[1..].to_string()
     } else {
         decoded
@@ -35,7 +41,10 @@ pub fn config_file_name(model_identifier: &str) -> String {
 /// Read the unit's configuration from the resource directory; no location (or no file there)
 /// means the built-in default. A GUID check after this catches a default that does not match
 /// the description the importer read.
-pub fn load_config<C: serde::de::DeserializeOwned + Default>(location: Option<&str>, model_identifier: &str) -> Result<C, String> {
+pub fn load_config<C: serde::de::DeserializeOwned + Default>(
+    location: Option<&str>,
+    model_identifier: &str,
+) -> Result<C, String> {
     let Some(uri) = location.filter(|s| !s.is_empty()) else {
         return Ok(C::default());
     };
@@ -43,7 +52,8 @@ pub fn load_config<C: serde::de::DeserializeOwned + Default>(location: Option<&s
     if !file.exists() {
         return Ok(C::default());
     }
-    let text = std::fs::read_to_string(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+    let text = std::fs::read_to_string(&file)
+        .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))
 }
 
@@ -53,15 +63,29 @@ mod tests {
 
     #[test]
     fn accepts_the_uri_forms_importers_send() {
-        for uri in ["file:///tmp/a%20b/resources/", "file:///tmp/a%20b/resources", "file:/tmp/a%20b/resources/", "file://localhost/tmp/a%20b/resources"] {
+        for uri in [
+            "file:///tmp/a%20b/resources/",
+            "file:///tmp/a%20b/resources",
+            "file:/tmp/a%20b/resources/",
+            "file://localhost/tmp/a%20b/resources",
+        ] {
             let dir = resource_dir(uri).unwrap();
-            assert_eq!(dir.components().collect::<Vec<_>>(), PathBuf::from("/tmp/a b/resources").components().collect::<Vec<_>>(), "{uri}");
+            assert_eq!(
+                dir.components().collect::<Vec<_>>(),
+                PathBuf::from("/tmp/a b/resources")
+                    .components()
+                    .collect::<Vec<_>>(),
+                "{uri}"
+            );
         }
     }
 
     #[test]
     fn windows_drive_paths_lose_the_leading_slash() {
-        assert_eq!(resource_dir("file:///C:/fmu/resources/").unwrap(), PathBuf::from("C:/fmu/resources/"));
+        assert_eq!(
+            resource_dir("file:///C:/fmu/resources/").unwrap(),
+            PathBuf::from("C:/fmu/resources/")
+        );
     }
 
     #[test]

@@ -21,10 +21,16 @@ pub struct Fail {
 
 impl Fail {
     pub fn error(message: impl Into<String>) -> Self {
-        Fail { status: Status::Error, message: message.into() }
+        Fail {
+            status: Status::Error,
+            message: message.into(),
+        }
     }
     pub fn discard(message: impl Into<String>) -> Self {
-        Fail { status: Status::Discard, message: message.into() }
+        Fail {
+            status: Status::Discard,
+            message: message.into(),
+        }
     }
 }
 

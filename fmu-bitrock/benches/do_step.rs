@@ -13,7 +13,12 @@ const STEP: f64 = 1e-4;
 
 fn drilling() -> BitRock {
     let mut unit = BitRock::new(BitRockParams::default()).expect("defaults are valid");
-    unit.motion = BitMotion { position: 2e-4, velocity: 5e-3, angle: 0.0, speed: 18.9 };
+    unit.motion = BitMotion {
+        position: 2e-4,
+        velocity: 5e-3,
+        angle: 0.0,
+        speed: 18.9,
+    };
     unit
 }
 
@@ -26,8 +31,15 @@ fn bench(c: &mut Criterion) {
         let config = BitRockParams::default();
         let mut model = <BitRock as Model>::new(&config).expect("defaults are valid");
         let variables = BitRock::variables(&config);
-        let guid = fmi2::describe(&mut model, &variables).expect("valid table").guid();
-        let mut instance = Instance::new(Logger::new(None, std::ptr::null_mut(), "bench", false), model, variables, guid);
+        let guid = fmi2::describe(&mut model, &variables)
+            .expect("valid table")
+            .guid();
+        let mut instance = Instance::new(
+            Logger::new(None, std::ptr::null_mut(), "bench", false),
+            model,
+            variables,
+            guid,
+        );
         instance.setup_experiment(0.0, None).unwrap();
         instance.enter_initialization().unwrap();
         instance.model.motion = drilling().motion;

@@ -105,7 +105,10 @@ impl BitRockParams {
         for spec in &PARAMETERS {
             let value = *(spec.field)(&mut p);
             if !value.is_finite() || value < spec.min || value > spec.max {
-                return Err(format!("bit-rock parameter {} = {value} is outside its physical range [{}, {}]", spec.name, spec.min, spec.max));
+                return Err(format!(
+                    "bit-rock parameter {} = {value} is outside its physical range [{}, {}]",
+                    spec.name, spec.min, spec.max
+                ));
             }
         }
         Ok(())
@@ -114,7 +117,11 @@ impl BitRockParams {
     /// μ(φ̇) of eq 3.32; odd in φ̇, so it always opposes the rotation.
     pub fn friction_coefficient(&self, speed: f64) -> f64 {
         let w = speed;
-        self.friction_mu0 * (w.tanh() + self.friction_alpha * w / (1.0 + self.friction_beta * w.abs().powf(2.0 * self.friction_gamma)) + self.friction_nu * w)
+        self.friction_mu0
+            * (w.tanh()
+                + self.friction_alpha * w
+                    / (1.0 + self.friction_beta * w.abs().powf(2.0 * self.friction_gamma))
+                + self.friction_nu * w)
     }
 }
 
@@ -155,9 +162,13 @@ pub struct BitRockForces {
 /// WOB appears on both sides, so the pair is solved in closed form instead of lagging ROP.
 pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces {
     let profile = p.profile_amplitude * (p.profile_lobes * m.angle).sin();
-    let profile_rate = p.profile_amplitude * p.profile_lobes * (p.profile_lobes * m.angle).cos() * m.speed;
+    let profile_rate =
+        p.profile_amplitude * p.profile_lobes * (p.profile_lobes * m.angle).cos() * m.speed;
     let penetration = m.position - p.initial_gap - profile - drilled;
-    let mut out = BitRockForces { penetration, ..Default::default() };
+    let mut out = BitRockForces {
+        penetration,
+        ..Default::default()
+    };
     if penetration <= 0.0 {
         return out;
     }
@@ -169,7 +180,8 @@ pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces
     // A bit that does not turn clockwise does not cut (√φ̇ undefined below zero).
     let root_speed = if m.speed > 0.0 { m.speed.sqrt() } else { 0.0 };
     let (wob, rop) = if root_speed > 0.0 {
-        let wob = (elastic - p.rock_damping * p.rop_c2) / (1.0 + p.rock_damping * p.rop_c1 * root_speed);
+        let wob =
+            (elastic - p.rock_damping * p.rop_c2) / (1.0 + p.rock_damping * p.rop_c1 * root_speed);
         let rop = p.rop_c1 * wob * root_speed + p.rop_c2;
         if wob > 0.0 && rop > 0.0 {
             (wob, rop)
@@ -182,12 +194,24 @@ pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces
     let r = p.bit_radius;
     let torque_friction = wob * r * p.friction_coefficient(m.speed);
     // eq 3.33, capped at the bit radius: deeper cuts per turn are not physical.
-    let depth_of_cut = if m.speed > 0.0 { (2.0 * PI * rop / m.speed).min(r) } else { 0.0 };
+    let depth_of_cut = if m.speed > 0.0 {
+        (2.0 * PI * rop / m.speed).min(r)
+    } else {
+        0.0
+    };
     // eq 3.27–3.31 with the SPEC §5 erratum: cutting adds to friction when WOB > W_fs, φ̇ > 0.
-    let torque_cutting = if wob > p.cutting_threshold_wob && m.speed > 0.0 { wob * r * p.cutting_xi * (depth_of_cut / r).sqrt() } else { 0.0 };
+    let torque_cutting = if wob > p.cutting_threshold_wob && m.speed > 0.0 {
+        wob * r * p.cutting_xi * (depth_of_cut / r).sqrt()
+    } else {
+        0.0
+    };
     let tob = torque_friction + torque_cutting;
     let area = PI * r * r;
-    let mse = if rop > 0.0 { wob / area + m.speed * tob / (area * rop) } else { 0.0 };
+    let mse = if rop > 0.0 {
+        wob / area + m.speed * tob / (area * rop)
+    } else {
+        0.0
+    };
     out.wob = wob;
     out.rop = rop;
     out.tob = tob;
@@ -205,7 +229,19 @@ pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces
 pub fn steady_state(p: &BitRockParams, velocity: f64, speed: f64) -> BitRockForces {
     let wob = (velocity - p.rop_c2) / (p.rop_c1 * speed.sqrt());
     let drilled_at_zero = -wob / p.rock_stiffness - p.initial_gap;
-    evaluate(&BitRockParams { profile_amplitude: 0.0, ..p.clone() }, &BitMotion { position: 0.0, velocity, angle: 0.0, speed }, drilled_at_zero)
+    evaluate(
+        &BitRockParams {
+            profile_amplitude: 0.0,
+            ..p.clone()
+        },
+        &BitMotion {
+            position: 0.0,
+            velocity,
+            angle: 0.0,
+            speed,
+        },
+        drilled_at_zero,
+    )
 }
 
 /// Largest internal step [s]: RK4 on dd/dt = ROP(d) is stable for h·λ < 2.78 with
@@ -228,7 +264,13 @@ pub struct BitRock {
 impl BitRock {
     pub fn new(params: BitRockParams) -> Result<Self, String> {
         params.validate()?;
-        let mut unit = BitRock { hole_depth: params.initial_hole_depth, params, motion: BitMotion::default(), drilled: 0.0, forces: BitRockForces::default() };
+        let mut unit = BitRock {
+            hole_depth: params.initial_hole_depth,
+            params,
+            motion: BitMotion::default(),
+            drilled: 0.0,
+            forces: BitRockForces::default(),
+        };
         unit.update_outputs();
         Ok(unit)
     }
@@ -246,7 +288,11 @@ impl BitRock {
         let dt = h / n;
         let start = self.motion;
         let rate = |tau: f64, drilled: f64| {
-            let m = BitMotion { position: start.position + start.velocity * tau, angle: start.angle + start.speed * tau, ..start };
+            let m = BitMotion {
+                position: start.position + start.velocity * tau,
+                angle: start.angle + start.speed * tau,
+                ..start
+            };
             evaluate(&self.params, &m, drilled).rop
         };
         let mut d = self.drilled;
@@ -277,14 +323,25 @@ mod tests {
 
     #[test]
     fn settles_at_the_closed_form_steady_state() {
-        let params = BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let params = BitRockParams {
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
         let (velocity, speed) = (5e-3, 18.9);
         let expect = steady_state(&params, velocity, speed);
         let mut unit = BitRock::new(params).unwrap();
-        unit.motion = BitMotion { velocity, speed, ..Default::default() };
+        unit.motion = BitMotion {
+            velocity,
+            speed,
+            ..Default::default()
+        };
         run(&mut unit, 3.0, 1e-4);
         let got = unit.forces;
-        for (name, g, e) in [("WOB", got.wob, expect.wob), ("TOB", got.tob, expect.tob), ("ROP", got.rop, expect.rop)] {
+        for (name, g, e) in [
+            ("WOB", got.wob, expect.wob),
+            ("TOB", got.tob, expect.tob),
+            ("ROP", got.rop, expect.rop),
+        ] {
             assert!(((g - e) / e).abs() < 1e-3, "{name}: {g} vs closed form {e}");
         }
         assert!((expect.rop - velocity).abs() < 1e-12);
@@ -293,14 +350,27 @@ mod tests {
     #[test]
     fn torque_at_the_table_3_3_operating_point() {
         // WOB 100 kN, bit speed 14.76 rad/s; thesis Table 3.3 (coupled simulation) values.
-        let thesis = [(1e-8, 1850.0), (2e-8, 2360.0), (3e-8, 2750.0), (4e-8, 3000.0)];
+        let thesis = [
+            (1e-8, 1850.0),
+            (2e-8, 2360.0),
+            (3e-8, 2750.0),
+            (4e-8, 3000.0),
+        ];
         for (c1, torque) in thesis {
-            let p = BitRockParams { rop_c1: c1, ..Default::default() };
+            let p = BitRockParams {
+                rop_c1: c1,
+                ..Default::default()
+            };
             let velocity = c1 * 1e5 * 14.76_f64.sqrt() + p.rop_c2;
             let s = steady_state(&p, velocity, 14.76);
             assert!((s.wob - 1e5).abs() < 1e-6 * 1e5);
             let error = (s.tob - torque) / torque;
-            assert!(error.abs() < 0.10, "C1 = {c1}: TOB {} vs thesis {torque} ({:+.1} %)", s.tob, 100.0 * error);
+            assert!(
+                error.abs() < 0.10,
+                "C1 = {c1}: TOB {} vs thesis {torque} ({:+.1} %)",
+                s.tob,
+                100.0 * error
+            );
         }
     }
 
@@ -308,7 +378,16 @@ mod tests {
     fn wob_is_never_negative_and_zero_off_bottom() {
         let p = BitRockParams::default();
         for (position, velocity) in [(-1e-3, 0.0), (1e-6, -1.0), (0.0, 0.0)] {
-            let f = evaluate(&p, &BitMotion { position, velocity, speed: 10.0, ..Default::default() }, 0.0);
+            let f = evaluate(
+                &p,
+                &BitMotion {
+                    position,
+                    velocity,
+                    speed: 10.0,
+                    ..Default::default()
+                },
+                0.0,
+            );
             assert_eq!(f.wob, 0.0);
             assert_eq!(f.rop, 0.0);
             assert_eq!(f.tob, 0.0);
@@ -318,7 +397,15 @@ mod tests {
     #[test]
     fn torque_resists_reverse_rotation_without_cutting() {
         let p = BitRockParams::default();
-        let f = evaluate(&p, &BitMotion { position: 1e-4, speed: -2.0, ..Default::default() }, 0.0);
+        let f = evaluate(
+            &p,
+            &BitMotion {
+                position: 1e-4,
+                speed: -2.0,
+                ..Default::default()
+            },
+            0.0,
+        );
         assert!(f.wob > 0.0);
         assert!(f.tob < 0.0, "TOB {} must oppose negative rotation", f.tob);
         assert_eq!(f.torque_cutting, 0.0);
@@ -329,7 +416,15 @@ mod tests {
     fn below_the_threshold_only_friction_acts() {
         let p = BitRockParams::default();
         let position = 5e3 / p.rock_stiffness; // 5 kN < W_fs = 10 kN
-        let f = evaluate(&p, &BitMotion { position, speed: 10.0, ..Default::default() }, 0.0);
+        let f = evaluate(
+            &p,
+            &BitMotion {
+                position,
+                speed: 10.0,
+                ..Default::default()
+            },
+            0.0,
+        );
         assert!(f.wob > 0.0 && f.wob < p.cutting_threshold_wob);
         assert_eq!(f.torque_cutting, 0.0);
         assert!((f.tob - f.wob * p.bit_radius * p.friction_coefficient(10.0)).abs() < 1e-9);
@@ -337,9 +432,17 @@ mod tests {
 
     #[test]
     fn an_initial_gap_keeps_the_bit_off_bottom_until_it_closes() {
-        let p = BitRockParams { initial_gap: 0.01, profile_amplitude: 0.0, ..Default::default() };
+        let p = BitRockParams {
+            initial_gap: 0.01,
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
         let mut unit = BitRock::new(p).unwrap();
-        unit.motion = BitMotion { velocity: 0.02, speed: 10.0, ..Default::default() };
+        unit.motion = BitMotion {
+            velocity: 0.02,
+            speed: 10.0,
+            ..Default::default()
+        };
         run(&mut unit, 0.4, 1e-4);
         assert_eq!(unit.forces.wob, 0.0, "gap 10 mm, 8 mm travelled");
         run(&mut unit, 0.2, 1e-4);
@@ -353,7 +456,11 @@ mod tests {
         let (velocity, speed) = (5e-3, 18.9);
         let mean = steady_state(&p, velocity, speed).wob;
         let mut unit = BitRock::new(p).unwrap();
-        unit.motion = BitMotion { velocity, speed, ..Default::default() };
+        unit.motion = BitMotion {
+            velocity,
+            speed,
+            ..Default::default()
+        };
         run(&mut unit, 3.0, 1e-4);
         let (mut lo, mut hi) = (f64::MAX, f64::MIN);
         for _ in 0..3400 {
@@ -366,9 +473,17 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_by_name() {
-        let e = BitRock::new(BitRockParams { bit_radius: -0.1, ..Default::default() }).unwrap_err();
+        let e = BitRock::new(BitRockParams {
+            bit_radius: -0.1,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.contains("bit_radius") && e.contains("-0.1"), "{e}");
-        let e = BitRock::new(BitRockParams { rock_damping: f64::NAN, ..Default::default() }).unwrap_err();
+        let e = BitRock::new(BitRockParams {
+            rock_damping: f64::NAN,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.contains("rock_damping"), "{e}");
     }
 }

@@ -40,9 +40,20 @@ pub enum Initial {
 /// The typed part of a scalar variable with its start value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
-    Real { unit: Option<String>, min: Option<f64>, max: Option<f64>, start: f64 },
-    Integer { min: Option<i32>, max: Option<i32>, start: i32 },
-    Boolean { start: bool },
+    Real {
+        unit: Option<String>,
+        min: Option<f64>,
+        max: Option<f64>,
+        start: f64,
+    },
+    Integer {
+        min: Option<i32>,
+        max: Option<i32>,
+        start: i32,
+    },
+    Boolean {
+        start: bool,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -61,7 +72,9 @@ impl ScalarVariable {
         match self.causality {
             Causality::Parameter => Some(Initial::Exact),
             Causality::Input => None,
-            Causality::CalculatedParameter | Causality::Output | Causality::Local => Some(Initial::Calculated),
+            Causality::CalculatedParameter | Causality::Output | Causality::Local => {
+                Some(Initial::Calculated)
+            }
         }
     }
 
@@ -120,9 +133,18 @@ pub enum DescriptionError {
     #[error("variable '{name}' has unit '{unit}', which has no SI definition here")]
     UnknownUnit { name: String, unit: String },
     #[error("variable '{name}': causality {causality:?} with variability {variability:?} is not allowed by FMI 2.0")]
-    IllegalCombination { name: String, causality: Causality, variability: Variability },
+    IllegalCombination {
+        name: String,
+        causality: Causality,
+        variability: Variability,
+    },
     #[error("variable '{name}': start value {start} is not finite or outside [{min:?}, {max:?}]")]
-    BadStart { name: String, start: f64, min: Option<f64>, max: Option<f64> },
+    BadStart {
+        name: String,
+        start: f64,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
     #[error("output '{output}' depends on '{input}', which is not an input")]
     BadDependency { output: String, input: String },
 }
@@ -138,22 +160,46 @@ impl ModelDescription {
             use Causality as C;
             use Variability as V;
             let legal = match v.causality {
-                C::Parameter | C::CalculatedParameter => matches!(v.variability, V::Fixed | V::Tunable),
-                C::Input | C::Output | C::Local => matches!(v.variability, V::Discrete | V::Continuous),
+                C::Parameter | C::CalculatedParameter => {
+                    matches!(v.variability, V::Fixed | V::Tunable)
+                }
+                C::Input | C::Output | C::Local => {
+                    matches!(v.variability, V::Discrete | V::Continuous)
+                }
             };
-            let real_ok = !matches!(v.kind, Kind::Real { .. }) || v.variability != V::Discrete || v.causality != C::Input;
+            let real_ok = !matches!(v.kind, Kind::Real { .. })
+                || v.variability != V::Discrete
+                || v.causality != C::Input;
             if !legal || !real_ok {
-                return Err(DescriptionError::IllegalCombination { name: v.name.clone(), causality: v.causality, variability: v.variability });
+                return Err(DescriptionError::IllegalCombination {
+                    name: v.name.clone(),
+                    causality: v.causality,
+                    variability: v.variability,
+                });
             }
-            if let Kind::Real { unit, min, max, start } = &v.kind {
+            if let Kind::Real {
+                unit,
+                min,
+                max,
+                start,
+            } = &v.kind
+            {
                 if let Some(u) = unit {
                     if base_unit(u).is_none() {
-                        return Err(DescriptionError::UnknownUnit { name: v.name.clone(), unit: u.clone() });
+                        return Err(DescriptionError::UnknownUnit {
+                            name: v.name.clone(),
+                            unit: u.clone(),
+                        });
                     }
                 }
                 let outside = min.is_some_and(|m| *start < m) || max.is_some_and(|m| *start > m);
                 if v.has_start() && (!start.is_finite() || outside) {
-                    return Err(DescriptionError::BadStart { name: v.name.clone(), start: *start, min: *min, max: *max });
+                    return Err(DescriptionError::BadStart {
+                        name: v.name.clone(),
+                        start: *start,
+                        min: *min,
+                        max: *max,
+                    });
                 }
             }
         }
@@ -162,7 +208,10 @@ impl ModelDescription {
                 if self.variables.get(*i).map(|v| v.causality) != Some(Causality::Input) {
                     return Err(DescriptionError::BadDependency {
                         output: self.variables[*output].name.clone(),
-                        input: self.variables.get(*i).map_or_else(|| format!("#{i}"), |v| v.name.clone()),
+                        input: self
+                            .variables
+                            .get(*i)
+                            .map_or_else(|| format!("#{i}"), |v| v.name.clone()),
                     });
                 }
             }

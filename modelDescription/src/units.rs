@@ -12,7 +12,14 @@ pub struct BaseUnit {
 }
 
 const fn si(kg: i32, m: i32, s: i32, a: i32, rad: i32) -> BaseUnit {
-    BaseUnit { kg, m, s, a, rad, factor: 1.0 }
+    BaseUnit {
+        kg,
+        m,
+        s,
+        a,
+        rad,
+        factor: 1.0,
+    }
 }
 
 /// The SI definition of a unit name, or `None` for a name this table does not know (which
@@ -27,7 +34,10 @@ pub fn base_unit(name: &str) -> Option<BaseUnit> {
         "m/s2" => si(0, 1, -2, 0, 0),
         "rad/s" => si(0, 0, -1, 0, 1),
         "rad/s2" => si(0, 0, -2, 0, 1),
-        "rpm" => BaseUnit { factor: std::f64::consts::PI / 30.0, ..si(0, 0, -1, 0, 1) },
+        "rpm" => BaseUnit {
+            factor: std::f64::consts::PI / 30.0,
+            ..si(0, 0, -1, 0, 1)
+        },
         "Hz" => si(0, 0, -1, 0, 0),
         "N" => si(1, 1, -2, 0, 0),
         "N.m" => si(1, 2, -2, 0, 0),

@@ -67,7 +67,10 @@ fn write_document(w: &mut W, md: &ModelDescription, guid: &str) -> io::Result<()
             w.create_element("CoSimulation")
                 .with_attribute(("modelIdentifier", cs.model_identifier.as_str()))
                 .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute(("canHandleVariableCommunicationStepSize", flag(cs.can_handle_variable_communication_step_size)))
+                .with_attribute((
+                    "canHandleVariableCommunicationStepSize",
+                    flag(cs.can_handle_variable_communication_step_size),
+                ))
                 .with_attribute(("canInterpolateInputs", flag(cs.can_interpolate_inputs)))
                 .with_attribute(("maxOutputDerivativeOrder", "0"))
                 .with_attribute(("canRunAsynchronuously", "false"))
@@ -75,7 +78,10 @@ fn write_document(w: &mut W, md: &ModelDescription, guid: &str) -> io::Result<()
                 .with_attribute(("canNotUseMemoryManagementFunctions", "true"))
                 .with_attribute(("canGetAndSetFMUstate", flag(cs.can_get_and_set_fmu_state)))
                 .with_attribute(("canSerializeFMUstate", flag(cs.can_serialize_fmu_state)))
-                .with_attribute(("providesDirectionalDerivative", flag(cs.provides_directional_derivative)))
+                .with_attribute((
+                    "providesDirectionalDerivative",
+                    flag(cs.provides_directional_derivative),
+                ))
                 .write_empty()?;
             write_units(w, md)?;
             if !md.log_categories.is_empty() {
@@ -96,12 +102,13 @@ fn write_document(w: &mut W, md: &ModelDescription, guid: &str) -> io::Result<()
                     .with_attribute(("stepSize", real(e.step_size).as_str()))
                     .write_empty()?;
             }
-            w.create_element("ModelVariables").write_inner_content(|w| {
-                for i in 0..md.variables.len() {
-                    write_variable(w, md, i)?;
-                }
-                Ok(())
-            })?;
+            w.create_element("ModelVariables")
+                .write_inner_content(|w| {
+                    for i in 0..md.variables.len() {
+                        write_variable(w, md, i)?;
+                    }
+                    Ok(())
+                })?;
             write_structure(w, md)
         })?;
     Ok(())
@@ -119,29 +126,40 @@ fn write_units(w: &mut W, md: &ModelDescription) -> io::Result<()> {
     if used.is_empty() {
         return Ok(());
     }
-    w.create_element("UnitDefinitions").write_inner_content(|w| {
-        for name in used {
-            // validate() refuses unknown units; an unknown one here is written without BaseUnit.
-            let Some(b) = base_unit(name) else {
-                w.create_element("Unit").with_attribute(("name", name)).write_empty()?;
-                continue;
-            };
-            w.create_element("Unit").with_attribute(("name", name)).write_inner_content(|w| {
-                let mut e = w.create_element("BaseUnit");
-                for (key, exp) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("A", b.a), ("rad", b.rad)] {
-                    if exp != 0 {
-                        e = e.with_attribute((key, exp.to_string().as_str()));
-                    }
-                }
-                if b.factor != 1.0 {
-                    e = e.with_attribute(("factor", real(b.factor).as_str()));
-                }
-                e.write_empty()?;
-                Ok(())
-            })?;
-        }
-        Ok(())
-    })?;
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for name in used {
+                // validate() refuses unknown units; an unknown one here is written without BaseUnit.
+                let Some(b) = base_unit(name) else {
+                    w.create_element("Unit")
+                        .with_attribute(("name", name))
+                        .write_empty()?;
+                    continue;
+                };
+                w.create_element("Unit")
+                    .with_attribute(("name", name))
+                    .write_inner_content(|w| {
+                        let mut e = w.create_element("BaseUnit");
+                        for (key, exp) in [
+                            ("kg", b.kg),
+                            ("m", b.m),
+                            ("s", b.s),
+                            ("A", b.a),
+                            ("rad", b.rad),
+                        ] {
+                            if exp != 0 {
+                                e = e.with_attribute((key, exp.to_string().as_str()));
+                            }
+                        }
+                        if b.factor != 1.0 {
+                            e = e.with_attribute(("factor", real(b.factor).as_str()));
+                        }
+                        e.write_empty()?;
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
     Ok(())
 }
 
@@ -155,11 +173,23 @@ fn write_variable(w: &mut W, md: &ModelDescription, i: usize) -> io::Result<()> 
         .with_attribute(("causality", causality(v.causality)))
         .with_attribute(("variability", variability(v.variability)));
     if let Some(initial) = v.initial() {
-        e = e.with_attribute(("initial", if initial == Initial::Exact { "exact" } else { "calculated" }));
+        e = e.with_attribute((
+            "initial",
+            if initial == Initial::Exact {
+                "exact"
+            } else {
+                "calculated"
+            },
+        ));
     }
     e.write_inner_content(|w| {
         match &v.kind {
-            Kind::Real { unit, min, max, start } => {
+            Kind::Real {
+                unit,
+                min,
+                max,
+                start,
+            } => {
                 let mut t = w.create_element("Real");
                 if let Some(u) = unit {
                     t = t.with_attribute(("unit", u.as_str()));
@@ -202,7 +232,11 @@ fn write_variable(w: &mut W, md: &ModelDescription, i: usize) -> io::Result<()> 
 }
 
 fn index_list(indices: &[usize]) -> String {
-    indices.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ")
+    indices
+        .iter()
+        .map(|i| (i + 1).to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// `Outputs` lists each output with its direct-feedthrough inputs (`dependencies=""` when it
@@ -211,26 +245,30 @@ fn index_list(indices: &[usize]) -> String {
 /// knowns" — true, since initial outputs depend on the parameters too. No `Derivatives`:
 /// a Co-Simulation FMU exposes no states, and the XSD forbids an empty element.
 fn write_structure(w: &mut W, md: &ModelDescription) -> io::Result<()> {
-    w.create_element("ModelStructure").write_inner_content(|w| {
-        if !md.output_dependencies.is_empty() {
-            w.create_element("Outputs").write_inner_content(|w| {
-                for (output, inputs) in &md.output_dependencies {
-                    w.create_element("Unknown")
-                        .with_attribute(("index", (output + 1).to_string().as_str()))
-                        .with_attribute(("dependencies", index_list(inputs).as_str()))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            w.create_element("InitialUnknowns").write_inner_content(|w| {
-                for (output, _) in &md.output_dependencies {
-                    w.create_element("Unknown").with_attribute(("index", (output + 1).to_string().as_str())).write_empty()?;
-                }
-                Ok(())
-            })?;
-        }
-        Ok(())
-    })?;
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            if !md.output_dependencies.is_empty() {
+                w.create_element("Outputs").write_inner_content(|w| {
+                    for (output, inputs) in &md.output_dependencies {
+                        w.create_element("Unknown")
+                            .with_attribute(("index", (output + 1).to_string().as_str()))
+                            .with_attribute(("dependencies", index_list(inputs).as_str()))
+                            .write_empty()?;
+                    }
+                    Ok(())
+                })?;
+                w.create_element("InitialUnknowns")
+                    .write_inner_content(|w| {
+                        for (output, _) in &md.output_dependencies {
+                            w.create_element("Unknown")
+                                .with_attribute(("index", (output + 1).to_string().as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
     Ok(())
 }
 
@@ -239,7 +277,9 @@ pub(crate) fn documentation(md: &ModelDescription) -> String {
     let mut rows = String::new();
     for (i, v) in md.variables.iter().enumerate() {
         let (ty, unit, start) = match &v.kind {
-            Kind::Real { unit, start, .. } => ("Real", unit.clone().unwrap_or_default(), real(*start)),
+            Kind::Real { unit, start, .. } => {
+                ("Real", unit.clone().unwrap_or_default(), real(*start))
+            }
             Kind::Integer { start, .. } => ("Integer", String::new(), start.to_string()),
             Kind::Boolean { start } => ("Boolean", String::new(), flag(*start).to_string()),
         };

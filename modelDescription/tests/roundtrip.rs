@@ -11,7 +11,12 @@ fn sample() -> ModelDescription {
         description: format!("the {name}"),
         causality,
         variability,
-        kind: Kind::Real { unit: Some(unit.into()), min: None, max: None, start },
+        kind: Kind::Real {
+            unit: Some(unit.into()),
+            min: None,
+            max: None,
+            start,
+        },
     };
     ModelDescription {
         model_name: "sample".into(),
@@ -26,19 +31,54 @@ fn sample() -> ModelDescription {
             provides_directional_derivative: false,
             can_interpolate_inputs: false,
         },
-        log_categories: vec![("logStatusError".into(), "errors".into()), ("logAll".into(), "everything".into())],
-        default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 2.0, step_size: 1e-4 }),
+        log_categories: vec![
+            ("logStatusError".into(), "errors".into()),
+            ("logAll".into(), "everything".into()),
+        ],
+        default_experiment: Some(DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 2.0,
+            step_size: 1e-4,
+        }),
         variables: vec![
-            real("stiffness", Causality::Parameter, Variability::Fixed, "N/m", 1.16e9),
-            real("bit_position", Causality::Input, Variability::Continuous, "m", 0.0),
-            real("bit_force", Causality::Output, Variability::Continuous, "N", 0.0),
-            real("hole_depth", Causality::Output, Variability::Continuous, "m", 0.0),
+            real(
+                "stiffness",
+                Causality::Parameter,
+                Variability::Fixed,
+                "N/m",
+                1.16e9,
+            ),
+            real(
+                "bit_position",
+                Causality::Input,
+                Variability::Continuous,
+                "m",
+                0.0,
+            ),
+            real(
+                "bit_force",
+                Causality::Output,
+                Variability::Continuous,
+                "N",
+                0.0,
+            ),
+            real(
+                "hole_depth",
+                Causality::Output,
+                Variability::Continuous,
+                "m",
+                0.0,
+            ),
             ScalarVariable {
                 name: "mode".into(),
                 description: "a switch".into(),
                 causality: Causality::Parameter,
                 variability: Variability::Fixed,
-                kind: Kind::Integer { min: Some(0), max: Some(2), start: 1 },
+                kind: Kind::Integer {
+                    min: Some(0),
+                    max: Some(2),
+                    start: 1,
+                },
             },
         ],
         output_dependencies: vec![(2, vec![1]), (3, vec![])],
@@ -68,17 +108,33 @@ fn fmi_schema_reads_what_we_write() {
 #[test]
 fn empty_dependencies_are_written_and_derivatives_are_not() {
     let xml = sample().to_xml();
-    assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#), "{xml}");
-    assert!(xml.contains(r#"<Unknown index="3" dependencies="2"/>"#), "{xml}");
+    assert!(
+        xml.contains(r#"<Unknown index="4" dependencies=""/>"#),
+        "{xml}"
+    );
+    assert!(
+        xml.contains(r#"<Unknown index="3" dependencies="2"/>"#),
+        "{xml}"
+    );
     assert!(!xml.contains("Derivatives"));
     // XSD order of the top-level elements.
-    let order = ["<CoSimulation", "<UnitDefinitions", "<LogCategories", "<DefaultExperiment", "<ModelVariables", "<ModelStructure"];
+    let order = [
+        "<CoSimulation",
+        "<UnitDefinitions",
+        "<LogCategories",
+        "<DefaultExperiment",
+        "<ModelVariables",
+        "<ModelStructure",
+    ];
     let positions: Vec<_> = order.iter().map(|tag| xml.find(tag).unwrap()).collect();
     assert!(positions.windows(2).all(|p| p[0] < p[1]), "{positions:?}");
     // Outputs carry no start, parameters and inputs do.
     assert!(xml.contains(r#"start="1160000000""#));
     let after_force = &xml[xml.find(r#"name="bit_force""#).unwrap()..];
-    assert!(after_force.contains("initial=\"calculated\">\n      <Real unit=\"N\"/>"), "{xml}");
+    assert!(
+        after_force.contains("initial=\"calculated\">\n      <Real unit=\"N\"/>"),
+        "{xml}"
+    );
 }
 
 #[test]
@@ -86,7 +142,12 @@ fn guid_follows_the_content() {
     let a = sample();
     let mut b = sample();
     assert_eq!(a.guid(), b.guid());
-    b.variables[0].kind = Kind::Real { unit: Some("N/m".into()), min: None, max: None, start: 1.0e9 };
+    b.variables[0].kind = Kind::Real {
+        unit: Some("N/m".into()),
+        min: None,
+        max: None,
+        start: 1.0e9,
+    };
     assert_ne!(a.guid(), b.guid());
 }
 
@@ -94,30 +155,58 @@ fn guid_follows_the_content() {
 fn invalid_tables_are_refused_by_name() {
     let mut md = sample();
     md.variables[3].name = "bit_force".into();
-    assert_eq!(md.validate(), Err(DescriptionError::DuplicateName("bit_force".into())));
+    assert_eq!(
+        md.validate(),
+        Err(DescriptionError::DuplicateName("bit_force".into()))
+    );
 
     let mut md = sample();
-    md.variables[1].kind = Kind::Real { unit: Some("furlong".into()), min: None, max: None, start: 0.0 };
+    md.variables[1].kind = Kind::Real {
+        unit: Some("furlong".into()),
+        min: None,
+        max: None,
+        start: 0.0,
+    };
     let e = md.validate().unwrap_err().to_string();
     assert!(e.contains("bit_position") && e.contains("furlong"), "{e}");
 
     let mut md = sample();
     md.variables[0].variability = Variability::Continuous;
-    assert!(matches!(md.validate(), Err(DescriptionError::IllegalCombination { .. })));
+    assert!(matches!(
+        md.validate(),
+        Err(DescriptionError::IllegalCombination { .. })
+    ));
 
     let mut md = sample();
     md.output_dependencies = vec![(2, vec![0])];
-    assert!(matches!(md.validate(), Err(DescriptionError::BadDependency { .. })));
+    assert!(matches!(
+        md.validate(),
+        Err(DescriptionError::BadDependency { .. })
+    ));
 
     let mut md = sample();
-    md.variables[0].kind = Kind::Real { unit: Some("N/m".into()), min: Some(0.0), max: None, start: -1.0 };
-    assert!(matches!(md.validate(), Err(DescriptionError::BadStart { .. })));
+    md.variables[0].kind = Kind::Real {
+        unit: Some("N/m".into()),
+        min: Some(0.0),
+        max: None,
+        start: -1.0,
+    };
+    assert!(matches!(
+        md.validate(),
+        Err(DescriptionError::BadStart { .. })
+    ));
 }
 
 #[test]
 fn documentation_lists_every_variable_with_unit() {
     let html = sample().documentation_html();
-    for name in ["stiffness", "bit_position", "bit_force", "hole_depth", "mode"] {
+    for name in [
+        "stiffness",
+        "bit_position",
+        "bit_force",
+        "hole_depth",
+        "mode",
+    ] {
         assert!(html.contains(&format!("<code>{name}</code>")), "{name}");
     }
     assert!(html.contains("<td>N/m</td>"));
