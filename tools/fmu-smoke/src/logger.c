@@ -11,10 +11,15 @@ static const char *status_name(int status) {
     return status >= 0 && status <= 5 ? names[status] : "?";
 }
 
-/* Count of Error/Fatal messages, read by the loader after each call. */
+/* Count of Error/Fatal messages, read by the loader after each call, and the last message. */
 static volatile long smoke_errors_logged = 0;
+static char smoke_last[4096];
 
 long smoke_errors(void) { return smoke_errors_logged; }
+
+void smoke_reset_errors(void) { smoke_errors_logged = 0; }
+
+const char *smoke_last_message(void) { return smoke_last; }
 
 void smoke_logger(void *environment, const char *instance, int status, const char *category, const char *message, ...) {
     char text[4096];
@@ -23,6 +28,7 @@ void smoke_logger(void *environment, const char *instance, int status, const cha
     va_start(args, message);
     vsnprintf(text, sizeof text, message ? message : "(null)", args);
     va_end(args);
+    snprintf(smoke_last, sizeof smoke_last, "%s", text);
     if (status >= 3) smoke_errors_logged++;
     fprintf(stderr, "log [%s] %s %s: %s\n", status_name(status), instance ? instance : "(null)", category ? category : "(null)", text);
 }

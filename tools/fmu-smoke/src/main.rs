@@ -30,7 +30,9 @@ const OK: Status = 0;
 const CO_SIMULATION: c_uint = 1;
 
 /// `fmi2CallbackLogger`: variadic, so the loader's logger is defined in C (src/logger.c).
-type Logger = Option<unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...)>;
+type Logger = Option<
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
+>;
 
 /// `fmi2CallbackFunctions` (fmi2FunctionTypes.h), field for field.
 #[repr(C)]
@@ -43,13 +45,30 @@ struct CallbackFunctions {
 }
 
 extern "C" {
-    fn smoke_logger(environment: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char, ...);
+    fn smoke_logger(
+        environment: *mut c_void,
+        instance: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
     fn smoke_errors() -> c_long;
+    fn smoke_reset_errors();
+    fn smoke_last_message() -> *const c_char;
     fn smoke_calloc(count: usize, size: usize) -> *mut c_void;
     fn smoke_free(pointer: *mut c_void);
 }
 
-type Instantiate = unsafe extern "C" fn(*const c_char, c_uint, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_uint,
+    *const c_char,
+    *const c_char,
+    *const CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
 type SetupExperiment = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status;
 type ComponentCall = unsafe extern "C" fn(Component) -> Status;
 type SetReal = unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> Status;
@@ -67,16 +86,31 @@ struct Options {
 
 fn parse_args() -> Result<Options, String> {
     let mut args = std::env::args().skip(1);
-    let mut options = Options { fmu: PathBuf::new(), steps: 300, every: 50, inputs: Vec::new() };
+    let mut options = Options {
+        fmu: PathBuf::new(),
+        steps: 300,
+        every: 50,
+        inputs: Vec::new(),
+    };
     let mut fmu = None;
     while let Some(arg) = args.next() {
         let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
         match arg.as_str() {
-            "--steps" => options.steps = value("--steps")?.parse().map_err(|e| format!("--steps: {e}"))?,
-            "--every" => options.every = value("--every")?.parse().map_err(|e| format!("--every: {e}"))?,
+            "--steps" => {
+                options.steps = value("--steps")?
+                    .parse()
+                    .map_err(|e| format!("--steps: {e}"))?
+            }
+            "--every" => {
+                options.every = value("--every")?
+                    .parse()
+                    .map_err(|e| format!("--every: {e}"))?
+            }
             "--set" => {
                 let pair = value("--set")?;
-                let (name, number) = pair.split_once('=').ok_or_else(|| format!("--set {pair}: expected NAME=VALUE"))?;
+                let (name, number) = pair
+                    .split_once('=')
+                    .ok_or_else(|| format!("--set {pair}: expected NAME=VALUE"))?;
                 let number = number.parse().map_err(|e| format!("--set {pair}: {e}"))?;
                 options.inputs.push((name.to_string(), number));
             }
@@ -85,7 +119,8 @@ fn parse_args() -> Result<Options, String> {
             _ => return Err(format!("unexpected argument {arg}")),
         }
     }
-    options.fmu = fmu.ok_or("usage: fmu-smoke FILE.fmu [--steps N] [--every K] [--set NAME=VALUE]...")?;
+    options.fmu =
+        fmu.ok_or("usage: fmu-smoke FILE.fmu [--steps N] [--every K] [--set NAME=VALUE]...")?;
     options.every = options.every.max(1);
     Ok(options)
 }
@@ -104,7 +139,11 @@ fn attribute(element: &BytesStart, name: &[u8]) -> Result<Option<String>, String
     for a in element.attributes() {
         let a = a.map_err(|e| format!("modelDescription.xml: {e}"))?;
         if a.key.as_ref() == name {
-            return Ok(Some(a.unescape_value().map_err(|e| format!("modelDescription.xml: {e}"))?.into_owned()));
+            return Ok(Some(
+                a.unescape_value()
+                    .map_err(|e| format!("modelDescription.xml: {e}"))?
+                    .into_owned(),
+            ));
         }
     }
     Ok(None)
@@ -115,15 +154,25 @@ fn read_description(xml: &str) -> Result<Description, String> {
     let mut d = Description::default();
     let mut variable: Option<(String, c_uint, String)> = None;
     loop {
-        match reader.read_event().map_err(|e| format!("modelDescription.xml: {e}"))? {
+        match reader
+            .read_event()
+            .map_err(|e| format!("modelDescription.xml: {e}"))?
+        {
             Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
                 b"fmiModelDescription" => d.guid = attribute(&e, b"guid")?.unwrap_or_default(),
-                b"CoSimulation" => d.model_identifier = attribute(&e, b"modelIdentifier")?.unwrap_or_default(),
-                b"DefaultExperiment" => d.step_size = attribute(&e, b"stepSize")?.and_then(|s| s.parse().ok()),
+                b"CoSimulation" => {
+                    d.model_identifier = attribute(&e, b"modelIdentifier")?.unwrap_or_default()
+                }
+                b"DefaultExperiment" => {
+                    d.step_size = attribute(&e, b"stepSize")?.and_then(|s| s.parse().ok())
+                }
                 b"ScalarVariable" => {
                     let name = attribute(&e, b"name")?.ok_or("ScalarVariable without name")?;
-                    let vr = attribute(&e, b"valueReference")?.ok_or_else(|| format!("{name}: no valueReference"))?;
-                    let vr = vr.parse().map_err(|e| format!("{name}: valueReference {vr}: {e}"))?;
+                    let vr = attribute(&e, b"valueReference")?
+                        .ok_or_else(|| format!("{name}: no valueReference"))?;
+                    let vr = vr
+                        .parse()
+                        .map_err(|e| format!("{name}: valueReference {vr}: {e}"))?;
                     let causality = attribute(&e, b"causality")?.unwrap_or_else(|| "local".into());
                     variable = Some((name, vr, causality));
                 }
@@ -144,9 +193,22 @@ fn read_description(xml: &str) -> Result<Description, String> {
 /// `file:///...` URI of a directory; a Windows path `C:\x` becomes `file:///C:/x`.
 fn file_uri(dir: &Path) -> Result<String, String> {
     use percent_encoding::{utf8_percent_encode, AsciiSet, CONTROLS};
-    const PATH: &AsciiSet = &CONTROLS.add(b' ').add(b'"').add(b'#').add(b'%').add(b'<').add(b'>').add(b'?').add(b'`').add(b'{').add(b'}');
+    const PATH: &AsciiSet = &CONTROLS
+        .add(b' ')
+        .add(b'"')
+        .add(b'#')
+        .add(b'%')
+        .add(b'<')
+        .add(b'>')
+        .add(b'?')
+        .add(b'`')
+        .add(b'{')
+        .add(b'}');
     let absolute = std::path::absolute(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut path = absolute.to_str().ok_or_else(|| format!("{}: not UTF-8", absolute.display()))?.replace('\\', "/");
+    let mut path = absolute
+        .to_str()
+        .ok_or_else(|| format!("{}: not UTF-8", absolute.display()))?
+        .replace('\\', "/");
     if !path.starts_with('/') {
         path.insert(0, '/');
     }
@@ -154,9 +216,16 @@ fn file_uri(dir: &Path) -> Result<String, String> {
 }
 
 fn extract(fmu: &Path, into: &Path) -> Result<(), String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let file =
+        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    archive.extract(into).map_err(|e| format!("cannot unzip {} into {}: {e}", fmu.display(), into.display()))
+    archive.extract(into).map_err(|e| {
+        format!(
+            "cannot unzip {} into {}: {e}",
+            fmu.display(),
+            into.display()
+        )
+    })
 }
 
 fn check(call: &str, status: Status) -> Result<(), String> {
@@ -166,7 +235,9 @@ fn check(call: &str, status: Status) -> Result<(), String> {
         return Err(format!("{call} returned status {status}"));
     }
     if errors > 0 {
-        return Err(format!("{call} returned OK but {errors} error message(s) were logged"));
+        return Err(format!(
+            "{call} returned OK but {errors} error message(s) were logged"
+        ));
     }
     Ok(())
 }
@@ -174,13 +245,25 @@ fn check(call: &str, status: Status) -> Result<(), String> {
 fn run(options: &Options, dir: &Path) -> Result<(), String> {
     extract(&options.fmu, dir)?;
     let xml_path = dir.join("modelDescription.xml");
-    let xml = std::fs::read_to_string(&xml_path).map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
+    let xml = std::fs::read_to_string(&xml_path)
+        .map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
     let md = read_description(&xml)?;
-    let library_path = dir.join("binaries").join(PLATFORM).join(format!("{}.{EXTENSION}", md.model_identifier));
+    let library_path = dir
+        .join("binaries")
+        .join(PLATFORM)
+        .join(format!("{}.{EXTENSION}", md.model_identifier));
     if !library_path.exists() {
-        return Err(format!("{} has no binaries/{PLATFORM}/{}.{EXTENSION}", options.fmu.display(), md.model_identifier));
+        return Err(format!(
+            "{} has no binaries/{PLATFORM}/{}.{EXTENSION}",
+            options.fmu.display(),
+            md.model_identifier
+        ));
     }
-    let by_name: HashMap<&str, (c_uint, &str)> = md.reals.iter().map(|(n, vr, c)| (n.as_str(), (*vr, c.as_str()))).collect();
+    let by_name: HashMap<&str, (c_uint, &str)> = md
+        .reals
+        .iter()
+        .map(|(n, vr, c)| (n.as_str(), (*vr, c.as_str())))
+        .collect();
     let mut set_vrs = Vec::new();
     let mut set_values = Vec::new();
     for (name, value) in &options.inputs {
@@ -189,22 +272,34 @@ fn run(options: &Options, dir: &Path) -> Result<(), String> {
                 set_vrs.push(*vr);
                 set_values.push(*value);
             }
-            Some((_, causality)) => return Err(format!("--set {name}: causality {causality} cannot be set")),
+            Some((_, causality)) => {
+                return Err(format!("--set {name}: causality {causality} cannot be set"))
+            }
             None => return Err(format!("--set {name}: no Real variable of that name")),
         }
     }
-    let outputs: Vec<(&str, c_uint)> = md.reals.iter().filter(|(_, _, c)| c == "output").map(|(n, vr, _)| (n.as_str(), *vr)).collect();
+    let outputs: Vec<(&str, c_uint)> = md
+        .reals
+        .iter()
+        .filter(|(_, _, c)| c == "output")
+        .map(|(n, vr, _)| (n.as_str(), *vr))
+        .collect();
     let output_vrs: Vec<c_uint> = outputs.iter().map(|o| o.1).collect();
-    let h = md.step_size.ok_or("modelDescription.xml has no DefaultExperiment stepSize")?;
+    let h = md
+        .step_size
+        .ok_or("modelDescription.xml has no DefaultExperiment stepSize")?;
 
     // SAFETY: the library is an FMI 2.0 binary; every symbol is looked up with its standard
     // signature, every pointer passed lives until the call returns, and the component is used
     // only between a successful fmi2Instantiate and fmi2FreeInstance.
     unsafe {
-        let library = libloading::Library::new(&library_path).map_err(|e| format!("cannot load {}: {e}", library_path.display()))?;
+        let library = libloading::Library::new(&library_path)
+            .map_err(|e| format!("cannot load {}: {e}", library_path.display()))?;
         macro_rules! symbol {
             ($name:literal, $ty:ty) => {
-                *library.get::<$ty>(concat!($name, "\0").as_bytes()).map_err(|e| format!("{}: {}: {e}", library_path.display(), $name))?
+                *library
+                    .get::<$ty>(concat!($name, "\0").as_bytes())
+                    .map_err(|e| format!("{}: {}: {e}", library_path.display(), $name))?
             };
         }
         let get_version = symbol!("fmi2GetVersion", GetString);
@@ -220,7 +315,9 @@ fn run(options: &Options, dir: &Path) -> Result<(), String> {
         let free_instance = symbol!("fmi2FreeInstance", FreeInstance);
 
         let version = CStr::from_ptr(get_version()).to_string_lossy().into_owned();
-        let types = CStr::from_ptr(get_types_platform()).to_string_lossy().into_owned();
+        let types = CStr::from_ptr(get_types_platform())
+            .to_string_lossy()
+            .into_owned();
         eprintln!("fmu-smoke: {} (fmi2GetVersion {version}, fmi2GetTypesPlatform {types}), {} steps of {h} s", library_path.display(), options.steps);
         if version != "2.0" || types != "default" {
             return Err(format!("fmi2GetVersion {version:?} / fmi2GetTypesPlatform {types:?}: expected \"2.0\" / \"default\""));
@@ -235,20 +332,65 @@ fn run(options: &Options, dir: &Path) -> Result<(), String> {
         };
         let name = CString::new("smoke").unwrap();
         let guid = CString::new(md.guid.clone()).map_err(|e| format!("guid: {e}"))?;
-        let resources = CString::new(file_uri(&dir.join("resources"))?).map_err(|e| format!("resource URI: {e}"))?;
-        let c = instantiate(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0);
+        let resources = CString::new(file_uri(&dir.join("resources"))?)
+            .map_err(|e| format!("resource URI: {e}"))?;
+        // The variadic logger across the C ABI: a wrong GUID must come back NULL with the
+        // FMU's message formatted through the logger's "%s".
+        let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+        let refused = instantiate(
+            name.as_ptr(),
+            CO_SIMULATION,
+            wrong.as_ptr(),
+            resources.as_ptr(),
+            &callbacks,
+            0,
+            0,
+        );
+        let message = CStr::from_ptr(smoke_last_message())
+            .to_string_lossy()
+            .into_owned();
+        if !refused.is_null() || smoke_errors() == 0 || !message.contains("fmuGUID") {
+            return Err(format!(
+                "a wrong GUID was not refused through the logger (last message {message:?})"
+            ));
+        }
+        smoke_reset_errors();
+        eprintln!("fmu-smoke: logger check passed (a wrong GUID was refused with {message:?})");
+        let c = instantiate(
+            name.as_ptr(),
+            CO_SIMULATION,
+            guid.as_ptr(),
+            resources.as_ptr(),
+            &callbacks,
+            0,
+            0,
+        );
         if c.is_null() {
             return Err("fmi2Instantiate returned NULL (see the log above)".into());
         }
-        check("fmi2SetupExperiment", setup_experiment(c, 0, 0.0, 0.0, 0, 0.0))?;
+        check(
+            "fmi2SetupExperiment",
+            setup_experiment(c, 0, 0.0, 0.0, 0, 0.0),
+        )?;
         check("fmi2EnterInitializationMode", enter_initialization(c))?;
         if !set_vrs.is_empty() {
-            check("fmi2SetReal", set_real(c, set_vrs.as_ptr(), set_vrs.len(), set_values.as_ptr()))?;
+            check(
+                "fmi2SetReal",
+                set_real(c, set_vrs.as_ptr(), set_vrs.len(), set_values.as_ptr()),
+            )?;
         }
         check("fmi2ExitInitializationMode", exit_initialization(c))?;
         let mut values = vec![0.0; output_vrs.len()];
         let mut print = |step: usize| -> Result<(), String> {
-            check("fmi2GetReal", get_real(c, output_vrs.as_ptr(), output_vrs.len(), values.as_mut_ptr()))?;
+            check(
+                "fmi2GetReal",
+                get_real(
+                    c,
+                    output_vrs.as_ptr(),
+                    output_vrs.len(),
+                    values.as_mut_ptr(),
+                ),
+            )?;
             for ((name, _), value) in outputs.iter().zip(&values) {
                 println!("{step} {name} {value:.16e}");
             }
@@ -257,7 +399,8 @@ fn run(options: &Options, dir: &Path) -> Result<(), String> {
         print(0)?;
         for n in 0..options.steps {
             // Time is t0 + n·h, never accumulated.
-            check("fmi2DoStep", do_step(c, n as f64 * h, h, 1)).map_err(|e| format!("step {n}: {e}"))?;
+            check("fmi2DoStep", do_step(c, n as f64 * h, h, 1))
+                .map_err(|e| format!("step {n}: {e}"))?;
             if (n + 1) % options.every == 0 || n + 1 == options.steps {
                 print(n + 1)?;
             }
@@ -277,8 +420,16 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let stem = options.fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu").to_string();
-    let dir = std::env::temp_dir().join(format!("fmu-smoke-{stem}-{PLATFORM}-{}", std::process::id()));
+    let stem = options
+        .fmu
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("fmu")
+        .to_string();
+    let dir = std::env::temp_dir().join(format!(
+        "fmu-smoke-{stem}-{PLATFORM}-{}",
+        std::process::id()
+    ));
     let result = run(&options, &dir);
     let _ = std::fs::remove_dir_all(&dir);
     match result {
