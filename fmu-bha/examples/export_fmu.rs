@@ -11,12 +11,16 @@ use fmu_bha::{Bha, Config};
 
 fn main() -> Result<(), String> {
     let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| ".".into()));
-    let target = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../target").into());
+    let target = std::env::var("CARGO_TARGET_DIR")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../target").into());
     let config = Config::default();
     let description = fmi2::describe_config::<Bha>(&config)?;
     let id = Bha::INFO.model_identifier;
     let json = serde_json::to_vec_pretty(&config).map_err(|e| e.to_string())?;
-    let binaries = [Binary { platform: "linux64", source: PathBuf::from(target).join("release/libbha.so") }];
+    let binaries = [Binary {
+        platform: "linux64",
+        source: PathBuf::from(target).join("release/libbha.so"),
+    }];
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     let path = out.join(format!("{id}.fmu"));
     write_fmu(

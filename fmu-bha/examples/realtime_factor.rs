@@ -23,7 +23,10 @@ fn refined(factor: usize) -> Config {
 }
 
 fn main() {
-    let sim_time: f64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(2.0);
+    let sim_time: f64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2.0);
     let h = 1e-4;
     println!("bodies  internal step [s]  substeps/comm  joint ω_max [rad/s]  contact ω [rad/s]  γ [1/s]  limiting (body, dof)  RTF");
     for factor in [1, 2, 4] {

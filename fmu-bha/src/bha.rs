@@ -14,7 +14,7 @@ use crate::body::{BodyProps, BodyState};
 use crate::config::{Config, FrictionMode, TopBoundary};
 use crate::friction::{friction_force, FrictionState};
 use crate::joint::{self, JointParams, Side};
-use crate::math::{self, Mat3, Quat, Vec3, ZERO};
+use crate::math::{self, Mat3, Vec3, ZERO};
 use crate::mud_motor::{motor_torque, MotorMode, MudMotorState};
 use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput};
 use crate::wall;
@@ -89,13 +89,29 @@ impl Bha {
             let dz = c.length / c.bodies as f64;
             let mass = c.mass.map(|total| total / c.bodies as f64);
             for _ in 0..c.bodies {
-                props.push(BodyProps::cylinder(dz, c.outer_diameter, c.inner_diameter, m.density, m.poisson_ratio, mass));
+                props.push(BodyProps::cylinder(
+                    dz,
+                    c.outer_diameter,
+                    c.inner_diameter,
+                    m.density,
+                    m.poisson_ratio,
+                    mass,
+                ));
             }
         }
         let n = props.len();
         let damping = (config.joint_damping, config.joint_rotational_damping);
-        let mut joints: Vec<JointParams> =
-            (0..n.saturating_sub(1)).map(|j| JointParams::between(&props[j], Some(&props[j + 1]), m.youngs_modulus, m.shear_modulus, damping)).collect();
+        let mut joints: Vec<JointParams> = (0..n.saturating_sub(1))
+            .map(|j| {
+                JointParams::between(
+                    &props[j],
+                    Some(&props[j + 1]),
+                    m.youngs_modulus,
+                    m.shear_modulus,
+                    damping,
+                )
+            })
+            .collect();
         let motor_spring = match joints.first_mut() {
             Some(j) if config.mud_motor.mode != MotorMode::None => {
                 let k = j.rotational_stiffness[2];
@@ -107,13 +123,23 @@ impl Bha {
         let top = match config.top.boundary {
             TopBoundary::Free => None,
             TopBoundary::Port => {
-                let half = JointParams::between(&props[n - 1], None, m.youngs_modulus, m.shear_modulus, damping);
+                let half = JointParams::between(
+                    &props[n - 1],
+                    None,
+                    m.youngs_modulus,
+                    m.shear_modulus,
+                    damping,
+                );
                 let t = &config.top;
                 Some(TopSprings {
-                    lateral: t.lateral_stiffness.unwrap_or(half.translational_stiffness[0]),
+                    lateral: t
+                        .lateral_stiffness
+                        .unwrap_or(half.translational_stiffness[0]),
                     axial: t.axial_stiffness.unwrap_or(half.translational_stiffness[2]),
                     bending: t.bending_stiffness.unwrap_or(half.rotational_stiffness[0]),
-                    torsion: t.torsional_stiffness.unwrap_or(half.rotational_stiffness[2]),
+                    torsion: t
+                        .torsional_stiffness
+                        .unwrap_or(half.rotational_stiffness[2]),
                     lateral_damping: t.lateral_damping,
                     axial_damping: t.axial_damping,
                     bending_damping: t.bending_damping,
@@ -122,8 +148,15 @@ impl Bha {
             }
         };
         let g = config.gravity * config.buoyancy_factor;
-        let gravity = [0.0, -g * config.inclination.sin(), g * config.inclination.cos()];
-        let clearance: Vec<f64> = props.iter().map(|p| config.wellbore_radius - p.outer_radius).collect();
+        let gravity = [
+            0.0,
+            -g * config.inclination.sin(),
+            g * config.inclination.cos(),
+        ];
+        let clearance: Vec<f64> = props
+            .iter()
+            .map(|p| config.wellbore_radius - p.outer_radius)
+            .collect();
         // Straight, on the axis: the top point at z = 0, bodies below it.
         let mut state = vec![BodyState::default(); n];
         let mut z = 0.0;
@@ -142,7 +175,10 @@ impl Bha {
                     let db = (face - state[b].position[2] - p.distance_behind_bit).abs();
                     da.total_cmp(&db)
                 });
-                ProbeOutput { body: body.unwrap_or(0), ..Default::default() }
+                ProbeOutput {
+                    body: body.unwrap_or(0),
+                    ..Default::default()
+                }
             })
             .collect();
         let mut bha = Bha {
@@ -155,7 +191,12 @@ impl Bha {
             friction: vec![[FrictionState::default(); 2]; n],
             motor: MudMotorState::default(),
             inputs,
-            outputs: Outputs { bodies: vec![BodyOutput::default(); n], joints: vec![JointOutput::default(); n.saturating_sub(1)], probes, ..Default::default() },
+            outputs: Outputs {
+                bodies: vec![BodyOutput::default(); n],
+                joints: vec![JointOutput::default(); n.saturating_sub(1)],
+                probes,
+                ..Default::default()
+            },
             time: 0.0,
             step_start: 0.0,
             internal_step: 0.0,
@@ -171,11 +212,17 @@ impl Bha {
             state,
         };
         bha.stability = crate::stability::bound(&mut bha);
-        bha.internal_step = config.max_internal_step.map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
-        if config.start_on_low_side && config.wall_contact && bha.gravity[1] < 0.0 {
+        bha.internal_step = config
+            .max_internal_step
+            .map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
+        if config.settle_at_start {
             // No motor torque while settling: the start has the pumps' flow but no rotation.
             let mode = bha.config.mud_motor.mode;
-            bha.config.mud_motor.mode = if mode == MotorMode::None { mode } else { MotorMode::Pdm };
+            bha.config.mud_motor.mode = if mode == MotorMode::None {
+                mode
+            } else {
+                MotorMode::Pdm
+            };
             let flow = bha.inputs.mud_flow_rate;
             bha.inputs.mud_flow_rate = 0.0;
             bha.evaluate_internal(0.0);
@@ -213,7 +260,9 @@ impl Bha {
             s.angular_velocity = ZERO;
             s.spin_angle = 0.0;
         }
-        self.friction.iter_mut().for_each(|f| *f = [FrictionState::default(); 2]);
+        self.friction
+            .iter_mut()
+            .for_each(|f| *f = [FrictionState::default(); 2]);
         self.motor = MudMotorState::default();
         self.time = 0.0;
         self.step_start = 0.0;
@@ -256,7 +305,10 @@ impl Bha {
         self.time = t0 + h;
         self.step_start = self.time;
         if let Some(i) = self.state.iter().position(|s| !s.is_finite()) {
-            return Err(BhaError::NonFinite { body: i, time: self.time });
+            return Err(BhaError::NonFinite {
+                body: i,
+                time: self.time,
+            });
         }
         self.update_outputs();
         Ok(())
@@ -291,14 +343,22 @@ impl Bha {
             let mut f = math::scale(p.mass, self.gravity);
             // Fluid damping in the body frame (Appx C Rfluid = diag(4, 4, 5), Rfluid_tor 0.1).
             let vb = math::mat_t_vec(&r, s.velocity);
-            let fluid = [-cfg.fluid_lateral_damping * vb[0], -cfg.fluid_lateral_damping * vb[1], -cfg.fluid_axial_damping * vb[2]];
+            let fluid = [
+                -cfg.fluid_lateral_damping * vb[0],
+                -cfg.fluid_lateral_damping * vb[1],
+                -cfg.fluid_axial_damping * vb[2],
+            ];
             math::add_assign(&mut f, math::mat_vec(&r, fluid));
             let mut t = [0.0, 0.0, -cfg.fluid_spin_damping * s.angular_velocity[2]];
             let out = &mut self.outputs.bodies[i];
             out.contact_force = 0.0;
             out.in_contact = false;
             out.sliding = false;
-            let touching = if cfg.wall_contact { wall::contact(&cfg.wall, self.clearance[i], s.position, s.velocity) } else { None };
+            let touching = if cfg.wall_contact {
+                wall::contact(&cfg.wall, self.clearance[i], s.position, s.velocity)
+            } else {
+                None
+            };
             match touching {
                 Some(c) if c.normal_force > 0.0 => {
                     out.contact_force = c.normal_force;
@@ -314,12 +374,33 @@ impl Bha {
                         let fr = &mut self.friction[i];
                         let (ft, fa) = match cfg.friction_mode {
                             FrictionMode::Combined => {
-                                let f2 = friction_force(&cfg.tangential_friction, &mut fr[0], c.normal_force, [vt, va], 2, h);
+                                let f2 = friction_force(
+                                    &cfg.tangential_friction,
+                                    &mut fr[0],
+                                    c.normal_force,
+                                    [vt, va],
+                                    2,
+                                    h,
+                                );
                                 (f2[0], f2[1])
                             }
                             _ => (
-                                friction_force(&cfg.tangential_friction, &mut fr[0], c.normal_force, [vt, 0.0], 1, h)[0],
-                                friction_force(&cfg.axial_friction, &mut fr[1], c.normal_force, [va, 0.0], 1, h)[0],
+                                friction_force(
+                                    &cfg.tangential_friction,
+                                    &mut fr[0],
+                                    c.normal_force,
+                                    [vt, 0.0],
+                                    1,
+                                    h,
+                                )[0],
+                                friction_force(
+                                    &cfg.axial_friction,
+                                    &mut fr[1],
+                                    c.normal_force,
+                                    [va, 0.0],
+                                    1,
+                                    h,
+                                )[0],
                             ),
                         };
                         out.sliding = fr[0].sliding;
@@ -340,22 +421,43 @@ impl Bha {
         for j in 0..n.saturating_sub(1) {
             let loads = joint::evaluate(
                 &self.joints[j],
-                &Side { props: &self.props[j], state: &self.state[j], rot: &self.rot[j] },
-                &Side { props: &self.props[j + 1], state: &self.state[j + 1], rot: &self.rot[j + 1] },
+                &Side {
+                    props: &self.props[j],
+                    state: &self.state[j],
+                    rot: &self.rot[j],
+                },
+                &Side {
+                    props: &self.props[j + 1],
+                    state: &self.state[j + 1],
+                    rot: &self.rot[j + 1],
+                },
             );
             math::add_assign(&mut self.force[j], loads.lower_force);
             math::add_assign(&mut self.torque[j], loads.lower_torque);
             math::add_assign(&mut self.force[j + 1], loads.upper_force);
             math::add_assign(&mut self.torque[j + 1], loads.upper_torque);
-            self.outputs.joints[j] = JointOutput { bending_moment: loads.bending_moment, axial_force: loads.axial_force };
+            self.outputs.joints[j] = JointOutput {
+                bending_moment: loads.bending_moment,
+                axial_force: loads.axial_force,
+            };
         }
         if cfg.mud_motor.mode != MotorMode::None && n >= 2 {
             // Motor torque about the housing axis: +T on the bit, −T on the housing.
             let axis = math::column_z(&self.rot[1]);
             let w_bit = math::mat_vec(&self.rot[0], self.state[0].angular_velocity);
             let w_housing = math::mat_vec(&self.rot[1], self.state[1].angular_velocity);
-            let rel = (self.state[0].spin_angle - self.state[1].spin_angle, math::dot(math::sub(w_bit, w_housing), axis));
-            let torque = motor_torque(&cfg.mud_motor, &mut self.motor, rel, self.inputs.mud_flow_rate, self.motor_spring, h);
+            let rel = (
+                self.state[0].spin_angle - self.state[1].spin_angle,
+                math::dot(math::sub(w_bit, w_housing), axis),
+            );
+            let torque = motor_torque(
+                &cfg.mud_motor,
+                &mut self.motor,
+                rel,
+                self.inputs.mud_flow_rate,
+                self.motor_spring,
+                h,
+            );
             let t_in = math::scale(torque, axis);
             math::add_assign(&mut self.torque[0], math::mat_t_vec(&self.rot[0], t_in));
             math::sub_assign(&mut self.torque[1], math::mat_t_vec(&self.rot[1], t_in));
@@ -384,10 +486,17 @@ impl Bha {
         let s = &self.state[n - 1];
         let r = &self.rot[n - 1];
         let lever = math::scale(-self.props[n - 1].half_length, math::column_z(r));
-        let port = [0.0, 0.0, self.top_z0 + inp.top_position + inp.top_velocity * dt];
+        let port = [
+            0.0,
+            0.0,
+            self.top_z0 + inp.top_position + inp.top_velocity * dt,
+        ];
         let d = math::sub(math::add(s.position, lever), port);
         let w_in = math::mat_vec(r, s.angular_velocity);
-        let v = math::sub(math::add(s.velocity, math::cross(w_in, lever)), [0.0, 0.0, inp.top_velocity]);
+        let v = math::sub(
+            math::add(s.velocity, math::cross(w_in, lever)),
+            [0.0, 0.0, inp.top_velocity],
+        );
         let pull = [
             k.lateral * d[0] + k.lateral_damping * v[0],
             k.lateral * d[1] + k.lateral_damping * v[1],
@@ -399,11 +508,15 @@ impl Bha {
         // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints), and its damper.
         let q = s.attitude;
         let kv = [k.bending * q.v[0], k.bending * q.v[1], 0.0];
-        math::sub_assign(&mut t, math::scale(2.0, math::add(math::scale(q.w, kv), math::cross(kv, q.v))));
+        math::sub_assign(
+            &mut t,
+            math::scale(2.0, math::add(math::scale(q.w, kv), math::cross(kv, q.v))),
+        );
         t[0] -= k.bending_damping * s.angular_velocity[0];
         t[1] -= k.bending_damping * s.angular_velocity[1];
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
-        let torque = k.torsion * twist + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
+        let torque =
+            k.torsion * twist + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
         t[2] += torque;
         self.top_load = (f, t);
         // Compression positive: the string pushes the BHA downhole (f_z > 0).
@@ -424,12 +537,17 @@ impl Bha {
             out.y = y;
             out.radial_offset = r2.sqrt();
             out.whirl_angle = y.atan2(x);
-            out.whirl_speed = if r2 > 1e-18 { (x * s.velocity[1] - y * s.velocity[0]) / r2 } else { 0.0 };
+            out.whirl_speed = if r2 > 1e-18 {
+                (x * s.velocity[1] - y * s.velocity[0]) / r2
+            } else {
+                0.0
+            };
             out.spin_speed = s.angular_velocity[2];
         }
         for p in &mut self.outputs.probes {
             let b = &self.outputs.bodies[p.body];
-            (p.x, p.y, p.radial_offset, p.whirl_speed, p.contact_force) = (b.x, b.y, b.radial_offset, b.whirl_speed, b.contact_force);
+            (p.x, p.y, p.radial_offset, p.whirl_speed, p.contact_force) =
+                (b.x, b.y, b.radial_offset, b.whirl_speed, b.contact_force);
         }
     }
 
@@ -439,40 +557,5 @@ impl Bha {
         self.step_start = self.time;
         self.evaluate_boundary();
         self.update_outputs();
-    }
-
-    /// Mechanical energy [J]: kinetic + joint springs + top connection + wall + gravity (with
-    /// the port at its input position). Friction stick springs are not included.
-    pub fn mechanical_energy(&self) -> f64 {
-        let mut e = 0.0;
-        let n = self.state.len();
-        for i in 0..n {
-            let s = &self.state[i];
-            e += s.kinetic_energy(&self.props[i]) - self.props[i].mass * math::dot(self.gravity, s.position);
-            if self.config.wall_contact {
-                let r = (s.position[0].powi(2) + s.position[1].powi(2)).sqrt();
-                let pen = r - self.clearance[i];
-                if pen > 0.0 {
-                    e += 0.5 * self.config.wall.stiffness * pen * pen;
-                }
-            }
-        }
-        let rot: Vec<Mat3> = self.state.iter().map(|s| s.attitude.to_matrix()).collect();
-        for j in 0..n.saturating_sub(1) {
-            let lower = Side { props: &self.props[j], state: &self.state[j], rot: &rot[j] };
-            let upper = Side { props: &self.props[j + 1], state: &self.state[j + 1], rot: &rot[j + 1] };
-            e += joint::evaluate(&self.joints[j], &lower, &upper).potential_energy;
-        }
-        if let Some(k) = self.top {
-            let s = &self.state[n - 1];
-            let lever = math::scale(-self.props[n - 1].half_length, math::column_z(&rot[n - 1]));
-            let port = [0.0, 0.0, self.top_z0 + self.inputs.top_position];
-            let d = math::sub(math::add(s.position, lever), port);
-            let twist = self.inputs.top_angle - s.spin_angle;
-            let q: Quat = s.attitude;
-            e += 0.5 * (k.lateral * (d[0] * d[0] + d[1] * d[1]) + k.axial * d[2] * d[2] + k.torsion * twist * twist)
-                + 2.0 * k.bending * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
-        }
-        e
     }
 }

@@ -36,7 +36,14 @@ impl BodyProps {
     /// A steel tube (inner diameter 0 for a solid cylinder). `mass_override` replaces ρ·A·Δz
     /// where the part is not a plain tube (the bit: 65 kg in Table B.1 against 31 kg of solid
     /// steel); the inertia scales with the mass.
-    pub fn cylinder(length: f64, od: f64, id: f64, density: f64, poisson: f64, mass_override: Option<f64>) -> Self {
+    pub fn cylinder(
+        length: f64,
+        od: f64,
+        id: f64,
+        density: f64,
+        poisson: f64,
+        mass_override: Option<f64>,
+    ) -> Self {
         let (ro, ri) = (0.5 * od, 0.5 * id);
         let area = std::f64::consts::PI * (ro * ro - ri * ri);
         let mass = mass_override.unwrap_or(density * area * length);
@@ -63,7 +70,11 @@ pub fn hutchinson_shear_coefficient(a: f64, b: f64, nu: f64) -> f64 {
     let (a2, b2) = (a * a, b * b);
     let (a4, b4, ab) = (a2 * a2, b2 * b2, a2 * b2);
     6.0 * (a2 + b2).powi(2) * (1.0 + nu).powi(2)
-        / (7.0 * a4 + 34.0 * ab + 7.0 * b4 + nu * (12.0 * a4 + 48.0 * ab + 12.0 * b4) + nu * nu * (4.0 * a4 + 16.0 * ab + 4.0 * b4))
+        / (7.0 * a4
+            + 34.0 * ab
+            + 7.0 * b4
+            + nu * (12.0 * a4 + 48.0 * ab + 12.0 * b4)
+            + nu * nu * (4.0 * a4 + 16.0 * ab + 4.0 * b4))
 }
 
 /// The motion of one body.
@@ -92,8 +103,8 @@ impl BodyState {
         let w = self.angular_velocity;
         let gyro = math::cross(w, math::hadamard(props.inertia, w));
         let net = math::sub(torque, gyro);
-        for k in 0..3 {
-            self.angular_velocity[k] += h * net[k] / props.inertia[k];
+        for ((w, n), i) in self.angular_velocity.iter_mut().zip(net).zip(props.inertia) {
+            *w += h * n / i;
         }
     }
 
@@ -103,18 +114,23 @@ impl BodyState {
     pub fn drift(&mut self, h: f64) {
         math::add_assign(&mut self.position, math::scale(h, self.velocity));
         let dq = Quat::from_rotation_vector(math::scale(h, self.angular_velocity));
-        self.attitude = self.attitude.mul(dq).normalized();
+        self.attitude = self.attitude.compose(dq).normalized();
         self.spin_angle += h * self.angular_velocity[2];
     }
 
     /// Translational plus rotational kinetic energy [J].
     pub fn kinetic_energy(&self, props: &BodyProps) -> f64 {
         let w = self.angular_velocity;
-        0.5 * props.mass * math::dot(self.velocity, self.velocity) + 0.5 * math::dot(w, math::hadamard(props.inertia, w))
+        0.5 * props.mass * math::dot(self.velocity, self.velocity)
+            + 0.5 * math::dot(w, math::hadamard(props.inertia, w))
     }
 
     pub fn is_finite(&self) -> bool {
-        self.position.iter().chain(self.velocity.iter()).chain(self.angular_velocity.iter()).all(|x| x.is_finite())
+        self.position
+            .iter()
+            .chain(self.velocity.iter())
+            .chain(self.angular_velocity.iter())
+            .all(|x| x.is_finite())
             && self.attitude.w.is_finite()
             && self.attitude.v.iter().all(|x| x.is_finite())
             && self.spin_angle.is_finite()
@@ -131,7 +147,11 @@ mod tests {
         let m = 7860.0 * std::f64::consts::PI * (0.0625f64.powi(2) - 0.03f64.powi(2)) * 1.8;
         assert!((b.mass - m).abs() < 1e-9);
         assert!((b.inertia[2] - 0.5 * m * (0.0625f64.powi(2) + 0.03f64.powi(2))).abs() < 1e-12);
-        assert!((b.inertia[0] - m * (3.0 * (0.0625f64.powi(2) + 0.03f64.powi(2)) + 1.8 * 1.8) / 12.0).abs() < 1e-9);
+        assert!(
+            (b.inertia[0] - m * (3.0 * (0.0625f64.powi(2) + 0.03f64.powi(2)) + 1.8 * 1.8) / 12.0)
+                .abs()
+                < 1e-9
+        );
     }
 
     #[test]
@@ -147,7 +167,10 @@ mod tests {
     #[test]
     fn free_spin_keeps_unit_attitude_and_counts_turns() {
         let props = BodyProps::cylinder(0.2, 0.159, 0.0, 7860.0, 0.3, Some(65.0));
-        let mut s = BodyState { angular_velocity: [0.0, 0.0, 20.0], ..Default::default() };
+        let mut s = BodyState {
+            angular_velocity: [0.0, 0.0, 20.0],
+            ..Default::default()
+        };
         for _ in 0..100_000 {
             s.kick(&props, [0.0; 3], [0.0; 3], 1e-4);
             s.drift(1e-4);

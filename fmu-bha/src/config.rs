@@ -26,8 +26,21 @@ pub struct Component {
 }
 
 impl Component {
-    pub fn new(name: &str, length: f64, bodies: usize, outer_diameter: f64, inner_diameter: f64) -> Self {
-        Component { name: name.into(), length, bodies, outer_diameter, inner_diameter, mass: None }
+    pub fn new(
+        name: &str,
+        length: f64,
+        bodies: usize,
+        outer_diameter: f64,
+        inner_diameter: f64,
+    ) -> Self {
+        Component {
+            name: name.into(),
+            length,
+            bodies,
+            outer_diameter,
+            inner_diameter,
+            mass: None,
+        }
     }
 }
 
@@ -145,8 +158,9 @@ pub struct Config {
     pub top: TopConnection,
     /// Spin of every body at start [rad/s].
     pub initial_spin: f64,
-    /// Start the bodies resting on the low side of the hole instead of on its axis.
-    pub start_on_low_side: bool,
+    /// Start at rest under gravity and the start inputs (resting on the low side of a
+    /// deviated hole) instead of straight on the hole axis.
+    pub settle_at_start: bool,
     pub probes: Vec<ProbeSpec>,
     /// Cap on the internal step [s]; `None`: 0.9 × the stability bound computed at build.
     pub max_internal_step: Option<f64>,
@@ -154,12 +168,21 @@ pub struct Config {
 
 fn thesis_friction(mu_s: f64, mu_k: f64) -> FrictionParams {
     // Appx C "friction constants": K = 1e7, C = 1e5, v_threshold = 5e-4.
-    FrictionParams { static_coefficient: mu_s, kinetic_coefficient: mu_k, stick_stiffness: 1e7, stick_damping: 1e5, stick_velocity: 5e-4 }
+    FrictionParams {
+        static_coefficient: mu_s,
+        kinetic_coefficient: mu_k,
+        stick_stiffness: 1e7,
+        stick_damping: 1e5,
+        stick_velocity: 5e-4,
+    }
 }
 
 impl Default for Config {
     fn default() -> Self {
-        let bit = Component { mass: Some(65.0), ..Component::new("bit", 0.2, 1, 0.159, 0.0) };
+        let bit = Component {
+            mass: Some(65.0),
+            ..Component::new("bit", 0.2, 1, 0.159, 0.0)
+        };
         Config {
             components: vec![
                 bit,
@@ -169,7 +192,12 @@ impl Default for Config {
                 Component::new("drill pipe", 10.0, 4, 0.101, 0.082),
                 Component::new("sub", 1.0, 1, 0.136, 0.057),
             ],
-            material: Material { youngs_modulus: 2.11e11, shear_modulus: 8e10, density: 7860.0, poisson_ratio: 0.3 },
+            material: Material {
+                youngs_modulus: 2.11e11,
+                shear_modulus: 8e10,
+                density: 7860.0,
+                poisson_ratio: 0.3,
+            },
             wellbore_radius: 0.10,
             inclination: std::f64::consts::FRAC_PI_2,
             gravity: 9.81,
@@ -180,25 +208,40 @@ impl Default for Config {
             fluid_axial_damping: 5.0,
             fluid_spin_damping: 0.1,
             wall_contact: true,
-            wall: WallParams { stiffness: 1e9, damping: 3e5 },
+            wall: WallParams {
+                stiffness: 1e9,
+                damping: 3e5,
+            },
             friction_mode: FrictionMode::Separate,
             tangential_friction: thesis_friction(0.25, 0.20),
             axial_friction: thesis_friction(0.40, 0.35),
             mud_motor: MudMotorConfig::default(),
             top: TopConnection::default(),
             initial_spin: 0.0,
-            start_on_low_side: true,
-            probes: [("bit", 0.0), ("motor_4m", 4.0), ("collar_17m", 17.0), ("collar_28m", 28.0)]
-                .iter()
-                .map(|(n, d)| ProbeSpec { name: n.to_string(), distance_behind_bit: *d })
-                .collect(),
+            settle_at_start: true,
+            probes: [
+                ("bit", 0.0),
+                ("motor_4m", 4.0),
+                ("collar_17m", 17.0),
+                ("collar_28m", 28.0),
+            ]
+            .iter()
+            .map(|(n, d)| ProbeSpec {
+                name: n.to_string(),
+                distance_behind_bit: *d,
+            })
+            .collect(),
             max_internal_step: None,
         }
     }
 }
 
 fn bad(field: impl Into<String>, value: impl std::fmt::Display, reason: &str) -> BhaError {
-    BhaError::Config { field: field.into(), value: value.to_string(), reason: reason.into() }
+    BhaError::Config {
+        field: field.into(),
+        value: value.to_string(),
+        reason: reason.into(),
+    }
 }
 
 fn positive(field: &str, v: f64) -> Result<(), BhaError> {
@@ -218,9 +261,16 @@ fn non_negative(field: &str, v: f64) -> Result<(), BhaError> {
 }
 
 fn check_friction(field: &str, f: &FrictionParams) -> Result<(), BhaError> {
-    non_negative(&format!("{field}.kinetic_coefficient"), f.kinetic_coefficient)?;
+    non_negative(
+        &format!("{field}.kinetic_coefficient"),
+        f.kinetic_coefficient,
+    )?;
     if !(f.static_coefficient.is_finite() && f.static_coefficient >= f.kinetic_coefficient) {
-        return Err(bad(format!("{field}.static_coefficient"), f.static_coefficient, "must be finite and ≥ kinetic_coefficient"));
+        return Err(bad(
+            format!("{field}.static_coefficient"),
+            f.static_coefficient,
+            "must be finite and ≥ kinetic_coefficient",
+        ));
     }
     positive(&format!("{field}.stick_stiffness"), f.stick_stiffness)?;
     non_negative(&format!("{field}.stick_damping"), f.stick_damping)?;
@@ -230,6 +280,7 @@ fn check_friction(field: &str, f: &FrictionParams) -> Result<(), BhaError> {
 impl Config {
     /// Check every field; the error names the field and the value.
     pub fn validate(&self) -> Result<(), BhaError> {
+        positive("wellbore_radius", self.wellbore_radius)?;
         if self.components.is_empty() {
             return Err(bad("components", "[]", "needs at least the bit"));
         }
@@ -240,14 +291,25 @@ impl Config {
                 return Err(bad(f("bodies"), 0, "must be ≥ 1"));
             }
             positive(&f("outer_diameter"), c.outer_diameter)?;
-            if !(c.inner_diameter.is_finite() && c.inner_diameter >= 0.0 && c.inner_diameter < c.outer_diameter) {
-                return Err(bad(f("inner_diameter"), c.inner_diameter, "must be ≥ 0 and < outer_diameter"));
+            if !(c.inner_diameter.is_finite()
+                && c.inner_diameter >= 0.0
+                && c.inner_diameter < c.outer_diameter)
+            {
+                return Err(bad(
+                    f("inner_diameter"),
+                    c.inner_diameter,
+                    "must be ≥ 0 and < outer_diameter",
+                ));
             }
             if let Some(m) = c.mass {
                 positive(&f("mass"), m)?;
             }
-            if !(0.5 * c.outer_diameter < self.wellbore_radius) {
-                return Err(bad(f("outer_diameter"), c.outer_diameter, "must be < 2 × wellbore_radius"));
+            if 0.5 * c.outer_diameter >= self.wellbore_radius {
+                return Err(bad(
+                    f("outer_diameter"),
+                    c.outer_diameter,
+                    "must be < 2 × wellbore_radius",
+                ));
             }
         }
         positive("material.youngs_modulus", self.material.youngs_modulus)?;
@@ -258,8 +320,14 @@ impl Config {
             return Err(bad("material.poisson_ratio", nu, "must be in (−1, 0.5)"));
         }
         positive("wellbore_radius", self.wellbore_radius)?;
-        if !(self.inclination.is_finite() && (0.0..=std::f64::consts::PI).contains(&self.inclination)) {
-            return Err(bad("inclination", self.inclination, "must be in [0, π] rad"));
+        if !(self.inclination.is_finite()
+            && (0.0..=std::f64::consts::PI).contains(&self.inclination))
+        {
+            return Err(bad(
+                "inclination",
+                self.inclination,
+                "must be in [0, π] rad",
+            ));
         }
         non_negative("gravity", self.gravity)?;
         non_negative("buoyancy_factor", self.buoyancy_factor)?;
@@ -275,7 +343,10 @@ impl Config {
             ("top.lateral_damping", self.top.lateral_damping),
             ("top.bending_damping", self.top.bending_damping),
             ("mud_motor.speed_per_flow", self.mud_motor.speed_per_flow),
-            ("mud_motor.torque_per_speed", self.mud_motor.torque_per_speed),
+            (
+                "mud_motor.torque_per_speed",
+                self.mud_motor.torque_per_speed,
+            ),
         ] {
             non_negative(name, v)?;
         }
@@ -294,20 +365,42 @@ impl Config {
         check_friction("tangential_friction", &self.tangential_friction)?;
         check_friction("axial_friction", &self.axial_friction)?;
         if !self.mud_motor.speed.is_finite() {
-            return Err(bad("mud_motor.speed", self.mud_motor.speed, "must be finite"));
+            return Err(bad(
+                "mud_motor.speed",
+                self.mud_motor.speed,
+                "must be finite",
+            ));
         }
         if self.mud_motor.mode != crate::mud_motor::MotorMode::None && self.components.len() < 2 {
-            return Err(bad("mud_motor.mode", format!("{:?}", self.mud_motor.mode), "needs a motor housing above the bit (components[1])"));
+            return Err(bad(
+                "mud_motor.mode",
+                format!("{:?}", self.mud_motor.mode),
+                "needs a motor housing above the bit (components[1])",
+            ));
         }
         if !self.initial_spin.is_finite() {
             return Err(bad("initial_spin", self.initial_spin, "must be finite"));
         }
         for (i, p) in self.probes.iter().enumerate() {
-            non_negative(&format!("probes[{i}].distance_behind_bit"), p.distance_behind_bit)?;
+            non_negative(
+                &format!("probes[{i}].distance_behind_bit"),
+                p.distance_behind_bit,
+            )?;
             // The name becomes part of a structured FMI variable name (descriptions of `probe[k].x`).
-            let ident = p.name.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) && p.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            let ident = p
+                .name
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic())
+                && p.name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_');
             if !ident {
-                return Err(bad(format!("probes[{i}].name"), &p.name, "must be an identifier (letters, digits, _)"));
+                return Err(bad(
+                    format!("probes[{i}].name"),
+                    &p.name,
+                    "must be an identifier (letters, digits, _)",
+                ));
             }
         }
         Ok(())
@@ -337,10 +430,17 @@ mod tests {
         let mut c = Config::default();
         c.components[2].inner_diameter = 0.2;
         let e = c.validate().expect_err("ID > OD").to_string();
-        assert!(e.contains("components[2].inner_diameter") && e.contains("0.2"), "{e}");
+        assert!(
+            e.contains("components[2].inner_diameter") && e.contains("0.2"),
+            "{e}"
+        );
         let mut c = Config::default();
         c.wall.stiffness = f64::NAN;
-        assert!(c.validate().expect_err("NaN").to_string().contains("wall.stiffness"));
+        assert!(c
+            .validate()
+            .expect_err("NaN")
+            .to_string()
+            .contains("wall.stiffness"));
     }
 
     #[test]

@@ -24,20 +24,132 @@ pub struct ParameterSpec {
 }
 
 pub const PARAMETERS: [ParameterSpec; 14] = [
-    ParameterSpec { name: "wellbore_radius", unit: "m", description: "Radius of the hole", min: 0.0, max: INF, tunable: false, field: |c| &mut c.wellbore_radius },
-    ParameterSpec { name: "inclination", unit: "rad", description: "Hole inclination at the bit: 0 vertical, pi/2 horizontal", min: 0.0, max: std::f64::consts::PI, tunable: false, field: |c| &mut c.inclination },
-    ParameterSpec { name: "buoyancy_factor", unit: "1", description: "Weight in mud / weight in air", min: 0.0, max: 1.0, tunable: false, field: |c| &mut c.buoyancy_factor },
-    ParameterSpec { name: "wall_stiffness", unit: "N/m", description: "Wellbore contact stiffness k_w (eq 5.17)", min: 0.0, max: INF, tunable: false, field: |c| &mut c.wall.stiffness },
-    ParameterSpec { name: "wall_damping", unit: "N.s/m", description: "Wellbore contact damping c_w (eq 5.17)", min: 0.0, max: INF, tunable: false, field: |c| &mut c.wall.damping },
-    ParameterSpec { name: "tangential_static_friction", unit: "1", description: "Wall friction mu_s, tangential (whirl)", min: 0.0, max: INF, tunable: true, field: |c| &mut c.tangential_friction.static_coefficient },
-    ParameterSpec { name: "tangential_kinetic_friction", unit: "1", description: "Wall friction mu_k, tangential (whirl)", min: 0.0, max: INF, tunable: true, field: |c| &mut c.tangential_friction.kinetic_coefficient },
-    ParameterSpec { name: "axial_static_friction", unit: "1", description: "Wall friction mu_s, axial", min: 0.0, max: INF, tunable: true, field: |c| &mut c.axial_friction.static_coefficient },
-    ParameterSpec { name: "axial_kinetic_friction", unit: "1", description: "Wall friction mu_k, axial", min: 0.0, max: INF, tunable: true, field: |c| &mut c.axial_friction.kinetic_coefficient },
-    ParameterSpec { name: "motor_speed_setpoint", unit: "rad/s", description: "Mud motor relative speed bit - housing (constant-speed mode)", min: -INF, max: INF, tunable: true, field: |c| &mut c.mud_motor.speed },
-    ParameterSpec { name: "motor_speed_per_flow", unit: "", description: "PDM no-load speed per flow [rad/s per m3/s]", min: 0.0, max: INF, tunable: true, field: |c| &mut c.mud_motor.speed_per_flow },
-    ParameterSpec { name: "motor_torque_per_speed", unit: "N.m.s/rad", description: "PDM torque per speed below no-load", min: 0.0, max: INF, tunable: true, field: |c| &mut c.mud_motor.torque_per_speed },
-    ParameterSpec { name: "top_axial_damping", unit: "N.s/m", description: "Damper of the top axial spring", min: 0.0, max: INF, tunable: false, field: |c| &mut c.top.axial_damping },
-    ParameterSpec { name: "top_torsional_damping", unit: "N.m.s/rad", description: "Damper of the top torsional spring", min: 0.0, max: INF, tunable: false, field: |c| &mut c.top.torsional_damping },
+    ParameterSpec {
+        name: "wellbore_radius",
+        unit: "m",
+        description: "Radius of the hole",
+        min: 0.0,
+        max: INF,
+        tunable: false,
+        field: |c| &mut c.wellbore_radius,
+    },
+    ParameterSpec {
+        name: "inclination",
+        unit: "rad",
+        description: "Hole inclination at the bit: 0 vertical, pi/2 horizontal",
+        min: 0.0,
+        max: std::f64::consts::PI,
+        tunable: false,
+        field: |c| &mut c.inclination,
+    },
+    ParameterSpec {
+        name: "buoyancy_factor",
+        unit: "1",
+        description: "Weight in mud / weight in air",
+        min: 0.0,
+        max: 1.0,
+        tunable: false,
+        field: |c| &mut c.buoyancy_factor,
+    },
+    ParameterSpec {
+        name: "wall_stiffness",
+        unit: "N/m",
+        description: "Wellbore contact stiffness k_w (eq 5.17)",
+        min: 0.0,
+        max: INF,
+        tunable: false,
+        field: |c| &mut c.wall.stiffness,
+    },
+    ParameterSpec {
+        name: "wall_damping",
+        unit: "N.s/m",
+        description: "Wellbore contact damping c_w (eq 5.17)",
+        min: 0.0,
+        max: INF,
+        tunable: false,
+        field: |c| &mut c.wall.damping,
+    },
+    ParameterSpec {
+        name: "tangential_static_friction",
+        unit: "1",
+        description: "Wall friction mu_s, tangential (whirl)",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.tangential_friction.static_coefficient,
+    },
+    ParameterSpec {
+        name: "tangential_kinetic_friction",
+        unit: "1",
+        description: "Wall friction mu_k, tangential (whirl)",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.tangential_friction.kinetic_coefficient,
+    },
+    ParameterSpec {
+        name: "axial_static_friction",
+        unit: "1",
+        description: "Wall friction mu_s, axial",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.axial_friction.static_coefficient,
+    },
+    ParameterSpec {
+        name: "axial_kinetic_friction",
+        unit: "1",
+        description: "Wall friction mu_k, axial",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.axial_friction.kinetic_coefficient,
+    },
+    ParameterSpec {
+        name: "motor_speed_setpoint",
+        unit: "rad/s",
+        description: "Mud motor relative speed bit - housing (constant-speed mode)",
+        min: -INF,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.mud_motor.speed,
+    },
+    ParameterSpec {
+        name: "motor_speed_per_flow",
+        unit: "",
+        description: "PDM no-load speed per flow [rad/s per m3/s]",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.mud_motor.speed_per_flow,
+    },
+    ParameterSpec {
+        name: "motor_torque_per_speed",
+        unit: "N.m.s/rad",
+        description: "PDM torque per speed below no-load",
+        min: 0.0,
+        max: INF,
+        tunable: true,
+        field: |c| &mut c.mud_motor.torque_per_speed,
+    },
+    ParameterSpec {
+        name: "top_axial_damping",
+        unit: "N.s/m",
+        description: "Damper of the top axial spring",
+        min: 0.0,
+        max: INF,
+        tunable: false,
+        field: |c| &mut c.top.axial_damping,
+    },
+    ParameterSpec {
+        name: "top_torsional_damping",
+        unit: "N.m.s/rad",
+        description: "Damper of the top torsional spring",
+        min: 0.0,
+        max: INF,
+        tunable: false,
+        field: |c| &mut c.top.torsional_damping,
+    },
 ];
 
 fn step_error(e: BhaError) -> StepError {
@@ -86,32 +198,119 @@ impl Model for Bha {
         let n = config.body_count();
         for i in 0..n {
             let b = |name: &str| format!("body[{i}].{name}");
-            v.push(Variable::output(b("x"), "m", "Lateral position of the body centre, x (right looking downhole)", move |m: &mut Bha| &mut m.outputs.bodies[i].x));
-            v.push(Variable::output(b("y"), "m", "Lateral position of the body centre, y (high side)", move |m: &mut Bha| &mut m.outputs.bodies[i].y));
-            v.push(Variable::output(b("radial_offset"), "m", "Distance of the body centre from the hole axis (eq 5.15)", move |m: &mut Bha| &mut m.outputs.bodies[i].radial_offset));
-            v.push(Variable::output(b("whirl_angle"), "rad", "atan2(y, x) of the body centre (eq 5.16)", move |m: &mut Bha| &mut m.outputs.bodies[i].whirl_angle));
-            v.push(Variable::output(b("whirl_speed"), "rad/s", "Whirl speed of the body centre; opposite to the spin is backward whirl", move |m: &mut Bha| &mut m.outputs.bodies[i].whirl_speed));
-            v.push(Variable::output(b("spin_speed"), "rad/s", "Spin about the body axis", move |m: &mut Bha| &mut m.outputs.bodies[i].spin_speed));
-            v.push(Variable::output(b("contact_force"), "N", "Wellbore normal contact force", move |m: &mut Bha| &mut m.outputs.bodies[i].contact_force));
-            v.push(Variable::boolean_output(b("in_contact"), "The body touches the wellbore wall", move |m: &mut Bha| &mut m.outputs.bodies[i].in_contact));
-            v.push(Variable::boolean_output(b("sliding"), "The wall friction slides (false: rolls without slip or no contact)", move |m: &mut Bha| &mut m.outputs.bodies[i].sliding));
+            v.push(Variable::output(
+                b("x"),
+                "m",
+                "Lateral position of the body centre, x (right looking downhole)",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].x,
+            ));
+            v.push(Variable::output(
+                b("y"),
+                "m",
+                "Lateral position of the body centre, y (high side)",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].y,
+            ));
+            v.push(Variable::output(
+                b("radial_offset"),
+                "m",
+                "Distance of the body centre from the hole axis (eq 5.15)",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].radial_offset,
+            ));
+            v.push(Variable::output(
+                b("whirl_angle"),
+                "rad",
+                "atan2(y, x) of the body centre (eq 5.16)",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].whirl_angle,
+            ));
+            v.push(Variable::output(
+                b("whirl_speed"),
+                "rad/s",
+                "Whirl speed of the body centre; opposite to the spin is backward whirl",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].whirl_speed,
+            ));
+            v.push(Variable::output(
+                b("spin_speed"),
+                "rad/s",
+                "Spin about the body axis",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].spin_speed,
+            ));
+            v.push(Variable::output(
+                b("contact_force"),
+                "N",
+                "Wellbore normal contact force",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].contact_force,
+            ));
+            v.push(Variable::boolean_output(
+                b("in_contact"),
+                "The body touches the wellbore wall",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].in_contact,
+            ));
+            v.push(Variable::boolean_output(
+                b("sliding"),
+                "The wall friction slides (false: rolls without slip or no contact)",
+                move |m: &mut Bha| &mut m.outputs.bodies[i].sliding,
+            ));
         }
         for j in 0..n.saturating_sub(1) {
-            v.push(Variable::output(format!("joint[{j}].bending_moment"), "N.m", "Bending moment in the joint above body j", move |m: &mut Bha| &mut m.outputs.joints[j].bending_moment));
-            v.push(Variable::output(format!("joint[{j}].axial_force"), "N", "Axial force in the joint above body j, positive in compression", move |m: &mut Bha| &mut m.outputs.joints[j].axial_force));
+            v.push(Variable::output(
+                format!("joint[{j}].bending_moment"),
+                "N.m",
+                "Bending moment in the joint above body j",
+                move |m: &mut Bha| &mut m.outputs.joints[j].bending_moment,
+            ));
+            v.push(Variable::output(
+                format!("joint[{j}].axial_force"),
+                "N",
+                "Axial force in the joint above body j, positive in compression",
+                move |m: &mut Bha| &mut m.outputs.joints[j].axial_force,
+            ));
         }
         for (k, p) in config.probes.iter().enumerate() {
-            let at = format!(" at {} ({} m behind the bit)", p.name, p.distance_behind_bit);
+            let at = format!(
+                " at {} ({} m behind the bit)",
+                p.name, p.distance_behind_bit
+            );
             let name = |q: &str| format!("probe[{k}].{q}");
-            v.push(Variable::output(name("x"), "m", format!("Lateral x{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].x));
-            v.push(Variable::output(name("y"), "m", format!("Lateral y{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].y));
-            v.push(Variable::output(name("radial_offset"), "m", format!("Radial offset{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].radial_offset));
-            v.push(Variable::output(name("whirl_speed"), "rad/s", format!("Whirl speed{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].whirl_speed));
-            v.push(Variable::output(name("contact_force"), "N", format!("Wall contact force{at}"), move |m: &mut Bha| &mut m.outputs.probes[k].contact_force));
+            v.push(Variable::output(
+                name("x"),
+                "m",
+                format!("Lateral x{at}"),
+                move |m: &mut Bha| &mut m.outputs.probes[k].x,
+            ));
+            v.push(Variable::output(
+                name("y"),
+                "m",
+                format!("Lateral y{at}"),
+                move |m: &mut Bha| &mut m.outputs.probes[k].y,
+            ));
+            v.push(Variable::output(
+                name("radial_offset"),
+                "m",
+                format!("Radial offset{at}"),
+                move |m: &mut Bha| &mut m.outputs.probes[k].radial_offset,
+            ));
+            v.push(Variable::output(
+                name("whirl_speed"),
+                "rad/s",
+                format!("Whirl speed{at}"),
+                move |m: &mut Bha| &mut m.outputs.probes[k].whirl_speed,
+            ));
+            v.push(Variable::output(
+                name("contact_force"),
+                "N",
+                format!("Wall contact force{at}"),
+                move |m: &mut Bha| &mut m.outputs.probes[k].contact_force,
+            ));
         }
         for spec in &PARAMETERS {
             let field = spec.field;
-            let p = Variable::parameter(spec.name, spec.unit, spec.description, move |m: &mut Bha| field(&mut m.config)).range(spec.min, spec.max);
+            let p = Variable::parameter(
+                spec.name,
+                spec.unit,
+                spec.description,
+                move |m: &mut Bha| field(&mut m.config),
+            )
+            .range(spec.min, spec.max);
             v.push(if spec.tunable { p.tunable() } else { p });
         }
         v

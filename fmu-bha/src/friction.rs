@@ -42,20 +42,34 @@ pub struct FrictionState {
 /// and normal force `normal_force` ≥ 0. `h` is the time the element advances (its spring
 /// integrates `v` over it); 0 evaluates without changing the state. `dims` is 1 or 2.
 #[inline(always)]
-pub fn friction_force(p: &FrictionParams, s: &mut FrictionState, normal_force: f64, v: [f64; 2], dims: usize, h: f64) -> [f64; 2] {
+pub fn friction_force(
+    p: &FrictionParams,
+    s: &mut FrictionState,
+    normal_force: f64,
+    v: [f64; 2],
+    dims: usize,
+    h: f64,
+) -> [f64; 2] {
     if normal_force <= 0.0 {
         if h > 0.0 {
             *s = FrictionState::default();
         }
         return [0.0; 2];
     }
-    let speed = if dims == 2 { v[0].hypot(v[1]) } else { v[0].abs() };
+    let speed = if dims == 2 {
+        v[0].hypot(v[1])
+    } else {
+        v[0].abs()
+    };
     let kinetic = p.kinetic_coefficient * normal_force;
     if speed >= p.stick_velocity {
         let dir = [v[0] / speed, if dims == 2 { v[1] / speed } else { 0.0 }];
         if h > 0.0 {
             // Ready to re-stick continuously: K·deflection = the kinetic force now acting.
-            s.deflection = [kinetic * dir[0] / p.stick_stiffness, kinetic * dir[1] / p.stick_stiffness];
+            s.deflection = [
+                kinetic * dir[0] / p.stick_stiffness,
+                kinetic * dir[1] / p.stick_stiffness,
+            ];
             s.sliding = true;
         }
         return [-kinetic * dir[0], -kinetic * dir[1]];
@@ -69,7 +83,11 @@ pub fn friction_force(p: &FrictionParams, s: &mut FrictionState, normal_force: f
     for k in 0..dims {
         trial[k] = p.stick_stiffness * defl[k] + p.stick_damping * v[k];
     }
-    let magnitude = if dims == 2 { trial[0].hypot(trial[1]) } else { trial[0].abs() };
+    let magnitude = if dims == 2 {
+        trial[0].hypot(trial[1])
+    } else {
+        trial[0].abs()
+    };
     let limit = p.static_coefficient * normal_force;
     let sliding = magnitude > limit;
     if sliding {
@@ -103,7 +121,13 @@ mod tests {
     }
 
     fn run_block(amplitude: f64) -> Run {
-        let p = FrictionParams { static_coefficient: 0.3, kinetic_coefficient: 0.2, stick_stiffness: 1e7, stick_damping: 1e5, stick_velocity: 5e-4 };
+        let p = FrictionParams {
+            static_coefficient: 0.3,
+            kinetic_coefficient: 0.2,
+            stick_stiffness: 1e7,
+            stick_damping: 1e5,
+            stick_velocity: 5e-4,
+        };
         let mut s = FrictionState::default();
         let (mut x, mut v) = (0.0f64, 0.0f64);
         let h = 1e-5;
@@ -127,7 +151,11 @@ mod tests {
             }
             was_stuck = is_stuck;
         }
-        Run { max_displacement: max_x, stuck_fraction: stuck as f64 / counted as f64, stick_to_slip: transitions }
+        Run {
+            max_displacement: max_x,
+            stuck_fraction: stuck as f64 / counted as f64,
+            stick_to_slip: transitions,
+        }
     }
 
     #[test]
@@ -136,7 +164,11 @@ mod tests {
         for a in [10.0, 25.0, 29.0] {
             let r = run_block(a);
             // Only the asperity spring deflects: A/K ≤ 2.9 µm.
-            assert!(r.max_displacement < 1.1 * a / 1e7, "A = {a}: moved {} m", r.max_displacement);
+            assert!(
+                r.max_displacement < 1.1 * a / 1e7,
+                "A = {a}: moved {} m",
+                r.max_displacement
+            );
             assert_eq!(r.stick_to_slip, 0, "A = {a}");
             assert_eq!(r.stuck_fraction, 1.0);
         }
@@ -146,7 +178,10 @@ mod tests {
     fn block_stick_slips_with_shorter_sticking_as_force_grows() {
         let r35 = run_block(35.0);
         let r40 = run_block(40.0);
-        eprintln!("stuck fraction: A = 35 N {:.3}, A = 40 N {:.3}; breakaways in 3 s: {} / {}", r35.stuck_fraction, r40.stuck_fraction, r35.stick_to_slip, r40.stick_to_slip);
+        eprintln!(
+            "stuck fraction: A = 35 N {:.3}, A = 40 N {:.3}; breakaways in 3 s: {} / {}",
+            r35.stuck_fraction, r40.stuck_fraction, r35.stick_to_slip, r40.stick_to_slip
+        );
         // Repeating stick-slip: it breaks loose every half period (2 per 2π/50 s → ≈ 47 in 3 s).
         for r in [&r35, &r40] {
             assert!(r.stick_to_slip >= 40, "{} breakaways", r.stick_to_slip);

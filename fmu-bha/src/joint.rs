@@ -37,11 +37,22 @@ impl JointParams {
     /// uniform pipe this is exactly EA/Δz etc.; at a section change it is the physical
     /// compliance of the two halves; at a clamp (no upper body) it is the half-length boundary
     /// joint (double stiffness) that puts 25 bodies within ≈1 % of beam theory (SPEC §4 note).
-    pub fn between(lower: &BodyProps, upper: Option<&BodyProps>, e: f64, g: f64, damping: (f64, f64)) -> Self {
+    pub fn between(
+        lower: &BodyProps,
+        upper: Option<&BodyProps>,
+        e: f64,
+        g: f64,
+        damping: (f64, f64),
+    ) -> Self {
         let half = |p: &BodyProps| {
             let l = p.half_length;
             // compliances of half the body: shear, axial, bending, torsion
-            [l / (p.shear_coefficient * p.area * g), l / (e * p.area), l / (e * p.second_moment), l / (g * p.polar_moment)]
+            [
+                l / (p.shear_coefficient * p.area * g),
+                l / (e * p.area),
+                l / (e * p.second_moment),
+                l / (g * p.polar_moment),
+            ]
         };
         let mut c = half(lower);
         if let Some(u) = upper {
@@ -100,7 +111,10 @@ pub fn evaluate(p: &JointParams, lower: &Side, upper: &Side) -> JointLoads {
     // A: top end of the lower body (body z points downhole, so −hl); B: bottom end of the upper.
     let r_a = math::scale(-hl, math::column_z(rl));
     let r_b = math::scale(hu, math::column_z(ru));
-    let gap = math::sub(math::add(lower.state.position, r_a), math::add(upper.state.position, r_b));
+    let gap = math::sub(
+        math::add(lower.state.position, r_a),
+        math::add(upper.state.position, r_b),
+    );
     let gap_u = math::mat_t_vec(ru, gap);
     let spring_u = math::hadamard(p.translational_stiffness, gap_u);
     // Relative velocity of A and B (eq 5.8–5.9), inertial.
@@ -116,11 +130,11 @@ pub fn evaluate(p: &JointParams, lower: &Side, upper: &Side) -> JointLoads {
     // Moments of the point forces, in body frames: (0,0,a) × f = (−a f_y, a f_x, 0).
     let mut torque_l = [-hl * force_l[1], hl * force_l[0], 0.0]; // (0,0,−hl) × (−f)
     let mut torque_u = [-hu * force_u[1], hu * force_u[0], 0.0]; // (0,0,hu) × f
-    // The frame dependence of the anisotropic spring: d × F on the upper body (see module doc).
+                                                                 // The frame dependence of the anisotropic spring: d × F on the upper body (see module doc).
     math::add_assign(&mut torque_u, math::cross(gap_u, spring_u));
 
     // Rotational springs on q_rel = qᵤ* ⊗ q_l.
-    let q_rel = upper.state.attitude.conj().mul(lower.state.attitude);
+    let q_rel = upper.state.attitude.conj().compose(lower.state.attitude);
     let (w, v) = (q_rel.w, q_rel.v);
     let kv = math::hadamard(p.rotational_stiffness, v);
     let kv_x_v = math::cross(kv, v);
@@ -166,8 +180,15 @@ mod tests {
     fn uniform_joint_is_eq_5_1_to_5_4() {
         let (a, _, j) = pair();
         let e = 2.1e11;
-        assert!((j.translational_stiffness[2] - e * a.area / 0.4).abs() / j.translational_stiffness[2] < 1e-12);
-        assert!((j.rotational_stiffness[0] - e * a.second_moment / 0.4).abs() / j.rotational_stiffness[0] < 1e-12);
+        assert!(
+            (j.translational_stiffness[2] - e * a.area / 0.4).abs() / j.translational_stiffness[2]
+                < 1e-12
+        );
+        assert!(
+            (j.rotational_stiffness[0] - e * a.second_moment / 0.4).abs()
+                / j.rotational_stiffness[0]
+                < 1e-12
+        );
     }
 
     #[test]
@@ -180,10 +201,25 @@ mod tests {
             attitude: Quat::from_rotation_vector([2e-3, -1e-3, 4e-3]),
             ..Default::default()
         };
-        let s_u = BodyState { attitude: Quat::from_rotation_vector([-1e-3, 3e-3, -2e-3]), ..Default::default() };
+        let s_u = BodyState {
+            attitude: Quat::from_rotation_vector([-1e-3, 3e-3, -2e-3]),
+            ..Default::default()
+        };
         let eval = |sl: &BodyState, su: &BodyState| {
             let (rl, ru) = (sl.attitude.to_matrix(), su.attitude.to_matrix());
-            evaluate(&j, &Side { props: &a, state: sl, rot: &rl }, &Side { props: &b, state: su, rot: &ru })
+            evaluate(
+                &j,
+                &Side {
+                    props: &a,
+                    state: sl,
+                    rot: &rl,
+                },
+                &Side {
+                    props: &b,
+                    state: su,
+                    rot: &ru,
+                },
+            )
         };
         let loads = eval(&s_l, &s_u);
         // Newton's third law and zero net moment about the origin.
@@ -191,10 +227,19 @@ mod tests {
         assert!(math::norm(net) < 1e-9 * math::norm(loads.upper_force));
         let (rl, ru) = (s_l.attitude.to_matrix(), s_u.attitude.to_matrix());
         let moment = math::add(
-            math::add(math::cross(s_l.position, loads.lower_force), math::mat_vec(&rl, loads.lower_torque)),
-            math::add(math::cross(s_u.position, loads.upper_force), math::mat_vec(&ru, loads.upper_torque)),
+            math::add(
+                math::cross(s_l.position, loads.lower_force),
+                math::mat_vec(&rl, loads.lower_torque),
+            ),
+            math::add(
+                math::cross(s_u.position, loads.upper_force),
+                math::mat_vec(&ru, loads.upper_torque),
+            ),
         );
-        assert!(math::norm(moment) < 1e-8 * (1.0 + math::norm(loads.upper_torque)), "{moment:?}");
+        assert!(
+            math::norm(moment) < 1e-8 * (1.0 + math::norm(loads.upper_torque)),
+            "{moment:?}"
+        );
         // Generalised force = −∂U/∂q by central differences (translation and body-frame rotation).
         let eps = 1e-9;
         for k in 0..3 {
@@ -202,16 +247,26 @@ mod tests {
             let mut minus = s_l;
             plus.position[k] += eps;
             minus.position[k] -= eps;
-            let dudx = (eval(&plus, &s_u).potential_energy - eval(&minus, &s_u).potential_energy) / (2.0 * eps);
-            assert!((dudx + loads.lower_force[k]).abs() < 1e-5 * math::norm(loads.lower_force), "force {k}");
+            let dudx = (eval(&plus, &s_u).potential_energy - eval(&minus, &s_u).potential_energy)
+                / (2.0 * eps);
+            assert!(
+                (dudx + loads.lower_force[k]).abs() < 1e-5 * math::norm(loads.lower_force),
+                "force {k}"
+            );
             let mut dth = [0.0; 3];
             dth[k] = eps;
             let mut plus = s_u;
             let mut minus = s_u;
-            plus.attitude = s_u.attitude.mul(Quat::from_rotation_vector(dth));
-            minus.attitude = s_u.attitude.mul(Quat::from_rotation_vector(math::scale(-1.0, dth)));
-            let dudt = (eval(&s_l, &plus).potential_energy - eval(&s_l, &minus).potential_energy) / (2.0 * eps);
-            assert!((dudt + loads.upper_torque[k]).abs() < 1e-5 * math::norm(loads.upper_torque), "torque {k}");
+            plus.attitude = s_u.attitude.compose(Quat::from_rotation_vector(dth));
+            minus.attitude = s_u
+                .attitude
+                .compose(Quat::from_rotation_vector(math::scale(-1.0, dth)));
+            let dudt = (eval(&s_l, &plus).potential_energy - eval(&s_l, &minus).potential_energy)
+                / (2.0 * eps);
+            assert!(
+                (dudt + loads.upper_torque[k]).abs() < 1e-5 * math::norm(loads.upper_torque),
+                "torque {k}"
+            );
         }
     }
 }

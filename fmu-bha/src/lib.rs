@@ -9,6 +9,7 @@
 pub mod bha;
 pub mod body;
 pub mod config;
+mod energy;
 pub mod fmu;
 pub mod friction;
 pub mod joint;
@@ -20,7 +21,9 @@ pub mod stability;
 pub mod wall;
 
 pub use bha::Bha;
-pub use config::{Component, Config, FrictionMode, Material, ProbeSpec, TopBoundary, TopConnection};
+pub use config::{
+    Component, Config, FrictionMode, Material, ProbeSpec, TopBoundary, TopConnection,
+};
 pub use mud_motor::{MotorMode, MudMotorConfig};
 pub use outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput};
 pub use stability::StabilityBound;
@@ -29,7 +32,11 @@ pub use stability::StabilityBound;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BhaError {
     #[error("invalid configuration: {field} = {value}: {reason}")]
-    Config { field: String, value: String, reason: String },
+    Config {
+        field: String,
+        value: String,
+        reason: String,
+    },
     #[error("communication step {0} must be finite and > 0 s")]
     BadStep(f64),
     #[error("input {name} = {value} is not finite")]

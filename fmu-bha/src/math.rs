@@ -39,7 +39,11 @@ pub fn dot(a: Vec3, b: Vec3) -> f64 {
 
 #[inline(always)]
 pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 #[inline(always)]
@@ -103,16 +107,22 @@ impl Quat {
 
     /// Hamilton product `self ⊗ other`.
     #[inline(always)]
-    pub fn mul(self, o: Quat) -> Quat {
+    pub fn compose(self, o: Quat) -> Quat {
         Quat {
             w: self.w * o.w - dot(self.v, o.v),
-            v: add(add(scale(self.w, o.v), scale(o.w, self.v)), cross(self.v, o.v)),
+            v: add(
+                add(scale(self.w, o.v), scale(o.w, self.v)),
+                cross(self.v, o.v),
+            ),
         }
     }
 
     #[inline(always)]
     pub fn conj(self) -> Quat {
-        Quat { w: self.w, v: scale(-1.0, self.v) }
+        Quat {
+            w: self.w,
+            v: scale(-1.0, self.v),
+        }
     }
 
     /// Rotation by the rotation vector `theta` (axis × angle).
@@ -121,17 +131,27 @@ impl Quat {
         let angle = norm(theta);
         if angle < 1e-8 {
             // Second-order series; the normalisation below keeps it unit.
-            Quat { w: 1.0 - angle * angle / 8.0, v: scale(0.5, theta) }.normalized()
+            Quat {
+                w: 1.0 - angle * angle / 8.0,
+                v: scale(0.5, theta),
+            }
+            .normalized()
         } else {
             let half = 0.5 * angle;
-            Quat { w: half.cos(), v: scale(half.sin() / angle, theta) }
+            Quat {
+                w: half.cos(),
+                v: scale(half.sin() / angle, theta),
+            }
         }
     }
 
     #[inline(always)]
     pub fn normalized(self) -> Quat {
         let n = (self.w * self.w + dot(self.v, self.v)).sqrt();
-        Quat { w: self.w / n, v: scale(1.0 / n, self.v) }
+        Quat {
+            w: self.w / n,
+            v: scale(1.0 / n, self.v),
+        }
     }
 
     /// Rotation matrix body → inertial.
@@ -139,9 +159,21 @@ impl Quat {
     pub fn to_matrix(self) -> Mat3 {
         let (w, [x, y, z]) = (self.w, self.v);
         [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-            [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-            [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
         ]
     }
 }
@@ -165,7 +197,7 @@ mod tests {
         let a = Quat::from_rotation_vector([0.2, -0.1, 0.4]);
         let b = Quat::from_rotation_vector([-0.3, 0.5, 0.1]);
         let v = [0.3, -0.7, 1.1];
-        let lhs = mat_vec(&a.mul(b).to_matrix(), v);
+        let lhs = mat_vec(&a.compose(b).to_matrix(), v);
         let rhs = mat_vec(&a.to_matrix(), mat_vec(&b.to_matrix(), v));
         for k in 0..3 {
             assert!((lhs[k] - rhs[k]).abs() < 1e-13);

@@ -27,7 +27,10 @@ pub fn symmetric_eigen(a: &mut [f64], n: usize) -> (Vec<f64>, Vec<f64>) {
         v[i * n + i] = 1.0;
     }
     for _sweep in 0..100 {
-        let off: f64 = (0..n).flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i * n + j].powi(2)).sum();
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i * n + j].powi(2))
+            .sum();
         let diag: f64 = (0..n).map(|i| a[i * n + i].powi(2)).sum();
         if off <= 1e-30 * diag {
             break;
@@ -115,7 +118,12 @@ pub fn natural_modes(bha: &mut Bha) -> Vec<Mode> {
                 }
             }
             let total = lat + ax + tor;
-            Mode { omega: lambda[c].max(0.0).sqrt(), lateral: lat / total, axial: ax / total, torsional: tor / total }
+            Mode {
+                omega: lambda[c].max(0.0).sqrt(),
+                lateral: lat / total,
+                axial: ax / total,
+                torsional: tor / total,
+            }
         })
         .collect();
     modes.sort_by(|a, b| a.omega.total_cmp(&b.omega));
@@ -128,7 +136,10 @@ pub fn lateral_and_axial(modes: &[Mode]) -> (Vec<f64>, Vec<f64>) {
     let mut axial = Vec::new();
     for m in modes.iter().filter(|m| m.omega > 1e-3) {
         if m.lateral > 0.9 {
-            if lateral.last().is_none_or(|&l| (m.omega - l).abs() > 1e-6 * m.omega) {
+            if lateral
+                .last()
+                .is_none_or(|&l| (m.omega - l).abs() > 1e-6 * m.omega)
+            {
                 lateral.push(m.omega);
             }
         } else if m.axial > 0.9 {

@@ -37,7 +37,12 @@ pub struct MudMotorConfig {
 
 impl Default for MudMotorConfig {
     fn default() -> Self {
-        MudMotorConfig { mode: MotorMode::ConstantSpeed, speed: 13.7, speed_per_flow: 13.7 / 0.022, torque_per_speed: 730.0 }
+        MudMotorConfig {
+            mode: MotorMode::ConstantSpeed,
+            speed: 13.7,
+            speed_per_flow: 13.7 / 0.022,
+            torque_per_speed: 730.0,
+        }
     }
 }
 
@@ -52,12 +57,20 @@ pub struct MudMotorState {
 /// angle and speed bit − housing. `stiffness`/`damping` are the constant-speed spring; `h`
 /// advances the reference angle (0 evaluates without changing the state).
 #[inline]
-pub fn motor_torque(cfg: &MudMotorConfig, state: &mut MudMotorState, (relative_angle, relative_speed): (f64, f64), flow: f64, (stiffness, damping): (f64, f64), h: f64) -> f64 {
+pub fn motor_torque(
+    cfg: &MudMotorConfig,
+    state: &mut MudMotorState,
+    (relative_angle, relative_speed): (f64, f64),
+    flow: f64,
+    (stiffness, damping): (f64, f64),
+    h: f64,
+) -> f64 {
     match cfg.mode {
         MotorMode::None => 0.0,
         MotorMode::ConstantSpeed => {
             state.reference_angle += h * cfg.speed;
-            stiffness * (state.reference_angle - relative_angle) + damping * (cfg.speed - relative_speed)
+            stiffness * (state.reference_angle - relative_angle)
+                + damping * (cfg.speed - relative_speed)
         }
         MotorMode::Pdm => {
             let no_load = cfg.speed_per_flow * flow.max(0.0);
@@ -73,16 +86,24 @@ mod tests {
 
     #[test]
     fn pdm_speed_follows_flow_and_drops_with_torque() {
-        let cfg = MudMotorConfig { mode: MotorMode::Pdm, ..Default::default() };
+        let cfg = MudMotorConfig {
+            mode: MotorMode::Pdm,
+            ..Default::default()
+        };
         let mut s = MudMotorState::default();
         // No load at the default flow: the thesis's 13.7 rad/s.
         assert!(motor_torque(&cfg, &mut s, (0.0, 13.7), 0.022, (0.0, 0.0), 0.0).abs() < 1e-9);
         // Steady speed under 3 kN·m: 13.7 − 3000/730.
         let w = 13.7 - 3000.0 / 730.0;
-        assert!((motor_torque(&cfg, &mut s, (0.0, w), 0.022, (0.0, 0.0), 0.0) - 3000.0).abs() < 1e-6);
+        assert!(
+            (motor_torque(&cfg, &mut s, (0.0, w), 0.022, (0.0, 0.0), 0.0) - 3000.0).abs() < 1e-6
+        );
         // Half the flow, half the no-load speed.
         assert!(motor_torque(&cfg, &mut s, (0.0, 6.85), 0.011, (0.0, 0.0), 0.0).abs() < 1e-9);
         // Stalled: capped at the stall torque.
-        assert!((motor_torque(&cfg, &mut s, (0.0, -5.0), 0.022, (0.0, 0.0), 0.0) - 730.0 * 13.7).abs() < 1e-6);
+        assert!(
+            (motor_torque(&cfg, &mut s, (0.0, -5.0), 0.022, (0.0, 0.0), 0.0) - 730.0 * 13.7).abs()
+                < 1e-6
+        );
     }
 }

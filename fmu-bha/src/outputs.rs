@@ -28,7 +28,16 @@ pub struct Inputs {
 
 impl Default for Inputs {
     fn default() -> Self {
-        Inputs { top_position: 0.0, top_velocity: 0.0, top_angle: 0.0, top_speed: 0.0, bit_force: 0.0, bit_torque: 0.0, mud_flow_rate: 0.022, bit_drive_torque: 0.0 }
+        Inputs {
+            top_position: 0.0,
+            top_velocity: 0.0,
+            top_angle: 0.0,
+            top_speed: 0.0,
+            bit_force: 0.0,
+            bit_torque: 0.0,
+            mud_flow_rate: 0.022,
+            bit_drive_torque: 0.0,
+        }
     }
 }
 

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::bha::Bha;
 use crate::body::BodyState;
 use crate::config::FrictionMode;
-use crate::math::Quat;
+use crate::math::{self, Quat};
 
 /// What limits the internal step, and the step chosen.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -58,7 +58,19 @@ pub(crate) fn generalized_loads(bha: &mut Bha, out: &mut [f64]) {
 
 /// Diagonal of the mass matrix in the coordinates (translation, body-frame rotation).
 pub(crate) fn mass_diagonal(bha: &Bha) -> Vec<f64> {
-    bha.props.iter().flat_map(|p| [p.mass, p.mass, p.mass, p.inertia[0], p.inertia[1], p.inertia[2]]).collect()
+    bha.props
+        .iter()
+        .flat_map(|p| {
+            [
+                p.mass,
+                p.mass,
+                p.mass,
+                p.inertia[0],
+                p.inertia[1],
+                p.inertia[2],
+            ]
+        })
+        .collect()
 }
 
 /// What a perturbation moves: positions/attitudes (stiffness) or velocities (damping).
@@ -75,24 +87,28 @@ pub(crate) fn apply(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Perturb)
         let d = &u[6 * i..6 * i + 6];
         match what {
             Perturb::Displacement => {
-                for k in 0..3 {
-                    s.position[k] += d[k];
-                }
-                s.attitude = s.attitude.mul(Quat::from_rotation_vector([d[3], d[4], d[5]]));
+                math::add_assign(&mut s.position, [d[0], d[1], d[2]]);
+                s.attitude = s
+                    .attitude
+                    .compose(Quat::from_rotation_vector([d[3], d[4], d[5]]));
                 s.spin_angle += d[5];
             }
             Perturb::Velocity => {
-                for k in 0..3 {
-                    s.velocity[k] += d[k];
-                    s.angular_velocity[k] += d[3 + k];
-                }
+                math::add_assign(&mut s.velocity, [d[0], d[1], d[2]]);
+                math::add_assign(&mut s.angular_velocity, [d[3], d[4], d[5]]);
             }
         }
     }
 }
 
 /// Matrix-free −∂Q/∂u · u by central differences around `base`.
-pub(crate) fn directional(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Perturb, out: &mut [f64]) {
+pub(crate) fn directional(
+    bha: &mut Bha,
+    base: &[BodyState],
+    u: &[f64],
+    what: Perturb,
+    out: &mut [f64],
+) {
     let umax = u.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
     let eps = 1e-7 / umax;
     let dim = u.len();
@@ -127,7 +143,9 @@ fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
     let m = mass_diagonal(bha);
     let dim = m.len();
     // A deterministic start with a share of every DOF and no symmetry.
-    let mut y: Vec<f64> = (0..dim).map(|k| ((k as f64 + 1.0) * 0.618_033_988_75).fract() - 0.5).collect();
+    let mut y: Vec<f64> = (0..dim)
+        .map(|k| ((k as f64 + 1.0) * 0.618_033_988_75).fract() - 0.5)
+        .collect();
     let (mut u, mut ku) = (vec![0.0; dim], vec![0.0; dim]);
     let mut lambda = 0.0;
     for _ in 0..iterations {
@@ -180,9 +198,19 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
     // Candidates: the stiffest mode with everything a contact can add; the most damped joint
     // mode (torsion, where the wall does not act but the stick spring does, through the spin).
-    let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add).min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
+    let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add)
+        .min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
     let gamma = lambda_c + c_add;
-    let (arg, _) = mode.iter().enumerate().fold((0, 0.0f64), |(ai, am), (k, x)| if x.abs() > am { (k, x.abs()) } else { (ai, am) });
+    let (arg, _) = mode
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |(ai, am), (k, x)| {
+            if x.abs() > am {
+                (k, x.abs())
+            } else {
+                (ai, am)
+            }
+        });
     StabilityBound {
         joint_omega: lambda_k.sqrt(),
         contact_omega: k_add.sqrt(),

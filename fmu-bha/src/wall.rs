@@ -30,7 +30,12 @@ pub struct WallContact {
 /// Contact of a centre at lateral `position` moving with `velocity` (inertial), clearance
 /// `clearance` = r_w − r_o. `None` when the body is clear of the wall.
 #[inline(always)]
-pub fn contact(wall: &WallParams, clearance: f64, position: Vec3, velocity: Vec3) -> Option<WallContact> {
+pub fn contact(
+    wall: &WallParams,
+    clearance: f64,
+    position: Vec3,
+    velocity: Vec3,
+) -> Option<WallContact> {
     let (x, y) = (position[0], position[1]);
     let r2 = x * x + y * y;
     if r2 <= clearance * clearance {
@@ -43,7 +48,12 @@ pub fn contact(wall: &WallParams, clearance: f64, position: Vec3, velocity: Vec3
     // Eq 5.17 with the force clipped at zero: a wall pushes, it never pulls (the damper would
     // pull on a body leaving the wall fast).
     let normal_force = (wall.stiffness * penetration + wall.damping * delta_dot).max(0.0);
-    Some(WallContact { normal, radial_offset: delta, penetration, normal_force })
+    Some(WallContact {
+        normal,
+        radial_offset: delta,
+        penetration,
+        normal_force,
+    })
 }
 
 #[cfg(test)]
@@ -52,13 +62,17 @@ mod tests {
 
     #[test]
     fn pushes_beyond_clearance_and_never_pulls() {
-        let wall = WallParams { stiffness: 1e9, damping: 3e5 };
+        let wall = WallParams {
+            stiffness: 1e9,
+            damping: 3e5,
+        };
         assert!(contact(&wall, 0.02, [0.0, -0.019, 0.0], [0.0; 3]).is_none());
         let c = contact(&wall, 0.02, [0.0, -0.0201, 0.0], [0.0; 3]).expect("in contact");
         assert!((c.normal_force - 1e9 * 1e-4).abs() < 1e-3);
         assert!((c.normal[1] + 1.0).abs() < 1e-15);
         // Leaving the wall at 1 m/s: the damper alone would pull with 3e5 − 1e5 > 0 N; clipped.
-        let leaving = contact(&wall, 0.02, [0.0, -0.0201, 0.0], [0.0, 1.0, 0.0]).expect("in contact");
+        let leaving =
+            contact(&wall, 0.02, [0.0, -0.0201, 0.0], [0.0, 1.0, 0.0]).expect("in contact");
         assert_eq!(leaving.normal_force, 0.0);
     }
 }

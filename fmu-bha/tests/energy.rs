@@ -37,7 +37,7 @@ fn free_bha(cap: Option<f64>) -> Bha {
     c.wall_contact = false;
     c.gravity = 0.0;
     c.top.boundary = TopBoundary::Free;
-    c.start_on_low_side = false;
+    c.settle_at_start = false;
     c.max_internal_step = cap;
     Bha::new(&c).expect("valid")
 }
@@ -74,8 +74,16 @@ fn free_bha_keeps_its_energy_when_every_mode_is_excited() {
         let n = bha.state.len();
         for (i, s) in bha.state.iter_mut().enumerate() {
             let x = i as f64 / n as f64;
-            s.velocity = [0.3 * (3.0 * x).sin(), 0.2 * (5.0 * x).cos(), 0.05 * (7.0 * x).sin()];
-            s.angular_velocity = [0.1 * (2.0 * x).cos(), -0.1 * x, 10.0 + 2.0 * (4.0 * x).sin()];
+            s.velocity = [
+                0.3 * (3.0 * x).sin(),
+                0.2 * (5.0 * x).cos(),
+                0.05 * (7.0 * x).sin(),
+            ];
+            s.angular_velocity = [
+                0.1 * (2.0 * x).cos(),
+                -0.1 * x,
+                10.0 + 2.0 * (4.0 * x).sin(),
+            ];
         }
     };
     let mut bha = free_bha(None);
@@ -96,12 +104,15 @@ fn clamped_bha_falling_onto_the_wall_keeps_its_energy() {
     // onto the (undamped) wall and bounces, spinning at 10 rad/s. The impacts on the 1e9 N/m
     // wall excite every mode, so (as above) at a quarter of the default step, 2e-5 s.
     let mut c = undamped(Config::default());
-    c.start_on_low_side = false;
+    c.settle_at_start = false;
     c.initial_spin = 10.0;
     c.max_internal_step = Some(2e-5);
     let mut bha = Bha::new(&c).expect("valid");
     bha.inputs.top_speed = 0.0;
     let d = drift(&mut bha, 1.0);
-    eprintln!("clamped BHA bouncing on the wall: max relative energy error over 1 s {:.2e}", d);
+    eprintln!(
+        "clamped BHA bouncing on the wall: max relative energy error over 1 s {:.2e}",
+        d
+    );
     assert!(d < 1e-3);
 }

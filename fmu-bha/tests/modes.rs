@@ -11,8 +11,15 @@ fn theory() -> (Vec<f64>, Vec<f64>) {
     let (a, i) = common::section();
     let l: f64 = 10.0;
     let beta_l = [1.875_104_07, 4.694_091_13, 7.854_757_44, 10.995_540_73];
-    let lateral = beta_l.iter().map(|b| b * b * (common::E * i / (common::RHO * a * l.powi(4))).sqrt()).collect();
-    let axial = (1..=3).map(|n| (2 * n - 1) as f64 * std::f64::consts::FRAC_PI_2 * (common::E / common::RHO).sqrt() / l).collect();
+    let lateral = beta_l
+        .iter()
+        .map(|b| b * b * (common::E * i / (common::RHO * a * l.powi(4))).sqrt())
+        .collect();
+    let axial = (1..=3)
+        .map(|n| {
+            (2 * n - 1) as f64 * std::f64::consts::FRAC_PI_2 * (common::E / common::RHO).sqrt() / l
+        })
+        .collect();
     (lateral, axial)
 }
 
@@ -23,7 +30,11 @@ fn errors(bodies: usize) -> (Vec<f64>, Vec<f64>) {
     let (lt, at) = theory();
     let el = lt.iter().zip(&lat).map(|(t, m)| (m - t) / t).collect();
     let ea = at.iter().zip(&ax).map(|(t, m)| (m - t) / t).collect();
-    eprintln!("{bodies:3} bodies: lateral {:?}\n            axial {:?}", &lat[..4.min(lat.len())], &ax[..3.min(ax.len())]);
+    eprintln!(
+        "{bodies:3} bodies: lateral {:?}\n            axial {:?}",
+        &lat[..4.min(lat.len())],
+        &ax[..3.min(ax.len())]
+    );
     (el, ea)
 }
 
@@ -41,7 +52,11 @@ fn theory_is_table_5_1() {
 #[test]
 fn twenty_five_bodies_within_three_percent() {
     let (el, ea) = errors(25);
-    eprintln!("25 bodies: lateral errors {:?}, axial errors {:?}", pct(&el), pct(&ea));
+    eprintln!(
+        "25 bodies: lateral errors {:?}, axial errors {:?}",
+        pct(&el),
+        pct(&ea)
+    );
     assert_eq!(el.len(), 4);
     assert_eq!(ea.len(), 3);
     for e in el.iter().chain(&ea) {
@@ -68,9 +83,15 @@ fn converges_with_body_count() {
     // the change 25 → 50 is under half the change 10 → 25 in every mode.
     let (a, b, c) = (errors(10), errors(25), errors(50));
     for k in 0..4 {
-        assert!((c.0[k] - b.0[k]).abs() < 0.5 * (b.0[k] - a.0[k]).abs(), "lateral mode {k}");
+        assert!(
+            (c.0[k] - b.0[k]).abs() < 0.5 * (b.0[k] - a.0[k]).abs(),
+            "lateral mode {k}"
+        );
     }
     for k in 0..3 {
-        assert!((c.1[k] - b.1[k]).abs() < 0.5 * (b.1[k] - a.1[k]).abs(), "axial mode {k}");
+        assert!(
+            (c.1[k] - b.1[k]).abs() < 0.5 * (b.1[k] - a.1[k]).abs(),
+            "axial mode {k}"
+        );
     }
 }

@@ -12,7 +12,12 @@ const RW: f64 = 0.09;
 fn shaft() -> Config {
     let mut c = Config {
         components: vec![Component::new("shaft", 0.1, 1, 2.0 * RO, 0.0)],
-        material: Material { youngs_modulus: 2.1e11, shear_modulus: 8.08e10, density: 8.0e4, poisson_ratio: 0.3 },
+        material: Material {
+            youngs_modulus: 2.1e11,
+            shear_modulus: 8.08e10,
+            density: 8.0e4,
+            poisson_ratio: 0.3,
+        },
         wellbore_radius: RW,
         buoyancy_factor: 1.0,
         friction_mode: FrictionMode::Separate,
@@ -75,7 +80,12 @@ fn roll(amplitude: f64) -> Roll {
             worst = worst.max((b.whirl_speed - rolling_whirl).abs() / rolling_whirl.abs());
         }
     }
-    Roll { worst_ratio_error: worst, rolling_samples: samples, excursion: hi - lo, first_roll: first }
+    Roll {
+        worst_ratio_error: worst,
+        rolling_samples: samples,
+        excursion: hi - lo,
+        first_roll: first,
+    }
 }
 
 #[test]
@@ -94,5 +104,9 @@ fn rolls_without_slip_and_further_with_more_torque() {
     }
     assert!(runs[0].first_roll < runs[1].first_roll && runs[1].first_roll < runs[2].first_roll);
     // 40 N·m rolls over the whole circumference (thesis Fig 5.17(c)).
-    assert!(runs[2].excursion > std::f64::consts::TAU, "{}", runs[2].excursion);
+    assert!(
+        runs[2].excursion > std::f64::consts::TAU,
+        "{}",
+        runs[2].excursion
+    );
 }

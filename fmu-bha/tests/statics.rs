@@ -9,7 +9,9 @@ use fmu_bha::{body::hutchinson_shear_coefficient, modal, Bha};
 fn solve(mut a: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
     let n = b.len();
     for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs())).expect("non-empty");
+        let p = (c..n)
+            .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
+            .expect("non-empty");
         for k in 0..n {
             a.swap(c * n + k, p * n + k);
         }
@@ -57,7 +59,10 @@ fn tip_deflection_matches_timoshenko_within_two_percent() {
         let d = tip_deflection(25, p);
         let t = timoshenko(p);
         let err = (d - t) / t;
-        eprintln!("P = {p} N: tip deflection {d:.6} m, Timoshenko {t:.6} m, error {:+.3} %", 100.0 * err);
+        eprintln!(
+            "P = {p} N: tip deflection {d:.6} m, Timoshenko {t:.6} m, error {:+.3} %",
+            100.0 * err
+        );
         assert!(err.abs() < 0.02, "{:.3} %", 100.0 * err);
     }
 }
@@ -65,7 +70,15 @@ fn tip_deflection_matches_timoshenko_within_two_percent() {
 #[test]
 fn deflection_converges_with_body_count() {
     let t = timoshenko(1000.0);
-    let errs: Vec<f64> = [5, 10, 25].iter().map(|&n| (tip_deflection(n, 1000.0) - t).abs() / t).collect();
-    eprintln!("tip deflection error at 5 / 10 / 25 bodies: {:?}", errs.iter().map(|e| format!("{:.3} %", 100.0 * e)).collect::<Vec<_>>());
+    let errs: Vec<f64> = [5, 10, 25]
+        .iter()
+        .map(|&n| (tip_deflection(n, 1000.0) - t).abs() / t)
+        .collect();
+    eprintln!(
+        "tip deflection error at 5 / 10 / 25 bodies: {:?}",
+        errs.iter()
+            .map(|e| format!("{:.3} %", 100.0 * e))
+            .collect::<Vec<_>>()
+    );
     assert!(errs[2] < errs[1] && errs[1] < errs[0]);
 }

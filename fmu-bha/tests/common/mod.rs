@@ -15,13 +15,21 @@ pub const NU: f64 = 0.3;
 pub fn cantilever(bodies: usize) -> Config {
     Config {
         components: vec![Component::new("pipe", 10.0, bodies, OD, ID)],
-        material: Material { youngs_modulus: E, shear_modulus: E / (2.0 * (1.0 + NU)), density: RHO, poisson_ratio: NU },
+        material: Material {
+            youngs_modulus: E,
+            shear_modulus: E / (2.0 * (1.0 + NU)),
+            density: RHO,
+            poisson_ratio: NU,
+        },
         wellbore_radius: 0.5,
         gravity: 0.0,
         wall_contact: false,
         friction_mode: FrictionMode::Off,
-        mud_motor: fmu_bha::MudMotorConfig { mode: MotorMode::None, ..Default::default() },
-        start_on_low_side: false,
+        mud_motor: fmu_bha::MudMotorConfig {
+            mode: MotorMode::None,
+            ..Default::default()
+        },
+        settle_at_start: false,
         ..Config::default()
     }
 }
@@ -29,5 +37,8 @@ pub fn cantilever(bodies: usize) -> Config {
 /// Area and second moment of the Table 5.1 pipe.
 pub fn section() -> (f64, f64) {
     let pi = std::f64::consts::PI;
-    (pi / 4.0 * (OD * OD - ID * ID), pi / 64.0 * (OD.powi(4) - ID.powi(4)))
+    (
+        pi / 4.0 * (OD * OD - ID * ID),
+        pi / 64.0 * (OD.powi(4) - ID.powi(4)),
+    )
 }

@@ -1,0 +1,55 @@
+//! Mechanical energy of the BHA, the conserved quantity of the undamped model (the check on
+//! the integrator and on the joint forces deriving from their potential).
+
+use crate::bha::Bha;
+use crate::joint::{self, Side};
+use crate::math::{self, Mat3, Quat};
+
+impl Bha {
+    /// Mechanical energy [J]: kinetic + joint springs + top connection + wall + gravity (with
+    /// the port at its input position). Friction stick springs are not included.
+    pub fn mechanical_energy(&self) -> f64 {
+        let mut e = 0.0;
+        let n = self.state.len();
+        for i in 0..n {
+            let s = &self.state[i];
+            e += s.kinetic_energy(&self.props[i])
+                - self.props[i].mass * math::dot(self.gravity, s.position);
+            if self.config.wall_contact {
+                let r = (s.position[0].powi(2) + s.position[1].powi(2)).sqrt();
+                let pen = r - self.clearance[i];
+                if pen > 0.0 {
+                    e += 0.5 * self.config.wall.stiffness * pen * pen;
+                }
+            }
+        }
+        let rot: Vec<Mat3> = self.state.iter().map(|s| s.attitude.to_matrix()).collect();
+        for j in 0..n.saturating_sub(1) {
+            let lower = Side {
+                props: &self.props[j],
+                state: &self.state[j],
+                rot: &rot[j],
+            };
+            let upper = Side {
+                props: &self.props[j + 1],
+                state: &self.state[j + 1],
+                rot: &rot[j + 1],
+            };
+            e += joint::evaluate(&self.joints[j], &lower, &upper).potential_energy;
+        }
+        if let Some(k) = self.top {
+            let s = &self.state[n - 1];
+            let lever = math::scale(-self.props[n - 1].half_length, math::column_z(&rot[n - 1]));
+            let port = [0.0, 0.0, self.top_z0 + self.inputs.top_position];
+            let d = math::sub(math::add(s.position, lever), port);
+            let twist = self.inputs.top_angle - s.spin_angle;
+            let q: Quat = s.attitude;
+            e += 0.5
+                * (k.lateral * (d[0] * d[0] + d[1] * d[1])
+                    + k.axial * d[2] * d[2]
+                    + k.torsion * twist * twist)
+                + 2.0 * k.bending * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+        }
+        e
+    }
+}
