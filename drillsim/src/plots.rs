@@ -9,7 +9,7 @@ use std::sync::Once;
 use plotters::prelude::*;
 
 use crate::master::Results;
-use crate::results::{pick, probes, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB};
+use crate::results::{pick, probe_distance, probes, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB};
 
 const FONT: &str = "sans-serif";
 static REGISTER: Once = Once::new();
@@ -70,6 +70,14 @@ fn panels(path: &Path, title: &str, time: &[f64], panels: &[(String, Vec<(String
     root.present().map_err(|x| e(x.to_string()))
 }
 
+fn probe_label(results: &Results, k: usize) -> String {
+    match probe_distance(results, k) {
+        Some(d) if d == 0.0 => "at the bit".into(),
+        Some(d) => format!("{d} m behind the bit"),
+        None => format!("probe {k}"),
+    }
+}
+
 /// Lateral orbits (x, y of the body centre against the hole axis) of the probes.
 fn orbits(path: &Path, results: &Results, probe_ids: &[usize]) -> Result<bool, String> {
     let e = err(path);
@@ -89,7 +97,7 @@ fn orbits(path: &Path, results: &Results, probe_ids: &[usize]) -> Result<bool, S
         let r = x.iter().chain(y.iter()).fold(1e-6f64, |m, v| m.max(v.abs())) * 1.1;
         let mut chart = ChartBuilder::on(area)
             .margin(10)
-            .caption(format!("orbit, probe {k} [m]"), (FONT, 17))
+            .caption(format!("orbit [m], {}", probe_label(results, *k)), (FONT, 17))
             .x_label_area_size(28)
             .y_label_area_size(60)
             .build_cartesian_2d(-r..r, -r..r)
@@ -136,7 +144,7 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
         let scale = if field == "contact_force" { 1e-3 } else { 1.0 };
         let curves: Vec<(String, Vec<f64>)> = ids
             .iter()
-            .filter_map(|k| results.series(&format!("bha.probe[{k}].{field}")).map(|s| (format!("probe {k}"), s.iter().map(|v| v * scale).collect())))
+            .filter_map(|k| results.series(&format!("bha.probe[{k}].{field}")).map(|s| (probe_label(results, *k), s.iter().map(|v| v * scale).collect())))
             .collect();
         if !curves.is_empty() {
             let path = dir.join(file);

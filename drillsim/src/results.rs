@@ -69,10 +69,12 @@ pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
     (severity, stuck)
 }
 
-/// Whirl at a probe from its mean whirl speed against the spin: below 10 % of the spin (or
-/// without lateral motion) "none", same sign "forward", opposite sign "backward".
-pub fn classify_whirl(whirl: f64, spin: f64, lateral_motion: bool) -> &'static str {
-    if !lateral_motion || !whirl.is_finite() || whirl.abs() < 0.1 * spin.abs().max(1.0) {
+/// Whirl at a probe from its mean whirl speed over `window` seconds against the spin: "none"
+/// while the centre does not go once around the hole (net whirl angle < 2π: lying or snaking
+/// on the low side) or does not move laterally; otherwise "forward" when it whirls with the
+/// spin, "backward" against it.
+pub fn classify_whirl(whirl: f64, spin: f64, lateral_motion: bool, window: f64) -> &'static str {
+    if !lateral_motion || !whirl.is_finite() || (whirl * window).abs() < 2.0 * std::f64::consts::PI {
         "none"
     } else if whirl * spin > 0.0 {
         "forward"
@@ -93,8 +95,17 @@ pub fn probes(results: &Results) -> Vec<usize> {
     found
 }
 
-/// The indicators over the last `window` seconds.
-pub fn summary(results: &Results, window: f64, extra: Map<String, Value>) -> Value {
+/// The distance behind the bit a probe's description gives ("... (4 m behind the bit)").
+pub fn probe_distance(results: &Results, k: usize) -> Option<f64> {
+    let i = results.column(&format!("bha.probe[{k}].x"))?;
+    let d = results.descriptions.get(i)?;
+    let before = d.split(" m behind the bit").next()?;
+    before.rsplit('(').next()?.trim().parse().ok()
+}
+
+/// The indicators over the last `window` seconds. `bit_length`: probes closer to the bit than
+/// this spin with the bit, the others with the string above the motor.
+pub fn summary(results: &Results, window: f64, bit_length: f64, extra: Map<String, Value>) -> Value {
     let t_end = results.rows.last().map_or(0.0, |r| r[0]);
     let first = results.rows.iter().position(|r| r[0] >= t_end - window).unwrap_or(0);
     let tail = |name: &[&'static str]| pick(results, name).map(|(n, s)| (n, s[first..].to_vec()));
@@ -117,7 +128,10 @@ pub fn summary(results: &Results, window: f64, extra: Map<String, Value>) -> Val
     for k in probes(results) {
         let col = |f: &str| results.series(&format!("bha.probe[{k}].{f}")).map(|s| s[first..].to_vec());
         let whirl = col("whirl_speed").map(|s| mean(&s)).unwrap_or(f64::NAN);
-        let spin = col("spin_speed").map(|s| mean(&s)).or(spin_default).unwrap_or(f64::NAN);
+        let distance = probe_distance(results, k);
+        let at_bit = distance.is_some_and(|d| d < bit_length);
+        let bit_spin = if at_bit { tail(&BIT_SPEED).map(|(_, s)| mean(&s)) } else { None };
+        let spin = col("spin_speed").map(|s| mean(&s)).or(bit_spin).or(spin_default).unwrap_or(f64::NAN);
         let force = col("contact_force").unwrap_or_default();
         let offset = col("radial_offset").unwrap_or_default();
         let (lo, hi) = offset.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
@@ -128,7 +142,8 @@ pub fn summary(results: &Results, window: f64, extra: Map<String, Value>) -> Val
         n_all += force.len();
         probe_list.push(json!({
             "probe": k,
-            "whirl": classify_whirl(whirl, spin, moving),
+            "distance_behind_bit": distance,
+            "whirl": classify_whirl(whirl, spin, moving, t_end - results.rows.get(first).map_or(0.0, |r| r[0])),
             "mean_whirl_speed": finite_or_null(whirl),
             "mean_spin_speed": finite_or_null(spin),
             "peak_contact_force": peak,
@@ -162,9 +177,9 @@ mod tests {
 
     #[test]
     fn whirl_direction_follows_the_sign_against_spin() {
-        assert_eq!(classify_whirl(-20.0, 5.0, true), "backward");
-        assert_eq!(classify_whirl(4.0, 5.0, true), "forward");
-        assert_eq!(classify_whirl(0.01, 5.0, true), "none");
-        assert_eq!(classify_whirl(-20.0, 5.0, false), "none");
+        assert_eq!(classify_whirl(-20.0, 5.0, true, 2.0), "backward");
+        assert_eq!(classify_whirl(4.0, 5.0, true, 2.0), "forward");
+        assert_eq!(classify_whirl(1.0, 5.0, true, 2.0), "none", "less than one turn in the window");
+        assert_eq!(classify_whirl(-20.0, 5.0, false, 2.0), "none");
     }
 }

@@ -110,7 +110,8 @@ fn write_outputs(scenario: &Scenario, r: &Results, args: &RunArgs, kind: &str, u
     extra.insert("wall_time_s".into(), json!(r.wall_time));
     extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
     extra.insert("stopped".into(), json!(r.stopped));
-    let summary = results::summary(r, window, extra);
+    let bit_length = scenario.bha.component.first().map_or(0.0, |c| c.length);
+    let summary = results::summary(r, window, bit_length, extra);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| format!("summary.json: {e}"))?;
     let path = args.out.join("summary.json");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;

@@ -52,6 +52,7 @@ pub struct Options {
 pub struct Results {
     pub columns: Vec<String>,
     pub units: Vec<String>,
+    pub descriptions: Vec<String>,
     pub rows: Vec<Vec<f64>>,
     /// Why the run ended early (Ctrl-C, a failed step), if it did.
     pub stopped: Option<String>,
@@ -96,7 +97,7 @@ fn recorded(name: &str, causality: &str, connected_input: bool) -> bool {
     (causality == "output" && (!name.contains('[') || name.starts_with("probe"))) || connected_input
 }
 
-fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>) {
+fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>, Vec<String>) {
     let mut signals: Vec<(usize, u32)> = Vec::new();
     for c in &system.connections {
         if !signals.contains(&(c.from, c.from_vr)) {
@@ -105,6 +106,7 @@ fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>) {
     }
     let mut columns = vec!["time".to_string()];
     let mut units = vec!["s".to_string()];
+    let mut descriptions = vec!["simulated time".to_string()];
     let plans = system
         .slaves
         .iter()
@@ -120,6 +122,7 @@ fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>) {
                     rec_vrs.push(v.value_reference);
                     columns.push(format!("{}.{}", s.name(), v.name));
                     units.push(v.unit.clone());
+                    descriptions.push(v.description.clone());
                 }
             }
             Plan {
@@ -134,7 +137,7 @@ fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>) {
             }
         })
         .collect();
-    (plans, signals.len(), columns, units)
+    (plans, signals.len(), columns, units, descriptions)
 }
 
 fn exchange_in(slave: &mut dyn Slave, p: &mut Plan, signals: &[f64]) -> Result<(), String> {
@@ -186,7 +189,7 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     if !(options.step > 0.0 && options.step.is_finite()) {
         return Err(format!("communication step {} s must be positive", options.step));
     }
-    let (mut plans, n_signals, columns, units) = plan(system);
+    let (mut plans, n_signals, columns, units, descriptions) = plan(system);
     let mut signals = vec![0.0; n_signals];
     for s in system.slaves.iter_mut() {
         s.enter_initialization(options.start, options.stop)?;
@@ -254,7 +257,7 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(Results { columns, units, rows, stopped, wall_time, simulated: done as f64 * options.step, steps: done, step: options.step })
+    Ok(Results { columns, units, descriptions, rows, stopped, wall_time, simulated: done as f64 * options.step, steps: done, step: options.step })
 }
 
 fn step(system: &mut System, plans: &mut [Plan], signals: &mut [f64], time: f64, h: f64) -> Result<(), String> {

@@ -137,7 +137,7 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
                 Causality::Local => "local",
                 Causality::Independent => "independent",
             };
-            VarInfo { name: v.name.clone(), value_reference: v.value_reference, causality: causality.into(), kind, unit, start }
+            VarInfo { name: v.name.clone(), value_reference: v.value_reference, causality: causality.into(), kind, unit, start, description: v.description.clone().unwrap_or_default() }
         })
         .collect()
 }

@@ -24,6 +24,7 @@ pub struct VarInfo {
     pub kind: Kind,
     pub unit: String,
     pub start: Option<f64>,
+    pub description: String,
 }
 
 /// A co-simulation slave. Errors name the slave and the call that failed.
@@ -66,7 +67,7 @@ impl<M: Model> InProcess<M> {
                     Value::Integer { access, .. } => (Kind::Integer, String::new(), Some(f64::from(*access(&mut model)))),
                     Value::Boolean { access } => (Kind::Boolean, String::new(), Some(if *access(&mut model) { 1.0 } else { 0.0 })),
                 };
-                VarInfo { name: v.name.clone(), value_reference: i as u32, causality: format!("{:?}", v.causality).to_lowercase(), kind, unit, start }
+                VarInfo { name: v.name.clone(), value_reference: i as u32, causality: format!("{:?}", v.causality).to_lowercase(), kind, unit, start, description: v.description.clone() }
             })
             .collect();
         Ok(InProcess { name: name.to_string(), model, table, infos, stale: true })

@@ -33,9 +33,9 @@ impl Prescribed {
         let mut vars: Vec<VarInfo> = FIELDS
             .iter()
             .enumerate()
-            .map(|(i, (f, unit))| VarInfo { name: format!("{port}_{f}"), value_reference: i as u32, causality: "output".into(), kind: Kind::Real, unit: unit.to_string(), start: None })
+            .map(|(i, (f, unit))| VarInfo { name: format!("{port}_{f}"), value_reference: i as u32, causality: "output".into(), kind: Kind::Real, unit: unit.to_string(), start: None, description: format!("prescribed {f} of the port {port}") })
             .collect();
-        vars.push(VarInfo { name: "mud_flow_rate".into(), value_reference: 4, causality: "output".into(), kind: Kind::Real, unit: "m3/s".into(), start: None });
+        vars.push(VarInfo { name: "mud_flow_rate".into(), value_reference: 4, causality: "output".into(), kind: Kind::Real, unit: "m3/s".into(), start: None, description: "prescribed mud flow rate".into() });
         Prescribed { motion, vars, time: 0.0 }
     }
 
