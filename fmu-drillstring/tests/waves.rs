@@ -14,18 +14,18 @@ use fmu_drillstring::{Config, Damping, DrillString};
 const LENGTH: f64 = 1000.0;
 
 fn uniform_string(segments: usize) -> DrillString {
-    let mut c = Config::default();
-    c.sections = vec![pipe(
-        "DP",
-        LENGTH,
-        0.1016,
-        0.0848,
+    uniform_damped_string(
         segments,
         Damping::PerLength {
             axial: 0.0,
             torsional: 0.0,
         },
-    )];
+    )
+}
+
+fn uniform_damped_string(segments: usize, damping: Damping) -> DrillString {
+    let mut c = Config::default();
+    c.sections = vec![pipe("DP", LENGTH, 0.1016, 0.0848, segments, damping)];
     c.survey = vertical_survey(LENGTH + 10.0);
     c.fluid.rotational_viscosity = 0.0;
     c.fluid.friction_factor_inner = 0.0;
@@ -200,4 +200,76 @@ fn free_vibration_rings_at_the_linearized_frequency() {
         100.0 * err
     );
     assert!(err.abs() < 5e-3);
+}
+
+/// Damping ratio of the first axial mode from the free vibration after releasing a 100 kN
+/// bottom pull: the first mode's amplitude in successive one-period windows (a DFT at f_1,
+/// which the odd higher modes do not leak into) decays as exp(−ζ ω_1 t).
+fn first_mode_damping_ratio(segments: usize, damping: Damping, f1: f64) -> f64 {
+    let mut s = uniform_damped_string(segments, damping);
+    s.inputs.bottom_force = -100e3;
+    s.settle_static();
+    s.inputs.bottom_force = 0.0;
+    let h = 1e-4;
+    let mut y = Vec::new();
+    run(
+        &mut s,
+        8.0,
+        h,
+        |_, _| {},
+        |_, s| y.push(s.outputs.bottom_position),
+    );
+    let w1 = std::f64::consts::TAU * f1;
+    let window = (1.0 / f1 / h).round() as usize;
+    let amplitudes: Vec<f64> = y
+        .chunks_exact(window)
+        .map(|c| {
+            let mean = c.iter().sum::<f64>() / c.len() as f64;
+            let (re, im) = c.iter().enumerate().fold((0.0, 0.0), |(re, im), (k, v)| {
+                let phase = w1 * k as f64 * h;
+                (re + (v - mean) * phase.cos(), im + (v - mean) * phase.sin())
+            });
+            re.hypot(im)
+        })
+        .collect();
+    let (first, last) = (amplitudes[0], amplitudes[amplitudes.len() - 1]);
+    let span = (amplitudes.len() - 1) as f64 * window as f64 * h;
+    (first / last).ln() / (w1 * span)
+}
+
+#[test]
+fn kelvin_voigt_damping_does_not_depend_on_the_mesh() {
+    let steel = fmu_drillstring::Material::STEEL;
+    let f1 = (steel.youngs_modulus / steel.density).sqrt() / (4.0 * LENGTH);
+    let tau = 2e-3;
+    let expected = std::f64::consts::PI * f1 * tau; // ζ = ω τ / 2
+    let kv = |n| {
+        first_mode_damping_ratio(
+            n,
+            Damping::KelvinVoigt {
+                retardation_time: tau,
+            },
+            f1,
+        )
+    };
+    let per_length = |n| {
+        first_mode_damping_ratio(
+            n,
+            Damping::PerLength {
+                axial: 2000.0,
+                torsional: 0.0,
+            },
+            f1,
+        )
+    };
+    let (kv20, kv80) = (kv(20), kv(80));
+    let (pl20, pl80) = (per_length(20), per_length(80));
+    println!("first-mode damping ratio: Kelvin-Voigt τ = {tau} s: N=20 {kv20:.5}, N=80 {kv80:.5} (ωτ/2 = {expected:.5}); per length r = 2000 N·s/m²: N=20 {pl20:.2e}, N=80 {pl80:.2e}");
+    assert!((kv20 - expected).abs() < 0.02 * expected && (kv80 - expected).abs() < 0.02 * expected);
+    assert!((kv20 - kv80).abs() < 0.05 * expected);
+    // the thesis's R = r·Δx: the equivalent retardation time r·Δx²/(EA) falls with the mesh
+    assert!(
+        pl20 > 4.0 * pl80,
+        "per-length damping should weaken with refinement: {pl20} vs {pl80}"
+    );
 }
