@@ -267,9 +267,9 @@ fn kelvin_voigt_damping_does_not_depend_on_the_mesh() {
     println!("first-mode damping ratio: Kelvin-Voigt τ = {tau} s: N=20 {kv20:.5}, N=80 {kv80:.5} (ωτ/2 = {expected:.5}); per length r = 2000 N·s/m²: N=20 {pl20:.2e}, N=80 {pl80:.2e}");
     assert!((kv20 - expected).abs() < 0.02 * expected && (kv80 - expected).abs() < 0.02 * expected);
     assert!((kv20 - kv80).abs() < 0.05 * expected);
-    // the thesis's R = r·Δx: the equivalent retardation time r·Δx²/(EA) falls with the mesh
+    // the thesis's R = r·Δx: the equivalent retardation time r·Δx²/(EA) falls as 1/N²
     assert!(
-        pl20 > 4.0 * pl80,
+        pl20 > 12.0 * pl80 && pl20 < 20.0 * pl80,
         "per-length damping should weaken with refinement: {pl20} vs {pl80}"
     );
 }
