@@ -22,13 +22,23 @@ fn refined(factor: usize) -> Config {
     c
 }
 
+/// CPU time of this process [s] (Linux `/proc/self/stat` utime + stime), so the factor is
+/// per core even when the machine is shared; `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn main() {
     let sim_time: f64 = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(2.0);
     let h = 1e-4;
-    println!("bodies  internal step [s]  substeps/comm  joint ω_max [rad/s]  contact ω [rad/s]  γ [1/s]  limiting (body, dof)  RTF");
+    println!("bodies  internal step [s]  substeps/comm  joint ω_max [rad/s]  contact ω [rad/s]  γ [1/s]  limiting (body, dof)  RTF wall  RTF cpu");
     for factor in [1, 2, 4] {
         let cfg = refined(factor);
         let mut bha = match Bha::new(&cfg) {
@@ -43,6 +53,7 @@ fn main() {
         bha.inputs.bit_torque = 2e3;
         let steps = (sim_time / h).round() as usize;
         let start = Instant::now();
+        let cpu0 = cpu_seconds();
         for k in 0..steps {
             bha.inputs.top_angle = 5.2 * k as f64 * h;
             if let Err(e) = bha.step(h) {
@@ -51,9 +62,13 @@ fn main() {
             }
         }
         let wall = start.elapsed().as_secs_f64();
+        let cpu = match (cpu0, cpu_seconds()) {
+            (Some(a), Some(b)) if b > a => format!("{:.1}", sim_time / (b - a)),
+            _ => "-".into(),
+        };
         let s = bha.stability;
         println!(
-            "{:6}  {:17.3e}  {:13}  {:19.0}  {:17.0}  {:7.0}  ({:3}, {})            {:.1}",
+            "{:6}  {:17.3e}  {:13}  {:19.0}  {:17.0}  {:7.0}  ({:3}, {})            {:8.1}  {cpu:>7}",
             cfg.body_count(),
             bha.internal_step,
             (h / bha.internal_step - 1e-9).ceil(),
