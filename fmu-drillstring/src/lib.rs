@@ -35,6 +35,27 @@
 //! - **Start**: [`DrillString::settle_static`] puts the string where it hangs at rest for the
 //!   current bottom load and flow, so a coupled set starts in equilibrium.
 //! - The FMU names segments from 1 (`segment[1]` is at the top), as FMI structured names do.
+//!
+//! # Measured (`cargo test --release -p fmu-drillstring -- --nocapture`)
+//!
+//! - Vertical hanging string: hook load = buoyed weight to 4e-16 (static start), 1.6e-14
+//!   after 2 s, −1.3e-6 released unstrained and settled for 60 s (tests/statics.rs).
+//! - Default well, combined friction, rotating 5.2 rad/s after a pull that trapped +8.6 %
+//!   drag: hook load = Σ w·ΔTVD to 4e-14 (tests/statics.rs).
+//! - Uniform 1000 m vertical string, clamped-free, first three axial and torsional modes:
+//!   errors −0.10/−0.92/−2.55 % (N = 10), −0.026/−0.23/−0.64 % (20), −0.005/−0.046/−0.13 %
+//!   (45), −0.001/−0.011/−0.032 % (90), 0.000/−0.003/−0.008 % (180): second order
+//!   (tests/waves.rs); free vibration rings within 0.03 % of the linearization.
+//! - Torque and drag, 4 in DP, μ = 0.25 combined, vs Johancsik: 4283 m on the default well
+//!   pull-out +0.34 %, run-in −0.77 %, rotating 0.00 %, torque −0.02 %; 2100 m (ends in the
+//!   build) +0.17/−0.18/0.00/−0.26 %; 3000 m build-and-turn 3-D well +0.27/−0.30/0.00/0.00 %
+//!   (tests/torque_drag*.rs).
+//! - Agitator 200 kN, 125 rad/s, 650 m behind the bit: force amplitude and frequency to
+//!   5e-6; 40 kN oscillation in the segment above, 36 N a kilometre up; 4.2 mm at the tool,
+//!   0.37 mm 350 m behind the bit (tests/agitator.rs).
+//! - `cargo bench -p fmu-drillstring`: ≈ 6–12 µs per 1e-4 s step for 45–52 segments and
+//!   25–48 µs for 180 (0.06–0.12 s and 0.25–0.48 s per simulated second; the spread is the
+//!   shared machine's load), cost linear in the segment count.
 
 // Units are written in brackets, `[N/m]`, as the project's docs do; they are not links.
 #![allow(rustdoc::broken_intra_doc_links)]
