@@ -133,8 +133,10 @@ pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     println!("scenario {}, units {}, h = {} s, simulated {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
     let rust = simulate(scenario, &dir, &args.skip, false, &options)?;
     println!("Rust master (FMI C API):   real-time factor {:10.3}  ({:.3} s wall)", rust.real_time_factor(), rust.wall_time);
-    let mono = simulate(scenario, &dir, &args.skip, true, &options)?;
-    println!("monolithic (in process):   real-time factor {:10.3}  ({:.3} s wall)", mono.real_time_factor(), mono.wall_time);
+    match simulate(scenario, &dir, &args.skip, true, &options) {
+        Ok(mono) => println!("monolithic (in process):   real-time factor {:10.3}  ({:.3} s wall)", mono.real_time_factor(), mono.wall_time),
+        Err(e) => println!("monolithic (in process):   not measured: {e}"),
+    }
     match fmpy_rtf(scenario, &dir, args, &options) {
         Ok(rtf) => println!("fmpy master (Python):      real-time factor {rtf:10.3}"),
         Err(e) => println!("fmpy master (Python):      not measured: {e}"),
