@@ -142,7 +142,53 @@ pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         Err(e) => println!("fmpy master (Python):      not measured: {e}"),
     }
     println!("machine: {} cores, {}", std::thread::available_parallelism().map_or(0, |n| n.get()), cpu_model());
+    largest_stable_step(scenario, &dir, &args.skip, &options, &rust);
     Ok(())
+}
+
+/// Double the step until the run fails or leaves the reference: a step counts as stable when
+/// the run completes with finite values and the mean WOB and bit speed over the second half
+/// stay within 5 % of the run at the base step.
+fn largest_stable_step(scenario: &Scenario, dir: &Path, skip: &[String], options: &Options, base: &Results) {
+    let window = 0.5 * base.simulated;
+    let summary = |r: &Results| {
+        let s = results::summary(r, window, 0.0, Map::new());
+        (s["mean_wob"].as_f64(), s["bit_speed"]["mean"].as_f64())
+    };
+    let reference = summary(base);
+    let mut stable = options.step;
+    for k in 1..=6 {
+        let step = options.step * f64::from(1u32 << k);
+        let o = Options { step, record_interval: options.record_interval.max(step), ..options.clone() };
+        let verdict = match simulate(scenario, dir, skip, false, &o) {
+            Err(e) => Err(e),
+            Ok(r) if r.stopped.is_some() => Err(r.stopped.clone().unwrap_or_default()),
+            Ok(r) => {
+                let got = summary(&r);
+                let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                    (Some(a), Some(b)) => a.is_finite() && ((a - b) / b.abs().max(1e-12)).abs() < 0.05,
+                    (None, None) => true,
+                    _ => false,
+                };
+                if close(got.0, reference.0) && close(got.1, reference.1) {
+                    Ok(())
+                } else {
+                    Err(format!("mean WOB {:?} / bit speed {:?} vs {:?} / {:?} at the base step", got.0, got.1, reference.0, reference.1))
+                }
+            }
+        };
+        match verdict {
+            Ok(()) => {
+                println!("step {step:.3e} s: stable");
+                stable = step;
+            }
+            Err(e) => {
+                println!("step {step:.3e} s: unstable or off ({e})");
+                break;
+            }
+        }
+    }
+    println!("largest stable communication step found: {stable:.3e} s");
 }
 
 fn cpu_model() -> String {
