@@ -9,6 +9,15 @@
 //! (that is torsion of the light drill-pipe bodies against the 500 N·m·s/rad joint dampers), so
 //! the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
 //! (ω of the most damped mode, γ_max) — both maxima together would be 2× too conservative.
+//! That lower bound then brackets a probe: the linearised leapfrog with every body resting on
+//! the wall with its friction stuck (the worst contact state) is run at trial steps and the
+//! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
+//!
+//! For the Table 5.3 BHA the stiffest mode is the shear–rocking mode of the 1 m motor-housing
+//! bodies next to the bit (ω ≈ 1.2e4 rad/s: κGA/Δz shear springs at ±Δz/2 against I_x), and the
+//! most damped one is torsion of the light drill-pipe bodies against the 500 N·m·s/rad joint
+//! dampers; with the wall (k_w/m ≈ 1.9e7 s⁻²) and the stick dampers the limit is ≈1.04e-4 s, so
+//! a 1e-4 s communication step takes two 5e-5 s internal steps.
 
 use serde::{Deserialize, Serialize};
 
@@ -171,6 +180,116 @@ fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
     (lambda.max(0.0), y)
 }
 
+/// Wall and stick springs acting on a body resting on the low side (normal −y, tangent x).
+struct Contact {
+    on: bool,
+    wall: (f64, f64),
+    tangential: (f64, f64),
+    axial: (f64, f64),
+}
+
+fn stick(cfg: &crate::Config, f: &crate::friction::FrictionParams) -> (f64, f64) {
+    if cfg.friction_mode == FrictionMode::Off {
+        (0.0, 0.0)
+    } else {
+        (f.stick_stiffness, f.stick_damping)
+    }
+}
+
+/// Generalised force of the contact springs on `x` (displacements or velocities) for
+/// stiffness/damping pick `which` (0 stiffness, 1 damping), added into `out` (as +K x).
+fn contact_term(bha: &Bha, c: &Contact, x: &[f64], which: usize, out: &mut [f64]) {
+    if !c.on {
+        return;
+    }
+    let pick = |p: (f64, f64)| if which == 0 { p.0 } else { p.1 };
+    for (i, p) in bha.props.iter().enumerate() {
+        let d = &x[6 * i..6 * i + 6];
+        let o = &mut out[6 * i..6 * i + 6];
+        let r = p.outer_radius;
+        o[1] += pick(c.wall) * d[1];
+        // Contact point slip on the low side: tangential v_x + r ω_z, axial v_z − r ω_x.
+        let st = pick(c.tangential) * (d[0] + r * d[5]);
+        o[0] += st;
+        o[5] += r * st;
+        let sa = pick(c.axial) * (d[2] - r * d[3]);
+        o[2] += sa;
+        o[3] -= r * sa;
+    }
+}
+
+/// Does the linearised leapfrog at step `h` blow up? Runs it from a start with a share of
+/// every DOF and compares the discrete energy after 1500 steps with that after 500: past the
+/// limit the error grows by orders of magnitude per hundred steps.
+fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
+    let m = mass_diagonal(bha);
+    let dim = m.len();
+    let mut u: Vec<f64> = (0..dim)
+        .map(|k| (((k as f64 + 1.0) * 0.754_877_666).fract() - 0.5) * 1e-3 / m[k].sqrt())
+        .collect();
+    let mut v = vec![0.0; dim];
+    let (mut ku, mut cv, mut a) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+    let accel = |bha: &mut Bha,
+                 u: &[f64],
+                 v: &[f64],
+                 ku: &mut Vec<f64>,
+                 cv: &mut Vec<f64>,
+                 a: &mut Vec<f64>| {
+        directional(bha, base, u, Perturb::Displacement, ku);
+        contact_term(bha, c, u, 0, ku);
+        directional(bha, base, v, Perturb::Velocity, cv);
+        contact_term(bha, c, v, 1, cv);
+        for k in 0..dim {
+            a[k] = -(ku[k] + cv[k]) / m[k];
+        }
+    };
+    let energy = |u: &[f64], v: &[f64], ku: &[f64]| {
+        (0..dim)
+            .map(|k| 0.5 * (m[k] * v[k] * v[k] + u[k] * ku[k]))
+            .sum::<f64>()
+    };
+    accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
+    let mut e500 = 0.0;
+    for n in 1..=1500 {
+        for k in 0..dim {
+            v[k] += 0.5 * h * a[k];
+            u[k] += h * v[k];
+        }
+        accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
+        for k in 0..dim {
+            v[k] += 0.5 * h * a[k];
+        }
+        let e = energy(&u, &v, &ku);
+        if !e.is_finite() {
+            return true;
+        }
+        if n == 500 {
+            e500 = e.abs();
+        }
+    }
+    energy(&u, &v, &ku).abs() > 100.0 * e500.max(1e-300)
+}
+
+/// Largest stable step between `stable` (known stable) and `limit` by bisection.
+fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
+    let base = bha.state.clone();
+    let (mut lo, mut hi) = (stable, limit);
+    if hi <= lo || !unstable(bha, &base, c, hi) {
+        bha.state.copy_from_slice(&base);
+        return hi.max(lo);
+    }
+    for _ in 0..6 {
+        let mid = 0.5 * (lo + hi);
+        if unstable(bha, &base, c, mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    bha.state.copy_from_slice(&base);
+    lo
+}
+
 /// The stability bound of `bha` in its current (straight, resting) state.
 pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let (lambda_k, mode) = largest(bha, Perturb::Displacement, 300);
@@ -201,6 +320,21 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add)
         .min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
     let gamma = lambda_c + c_add;
+    // The two candidates bound the limit from below; the probe finds the actual limit of the
+    // linearised scheme with every body on the wall and stuck, between that and the undamped
+    // joint limit 2/ω_max.
+    let contact = Contact {
+        wall: (cfg.wall.stiffness, cfg.wall.damping),
+        tangential: stick(&cfg, &cfg.tangential_friction),
+        axial: stick(&cfg, &cfg.axial_friction),
+        on: cfg.wall_contact,
+    };
+    let critical = probe(
+        bha,
+        &contact,
+        critical,
+        1.05 * 2.0 / lambda_k.sqrt().max(1e-12),
+    );
     let (arg, _) = mode
         .iter()
         .enumerate()
