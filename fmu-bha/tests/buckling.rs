@@ -2,8 +2,10 @@
 //! a growing axial load, goes straight → sinusoidal (snaking) → helical (whirling); the thesis
 //! has 150 kN snaking and 200 kN whirling with about six coils. Here the load grows slowly
 //! (25 kN/s) from the bit end while the top connection holds the pipe axially and turns it.
-//! Measured (this test, printed): snaking from ≈61 kN, the first full coil at ≈151 kN, ≈4.8
-//! coils at 200 kN; at 150 kN the pipe snakes (contact line swinging ≈176° along the pipe).
+//! Measured (this test, printed): snaking from ≈61 kN, the first full coil at ≈152 kN, ≈3.5
+//! coils at 200 kN; at 150 kN the pipe snakes (contact line swinging ≈170° along the pipe).
+//! The post-buckling path is chaotic: the coil count moves with the internal step (4.8 at a
+//! 5 % smaller step), the onsets by ~1 kN.
 //!
 //! Reference loads for this pipe (Table 5.1 section, in air, hole radius 0.1 m, clearance
 //! r_c = 0.0492 m, w = 189 N/m): Dawson–Paslay sinusoidal 2√(EIw/r_c) = 93 kN; helical
