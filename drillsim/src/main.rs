@@ -88,6 +88,9 @@ struct RunFlags {
     /// e.g. --set topdrive.speed_setpoint=0.
     #[arg(long)]
     set: Vec<String>,
+    /// Coupling scheme (Gauss-Seidel bottom-up is the default; Jacobi for comparison).
+    #[arg(long, value_enum, default_value = "gauss-seidel")]
+    scheme: master::Scheme,
 }
 
 impl RunFlags {
@@ -105,6 +108,7 @@ impl RunFlags {
             plots,
             progress: std::io::stderr().is_terminal(),
             set: self.set,
+            scheme: self.scheme,
         }
     }
 }

@@ -28,6 +28,7 @@ pub struct RunArgs {
     pub progress: bool,
     /// `unit.variable=value` start values (Real inputs and parameters).
     pub set: Vec<String>,
+    pub scheme: master::Scheme,
 }
 
 /// Parse `unit.variable=value`.
@@ -69,7 +70,7 @@ pub fn simulate(scenario: &Scenario, dir: &Path, skip: &[String], mono: bool, op
 pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
     let step = args.step.unwrap_or(scenario.simulation.step);
     let overrides = args.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
-    Ok(Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress, overrides })
+    Ok(Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress, overrides, scheme: args.scheme })
 }
 
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {

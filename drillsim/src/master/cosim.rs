@@ -34,6 +34,15 @@ pub fn stop_on_ctrl_c() {
     });
 }
 
+/// Coupling scheme. Gauss–Seidel bottom-up is the default (see the module docs); Jacobi is
+/// offered to measure the difference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Scheme {
+    #[default]
+    GaussSeidel,
+    Jacobi,
+}
+
 #[derive(Debug, Clone)]
 pub struct Options {
     pub start: f64,
@@ -45,6 +54,7 @@ pub struct Options {
     /// Start values set in initialization mode, before the ports are settled:
     /// (unit, variable, value) for Real inputs and parameters.
     pub overrides: Vec<(String, String, f64)>,
+    pub scheme: Scheme,
 }
 
 /// The recorded time series: `columns[0]` is `time`, then `unit.variable`.
@@ -230,13 +240,21 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     let started = Instant::now();
     let mut stopped = None;
     let mut done = 0;
+    let mut held = signals.clone();
     for n in 0..steps {
         if STOP.load(Ordering::Relaxed) {
             stopped = Some(format!("interrupted (Ctrl-C) at t = {} s", options.start + n as f64 * options.step));
             break;
         }
         let time = options.start + n as f64 * options.step;
-        if let Err(e) = step(system, &mut plans, &mut signals, time, options.step) {
+        let stepped = match options.scheme {
+            Scheme::GaussSeidel => step(system, &mut plans, &mut signals, time, options.step),
+            Scheme::Jacobi => {
+                held.copy_from_slice(&signals);
+                step_jacobi(system, &mut plans, &held, &mut signals, time, options.step)
+            }
+        };
+        if let Err(e) = stepped {
             stopped = Some(e);
             break;
         }
@@ -270,6 +288,17 @@ fn step(system: &mut System, plans: &mut [Plan], signals: &mut [f64], time: f64,
     Ok(())
 }
 
+/// Jacobi: every unit takes the values of `t` (`held`), then all publish.
+fn step_jacobi(system: &mut System, plans: &mut [Plan], held: &[f64], signals: &mut [f64], time: f64, h: f64) -> Result<(), String> {
+    for i in (0..system.slaves.len()).rev() {
+        let slave = &mut *system.slaves[i];
+        exchange_in(slave, &mut plans[i], held)?;
+        slave.do_step(time, h)?;
+        exchange_out(slave, &mut plans[i], signals)?;
+    }
+    Ok(())
+}
+
 fn progress_bar(show: bool, steps: usize) -> Option<indicatif::ProgressBar> {
     if !show {
         return None;
@@ -292,7 +321,7 @@ mod tests {
         let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &params).expect("valid");
         let motion = Motion { velocity: 5e-3, speed: 18.9, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
         let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
-        let options = Options { start: 0.0, stop, step, record_interval: 1e-2, progress: false, overrides: Vec::new() };
+        let options = Options { start: 0.0, stop, step, record_interval: 1e-2, progress: false, overrides: Vec::new(), scheme: Scheme::GaussSeidel };
         run(&mut system, &options).expect("ran")
     }
 
@@ -321,7 +350,7 @@ mod tests {
         let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("valid");
         let motion = Motion { velocity: 0.0, speed: 1.0, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
         let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
-        let options = Options { start: 0.0, stop: 0.01, step: 1e-3, record_interval: 1e-3, progress: false, overrides: vec![("bitrock".into(), "bit_force".into(), 1.0)] };
+        let options = Options { start: 0.0, stop: 0.01, step: 1e-3, record_interval: 1e-3, progress: false, overrides: vec![("bitrock".into(), "bit_force".into(), 1.0)], scheme: Scheme::GaussSeidel };
         let e = run(&mut system, &options).err().expect("refused");
         assert!(e.contains("bit_force") && e.contains("output"), "{e}");
     }
