@@ -272,7 +272,7 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetReal", |i| {
-            i.get_real(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -287,7 +287,7 @@ pub unsafe fn get_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetInteger", |i| {
-            i.get_integer(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
+            i.get(slice(vr, n, "vr[]")?, slice_mut(value, n, "value[]")?)
         })
     }
 }
@@ -304,7 +304,7 @@ pub unsafe fn get_boolean<M: Model>(
         guard::<M>(c, "fmi2GetBoolean", |i| {
             let out = slice_mut(value, n, "value[]")?;
             let mut flags = vec![false; n];
-            i.get_boolean(slice(vr, n, "vr[]")?, &mut flags)?;
+            i.get(slice(vr, n, "vr[]")?, &mut flags)?;
             for (o, f) in out.iter_mut().zip(flags) {
                 *o = f as fmi2Boolean;
             }
@@ -346,7 +346,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetReal", |i| {
-            i.set_real(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
         })
     }
 }
@@ -361,7 +361,7 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetInteger", |i| {
-            i.set_integer(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
+            i.set(slice(vr, n, "vr[]")?, slice(value, n, "value[]")?)
         })
     }
 }
@@ -380,7 +380,7 @@ pub unsafe fn set_boolean<M: Model>(
                 .iter()
                 .map(|&b| b != 0)
                 .collect();
-            i.set_boolean(slice(vr, n, "vr[]")?, &flags)
+            i.set(slice(vr, n, "vr[]")?, &flags)
         })
     }
 }

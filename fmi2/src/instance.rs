@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::logger::Logger;
-use crate::model::{Model, StepError, Value, Variable};
+use crate::model::{Accessor, Model, StepError, Value, Variable};
 use crate::status::{CallResult, Fail};
 use model_description::{Causality, Variability};
 
@@ -180,7 +180,8 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn variable(&self, vr: u32, want: &str, call: &str) -> CallResult<usize> {
+    /// The index of value reference `vr`, which must be a variable of type `T`.
+    fn variable<T: Scalar<M>>(&self, vr: u32, call: &str) -> CallResult<usize> {
         let i = vr as usize;
         let Some(v) = self.variables.get(i) else {
             return Err(Fail::error(format!(
@@ -188,15 +189,11 @@ impl<M: Model> Instance<M> {
                 self.variables.len()
             )));
         };
-        let kind = match v.value {
-            Value::Real { .. } => "Real",
-            Value::Integer { .. } => "Integer",
-            Value::Boolean { .. } => "Boolean",
-        };
-        if kind != want {
+        if T::accessor(&v.value).is_none() {
             return Err(Fail::error(format!(
-                "{call}: value reference {vr} ('{}') is {kind}, not {want}",
-                v.name
+                "{call}: value reference {vr} ('{}') is not {}",
+                v.name,
+                T::KIND
             )));
         }
         Ok(i)
@@ -209,48 +206,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        self.check(Call::Get, "fmi2GetReal")?;
+    /// fmi2GetReal/Integer/Boolean: outputs are recalculated first if inputs changed.
+    pub fn get<T: Scalar<M>>(&mut self, vrs: &[u32], values: &mut [T]) -> CallResult {
+        let call = format!("fmi2Get{}", T::KIND);
+        self.check(Call::Get, &call)?;
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let i = self.variable(*vr, "Real", "fmi2GetReal")?;
-            let Value::Real { access, .. } = &self.variables[i].value else {
-                unreachable!("checked by variable()")
-            };
+            let i = self.variable::<T>(*vr, &call)?;
+            let access = T::accessor(&self.variables[i].value).expect("checked by variable()");
             let value = *access(&mut self.model);
-            if !value.is_finite() {
-                return Err(Fail::error(format!(
-                    "fmi2GetReal: '{}' is {value}; the model state is not finite",
-                    self.variables[i].name
-                )));
-            }
+            T::check_get(&self.variables[i], value, &call)?;
             *out = value;
-        }
-        Ok(())
-    }
-
-    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        self.check(Call::Get, "fmi2GetInteger")?;
-        self.refresh_outputs();
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let i = self.variable(*vr, "Integer", "fmi2GetInteger")?;
-            let Value::Integer { access, .. } = &self.variables[i].value else {
-                unreachable!("checked by variable()")
-            };
-            *out = *access(&mut self.model);
-        }
-        Ok(())
-    }
-
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> CallResult {
-        self.check(Call::Get, "fmi2GetBoolean")?;
-        self.refresh_outputs();
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let i = self.variable(*vr, "Boolean", "fmi2GetBoolean")?;
-            let Value::Boolean { access } = &self.variables[i].value else {
-                unreachable!("checked by variable()")
-            };
-            *out = *access(&mut self.model);
         }
         Ok(())
     }
@@ -277,69 +243,26 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Set reals. The whole call is checked first, so a refused value changes nothing.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.check(Call::SetReal, "fmi2SetReal")?;
+    /// fmi2SetReal/Integer/Boolean. The whole call is checked first (causality, state, NaN,
+    /// range), so a refused value changes nothing.
+    pub fn set<T: Scalar<M>>(&mut self, vrs: &[u32], values: &[T]) -> CallResult {
+        let call = format!("fmi2Set{}", T::KIND);
+        self.check(
+            if T::KIND == "Real" {
+                Call::SetReal
+            } else {
+                Call::SetOther
+            },
+            &call,
+        )?;
         for (vr, value) in vrs.iter().zip(values) {
-            let i = self.variable(*vr, "Real", "fmi2SetReal")?;
-            self.settable(i, "fmi2SetReal")?;
-            let v = &self.variables[i];
-            let Value::Real { unit, min, max, .. } = &v.value else {
-                unreachable!("checked by variable()")
-            };
-            if !value.is_finite() {
-                return Err(Fail::error(format!("fmi2SetReal: '{}' = {value} [{unit}] is not a finite number; value not applied", v.name)));
-            }
-            if min.is_some_and(|m| *value < m) || max.is_some_and(|m| *value > m) {
-                return Err(Fail::error(format!(
-                    "fmi2SetReal: '{}' = {value} [{unit}] is outside its range [{}, {}]; value not applied",
-                    v.name,
-                    min.map_or("-inf".into(), |m| m.to_string()),
-                    max.map_or("inf".into(), |m| m.to_string())
-                )));
-            }
+            let i = self.variable::<T>(*vr, &call)?;
+            self.settable(i, &call)?;
+            T::check_set(&self.variables[i], *value, &call)?;
         }
         for (vr, value) in vrs.iter().zip(values) {
-            if let Value::Real { access, .. } = &self.variables[*vr as usize].value {
-                *access(&mut self.model) = *value;
-            }
-        }
-        self.outputs_stale = true;
-        Ok(())
-    }
-
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        self.check(Call::SetOther, "fmi2SetInteger")?;
-        for (vr, value) in vrs.iter().zip(values) {
-            let i = self.variable(*vr, "Integer", "fmi2SetInteger")?;
-            self.settable(i, "fmi2SetInteger")?;
-            let v = &self.variables[i];
-            let Value::Integer { min, max, .. } = &v.value else {
-                unreachable!("checked by variable()")
-            };
-            if min.is_some_and(|m| *value < m) || max.is_some_and(|m| *value > m) {
-                return Err(Fail::error(format!("fmi2SetInteger: '{}' = {value} is outside its range [{min:?}, {max:?}]; value not applied", v.name)));
-            }
-        }
-        for (vr, value) in vrs.iter().zip(values) {
-            if let Value::Integer { access, .. } = &self.variables[*vr as usize].value {
-                *access(&mut self.model) = *value;
-            }
-        }
-        self.outputs_stale = true;
-        Ok(())
-    }
-
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        self.check(Call::SetOther, "fmi2SetBoolean")?;
-        for vr in vrs {
-            let i = self.variable(*vr, "Boolean", "fmi2SetBoolean")?;
-            self.settable(i, "fmi2SetBoolean")?;
-        }
-        for (vr, value) in vrs.iter().zip(values) {
-            if let Value::Boolean { access } = &self.variables[*vr as usize].value {
-                *access(&mut self.model) = *value;
-            }
+            let access = T::accessor(&self.variables[*vr as usize].value).expect("checked above");
+            *access(&mut self.model) = *value;
         }
         self.outputs_stale = true;
         Ok(())
@@ -537,3 +460,88 @@ impl<M: Model> Instance<M> {
 
 const STATE_MAGIC: &[u8; 4] = b"DSFM";
 const STATE_FORMAT: u16 = 1;
+
+/// The FMI scalar types, so one get and one set serve Real, Integer and Boolean.
+pub trait Scalar<M>: Copy + std::fmt::Display {
+    const KIND: &'static str;
+    fn accessor(value: &Value<M>) -> Option<&Accessor<M, Self>>;
+    /// Refuse handing out a value (non-finite reals).
+    fn check_get(_variable: &Variable<M>, _value: Self, _call: &str) -> CallResult {
+        Ok(())
+    }
+    /// Refuse setting a value (non-finite or out of the declared range).
+    fn check_set(_variable: &Variable<M>, _value: Self, _call: &str) -> CallResult {
+        Ok(())
+    }
+}
+
+impl<M> Scalar<M> for f64 {
+    const KIND: &'static str = "Real";
+    fn accessor(value: &Value<M>) -> Option<&Accessor<M, f64>> {
+        match value {
+            Value::Real { access, .. } => Some(access),
+            _ => None,
+        }
+    }
+    fn check_get(variable: &Variable<M>, value: f64, call: &str) -> CallResult {
+        if value.is_finite() {
+            return Ok(());
+        }
+        Err(Fail::error(format!(
+            "{call}: '{}' is {value}; the model state is not finite",
+            variable.name
+        )))
+    }
+    fn check_set(variable: &Variable<M>, value: f64, call: &str) -> CallResult {
+        let Value::Real { unit, min, max, .. } = &variable.value else {
+            return Ok(());
+        };
+        let name = &variable.name;
+        if !value.is_finite() {
+            return Err(Fail::error(format!(
+                "{call}: '{name}' = {value} [{unit}] is not a finite number; value not applied"
+            )));
+        }
+        if min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m) {
+            let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |m| m.to_string());
+            return Err(Fail::error(format!(
+                "{call}: '{name}' = {value} [{unit}] is outside its range [{}, {}]; value not applied",
+                bound(*min, "-inf"),
+                bound(*max, "inf")
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl<M> Scalar<M> for i32 {
+    const KIND: &'static str = "Integer";
+    fn accessor(value: &Value<M>) -> Option<&Accessor<M, i32>> {
+        match value {
+            Value::Integer { access, .. } => Some(access),
+            _ => None,
+        }
+    }
+    fn check_set(variable: &Variable<M>, value: i32, call: &str) -> CallResult {
+        let Value::Integer { min, max, .. } = &variable.value else {
+            return Ok(());
+        };
+        if min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m) {
+            return Err(Fail::error(format!(
+                "{call}: '{}' = {value} is outside its range [{min:?}, {max:?}]; value not applied",
+                variable.name
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl<M> Scalar<M> for bool {
+    const KIND: &'static str = "Boolean";
+    fn accessor(value: &Value<M>) -> Option<&Accessor<M, bool>> {
+        match value {
+            Value::Boolean { access } => Some(access),
+            _ => None,
+        }
+    }
+}
