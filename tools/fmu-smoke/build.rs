@@ -2,5 +2,8 @@
 //! variadic function, and on win64 the FMU calls it with the MS x64 variadic convention.
 fn main() {
     println!("cargo:rerun-if-changed=src/logger.c");
-    cc::Build::new().file("src/logger.c").warnings(true).compile("smoke_logger");
+    cc::Build::new()
+        .file("src/logger.c")
+        .warnings(true)
+        .compile("smoke_logger");
 }
