@@ -66,6 +66,8 @@ pub struct Bha {
     pub(crate) force: Vec<Vec3>,
     pub(crate) torque: Vec<Vec3>,
     pub(crate) rot: Vec<Mat3>,
+    /// Angular velocities in inertial components, per body.
+    pub(crate) omega: Vec<Vec3>,
     pub(crate) top_load: (Vec3, Vec3),
     pub(crate) bit_load: (Vec3, Vec3),
 }
@@ -206,6 +208,7 @@ impl Bha {
             force: vec![ZERO; n],
             torque: vec![ZERO; n],
             rot: vec![[[0.0; 3]; 3]; n],
+            omega: vec![ZERO; n],
             top_load: (ZERO, ZERO),
             bit_load: (ZERO, ZERO),
             props,
@@ -340,6 +343,8 @@ impl Bha {
             let p = &self.props[i];
             let r = s.attitude.to_matrix();
             self.rot[i] = r;
+            let w_in = math::mat_vec(&r, s.angular_velocity);
+            self.omega[i] = w_in;
             let mut f = math::scale(p.mass, self.gravity);
             // Fluid damping in the body frame (Appx C Rfluid = diag(4, 4, 5), Rfluid_tor 0.1).
             let vb = math::mat_t_vec(&r, s.velocity);
@@ -367,7 +372,6 @@ impl Bha {
                     if cfg.friction_mode != FrictionMode::Off {
                         // Contact point velocity: whirl of the centre plus r_o × spin (§5.3).
                         let lever = math::scale(p.outer_radius, c.normal);
-                        let w_in = math::mat_vec(&r, s.angular_velocity);
                         let vc = math::add(s.velocity, math::cross(w_in, lever));
                         let tangent = [-c.normal[1], c.normal[0], 0.0];
                         let (vt, va) = (math::dot(vc, tangent), vc[2]);
@@ -425,11 +429,13 @@ impl Bha {
                     props: &self.props[j],
                     state: &self.state[j],
                     rot: &self.rot[j],
+                    omega: self.omega[j],
                 },
                 &Side {
                     props: &self.props[j + 1],
                     state: &self.state[j + 1],
                     rot: &self.rot[j + 1],
+                    omega: self.omega[j + 1],
                 },
             );
             math::add_assign(&mut self.force[j], loads.lower_force);
@@ -444,8 +450,7 @@ impl Bha {
         if cfg.mud_motor.mode != MotorMode::None && n >= 2 {
             // Motor torque about the housing axis: +T on the bit, −T on the housing.
             let axis = math::column_z(&self.rot[1]);
-            let w_bit = math::mat_vec(&self.rot[0], self.state[0].angular_velocity);
-            let w_housing = math::mat_vec(&self.rot[1], self.state[1].angular_velocity);
+            let (w_bit, w_housing) = (self.omega[0], self.omega[1]);
             let rel = (
                 self.state[0].spin_angle - self.state[1].spin_angle,
                 math::dot(math::sub(w_bit, w_housing), axis),

@@ -29,11 +29,13 @@ impl Bha {
                 props: &self.props[j],
                 state: &self.state[j],
                 rot: &rot[j],
+                omega: math::mat_vec(&rot[j], self.state[j].angular_velocity),
             };
             let upper = Side {
                 props: &self.props[j + 1],
                 state: &self.state[j + 1],
                 rot: &rot[j + 1],
+                omega: math::mat_vec(&rot[j + 1], self.state[j + 1].angular_velocity),
             };
             e += joint::evaluate(&self.joints[j], &lower, &upper).potential_energy;
         }

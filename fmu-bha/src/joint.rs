@@ -84,6 +84,8 @@ pub struct Side<'a> {
     pub state: &'a BodyState,
     /// Rotation body → inertial of this state.
     pub rot: &'a Mat3,
+    /// Angular velocity in inertial components (R ω, computed once per body).
+    pub omega: Vec3,
 }
 
 /// Loads of one joint on its two bodies.
@@ -118,8 +120,7 @@ pub fn evaluate(p: &JointParams, lower: &Side, upper: &Side) -> JointLoads {
     let gap_u = math::mat_t_vec(ru, gap);
     let spring_u = math::hadamard(p.translational_stiffness, gap_u);
     // Relative velocity of A and B (eq 5.8–5.9), inertial.
-    let w_l = math::mat_vec(rl, lower.state.angular_velocity);
-    let w_u = math::mat_vec(ru, upper.state.angular_velocity);
+    let (w_l, w_u) = (lower.omega, upper.omega);
     let v_a = math::add(lower.state.velocity, math::cross(w_l, r_a));
     let v_b = math::add(upper.state.velocity, math::cross(w_u, r_b));
     let damper = math::scale(p.translational_damping, math::sub(v_a, v_b));
@@ -213,11 +214,13 @@ mod tests {
                     props: &a,
                     state: sl,
                     rot: &rl,
+                    omega: math::mat_vec(&rl, sl.angular_velocity),
                 },
                 &Side {
                     props: &b,
                     state: su,
                     rot: &ru,
+                    omega: math::mat_vec(&ru, su.angular_velocity),
                 },
             )
         };

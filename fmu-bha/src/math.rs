@@ -128,15 +128,19 @@ impl Quat {
     /// Rotation by the rotation vector `theta` (axis × angle).
     #[inline(always)]
     pub fn from_rotation_vector(theta: Vec3) -> Quat {
-        let angle = norm(theta);
-        if angle < 1e-8 {
-            // Second-order series; the normalisation below keeps it unit.
+        let angle2 = dot(theta, theta);
+        if angle2 < 1e-4 {
+            // Angles below 0.01 rad (every internal step: h|ω| ~ 1e-3): Taylor series of
+            // cos(θ/2) and sin(θ/2)/θ, exact to round-off (next term θ⁶/46080 < 3e-17), and
+            // no trigonometric calls in the hot loop.
+            let c = 1.0 - angle2 / 8.0 + angle2 * angle2 / 384.0;
+            let s = 0.5 - angle2 / 48.0 + angle2 * angle2 / 3840.0;
             Quat {
-                w: 1.0 - angle * angle / 8.0,
-                v: scale(0.5, theta),
+                w: c,
+                v: scale(s, theta),
             }
-            .normalized()
         } else {
+            let angle = angle2.sqrt();
             let half = 0.5 * angle;
             Quat {
                 w: half.cos(),
@@ -190,6 +194,19 @@ mod tests {
         assert!((r[0] - 0.3f64.cos()).abs() < 1e-14 && (r[1] - 0.3f64.sin()).abs() < 1e-14);
         let back = mat_t_vec(&m, r);
         assert!((back[0] - 1.0).abs() < 1e-14 && back[1].abs() < 1e-14);
+    }
+
+    #[test]
+    fn small_angle_series_matches_trigonometry() {
+        for theta in [[1e-3, -2e-3, 5e-3], [7e-3, 0.0, -7e-3], [0.0, 0.0, 0.00999]] {
+            let q = Quat::from_rotation_vector(theta);
+            let a = norm(theta);
+            let exact = Quat {
+                w: (0.5 * a).cos(),
+                v: scale((0.5 * a).sin() / a, theta),
+            };
+            assert!((q.w - exact.w).abs() < 1e-15 && norm(sub(q.v, exact.v)) < 1e-15);
+        }
     }
 
     #[test]
