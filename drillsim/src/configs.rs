@@ -76,6 +76,56 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     c
 }
 
+/// The drill string's part: sections top down, the survey, fluid, friction and agitator.
+pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
+    use fmu_drillstring::config::{Damping, Material, Section};
+    use fmu_drillstring::friction::{Coefficients, FrictionMode};
+    let m = &s.string.material;
+    let material = Material { youngs_modulus: m.young_modulus, shear_modulus: m.shear_modulus, density: m.density };
+    let mut c = fmu_drillstring::config::Config::default();
+    c.sections = s
+        .string
+        .section
+        .iter()
+        .map(|x| Section {
+            name: x.name.clone(),
+            length: x.length,
+            outer_diameter: x.od,
+            inner_diameter: x.id,
+            material,
+            damping: Damping::PerLength { axial: x.axial_damping, torsional: x.torsional_damping },
+            segments: x.segments as usize,
+        })
+        .collect();
+    c.survey = s.well.survey.iter().map(|x| fmu_drillstring::survey::SurveyStation::from_degrees(x.md, x.inclination, x.azimuth)).collect();
+    c.wellbore_radius = s.well.hole_radius;
+    c.fluid.mud_density = s.fluid.density;
+    c.fluid.rotational_viscosity = s.fluid.viscosity;
+    c.fluid.friction_factor_inner = s.fluid.pipe_friction_factor;
+    c.fluid.friction_factor_outer = s.fluid.annulus_friction_factor;
+    // Buoyancy from the mud and steel densities (1 - 1198/7860 = 0.848; Appx C rounds to 0.85).
+    c.fluid.buoyancy_factor = None;
+    let f = &s.string.friction;
+    c.friction.mode = match f.mode {
+        crate::scenario::FrictionMode::Separate => FrictionMode::Separate,
+        crate::scenario::FrictionMode::Combined => FrictionMode::Combined,
+    };
+    c.friction.axial = Coefficients::new(f.axial_static, f.axial_kinetic);
+    c.friction.rotating = Coefficients::new(f.rotating_static, f.rotating_kinetic);
+    c.friction.combined = Coefficients::new(f.rotating_static, f.rotating_kinetic);
+    c.friction.vertical_section_friction = f.in_vertical;
+    c.friction.stick_stiffness = f.stick_stiffness;
+    c.friction.stick_damping = f.stick_damping;
+    c.friction.stick_velocity = f.stick_velocity;
+    let a = &s.string.agitator;
+    c.agitator.enabled = a.enabled;
+    c.agitator.amplitude = a.amplitude;
+    c.agitator.frequency = a.frequency;
+    c.agitator.distance_behind_bit = a.distance_behind_bit;
+    c.bha_length = s.bha.component.iter().map(|x| x.length).sum();
+    c
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,6 +143,9 @@ mod tests {
         // Appx C: n = 188.4 / desired string speed.
         assert!((td.params.gearbox.ratio - 188.4 / 5.2).abs() < 1e-9);
         assert!((bitrock_config(&s).bit_radius - 0.0795).abs() < 1e-12);
+        let ds = drillstring_config(&s);
+        ds.validate().unwrap();
+        assert_eq!(ds.segment_count(), 45);
     }
 
     #[test]

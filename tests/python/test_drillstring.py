@@ -7,13 +7,14 @@ import json
 import math
 import pathlib
 import shutil
+import subprocess
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import Log
+from conftest import ROOT, Log, Unit
 
 KOP, RADIUS = 1720.0, 294.1
 
@@ -129,7 +130,20 @@ def agitator_segment(config):
     pytest.skip("650 m behind the bit is not in the string")
 
 
-def test_agitator_oscillates_at_the_set_frequency_and_amplitude(drillstring, config):
+@pytest.fixture(scope="module")
+def agitator_unit(tmp_path_factory):
+    """The drill string of scenarios/horizontal-agitator.toml, where the agitator sub is its own
+    9 m segment (the default scenario lumps 650 m behind the bit into a 142 m DP segment)."""
+    out = tmp_path_factory.mktemp("agitator-fmus")
+    scenario = ROOT / "scenarios" / "horizontal-agitator.toml"
+    subprocess.run(["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "build", str(scenario), "--out", str(out)],
+                   cwd=ROOT, check=True, capture_output=True)
+    return Unit(out / "drillstring.fmu", out / "extracted")
+
+
+def test_agitator_oscillates_at_the_set_frequency_and_amplitude(agitator_unit):
+    drillstring = agitator_unit.path
+    config = json.loads((pathlib.Path(agitator_unit.dir) / "resources" / "drillstring.json").read_text())
     tool = agitator_segment(config)
     near, far = f"segment[{tool}].tension", "segment[2].tension"
     result = simulate_fmu(

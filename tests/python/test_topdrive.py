@@ -205,7 +205,10 @@ def test_hangs_and_turns_the_drillstring_fmu(units, topdrive):
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
-    td.setInteger([topdrive.vr["drive_mode"]], [1])
+    # V/f drive, manual hoist holding the block (the exported scenario has the auto-driller on,
+    # which would lower the block looking for a bottom that is not there).
+    td.setInteger([topdrive.vr["drive_mode"], topdrive.vr["hoist_mode"]], [1, 0])
+    td.setReal([topdrive.vr["wob_setpoint"]], [0.0])
     ds.exitInitializationMode()
     force_torque = [string.vr["top_force"], string.vr["top_torque"]]
     quill_inputs = [topdrive.vr["quill_force"], topdrive.vr["quill_torque"]]
