@@ -53,6 +53,13 @@ enum Command {
         #[arg(long)]
         no_plots: bool,
     },
+    /// Write drilling.ssp (SSP 1.0) from the unit FMUs in a directory.
+    Ssp {
+        scenario: Option<PathBuf>,
+        /// Directory with the .fmu files; drilling.ssp is written there.
+        #[arg(long, default_value = "out")]
+        fmus: PathBuf,
+    },
     /// Real-time factors of the Rust master, the fmpy master and the monolithic run.
     Bench {
         scenario: Option<PathBuf>,
@@ -122,6 +129,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Build { scenario, out } => load(scenario).and_then(|s| export::build(&s, &out).and_then(|()| ssp::write(&s, &out).map(|_| ()))),
         Command::Run { scenario, run, monolithic, no_plots } => load(scenario).and_then(|s| run::run(&s, &run.args(monolithic, !no_plots))),
+        Command::Ssp { scenario, fmus } => load(scenario).and_then(|s| ssp::write(&s, &fmus).map(|_| ())),
         Command::Bench { scenario, run } => load(scenario).and_then(|s| run::bench(&s, &run.args(false, false))),
         Command::Check { scenario } => load(scenario).map(|s| {
             println!(
