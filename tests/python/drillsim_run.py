@@ -35,7 +35,7 @@ class Run:
         return self.data[name][t >= t[-1] - seconds]
 
 
-def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, check=True):
+def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, check=True):
     """`drillsim run` with the FMUs in fmu_dir (None: export them from the scenario into
     out/fmus); scenario is a name in scenarios/ or a path. Returns a Run (or the
     CompletedProcess if check=False and it failed)."""
@@ -52,6 +52,8 @@ def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False
         cmd += ["--step", repr(step)]
     if record is not None:
         cmd += ["--record", repr(record)]
+    if window is not None:
+        cmd += ["--window", repr(window)]
     if monolithic:
         cmd.append("--monolithic")
     for s in skip:

@@ -75,44 +75,51 @@ def test_v10_default_scenario(full_set, tmp_path):
     assert any(p["peak_contact_force"] > 0 for p in probes), "the BHA touches the low side"
 
 
-VERTICAL = ["vertical-stick-slip", "vertical-14rads", "vertical-50kN", "vertical-mud-motor"]
+# §3.7 models the vertical well as a lumped string ending in the bit (no 3-D BHA): the cases
+# without a mud motor run topdrive -> drillstring -> bitrock (PORTS.md allows the string's
+# bottom port on the bit); the mud-motor case needs the BHA, where the motor is.
+V7_STOP, V7_WINDOW = 30.0, 10.0
+_vertical = {}
 
 
-@pytest.fixture(scope="module")
-def vertical(request, tmp_path_factory):
-    fmu_dir = request.getfixturevalue("fmu_dir")
-    require(fmu_dir, *UNITS)
-    stop = seconds(20.0)
-    runs = {}
-    for name in VERTICAL:
-        runs[name] = drillsim(None, tmp_path_factory.mktemp(name), scenario=name, stop=stop)
-    return runs
+def vertical(fmu_dir, tmp_path_factory, name):
+    if name == "vertical-mud-motor":
+        require(fmu_dir, *UNITS)
+        skip = ()
+    else:
+        require(fmu_dir, "topdrive", "drillstring", "bitrock")
+        skip = ("bha",)
+    if name not in _vertical:
+        _vertical[name] = drillsim(None, tmp_path_factory.mktemp(name), scenario=name, stop=seconds(V7_STOP), window=V7_WINDOW, skip=skip)
+    return _vertical[name]
 
 
 def severity(run):
     return run.summary["stick_slip"]["severity"]
 
 
-def test_v7_stick_slip_without_mud_motor(vertical):
+def test_v7_stick_slip_without_mud_motor(fmu_dir, tmp_path_factory):
     """Fig 3.42: 6.28 rad/s, 100 kN, no mud motor: the bit speed reaches zero periodically."""
-    run = vertical["vertical-stick-slip"]
+    run = vertical(fmu_dir, tmp_path_factory, "vertical-stick-slip")
     assert severity(run) > 0.8, run.summary["stick_slip"]
     assert run.summary["stick_slip"]["stuck_fraction"] > 0.0
 
 
-def test_v7_higher_speed_removes_stick_slip(vertical):
+def test_v7_higher_speed_removes_stick_slip(fmu_dir, tmp_path_factory):
     """Fig 3.43: 14 rad/s: none."""
-    assert severity(vertical["vertical-14rads"]) < 0.2
+    assert severity(vertical(fmu_dir, tmp_path_factory, "vertical-14rads")) < 0.2
 
 
-def test_v7_lower_wob_reduces_stick_slip(vertical):
-    """Fig 3.44: 50 kN: reduced."""
-    assert severity(vertical["vertical-50kN"]) < severity(vertical["vertical-stick-slip"])
+def test_v7_lower_wob_reduces_stick_slip(fmu_dir, tmp_path_factory):
+    """Fig 3.44: 50 kN at 6.28 rad/s: reduced against 100 kN."""
+    low = severity(vertical(fmu_dir, tmp_path_factory, "vertical-50kN"))
+    high = severity(vertical(fmu_dir, tmp_path_factory, "vertical-stick-slip"))
+    assert low < 0.5 * high
 
 
-def test_v7_mud_motor_turns_the_bit_smoothly(vertical):
+def test_v7_mud_motor_turns_the_bit_smoothly(fmu_dir, tmp_path_factory):
     """Fig 3.34: with the 8.48 rad/s motor the bit turns smoothly at 6.28 + 8.48 = 14.76 rad/s."""
-    run = vertical["vertical-mud-motor"]
+    run = vertical(fmu_dir, tmp_path_factory, "vertical-mud-motor")
     assert severity(run) < 0.2
     assert run.summary["bit_speed"]["mean"] == pytest.approx(14.76, rel=0.03)
 
