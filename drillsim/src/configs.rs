@@ -126,6 +126,85 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     c
 }
 
+/// Springs in series.
+fn series(a: f64, b: f64) -> f64 {
+    1.0 / (1.0 / a + 1.0 / b)
+}
+
+/// The BHA's part: components bit upward, the hole at the bit, wall contact and friction, the
+/// mud motor, and the top link to the drill string.
+pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
+    use fmu_bha::config::{Component, FrictionMode, Material};
+    use fmu_bha::mud_motor::MotorMode;
+    use crate::scenario::MudMotorMode;
+    let mut c = fmu_bha::config::Config::default();
+    c.components = s
+        .bha
+        .component
+        .iter()
+        .map(|x| Component { mass: x.mass, ..Component::new(&x.name, x.length, x.bodies as usize, x.od, x.id) })
+        .collect();
+    let m = &s.bha.material;
+    c.material = Material { youngs_modulus: m.young_modulus, shear_modulus: m.shear_modulus, density: m.density, poisson_ratio: m.poisson_ratio };
+    c.wellbore_radius = s.well.hole_radius;
+    // The BHA lies straight along the hole's direction at its middle (the default well is
+    // horizontal there, 90°).
+    let string = drillstring_config(s);
+    let bha_length: f64 = s.bha.component.iter().map(|x| x.length).sum();
+    let path = fmu_drillstring::survey::WellPath::new(&string.survey);
+    let tangent = path.at(s.bit_depth() - 0.5 * bha_length).tangent;
+    c.inclination = tangent[2].clamp(-1.0, 1.0).acos();
+    // Same buoyancy as the drill string: from the mud and steel densities.
+    c.buoyancy_factor = 1.0 - s.fluid.density / m.density;
+    c.wall.stiffness = s.bha.wall_stiffness;
+    c.wall.damping = s.bha.wall_damping;
+    let f = &s.string.friction;
+    c.friction_mode = match f.mode {
+        crate::scenario::FrictionMode::Separate => FrictionMode::Separate,
+        crate::scenario::FrictionMode::Combined => FrictionMode::Combined,
+    };
+    for (params, (mu_s, mu_k)) in [
+        (&mut c.tangential_friction, (s.bha.wall_friction_static, s.bha.wall_friction_kinetic)),
+        (&mut c.axial_friction, (f.axial_static, f.axial_kinetic)),
+    ] {
+        params.static_coefficient = mu_s;
+        params.kinetic_coefficient = mu_k;
+        params.stick_stiffness = f.stick_stiffness;
+        params.stick_damping = f.stick_damping;
+        params.stick_velocity = f.stick_velocity;
+    }
+    let motor = &s.bha.mud_motor;
+    c.mud_motor.speed = motor.speed;
+    c.mud_motor.mode = match motor.mode {
+        MudMotorMode::None => MotorMode::None,
+        MudMotorMode::ConstantSpeed => MotorMode::ConstantSpeed,
+        MudMotorMode::PositiveDisplacement => {
+            if !(s.rig.pumps.flow_rate_mean > 0.0 && motor.speed_drop_per_torque > 0.0) {
+                return Err(format!(
+                    "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {}) and speed_drop_per_torque > 0 (is {})",
+                    s.rig.pumps.flow_rate_mean, motor.speed_drop_per_torque
+                ));
+            }
+            c.mud_motor.speed_per_flow = motor.speed / s.rig.pumps.flow_rate_mean;
+            c.mud_motor.torque_per_speed = 1.0 / motor.speed_drop_per_torque;
+            MotorMode::Pdm
+        }
+    };
+    // The top link stands for the drill string's last half segment in series with the top
+    // body's upper half, so splitting the string into two units does not change its compliance
+    // (PORTS.md: the lower unit owns the link, the exporter sets it from the scenario).
+    let link = fmu_drillstring::section::bottom_half_link(&string).map_err(|e| format!("drill string: {e}"))?;
+    let top = s.bha.component.last().ok_or("bha.component is empty")?;
+    let half = 0.5 * top.length / top.bodies as f64;
+    let area = std::f64::consts::FRAC_PI_4 * (top.od * top.od - top.id * top.id);
+    let polar = std::f64::consts::PI / 32.0 * (top.od.powi(4) - top.id.powi(4));
+    c.top.axial_stiffness = Some(series(link.axial_stiffness, m.young_modulus * area / half));
+    c.top.torsional_stiffness = Some(series(link.torsional_stiffness, m.shear_modulus * polar / half));
+    c.top.axial_damping = link.axial_damping.max(c.top.axial_damping);
+    c.top.torsional_damping = link.torsional_damping.max(c.top.torsional_damping);
+    Ok(c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,6 +225,12 @@ mod tests {
         let ds = drillstring_config(&s);
         ds.validate().unwrap();
         assert_eq!(ds.segment_count(), 45);
+        let bha = bha_config(&s).unwrap();
+        bha.validate().unwrap();
+        assert!((bha.inclination - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{}", bha.inclination);
+        // 71 m of DP (half the last string segment) dominates the series link.
+        let dp = 2.11e11 * std::f64::consts::FRAC_PI_4 * (0.101f64.powi(2) - 0.082f64.powi(2)) / (2129.0 / 15.0 / 2.0);
+        assert!((bha.top.axial_stiffness.unwrap() / dp - 1.0).abs() < 0.01);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use fmi2::pack::{write_fmu, FmuContents};
 use fmi2::Model;
 
-use crate::configs::{bitrock_config, drillstring_config, topdrive_config};
+use crate::configs::{bha_config, bitrock_config, drillstring_config, topdrive_config};
 use crate::scenario::Scenario;
 
 /// The workspace this binary was built from: the exporter builds the FMU binaries there.
@@ -39,6 +39,7 @@ pub fn build(scenario: &Scenario, out: &Path) -> Result<(), String> {
     for path in [
         export_unit::<fmu_topdrive::fmu::TopDriveFmu>(&topdrive_config(scenario), "topdrive-cdylib", out)?,
         export_unit::<fmu_drillstring::fmu::DrillStringUnit>(&drillstring_config(scenario), "drillstring-cdylib", out)?,
+        export_unit::<fmu_bha::Bha>(&bha_config(scenario)?, "bha-cdylib", out)?,
         export_unit::<fmu_bitrock::BitRock>(&bitrock_config(scenario), "bitrock-cdylib", out)?,
     ] {
         println!("wrote {}", path.display());

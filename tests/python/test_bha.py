@@ -3,7 +3,9 @@ the Rust code: port signs and load paths (WOB → top force, TOB → top torque)
 13.7 rad/s on top of the string speed (thesis §5.5: bit ≈ 18.9 rad/s at 5.2 rad/s), and the
 BHA resting on the low side of the horizontal hole with the wall carrying its buoyed weight."""
 
+import json
 import math
+import zipfile
 
 import numpy as np
 import pytest
@@ -92,6 +94,14 @@ def test_wob_shortens_the_bha_like_springs_in_series(bha):
     for k, (length, _, od, id_, _) in enumerate(COMPONENTS):
         area = math.pi / 4 * (od**2 - id_**2)
         compliance += (0.5 * length if k == 0 else length) / (2.11e11 * area)
+    # The exporter makes the top link the drill string's last half segment in series with the
+    # top body's upper half (so the split does not change the string): add what it adds.
+    with zipfile.ZipFile(bha) as z:
+        top_stiffness = json.loads(z.read("resources/bha.json"))["top"]["axial_stiffness"]
+    if top_stiffness is not None:
+        length, bodies, od, id_, _ = COMPONENTS[-1]
+        top_half = 0.5 * length / bodies / (2.11e11 * math.pi / 4 * (od**2 - id_**2))
+        compliance += 1.0 / top_stiffness - top_half
     assert np.mean(r[r["time"] > 0.8]["bit_position"]) == pytest.approx(-wob * compliance, rel=0.03)
 
 
