@@ -142,19 +142,29 @@ def rms_difference(a, b, name, window):
     return math.sqrt(np.mean((x[:n] - y[:n]) ** 2)) / abs(np.mean(y[:n]))
 
 
-def test_cosimulation_matches_the_monolithic_reference(full_set, tmp_path):
-    """At the default step, bit speed and WOB differ from the monolithic run (every coupling
-    updated at a tenth of the step) by < 1 % RMS of their means; halving the step changes them
-    by less than that."""
-    stop, window = seconds(1.0), seconds(0.5)
+@pytest.mark.parametrize(
+    "scenario, units, skip, stop, window",
+    [
+        # steady drilling at 100 kN on the lumped chain (§3.7)
+        ("vertical-14rads", ("topdrive", "drillstring", "bitrock"), ("bha",), 20.0, 5.0),
+        # the full chain with the BHA and its mud motor
+        ("vertical-mud-motor", tuple(UNITS), (), 10.0, 3.0),
+    ],
+)
+def test_cosimulation_matches_the_monolithic_reference(fmu_dir, tmp_path, scenario, units, skip, stop, window):
+    """At the default step (1e-4 s), bit speed and WOB differ from the monolithic run (the same
+    physics in one process, every coupling updated every 1e-5 s) by < 1 % RMS of their means;
+    halving the step changes them by less than that."""
+    require(fmu_dir, *units)
+    stop, window = seconds(stop), seconds(window)
     h = 1e-4
-    cosim = drillsim(None, tmp_path / "cosim", stop=stop, step=h)
+    cosim = drillsim(None, tmp_path / "cosim", scenario=scenario, stop=stop, step=h, skip=skip)
     fmus = tmp_path / "cosim" / "fmus"
-    half = drillsim(fmus, tmp_path / "half", stop=stop, step=h / 2)
-    mono = drillsim(fmus, tmp_path / "mono", stop=stop, step=h / 10, monolithic=True)
+    half = drillsim(fmus, tmp_path / "half", scenario=scenario, stop=stop, step=h / 2, skip=skip)
+    mono = drillsim(fmus, tmp_path / "mono", scenario=scenario, stop=stop, step=h / 10, monolithic=True, skip=skip)
     for name in ["bitrock.bit_speed", "bitrock.bit_force"]:
         error = rms_difference(cosim, mono, name, window)
         change = rms_difference(cosim, half, name, window)
-        print(f"{name}: co-simulation vs monolithic {100 * error:.3f} %, halving the step {100 * change:.3f} %")
+        print(f"{scenario} {name}: co-simulation vs monolithic {100 * error:.4f} %, halving the step {100 * change:.4f} %")
         assert error < 0.01
         assert change < 0.01
