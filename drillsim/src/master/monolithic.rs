@@ -18,6 +18,7 @@ pub fn units(scenario: &Scenario, names: &[String]) -> Result<Vec<Box<dyn Slave>
         let unit: Box<dyn Slave> = match name.as_str() {
             "topdrive" => Box::new(InProcess::<fmu_topdrive::fmu::TopDriveFmu>::new("topdrive", &crate::configs::topdrive_config(scenario))?),
             "drillstring" => Box::new(InProcess::<fmu_drillstring::fmu::DrillStringUnit>::new("drillstring", &crate::configs::drillstring_config(scenario))?),
+            "bha" => Box::new(InProcess::<fmu_bha::Bha>::new("bha", &crate::configs::bha_config(scenario)?)?),
             "bitrock" => Box::new(InProcess::<fmu_bitrock::BitRock>::new("bitrock", &crate::configs::bitrock_config(scenario))?),
             other => return Err(format!("the monolithic reference does not link unit '{other}' yet (add it in drillsim/src/master/monolithic.rs)")),
         };
