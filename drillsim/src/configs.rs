@@ -1,5 +1,9 @@
 //! The scenario → each unit's configuration (what `drillsim build` writes into the FMU's
 //! `resources/` and as parameter start values, and what the monolithic run builds from).
+//!
+//! Each function starts from the unit's thesis defaults and overwrites what the scenario
+//! defines, so a unit parameter the scenario does not know keeps its documented default.
+#![allow(clippy::field_reassign_with_default)]
 
 use crate::scenario::{DriveMode, HoistMode, Scenario};
 
@@ -30,8 +34,17 @@ pub fn bitrock_config(s: &Scenario) -> fmu_bitrock::BitRockParams {
 /// design stiffness (WOB per metre of block travel once on bottom).
 fn string_axial_stiffness(s: &Scenario) -> f64 {
     let area = |od: f64, id: f64| std::f64::consts::FRAC_PI_4 * (od * od - id * id);
-    let compliance: f64 = s.string.section.iter().map(|x| x.length / (s.string.material.young_modulus * area(x.od, x.id))).sum::<f64>()
-        + s.bha.component.iter().map(|x| x.length / (s.bha.material.young_modulus * area(x.od, x.id))).sum::<f64>();
+    let compliance: f64 = s
+        .string
+        .section
+        .iter()
+        .map(|x| x.length / (s.string.material.young_modulus * area(x.od, x.id)))
+        .sum::<f64>()
+        + s.bha
+            .component
+            .iter()
+            .map(|x| x.length / (s.bha.material.young_modulus * area(x.od, x.id)))
+            .sum::<f64>();
     1.0 / compliance
 }
 
@@ -70,7 +83,11 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     c.params.pumps.pulsation_frequency = p.flow_rate_frequency;
     c.inputs.speed_setpoint = td.speed_setpoint;
     c.inputs.block_velocity_setpoint = h.block_velocity;
-    c.inputs.wob_setpoint = if h.mode == HoistMode::PrescribedVelocity { 0.0 } else { h.wob_setpoint };
+    c.inputs.wob_setpoint = if h.mode == HoistMode::PrescribedVelocity {
+        0.0
+    } else {
+        h.wob_setpoint
+    };
     c.inputs.rop_setpoint = h.rop_setpoint;
     c.inputs.pumps_on = p.on;
     c
@@ -81,7 +98,11 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     use fmu_drillstring::config::{Damping, Material, Section};
     use fmu_drillstring::friction::{Coefficients, FrictionMode};
     let m = &s.string.material;
-    let material = Material { youngs_modulus: m.young_modulus, shear_modulus: m.shear_modulus, density: m.density };
+    let material = Material {
+        youngs_modulus: m.young_modulus,
+        shear_modulus: m.shear_modulus,
+        density: m.density,
+    };
     let mut c = fmu_drillstring::config::Config::default();
     c.sections = s
         .string
@@ -93,11 +114,21 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
             outer_diameter: x.od,
             inner_diameter: x.id,
             material,
-            damping: Damping::PerLength { axial: x.axial_damping, torsional: x.torsional_damping },
+            damping: Damping::PerLength {
+                axial: x.axial_damping,
+                torsional: x.torsional_damping,
+            },
             segments: x.segments as usize,
         })
         .collect();
-    c.survey = s.well.survey.iter().map(|x| fmu_drillstring::survey::SurveyStation::from_degrees(x.md, x.inclination, x.azimuth)).collect();
+    c.survey = s
+        .well
+        .survey
+        .iter()
+        .map(|x| {
+            fmu_drillstring::survey::SurveyStation::from_degrees(x.md, x.inclination, x.azimuth)
+        })
+        .collect();
     c.wellbore_radius = s.well.hole_radius;
     c.fluid.mud_density = s.fluid.density;
     c.fluid.rotational_viscosity = s.fluid.viscosity;
@@ -134,18 +165,26 @@ fn series(a: f64, b: f64) -> f64 {
 /// The BHA's part: components bit upward, the hole at the bit, wall contact and friction, the
 /// mud motor, and the top link to the drill string.
 pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
+    use crate::scenario::MudMotorMode;
     use fmu_bha::config::{Component, FrictionMode, Material};
     use fmu_bha::mud_motor::MotorMode;
-    use crate::scenario::MudMotorMode;
     let mut c = fmu_bha::config::Config::default();
     c.components = s
         .bha
         .component
         .iter()
-        .map(|x| Component { mass: x.mass, ..Component::new(&x.name, x.length, x.bodies as usize, x.od, x.id) })
+        .map(|x| Component {
+            mass: x.mass,
+            ..Component::new(&x.name, x.length, x.bodies as usize, x.od, x.id)
+        })
         .collect();
     let m = &s.bha.material;
-    c.material = Material { youngs_modulus: m.young_modulus, shear_modulus: m.shear_modulus, density: m.density, poisson_ratio: m.poisson_ratio };
+    c.material = Material {
+        youngs_modulus: m.young_modulus,
+        shear_modulus: m.shear_modulus,
+        density: m.density,
+        poisson_ratio: m.poisson_ratio,
+    };
     c.wellbore_radius = s.well.hole_radius;
     // The BHA lies straight along the hole's direction at its middle (the default well is
     // horizontal there, 90°).
@@ -164,7 +203,10 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
         crate::scenario::FrictionMode::Combined => FrictionMode::Combined,
     };
     for (params, (mu_s, mu_k)) in [
-        (&mut c.tangential_friction, (s.bha.wall_friction_static, s.bha.wall_friction_kinetic)),
+        (
+            &mut c.tangential_friction,
+            (s.bha.wall_friction_static, s.bha.wall_friction_kinetic),
+        ),
         (&mut c.axial_friction, (f.axial_static, f.axial_kinetic)),
     ] {
         params.static_coefficient = mu_s;
@@ -193,13 +235,17 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
     // The top link stands for the drill string's last half segment in series with the top
     // body's upper half, so splitting the string into two units does not change its compliance
     // (PORTS.md: the lower unit owns the link, the exporter sets it from the scenario).
-    let link = fmu_drillstring::section::bottom_half_link(&string).map_err(|e| format!("drill string: {e}"))?;
+    let link = fmu_drillstring::section::bottom_half_link(&string)
+        .map_err(|e| format!("drill string: {e}"))?;
     let top = s.bha.component.last().ok_or("bha.component is empty")?;
     let half = 0.5 * top.length / top.bodies as f64;
     let area = std::f64::consts::FRAC_PI_4 * (top.od * top.od - top.id * top.id);
     let polar = std::f64::consts::PI / 32.0 * (top.od.powi(4) - top.id.powi(4));
     c.top.axial_stiffness = Some(series(link.axial_stiffness, m.young_modulus * area / half));
-    c.top.torsional_stiffness = Some(series(link.torsional_stiffness, m.shear_modulus * polar / half));
+    c.top.torsional_stiffness = Some(series(
+        link.torsional_stiffness,
+        m.shear_modulus * polar / half,
+    ));
     c.top.axial_damping = link.axial_damping.max(c.top.axial_damping);
     c.top.torsional_damping = link.torsional_damping.max(c.top.torsional_damping);
     Ok(c)
@@ -227,9 +273,14 @@ mod tests {
         assert_eq!(ds.segment_count(), 45);
         let bha = bha_config(&s).unwrap();
         bha.validate().unwrap();
-        assert!((bha.inclination - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{}", bha.inclination);
+        assert!(
+            (bha.inclination - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+            "{}",
+            bha.inclination
+        );
         // 71 m of DP (half the last string segment) dominates the series link.
-        let dp = 2.11e11 * std::f64::consts::FRAC_PI_4 * (0.101f64.powi(2) - 0.082f64.powi(2)) / (2129.0 / 15.0 / 2.0);
+        let dp = 2.11e11 * std::f64::consts::FRAC_PI_4 * (0.101f64.powi(2) - 0.082f64.powi(2))
+            / (2129.0 / 15.0 / 2.0);
         assert!((bha.top.axial_stiffness.unwrap() / dp - 1.0).abs() < 0.01);
     }
 

@@ -37,8 +37,16 @@ fn export_unit<M: Model>(config: &M::Config, package: &str, out: &Path) -> Resul
 pub fn build(scenario: &Scenario, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     for path in [
-        export_unit::<fmu_topdrive::fmu::TopDriveFmu>(&topdrive_config(scenario), "topdrive-cdylib", out)?,
-        export_unit::<fmu_drillstring::fmu::DrillStringUnit>(&drillstring_config(scenario), "drillstring-cdylib", out)?,
+        export_unit::<fmu_topdrive::fmu::TopDriveFmu>(
+            &topdrive_config(scenario),
+            "topdrive-cdylib",
+            out,
+        )?,
+        export_unit::<fmu_drillstring::fmu::DrillStringUnit>(
+            &drillstring_config(scenario),
+            "drillstring-cdylib",
+            out,
+        )?,
         export_unit::<fmu_bha::Bha>(&bha_config(scenario)?, "bha-cdylib", out)?,
         export_unit::<fmu_bitrock::BitRock>(&bitrock_config(scenario), "bitrock-cdylib", out)?,
     ] {

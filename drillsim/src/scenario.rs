@@ -290,17 +290,26 @@ struct Checker(Vec<String>);
 impl Checker {
     fn positive(&mut self, field: impl AsRef<str>, value: f64) {
         if !(value > 0.0 && value.is_finite()) {
-            self.0.push(format!("{} = {value}: must be a positive number", field.as_ref()));
+            self.0.push(format!(
+                "{} = {value}: must be a positive number",
+                field.as_ref()
+            ));
         }
     }
     fn non_negative(&mut self, field: impl AsRef<str>, value: f64) {
         if !(value >= 0.0 && value.is_finite()) {
-            self.0.push(format!("{} = {value}: must be zero or positive", field.as_ref()));
+            self.0.push(format!(
+                "{} = {value}: must be zero or positive",
+                field.as_ref()
+            ));
         }
     }
     fn finite(&mut self, field: impl AsRef<str>, value: f64) {
         if !value.is_finite() {
-            self.0.push(format!("{} = {value}: must be a finite number", field.as_ref()));
+            self.0.push(format!(
+                "{} = {value}: must be a finite number",
+                field.as_ref()
+            ));
         }
     }
     fn that(&mut self, ok: bool, message: impl FnOnce() -> String) {
@@ -312,14 +321,20 @@ impl Checker {
         self.positive(format!("{at}.young_modulus"), m.young_modulus);
         self.positive(format!("{at}.shear_modulus"), m.shear_modulus);
         self.positive(format!("{at}.density"), m.density);
-        self.that((0.0..0.5).contains(&m.poisson_ratio), || format!("{at}.poisson_ratio = {}: must be in [0, 0.5)", m.poisson_ratio));
+        self.that((0.0..0.5).contains(&m.poisson_ratio), || {
+            format!(
+                "{at}.poisson_ratio = {}: must be in [0, 0.5)",
+                m.poisson_ratio
+            )
+        });
     }
 }
 
 impl Scenario {
     /// Read and check a scenario file. Errors name the file, the field and the value.
     pub fn load(path: &Path) -> Result<Scenario, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
         Self::parse(&text).map_err(|e| format!("scenario {}: {e}", path.display()))
     }
 
@@ -331,7 +346,8 @@ impl Scenario {
 
     /// Measured depth of the bit at the start: string plus BHA [m].
     pub fn bit_depth(&self) -> f64 {
-        self.string.section.iter().map(|s| s.length).sum::<f64>() + self.bha.component.iter().map(|c| c.length).sum::<f64>()
+        self.string.section.iter().map(|s| s.length).sum::<f64>()
+            + self.bha.component.iter().map(|c| c.length).sum::<f64>()
     }
 
     pub fn validate(&self) -> Result<(), String> {
@@ -339,7 +355,10 @@ impl Scenario {
         c.positive("simulation.stop_time", self.simulation.stop_time);
         c.positive("simulation.step", self.simulation.step);
         c.that(self.simulation.step <= self.simulation.stop_time, || {
-            format!("simulation.step = {} is longer than simulation.stop_time = {}", self.simulation.step, self.simulation.stop_time)
+            format!(
+                "simulation.step = {} is longer than simulation.stop_time = {}",
+                self.simulation.step, self.simulation.stop_time
+            )
         });
 
         let td = &self.rig.top_drive;
@@ -357,7 +376,12 @@ impl Scenario {
             c.positive(format!("rig.top_drive.{f}"), v);
         }
         c.non_negative("rig.top_drive.rotor_damping", td.rotor_damping);
-        c.that(td.pole_pairs >= 1, || format!("rig.top_drive.pole_pairs = {}: must be at least 1", td.pole_pairs));
+        c.that(td.pole_pairs >= 1, || {
+            format!(
+                "rig.top_drive.pole_pairs = {}: must be at least 1",
+                td.pole_pairs
+            )
+        });
 
         let h = &self.rig.hoist;
         c.finite("rig.hoist.block_velocity", h.block_velocity);
@@ -376,16 +400,37 @@ impl Scenario {
 
         c.positive("fluid.density", self.fluid.density);
         c.non_negative("fluid.viscosity", self.fluid.viscosity);
-        c.non_negative("fluid.pipe_friction_factor", self.fluid.pipe_friction_factor);
-        c.non_negative("fluid.annulus_friction_factor", self.fluid.annulus_friction_factor);
+        c.non_negative(
+            "fluid.pipe_friction_factor",
+            self.fluid.pipe_friction_factor,
+        );
+        c.non_negative(
+            "fluid.annulus_friction_factor",
+            self.fluid.annulus_friction_factor,
+        );
 
         let w = &self.well;
         c.positive("well.hole_radius", w.hole_radius);
-        c.that(w.survey.len() >= 2, || format!("well.survey has {} stations: at least 2 are needed", w.survey.len()));
+        c.that(w.survey.len() >= 2, || {
+            format!(
+                "well.survey has {} stations: at least 2 are needed",
+                w.survey.len()
+            )
+        });
         for (i, s) in w.survey.iter().enumerate() {
             c.non_negative(format!("well.survey[{i}].md"), s.md);
-            c.that((0.0..=180.0).contains(&s.inclination), || format!("well.survey[{i}].inclination = {}: must be in [0, 180] degrees", s.inclination));
-            c.that((0.0..360.0).contains(&s.azimuth), || format!("well.survey[{i}].azimuth = {}: must be in [0, 360) degrees", s.azimuth));
+            c.that((0.0..=180.0).contains(&s.inclination), || {
+                format!(
+                    "well.survey[{i}].inclination = {}: must be in [0, 180] degrees",
+                    s.inclination
+                )
+            });
+            c.that((0.0..360.0).contains(&s.azimuth), || {
+                format!(
+                    "well.survey[{i}].azimuth = {}: must be in [0, 360) degrees",
+                    s.azimuth
+                )
+            });
             if i > 0 {
                 let prev = w.survey[i - 1].md;
                 c.that(s.md > prev, || format!("well.survey[{i}].md = {}: measured depth must increase (previous station {prev})", s.md));
@@ -395,12 +440,25 @@ impl Scenario {
         let s = &self.string;
         c.material("string.material", &s.material);
         let f = &s.friction;
-        for (name, v) in [("axial_static", f.axial_static), ("axial_kinetic", f.axial_kinetic), ("rotating_static", f.rotating_static), ("rotating_kinetic", f.rotating_kinetic)] {
+        for (name, v) in [
+            ("axial_static", f.axial_static),
+            ("axial_kinetic", f.axial_kinetic),
+            ("rotating_static", f.rotating_static),
+            ("rotating_kinetic", f.rotating_kinetic),
+        ] {
             c.non_negative(format!("string.friction.{name}"), v);
         }
-        c.that(f.axial_kinetic <= f.axial_static, || format!("string.friction.axial_kinetic = {} exceeds axial_static = {}", f.axial_kinetic, f.axial_static));
+        c.that(f.axial_kinetic <= f.axial_static, || {
+            format!(
+                "string.friction.axial_kinetic = {} exceeds axial_static = {}",
+                f.axial_kinetic, f.axial_static
+            )
+        });
         c.that(f.rotating_kinetic <= f.rotating_static, || {
-            format!("string.friction.rotating_kinetic = {} exceeds rotating_static = {}", f.rotating_kinetic, f.rotating_static)
+            format!(
+                "string.friction.rotating_kinetic = {} exceeds rotating_static = {}",
+                f.rotating_kinetic, f.rotating_static
+            )
         });
         c.positive("string.friction.stick_stiffness", f.stick_stiffness);
         c.non_negative("string.friction.stick_damping", f.stick_damping);
@@ -409,15 +467,27 @@ impl Scenario {
         c.non_negative("string.agitator.amplitude", a.amplitude);
         c.non_negative("string.agitator.frequency", a.frequency);
         c.non_negative("string.agitator.distance_behind_bit", a.distance_behind_bit);
-        c.that(!s.section.is_empty(), || "string.section: at least one section is needed".into());
+        c.that(!s.section.is_empty(), || {
+            "string.section: at least one section is needed".into()
+        });
         for (i, sec) in s.section.iter().enumerate() {
             let at = format!("string.section[{i}] ({})", sec.name);
             c.positive(format!("{at}.length"), sec.length);
             c.positive(format!("{at}.od"), sec.od);
             c.non_negative(format!("{at}.id"), sec.id);
-            c.that(sec.od > sec.id, || format!("{at}.od = {} must be greater than id = {}", sec.od, sec.id));
-            c.that(sec.od < 2.0 * w.hole_radius, || format!("{at}.od = {} does not fit the hole (diameter {})", sec.od, 2.0 * w.hole_radius));
-            c.that(sec.segments >= 1, || format!("{at}.segments = {}: at least 1", sec.segments));
+            c.that(sec.od > sec.id, || {
+                format!("{at}.od = {} must be greater than id = {}", sec.od, sec.id)
+            });
+            c.that(sec.od < 2.0 * w.hole_radius, || {
+                format!(
+                    "{at}.od = {} does not fit the hole (diameter {})",
+                    sec.od,
+                    2.0 * w.hole_radius
+                )
+            });
+            c.that(sec.segments >= 1, || {
+                format!("{at}.segments = {}: at least 1", sec.segments)
+            });
             c.non_negative(format!("{at}.axial_damping"), sec.axial_damping);
             c.non_negative(format!("{at}.torsional_damping"), sec.torsional_damping);
         }
@@ -429,19 +499,40 @@ impl Scenario {
         c.non_negative("bha.wall_friction_static", b.wall_friction_static);
         c.non_negative("bha.wall_friction_kinetic", b.wall_friction_kinetic);
         c.that(b.wall_friction_kinetic <= b.wall_friction_static, || {
-            format!("bha.wall_friction_kinetic = {} exceeds wall_friction_static = {}", b.wall_friction_kinetic, b.wall_friction_static)
+            format!(
+                "bha.wall_friction_kinetic = {} exceeds wall_friction_static = {}",
+                b.wall_friction_kinetic, b.wall_friction_static
+            )
         });
         c.non_negative("bha.mud_motor.speed", b.mud_motor.speed);
-        c.non_negative("bha.mud_motor.speed_drop_per_torque", b.mud_motor.speed_drop_per_torque);
-        c.that(!b.component.is_empty(), || "bha.component: at least the bit is needed".into());
+        c.non_negative(
+            "bha.mud_motor.speed_drop_per_torque",
+            b.mud_motor.speed_drop_per_torque,
+        );
+        c.that(!b.component.is_empty(), || {
+            "bha.component: at least the bit is needed".into()
+        });
         for (i, comp) in b.component.iter().enumerate() {
             let at = format!("bha.component[{i}] ({})", comp.name);
             c.positive(format!("{at}.length"), comp.length);
             c.positive(format!("{at}.od"), comp.od);
             c.non_negative(format!("{at}.id"), comp.id);
-            c.that(comp.od > comp.id, || format!("{at}.od = {} must be greater than id = {}", comp.od, comp.id));
-            c.that(comp.od < 2.0 * w.hole_radius, || format!("{at}.od = {} does not fit the hole (diameter {})", comp.od, 2.0 * w.hole_radius));
-            c.that(comp.bodies >= 1, || format!("{at}.bodies = {}: at least 1", comp.bodies));
+            c.that(comp.od > comp.id, || {
+                format!(
+                    "{at}.od = {} must be greater than id = {}",
+                    comp.od, comp.id
+                )
+            });
+            c.that(comp.od < 2.0 * w.hole_radius, || {
+                format!(
+                    "{at}.od = {} does not fit the hole (diameter {})",
+                    comp.od,
+                    2.0 * w.hole_radius
+                )
+            });
+            c.that(comp.bodies >= 1, || {
+                format!("{at}.bodies = {}: at least 1", comp.bodies)
+            });
             if let Some(m) = comp.mass {
                 c.positive(format!("{at}.mass"), m);
             }
@@ -469,7 +560,12 @@ impl Scenario {
 
         if let Some(last) = w.survey.last() {
             let depth = self.bit_depth() + r.off_bottom;
-            c.that(depth <= last.md + 1e-6, || format!("well.survey ends at md = {} but the string and BHA reach {depth:.2} m", last.md));
+            c.that(depth <= last.md + 1e-6, || {
+                format!(
+                    "well.survey ends at md = {} but the string and BHA reach {depth:.2} m",
+                    last.md
+                )
+            });
         }
         if c.0.is_empty() {
             Ok(())
@@ -488,27 +584,42 @@ mod tests {
     #[test]
     fn the_default_scenario_is_valid() {
         let s = Scenario::parse(DEFAULT).unwrap();
-        assert_eq!(s.string.section.iter().map(|s| s.segments).sum::<u32>(), 45, "Table 5.2");
-        assert_eq!(s.bha.component.iter().map(|c| c.bodies).sum::<u32>(), 35, "Table 5.3");
+        assert_eq!(
+            s.string.section.iter().map(|s| s.segments).sum::<u32>(),
+            45,
+            "Table 5.2"
+        );
+        assert_eq!(
+            s.bha.component.iter().map(|c| c.bodies).sum::<u32>(),
+            35,
+            "Table 5.3"
+        );
         assert!((s.bha.component.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
     }
 
     fn broken(from: &str, to: &str) -> String {
         assert!(DEFAULT.contains(from), "{from}");
-        let err = Scenario::parse(&DEFAULT.replacen(from, to, 1)).unwrap_err();
-        err
+        Scenario::parse(&DEFAULT.replacen(from, to, 1)).unwrap_err()
     }
 
     #[test]
     fn od_not_above_id_is_refused_by_name() {
         let e = broken("od = 0.132\nid = 0.060", "od = 0.05\nid = 0.060");
-        assert!(e.contains("string.section[2] (HWDP vertical).od = 0.05 must be greater than id = 0.06"), "{e}");
+        assert!(
+            e.contains(
+                "string.section[2] (HWDP vertical).od = 0.05 must be greater than id = 0.06"
+            ),
+            "{e}"
+        );
     }
 
     #[test]
     fn negative_length_is_refused_by_name() {
         let e = broken("length = 1300.0", "length = -1300.0");
-        assert!(e.contains("string.section[1] (DP vertical).length = -1300"), "{e}");
+        assert!(
+            e.contains("string.section[1] (DP vertical).length = -1300"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -529,7 +640,10 @@ mod tests {
     #[test]
     fn survey_md_must_increase() {
         let e = broken("md = 1720.0", "md = 0.0");
-        assert!(e.contains("well.survey[1].md = 0: measured depth must increase"), "{e}");
+        assert!(
+            e.contains("well.survey[1].md = 0: measured depth must increase"),
+            "{e}"
+        );
     }
 
     #[test]
