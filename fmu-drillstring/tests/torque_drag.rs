@@ -15,7 +15,7 @@
 
 mod common;
 use common::*;
-use fmu_drillstring::{Coefficients, Config, DrillString, FrictionMode};
+use fmu_drillstring::{Coefficients, Config, FrictionMode};
 
 const OD: f64 = 0.1016;
 const ID: f64 = 0.0848;
@@ -84,28 +84,11 @@ fn johancsik(length: f64, axial: f64, w: f64) -> (f64, f64) {
 /// Runs the model with the quill at `velocity` [m/s] and `speed` [rad/s] for `seconds`;
 /// returns mean hook load and surface torque over the last 5 s.
 fn model(length: f64, velocity: f64, speed: f64, seconds: f64) -> (f64, f64) {
-    let mut s = DrillString::new(&config(length)).expect("valid");
-    s.settle_static();
-    let mut quill = QuillProfile::new(
-        |t| velocity * smooth_step(t, 0.0, 2.0),
-        |t| speed * smooth_step(t, 0.0, 5.0),
-    );
-    let (mut hook, mut torque) = (Mean::after(seconds - 5.0), Mean::after(seconds - 5.0));
-    let h = 2e-3;
-    run(
-        &mut s,
-        seconds,
-        h,
-        |t, s| quill.drive(t, h, s),
-        |t, s| {
-            hook.add(t, s.outputs.hook_load);
-            torque.add(t, s.outputs.surface_torque);
-        },
-    );
+    let (hook, torque, s) = torque_and_drag(&config(length), velocity, speed, seconds);
     let sliding = s.outputs.stuck.iter().filter(|&&x| x).count();
     let friction_segments = s.layout.segments.iter().filter(|g| g.friction).count();
     println!("  quill {velocity} m/s, {speed} rad/s: {sliding} of {friction_segments} contacts stuck at the end");
-    (hook.value(), torque.value())
+    (hook, torque)
 }
 
 /// (pick-up, slack-off, rotating hook load, rotating torque) from the model and the reference.

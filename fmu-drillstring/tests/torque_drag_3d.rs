@@ -7,7 +7,7 @@
 
 mod common;
 use common::*;
-use fmu_drillstring::{Coefficients, Config, DrillString, FrictionMode, SurveyStation};
+use fmu_drillstring::{Coefficients, Config, FrictionMode, SurveyStation};
 
 const OD: f64 = 0.1016;
 const ID: f64 = 0.0848;
@@ -96,25 +96,8 @@ fn johancsik(axial: f64, w: f64) -> (f64, f64) {
 }
 
 fn model(velocity: f64, speed: f64, seconds: f64) -> (f64, f64) {
-    let mut s = DrillString::new(&config()).expect("valid");
-    s.settle_static();
-    let mut quill = QuillProfile::new(
-        |t| velocity * smooth_step(t, 0.0, 2.0),
-        |t| speed * smooth_step(t, 0.0, 5.0),
-    );
-    let (mut hook, mut torque) = (Mean::after(seconds - 5.0), Mean::after(seconds - 5.0));
-    let h = 2e-3;
-    run(
-        &mut s,
-        seconds,
-        h,
-        |t, s| quill.drive(t, h, s),
-        |t, s| {
-            hook.add(t, s.outputs.hook_load);
-            torque.add(t, s.outputs.surface_torque);
-        },
-    );
-    (hook.value(), torque.value())
+    let (hook, torque, _) = torque_and_drag(&config(), velocity, speed, seconds);
+    (hook, torque)
 }
 
 #[test]

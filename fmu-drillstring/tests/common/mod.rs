@@ -182,3 +182,33 @@ impl<V: Fn(f64) -> f64, W: Fn(f64) -> f64> QuillProfile<V, W> {
         self.angle += w * h;
     }
 }
+
+/// Slow quill motion for torque and drag: from a static start, ramp the quill to `velocity`
+/// (over 2 s) and `speed` (over 5 s), and return the mean hook load and surface torque over the
+/// last 5 s of `seconds`, with the string left as it ends.
+pub fn torque_and_drag(
+    config: &fmu_drillstring::Config,
+    velocity: f64,
+    speed: f64,
+    seconds: f64,
+) -> (f64, f64, fmu_drillstring::DrillString) {
+    let mut s = fmu_drillstring::DrillString::new(config).expect("valid");
+    s.settle_static();
+    let mut quill = QuillProfile::new(
+        |t| velocity * smooth_step(t, 0.0, 2.0),
+        |t| speed * smooth_step(t, 0.0, 5.0),
+    );
+    let (mut hook, mut torque) = (Mean::after(seconds - 5.0), Mean::after(seconds - 5.0));
+    let h = 2e-3;
+    run(
+        &mut s,
+        seconds,
+        h,
+        |t, s| quill.drive(t, h, s),
+        |t, s| {
+            hook.add(t, s.outputs.hook_load);
+            torque.add(t, s.outputs.surface_torque);
+        },
+    );
+    (hook.value(), torque.value(), s)
+}
