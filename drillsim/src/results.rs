@@ -12,7 +12,8 @@ use crate::master::Results;
 pub const STUCK_SPEED: f64 = 0.1;
 
 pub fn write_csv(results: &Results, path: &Path) -> Result<(), String> {
-    let file = std::fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
     let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
     writeln!(w, "{}", results.columns.join(",")).map_err(fail)?;
@@ -25,7 +26,9 @@ pub fn write_csv(results: &Results, path: &Path) -> Result<(), String> {
 
 /// The first of `candidates` that was recorded.
 pub fn pick<'a>(results: &Results, candidates: &[&'a str]) -> Option<(&'a str, Vec<f64>)> {
-    candidates.iter().find_map(|c| results.series(c).map(|s| (*c, s)))
+    candidates
+        .iter()
+        .find_map(|c| results.series(c).map(|s| (*c, s)))
 }
 
 pub const BIT_SPEED: [&str; 3] = ["bitrock.bit_speed", "bha.bit_speed", "source.bit_speed"];
@@ -62,10 +65,19 @@ fn finite_or_null(x: f64) -> Value {
 /// Stick-slip severity (max − min)/(2·mean) of the bit speed and the fraction of samples with
 /// |speed| < [`STUCK_SPEED`].
 pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
-    let (lo, hi) = speed.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (lo, hi) = speed
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
     let m = mean(speed);
-    let severity = if m.abs() > 0.0 { (hi - lo) / (2.0 * m.abs()) } else { f64::NAN };
-    let stuck = speed.iter().filter(|v| v.abs() < STUCK_SPEED).count() as f64 / speed.len().max(1) as f64;
+    let severity = if m.abs() > 0.0 {
+        (hi - lo) / (2.0 * m.abs())
+    } else {
+        f64::NAN
+    };
+    let stuck =
+        speed.iter().filter(|v| v.abs() < STUCK_SPEED).count() as f64 / speed.len().max(1) as f64;
     (severity, stuck)
 }
 
@@ -74,7 +86,8 @@ pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
 /// on the low side) or does not move laterally; otherwise "forward" when it whirls with the
 /// spin, "backward" against it.
 pub fn classify_whirl(whirl: f64, spin: f64, lateral_motion: bool, window: f64) -> &'static str {
-    if !lateral_motion || !whirl.is_finite() || (whirl * window).abs() < 2.0 * std::f64::consts::PI {
+    if !lateral_motion || !whirl.is_finite() || (whirl * window).abs() < 2.0 * std::f64::consts::PI
+    {
         "none"
     } else if whirl * spin > 0.0 {
         "forward"
@@ -88,7 +101,13 @@ pub fn probes(results: &Results) -> Vec<usize> {
     let mut found: Vec<usize> = results
         .columns
         .iter()
-        .filter_map(|c| c.strip_prefix("bha.probe[")?.split(']').next()?.parse().ok())
+        .filter_map(|c| {
+            c.strip_prefix("bha.probe[")?
+                .split(']')
+                .next()?
+                .parse()
+                .ok()
+        })
         .collect();
     found.sort_unstable();
     found.dedup();
@@ -105,18 +124,36 @@ pub fn probe_distance(results: &Results, k: usize) -> Option<f64> {
 
 /// The indicators over the last `window` seconds. `bit_length`: probes closer to the bit than
 /// this spin with the bit, the others with the string above the motor.
-pub fn summary(results: &Results, window: f64, bit_length: f64, extra: Map<String, Value>) -> Value {
+pub fn summary(
+    results: &Results,
+    window: f64,
+    bit_length: f64,
+    extra: Map<String, Value>,
+) -> Value {
     let t_end = results.rows.last().map_or(0.0, |r| r[0]);
-    let first = results.rows.iter().position(|r| r[0] >= t_end - window).unwrap_or(0);
+    let first = results
+        .rows
+        .iter()
+        .position(|r| r[0] >= t_end - window)
+        .unwrap_or(0);
     let tail = |name: &[&'static str]| pick(results, name).map(|(n, s)| (n, s[first..].to_vec()));
     let mut out = Map::new();
-    out.insert("window_s".into(), json!(t_end - results.rows.get(first).map_or(0.0, |r| r[0])));
+    out.insert(
+        "window_s".into(),
+        json!(t_end - results.rows.get(first).map_or(0.0, |r| r[0])),
+    );
     if let Some((name, speed)) = tail(&BIT_SPEED) {
         let (severity, stuck) = stick_slip(&speed);
         out.insert("bit_speed".into(), json!({ "signal": name, "mean": finite_or_null(mean(&speed)), "min": finite_or_null(speed.iter().cloned().fold(f64::INFINITY, f64::min)), "max": finite_or_null(speed.iter().cloned().fold(f64::NEG_INFINITY, f64::max)) }));
         out.insert("stick_slip".into(), json!({ "severity": finite_or_null(severity), "stuck_fraction": stuck, "stuck_below_rad_s": STUCK_SPEED }));
     }
-    for (key, names) in [("wob", &WOB[..]), ("tob", &TOB[..]), ("rop", &ROP[..]), ("surface_torque", &SURFACE_TORQUE[..]), ("hook_load", &HOOK_LOAD[..])] {
+    for (key, names) in [
+        ("wob", &WOB[..]),
+        ("tob", &TOB[..]),
+        ("rop", &ROP[..]),
+        ("surface_torque", &SURFACE_TORQUE[..]),
+        ("hook_load", &HOOK_LOAD[..]),
+    ] {
         if let Some((name, x)) = tail(names) {
             out.insert(format!("mean_{key}"), finite_or_null(mean(&x)));
             out.insert(format!("{key}_signal"), json!(name));
@@ -126,15 +163,31 @@ pub fn summary(results: &Results, window: f64, bit_length: f64, extra: Map<Strin
     let mut probe_list = Vec::new();
     let (mut peak_all, mut sq_all, mut n_all) = (0.0f64, 0.0, 0usize);
     for k in probes(results) {
-        let col = |f: &str| results.series(&format!("bha.probe[{k}].{f}")).map(|s| s[first..].to_vec());
+        let col = |f: &str| {
+            results
+                .series(&format!("bha.probe[{k}].{f}"))
+                .map(|s| s[first..].to_vec())
+        };
         let whirl = col("whirl_speed").map(|s| mean(&s)).unwrap_or(f64::NAN);
         let distance = probe_distance(results, k);
         let at_bit = distance.is_some_and(|d| d < bit_length);
-        let bit_spin = if at_bit { tail(&BIT_SPEED).map(|(_, s)| mean(&s)) } else { None };
-        let spin = col("spin_speed").map(|s| mean(&s)).or(bit_spin).or(spin_default).unwrap_or(f64::NAN);
+        let bit_spin = if at_bit {
+            tail(&BIT_SPEED).map(|(_, s)| mean(&s))
+        } else {
+            None
+        };
+        let spin = col("spin_speed")
+            .map(|s| mean(&s))
+            .or(bit_spin)
+            .or(spin_default)
+            .unwrap_or(f64::NAN);
         let force = col("contact_force").unwrap_or_default();
         let offset = col("radial_offset").unwrap_or_default();
-        let (lo, hi) = offset.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        let (lo, hi) = offset
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
         let moving = hi - lo > 1e-4 || force.iter().any(|f| *f > 0.0);
         let peak = force.iter().cloned().fold(0.0, f64::max);
         peak_all = peak_all.max(peak);
@@ -154,9 +207,26 @@ pub fn summary(results: &Results, window: f64, bit_length: f64, extra: Map<Strin
     if !probe_list.is_empty() {
         out.insert("probes".into(), Value::Array(probe_list));
         out.insert("peak_contact_force".into(), json!(peak_all));
-        out.insert("rms_contact_force".into(), finite_or_null(if n_all > 0 { (sq_all / n_all as f64).sqrt() } else { f64::NAN }));
+        out.insert(
+            "rms_contact_force".into(),
+            finite_or_null(if n_all > 0 {
+                (sq_all / n_all as f64).sqrt()
+            } else {
+                f64::NAN
+            }),
+        );
     }
-    out.insert("columns".into(), Value::Object(results.columns.iter().zip(&results.units).map(|(c, u)| (c.clone(), json!(u))).collect()));
+    out.insert(
+        "columns".into(),
+        Value::Object(
+            results
+                .columns
+                .iter()
+                .zip(&results.units)
+                .map(|(c, u)| (c.clone(), json!(u)))
+                .collect(),
+        ),
+    );
     out.extend(extra);
     Value::Object(out)
 }
@@ -167,7 +237,9 @@ mod tests {
 
     #[test]
     fn severity_of_a_speed_touching_zero_is_one() {
-        let speed: Vec<f64> = (0..1000).map(|i| 5.0 * (1.0 + (i as f64 * 4.0 * std::f64::consts::PI / 1000.0).sin())).collect();
+        let speed: Vec<f64> = (0..1000)
+            .map(|i| 5.0 * (1.0 + (i as f64 * 4.0 * std::f64::consts::PI / 1000.0).sin()))
+            .collect();
         let (severity, stuck) = stick_slip(&speed);
         assert!((severity - 1.0).abs() < 1e-3, "{severity}");
         assert!(stuck > 0.0 && stuck < 0.1, "{stuck}");
@@ -179,7 +251,11 @@ mod tests {
     fn whirl_direction_follows_the_sign_against_spin() {
         assert_eq!(classify_whirl(-20.0, 5.0, true, 2.0), "backward");
         assert_eq!(classify_whirl(4.0, 5.0, true, 2.0), "forward");
-        assert_eq!(classify_whirl(1.0, 5.0, true, 2.0), "none", "less than one turn in the window");
+        assert_eq!(
+            classify_whirl(1.0, 5.0, true, 2.0),
+            "none",
+            "less than one turn in the window"
+        );
         assert_eq!(classify_whirl(-20.0, 5.0, false, 2.0), "none");
     }
 }

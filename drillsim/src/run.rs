@@ -33,9 +33,16 @@ pub struct RunArgs {
 
 /// Parse `unit.variable=value`.
 pub fn parse_set(text: &str) -> Result<(String, String, f64), String> {
-    let (name, value) = text.split_once('=').ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
-    let (unit, var) = name.split_once('.').ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
-    let value: f64 = value.trim().parse().map_err(|e| format!("--set {text}: value '{value}' is not a number ({e})"))?;
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
+    let (unit, var) = name
+        .split_once('.')
+        .ok_or_else(|| format!("--set {text}: expected unit.variable=value"))?;
+    let value: f64 = value
+        .trim()
+        .parse()
+        .map_err(|e| format!("--set {text}: value '{value}' is not a number ({e})"))?;
     Ok((unit.trim().to_string(), var.trim().to_string(), value))
 }
 
@@ -60,8 +67,18 @@ pub fn available(dir: &Path, skip: &[String]) -> Vec<String> {
 }
 
 /// Build the system (FMUs through the C API, or the in-process physics) and run it.
-pub fn simulate(scenario: &Scenario, dir: &Path, skip: &[String], mono: bool, options: &Options) -> Result<Results, String> {
-    let units = if mono { monolithic::units(scenario, &available(dir, skip))? } else { master::load_fmus(dir, skip)? };
+pub fn simulate(
+    scenario: &Scenario,
+    dir: &Path,
+    skip: &[String],
+    mono: bool,
+    options: &Options,
+) -> Result<Results, String> {
+    let units = if mono {
+        monolithic::units(scenario, &available(dir, skip))?
+    } else {
+        master::load_fmus(dir, skip)?
+    };
     let first = available(dir, skip).into_iter().next().unwrap_or_default();
     let mut system = System::assemble(units, master::source_motion(scenario, &first))?;
     master::run(&mut system, options)
@@ -69,20 +86,44 @@ pub fn simulate(scenario: &Scenario, dir: &Path, skip: &[String], mono: bool, op
 
 pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
     let step = args.step.unwrap_or(scenario.simulation.step);
-    let overrides = args.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
-    Ok(Options { start: 0.0, stop: args.stop.unwrap_or(scenario.simulation.stop_time), step, record_interval: args.record.max(step), progress: args.progress, overrides, scheme: args.scheme })
+    let overrides = args
+        .set
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Options {
+        start: 0.0,
+        stop: args.stop.unwrap_or(scenario.simulation.stop_time),
+        step,
+        record_interval: args.record.max(step),
+        progress: args.progress,
+        overrides,
+        scheme: args.scheme,
+    })
 }
 
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
     let options = options(scenario, args)?;
     master::cosim::stop_on_ctrl_c();
-    let kind = if args.monolithic { "monolithic" } else { "co-simulation (Rust master, FMI C API)" };
+    let kind = if args.monolithic {
+        "monolithic"
+    } else {
+        "co-simulation (Rust master, FMI C API)"
+    };
     let units = available(&dir, &args.skip);
-    eprintln!("drillsim: {} — {kind}, units {}, h = {} s, to t = {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
+    eprintln!(
+        "drillsim: {} — {kind}, units {}, h = {} s, to t = {} s",
+        scenario.meta.name,
+        units.join(" + "),
+        options.step,
+        options.stop
+    );
     let source = args.out.join("source.json");
-    std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string()).map_err(|e| format!("cannot write {}: {e}", source.display()))?;
+    std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string())
+        .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
     let results = simulate(scenario, &dir, &args.skip, args.monolithic, &options)?;
     write_outputs(scenario, &results, args, kind, &units)?;
     eprintln!(
@@ -94,12 +135,20 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args.out.display()
     );
     match &results.stopped {
-        Some(reason) => Err(format!("run stopped early: {reason} (results so far written)")),
+        Some(reason) => Err(format!(
+            "run stopped early: {reason} (results so far written)"
+        )),
         None => Ok(()),
     }
 }
 
-fn write_outputs(scenario: &Scenario, r: &Results, args: &RunArgs, kind: &str, units: &[String]) -> Result<(), String> {
+fn write_outputs(
+    scenario: &Scenario,
+    r: &Results,
+    args: &RunArgs,
+    kind: &str,
+    units: &[String],
+) -> Result<(), String> {
     results::write_csv(r, &args.out.join("results.csv"))?;
     let window = args.window.unwrap_or((0.5 * r.simulated).min(5.0));
     let mut extra = Map::new();
@@ -127,22 +176,44 @@ fn write_outputs(scenario: &Scenario, r: &Results, args: &RunArgs, kind: &str, u
 /// `drillsim bench`: the real-time factor of the Rust master, the fmpy master
 /// (tests/python/master.py) and the monolithic run at the same step, in one run.
 pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
-    let options = Options { progress: false, ..options(scenario, args)? };
+    let options = Options {
+        progress: false,
+        ..options(scenario, args)?
+    };
     let units = available(&dir, &args.skip);
-    println!("scenario {}, units {}, h = {} s, simulated {} s", scenario.meta.name, units.join(" + "), options.step, options.stop);
+    println!(
+        "scenario {}, units {}, h = {} s, simulated {} s",
+        scenario.meta.name,
+        units.join(" + "),
+        options.step,
+        options.stop
+    );
     let rust = simulate(scenario, &dir, &args.skip, false, &options)?;
-    println!("Rust master (FMI C API):   real-time factor {:10.3}  ({:.3} s wall)", rust.real_time_factor(), rust.wall_time);
+    println!(
+        "Rust master (FMI C API):   real-time factor {:10.3}  ({:.3} s wall)",
+        rust.real_time_factor(),
+        rust.wall_time
+    );
     match simulate(scenario, &dir, &args.skip, true, &options) {
-        Ok(mono) => println!("monolithic (in process):   real-time factor {:10.3}  ({:.3} s wall)", mono.real_time_factor(), mono.wall_time),
+        Ok(mono) => println!(
+            "monolithic (in process):   real-time factor {:10.3}  ({:.3} s wall)",
+            mono.real_time_factor(),
+            mono.wall_time
+        ),
         Err(e) => println!("monolithic (in process):   not measured: {e}"),
     }
     match fmpy_rtf(scenario, &dir, args, &options) {
         Ok(rtf) => println!("fmpy master (Python):      real-time factor {rtf:10.3}"),
         Err(e) => println!("fmpy master (Python):      not measured: {e}"),
     }
-    println!("machine: {} cores, {}", std::thread::available_parallelism().map_or(0, |n| n.get()), cpu_model());
+    println!(
+        "machine: {} cores, {}",
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        cpu_model()
+    );
     largest_stable_step(scenario, &dir, &args.skip, &options, &rust);
     Ok(())
 }
@@ -150,7 +221,13 @@ pub fn bench(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
 /// Double the step until the run fails or leaves the reference: a step counts as stable when
 /// the run completes with finite values and the mean WOB and bit speed over the second half
 /// stay within 5 % of the run at the base step.
-fn largest_stable_step(scenario: &Scenario, dir: &Path, skip: &[String], options: &Options, base: &Results) {
+fn largest_stable_step(
+    scenario: &Scenario,
+    dir: &Path,
+    skip: &[String],
+    options: &Options,
+    base: &Results,
+) {
     let window = 0.5 * base.simulated;
     let summary = |r: &Results| {
         let s = results::summary(r, window, 0.0, Map::new());
@@ -160,21 +237,30 @@ fn largest_stable_step(scenario: &Scenario, dir: &Path, skip: &[String], options
     let mut stable = options.step;
     for k in 1..=6 {
         let step = options.step * f64::from(1u32 << k);
-        let o = Options { step, record_interval: options.record_interval.max(step), ..options.clone() };
+        let o = Options {
+            step,
+            record_interval: options.record_interval.max(step),
+            ..options.clone()
+        };
         let verdict = match simulate(scenario, dir, skip, false, &o) {
             Err(e) => Err(e),
             Ok(r) if r.stopped.is_some() => Err(r.stopped.clone().unwrap_or_default()),
             Ok(r) => {
                 let got = summary(&r);
                 let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
-                    (Some(a), Some(b)) => a.is_finite() && ((a - b) / b.abs().max(1e-12)).abs() < 0.05,
+                    (Some(a), Some(b)) => {
+                        a.is_finite() && ((a - b) / b.abs().max(1e-12)).abs() < 0.05
+                    }
                     (None, None) => true,
                     _ => false,
                 };
                 if close(got.0, reference.0) && close(got.1, reference.1) {
                     Ok(())
                 } else {
-                    Err(format!("mean WOB {:?} / bit speed {:?} vs {:?} / {:?} at the base step", got.0, got.1, reference.0, reference.1))
+                    Err(format!(
+                        "mean WOB {:?} / bit speed {:?} vs {:?} / {:?} at the base step",
+                        got.0, got.1, reference.0, reference.1
+                    ))
                 }
             }
         };
@@ -195,30 +281,70 @@ fn largest_stable_step(scenario: &Scenario, dir: &Path, skip: &[String], options
 fn cpu_model() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string()))
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into())
 }
 
-fn fmpy_rtf(scenario: &Scenario, dir: &Path, args: &RunArgs, options: &Options) -> Result<f64, String> {
+fn fmpy_rtf(
+    scenario: &Scenario,
+    dir: &Path,
+    args: &RunArgs,
+    options: &Options,
+) -> Result<f64, String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let python = root.join(".venv/bin/python");
     let script = root.join("tests/python/master.py");
     let scenario_json = args.out.join("scenario.json");
-    std::fs::write(&scenario_json, serde_json::to_string(&source_json(scenario, dir, &args.skip)).map_err(|e| e.to_string())?).map_err(|e| format!("cannot write {}: {e}", scenario_json.display()))?;
+    std::fs::write(
+        &scenario_json,
+        serde_json::to_string(&source_json(scenario, dir, &args.skip))
+            .map_err(|e| e.to_string())?,
+    )
+    .map_err(|e| format!("cannot write {}: {e}", scenario_json.display()))?;
     let started = Instant::now();
     let output = Command::new(&python)
         .arg(&script)
-        .args(["--fmus", &dir.display().to_string(), "--source", &scenario_json.display().to_string()])
-        .args(["--stop", &options.stop.to_string(), "--step", &options.step.to_string(), "--record", &args.record.to_string()])
+        .args([
+            "--fmus",
+            &dir.display().to_string(),
+            "--source",
+            &scenario_json.display().to_string(),
+        ])
+        .args([
+            "--stop",
+            &options.stop.to_string(),
+            "--step",
+            &options.step.to_string(),
+            "--record",
+            &args.record.to_string(),
+        ])
         .args(["--out", &args.out.join("fmpy.csv").display().to_string()])
-        .args(args.skip.iter().flat_map(|s| ["--skip".to_string(), s.clone()]))
+        .args(
+            args.skip
+                .iter()
+                .flat_map(|s| ["--skip".to_string(), s.clone()]),
+        )
         .output()
         .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
     if !output.status.success() {
-        return Err(format!("{} failed: {}", script.display(), String::from_utf8_lossy(&output.stderr).lines().last().unwrap_or("")));
+        return Err(format!(
+            "{} failed: {}",
+            script.display(),
+            String::from_utf8_lossy(&output.stderr)
+                .lines()
+                .last()
+                .unwrap_or("")
+        ));
     }
     let stdout = String::from_utf8_lossy(&output.stdout);
-    let reported: Option<f64> = stdout.lines().find_map(|l| l.strip_prefix("real_time_factor ")?.trim().parse().ok());
+    let reported: Option<f64> = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("real_time_factor ")?.trim().parse().ok());
     Ok(reported.unwrap_or(options.stop / started.elapsed().as_secs_f64()))
 }
 
@@ -241,13 +367,27 @@ mod tests {
             let path = entry.expect("entry").path();
             if path.extension().is_some_and(|e| e == "toml") {
                 let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(path.file_stem().and_then(|x| x.to_str()), Some(s.meta.name.as_str()), "meta.name matches the file name");
+                assert_eq!(
+                    path.file_stem().and_then(|x| x.to_str()),
+                    Some(s.meta.name.as_str()),
+                    "meta.name matches the file name"
+                );
                 names.push(s.meta.name);
             }
         }
         names.sort();
-        for expected in ["horizontal-agitator", "septimus-horizontal", "vertical-14rads", "vertical-50kN", "vertical-mud-motor", "vertical-stick-slip"] {
-            assert!(names.iter().any(|n| n == expected), "{expected} missing from {names:?}");
+        for expected in [
+            "horizontal-agitator",
+            "septimus-horizontal",
+            "vertical-14rads",
+            "vertical-50kN",
+            "vertical-mud-motor",
+            "vertical-stick-slip",
+        ] {
+            assert!(
+                names.iter().any(|n| n == expected),
+                "{expected} missing from {names:?}"
+            );
         }
     }
 
@@ -257,15 +397,27 @@ mod tests {
         let base = Scenario::load(&dir.join("septimus-horizontal.toml")).expect("default");
         let agitator = Scenario::load(&dir.join("horizontal-agitator.toml")).expect("agitator");
         assert!((base.bit_depth() - agitator.bit_depth()).abs() < 1e-9);
-        let tail: Vec<(f64, u32)> = agitator.string.section.iter().rev().take(3).map(|s| (s.length, s.segments)).collect();
+        let tail: Vec<(f64, u32)> = agitator
+            .string
+            .section
+            .iter()
+            .rev()
+            .take(3)
+            .map(|s| (s.length, s.segments))
+            .collect();
         assert_eq!(tail, [(600.0, 6), (9.0, 1), (1520.0, 15)]);
         assert!(agitator.string.agitator.enabled && !base.string.agitator.enabled);
     }
 
     #[test]
     fn set_parses_unit_variable_value() {
-        assert_eq!(parse_set("topdrive.speed_setpoint=0").expect("ok"), ("topdrive".into(), "speed_setpoint".into(), 0.0));
-        assert!(parse_set("speed=1").unwrap_err().contains("unit.variable=value"));
+        assert_eq!(
+            parse_set("topdrive.speed_setpoint=0").expect("ok"),
+            ("topdrive".into(), "speed_setpoint".into(), 0.0)
+        );
+        assert!(parse_set("speed=1")
+            .unwrap_err()
+            .contains("unit.variable=value"));
         assert!(parse_set("a.b=x").unwrap_err().contains("not a number"));
     }
 }

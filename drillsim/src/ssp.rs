@@ -51,7 +51,10 @@ impl Slave for Described {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn real_type(unit: &str) -> String {
@@ -64,7 +67,16 @@ fn real_type(unit: &str) -> String {
 
 fn base_unit(b: &BaseUnit) -> String {
     let mut s = String::from("<ssc:BaseUnit");
-    for (k, v) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("A", b.a), ("K", b.k), ("mol", b.mol), ("cd", b.cd), ("rad", b.rad)] {
+    for (k, v) in [
+        ("kg", b.kg),
+        ("m", b.m),
+        ("s", b.s),
+        ("A", b.a),
+        ("K", b.k),
+        ("mol", b.mol),
+        ("cd", b.cd),
+        ("rad", b.rad),
+    ] {
         if let Some(v) = v.filter(|v| *v != 0) {
             let _ = write!(s, " {k}=\"{v}\"");
         }
@@ -80,8 +92,19 @@ fn base_unit(b: &BaseUnit) -> String {
 }
 
 /// The SSD text for the units in `fmus` (name, description, file name inside the SSP).
-pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescription, &[VarInfo])]) -> Result<String, String> {
-    let described: Vec<Box<dyn Slave>> = fmus.iter().map(|(n, _, vars)| Box::new(Described { name: n.to_string(), vars: vars.to_vec() }) as Box<dyn Slave>).collect();
+pub fn system_description(
+    scenario: &Scenario,
+    fmus: &[(&str, &Fmi2ModelDescription, &[VarInfo])],
+) -> Result<String, String> {
+    let described: Vec<Box<dyn Slave>> = fmus
+        .iter()
+        .map(|(n, _, vars)| {
+            Box::new(Described {
+                name: n.to_string(),
+                vars: vars.to_vec(),
+            }) as Box<dyn Slave>
+        })
+        .collect();
     let first = fmus.first().map(|f| f.0.to_string()).unwrap_or_default();
     let system = System::assemble(described, master::source_motion(scenario, &first))?;
     let mut x = String::new();
@@ -90,15 +113,35 @@ pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescript
         x,
         "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"drilling\" generationTool=\"drillsim\">"
     );
-    let _ = writeln!(x, "  <ssd:System name=\"drilling\" description=\"{}\">", esc(&scenario.meta.description));
-    let source = system.slaves.first().filter(|s| s.name() == "source").map(|_| 0usize);
-    let open: Vec<_> = system.connections.iter().filter(|c| Some(c.from) == source).collect();
+    let _ = writeln!(
+        x,
+        "  <ssd:System name=\"drilling\" description=\"{}\">",
+        esc(&scenario.meta.description)
+    );
+    let source = system
+        .slaves
+        .first()
+        .filter(|s| s.name() == "source")
+        .map(|_| 0usize);
+    let open: Vec<_> = system
+        .connections
+        .iter()
+        .filter(|c| Some(c.from) == source)
+        .collect();
     if !open.is_empty() {
         let _ = writeln!(x, "    <ssd:Connectors>");
         for c in &open {
-            let unit = system.slaves[c.from].var(&c.from_var).map(|v| v.unit.clone()).unwrap_or_default();
+            let unit = system.slaves[c.from]
+                .var(&c.from_var)
+                .map(|v| v.unit.clone())
+                .unwrap_or_default();
             if !x.contains(&format!("<ssd:Connector name=\"{}\"", c.from_var)) {
-                let _ = writeln!(x, "      <ssd:Connector name=\"{}\" kind=\"input\">{}</ssd:Connector>", c.from_var, real_type(&unit));
+                let _ = writeln!(
+                    x,
+                    "      <ssd:Connector name=\"{}\" kind=\"input\">{}</ssd:Connector>",
+                    c.from_var,
+                    real_type(&unit)
+                );
             }
         }
         let _ = writeln!(x, "    </ssd:Connectors>");
@@ -123,11 +166,19 @@ pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescript
             let _ = writeln!(x, "        <ssd:Connectors>");
             for (var, kind) in &connectors {
                 let unit = slave.var(var).map(|v| v.unit.clone()).unwrap_or_default();
-                let _ = writeln!(x, "          <ssd:Connector name=\"{var}\" kind=\"{kind}\">{}</ssd:Connector>", real_type(&unit));
+                let _ = writeln!(
+                    x,
+                    "          <ssd:Connector name=\"{var}\" kind=\"{kind}\">{}</ssd:Connector>",
+                    real_type(&unit)
+                );
             }
             let _ = writeln!(x, "        </ssd:Connectors>");
         }
-        let params: Vec<&VarInfo> = slave.variables().iter().filter(|v| v.causality == "parameter" && v.start.is_some()).collect();
+        let params: Vec<&VarInfo> = slave
+            .variables()
+            .iter()
+            .filter(|v| v.causality == "parameter" && v.start.is_some())
+            .collect();
         if !params.is_empty() {
             let _ = writeln!(x, "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>");
             let _ = writeln!(x, "              <ssv:ParameterSet version=\"1.0\" name=\"{name}\">\n                <ssv:Parameters>");
@@ -135,20 +186,33 @@ pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescript
                 let value = p.start.unwrap_or_default();
                 let element = match p.kind {
                     Kind::Real if p.unit.is_empty() => format!("<ssv:Real value=\"{value:e}\"/>"),
-                    Kind::Real => format!("<ssv:Real value=\"{value:e}\" unit=\"{}\"/>", esc(&p.unit)),
+                    Kind::Real => {
+                        format!("<ssv:Real value=\"{value:e}\" unit=\"{}\"/>", esc(&p.unit))
+                    }
                     Kind::Integer => format!("<ssv:Integer value=\"{}\"/>", value as i64),
                     Kind::Boolean => format!("<ssv:Boolean value=\"{}\"/>", value != 0.0),
                     Kind::Other => continue,
                 };
-                let _ = writeln!(x, "                  <ssv:Parameter name=\"{}\">{element}</ssv:Parameter>", esc(&p.name));
+                let _ = writeln!(
+                    x,
+                    "                  <ssv:Parameter name=\"{}\">{element}</ssv:Parameter>",
+                    esc(&p.name)
+                );
             }
-            let _ = writeln!(x, "                </ssv:Parameters>\n              </ssv:ParameterSet>");
+            let _ = writeln!(
+                x,
+                "                </ssv:Parameters>\n              </ssv:ParameterSet>"
+            );
             let _ = writeln!(x, "            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>");
         }
         let _ = writeln!(x, "      </ssd:Component>");
     }
     let _ = writeln!(x, "    </ssd:Elements>");
-    let internal: Vec<_> = system.connections.iter().filter(|c| Some(c.from) != source).collect();
+    let internal: Vec<_> = system
+        .connections
+        .iter()
+        .filter(|c| Some(c.from) != source)
+        .collect();
     if !internal.is_empty() || !open.is_empty() {
         let _ = writeln!(x, "    <ssd:Connections>");
         for c in &open {
@@ -170,7 +234,12 @@ pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescript
     let mut units: BTreeMap<String, String> = BTreeMap::new();
     for (_, md, _) in fmus {
         for u in md.unit_definitions.iter().flat_map(|d| d.units.iter()) {
-            units.entry(u.name.clone()).or_insert_with(|| u.base_unit.as_ref().map(base_unit).unwrap_or_else(|| "<ssc:BaseUnit/>".into()));
+            units.entry(u.name.clone()).or_insert_with(|| {
+                u.base_unit
+                    .as_ref()
+                    .map(base_unit)
+                    .unwrap_or_else(|| "<ssc:BaseUnit/>".into())
+            });
         }
     }
     if !units.is_empty() {
@@ -180,7 +249,11 @@ pub fn system_description(scenario: &Scenario, fmus: &[(&str, &Fmi2ModelDescript
         }
         let _ = writeln!(x, "  </ssd:Units>");
     }
-    let _ = writeln!(x, "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{:e}\"/>", scenario.simulation.stop_time);
+    let _ = writeln!(
+        x,
+        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{:e}\"/>",
+        scenario.simulation.stop_time
+    );
     let _ = writeln!(x, "</ssd:SystemStructureDescription>");
     Ok(x)
 }
@@ -196,21 +269,37 @@ pub fn write(scenario: &Scenario, dir: &Path) -> Result<PathBuf, String> {
         }
     }
     if fmus.is_empty() {
-        return Err(format!("no unit FMUs in {} to put into {FILE_NAME}", dir.display()));
+        return Err(format!(
+            "no unit FMUs in {} to put into {FILE_NAME}",
+            dir.display()
+        ));
     }
-    let descriptions: Vec<(&str, &Fmi2ModelDescription, &[VarInfo])> = fmus.iter().map(|(n, md, vars, _)| (n.as_str(), md, vars.as_slice())).collect();
+    let descriptions: Vec<(&str, &Fmi2ModelDescription, &[VarInfo])> = fmus
+        .iter()
+        .map(|(n, md, vars, _)| (n.as_str(), md, vars.as_slice()))
+        .collect();
     let ssd = system_description(scenario, &descriptions)?;
     let target = dir.join(FILE_NAME);
-    let file = std::fs::File::create(&target).map_err(|e| format!("cannot create {}: {e}", target.display()))?;
+    let file = std::fs::File::create(&target)
+        .map_err(|e| format!("cannot create {}: {e}", target.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
     let fail = |e: String| format!("cannot write {}: {e}", target.display());
-    zip.start_file("SystemStructure.ssd", options).map_err(|e| fail(e.to_string()))?;
-    zip.write_all(ssd.as_bytes()).map_err(|e| fail(e.to_string()))?;
+    zip.start_file("SystemStructure.ssd", options)
+        .map_err(|e| fail(e.to_string()))?;
+    zip.write_all(ssd.as_bytes())
+        .map_err(|e| fail(e.to_string()))?;
     for (name, _, _, path) in &fmus {
-        let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let bytes =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         // FMUs are already compressed.
-        zip.start_file(format!("resources/{name}.fmu"), zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored)).map_err(|e| fail(e.to_string()))?;
+        zip.start_file(
+            format!("resources/{name}.fmu"),
+            zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Stored),
+        )
+        .map_err(|e| fail(e.to_string()))?;
         zip.write_all(&bytes).map_err(|e| fail(e.to_string()))?;
     }
     zip.finish().map_err(|e| fail(e.to_string()))?;

@@ -29,7 +29,9 @@ static HANDLER: Once = Once::new();
 pub fn stop_on_ctrl_c() {
     HANDLER.call_once(|| {
         if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
-            eprintln!("drillsim: Ctrl-C handler not installed ({e}); the run cannot be stopped cleanly");
+            eprintln!(
+                "drillsim: Ctrl-C handler not installed ({e}); the run cannot be stopped cleanly"
+            );
         }
     });
 }
@@ -124,11 +126,26 @@ fn plan(system: &System) -> (Vec<Plan>, usize, Vec<String>, Vec<String>, Vec<Str
         .map(|(i, s)| {
             let inputs: Vec<_> = system.connections.iter().filter(|c| c.to == i).collect();
             let in_vrs: Vec<u32> = inputs.iter().map(|c| c.to_vr).collect();
-            let in_signal = inputs.iter().map(|c| signals.iter().position(|x| *x == (c.from, c.from_vr)).unwrap_or(0)).collect();
-            let outs: Vec<(usize, u32)> = signals.iter().enumerate().filter(|(_, x)| x.0 == i).map(|(k, x)| (k, x.1)).collect();
+            let in_signal = inputs
+                .iter()
+                .map(|c| {
+                    signals
+                        .iter()
+                        .position(|x| *x == (c.from, c.from_vr))
+                        .unwrap_or(0)
+                })
+                .collect();
+            let outs: Vec<(usize, u32)> = signals
+                .iter()
+                .enumerate()
+                .filter(|(_, x)| x.0 == i)
+                .map(|(k, x)| (k, x.1))
+                .collect();
             let mut rec_vrs = Vec::new();
             for v in s.variables() {
-                if v.kind == Kind::Real && recorded(&v.name, &v.causality, in_vrs.contains(&v.value_reference)) {
+                if v.kind == Kind::Real
+                    && recorded(&v.name, &v.causality, in_vrs.contains(&v.value_reference))
+                {
                     rec_vrs.push(v.value_reference);
                     columns.push(format!("{}.{}", s.name(), v.name));
                     units.push(v.unit.clone());
@@ -171,7 +188,12 @@ fn exchange_out(slave: &mut dyn Slave, p: &mut Plan, signals: &mut [f64]) -> Res
     Ok(())
 }
 
-fn record(system: &mut System, plans: &mut [Plan], time: f64, rows: &mut Vec<Vec<f64>>) -> Result<(), String> {
+fn record(
+    system: &mut System,
+    plans: &mut [Plan],
+    time: f64,
+    rows: &mut Vec<Vec<f64>>,
+) -> Result<(), String> {
     let mut row = Vec::with_capacity(1 + plans.iter().map(|p| p.rec_vrs.len()).sum::<usize>());
     row.push(time);
     for (s, p) in system.slaves.iter_mut().zip(plans.iter_mut()) {
@@ -197,7 +219,10 @@ fn sweep(system: &mut System, plans: &mut [Plan], signals: &mut [f64]) -> Result
 /// so far and the reason in `Results::stopped`; an error before the first step is an `Err`.
 pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     if !(options.step > 0.0 && options.step.is_finite()) {
-        return Err(format!("communication step {} s must be positive", options.step));
+        return Err(format!(
+            "communication step {} s must be positive",
+            options.step
+        ));
     }
     let (mut plans, n_signals, columns, units, descriptions) = plan(system);
     let mut signals = vec![0.0; n_signals];
@@ -205,21 +230,33 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
         s.enter_initialization(options.start, options.stop)?;
     }
     for (unit, var, value) in &options.overrides {
-        let slave = system.slaves.iter_mut().find(|s| s.name() == unit).ok_or_else(|| format!("--set {unit}.{var}: no unit '{unit}' in this run"))?;
-        let v = slave.var(var).ok_or_else(|| format!("--set {unit}.{var}: {unit} has no variable '{var}'"))?;
+        let slave = system
+            .slaves
+            .iter_mut()
+            .find(|s| s.name() == unit)
+            .ok_or_else(|| format!("--set {unit}.{var}: no unit '{unit}' in this run"))?;
+        let v = slave
+            .var(var)
+            .ok_or_else(|| format!("--set {unit}.{var}: {unit} has no variable '{var}'"))?;
         if v.kind != Kind::Real || !(v.causality == "input" || v.causality == "parameter") {
-            return Err(format!("--set {unit}.{var}: only Real inputs and parameters can be set, this is a {:?} {}", v.kind, v.causality));
+            return Err(format!(
+                "--set {unit}.{var}: only Real inputs and parameters can be set, this is a {:?} {}",
+                v.kind, v.causality
+            ));
         }
         let vr = v.value_reference;
         slave.set_real(&[vr], &[*value])?;
     }
-    for i in 0..system.slaves.len() {
-        exchange_out(&mut *system.slaves[i], &mut plans[i], &mut signals)?;
+    for (slave, p) in system.slaves.iter_mut().zip(plans.iter_mut()) {
+        exchange_out(&mut **slave, p, &mut signals)?;
     }
     let mut previous = signals.clone();
     for _ in 0..20 {
         sweep(system, &mut plans, &mut signals)?;
-        let settled = signals.iter().zip(&previous).all(|(a, b)| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300);
+        let settled = signals
+            .iter()
+            .zip(&previous)
+            .all(|(a, b)| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300);
         previous.copy_from_slice(&signals);
         if settled {
             break;
@@ -232,7 +269,9 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
         sweep(system, &mut plans, &mut signals)?;
     }
 
-    let steps = ((options.stop - options.start) / options.step).round().max(0.0) as usize;
+    let steps = ((options.stop - options.start) / options.step)
+        .round()
+        .max(0.0) as usize;
     let every = ((options.record_interval / options.step).round() as usize).max(1);
     let mut rows = Vec::with_capacity(steps / every + 2);
     record(system, &mut plans, options.start, &mut rows)?;
@@ -243,7 +282,10 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     let mut held = signals.clone();
     for n in 0..steps {
         if STOP.load(Ordering::Relaxed) {
-            stopped = Some(format!("interrupted (Ctrl-C) at t = {} s", options.start + n as f64 * options.step));
+            stopped = Some(format!(
+                "interrupted (Ctrl-C) at t = {} s",
+                options.start + n as f64 * options.step
+            ));
             break;
         }
         let time = options.start + n as f64 * options.step;
@@ -260,7 +302,12 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
         }
         done = n + 1;
         if done % every == 0 || done == steps {
-            if let Err(e) = record(system, &mut plans, options.start + done as f64 * options.step, &mut rows) {
+            if let Err(e) = record(
+                system,
+                &mut plans,
+                options.start + done as f64 * options.step,
+                &mut rows,
+            ) {
                 stopped = Some(e);
                 break;
             }
@@ -275,10 +322,26 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(Results { columns, units, descriptions, rows, stopped, wall_time, simulated: done as f64 * options.step, steps: done, step: options.step })
+    Ok(Results {
+        columns,
+        units,
+        descriptions,
+        rows,
+        stopped,
+        wall_time,
+        simulated: done as f64 * options.step,
+        steps: done,
+        step: options.step,
+    })
 }
 
-fn step(system: &mut System, plans: &mut [Plan], signals: &mut [f64], time: f64, h: f64) -> Result<(), String> {
+fn step(
+    system: &mut System,
+    plans: &mut [Plan],
+    signals: &mut [f64],
+    time: f64,
+    h: f64,
+) -> Result<(), String> {
     for i in (0..system.slaves.len()).rev() {
         let slave = &mut *system.slaves[i];
         exchange_in(slave, &mut plans[i], signals)?;
@@ -289,7 +352,14 @@ fn step(system: &mut System, plans: &mut [Plan], signals: &mut [f64], time: f64,
 }
 
 /// Jacobi: every unit takes the values of `t` (`held`), then all publish.
-fn step_jacobi(system: &mut System, plans: &mut [Plan], held: &[f64], signals: &mut [f64], time: f64, h: f64) -> Result<(), String> {
+fn step_jacobi(
+    system: &mut System,
+    plans: &mut [Plan],
+    held: &[f64],
+    signals: &mut [f64],
+    time: f64,
+    h: f64,
+) -> Result<(), String> {
     for i in (0..system.slaves.len()).rev() {
         let slave = &mut *system.slaves[i];
         exchange_in(slave, &mut plans[i], held)?;
@@ -304,7 +374,9 @@ fn progress_bar(show: bool, steps: usize) -> Option<indicatif::ProgressBar> {
         return None;
     }
     let bar = indicatif::ProgressBar::new(steps as u64);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% of {len} steps, eta {eta}") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% of {len} steps, eta {eta}",
+    ) {
         bar.set_style(style);
     }
     Some(bar)
@@ -317,22 +389,46 @@ mod tests {
     use crate::master::source::Motion;
 
     fn bitrock_alone(step: f64, stop: f64) -> Results {
-        let params = fmu_bitrock::BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let params = fmu_bitrock::BitRockParams {
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
         let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &params).expect("valid");
-        let motion = Motion { velocity: 5e-3, speed: 18.9, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
+        let motion = Motion {
+            velocity: 5e-3,
+            speed: 18.9,
+            flow_mean: 0.0,
+            flow_amplitude: 0.0,
+            flow_frequency: 0.0,
+        };
         let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
-        let options = Options { start: 0.0, stop, step, record_interval: 1e-2, progress: false, overrides: Vec::new(), scheme: Scheme::GaussSeidel };
+        let options = Options {
+            start: 0.0,
+            stop,
+            step,
+            record_interval: 1e-2,
+            progress: false,
+            overrides: Vec::new(),
+            scheme: Scheme::GaussSeidel,
+        };
         run(&mut system, &options).expect("ran")
     }
 
     #[test]
     fn a_source_drives_the_bit_rock_unit_to_its_closed_form_steady_state() {
         let r = bitrock_alone(1e-4, 3.0);
-        let p = fmu_bitrock::BitRockParams { profile_amplitude: 0.0, ..Default::default() };
+        let p = fmu_bitrock::BitRockParams {
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
         let expect = fmu_bitrock::bit_rock::steady_state(&p, 5e-3, 18.9);
         let wob = r.series("bitrock.bit_force").expect("recorded");
         let last = wob[wob.len() - 1];
-        assert!(((last - expect.wob) / expect.wob).abs() < 1e-3, "WOB {last} vs {}", expect.wob);
+        assert!(
+            ((last - expect.wob) / expect.wob).abs() < 1e-3,
+            "WOB {last} vs {}",
+            expect.wob
+        );
         assert_eq!(r.rows.len(), 301);
         assert!(r.stopped.is_none());
     }
@@ -347,11 +443,28 @@ mod tests {
 
     #[test]
     fn an_unknown_override_is_refused_by_name() {
-        let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("valid");
-        let motion = Motion { velocity: 0.0, speed: 1.0, flow_mean: 0.0, flow_amplitude: 0.0, flow_frequency: 0.0 };
+        let unit =
+            InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("valid");
+        let motion = Motion {
+            velocity: 0.0,
+            speed: 1.0,
+            flow_mean: 0.0,
+            flow_amplitude: 0.0,
+            flow_frequency: 0.0,
+        };
         let mut system = System::assemble(vec![Box::new(unit)], motion).expect("assembled");
-        let options = Options { start: 0.0, stop: 0.01, step: 1e-3, record_interval: 1e-3, progress: false, overrides: vec![("bitrock".into(), "bit_force".into(), 1.0)], scheme: Scheme::GaussSeidel };
-        let e = run(&mut system, &options).err().expect("refused");
+        let options = Options {
+            start: 0.0,
+            stop: 0.01,
+            step: 1e-3,
+            record_interval: 1e-3,
+            progress: false,
+            overrides: vec![("bitrock".into(), "bit_force".into(), 1.0)],
+            scheme: Scheme::GaussSeidel,
+        };
+        let Err(e) = run(&mut system, &options) else {
+            panic!("an output override must be refused")
+        };
         assert!(e.contains("bit_force") && e.contains("output"), "{e}");
     }
 }

@@ -52,12 +52,20 @@ impl Drop for Unzipped {
 }
 
 fn unzip(fmu: &Path) -> Result<Unzipped, String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
+    let file =
+        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut archive = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
     let stem = fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
-    let dir = std::env::temp_dir().join(format!("drillsim-{}-{stem}-{}", std::process::id(), unique()));
+    let dir = std::env::temp_dir().join(format!(
+        "drillsim-{}-{stem}-{}",
+        std::process::id(),
+        unique()
+    ));
     let unzipped = Unzipped(dir.clone());
-    archive.extract(&dir).map_err(|e| format!("cannot unzip {} into {}: {e}", fmu.display(), dir.display()))?;
+    archive
+        .extract(&dir)
+        .map_err(|e| format!("cannot unzip {} into {}: {e}", fmu.display(), dir.display()))?;
     Ok(unzipped)
 }
 
@@ -74,9 +82,18 @@ pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>
     let mut units = std::collections::HashMap::new();
     let mut current: Option<String> = None;
     loop {
-        match reader.read_event().map_err(|e| format!("modelDescription.xml: {e}"))? {
+        match reader
+            .read_event()
+            .map_err(|e| format!("modelDescription.xml: {e}"))?
+        {
             Event::Start(e) | Event::Empty(e) => {
-                let attr = |key: &[u8]| e.attributes().flatten().find(|a| a.key.as_ref() == key).and_then(|a| a.unescape_value().ok()).map(|v| v.into_owned());
+                let attr = |key: &[u8]| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == key)
+                        .and_then(|a| a.unescape_value().ok())
+                        .map(|v| v.into_owned())
+                };
                 match e.name().as_ref() {
                     b"ScalarVariable" => current = attr(b"name"),
                     b"Real" => {
@@ -95,12 +112,20 @@ pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>
 }
 
 /// Description plus the variables with their Real units, read from the archive.
-pub fn read_description_with_units(fmu: &Path) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
-    let mut entry = archive.by_name("modelDescription.xml").map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu.display()))?;
+pub fn read_description_with_units(
+    fmu: &Path,
+) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
+    let file =
+        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut archive = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
+    let mut entry = archive
+        .by_name("modelDescription.xml")
+        .map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu.display()))?;
     let mut xml = String::new();
-    entry.read_to_string(&mut xml).map_err(|e| format!("{}: cannot read modelDescription.xml: {e}", fmu.display()))?;
+    entry
+        .read_to_string(&mut xml)
+        .map_err(|e| format!("{}: cannot read modelDescription.xml: {e}", fmu.display()))?;
     let md = parse_description(&xml).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let units = real_units(&xml).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut vars = variables(&md);
@@ -125,8 +150,14 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
         .map(|v| {
             let (kind, unit, start) = match &v.elem {
                 ScalarVariableElement::Real(r) => (Kind::Real, String::new(), r.start),
-                ScalarVariableElement::Integer(i) => (Kind::Integer, String::new(), i.start.map(f64::from)),
-                ScalarVariableElement::Boolean(b) => (Kind::Boolean, String::new(), b.start.map(|x| if x { 1.0 } else { 0.0 })),
+                ScalarVariableElement::Integer(i) => {
+                    (Kind::Integer, String::new(), i.start.map(f64::from))
+                }
+                ScalarVariableElement::Boolean(b) => (
+                    Kind::Boolean,
+                    String::new(),
+                    b.start.map(|x| if x { 1.0 } else { 0.0 }),
+                ),
                 _ => (Kind::Other, String::new(), None),
             };
             let causality = match v.causality {
@@ -137,7 +168,15 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
                 Causality::Local => "local",
                 Causality::Independent => "independent",
             };
-            VarInfo { name: v.name.clone(), value_reference: v.value_reference, causality: causality.into(), kind, unit, start, description: v.description.clone().unwrap_or_default() }
+            VarInfo {
+                name: v.name.clone(),
+                value_reference: v.value_reference,
+                causality: causality.into(),
+                kind,
+                unit,
+                start,
+                description: v.description.clone().unwrap_or_default(),
+            }
         })
         .collect()
 }
@@ -164,7 +203,9 @@ fn check(status: sys::fmi2Status, what: &str, name: &str) -> Result<(), String> 
                 sys::fmi2Status_fmi2Fatal => "fmi2Fatal",
                 _ => "unknown status",
             };
-            let reason = super::logger::last_error(name).map(|m| format!(": {m}")).unwrap_or_default();
+            let reason = super::logger::last_error(name)
+                .map(|m| format!(": {m}"))
+                .unwrap_or_default();
             Err(format!("{name}: {what} returned {label}{reason}"))
         }
     }
@@ -175,14 +216,27 @@ impl FmuSlave {
     pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, String> {
         super::logger::install();
         let (md, vars) = read_description_with_units(fmu)?;
-        let id = md.co_simulation.as_ref().map(|c| c.model_identifier.clone()).ok_or_else(|| format!("{}: no CoSimulation element", fmu.display()))?;
+        let id = md
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.clone())
+            .ok_or_else(|| format!("{}: no CoSimulation element", fmu.display()))?;
         let dir = unzip(fmu)?;
-        let library = dir.0.join("binaries").join("linux64").join(format!("{id}.so"));
+        let library = dir
+            .0
+            .join("binaries")
+            .join("linux64")
+            .join(format!("{id}.so"));
         // SAFETY: loading a shared library runs its initializers; that is what importing an FMU means.
-        let lib = unsafe { sys::Fmi2Binding::new(&library) }.map_err(|e| format!("cannot load {}: {e}", library.display()))?;
+        let lib = unsafe { sys::Fmi2Binding::new(&library) }
+            .map_err(|e| format!("cannot load {}: {e}", library.display()))?;
         for symbol in REQUIRED {
             if !has_symbol(&lib, symbol) {
-                return Err(format!("{}: {} does not export {symbol}", fmu.display(), library.display()));
+                return Err(format!(
+                    "{}: {} does not export {symbol}",
+                    fmu.display(),
+                    library.display()
+                ));
             }
         }
         let callbacks = Box::new(sys::fmi2CallbackFunctions {
@@ -192,16 +246,42 @@ impl FmuSlave {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         });
-        let name = CString::new(instance_name).map_err(|_| format!("instance name {instance_name:?} contains NUL"))?;
-        let guid = CString::new(md.guid.clone()).map_err(|_| format!("{}: GUID contains NUL", fmu.display()))?;
-        let resources = CString::new(format!("file://{}/", dir.0.join("resources").display())).map_err(|_| "resource path contains NUL".to_string())?;
+        let name = CString::new(instance_name)
+            .map_err(|_| format!("instance name {instance_name:?} contains NUL"))?;
+        let guid = CString::new(md.guid.clone())
+            .map_err(|_| format!("{}: GUID contains NUL", fmu.display()))?;
+        let resources = CString::new(format!("file://{}/", dir.0.join("resources").display()))
+            .map_err(|_| "resource path contains NUL".to_string())?;
         // SAFETY: every pointer is valid for the call; callbacks outlive the instance (boxed, freed after it).
-        let component = unsafe { lib.fmi2Instantiate(name.as_ptr(), sys::fmi2Type_fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, 0) };
+        let component = unsafe {
+            lib.fmi2Instantiate(
+                name.as_ptr(),
+                sys::fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
         if component.is_null() {
-            let reason = super::logger::last_error(instance_name).map(|m| format!(": {m}")).unwrap_or_default();
-            return Err(format!("{}: fmi2Instantiate returned NULL{reason}", fmu.display()));
+            let reason = super::logger::last_error(instance_name)
+                .map(|m| format!(": {m}"))
+                .unwrap_or_default();
+            return Err(format!(
+                "{}: fmi2Instantiate returned NULL{reason}",
+                fmu.display()
+            ));
         }
-        Ok(FmuSlave { name: instance_name.to_string(), vars, component, callbacks, lib, _dir: dir, initialized: false })
+        Ok(FmuSlave {
+            name: instance_name.to_string(),
+            vars,
+            component,
+            callbacks,
+            lib,
+            _dir: dir,
+            initialized: false,
+        })
     }
 }
 
@@ -230,28 +310,61 @@ impl Slave for FmuSlave {
     }
     fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
         // SAFETY: a live instance of this library.
-        check(unsafe { self.lib.fmi2SetupExperiment(self.component, 0, 0.0, start, 1, stop) }, "fmi2SetupExperiment", &self.name)?;
-        check(unsafe { self.lib.fmi2EnterInitializationMode(self.component) }, "fmi2EnterInitializationMode", &self.name)
+        check(
+            unsafe {
+                self.lib
+                    .fmi2SetupExperiment(self.component, 0, 0.0, start, 1, stop)
+            },
+            "fmi2SetupExperiment",
+            &self.name,
+        )?;
+        check(
+            unsafe { self.lib.fmi2EnterInitializationMode(self.component) },
+            "fmi2EnterInitializationMode",
+            &self.name,
+        )
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         // SAFETY: a live instance of this library.
-        check(unsafe { self.lib.fmi2ExitInitializationMode(self.component) }, "fmi2ExitInitializationMode", &self.name)?;
+        check(
+            unsafe { self.lib.fmi2ExitInitializationMode(self.component) },
+            "fmi2ExitInitializationMode",
+            &self.name,
+        )?;
         self.initialized = true;
         Ok(())
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
-        check(unsafe { self.lib.fmi2SetReal(self.component, vrs.as_ptr(), n, values.as_ptr()) }, "fmi2SetReal", &self.name)
+        check(
+            unsafe {
+                self.lib
+                    .fmi2SetReal(self.component, vrs.as_ptr(), n, values.as_ptr())
+            },
+            "fmi2SetReal",
+            &self.name,
+        )
     }
     fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
-        check(unsafe { self.lib.fmi2GetReal(self.component, vrs.as_ptr(), n, values.as_mut_ptr()) }, "fmi2GetReal", &self.name)
+        check(
+            unsafe {
+                self.lib
+                    .fmi2GetReal(self.component, vrs.as_ptr(), n, values.as_mut_ptr())
+            },
+            "fmi2GetReal",
+            &self.name,
+        )
     }
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         // SAFETY: a live instance of this library.
-        check(unsafe { self.lib.fmi2DoStep(self.component, time, step, 1) }, &format!("fmi2DoStep(t = {time}, h = {step})"), &self.name)
+        check(
+            unsafe { self.lib.fmi2DoStep(self.component, time, step, 1) },
+            &format!("fmi2DoStep(t = {time}, h = {step})"),
+            &self.name,
+        )
     }
 }
 

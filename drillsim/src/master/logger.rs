@@ -9,7 +9,9 @@ struct Backend {
     last_error: LazyLock<Mutex<HashMap<String, String>>>,
 }
 
-static BACKEND: Backend = Backend { last_error: LazyLock::new(|| Mutex::new(HashMap::new())) };
+static BACKEND: Backend = Backend {
+    last_error: LazyLock::new(|| Mutex::new(HashMap::new())),
+};
 static INSTALL: Once = Once::new();
 
 impl log::Log for Backend {
@@ -43,5 +45,9 @@ pub fn install() {
 
 /// The last error message the instance `name` logged, taken (so it is reported once).
 pub fn last_error(name: &str) -> Option<String> {
-    BACKEND.last_error.lock().ok().and_then(|mut map| map.remove(name))
+    BACKEND
+        .last_error
+        .lock()
+        .ok()
+        .and_then(|mut map| map.remove(name))
 }

@@ -30,7 +30,10 @@ pub fn load_fmus(dir: &Path, skip: &[String]) -> Result<Vec<Box<dyn Slave>>, Str
         }
     }
     if units.is_empty() {
-        return Err(format!("no unit FMUs (topdrive, drillstring, bha, bitrock) in {}", dir.display()));
+        return Err(format!(
+            "no unit FMUs (topdrive, drillstring, bha, bitrock) in {}",
+            dir.display()
+        ));
     }
     Ok(units)
 }
@@ -39,12 +42,27 @@ pub fn load_fmus(dir: &Path, skip: &[String]) -> Result<Vec<Box<dyn Slave>>, Str
 /// speed (top drive plus mud motor) and the steady feed at which the bit–rock law drills at the
 /// WOB setpoint, ROP = C1 · WOB · √ω + C2 (eq 3.34), so a bit–rock unit alone settles at it.
 pub fn source_motion(s: &Scenario, first_unit: &str) -> Motion {
-    let motor = if s.bha.mud_motor.mode == MudMotorMode::None { 0.0 } else { s.bha.mud_motor.speed };
+    let motor = if s.bha.mud_motor.mode == MudMotorMode::None {
+        0.0
+    } else {
+        s.bha.mud_motor.speed
+    };
     let bit_speed = s.rig.top_drive.speed_setpoint + motor;
-    let speed = if first_unit == "bitrock" { bit_speed } else { s.rig.top_drive.speed_setpoint };
+    let speed = if first_unit == "bitrock" {
+        bit_speed
+    } else {
+        s.rig.top_drive.speed_setpoint
+    };
     let r = &s.bit_rock;
-    let velocity = (r.rop_c1 * s.rig.hoist.wob_setpoint * bit_speed.max(0.0).sqrt() + r.rop_c2).max(0.0);
+    let velocity =
+        (r.rop_c1 * s.rig.hoist.wob_setpoint * bit_speed.max(0.0).sqrt() + r.rop_c2).max(0.0);
     let p = &s.rig.pumps;
     let on = if p.on { 1.0 } else { 0.0 };
-    Motion { velocity, speed, flow_mean: on * p.flow_rate_mean, flow_amplitude: on * p.flow_rate_amplitude, flow_frequency: p.flow_rate_frequency }
+    Motion {
+        velocity,
+        speed,
+        flow_mean: on * p.flow_rate_mean,
+        flow_amplitude: on * p.flow_rate_amplitude,
+        flow_frequency: p.flow_rate_frequency,
+    }
 }

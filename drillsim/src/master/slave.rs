@@ -63,18 +63,45 @@ impl<M: Model> InProcess<M> {
             .enumerate()
             .map(|(i, v)| {
                 let (kind, unit, start) = match &v.value {
-                    Value::Real { unit, access, .. } => (Kind::Real, unit.to_string(), Some(*access(&mut model))),
-                    Value::Integer { access, .. } => (Kind::Integer, String::new(), Some(f64::from(*access(&mut model)))),
-                    Value::Boolean { access } => (Kind::Boolean, String::new(), Some(if *access(&mut model) { 1.0 } else { 0.0 })),
+                    Value::Real { unit, access, .. } => {
+                        (Kind::Real, unit.to_string(), Some(*access(&mut model)))
+                    }
+                    Value::Integer { access, .. } => (
+                        Kind::Integer,
+                        String::new(),
+                        Some(f64::from(*access(&mut model))),
+                    ),
+                    Value::Boolean { access } => (
+                        Kind::Boolean,
+                        String::new(),
+                        Some(if *access(&mut model) { 1.0 } else { 0.0 }),
+                    ),
                 };
-                VarInfo { name: v.name.clone(), value_reference: i as u32, causality: format!("{:?}", v.causality).to_lowercase(), kind, unit, start, description: v.description.clone() }
+                VarInfo {
+                    name: v.name.clone(),
+                    value_reference: i as u32,
+                    causality: format!("{:?}", v.causality).to_lowercase(),
+                    kind,
+                    unit,
+                    start,
+                    description: v.description.clone(),
+                }
             })
             .collect();
-        Ok(InProcess { name: name.to_string(), model, table, infos, stale: true })
+        Ok(InProcess {
+            name: name.to_string(),
+            model,
+            table,
+            infos,
+            stale: true,
+        })
     }
 
     fn real(&mut self, vr: u32, call: &str) -> Result<&mut f64, String> {
-        let v = self.table.get(vr as usize).ok_or_else(|| format!("{}: {call}: unknown value reference {vr}", self.name))?;
+        let v = self
+            .table
+            .get(vr as usize)
+            .ok_or_else(|| format!("{}: {call}: unknown value reference {vr}", self.name))?;
         match &v.value {
             Value::Real { access, .. } => Ok(access(&mut self.model)),
             _ => Err(format!("{}: {call}: '{}' is not a Real", self.name, v.name)),
@@ -93,7 +120,9 @@ impl<M: Model> Slave for InProcess<M> {
         Ok(())
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
-        self.model.exit_initialization().map_err(|e| format!("{}: exit initialization: {e}", self.name))?;
+        self.model
+            .exit_initialization()
+            .map_err(|e| format!("{}: exit initialization: {e}", self.name))?;
         self.model.calculate_outputs();
         self.stale = false;
         Ok(())
@@ -101,7 +130,10 @@ impl<M: Model> Slave for InProcess<M> {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         for (vr, value) in vrs.iter().zip(values) {
             if !value.is_finite() {
-                return Err(format!("{}: set real: value reference {vr} = {value} is not finite", self.name));
+                return Err(format!(
+                    "{}: set real: value reference {vr} = {value} is not finite",
+                    self.name
+                ));
             }
             *self.real(*vr, "set real")? = *value;
         }
@@ -122,7 +154,9 @@ impl<M: Model> Slave for InProcess<M> {
         if self.stale {
             self.model.calculate_outputs();
         }
-        self.model.do_step(time, step).map_err(|e| format!("{}: step at t = {time} s: {e:?}", self.name))?;
+        self.model
+            .do_step(time, step)
+            .map_err(|e| format!("{}: step at t = {time} s: {e:?}", self.name))?;
         self.stale = false;
         Ok(())
     }

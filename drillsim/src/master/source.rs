@@ -25,7 +25,12 @@ pub struct Prescribed {
 }
 
 /// Output value references, in this order.
-const FIELDS: [(&str, &str); 4] = [("position", "m"), ("velocity", "m/s"), ("angle", "rad"), ("speed", "rad/s")];
+const FIELDS: [(&str, &str); 4] = [
+    ("position", "m"),
+    ("velocity", "m/s"),
+    ("angle", "rad"),
+    ("speed", "rad/s"),
+];
 
 impl Prescribed {
     /// A source whose outputs are `<port>_{position,velocity,angle,speed}` and `mud_flow_rate`.
@@ -33,10 +38,30 @@ impl Prescribed {
         let mut vars: Vec<VarInfo> = FIELDS
             .iter()
             .enumerate()
-            .map(|(i, (f, unit))| VarInfo { name: format!("{port}_{f}"), value_reference: i as u32, causality: "output".into(), kind: Kind::Real, unit: unit.to_string(), start: None, description: format!("prescribed {f} of the port {port}") })
+            .map(|(i, (f, unit))| VarInfo {
+                name: format!("{port}_{f}"),
+                value_reference: i as u32,
+                causality: "output".into(),
+                kind: Kind::Real,
+                unit: unit.to_string(),
+                start: None,
+                description: format!("prescribed {f} of the port {port}"),
+            })
             .collect();
-        vars.push(VarInfo { name: "mud_flow_rate".into(), value_reference: 4, causality: "output".into(), kind: Kind::Real, unit: "m3/s".into(), start: None, description: "prescribed mud flow rate".into() });
-        Prescribed { motion, vars, time: 0.0 }
+        vars.push(VarInfo {
+            name: "mud_flow_rate".into(),
+            value_reference: 4,
+            causality: "output".into(),
+            kind: Kind::Real,
+            unit: "m3/s".into(),
+            start: None,
+            description: "prescribed mud flow rate".into(),
+        });
+        Prescribed {
+            motion,
+            vars,
+            time: 0.0,
+        }
     }
 
     fn value(&self, vr: u32) -> f64 {

@@ -16,10 +16,26 @@ pub struct ChainLink {
 
 /// PORTS.md, top down.
 pub const CHAIN: [ChainLink; 4] = [
-    ChainLink { unit: "topdrive", upper_port: None, lower_port: Some("quill") },
-    ChainLink { unit: "drillstring", upper_port: Some("top"), lower_port: Some("bottom") },
-    ChainLink { unit: "bha", upper_port: Some("top"), lower_port: Some("bit") },
-    ChainLink { unit: "bitrock", upper_port: Some("bit"), lower_port: None },
+    ChainLink {
+        unit: "topdrive",
+        upper_port: None,
+        lower_port: Some("quill"),
+    },
+    ChainLink {
+        unit: "drillstring",
+        upper_port: Some("top"),
+        lower_port: Some("bottom"),
+    },
+    ChainLink {
+        unit: "bha",
+        upper_port: Some("top"),
+        lower_port: Some("bit"),
+    },
+    ChainLink {
+        unit: "bitrock",
+        upper_port: Some("bit"),
+        lower_port: None,
+    },
 ];
 
 /// Motion flows down, force flows up.
@@ -48,9 +64,19 @@ fn position(unit: &str) -> Option<usize> {
 }
 
 fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, String> {
-    let v = slave.var(name).ok_or_else(|| format!("{} has no variable '{name}' (PORTS.md port contract)", slave.name()))?;
+    let v = slave.var(name).ok_or_else(|| {
+        format!(
+            "{} has no variable '{name}' (PORTS.md port contract)",
+            slave.name()
+        )
+    })?;
     if v.kind != Kind::Real || v.causality != causality {
-        return Err(format!("{}.{name} must be a Real {causality} (PORTS.md), it is a {:?} {}", slave.name(), v.kind, v.causality));
+        return Err(format!(
+            "{}.{name} must be a Real {causality} (PORTS.md), it is a {:?} {}",
+            slave.name(),
+            v.kind,
+            v.causality
+        ));
     }
     Ok(v.value_reference)
 }
@@ -61,18 +87,25 @@ impl System {
     pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System, String> {
         for u in &units {
             if position(u.name()).is_none() {
-                return Err(format!("unknown unit '{}': the chain is topdrive, drillstring, bha, bitrock", u.name()));
+                return Err(format!(
+                    "unknown unit '{}': the chain is topdrive, drillstring, bha, bitrock",
+                    u.name()
+                ));
             }
         }
         units.sort_by_key(|u| position(u.name()));
         if units.windows(2).any(|w| w[0].name() == w[1].name()) {
             return Err("a unit appears twice".into());
         }
-        let Some(first) = units.first() else { return Err("no units to simulate".into()) };
+        let Some(first) = units.first() else {
+            return Err("no units to simulate".into());
+        };
         let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
         let mut links: Vec<(Option<&str>, Option<&str>)> = Vec::new();
         if first.name() != "topdrive" {
-            let port = position(first.name()).and_then(|i| CHAIN[i].upper_port).unwrap_or("top");
+            let port = position(first.name())
+                .and_then(|i| CHAIN[i].upper_port)
+                .unwrap_or("top");
             slaves.push(Box::new(Prescribed::new(port, motion)));
             links.push((None, Some(port)));
         }
@@ -84,7 +117,9 @@ impl System {
         let mut connections = Vec::new();
         for upper in 0..slaves.len().saturating_sub(1) {
             let lower = upper + 1;
-            let (Some(down), Some(up)) = (links[upper].1, links[lower].0) else { continue };
+            let (Some(down), Some(up)) = (links[upper].1, links[lower].0) else {
+                continue;
+            };
             for f in MOTION {
                 let (a, b) = (format!("{down}_{f}"), format!("{up}_{f}"));
                 connections.push(Connection {
@@ -114,7 +149,10 @@ impl System {
         }
         // mud_flow_rate: from the top drive (or the source) to every unit that takes it.
         for to in 1..slaves.len() {
-            if slaves[to].var("mud_flow_rate").is_some_and(|v| v.causality == "input") {
+            if slaves[to]
+                .var("mud_flow_rate")
+                .is_some_and(|v| v.causality == "input")
+            {
                 connections.push(Connection {
                     from: 0,
                     from_vr: real_vr(&*slaves[0], "mud_flow_rate", "output")?,
@@ -125,6 +163,9 @@ impl System {
                 });
             }
         }
-        Ok(System { slaves, connections })
+        Ok(System {
+            slaves,
+            connections,
+        })
     }
 }
