@@ -13,6 +13,13 @@
 //! one-step map of an undamped m–k pair then has determinant 1 − (ωh)²/2 < 1 — numerical
 //! damping instead of negative damping — and stays stable up to ω·h < √2 without needing any
 //! physical damping. Motion still flows down at `t`, as the velocity extrapolation expects.
+//!
+//! Measured (2 cores, Xeon): for the 65 kg bit on the 1.16e9 N/m rock, ω ≈ 4.2e3 rad/s, so the
+//! bound is h < √2/ω ≈ 3.3e-4 s. `drillsim bench scenarios/vertical-mud-motor.toml` (full chain,
+//! WOB ≈ 75 kN) keeps the mean WOB and bit speed within 5 % of the 1e-4 s run up to h = 2e-4 s
+//! and leaves it at 4e-4 s (+9 % WOB). With bha + bitrock against a 1e-5 s reference, RMS errors
+//! over 0.5–1 s: Gauss–Seidel 0.05–0.2 % (bit speed, WOB) at h = 5e-5, 1e-4, 2e-4 s; Jacobi
+//! 0.1 % at 5e-5 s but 8 % / 204 % at 1e-4 s and 0.3 % / 4 % at 2e-4 s. Default: h = 1e-4 s.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Once;
