@@ -152,8 +152,8 @@ impl Bha {
         let g = config.gravity * config.buoyancy_factor;
         let gravity = [
             0.0,
-            -g * config.inclination.sin(),
-            g * config.inclination.cos(),
+            -g * libm::sin(config.inclination),
+            g * libm::cos(config.inclination),
         ];
         let clearance: Vec<f64> = props
             .iter()
@@ -249,7 +249,7 @@ impl Bha {
     /// bit's larger OD holding the housing up) puts 10⁷ N into the shear springs.
     fn settle(&mut self) -> Result<(), BhaError> {
         let h = self.internal_step;
-        let decay = (-40.0 * h).exp();
+        let decay = libm::exp(-40.0 * h);
         let steps = (0.5 / h).ceil() as usize;
         for _ in 0..steps {
             self.step(h)?;
@@ -541,7 +541,7 @@ impl Bha {
             out.x = x;
             out.y = y;
             out.radial_offset = r2.sqrt();
-            out.whirl_angle = y.atan2(x);
+            out.whirl_angle = libm::atan2(y, x);
             out.whirl_speed = if r2 > 1e-18 {
                 (x * s.velocity[1] - y * s.velocity[0]) / r2
             } else {

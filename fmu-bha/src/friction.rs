@@ -57,7 +57,7 @@ pub fn friction_force(
         return [0.0; 2];
     }
     let speed = if dims == 2 {
-        v[0].hypot(v[1])
+        libm::hypot(v[0], v[1])
     } else {
         v[0].abs()
     };
@@ -84,7 +84,7 @@ pub fn friction_force(
         trial[k] = p.stick_stiffness * defl[k] + p.stick_damping * v[k];
     }
     let magnitude = if dims == 2 {
-        trial[0].hypot(trial[1])
+        libm::hypot(trial[0], trial[1])
     } else {
         trial[0].abs()
     };

@@ -143,8 +143,8 @@ impl Quat {
             let angle = angle2.sqrt();
             let half = 0.5 * angle;
             Quat {
-                w: half.cos(),
-                v: scale(half.sin() / angle, theta),
+                w: libm::cos(half),
+                v: scale(libm::sin(half) / angle, theta),
             }
         }
     }

@@ -56,7 +56,7 @@ def test_equilibrium_start_stays_at_rest(full_set, tmp_path):
     assert drift < 5e-3, f"hook load {hook[0]:.0f} N drifted {100 * drift:.2f} %"
 
 
-V10_STOP, V10_WINDOW = 30.0, 5.0
+V10_STOP, V10_WINDOW = 40.0, 5.0
 _v10 = {}
 
 
@@ -85,12 +85,6 @@ def test_v10_collars_lie_on_the_low_side(fmu_dir, tmp_path_factory):
         assert p["whirl"] == "none", p
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="measured (30 s, default scenario): the auto-driller slacks off ~100 kN of hook load but "
-    "the axial drag of the 2129 m horizontal section (separate friction, mu_s 0.40) holds it; "
-    "mean WOB at the bit ~0.7 kN, ROP ~0. Unit physics/tuning, not the master (issue 6 V10).",
-)
 def test_v10_wob_about_100_kN_under_the_auto_driller(fmu_dir, tmp_path_factory):
     run = v10(fmu_dir, tmp_path_factory)
     assert run.summary["mean_wob"] == pytest.approx(100e3, rel=0.10)
@@ -101,7 +95,7 @@ def test_v10_wob_about_100_kN_under_the_auto_driller(fmu_dir, tmp_path_factory):
 
 @pytest.mark.xfail(
     strict=False,
-    reason="measured (30 s, default scenario): the motor-housing probe 4 m behind the bit stays off "
+    reason="measured (40 s, default scenario): the motor-housing probe 4 m behind the bit stays off "
     "the wall (peak contact force 0 N), so no lateral contact shocks (issue 6 V10).",
 )
 def test_v10_motor_housing_shows_contact_shocks(fmu_dir, tmp_path_factory):
@@ -161,10 +155,13 @@ def test_v7_mud_motor_turns_the_bit_smoothly(fmu_dir, tmp_path_factory):
 
 def test_v9_agitator_raises_wob_and_rop(full_set, tmp_path):
     """§4.8: the agitator (200 kN at 125 rad/s, 650 m behind the bit) raises mean WOB and ROP
-    against the same string without it (thesis: +32.5 % and +30.7 %)."""
+    against the same string without it (thesis: +32.5 % and +30.7 %; measured over the first
+    6 s, while the auto-driller brings WOB up: +6.1 % and +7.6 %; the base case is the same
+    FMUs with the tool's amplitude set to 0)."""
     stop = seconds(6.0)
-    base = drillsim(None, tmp_path / "base", scenario="septimus-horizontal", stop=stop).summary
     agitated = drillsim(None, tmp_path / "agitator", scenario="horizontal-agitator", stop=stop).summary
+    base = drillsim(tmp_path / "agitator" / "fmus", tmp_path / "base", scenario="horizontal-agitator", stop=stop,
+                    sets=("drillstring.agitator_amplitude=0",)).summary
     wob = agitated["mean_wob"] / base["mean_wob"] - 1
     rop = agitated["mean_rop"] / base["mean_rop"] - 1
     print(f"V9: WOB {100 * wob:+.1f} %, ROP {100 * rop:+.1f} % (thesis +32.5 %, +30.7 %)")
