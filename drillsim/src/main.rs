@@ -7,8 +7,8 @@ use clap::{Parser, Subcommand};
 
 mod configs;
 mod export;
-mod platforms;
 mod master;
+mod platforms;
 mod plots;
 mod results;
 mod run;
@@ -18,10 +18,17 @@ mod ssp;
 use scenario::Scenario;
 
 /// The scenario used when none is given: the thesis's horizontal well.
-const DEFAULT_SCENARIO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/septimus-horizontal.toml");
+const DEFAULT_SCENARIO: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../scenarios/septimus-horizontal.toml"
+);
 
 #[derive(Parser)]
-#[command(name = "drillsim", version, about = "Drill-string vibration in deviated wells, as FMI 2.0 Co-Simulation units")]
+#[command(
+    name = "drillsim",
+    version,
+    about = "Drill-string vibration in deviated wells, as FMI 2.0 Co-Simulation units"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -38,9 +45,7 @@ enum Command {
         out: PathBuf,
     },
     /// Read and check a scenario file; print what it describes.
-    Check {
-        scenario: Option<PathBuf>,
-    },
+    Check { scenario: Option<PathBuf> },
     /// Export the FMUs and co-simulate them: results.csv, summary.json and plots in --out.
     Run {
         scenario: Option<PathBuf>,
