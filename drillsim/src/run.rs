@@ -239,6 +239,8 @@ fn largest_stable_step(
         let step = options.step * f64::from(1u32 << k);
         let o = Options {
             step,
+            // A whole number of steps, so the last one does not pass the FMUs' stopTime.
+            stop: (options.stop / step).floor() * step,
             record_interval: options.record_interval.max(step),
             ..options.clone()
         };

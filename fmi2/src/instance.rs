@@ -85,6 +85,9 @@ pub struct Instance<M: Model> {
     /// The model at its start values, for fmi2Reset.
     pub start_model: M,
     pub variables: Vec<Variable<M>>,
+    /// Indices of the Real outputs, checked for finiteness after every step (the hot path: the
+    /// drill string and the BHA have hundreds of variables, most of them not Real outputs).
+    real_outputs: Vec<usize>,
     /// States handed out by fmi2GetFMUstate, addressed by slot + 1 (never a raw pointer, so a
     /// stale or foreign handle is refused instead of dereferenced).
     pub snapshots: Vec<Option<Box<Snapshot<M>>>>,
@@ -99,7 +102,14 @@ fn same_time(a: f64, b: f64, step: f64) -> bool {
 
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, model: M, variables: Vec<Variable<M>>, guid: String) -> Self {
+        let real_outputs = (0..variables.len())
+            .filter(|&i| {
+                variables[i].causality == Causality::Output
+                    && f64::accessor(&variables[i].value).is_some()
+            })
+            .collect();
         Instance {
+            real_outputs,
             logger,
             phase: Phase::Instantiated,
             time: 0.0,
@@ -208,14 +218,14 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetReal/Integer/Boolean: outputs are recalculated first if inputs changed.
     pub fn get<T: Scalar<M>>(&mut self, vrs: &[u32], values: &mut [T]) -> CallResult {
-        let call = format!("fmi2Get{}", T::KIND);
-        self.check(Call::Get, &call)?;
+        let call = T::GET;
+        self.check(Call::Get, call)?;
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let i = self.variable::<T>(*vr, &call)?;
+            let i = self.variable::<T>(*vr, call)?;
             let access = T::accessor(&self.variables[i].value).expect("checked by variable()");
             let value = *access(&mut self.model);
-            T::check_get(&self.variables[i], value, &call)?;
+            T::check_get(&self.variables[i], value, call)?;
             *out = value;
         }
         Ok(())
@@ -246,19 +256,19 @@ impl<M: Model> Instance<M> {
     /// fmi2SetReal/Integer/Boolean. The whole call is checked first (causality, state, NaN,
     /// range), so a refused value changes nothing.
     pub fn set<T: Scalar<M>>(&mut self, vrs: &[u32], values: &[T]) -> CallResult {
-        let call = format!("fmi2Set{}", T::KIND);
+        let call = T::SET;
         self.check(
             if T::KIND == "Real" {
                 Call::SetReal
             } else {
                 Call::SetOther
             },
-            &call,
+            call,
         )?;
         for (vr, value) in vrs.iter().zip(values) {
-            let i = self.variable::<T>(*vr, &call)?;
-            self.settable(i, &call)?;
-            T::check_set(&self.variables[i], *value, &call)?;
+            let i = self.variable::<T>(*vr, call)?;
+            self.settable(i, call)?;
+            T::check_set(&self.variables[i], *value, call)?;
         }
         for (vr, value) in vrs.iter().zip(values) {
             let access = T::accessor(&self.variables[*vr as usize].value).expect("checked above");
@@ -269,15 +279,15 @@ impl<M: Model> Instance<M> {
     }
 
     fn check_outputs_finite(&mut self, call: &str) -> CallResult {
-        for v in &self.variables {
-            if let Value::Real { access, .. } = &v.value {
-                if v.causality == Causality::Output && !access(&mut self.model).is_finite() {
-                    return Err(Fail::error(format!(
-                        "{call}: output '{}' became {}; the model state is not finite",
-                        v.name,
-                        access(&mut self.model)
-                    )));
-                }
+        for &i in &self.real_outputs {
+            let v = &self.variables[i];
+            let access = f64::accessor(&v.value).expect("a Real output by construction");
+            let value = *access(&mut self.model);
+            if !value.is_finite() {
+                return Err(Fail::error(format!(
+                    "{call}: output '{}' became {value}; the model state is not finite",
+                    v.name
+                )));
             }
         }
         Ok(())
@@ -464,6 +474,9 @@ const STATE_FORMAT: u16 = 1;
 /// The FMI scalar types, so one get and one set serve Real, Integer and Boolean.
 pub trait Scalar<M>: Copy + std::fmt::Display {
     const KIND: &'static str;
+    /// The call names, for messages (no formatting on the hot path).
+    const GET: &'static str;
+    const SET: &'static str;
     fn accessor(value: &Value<M>) -> Option<&Accessor<M, Self>>;
     /// Refuse handing out a value (non-finite reals).
     fn check_get(_variable: &Variable<M>, _value: Self, _call: &str) -> CallResult {
@@ -477,6 +490,8 @@ pub trait Scalar<M>: Copy + std::fmt::Display {
 
 impl<M> Scalar<M> for f64 {
     const KIND: &'static str = "Real";
+    const GET: &'static str = "fmi2GetReal";
+    const SET: &'static str = "fmi2SetReal";
     fn accessor(value: &Value<M>) -> Option<&Accessor<M, f64>> {
         match value {
             Value::Real { access, .. } => Some(access),
@@ -516,6 +531,8 @@ impl<M> Scalar<M> for f64 {
 
 impl<M> Scalar<M> for i32 {
     const KIND: &'static str = "Integer";
+    const GET: &'static str = "fmi2GetInteger";
+    const SET: &'static str = "fmi2SetInteger";
     fn accessor(value: &Value<M>) -> Option<&Accessor<M, i32>> {
         match value {
             Value::Integer { access, .. } => Some(access),
@@ -538,6 +555,8 @@ impl<M> Scalar<M> for i32 {
 
 impl<M> Scalar<M> for bool {
     const KIND: &'static str = "Boolean";
+    const GET: &'static str = "fmi2GetBoolean";
+    const SET: &'static str = "fmi2SetBoolean";
     fn accessor(value: &Value<M>) -> Option<&Accessor<M, bool>> {
         match value {
             Value::Boolean { access } => Some(access),
