@@ -314,7 +314,8 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        self.refresh_outputs();
+        // No output refresh first: a master sets inputs before every step, and do_step leaves
+        // the outputs at t + h anyway, so refreshing here computed them twice per step.
         match self.model.do_step(current, step) {
             Ok(()) => {}
             Err(StepError::Discard(message)) => {

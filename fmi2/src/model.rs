@@ -61,7 +61,8 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn calculate_outputs(&mut self);
 
     /// Advance from `time` by `step` seconds with the inputs held (or extrapolated from the
-    /// velocity inputs) and leave the outputs at `time + step`.
+    /// velocity inputs) and leave the outputs at `time + step`. The outputs may be stale on
+    /// entry (inputs set since `calculate_outputs`): the step must not read them.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError>;
 }
 
