@@ -118,6 +118,23 @@ impl<M> Variable<M> {
         }
     }
 
+    fn real(
+        name: impl Into<String>,
+        unit: &'static str,
+        description: impl Into<String>,
+        causality: Causality,
+        variability: Variability,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
+    ) -> Self {
+        let value = Value::Real {
+            unit,
+            min: None,
+            max: None,
+            access: Box::new(access),
+        };
+        Self::new(name, description, causality, variability, value)
+    }
+
     /// A continuous real input [unit]. Its start value is the model's value after `new`.
     pub fn input(
         name: impl Into<String>,
@@ -125,17 +142,13 @@ impl<M> Variable<M> {
         description: impl Into<String>,
         access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
     ) -> Self {
-        Self::new(
+        Self::real(
             name,
+            unit,
             description,
             Causality::Input,
             Variability::Continuous,
-            Value::Real {
-                unit,
-                min: None,
-                max: None,
-                access: Box::new(access),
-            },
+            access,
         )
     }
 
@@ -146,17 +159,13 @@ impl<M> Variable<M> {
         description: impl Into<String>,
         access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
     ) -> Self {
-        Self::new(
+        Self::real(
             name,
+            unit,
             description,
             Causality::Output,
             Variability::Continuous,
-            Value::Real {
-                unit,
-                min: None,
-                max: None,
-                access: Box::new(access),
-            },
+            access,
         )
     }
 
@@ -168,17 +177,13 @@ impl<M> Variable<M> {
         description: impl Into<String>,
         access: impl for<'a> Fn(&'a mut M) -> &'a mut f64 + Send + Sync + 'static,
     ) -> Self {
-        Self::new(
+        Self::real(
             name,
+            unit,
             description,
             Causality::Parameter,
             Variability::Fixed,
-            Value::Real {
-                unit,
-                min: None,
-                max: None,
-                access: Box::new(access),
-            },
+            access,
         )
     }
 
