@@ -248,25 +248,32 @@ def _run(slaves, connections, stop, step, record, start, scheme, init):
                 r += s.fmu.getReal(vrs)
         return r
 
-    steps = max(int(round((stop - start) / step)), 0)
+    # Full steps, then one shorter last step that lands on stop when step does not divide the
+    # run (an FMU set up with that stop time refuses a step past it), as the Rust master.
+    steps = max(math.ceil((stop - start) / step - 1e-6), 0)
+
+    def point(n):
+        return stop if n >= steps else start + n * step
+
     every = max(int(round(record / step)), 1)
     rows = [row(start)]
     began = clock.perf_counter()
     order = list(range(len(slaves))) if scheme == "gauss-seidel-top-down" else list(reversed(range(len(slaves))))
     for n in range(steps):
-        t = start + n * step
+        t = point(n)
+        h = point(n + 1) - t
         held = dict(signals) if scheme == "jacobi" else signals
         for i in order:
             take(i, held)
             s = slaves[i]
             if isinstance(s, Source):
-                s.t = t + step
+                s.t = t + h
             else:
-                s.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                s.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             publish(i)
         done = n + 1
         if done % every == 0 or done == steps:
-            rows.append(row(start + done * step))
+            rows.append(row(point(done)))
     wall = clock.perf_counter() - began
     names = ["time"] + [f"{slaves[i].name}.{n}" for i, n in cols]
     return names, np.array(rows), wall

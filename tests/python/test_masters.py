@@ -38,6 +38,21 @@ def test_fmpy_and_rust_masters_give_the_same_time_series(fmu_dir, tmp_path):
     assert worst[0] < 1e-9, f"largest relative difference {worst[0]:.3g} in {worst[1]}"
 
 
+def test_a_step_that_does_not_divide_the_run_ends_on_the_stop_time(fmu_dir, tmp_path):
+    """7 ms into 0.1 s: 14 full steps and one of 2 ms. Both masters shorten the last step to
+    land on the stop time the FMUs were set up with (a step past it is refused), and agree."""
+    stop, step = 0.1, 7e-3
+    rust = drillsim(fmu_dir, tmp_path / "rust", stop=stop, step=step, record=step)
+    motion = json.loads((tmp_path / "rust" / "source.json").read_text())
+    names, rows, _ = master.simulate(fmu_dir, stop, step, motion, record=step)
+    assert rust["time"][-1] == rows[-1, 0] == stop
+    assert len(rows) == len(rust.data) == 16, "the start and 15 communication points"
+    np.testing.assert_allclose(np.diff(rows[:, 0])[-1], 2e-3, rtol=1e-9)
+    for k, name in enumerate(names):
+        scale = max(np.max(np.abs(rows[:, k])), np.max(np.abs(rust[name])), 1e-300)
+        assert np.max(np.abs(rows[:, k] - rust[name])) / scale < 1e-9, name
+
+
 @pytest.fixture
 def ssp(fmu_dir):
     path = pathlib.Path(fmu_dir) / "drilling.ssp"

@@ -615,9 +615,8 @@ fn step_to_stop(
     units: Vec<String>,
     descriptions: Vec<String>,
 ) -> Result<Results, String> {
-    let steps = ((options.stop - options.start) / options.step)
-        .round()
-        .max(0.0) as usize;
+    let grid = StepGrid::new(options.start, options.stop, options.step);
+    let steps = grid.steps;
     let every = ((options.record_interval / options.step).round() as usize).max(1);
     let roles = system.roles();
     let mut recorder = Recorder::new(options, &columns, &roles, steps / every + 2)?;
@@ -639,7 +638,7 @@ fn step_to_stop(
             ));
             break;
         }
-        let time = options.start + n as f64 * options.step;
+        let (time, h) = grid.step(n);
         let held = match options.scheme {
             Scheme::Jacobi => {
                 held.copy_from_slice(&signals);
@@ -654,7 +653,7 @@ fn step_to_stop(
             held,
             top_down,
             &mut signals,
-            (time, options.step),
+            (time, h),
             unit_time.as_deref_mut(),
         );
         if let Err(e) = stepped {
@@ -663,11 +662,7 @@ fn step_to_stop(
         }
         done = n + 1;
         if done % every == 0 || done == steps {
-            if let Err(e) = recorder.record(
-                system,
-                &mut plans,
-                options.start + done as f64 * options.step,
-            ) {
+            if let Err(e) = recorder.record(system, &mut plans, grid.time(done)) {
                 stopped = Some(e);
                 break;
             }
@@ -691,7 +686,7 @@ fn step_to_stop(
         history,
         stopped: stopped.or(failed),
         wall_time,
-        simulated: done as f64 * options.step,
+        simulated: grid.time(done) - options.start,
         steps: done,
         step: options.step,
         unit_time: match unit_time {
@@ -705,6 +700,43 @@ fn step_to_stop(
         },
         roles,
     })
+}
+
+/// The communication points from start to stop at step h: full steps, then, when h does not
+/// divide the span, one shorter last step that lands on stop (an FMU set up with a stop time
+/// refuses a step past it). A remainder within a millionth of a step is rounding, not a step.
+struct StepGrid {
+    start: f64,
+    stop: f64,
+    h: f64,
+    steps: usize,
+}
+
+impl StepGrid {
+    fn new(start: f64, stop: f64, h: f64) -> StepGrid {
+        let steps = ((stop - start) / h - 1e-6).ceil().max(0.0) as usize;
+        StepGrid {
+            start,
+            stop,
+            h,
+            steps,
+        }
+    }
+
+    /// Communication point n (n * h from the start, not a running sum: no drift).
+    fn time(&self, n: usize) -> f64 {
+        if n >= self.steps {
+            self.stop
+        } else {
+            self.start + n as f64 * self.h
+        }
+    }
+
+    /// Step n: where it starts and how long it is.
+    fn step(&self, n: usize) -> (f64, f64) {
+        let t = self.time(n);
+        (t, self.time(n + 1) - t)
+    }
 }
 
 /// One communication step. Gauss–Seidel (`held` None): each unit takes what the units stepped
@@ -806,6 +838,28 @@ mod tests {
         );
         assert_eq!(r.rows.len(), 301);
         assert!(r.stopped.is_none());
+    }
+
+    /// A step that does not divide the run: full steps, then a shorter one that ends on the
+    /// stop time (no step past it, which an FMU set up with that stop time refuses).
+    #[test]
+    fn a_step_that_does_not_divide_the_run_ends_on_the_stop_time() {
+        let r = bitrock_alone(6e-3, 0.1);
+        assert!(r.stopped.is_none(), "{:?}", r.stopped);
+        assert_eq!(r.steps, 17, "16 steps of 6 ms and one of 4 ms");
+        assert_eq!(r.simulated, 0.1);
+        let time = r.series("time").expect("time column");
+        assert_eq!(time[time.len() - 1], 0.1);
+        assert!(
+            (time[1] - 0.012).abs() < 1e-15,
+            "every other step: {}",
+            time[1]
+        );
+        // and a step that divides it is not followed by a sliver of rounding
+        let r = bitrock_alone(1e-3, 0.3);
+        assert_eq!(r.steps, 300);
+        let time = r.series("time").expect("time");
+        assert_eq!((time.len(), time[time.len() - 1]), (31, 0.3));
     }
 
     /// A streamed run writes every record to the file, keeps only the last `keep_last`
