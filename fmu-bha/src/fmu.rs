@@ -116,7 +116,7 @@ impl Model for Bha {
             Variable::input("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |m: &mut Bha| &mut m.inputs.bit_linearisation.torque_d_force),
             Variable::input("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |m: &mut Bha| &mut m.inputs.bit_linearisation.torque_d_speed),
             Variable::input("bit_reference_time", "s", "Interface linearisation: the time bit_force and bit_torque belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_time),
-            Variable::input("bit_reference_position", "m", "Interface linearisation: the bit position bit_force and bit_torque belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_position),
+            Variable::input("bit_reference_position", "m", "Interface linearisation: the bit position bit_force and bit_torque belong to (off bottom: where the contact force would reach 0)", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_position),
             Variable::input("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_velocity),
             Variable::input("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_speed),
             Variable::output("top_force", "N", "Axial force in the top connection, positive in compression", |m: &mut Bha| &mut m.outputs.top_force).depends_on(&TOP),

@@ -214,8 +214,11 @@ pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces
 /// reference while the bit turns on at ω_r and the hole is drilled on at the ROP (the rock
 /// recedes from a bit that stands still). With it the expansion is exact for the linear rock
 /// spring in any coupling order, which is what lets the upper unit integrate the stiff contact
-/// inside its own step. All derivatives are 0 while the bit is off bottom (the contact is then
-/// seen one exchange late, as without the expansion).
+/// inside its own step. Off bottom (or leaving it faster than the rock relaxes) F = T = 0 and
+/// the expansion is the contact's own about the point of touch: F_x = k, F_v = c, with x_r
+/// where k δ + c (v − ṡ) would reach 0 at the present velocity, so the upper unit sees the
+/// bit land inside its step instead of one exchange late (with a delayed touch a Jacobi
+/// master made the bit bounce from its first contact at 3.2e-3 s).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Linearisation {
     /// ∂WOB/∂x [N/m]
@@ -246,20 +249,32 @@ pub fn linearise(p: &BitRockParams, m: &BitMotion, at: &BitRockForces, time: f64
         reference_speed: m.speed,
         ..Default::default()
     };
+    let (w, b, r) = (m.speed, p.profile_lobes, p.bit_radius);
+    // With the bit held axially the rock recedes at the ROP and the profile turns past it:
+    // dδ/dt = −(ṡ + ROP), d(v − ṡ)/dt = −s̈, ṡ = s0 b cos(bφ) φ̇, s̈ = −s0 b² sin(bφ) φ̇².
+    let profile_rate = p.profile_amplitude * b * (b * m.angle).cos() * w;
+    let profile_acceleration = -p.profile_amplitude * b * b * (b * m.angle).sin() * w * w;
     if at.wob <= 0.0 {
+        // Touching, the bit rubs before it cuts (ROP = C1 W √φ̇ + C2 < 0 at small W for the
+        // law's C2 < 0; below W_fs no cutting torque): F = k δ + c (v − ṡ), T = μ(φ̇) r F.
+        // (≤ 0: where δ ≤ 0 the law gives no force even if c v would push; the expansion
+        // then starts from 0 here too.)
+        let elastic = (p.rock_stiffness * at.penetration
+            + p.rock_damping * (m.velocity - profile_rate))
+            .min(0.0);
+        lin.reference_position = m.position - elastic / p.rock_stiffness;
+        lin.force_d_position = p.rock_stiffness;
+        lin.force_d_velocity = p.rock_damping;
+        lin.force_d_time = -p.rock_stiffness * profile_rate - p.rock_damping * profile_acceleration;
+        lin.torque_d_force = r * p.friction_coefficient(w);
         return lin;
     }
-    let (w, b, r) = (m.speed, p.profile_lobes, p.bit_radius);
     // WOB = (k δ + c (v − ṡ) − c C2)/D while cutting (D = 1 + c C1 √φ̇), k δ + c (v − ṡ) else.
     let divisor = if at.rop > 0.0 {
         1.0 + p.rock_damping * p.rop_c1 * w.sqrt()
     } else {
         1.0
     };
-    // With the bit held axially the rock recedes at the ROP and the profile turns past it:
-    // dδ/dt = −(ṡ + ROP), d(v − ṡ)/dt = −s̈, ṡ = s0 b cos(bφ) φ̇, s̈ = −s0 b² sin(bφ) φ̇².
-    let profile_rate = p.profile_amplitude * b * (b * m.angle).cos() * w;
-    let profile_acceleration = -p.profile_amplitude * b * b * (b * m.angle).sin() * w * w;
     lin.force_d_position = p.rock_stiffness / divisor;
     lin.force_d_velocity = p.rock_damping / divisor;
     lin.force_d_time = (-p.rock_stiffness * (profile_rate + at.rop)
@@ -543,6 +558,60 @@ mod tests {
         }
     }
 
+    /// Off bottom the loads are 0 and the expansion is the contact's about its point of
+    /// touch: 0 at the motion it was made for, the law itself once the bit has landed and rubs.
+    #[test]
+    fn off_bottom_the_expansion_lands_the_bit_where_the_law_does() {
+        let p = BitRockParams {
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
+        let m = BitMotion {
+            position: -3e-4, // 0.3 mm above the rock
+            velocity: 2e-3,
+            angle: 0.0,
+            speed: 12.0,
+        };
+        let at = evaluate(&p, &m, 0.0);
+        assert!(!at.on_bottom && at.wob == 0.0);
+        let lin = linearise(&p, &m, &at, 2.0);
+        let expanded = |x: f64, v: f64, dt: f64| {
+            (lin.force_d_position * (x - lin.reference_position)
+                + lin.force_d_velocity * (v - lin.reference_velocity)
+                + lin.force_d_time * dt)
+                .max(0.0)
+        };
+        assert_eq!(expanded(m.position, m.velocity, 0.0), 0.0);
+        // landed: 2 µm into the rock at 1 mm/s, WOB ≈ 2.5 kN, below W_fs and the ROP threshold
+        let (x, v) = (2e-6, 1e-3);
+        let law = evaluate(
+            &p,
+            &BitMotion {
+                position: x,
+                velocity: v,
+                ..m
+            },
+            0.0,
+        );
+        assert!(
+            law.wob > 1e3 && law.rop == 0.0 && law.torque_cutting == 0.0,
+            "{law:?}"
+        );
+        let force = expanded(x, v, 1e-4);
+        assert!(
+            (force - law.wob).abs() < 1e-9 * law.wob,
+            "WOB {force} vs {}",
+            law.wob
+        );
+        let torque =
+            lin.torque_d_force * force + lin.torque_d_speed * (m.speed - lin.reference_speed);
+        assert!(
+            (torque - law.tob).abs() < 1e-9 * law.tob,
+            "TOB {torque} vs {}",
+            law.tob
+        );
+    }
+
     #[test]
     fn the_linearisation_is_the_law_s_own_slope() {
         // Steady drilling: WOB = (k δ + c δ' − c C2)/(1 + c C1 √φ̇), so ∂W/∂x = k/(1 + c C1 √φ̇),
@@ -598,22 +667,6 @@ mod tests {
             (torque - exact.tob).abs() < 2e-2 * (exact.tob - at.tob).abs(),
             "TOB {torque} vs {}",
             exact.tob
-        );
-    }
-
-    #[test]
-    fn off_bottom_the_linearisation_is_zero() {
-        let p = BitRockParams::default();
-        let m = BitMotion {
-            position: -1e-3,
-            speed: 10.0,
-            ..Default::default()
-        };
-        let at = evaluate(&p, &m, 0.0);
-        let lin = linearise(&p, &m, &at, 0.0);
-        assert_eq!(
-            (lin.force_d_position, lin.force_d_velocity, lin.force_d_time),
-            (0.0, 0.0, 0.0)
         );
     }
 

@@ -147,7 +147,7 @@ impl Model for BitRock {
             ("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |m| &mut m.linearisation.torque_d_force),
             ("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |m| &mut m.linearisation.torque_d_speed),
             ("bit_reference_time", "s", "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to", |m| &mut m.linearisation.reference_time),
-            ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time)", |m| &mut m.linearisation.reference_position),
+            ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0", |m| &mut m.linearisation.reference_position),
             ("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |m| &mut m.linearisation.reference_velocity),
             ("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |m| &mut m.linearisation.reference_speed),
         ];

@@ -68,6 +68,18 @@ def test_the_vendor_fmu_advances_the_bit_inside_a_step(acme_bit, tmp_path):
     assert 0 < forces[0] < forces[4] < forces[9], forces
 
 
+def test_the_optional_inputs_start_at_zero_for_a_neighbour_that_does_not_offer_them(fmu_dir):
+    """docs/PORTS.md §6.3: an input of the interface linearisation or a motion time left
+    unconnected (a vendor neighbour without them) must read 0, "not offered". The exporter
+    writes the settled port values as start values, but never these: a settled expansion held
+    over the run would be a wrong one (off bottom the bit-rock unit's expansion is not 0)."""
+    require(fmu_dir, "bha", "bitrock")
+    md = read_model_description(str(fmu_dir / "bha.fmu"))
+    optional = [v for v in md.modelVariables if v.causality == "input" and (v.name.startswith("bit_force_d_") or v.name.startswith("bit_torque_d_") or v.name.startswith("bit_reference_"))]
+    assert len(optional) == 9
+    assert {v.name: float(v.start) for v in optional} == {v.name: 0.0 for v in optional}
+
+
 def test_check_fmu_accepts_the_vendor_bit(acme_bit):
     done = check_fmu(acme_bit, "bitrock")
     assert done.returncode == 0, done.stdout + done.stderr

@@ -25,7 +25,7 @@ use std::sync::Once;
 use std::time::Instant;
 
 use super::slave::{Kind, Slave};
-use super::system::System;
+use super::system::{self, System};
 
 /// Set by Ctrl-C; the loop stops at the next step and keeps what it has.
 static STOP: AtomicBool = AtomicBool::new(false);
@@ -494,7 +494,10 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
 
 /// The value every connected input has once the system is initialized (iterated to rest):
 /// what the exporter writes as the inputs' start values, so a master that initializes each
-/// unit once, without iterating, starts at the same equilibrium. (unit, input, value).
+/// unit once, without iterating, starts at the same equilibrium. (unit, input, value). The
+/// optional extensions are left out: their start value 0 is what tells a unit that its
+/// neighbour does not offer them (a vendor unit that leaves them unconnected), and a settled
+/// expansion held over the whole run would be a wrong one.
 pub fn settled_inputs(
     system: &mut System,
     options: &Options,
@@ -503,7 +506,11 @@ pub fn settled_inputs(
     let mut signals = vec![0.0; n_signals];
     initialize(system, &mut plans, &mut signals, options)?;
     let mut settled = Vec::with_capacity(system.connections.len());
-    for c in &system.connections {
+    for c in system
+        .connections
+        .iter()
+        .filter(|c| !system::is_optional_extension(&c.to_var))
+    {
         let mut value = [0.0];
         system.slaves[c.from].get_real(&[c.from_vr], &mut value)?;
         settled.push((

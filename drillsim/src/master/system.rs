@@ -20,6 +20,15 @@ pub const LINEARISATION: [&str; 9] = [
     "reference_speed",
 ];
 
+/// An optional port extension (docs/PORTS.md §6): the interface linearisation or a motion's
+/// time. Left unconnected, such an input keeps its start value 0, which means "not offered".
+pub fn is_optional_extension(var: &str) -> bool {
+    var.ends_with("_motion_time")
+        || LINEARISATION
+            .iter()
+            .any(|f| var.strip_suffix(f).is_some_and(|head| head.ends_with('_')))
+}
+
 /// output `from.from_var` → input `to.to_var`.
 #[derive(Debug, Clone)]
 pub struct Connection {
@@ -90,12 +99,7 @@ impl System {
     /// Drop the optional connections (interface linearisation, motion time): the set as it
     /// couples with a unit that offers only the port variables.
     pub fn keep_ports_only(&mut self) {
-        let optional = |var: &str| {
-            var.ends_with("_motion_time")
-                || LINEARISATION
-                    .iter()
-                    .any(|f| var.ends_with(&format!("_{f}")))
-        };
-        self.connections.retain(|c| !optional(&c.to_var));
+        self.connections
+            .retain(|c| !is_optional_extension(&c.to_var));
     }
 }
