@@ -176,6 +176,27 @@ fn sensor_summary(results: &Results, k: usize, first: usize) -> Value {
     })
 }
 
+/// How much a recorded series zig-zags from one record to the next: the mean of the products
+/// of successive differences where they change sign, −Δx_n Δx_{n+1} > 0, over the series' mean
+/// square magnitude. 0 for a series that does not reverse at every record; 4 for one that
+/// alternates between 0 and twice its mean. Measured on the default scenario's WOB: ≤ 1e-5
+/// wherever the coupling holds (every master type inside docs/PORTS.md §6.4), 0.08–8 where a
+/// step too large for the master type makes the bit bounce.
+pub fn step_alternation(x: &[f64]) -> f64 {
+    let scale = mean(&x.iter().map(|v| v.abs()).collect::<Vec<_>>());
+    if x.len() < 3 || scale <= 0.0 || !scale.is_finite() {
+        return 0.0;
+    }
+    let reversals: f64 = x
+        .windows(3)
+        .map(|w| (-(w[1] - w[0]) * (w[2] - w[1])).max(0.0))
+        .sum();
+    reversals / (x.len() - 2) as f64 / (scale * scale)
+}
+
+/// Above this `step_alternation` of the WOB the summary warns that the coupling does not hold.
+pub const ALTERNATION_WARNING: f64 = 1e-2;
+
 /// The indicators over the last `window` seconds. `bit_length`: probes closer to the bit than
 /// this spin with the bit, the others with the string above the motor.
 pub fn summary(
@@ -213,6 +234,10 @@ pub fn summary(
             out.insert(format!("mean_{key}"), finite_or_null(mean(&x)));
             out.insert(format!("{key}_signal"), json!(name));
         }
+    }
+    if let Some((name, wob)) = tail(&WOB) {
+        let alternation = step_alternation(&wob);
+        out.insert("coupling".into(), json!({ "signal": name, "step_alternation": finite_or_null(alternation), "holds": alternation <= ALTERNATION_WARNING }));
     }
     let spin_default = tail(&["bha.top_speed", "drillstring.bottom_speed"]).map(|(_, s)| mean(&s));
     let mut probe_list = Vec::new();
@@ -323,6 +348,15 @@ pub fn summary(
 pub fn digest(summary: &Value) -> String {
     let num = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
     let mut out = format!("over the last {} s:\n", num(&summary["window_s"]));
+    if summary["coupling"]["holds"] == json!(false) {
+        out += &format!(
+            "  WARNING: {} reverses from one record to the next (step alternation {:.3}): the bit bounces \
+             on the coupling, not on the rock. The communication step is too large for this master type \
+             (docs/PORTS.md §6.4); these results are not the model's.\n",
+            summary["coupling"]["signal"].as_str().unwrap_or("WOB"),
+            num(&summary["coupling"]["step_alternation"]),
+        );
+    }
     if summary["bit_speed"].is_object() {
         out += &format!(
             "  bit speed {:.2} rad/s ({:.2} to {:.2}), stick-slip severity {:.3}, stuck {:.0} % of the time\n",
@@ -411,6 +445,45 @@ mod tests {
         );
         assert!(text.contains("WOB 103.2 kN, ROP 21.1 m/h"), "{text}");
         assert!(text.contains("4 m behind the bit: whirl none, 25 wall impacts, in contact 2 % of the time, contact force peak 32.2 kN"), "{text}");
+    }
+
+    #[test]
+    fn step_alternation_tells_a_bouncing_coupling_from_a_vibrating_bit() {
+        // 100 kN with a 30 % swing at 3 Hz, recorded every ms: smooth, however large the swing.
+        let smooth: Vec<f64> = (0..5000)
+            .map(|n| 1e5 * (1.0 + 0.3 * (2.0 * std::f64::consts::PI * 3.0 * n as f64 * 1e-3).sin()))
+            .collect();
+        assert!(
+            step_alternation(&smooth) < 1e-5,
+            "{}",
+            step_alternation(&smooth)
+        );
+        // 0 and twice the mean, every other record: (2m)² / m² = 4.
+        let bouncing: Vec<f64> = (0..5000)
+            .map(|n| if n % 2 == 0 { 0.0 } else { 2e5 })
+            .collect();
+        assert!((step_alternation(&bouncing) - 4.0).abs() < 1e-9);
+        // half the records bouncing still warns; a constant or empty series does not.
+        let half: Vec<f64> = smooth
+            .iter()
+            .zip(&bouncing)
+            .enumerate()
+            .map(|(n, (s, b))| if n < 2500 { *s } else { *b })
+            .collect();
+        assert!(step_alternation(&half) > ALTERNATION_WARNING);
+        assert_eq!(step_alternation(&[5.0; 10]), 0.0);
+        assert_eq!(step_alternation(&[]), 0.0);
+        let warned = digest(
+            &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 2.46, "holds": false}}),
+        );
+        assert!(
+            warned.contains("WARNING: bitrock.bit_force reverses") && warned.contains("§6.4"),
+            "{warned}"
+        );
+        let fine = digest(
+            &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 1e-6, "holds": true}}),
+        );
+        assert!(!fine.contains("WARNING"), "{fine}");
     }
 
     #[test]

@@ -261,7 +261,7 @@ def _run(slaves, connections, stop, step, record, start, scheme, init):
     order = list(range(len(slaves))) if scheme == "gauss-seidel-top-down" else list(reversed(range(len(slaves))))
     for n in range(steps):
         t = point(n)
-        h = point(n + 1) - t
+        h = step if n + 1 < steps else stop - t
         held = dict(signals) if scheme == "jacobi" else signals
         for i in order:
             take(i, held)

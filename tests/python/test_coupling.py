@@ -68,6 +68,15 @@ def test_the_largest_steps_of_the_contract_table_hold(full_set, tmp_path_factory
     ref = reference(full_set, tmp_path_factory)
     run = drillsim(full_set, tmp_path_factory.mktemp(f"{scheme}-largest"), stop=STOP, step=step, scheme=scheme)
     check_against_reference(f"drillsim --scheme {scheme} --step {step:g}", run["time"], run[BIT_SPEED], run[WOB], ref)
+    assert run.summary["coupling"]["holds"], run.summary["coupling"]
+
+
+def test_a_step_past_the_master_s_range_is_flagged_not_silent(full_set, tmp_path):
+    """Jacobi at 6.4e-3 s completes, with WOB alternating between 0 and twice its mean from one
+    step to the next; the summary says the coupling does not hold (and the terminal warns)."""
+    run = drillsim(full_set, tmp_path, stop=8.0, step=6.4e-3, scheme="jacobi")
+    coupling = run.summary["coupling"]
+    assert not coupling["holds"] and coupling["step_alternation"] > 0.1, coupling
 
 
 @pytest.mark.parametrize("step", [1e-4, 2e-4])

@@ -739,10 +739,15 @@ impl StepGrid {
         }
     }
 
-    /// Step n: where it starts and how long it is.
+    /// Step n: where it starts and how long it is (h itself but for the last, so that a unit
+    /// that sub-steps by ceil(h / its step) is not handed h plus a rounding error).
     fn step(&self, n: usize) -> (f64, f64) {
         let t = self.time(n);
-        (t, self.time(n + 1) - t)
+        if n + 1 < self.steps {
+            (t, self.h)
+        } else {
+            (t, self.stop - t)
+        }
     }
 }
 

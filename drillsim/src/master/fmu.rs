@@ -355,7 +355,10 @@ pub struct FmuSlave {
     _callbacks: Box<fmi2CallbackFunctions>,
     _library: libloading::Library,
     _dir: Unzipped,
+    /// fmi2Terminate is due at the end: initialized and no fmi2Error/fmi2Fatal since (after
+    /// either the standard allows only fmi2Reset and fmi2FreeInstance, after fmi2Fatal nothing).
     initialized: bool,
+    fatal: bool,
 }
 
 fn check(status: fmi2Status, what: &str, name: &str) -> Result<(), String> {
@@ -445,6 +448,7 @@ impl FmuSlave {
             _library: library,
             _dir: dir,
             initialized: false,
+            fatal: false,
         })
     }
 }
@@ -524,8 +528,13 @@ impl Slave for FmuSlave {
     }
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         // SAFETY: a live instance of the loaded library.
+        let status = unsafe { (self.functions.do_step)(self.component, time, step, 1) };
+        if status == ffi::fmi2Error || status == ffi::fmi2Fatal {
+            self.initialized = false;
+            self.fatal = status == ffi::fmi2Fatal;
+        }
         check(
-            unsafe { (self.functions.do_step)(self.component, time, step, 1) },
+            status,
             &format!("fmi2DoStep(t = {time}, h = {step})"),
             &self.name,
         )
@@ -535,6 +544,9 @@ impl Slave for FmuSlave {
 impl Drop for FmuSlave {
     fn drop(&mut self) {
         // SAFETY: the instance is live and freed exactly once; the library is still loaded.
+        if self.fatal {
+            return;
+        }
         unsafe {
             if self.initialized {
                 (self.functions.terminate)(self.component);
