@@ -8,7 +8,8 @@ to the workers as bytes (scattered once), so a worker needs no shared file syste
 `drillsim` on PATH) and this Python with `distributed`. Rows are appended to DIR/sweep.csv as
 cases finish, so an interrupted sweep keeps what it did and a rerun skips the cases that are
 there with status ok. A case that fails (exit status, timeout, no summary) is recorded with its
-error; the others go on. DIR/sweep.json gets the throughput and the engine's overhead.
+error; the others go on. A case that completes with a coupling that does not hold (summary.json
+`coupling.holds` false) keeps its numbers with status "coupling". DIR/sweep.json gets the throughput and the engine's overhead.
 """
 
 import argparse
@@ -99,6 +100,15 @@ def run_case(case, files, options, with_args, client_drillsim, timeout):
             # The bit's probe; a run without the BHA unit has none.
             whirl=probes[0].get("whirl") if probes else "",
         )
+        coupling = summary.get("coupling") or {}
+        if coupling.get("holds") is False:
+            # The run completed but its numbers are the coupling's, not the model's: kept, and
+            # marked so the map leaves the cell out (docs/PORTS.md §6.4).
+            row.update(
+                status="coupling",
+                error=f"the coupling does not hold at this step: {coupling.get('signal')} alternates "
+                f"(step alternation {coupling.get('step_alternation'):.3g}); use a smaller --step",
+            )
     except subprocess.TimeoutExpired:
         row["error"] = f"timed out after {timeout} s"
     except Exception as e:  # any failure is the case's, recorded, not the sweep's
