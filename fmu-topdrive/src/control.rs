@@ -4,17 +4,25 @@
 //! - `stiff`: the drive's own PI gains (`vfd.speed_gain`, `vfd.speed_integral_time`), high
 //!   enough that the string's top end is nearly clamped and a torsional wave coming up the
 //!   string is reflected whole (reflection coefficient ≈ −1): the stick-slip mode keeps its energy.
-//! - `soft_torque`: the speed loop tuned to the string's torsional impedance Z = J_p √(Gρ) of the
-//!   top pipe section (Kyllingstad and Nessjøen, SPE 119958): proportional gain near Z, integral
-//!   gain Ki = J ω_s² so the inertia's reactance cancels the integral's at the lowest stick-slip
-//!   frequency ω_s, where the top drive is then a pure damper Kp. The real top-drive inertia
-//!   (motor through the gearbox, ≈ 10⁴ kg·m² here) would make that absorbing band a few percent
+//! - `soft_torque`: the speed loop tuned to the string (Kyllingstad and Nessjøen, SPE 119958):
+//!   a PI whose proportional gain is a damper of the order of the string's torsional impedance
+//!   Z = J_p √(Gρ) of the top pipe section and whose integral gain sets the top drive's own
+//!   resonance √(Ki/J_a) against the inertia J_a the string sees. The real top-drive inertia
+//!   (motor through the gearbox, ≈ 10⁴ kg·m² here) would leave a resonance a few hundredths
 //!   wide; the measured string torque fed back through the drive (inertia compensation) lowers
-//!   the inertia the string sees to `soft_torque_inertia`, and the tuning uses that.
+//!   the inertia to `soft_torque_inertia`. The mean string torque T̄ (low-pass of
+//!   `torque_filter_time`) is fed forward, so the loop acts on the fluctuation T − T̄ only and
+//!   the quill does not give way to the torque the auto-driller's WOB brings on.
 //! - `z_torque`: impedance matching on the measured torque (Dwars, SPE/IADC 173037): the stiff
-//!   loop tracks the speed set-point less the torque's fluctuation divided by Z, Ω = Ω_sp − (T −
-//!   T̄)/Z, so at the top Ω and T obey the relation of a wave travelling up an endless string
-//!   and nothing is reflected. T̄ is the torque low-pass filtered with `torque_filter_time`.
+//!   loop tracks the speed set-point less the band-passed torque fluctuation divided by an
+//!   impedance, Ω = Ω_sp − L(T − T̄)/Z_z, with T̄ the low-pass of `torque_filter_time` and L the
+//!   low-pass of `z_torque_lowpass_time`: the top drive is then a damper, a spring and an
+//!   inertia, Z_z (1 + 1/(jωτ))(1 + jωτ_b).
+//!
+//! The gains (`Tuning::gains`) come from the linear stability of the string, the top drive and
+//! the bit's falling torque-speed slope (docs/MODEL.md §2.7), not from r = 0 at ω_s: a matched
+//! top drive is too weak a damper against a bit whose slope is −0.9 Z, and too soft below the
+//! band.
 //!
 //! The functions here are plain physics: they know nothing of FMI.
 
@@ -41,20 +49,23 @@ pub enum ControlMode {
 #[serde(default)]
 pub struct ControlParams {
     pub mode: ControlMode,
-    /// soft_torque: proportional gain of the speed loop [N·m·s/rad]; Z absorbs best.
+    /// soft_torque: proportional gain of the speed loop [N·m·s/rad], the damper (3Z tuned).
     pub soft_torque_gain: f64,
-    /// soft_torque: integral gain of the speed loop [N·m/rad], J ω_s² of the apparent inertia.
+    /// soft_torque: integral gain of the speed loop [N·m/rad]: J_a (ω_s/2)² tuned, the top
+    /// drive's own resonance half the string's.
     pub soft_torque_integral_gain: f64,
     /// soft_torque: the top-drive inertia the string sees once the measured string torque is
     /// fed back [kg·m²]; at or above the real inertia there is no compensation.
     pub soft_torque_inertia: f64,
-    /// z_torque: the impedance the speed correction divides by [N·m·s/rad] (the string's Z).
+    /// z_torque: the impedance Z_z the speed correction divides by [N·m·s/rad] (3Z tuned).
     pub z_torque_impedance: f64,
-    /// z_torque: time constant of the first-order low-pass that gives the mean torque T̄ [s];
-    /// 10/ω_s keeps the correction's phase error at ω_s under 6°. First order keeps the top
-    /// drive passive: Z_td = Z (1 + 1/(jωτ)) is a damper and a spring at every frequency (a
-    /// ramp-tracking second-order filter, tried, gives Re Z_td < 0 below 1/τ).
+    /// soft_torque and z_torque: time constant τ of the first-order low-pass that gives the
+    /// mean torque T̄ [s] (3.5/ω_s tuned). First order keeps both top drives dampers at every
+    /// frequency in the band.
     pub torque_filter_time: f64,
+    /// z_torque: time constant of the first-order low-pass on the torque fluctuation T − T̄ [s],
+    /// the band-pass's upper corner; 0: none.
+    pub z_torque_lowpass_time: f64,
     /// z_torque: largest speed correction as a fraction of the speed set-point [-], so a torque
     /// ramp (the auto-driller bringing WOB on) cannot stop or reverse the top drive.
     pub z_torque_correction_limit: f64,
@@ -80,19 +91,21 @@ pub struct Tuning {
 }
 
 impl Tuning {
-    /// The gains: soft_torque with Kp = Z and an apparent inertia Z/(2ω_s), whose reactance at
-    /// ω_s is Z/2 before the integral cancels it (the absorbing band, |r| ≤ 0.35, then spans
-    /// 0.5–2 ω_s, wide enough for a stick-slip limit cycle whose period the sticking
-    /// lengthens); z_torque with Z and T̄ over 10/ω_s; the mode itself stays `stiff`.
+    /// The gains, from the linear stability analysis of docs/MODEL.md §2.7 (the string, the
+    /// top drive and the bit's falling torque-speed slope): soft_torque with Kp = 3Z, an
+    /// apparent inertia 4Z/ω_s and Ki = J_a (ω_s/2)², so the top drive's own resonance
+    /// √(Ki/J_a) sits at ω_s/2, below the string's mode, and the mean torque T̄ (over 10/ω_s)
+    /// fed forward; z_torque with Z and T̄ over 10/ω_s; the mode itself stays `stiff`.
     pub fn gains(&self) -> ControlParams {
-        let inertia = self.impedance / (2.0 * self.stick_slip_frequency);
+        let inertia = 4.0 * self.impedance / self.stick_slip_frequency;
         ControlParams {
             mode: ControlMode::Stiff,
-            soft_torque_gain: self.impedance,
-            soft_torque_integral_gain: inertia * self.stick_slip_frequency.powi(2),
+            soft_torque_gain: 3.0 * self.impedance,
+            soft_torque_integral_gain: inertia * (0.5 * self.stick_slip_frequency).powi(2),
             soft_torque_inertia: inertia,
-            z_torque_impedance: self.impedance,
-            torque_filter_time: 10.0 / self.stick_slip_frequency,
+            z_torque_impedance: 3.0 * self.impedance,
+            torque_filter_time: 3.5 / self.stick_slip_frequency,
+            z_torque_lowpass_time: 1.4 / self.stick_slip_frequency,
             z_torque_correction_limit: 0.9,
         }
     }
@@ -180,7 +193,8 @@ pub struct SpeedLoop {
 }
 
 /// The speed loop for `params.mode`. `quill_setpoint` [rad/s], `string_torque` the measured
-/// torque at the quill [N·m], `mean_torque` its low-pass T̄; `ratio` the gear ratio and
+/// torque at the quill [N·m], `mean_torque` its low-pass T̄, `band_passed_torque` the fluctuation
+/// T − T̄ through z_torque's low-pass; `ratio` the gear ratio and
 /// `inertia` the real top-drive inertia at the quill [kg·m²]; `stiff_gain` and
 /// `stiff_integral_time` the drive's own (motor-side) PI.
 #[allow(clippy::too_many_arguments)]
@@ -193,6 +207,7 @@ pub fn speed_loop(
     quill_setpoint: f64,
     string_torque: f64,
     mean_torque: f64,
+    band_passed_torque: f64,
 ) -> SpeedLoop {
     let n2 = ratio * ratio;
     match params.mode {
@@ -203,9 +218,10 @@ pub fn speed_loop(
             feedforward: 0.0,
         },
         ControlMode::SoftTorque => {
-            // Feeding back the fraction c of the string torque and scaling the PI by 1/(1 − c)
-            // turns J dΩ/dt = T_m − T into (1 − c) J dΩ/dt = PI − T: the string sees the
-            // apparent inertia (1 − c) J. No compensation if that is asked to exceed J.
+            // T_m = (PI + T̄ − (1 − a) T)/a with a = J_a/J turns J dΩ/dt = T_m − T into
+            // J_a dΩ/dt = PI − (T − T̄): the string sees the apparent inertia J_a, and the loop
+            // only the torque's fluctuation, the mean being fed forward (no speed sag while the
+            // auto-driller brings the torque on). No compensation if J_a is asked to exceed J.
             let kept = (params.soft_torque_inertia / inertia).min(1.0);
             SpeedLoop {
                 setpoint: quill_setpoint * ratio,
@@ -215,13 +231,12 @@ pub fn speed_loop(
                 } else {
                     f64::INFINITY
                 },
-                feedforward: -(1.0 - kept) / kept * string_torque / ratio,
+                feedforward: (mean_torque - (1.0 - kept) * string_torque) / kept / ratio,
             }
         }
         ControlMode::ZTorque => {
             let limit = params.z_torque_correction_limit * quill_setpoint.abs();
-            let correction =
-                ((string_torque - mean_torque) / params.z_torque_impedance).clamp(-limit, limit);
+            let correction = (band_passed_torque / params.z_torque_impedance).clamp(-limit, limit);
             SpeedLoop {
                 setpoint: (quill_setpoint - correction) * ratio,
                 gain: stiff_gain,
@@ -286,6 +301,9 @@ pub fn top_impedance(
     let n2 = ratio * ratio;
     let pi = |kp: f64, ki: f64| Complex::real(kp).add(Complex::real(ki).div(s));
     let stiff = pi(stiff_gain * n2, stiff_gain * n2 / stiff_integral_time);
+    // T − T̄: the torque's fluctuation about its first-order low-pass.
+    let tau = Complex::real(params.torque_filter_time).mul(s);
+    let high_pass = tau.div(Complex::real(1.0).add(tau));
     match params.mode {
         ControlMode::Stiff => Complex::real(inertia).mul(s).add(stiff),
         ControlMode::SoftTorque => Complex::real(params.soft_torque_inertia.min(inertia))
@@ -293,13 +311,15 @@ pub fn top_impedance(
             .add(pi(
                 params.soft_torque_gain,
                 params.soft_torque_integral_gain,
-            )),
+            ))
+            .div(high_pass),
         ControlMode::ZTorque => {
-            let tau = Complex::real(params.torque_filter_time).mul(s);
-            let high_pass = tau.div(Complex::real(1.0).add(tau));
+            let low_pass = Complex::real(1.0)
+                .div(Complex::real(1.0).add(Complex::real(params.z_torque_lowpass_time).mul(s)));
             let load = Complex::real(1.0).add(
                 stiff
                     .mul(high_pass)
+                    .mul(low_pass)
                     .div(Complex::real(params.z_torque_impedance)),
             );
             Complex::real(inertia).mul(s).add(stiff).div(load)
@@ -370,10 +390,11 @@ mod tests {
     }
 
     #[test]
-    fn soft_torque_and_z_torque_match_the_string_at_the_stick_slip_frequency() {
+    fn soft_torque_and_z_torque_damp_the_band_and_hold_the_mean() {
+        let (z, w_s) = (144.9, 1.8);
         let tuning = Tuning {
-            impedance: 144.9,
-            stick_slip_frequency: 1.8,
+            impedance: z,
+            stick_slip_frequency: w_s,
         };
         let gains = tuning.gains();
         let (kp, ti) = (220.0, 0.25);
@@ -381,36 +402,55 @@ mod tests {
             let p = ControlParams { mode, ..gains };
             top_impedance(&p, RATIO, inertia(), kp, ti, omega)
         };
-        // Soft torque: the reactances cancel at ω_s, Z_td = Kp = Z exactly, r = 0.
-        let soft = at(ControlMode::SoftTorque, 1.8);
+        // Soft torque (Tuning::gains): (J_a jω + Kp + Ki/(jω))(1 + 1/(jωτ)) with J_a ω_s = 4Z,
+        // Kp = 3Z, Ki/ω_s = Z, ω_s τ = 3.5: at ω_s, 3Z (1 + j)(1 − j/3.5) = Z (27 + 15j)/7,
+        // r = −(20 + 15j)/(34 + 15j), |r| = 25/√1381 = 0.6727.
+        let soft = at(ControlMode::SoftTorque, w_s);
         assert!(
-            (soft.re - 144.9).abs() < 1e-9 && soft.im.abs() < 1e-9,
+            (soft.re - 27.0 / 7.0 * z).abs() < 1e-9 && (soft.im - 15.0 / 7.0 * z).abs() < 1e-9,
             "{soft:?}"
         );
-        assert!(reflection(144.9, soft).abs() < 1e-12);
-        // Its band (the design, see Tuning::gains): r = −jX/(2Z + jX) with the reactance
-        // X = (Z/2)(ω/ω_s − ω_s/ω), so |r| = 0.351 at half and at twice ω_s, less between.
-        for (omega, expected) in [(0.9, 0.3511), (1.2, 0.2040), (2.4, 0.1443), (3.6, 0.3511)] {
-            let r = reflection(144.9, at(ControlMode::SoftTorque, omega)).abs();
-            assert!(
-                (r - expected).abs() < 1e-4,
-                "soft_torque at {omega} rad/s: |r| = {r}"
-            );
+        let r = reflection(z, soft).abs();
+        assert!((r - 25.0 / 1381f64.sqrt()).abs() < 1e-12, "{r}");
+        // A damper of about 4Z over the band: Re Z_td = Kp + J_a/τ − Ki/(ω²τ)
+        // = Z (29/7 − (2/7)(ω_s/ω)²).
+        for omega in [0.5 * w_s, w_s, 2.0 * w_s] {
+            let re = at(ControlMode::SoftTorque, omega).re;
+            let expected = z * (29.0 - 2.0 * (w_s / omega).powi(2)) / 7.0;
+            assert!((re - expected).abs() < 1e-9, "{omega}: {re} vs {expected}");
         }
-        // Z-torque: Z_td = Z (1 + 1/(jωτ)) where the stiff loop tracks perfectly, |r| =
-        // 1/√(1 + 4ω²τ²); the finite loop (C ≈ 2.9e5 against J ω = 1.8e4 N·m·s/rad at ω_s) adds
-        // a few hundredths, more at higher ω.
-        for (omega, ideal, tolerance) in
-            [(0.9, 0.0995, 0.01), (1.8, 0.05, 0.01), (3.6, 0.025, 0.03)]
-        {
-            let r = reflection(144.9, at(ControlMode::ZTorque, omega)).abs();
-            let tau_w = omega * 10.0 / 1.8;
-            assert!((ideal - 1.0 / (1.0 + 4.0 * tau_w * tau_w).sqrt()).abs() < 1e-3);
+        // Z-torque: where the stiff loop tracks, Z_td = Z_z (1 + 1/(jωτ))(1 + jωτ_b), Z_z = 3Z,
+        // ω_s τ = 3.5, ω_s τ_b = 1.4: a damper Z_z (1 + τ_b/τ) = 4.2 Z at every frequency, a
+        // spring Z_z/τ and an inertia Z_z τ_b. At ω_s: Z (4.2 + 3.343j), |r| = 0.7486. The finite
+        // loop (C ≈ 2.9e5 against J ω = 1.8e4 N·m·s/rad at ω_s) moves r by 0.01 (0.744), more
+        // above ω_s as J ω grows.
+        for omega in [0.5 * w_s, w_s] {
+            let ideal = Complex::real(3.0 * z)
+                .mul(Complex::new(1.0, -w_s / (3.5 * omega)))
+                .mul(Complex::new(1.0, 1.4 * omega / w_s));
+            let top = at(ControlMode::ZTorque, omega);
             assert!(
-                (r - ideal).abs() < tolerance,
-                "z_torque at {omega}: |r| {r} vs {ideal}"
+                reflection(z, top).sub(reflection(z, ideal)).abs() < 0.02,
+                "z_torque at {omega}: {top:?} vs {ideal:?}"
             );
+            assert!((ideal.re - 4.2 * z).abs() < 1e-9);
         }
+        let r = reflection(z, at(ControlMode::ZTorque, w_s)).abs();
+        assert!((r - 0.7486).abs() < 0.01, "{r}");
+        // Below the band soft_torque holds the mean: it carries T̄ forward, and the torque per
+        // radian the quill lags, |jω Z_td| → Ki/(ωτ), is far above the 333 N·m/rad twist
+        // stiffness of the vertical case's string, so the quill does not give way while the
+        // auto-driller brings the torque on. Z-torque stays a spring Z_z/τ there (its speed
+        // sags by τ Ṫ/Z_z under a torque ramp Ṫ).
+        let omega = 0.02 * w_s;
+        let soft = at(ControlMode::SoftTorque, omega).abs() * omega;
+        assert!(soft > 3.0 * 333.0, "soft_torque: {soft} N·m/rad");
+        let spring = at(ControlMode::ZTorque, omega).abs() * omega;
+        let closed_form = 3.0 * z / (3.5 / w_s);
+        assert!(
+            (spring / closed_form - 1.0).abs() < 0.02,
+            "{spring} vs {closed_form}"
+        );
         // Stiff: the top drive is a wall, |Z_td| ≈ 1e5 Z, the wave comes back whole.
         let stiff = at(ControlMode::Stiff, 1.8);
         assert!(stiff.abs() > 1e3 * 144.9);
@@ -420,18 +460,19 @@ mod tests {
 
     #[test]
     fn soft_torque_compensation_gives_the_apparent_inertia() {
-        // Through speed_loop: feeding back T and scaling the PI. Check the torque balance
-        // J dΩ/dt = T_m − T reduces to J_a dΩ/dt = Kp e + ∫... − T for one evaluation.
+        // Through speed_loop: feeding back T and T̄ and scaling the PI. Check the torque balance
+        // J dΩ/dt = T_m − T reduces to J_a dΩ/dt = Kp e + ∫... − (T − T̄) for one evaluation.
         let p = ControlParams {
             mode: ControlMode::SoftTorque,
             ..ControlParams::default()
         };
         let j = inertia();
-        let l = speed_loop(&p, RATIO, j, 220.0, 0.25, 5.0, 8000.0, 0.0);
+        let l = speed_loop(&p, RATIO, j, 220.0, 0.25, 5.0, 8000.0, 6500.0, 0.0);
         let speed_error = 0.01; // quill side
         let motor_torque = l.gain * speed_error * RATIO + l.feedforward; // integrator at 0
         let accel = (motor_torque * RATIO - 8000.0) / j; // quill side
-        let expected = (p.soft_torque_gain * speed_error - 8000.0) / p.soft_torque_inertia;
+                                                         // J_a dΩ/dt = PI − (T − T̄): the loop sees only the fluctuation 8000 − 6500.
+        let expected = (p.soft_torque_gain * speed_error - 1500.0) / p.soft_torque_inertia;
         assert!(
             (accel / expected - 1.0).abs() < 1e-12,
             "{accel} vs {expected}"
@@ -457,11 +498,12 @@ mod tests {
             220.0,
             0.25,
             6.0,
-            1000.0 + p.z_torque_impedance,
             1000.0,
+            0.0,
+            p.z_torque_impedance,
         );
         assert!((l.setpoint - 5.0 * 30.0).abs() < 1e-9);
-        let l = speed_loop(&p, 30.0, 1e4, 220.0, 0.25, 6.0, 1e6, 0.0);
+        let l = speed_loop(&p, 30.0, 1e4, 220.0, 0.25, 6.0, 1e6, 0.0, 1e6);
         assert!((l.setpoint - 0.6 * 30.0).abs() < 1e-9);
     }
 }

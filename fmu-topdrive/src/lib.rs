@@ -222,7 +222,9 @@ const FEED_INTEGRATOR: usize = 12;
 const HOOK_LOAD_FILTERED: usize = 13;
 /// Low-pass of the measured string torque (z_torque's T̄).
 const TORQUE_FILTERED: usize = 14;
-const NX: usize = 15;
+/// z_torque's band-passed torque: the fluctuation T − T̄ low-pass filtered.
+const TORQUE_FLUCTUATION_FILTERED: usize = 15;
+const NX: usize = 16;
 const STATE_NAMES: [&str; NX] = [
     "stator_flux_alpha",
     "stator_flux_beta",
@@ -239,6 +241,7 @@ const STATE_NAMES: [&str; NX] = [
     "autodriller_integrator",
     "hook_load_filtered",
     "string_torque_filtered",
+    "string_torque_fluctuation_filtered",
 ];
 
 /// Algebraic quantities of one model evaluation.
@@ -444,6 +447,16 @@ impl TopDrive {
         g.inertia_at_motor(self.params.motor.inertia) * g.ratio * g.ratio
     }
 
+    /// z_torque's band-passed torque: T − T̄ through the low-pass of `z_torque_lowpass_time`
+    /// (T − T̄ itself when that is 0).
+    fn band_passed_torque(&self, x: &[f64; NX]) -> f64 {
+        if self.params.control.z_torque_lowpass_time > 0.0 {
+            x[TORQUE_FLUCTUATION_FILTERED]
+        } else {
+            self.inputs.quill_torque - x[TORQUE_FILTERED]
+        }
+    }
+
     /// dx/dt and the algebraic signals at state `x` with the present inputs.
     fn evaluate(&self, x: &[f64; NX]) -> ([f64; NX], Signals) {
         let p = &self.params;
@@ -467,6 +480,7 @@ impl TopDrive {
                     u.speed_setpoint,
                     u.quill_torque,
                     x[TORQUE_FILTERED],
+                    self.band_passed_torque(x),
                 );
                 let vfd = VfdParams {
                     speed_gain: speed_loop.gain,
@@ -530,6 +544,11 @@ impl TopDrive {
         dx[FEED_INTEGRATOR] = feed_rate;
         dx[HOOK_LOAD_FILTERED] = (hook_load - x[HOOK_LOAD_FILTERED]) / h.hook_load_filter_time;
         dx[TORQUE_FILTERED] = (u.quill_torque - x[TORQUE_FILTERED]) / p.control.torque_filter_time;
+        if p.control.z_torque_lowpass_time > 0.0 {
+            dx[TORQUE_FLUCTUATION_FILTERED] =
+                (u.quill_torque - x[TORQUE_FILTERED] - x[TORQUE_FLUCTUATION_FILTERED])
+                    / p.control.z_torque_lowpass_time;
+        }
         let signals = Signals {
             currents,
             torque,

@@ -23,7 +23,7 @@ const HENRY: f64 = 1e-6;
 const TIME: f64 = MIN_INTERNAL_STEP;
 
 #[rustfmt::skip]
-pub const PARAMETERS: [Parameter; 39] = [
+pub const PARAMETERS: [Parameter; 40] = [
     Parameter::real("motor_rated_voltage", "V", "Rated supply voltage, line-to-line RMS (Table B.1: 2300 V)", (1.0, INF), |p| &mut p.motor.rated_voltage),
     Parameter::real("motor_rated_frequency", "rad/s", "Rated supply angular frequency; the direct-on-line frequency (377 rad/s = 60 Hz)", (1.0, INF), |p| &mut p.motor.rated_frequency),
     Parameter::real("motor_stator_resistance", "Ohm", "Stator resistance R_s", (OHM, INF), |p| &mut p.motor.stator_resistance),
@@ -41,11 +41,12 @@ pub const PARAMETERS: [Parameter; 39] = [
     Parameter::real("vfd_current_limit", "A", "V/f drive: stator current limit, phase RMS (folds the torque limit back)", (0.1, INF), |p| &mut p.vfd.current_limit).tunable(),
     Parameter::real("vfd_current_filter_time", "s", "V/f drive: time constant of the current measurement filter", (TIME, INF), |p| &mut p.vfd.current_filter_time).tunable(),
     Parameter::real("vfd_slip_limit", "rad/s", "V/f drive: largest commanded slip frequency (electrical), below breakdown", (1e-3, INF), |p| &mut p.vfd.slip_limit).tunable(),
-    Parameter::real("soft_torque_gain", "N.m.s/rad", "soft_torque (control_mode 1): proportional gain of the speed loop, quill side; the string's impedance Z absorbs best (tuned at export)", (0.0, INF), |p| &mut p.control.soft_torque_gain).tunable(),
-    Parameter::real("soft_torque_integral_gain", "N.m/rad", "soft_torque: integral gain of the speed loop, quill side: apparent inertia x (stick-slip frequency)^2 (tuned at export)", (0.0, INF), |p| &mut p.control.soft_torque_integral_gain).tunable(),
-    Parameter::real("soft_torque_inertia", "kg.m2", "soft_torque: top-drive inertia the string sees once the measured string torque is fed back (at or above the real inertia: no compensation)", (1e-4, INF), |p| &mut p.control.soft_torque_inertia).tunable(),
-    Parameter::real("z_torque_impedance", "N.m.s/rad", "z_torque (control_mode 2): impedance the speed correction divides the torque fluctuation by; the string's Z (tuned at export)", (1e-6, INF), |p| &mut p.control.z_torque_impedance).tunable(),
-    Parameter::real("torque_filter_time", "s", "z_torque: time constant of the first-order low-pass giving the mean string torque (tuned at export: 10 / stick-slip frequency)", (TIME, INF), |p| &mut p.control.torque_filter_time).tunable(),
+    Parameter::real("soft_torque_gain", "N.m.s/rad", "soft_torque (control_mode 1): proportional gain of the speed loop, quill side (tuned at export: 3 Z)", (0.0, INF), |p| &mut p.control.soft_torque_gain).tunable(),
+    Parameter::real("soft_torque_integral_gain", "N.m/rad", "soft_torque: integral gain of the speed loop, quill side (tuned at export: apparent inertia x (stick-slip frequency / 2)^2)", (0.0, INF), |p| &mut p.control.soft_torque_integral_gain).tunable(),
+    Parameter::real("soft_torque_inertia", "kg.m2", "soft_torque: top-drive inertia the string sees once the measured string torque is fed back (at or above the real inertia: no compensation; tuned at export: 4 Z / stick-slip frequency)", (1e-4, INF), |p| &mut p.control.soft_torque_inertia).tunable(),
+    Parameter::real("z_torque_impedance", "N.m.s/rad", "z_torque (control_mode 2): impedance the speed correction divides the band-passed torque by (tuned at export: 2 Z)", (1e-6, INF), |p| &mut p.control.z_torque_impedance).tunable(),
+    Parameter::real("torque_filter_time", "s", "soft_torque, z_torque: time constant of the first-order low-pass giving the mean string torque (tuned at export: 3.5 / stick-slip frequency)", (TIME, INF), |p| &mut p.control.torque_filter_time).tunable(),
+    Parameter::real("z_torque_lowpass_time", "s", "z_torque: time constant of the first-order low-pass on the torque fluctuation, the band-pass's upper corner; 0: none (tuned at export: 1.4 / stick-slip frequency)", (0.0, INF), |p| &mut p.control.z_torque_lowpass_time).tunable(),
     Parameter::real("z_torque_correction_limit", "1", "z_torque: largest speed correction as a fraction of the speed setpoint", (0.0, INF), |p| &mut p.control.z_torque_correction_limit).tunable(),
     Parameter::real("gear_ratio", "1", "Gearbox reduction, motor speed / quill speed (thesis: 188.4 / desired quill speed)", (1e-3, INF), |p| &mut p.gearbox.ratio),
     Parameter::real("quill_inertia", "kg.m2", "Quill, output shaft and main gear inertia, quill side", (0.0, INF), |p| &mut p.gearbox.quill_inertia),
