@@ -218,10 +218,10 @@ def main():
     ap.add_argument("--set", action="append", default=[], help="gain=value (topdrive parameter names)")
     args = ap.parse_args()
     sc, bit = load(args.scenario)
-    if args.speed:
-        sc["rig"]["top_drive"]["speed_setpoint"] = args.speed
     wob = args.wob or sc["rig"]["hoist"]["wob_setpoint"]
-    speed = sc["rig"]["top_drive"]["speed_setpoint"]
+    # The operating speed (the bit's slope); the gear ratio stays the scenario's, as in a sweep
+    # over topdrive.speed_setpoint.
+    speed = args.speed or sc["rig"]["top_drive"]["speed_setpoint"]
     slope, tob = bit_slope(bit, wob, speed)
     z, w_s = tuning(sc)
     gains = default_gains(z, w_s)

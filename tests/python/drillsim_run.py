@@ -35,7 +35,7 @@ class Run:
         return self.data[name][t >= t[-1] - seconds]
 
 
-def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True):
+def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True, withs=()):
     """`drillsim run` with the FMUs in fmu_dir (None: export them from the scenario into
     out/fmus); scenario is a name in scenarios/ or a path. Returns a Run (or the
     CompletedProcess if check=False and it failed)."""
@@ -62,6 +62,8 @@ def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False
         cmd += ["--skip", s]
     for s in sets:
         cmd += ["--set", s]
+    for w in withs:
+        cmd += ["--with", w]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:
         if check:

@@ -214,6 +214,31 @@ def test_v7_mud_motor_turns_the_bit_smoothly(fmu_dir, tmp_path_factory):
     assert run.summary["bit_speed"]["mean"] == pytest.approx(14.76, rel=0.03)
 
 
+def test_control_modes_mitigate_v7_stick_slip(fmu_dir, tmp_path):
+    """Issue 15 on V7 (100 kN, 6.28 rad/s) with the V/f drive: the stiff speed loop sticks and
+    slips (measured severity 1.88 over the last 5 s of 30 s, 1.7 over the last 10 s), the
+    mitigating modes as tuned at export keep the bit turning (soft_torque 0.09, z_torque 0.09:
+    the bit never stops, docs/MODEL.md §2.7) at the same WOB and speed set-point."""
+    require(fmu_dir, "topdrive", "drillstring", "bitrock")
+    runs = {}
+    for mode, number in (("stiff", 0), ("soft_torque", 1), ("z_torque", 2)):
+        fmus = None if not runs else tmp_path / "stiff" / "fmus"
+        runs[mode] = drillsim(fmus, tmp_path / mode, scenario="vertical-stick-slip", stop=seconds(V7_STOP),
+                              window=V7_WINDOW, skip=("bha",), withs=("rig.top_drive.drive=vfd",),
+                              sets=(f"topdrive.control_mode={number}",))
+    for mode, run in runs.items():
+        print(mode, run.summary["stick_slip"], f"WOB {run.summary['mean_wob'] / 1e3:.1f} kN")
+    assert severity(runs["stiff"]) > 1.0, runs["stiff"].summary["stick_slip"]
+    for mode in ("soft_torque", "z_torque"):
+        s = runs[mode].summary
+        assert severity(runs[mode]) < 0.2, (mode, s["stick_slip"])
+        assert s["stick_slip"]["stuck_fraction"] == 0.0, (mode, s["stick_slip"])
+        # The same set-points, held: the bit at the top drive's speed, the WOB at the
+        # auto-driller's 100 kN (within its overshoot).
+        assert s["bit_speed"]["mean"] == pytest.approx(6.28, rel=0.1), (mode, s["bit_speed"])
+        assert s["mean_wob"] == pytest.approx(100e3, rel=0.15), (mode, s["mean_wob"])
+
+
 def agitator_pair(tmp_path, stop, window, sets=()):
     """The agitator scenario and the same FMUs with the tool's amplitude set to 0."""
     agitated = drillsim(None, tmp_path / "agitator", scenario="horizontal-agitator", stop=stop, window=window, sets=sets)
