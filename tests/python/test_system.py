@@ -216,9 +216,9 @@ def test_v7_mud_motor_turns_the_bit_smoothly(fmu_dir, tmp_path_factory):
 
 def test_control_modes_mitigate_v7_stick_slip(fmu_dir, tmp_path):
     """Issue 15 on V7 (100 kN, 6.28 rad/s) with the V/f drive: the stiff speed loop sticks and
-    slips (measured severity 1.88 over the last 5 s of 30 s, 1.7 over the last 10 s), the
-    mitigating modes as tuned at export keep the bit turning (soft_torque 0.09, z_torque 0.09:
-    the bit never stops, docs/MODEL.md §2.7) at the same WOB and speed set-point."""
+    slips, the mitigating modes as tuned at export keep the bit turning at the same WOB and
+    speed set-point (docs/MODEL.md §2.7). Measured over the last 10 s of 30 s: severity 1.93
+    (stuck 59 %), 0.097 and 0.110, the bit never stopping in either."""
     require(fmu_dir, "topdrive", "drillstring", "bitrock")
     runs = {}
     for mode, number in (("stiff", 0), ("soft_torque", 1), ("z_torque", 2)):
