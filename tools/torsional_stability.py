@@ -5,7 +5,8 @@ inertia, the rotor damping, the drive's speed loop for the control mode, the mot
 and at the bottom node the bit's torque-speed slope ∂TOB/∂φ̇ at the WOB held (fmu-bitrock's law,
 eq 3.27-3.34: on the stick-slip period the WOB cannot follow the speed, its time constant
 1/(k_axial C1 √φ̇) being tens of seconds). The eigenvalues of the linearised system give the
-damping ratio of each torsional mode; a negative one grows into stick-slip.
+damping ratio of each torsional mode; a negative one grows into stick-slip. Strings with the
+per-length damping of the thesis (`torsional_damping`) only.
 
     .venv/bin/python tools/torsional_stability.py scenarios/vertical-stick-slip.toml \
         [--wob 100e3] [--speed 6.28] [--set soft_torque_gain=145 ...]
@@ -20,9 +21,7 @@ import tomllib
 
 import numpy as np
 
-# The drive's defaults (fmu-topdrive/src/supply.rs VfdParams) and the motor's torque lag: with
-# the slip set by the drive the torque follows through the rotor's transient inductance,
-# σ L_r / R_r (σ = 1 − L_m²/(L_s L_r)); ≈ 34 ms for the 500 hp motor.
+# The drive's speed-loop defaults, motor side (fmu-topdrive/src/supply.rs VfdParams).
 SPEED_GAIN = 220.0
 SPEED_INTEGRAL_TIME = 0.25
 
@@ -74,6 +73,8 @@ def top_drive(sc):
     lm, ll_s, ll_r, r_r = (td["magnetizing_inductance"], td["stator_leakage_inductance"],
                            td["rotor_leakage_inductance"], td["rotor_resistance"])
     l_s, l_r = lm + ll_s, lm + ll_r
+    # The motor's torque lag: with the slip set by the drive the torque follows through the
+    # rotor's transient inductance, σ L_r/R_r (σ = 1 − L_m²/(L_s L_r)); 34 ms for the 500 hp motor.
     lag = (1 - lm * lm / (l_s * l_r)) * l_r / r_r
     return dict(ratio=ratio, inertia=inertia, damping=td["rotor_damping"] * ratio ** 2, lag=lag)
 
@@ -120,7 +121,7 @@ def system(sc, gains, mode, slope):
     th, om = np.arange(n), n + np.arange(n)
     tq, wq, xi, tm = 2 * n, 2 * n + 1, 2 * n + 2, 2 * n + 3
     nx = 2 * n + 4 + 2
-    f1, f3 = 2 * n + 4, 2 * n + 5
+    mean, band = 2 * n + 4, 2 * n + 5  # T̄ and z_torque's low-passed T − T̄
     a = np.zeros((nx, nx))
     a[th, om] = 1.0
     a[tq, wq] = 1.0
@@ -160,20 +161,20 @@ def system(sc, gains, mode, slope):
         ki = gains["soft_torque_integral_gain"] / kept
         feedforward = -(1 - kept) / kept * tau[0]
         # The mean torque T̄ (first-order low-pass) fed forward: J_a dΩ/dt = PI − (T − T̄).
-        a[f1] = (tau[0] - np.eye(nx)[f1]) / gains["torque_filter_time"]
-        feedforward = feedforward + np.eye(nx)[f1] / kept
+        a[mean] = (tau[0] - np.eye(nx)[mean]) / gains["torque_filter_time"]
+        feedforward = feedforward + np.eye(nx)[mean] / kept
     elif mode == "z_torque":
         kp, ki = stiff_kp, stiff_ki
-        # Ω_ref = −(T − T̄)/Z with T̄ the first-order low-pass (τ) of T.
+        # Ω_ref = −L(T − T̄)/Z_z, T̄ the first-order low-pass (τ) of T, L that of τ_b.
         z, t_f = gains["z_torque_impedance"], gains["torque_filter_time"]
-        a[f1] = (tau[0] - np.eye(nx)[f1]) / t_f
-        mean = np.eye(nx)[f1]
-        t_b = gains.get("z_torque_lowpass_time", 0.0)
+        a[mean] = (tau[0] - np.eye(nx)[mean]) / t_f
+        fluctuation = tau[0] - np.eye(nx)[mean]
+        t_b = gains["z_torque_lowpass_time"]
         if t_b > 0:
-            a[f3] = (tau[0] - mean - np.eye(nx)[f3]) / t_b
-            error = error - np.eye(nx)[f3] / z
+            a[band] = (fluctuation - np.eye(nx)[band]) / t_b
+            error = error - np.eye(nx)[band] / z
         else:
-            error = error - (tau[0] - mean) / z
+            error = error - fluctuation / z
     else:
         raise ValueError(mode)
     a[xi] = ki * error
