@@ -218,6 +218,16 @@ pub struct Config {
     pub fluid_axial_damping: f64,
     pub fluid_spin_damping: f64,
     pub wall_contact: bool,
+    /// A tube touches the wall at its body ends instead of its centre (eq 5.15). A straight
+    /// body in a round hole reaches farthest from the axis at an end, so once the chain bends
+    /// (snaking, coiling) the centres hold the joints up to r_c (sec(Δθ/2) − 1) into the wall,
+    /// Δθ the turn round the hole from one body to the next: 3 mm of the 49 mm clearance with
+    /// 2 m bodies in the coil, and a free end's last contact half a body short of its tip. At
+    /// the ends the buckling loads converge with the body count (tests/buckling.rs). Off in
+    /// the thesis and by default: the ends' stick dampers also act on each body's tumbling,
+    /// which about halves the internal step.
+    #[serde(default)]
+    pub tube_contact_at_ends: bool,
     pub wall: WallParams,
     pub friction_mode: FrictionMode,
     /// Tangential (whirl) friction (§4.6.2 rotational: μ_s 0.25, μ_k 0.20).
@@ -300,6 +310,7 @@ impl Default for Config {
             fluid_axial_damping: 5.0,
             fluid_spin_damping: 0.1,
             wall_contact: true,
+            tube_contact_at_ends: false,
             wall: WallParams {
                 stiffness: 1e9,
                 damping: 3e5,

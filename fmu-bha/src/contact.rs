@@ -1,5 +1,6 @@
 //! Where the BHA can touch the wall: one contact point at the centre of every tube body
-//! (thesis eq 5.15), for a stabiliser the ends of its blades, and with a bent housing its kink
+//! (thesis eq 5.15) or, with `tube_contact_at_ends`, at every joint of tubes and the two ends
+//! of the chain; for a stabiliser the ends of its blades, and with a bent housing its kink
 //! (and the bit at its face instead of its centre).
 //!
 //! A blade is straight and rigid on a piecewise-rigid chain of bodies, so the points of it
@@ -49,20 +50,35 @@ pub fn points(config: &Config, props: &[BodyProps]) -> (Vec<ContactPoint>, Vec<u
     let mut points = Vec::with_capacity(props.len() + 4);
     let mut first = Vec::with_capacity(props.len() + 1);
     let mut body = 0;
-    for c in &config.components {
+    for (ci, c) in config.components.iter().enumerate() {
         let dz = c.length / c.bodies as f64;
         for k in 0..c.bodies {
             first.push(points.len());
             let p = &props[body];
             match &c.kind {
-                ComponentKind::Tube => points.push(ContactPoint {
-                    offset: 0.0,
-                    clearance: config.wellbore_radius - p.outer_radius,
-                    radius: p.outer_radius,
-                    wall: config.wall,
-                    friction: None,
-                    bearing: None,
-                }),
+                ComponentKind::Tube => {
+                    let point = |offset: f64| ContactPoint {
+                        offset,
+                        clearance: config.wellbore_radius - p.outer_radius,
+                        radius: p.outer_radius,
+                        wall: config.wall,
+                        friction: None,
+                        bearing: None,
+                    };
+                    if config.tube_contact_at_ends {
+                        // Each joint once: the body below put its top end there if it is a
+                        // tube at least as thick; else this body's lower end touches first.
+                        let joint_has_point = body > 0
+                            && (k > 0 || config.components[ci - 1].kind == ComponentKind::Tube)
+                            && props[body - 1].outer_radius >= p.outer_radius;
+                        if !joint_has_point {
+                            points.push(point(p.half_length));
+                        }
+                        points.push(point(-p.half_length));
+                    } else {
+                        points.push(point(0.0));
+                    }
+                }
                 ComponentKind::Sleeve(sl) => {
                     // The sleeve's two ends, centred on the component as a stabiliser's blades.
                     let (lo, hi) = (0.5 * (c.length - sl.length), 0.5 * (c.length + sl.length));
@@ -142,7 +158,8 @@ pub fn points(config: &Config, props: &[BodyProps]) -> (Vec<ContactPoint>, Vec<u
     first.push(points.len());
     // A bent housing's kink is a vertex of the chain too, the first part of the housing to
     // reach the low side; body centres alone would hold it off the wall by the bend's sag.
-    if let Some(j) = crate::mud_motor::bend_joint(config) {
+    // (With the tubes touching at their ends it is a contact point already.)
+    if let Some(j) = crate::mud_motor::bend_joint(config).filter(|_| !config.tube_contact_at_ends) {
         let p = &props[j];
         let at = first[j + 1];
         points.insert(
@@ -199,6 +216,32 @@ mod tests {
             .filter(|&(i, _)| (9..9 + 3).contains(&i))
             .map(|(i, k)| (i, pts[k].offset))
             .collect()
+    }
+
+    #[test]
+    fn tubes_touching_at_their_ends_have_one_point_per_joint() {
+        // Bit (0.159 m), then 8 housing bodies (0.121 m, thinner: the joint is the bit's top
+        // end), then the collars (0.125 m, thicker: their lower end touches too).
+        let c = Config {
+            tube_contact_at_ends: true,
+            settle_at_start: false,
+            ..Config::default()
+        };
+        let props = crate::Bha::new(&c).expect("valid").body_props().to_vec();
+        let (pts, first) = points(&c, &props);
+        let at = |i: usize| -> Vec<f64> {
+            pts[first[i]..first[i + 1]]
+                .iter()
+                .map(|p| p.offset / props[i].half_length)
+                .collect()
+        };
+        assert_eq!(at(0), [1.0, -1.0]);
+        assert_eq!(at(1), [-1.0]);
+        assert_eq!(at(8), [-1.0]);
+        assert_eq!(at(9), [1.0, -1.0]);
+        assert_eq!(at(10), [-1.0]);
+        // One top end per body, plus the lower ends of the bit, the collars and both subs.
+        assert_eq!(pts.len(), props.len() + 4);
     }
 
     #[test]
