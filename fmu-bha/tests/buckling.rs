@@ -1,129 +1,75 @@
-//! Thesis §5.4: a 100 m drill pipe (50 bodies) in a horizontal hole, turning at 16 rad/s under
-//! a growing axial load, goes straight → sinusoidal (snaking) → helical (whirling); the thesis
-//! has 150 kN snaking and 200 kN whirling with about six coils. Here the load grows slowly
-//! (25 kN/s) from the bit end while the top connection holds the pipe axially and turns it.
-//! Measured (this test, printed): snaking from ≈61 kN, the first full coil at ≈152 kN, ≈3.5
-//! coils at 200 kN; at 150 kN the pipe snakes (contact line swinging ≈170° along the pipe).
-//! The post-buckling path is chaotic: the coil count moves with the internal step (4.8 at a
-//! 5 % smaller step), the onsets by ~1 kN.
+//! Thesis §5.4: a 100 m drill pipe in a horizontal hole, turning at 16 rad/s under a growing
+//! axial load, goes straight → sinusoidal (snaking) → helical (whirling); the thesis has 150 kN
+//! snaking and 200 kN whirling with about six coils. The rig and how the shape is read are in
+//! `common/buckling.rs`: the load grows from the bit end while the top connection holds the
+//! pipe axially and turns it; snaking is a 40° wave of the contact line round the hole, the
+//! first coil a full turn, both more than 20 m from the ends.
 //!
-//! Reference loads for this pipe (Table 5.1 section, in air, hole radius 0.1 m, clearance
-//! r_c = 0.0492 m, w = 189 N/m): Dawson–Paslay sinusoidal 2√(EIw/r_c) = 93 kN; helical
-//! 2√2·√(EIw/r_c) = 132 kN (Chen) to 3.66·√(EIw/r_c) = 170 kN (Wu & Juvkam-Wold, loading).
+//! Reference loads for this pipe (EI 5.64e5 N·m², w 189 N/m, r_c 0.0492 m; `formulas()`):
+//! Dawson–Paslay sinusoidal 93.1 kN; Chen–Lin–Cheatham helical 131.7 kN; Wu–Juvkam-Wold fully
+//! developed helix 170.3 kN.
+//!
+//! Touching at the body centres (eq 5.15, the default) the first coil moves with the mesh
+//! (137.5 / 117.5 kN at 50 / 100 bodies, this rig): a chain coiling round the hole holds its
+//! joints up to 3 mm into the wall (2 m bodies), and the free end's last contact sits half a
+//! body short of its tip. Touching at the body ends (`tube_contact_at_ends`) it converges; the
+//! 200-body point is `cargo run --release -p fmu-bha --example buckling_mesh -- 200` (its
+//! figures in docs/MODEL.md, V4).
 
 mod common;
 
-use fmu_bha::{Bha, Component, Config, FrictionMode, Material, MotorMode};
+use common::buckling::{formulas, pipe, ramp};
 
-const SPEED: f64 = 16.0;
-const RATE: f64 = 25e3;
-
-fn pipe() -> Config {
-    let mut c = Config {
-        components: vec![Component::new(
-            "drill pipe",
-            100.0,
-            50,
-            common::OD,
-            common::ID,
-        )],
-        material: Material {
-            youngs_modulus: common::E,
-            shear_modulus: common::E / (2.0 * (1.0 + common::NU)),
-            density: common::RHO,
-            poisson_ratio: common::NU,
-        },
-        wellbore_radius: 0.1,
-        buoyancy_factor: 1.0,
-        friction_mode: FrictionMode::Separate,
-        ..Config::default()
-    };
-    c.mud_motor.mode = MotorMode::None;
-    c
-}
-
-/// Shape of the pipe: angle of each body from the low side, unwrapped along the pipe.
-fn angles_from_low_side(bha: &Bha) -> Vec<f64> {
-    let mut out: Vec<f64> = Vec::with_capacity(bha.outputs.bodies.len());
-    for b in &bha.outputs.bodies {
-        let a = b.x.atan2(-b.y);
-        let unwrapped = match out.last() {
-            Some(&prev) => {
-                prev + (a - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                    - std::f64::consts::PI
-            }
-            None => a,
-        };
-        out.push(unwrapped);
+#[test]
+fn snaking_and_first_coil_converge_with_the_body_count() {
+    // Quasi-static: 5 kN/s; at half that rate the loads move by < 3 % (50 bodies).
+    let runs: Vec<(usize, common::buckling::Onsets)> = [50, 100]
+        .into_iter()
+        .map(|n| (n, ramp(&pipe(n, true), 5e3, 160e3, true)))
+        .collect();
+    let [sinusoidal, helical, developed] = formulas();
+    eprintln!(
+        "formulas: sinusoidal {:.1} kN, helical {:.1} … {:.1} kN",
+        sinusoidal / 1e3,
+        helical / 1e3,
+        developed / 1e3
+    );
+    for (n, on) in &runs {
+        eprintln!("{n} bodies: {on:?}");
+        let snake = on.snaking.expect("snakes");
+        let coil = on.first_coil.expect("coils");
+        // Snaking between the sinusoidal and the helical onset; the first full coil between
+        // the helical onset and the fully developed helix. Quasi-statically the coil forms at
+        // the helical onset itself (130.5 kN at 2.5 kN/s, 133 at 5 kN/s: 50 bodies), so that
+        // edge of the band is taken with the 3 % by which the ramp rate moves it.
+        assert!((sinusoidal..helical).contains(&snake), "{n} bodies: {on:?}");
+        assert!(
+            (0.97 * helical..developed).contains(&coil),
+            "{n} bodies: {on:?}"
+        );
     }
-    out
-}
-
-#[derive(Debug, Default)]
-struct Onsets {
-    snaking: Option<f64>,
-    helical: Option<f64>,
-    coils_at_200kn: f64,
-    spread_at_150kn: f64,
-}
-
-fn ramp() -> Onsets {
-    let mut bha = Bha::new(&pipe()).expect("valid pipe");
-    for s in &mut bha.state {
-        s.angular_velocity[2] = SPEED;
+    let (a, b) = (&runs[0].1, &runs[1].1);
+    for (what, x, y) in [
+        ("snaking", a.snaking, b.snaking),
+        ("first coil", a.first_coil, b.first_coil),
+    ] {
+        let (x, y) = (x.unwrap_or(0.0), y.unwrap_or(0.0));
+        assert!(
+            (x - y).abs() <= 0.05 * x.min(y),
+            "{what}: {:.1} kN at 50 bodies, {:.1} kN at 100",
+            x / 1e3,
+            y / 1e3
+        );
     }
-    bha.inputs.top_speed = SPEED;
-    let h = 1e-3;
-    let mut on = Onsets::default();
-    let steps = (250e3 / RATE / h) as usize;
-    for k in 0..steps {
-        let t = k as f64 * h;
-        bha.inputs.top_angle = SPEED * t;
-        let load = RATE * t;
-        bha.inputs.bit_force = load;
-        bha.step(h).expect("step");
-        if k % 10 != 0 {
-            continue;
-        }
-        // Skip the two bodies at each end (held by the connection / loaded at the bit).
-        let a = angles_from_low_side(&bha);
-        let inner = &a[2..a.len() - 2];
-        let (lo, hi) = inner
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
-                (l.min(x), h.max(x))
-            });
-        let spread = hi - lo;
-        let high_side = bha.outputs.bodies.iter().filter(|b| b.y > 0.0).count();
-        if k % 1000 == 0 {
-            eprintln!("{:6.0} kN: angle spread along the pipe {:6.1}°, bodies above the axis {high_side:2}", load / 1e3, spread.to_degrees());
-        }
-        if on.snaking.is_none() && spread > 40f64.to_radians() {
-            on.snaking = Some(load);
-        }
-        // Helical: the pipe winds a full turn round the hole.
-        if on.helical.is_none() && spread > std::f64::consts::TAU {
-            on.helical = Some(load);
-        }
-        if (load - 150e3).abs() < 0.5 * RATE * h * 10.0 {
-            on.spread_at_150kn = spread;
-        }
-        if (load - 200e3).abs() < 0.5 * RATE * h * 10.0 {
-            on.coils_at_200kn = spread / std::f64::consts::TAU;
-        }
-    }
-    on
 }
 
 #[test]
 fn straight_then_snaking_then_helical() {
-    let on = ramp();
+    // The thesis's picture at its 50 bodies and a faster ramp (25 kN/s) to 200 kN.
+    let on = ramp(&pipe(50, true), 25e3, 200e3, false);
     eprintln!("{on:?}");
     let snake = on.snaking.expect("snakes");
-    let helix = on.helical.expect("coils");
-    // Snaking (a ≥ 40° wave of the contact line along the pipe) well before 150 kN, a full coil
-    // within the Chen … Wu–Juvkam-Wold band (and by 200 kN), several coils at 200 kN.
-    assert!(snake < 150e3 && snake < helix, "{on:?}");
-    assert!((120e3..=200e3).contains(&helix), "{on:?}");
-    assert!((3.0..=8.0).contains(&on.coils_at_200kn), "{on:?}");
+    let coil = on.first_coil.expect("coils");
+    assert!(snake < 150e3 && snake < coil, "{on:?}");
+    assert!((3.0..=8.0).contains(&on.coils_at_end), "{on:?}");
 }

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod beam;
+pub mod buckling;
 
 use fmu_bha::{Component, Config, FrictionMode, Material, MotorMode};
 
