@@ -304,6 +304,7 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
     }
     c.added_mass = s.bha.added_mass;
     c.gyroscopic = s.bha.gyroscopic;
+    c.tube_contact_at_ends = s.bha.contact_at_ends;
     let motor = &s.bha.mud_motor;
     c.mud_motor.bend_angle = motor.bend_angle.to_radians();
     c.mud_motor.toolface = motor.toolface.to_radians();

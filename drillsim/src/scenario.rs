@@ -355,6 +355,10 @@ pub struct Bha {
     /// The spin's gyroscopic moment (forward/backward whirl split); absent: on.
     #[serde(default = "yes")]
     pub gyroscopic: bool,
+    /// Tubes touch the wall at their body ends instead of their centres (buckling converges
+    /// with the body count; about half the internal step); absent: off, the thesis.
+    #[serde(default)]
+    pub contact_at_ends: bool,
     pub mud_motor: MudMotor,
     /// Components bit upward; the first is the bit.
     pub component: Vec<BhaComponent>,
