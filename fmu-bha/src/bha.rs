@@ -4,9 +4,12 @@
 //! Integrator: leapfrog (kick–drift–kick, velocity Verlet) with the attitude drifted by the
 //! exact exponential map. It is symplectic, so with damping off the energy error stays bounded
 //! (second order) instead of drifting, and it costs one load evaluation per internal step. The
-//! internal step is fixed at build time just under the explicit stability limit of the stiffest
-//! mode (see [`crate::stability`]) and a communication step is split into equal sub-steps.
-//! Loads are evaluated into a workspace sized once; `step` allocates nothing.
+//! torsional dampers (the joints' about the body axes and the top connection's) are the
+//! exception: taken implicitly in the kicks (see [`Bha::kick`]), since on the light drill-pipe
+//! bodies their rate alone would set the step. The internal step is fixed at build time just
+//! under the explicit stability limit of the stiffest mode (see [`crate::stability`]) and a
+//! communication step is split into equal sub-steps. Loads are evaluated into a workspace
+//! sized once; `step` allocates nothing.
 
 use serde::{Deserialize, Serialize};
 
@@ -52,8 +55,9 @@ pub struct Bha {
     /// The housing bodies alongside the power section (the rotor's nutation acts on them).
     pub(crate) power_section: std::ops::Range<usize>,
     pub(crate) top: Option<TopSprings>,
-    /// The top connection's torsional damper taken implicitly in the kicks (see `kick`).
-    pub(crate) implicit_top_torsion: bool,
+    /// Per joint, the torsional damper taken implicitly in the kicks, about the body axes
+    /// [N·m·s/rad] (0 at a bearing); the loads carry only what the exact damper differs by.
+    pub(crate) spin_damping: Vec<f64>,
     /// Buoyed gravity, inertial [m/s²].
     pub(crate) gravity: Vec3,
     pub state: Vec<BodyState>,
@@ -82,6 +86,9 @@ pub struct Bha {
     pub(crate) bit_load: (Vec3, Vec3),
     /// The joints' spring moments of the last evaluation (upper body frame) [N·m].
     pub(crate) joint_moment: Vec<Vec3>,
+    /// The spins and the forward sweep of the kicks' tridiagonal solve.
+    pub(crate) spin: Vec<f64>,
+    pub(crate) spin_sweep: Vec<f64>,
     /// Where each joint's stresses are taken, and their fatigue counters.
     pub(crate) joint_sections: Vec<Section>,
     pub(crate) fatigue: Vec<JointFatigue>,
@@ -207,6 +214,10 @@ impl Bha {
                 }
             })
             .collect();
+        let spin_damping = joints
+            .iter()
+            .map(|j| if j.bearing { 0.0 } else { j.rotational_damping })
+            .collect();
         let mut bha = Bha {
             config: config.clone(),
             friction: vec![[FrictionState::default(); 2]; contacts.len()],
@@ -216,7 +227,7 @@ impl Bha {
             motor_spring,
             power_section,
             top,
-            implicit_top_torsion: false,
+            spin_damping,
             gravity,
             motor: MudMotorState::default(),
             inputs,
@@ -247,6 +258,8 @@ impl Bha {
             top_load: (ZERO, ZERO),
             bit_load: (ZERO, ZERO),
             joint_moment: vec![ZERO; n.saturating_sub(1)],
+            spin: vec![0.0; n],
+            spin_sweep: vec![0.0; n],
             joint_sections: (0..n.saturating_sub(1))
                 .map(|j| Section::of_joint(&props[j], &props[j + 1]))
                 .collect(),
@@ -258,21 +271,6 @@ impl Bha {
         // parameters; what takes unbounded time at a tiny step is the settling below and every
         // step after, so a step below the floor is refused here, before either.
         bha.stability = crate::stability::bound(&mut bha);
-        // A top torsional damper faster than the stiffest joint mode (c/I_z > ω_max: in a
-        // coupled run the string's half-segment damping on a light top sub) may set the step by
-        // itself. Taken implicitly where that buys a clearly longer step (1.5×: 2.7e-5 → 8.9e-5 s
-        // in the default scenario); elsewhere it stays explicit, the plain leapfrog.
-        if let (Some(k), Some(p)) = (bha.top, bha.props.last()) {
-            if k.torsion_damping / p.inertia[2] > bha.stability.joint_omega {
-                let explicit = bha.stability;
-                bha.implicit_top_torsion = true;
-                bha.stability = crate::stability::bound(&mut bha);
-                if bha.stability.step < 1.5 * explicit.step {
-                    bha.implicit_top_torsion = false;
-                    bha.stability = explicit;
-                }
-            }
-        }
         bha.internal_step = config
             .max_internal_step
             .map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
@@ -439,25 +437,55 @@ impl Bha {
         (f, t)
     }
 
+    /// Half a kick: the loads explicitly, then the torsional dampers implicitly (backward Euler
+    /// over the half step, [`damp_spins`]). Explicit, the joints' dampers (500 N·m·s/rad on the
+    /// 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s) held the default
+    /// scenario's internal step at 8.9e-5 s (now 1.19e-4 s) and the top link's (in a coupled run
+    /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s.
     fn kick(&mut self, h: f64) {
-        let n = self.state.len();
-        for i in 0..n {
+        for i in 0..self.state.len() {
             let (f, t) = self.total_load(i);
-            match (i == n - 1 && self.implicit_top_torsion, self.top) {
-                // The top link's torsional damper implicitly (backward Euler within the kick,
-                // the rest of the torque explicit): explicit, this damper (the string's last
-                // half segment, c = 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub: γ = 5.6e4 /s)
-                // held the internal step at 2.7e-5 s, a third of what the joints allow.
-                (true, Some(k)) => self.state[i].kick_spin_damped(
-                    &self.props[i],
-                    (f, t),
-                    h,
-                    (k.torsion_damping, self.inputs.top_speed),
-                    self.config.gyroscopic,
-                ),
-                _ => self.state[i].kick(&self.props[i], f, t, h, self.config.gyroscopic),
-            }
+            self.state[i].kick(&self.props[i], f, t, h, self.config.gyroscopic);
         }
+        for (w, s) in self.spin.iter_mut().zip(&self.state) {
+            *w = s.angular_velocity[2];
+        }
+        damp_spins(
+            &self.props,
+            &self.spin_damping,
+            self.top_spin_damper(),
+            h,
+            &mut self.spin,
+            &mut self.spin_sweep,
+        );
+        for (s, w) in self.state.iter_mut().zip(&self.spin) {
+            s.angular_velocity[2] = *w;
+        }
+    }
+
+    /// The top link's torsional damper and the speed it pulls the top body towards.
+    pub(crate) fn top_spin_damper(&self) -> (f64, f64) {
+        self.top
+            .map_or((0.0, 0.0), |k| (k.torsion_damping, self.inputs.top_speed))
+    }
+
+    /// The torque about its axis that the implicit dampers put on body `i` at the current spins
+    /// (what the loads leave out).
+    fn spin_damper_torque(&self, i: usize) -> f64 {
+        let n = self.state.len();
+        let w = |k: usize| self.state[k].angular_velocity[2];
+        let mut t = 0.0;
+        if i > 0 {
+            t -= self.spin_damping[i - 1] * (w(i) - w(i - 1));
+        }
+        if i + 1 < n {
+            t -= self.spin_damping[i] * (w(i) - w(i + 1));
+        }
+        if i == n - 1 {
+            let (c, target) = self.top_spin_damper();
+            t += c * (target - w(i));
+        }
+        t
     }
 
     /// Loads that do not depend on the inputs, at the current state. `h` is the time the
@@ -610,6 +638,12 @@ impl Bha {
             math::add_assign(&mut self.torque[j], loads.lower_torque);
             math::add_assign(&mut self.force[j + 1], loads.upper_force);
             math::add_assign(&mut self.torque[j + 1], loads.upper_torque);
+            // The torsional damper about the body axes is the kicks' (implicit); the loads keep
+            // what the exact damper, on the relative angular velocity, differs from it by.
+            let slip = self.spin_damping[j]
+                * (self.state[j].angular_velocity[2] - self.state[j + 1].angular_velocity[2]);
+            self.torque[j][2] += slip;
+            self.torque[j + 1][2] -= slip;
             let out = &mut self.outputs.joints[j];
             out.bending_moment = loads.bending_moment;
             out.axial_force = loads.axial_force;
@@ -711,14 +745,10 @@ impl Bha {
         t[0] -= k.bending_damping * s.angular_velocity[0];
         t[1] -= k.bending_damping * s.angular_velocity[1];
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
-        // The spring acts through the loads; the damper too, or in the kicks when implicit.
+        // The spring acts through the loads, the damper in the kicks (implicit).
         let spring = k.torsion * twist;
         let torque = spring + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
-        t[2] += if self.implicit_top_torsion {
-            spring
-        } else {
-            torque
-        };
+        t[2] += spring;
         self.top_load = (f, t);
         // Compression positive: the string pushes the BHA downhole (f_z > 0).
         self.outputs.top_force = f[2];
@@ -802,7 +832,8 @@ impl Bha {
         let gravity = [0.0, -g * libm::sin(inc), g * libm::cos(inc)];
         for k in 0..self.outputs.sensors.len() {
             let i = self.outputs.sensors[k].placement.body;
-            let (f, t) = self.total_load(i);
+            let (f, mut t) = self.total_load(i);
+            t[2] += self.spin_damper_torque(i);
             let (s, p) = (&self.state[i], &self.props[i]);
             let out = &mut self.outputs.sensors[k];
             let w = s.angular_velocity;
@@ -838,6 +869,41 @@ impl Bha {
         self.step_start = self.time;
         self.evaluate_boundary();
         self.update_outputs();
+    }
+}
+
+/// Backward Euler over `h` of the torsional dampers alone on the bodies' spins `spin` (in: after
+/// the explicit part of the kick; out: after the dampers): (I_z + h L) ω' = I_z ω + h c_top ω_top,
+/// L the dampers' tridiagonal matrix (joint j between body j and j + 1, `dampers[j]`), `top` the
+/// top link's damper and the speed it pulls towards. Stable for any h·c/I_z, exact in a steady
+/// slip. `sweep` is scratch (the Thomas algorithm's forward sweep), as long as `spin`.
+pub(crate) fn damp_spins(
+    props: &[BodyProps],
+    dampers: &[f64],
+    (c_top, w_top): (f64, f64),
+    h: f64,
+    spin: &mut [f64],
+    sweep: &mut [f64],
+) {
+    let n = spin.len();
+    for i in 0..n {
+        let below = if i > 0 { h * dampers[i - 1] } else { 0.0 };
+        let above = if i + 1 < n { h * dampers[i] } else { 0.0 };
+        let inertia = props[i].inertia[2];
+        let (mut diag, mut rhs) = (inertia + below + above, inertia * spin[i]);
+        if i + 1 == n {
+            diag += h * c_top;
+            rhs += h * c_top * w_top;
+        }
+        if i > 0 {
+            diag += below * sweep[i - 1];
+            rhs += below * spin[i - 1];
+        }
+        sweep[i] = -above / diag;
+        spin[i] = rhs / diag;
+    }
+    for i in (0..n.saturating_sub(1)).rev() {
+        spin[i] -= sweep[i] * spin[i + 1];
     }
 }
 

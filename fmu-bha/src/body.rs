@@ -146,24 +146,6 @@ impl BodyState {
         }
     }
 
-    /// [`BodyState::kick`] with a damper c on the spin towards the speed `target` taken
-    /// implicitly: ω_z' = ω_z + h (M_z − (ω × Iω)_z + c (target − ω_z'))/I_z. Exact in the
-    /// steady slip M/c and stable for any h·c/I_z, where explicit it needs h < 2 I_z/c.
-    #[inline(always)]
-    pub fn kick_spin_damped(
-        &mut self,
-        props: &BodyProps,
-        (force, torque): (Vec3, Vec3),
-        h: f64,
-        (c, target): (f64, f64),
-        gyroscopic: bool,
-    ) {
-        self.kick(props, force, torque, h, gyroscopic);
-        // kick added h·net/I_z to the old spin; add the damper at the new spin and solve
-        let g = h * c / props.inertia[2];
-        self.angular_velocity[2] = (self.angular_velocity[2] + g * target) / (1.0 + g);
-    }
-
     /// The drift of the leapfrog: positions from velocities, attitude by the exact exponential
     /// of the body-frame rotation over the step (stays unit; renormalised against round-off).
     #[inline(always)]

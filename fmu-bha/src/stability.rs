@@ -5,23 +5,25 @@
 //! connection, found by power iteration on finite differences of the loads around the
 //! straight BHA (one load evaluation per iteration, no matrix); the wall (k_w/m) and the stick
 //! springs (K (1/m + r_o²/I_z)) are added as bounds, since λ_max(A + B) ≤ λ_max(A) + λ_max(B).
-//! γ is found the same way from the dampers. The stiffest mode is not the most damped one
-//! (that is torsion of the light drill-pipe bodies against the 500 N·m·s/rad joint dampers), so
-//! the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
+//! γ is found the same way from the dampers. The stiffest mode need not be the most damped one,
+//! so the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
 //! (ω of the most damped mode, γ_max) — both maxima together would be 2× too conservative.
 //! That lower bound then brackets a probe: the linearised leapfrog with every body resting on
 //! the wall with its friction stuck (the worst contact state) is run at trial steps and the
 //! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
 //!
-//! For the Table 5.3 BHA the stiffest mode is the shear–rocking mode of the 1 m motor-housing
-//! bodies next to the bit (ω ≈ 1.2e4 rad/s: κGA/Δz shear springs at ±Δz/2 against I_x), and the
-//! most damped one is torsion of the light drill-pipe bodies against the 500 N·m·s/rad joint
-//! dampers; with the wall (k_w/m ≈ 1.9e7 s⁻²) and the stick dampers the limit is ≈1.04e-4 s, so
-//! a 1e-4 s communication step takes two 5e-5 s internal steps. A top torsional damper faster
-//! than the stiffest joint mode is integrated implicitly in the kicks ([`crate::body::BodyState::kick_spin_damped`]),
-//! so it is not among the loads the bound sees: in a coupled run it carries the string's
-//! half-segment damping, whose rate on the light top sub (5.6e4 /s) would otherwise set a
-//! 2.7e-5 s step.
+//! The torsional dampers (the joints' about the body axes and the top connection's) are taken
+//! implicitly in the kicks ([`crate::bha::damp_spins`]): they are not among the loads the
+//! power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
+//!
+//! In the default scenario (coupled, the Table 5.3 BHA below the string) the stiffest mode is
+//! the shear–rocking mode of the 1 m motor-housing bodies next to the bit (ω ≈ 1.22e4 rad/s:
+//! κGA/Δz shear springs at ±Δz/2 against I_x); with the wall (k_w/m ≈ 1.9e7 s⁻²), its damper and
+//! the stick dampers the probe finds 1.40e-4 s, so the internal step is 1.19e-4 s and a 1e-3 s
+//! communication step takes nine 1.11e-4 s internal steps. Explicit, the joints' torsional
+//! dampers (500 N·m·s/rad on the 0.11 kg·m² drill-pipe bodies, between two joints:
+//! γ ≈ 1.8e4 /s) held the internal step at 8.9e-5 s, and the top link's (the string's
+//! half-segment damping, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub: γ = 5.6e4 /s) at 2.7e-5 s.
 
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
@@ -70,11 +72,7 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     let min_of = |f: &dyn Fn(&crate::body::BodyProps) -> f64| {
         props.iter().map(f).fold(f64::INFINITY, f64::min)
     };
-    let (m_min, ix_min, iz_min) = (
-        min_of(&|p| p.mass),
-        min_of(&|p| p.inertia[0]),
-        min_of(&|p| p.inertia[2]),
-    );
+    let (m_min, ix_min) = (min_of(&|p| p.mass), min_of(&|p| p.inertia[0]));
     let top = props.last().expect("at least the bit");
     // (field, value, unit, stiffness rate ω² [1/s²] or damping rate γ [1/s])
     let mut rates: Vec<(&'static str, f64, &'static str, f64, f64)> = Vec::new();
@@ -132,13 +130,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             t.axial_damping / top.mass,
         ));
         rates.push((
-            "top_torsional_damping",
-            c.torsional_damping,
-            "N.m.s/rad",
-            0.0,
-            t.torsion_damping / top.inertia[2],
-        ));
-        rates.push((
             "top.lateral_damping",
             c.lateral_damping,
             "N.s/m",
@@ -190,12 +181,13 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             0.0,
             2.0 * cfg.joint_damping / m_min,
         ));
+        // Bending only: its torsional part is implicit.
         rates.push((
             "joint_rotational_damping",
             cfg.joint_rotational_damping,
             "N.m.s/rad",
             0.0,
-            2.0 * cfg.joint_rotational_damping / ix_min.min(iz_min),
+            2.0 * cfg.joint_rotational_damping / ix_min,
         ));
         let joint_omega2 = bha.stability.joint_omega * bha.stability.joint_omega;
         rates.push((
@@ -459,17 +451,42 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
             .map(|k| 0.5 * (m[k] * v[k] * v[k] + u[k] * ku[k]))
             .sum::<f64>()
     };
+    // The kicks' implicit torsional dampers, as `Bha::kick` takes them (on perturbations: the
+    // top damper pulls towards 0).
+    let (props, dampers) = (bha.props.clone(), bha.spin_damping.clone());
+    let c_top = bha.top_spin_damper().0;
+    let (mut spin, mut sweep) = (vec![0.0; dim / 6], vec![0.0; dim / 6]);
+    let mut damp = |v: &mut [f64]| {
+        for (i, w) in spin.iter_mut().enumerate() {
+            *w = v[6 * i + 5];
+        }
+        crate::bha::damp_spins(
+            &props,
+            &dampers,
+            (c_top, 0.0),
+            0.5 * h,
+            &mut spin,
+            &mut sweep,
+        );
+        for (i, w) in spin.iter().enumerate() {
+            v[6 * i + 5] = *w;
+        }
+    };
     accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
     let mut e500 = 0.0;
     for n in 1..=1500 {
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
+        }
+        damp(&mut v);
+        for k in 0..dim {
             u[k] += h * v[k];
         }
         accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
+        damp(&mut v);
         let e = energy(&u, &v, &ku);
         if !e.is_finite() {
             return true;

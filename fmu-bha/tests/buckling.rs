@@ -2,10 +2,13 @@
 //! a growing axial load, goes straight → sinusoidal (snaking) → helical (whirling); the thesis
 //! has 150 kN snaking and 200 kN whirling with about six coils. Here the load grows slowly
 //! (25 kN/s) from the bit end while the top connection holds the pipe axially and turns it.
-//! Measured (this test, printed): snaking from ≈61 kN, the first full coil at ≈152 kN, ≈3.5
+//! Measured (this test, printed): snaking from ≈61 kN, the first full coil at ≈152 kN, 2.8
 //! coils at 200 kN; at 150 kN the pipe snakes (contact line swinging ≈170° along the pipe).
-//! The post-buckling path is chaotic: the coil count moves with the internal step (4.8 at a
-//! 5 % smaller step), the onsets by ~1 kN.
+//! The post-buckling path is chaotic: the onsets move with the internal step by ~1 kN, the coil
+//! count at 200 kN more: 2.25 ± 0.03 with the internal step capped anywhere from 3e-5 to
+//! 1.2e-4 s (one 1.96), and so with the torsional dampers explicit, as before issue 14, from
+//! 3e-5 to 5.5e-5 s; at the default step 2.8 (1.4e-4 s), 1.9 at 1.3e-4 s, and 3.5 at the
+//! 6.2e-5 s the explicit dampers allowed.
 //!
 //! Reference loads for this pipe (Table 5.1 section, in air, hole radius 0.1 m, clearance
 //! r_c = 0.0492 m, w = 189 N/m): Dawson–Paslay sinusoidal 2√(EIw/r_c) = 93 kN; helical
@@ -122,8 +125,9 @@ fn straight_then_snaking_then_helical() {
     let snake = on.snaking.expect("snakes");
     let helix = on.helical.expect("coils");
     // Snaking (a ≥ 40° wave of the contact line along the pipe) well before 150 kN, a full coil
-    // within the Chen … Wu–Juvkam-Wold band (and by 200 kN), several coils at 200 kN.
+    // within the Chen … Wu–Juvkam-Wold band (and by 200 kN), more than one and a half coils at
+    // 200 kN (the chaotic path spreads the count, module doc).
     assert!(snake < 150e3 && snake < helix, "{on:?}");
     assert!((120e3..=200e3).contains(&helix), "{on:?}");
-    assert!((3.0..=8.0).contains(&on.coils_at_200kn), "{on:?}");
+    assert!((1.5..=8.0).contains(&on.coils_at_200kn), "{on:?}");
 }

@@ -43,8 +43,8 @@ fn stiff_dampers_are_refused_at_exit_initialization_by_name_in_bounded_time() {
     }
     let instance = started::<Unit>(&fmu_bha::Config::default(), |_| {}).expect("default");
     assert!(instance.model.internal_step > 50.0 * fmi2::model::MIN_INTERNAL_STEP);
-    // The top torsional damper is taken implicitly once it is faster than the joints (issue
-    // 14), so even 1e12 N.m.s/rad leaves the step to the joints instead of refusing it.
+    // The top torsional damper is taken implicitly (issue 14), so even 1e12 N.m.s/rad leaves
+    // the step to the joints instead of refusing it.
     let begin = std::time::Instant::now();
     let stiff = started::<Unit>(&fmu_bha::Config::default(), |i| {
         fmi2::testing::set_real(i, "top_torsional_damping", 1e12).expect("in the declared range");
