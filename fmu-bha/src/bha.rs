@@ -86,9 +86,9 @@ pub struct Bha {
     pub(crate) bit_load: (Vec3, Vec3),
     /// The joints' spring moments of the last evaluation (upper body frame) [N·m].
     pub(crate) joint_moment: Vec<Vec3>,
-    /// The spins and the forward sweep of the kicks' tridiagonal solve.
+    /// The spins of the kicks' implicit dampers, and their factored matrix at the last h.
     pub(crate) spin: Vec<f64>,
-    pub(crate) spin_sweep: Vec<f64>,
+    pub(crate) spin_dampers: SpinDampers,
     /// Where each joint's stresses are taken, and their fatigue counters.
     pub(crate) joint_sections: Vec<Section>,
     pub(crate) fatigue: Vec<JointFatigue>,
@@ -259,7 +259,7 @@ impl Bha {
             bit_load: (ZERO, ZERO),
             joint_moment: vec![ZERO; n.saturating_sub(1)],
             spin: vec![0.0; n],
-            spin_sweep: vec![0.0; n],
+            spin_dampers: SpinDampers::default(),
             joint_sections: (0..n.saturating_sub(1))
                 .map(|j| Section::of_joint(&props[j], &props[j + 1]))
                 .collect(),
@@ -438,7 +438,7 @@ impl Bha {
     }
 
     /// Half a kick: the loads explicitly, then the torsional dampers implicitly (backward Euler
-    /// over the half step, [`damp_spins`]). Explicit, the joints' dampers (500 N·m·s/rad on the
+    /// over the half step, [`SpinDampers`]). Explicit, the joints' dampers (500 N·m·s/rad on the
     /// 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s) held the default
     /// scenario's internal step at 8.9e-5 s (now 1.19e-4 s) and the top link's (in a coupled run
     /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s.
@@ -447,17 +447,14 @@ impl Bha {
             let (f, t) = self.total_load(i);
             self.state[i].kick(&self.props[i], f, t, h, self.config.gyroscopic);
         }
+        let (c_top, w_top) = self.top_spin_damper();
+        if self.spin_dampers.step() != h {
+            self.spin_dampers = SpinDampers::new(&self.props, &self.spin_damping, c_top, h);
+        }
         for (w, s) in self.spin.iter_mut().zip(&self.state) {
             *w = s.angular_velocity[2];
         }
-        damp_spins(
-            &self.props,
-            &self.spin_damping,
-            self.top_spin_damper(),
-            h,
-            &mut self.spin,
-            &mut self.spin_sweep,
-        );
+        self.spin_dampers.solve(&mut self.spin, w_top);
         for (s, w) in self.state.iter_mut().zip(&self.spin) {
             s.angular_velocity[2] = *w;
         }
@@ -872,38 +869,72 @@ impl Bha {
     }
 }
 
-/// Backward Euler over `h` of the torsional dampers alone on the bodies' spins `spin` (in: after
-/// the explicit part of the kick; out: after the dampers): (I_z + h L) ω' = I_z ω + h c_top ω_top,
-/// L the dampers' tridiagonal matrix (joint j between body j and j + 1, `dampers[j]`), `top` the
-/// top link's damper and the speed it pulls towards. Stable for any h·c/I_z, exact in a steady
-/// slip. `sweep` is scratch (the Thomas algorithm's forward sweep), as long as `spin`.
-pub(crate) fn damp_spins(
-    props: &[BodyProps],
-    dampers: &[f64],
-    (c_top, w_top): (f64, f64),
+/// Backward Euler over `h` of the torsional dampers alone on the bodies' spins (in: after the
+/// explicit part of the kick; out: after the dampers): (I_z + h L) ω' = I_z ω + h c_top ω_top,
+/// L the dampers' tridiagonal matrix (joint j between body j and j + 1), c_top the top link's
+/// damper and ω_top the speed it pulls towards. Stable for any h·c/I_z, exact in a steady slip.
+/// The matrix is factored once per h (Thomas algorithm); a solve is then two passes of
+/// multiply–adds, no division.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub(crate) struct SpinDampers {
     h: f64,
-    spin: &mut [f64],
-    sweep: &mut [f64],
-) {
-    let n = spin.len();
-    for i in 0..n {
-        let below = if i > 0 { h * dampers[i - 1] } else { 0.0 };
-        let above = if i + 1 < n { h * dampers[i] } else { 0.0 };
-        let inertia = props[i].inertia[2];
-        let (mut diag, mut rhs) = (inertia + below + above, inertia * spin[i]);
-        if i + 1 == n {
-            diag += h * c_top;
-            rhs += h * c_top * w_top;
+    c_top: f64,
+    inertia: Vec<f64>,
+    /// h times the damper below body i (0 for the bit).
+    below: Vec<f64>,
+    /// The forward sweep's −above/pivot and 1/pivot.
+    sweep: Vec<f64>,
+    inv_pivot: Vec<f64>,
+}
+
+impl SpinDampers {
+    /// `dampers[j]`: joint j's torsional damper (0 at a bearing) [N·m·s/rad].
+    pub(crate) fn new(props: &[BodyProps], dampers: &[f64], c_top: f64, h: f64) -> Self {
+        let n = props.len();
+        let mut f = SpinDampers {
+            h,
+            c_top,
+            inertia: props.iter().map(|p| p.inertia[2]).collect(),
+            below: vec![0.0; n],
+            sweep: vec![0.0; n],
+            inv_pivot: vec![0.0; n],
+        };
+        for i in 0..n {
+            let above = if i + 1 < n { h * dampers[i] } else { 0.0 };
+            let mut pivot = f.inertia[i] + above;
+            if i > 0 {
+                f.below[i] = h * dampers[i - 1];
+                pivot += f.below[i] * (1.0 + f.sweep[i - 1]);
+            }
+            if i + 1 == n {
+                pivot += h * c_top;
+            }
+            f.sweep[i] = -above / pivot;
+            f.inv_pivot[i] = 1.0 / pivot;
         }
-        if i > 0 {
-            diag += below * sweep[i - 1];
-            rhs += below * spin[i - 1];
-        }
-        sweep[i] = -above / diag;
-        spin[i] = rhs / diag;
+        f
     }
-    for i in (0..n.saturating_sub(1)).rev() {
-        spin[i] -= sweep[i] * spin[i + 1];
+
+    pub(crate) fn step(&self) -> f64 {
+        self.h
+    }
+
+    /// Solve in place: `spin` holds ω_z of every body, bit first.
+    pub(crate) fn solve(&self, spin: &mut [f64], w_top: f64) {
+        let n = spin.len();
+        let mut prev = 0.0;
+        for i in 0..n {
+            let mut rhs = self.inertia[i] * spin[i] + self.below[i] * prev;
+            if i + 1 == n {
+                rhs += self.h * self.c_top * w_top;
+            }
+            prev = rhs * self.inv_pivot[i];
+            spin[i] = prev;
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            prev = spin[i] - self.sweep[i] * prev;
+            spin[i] = prev;
+        }
     }
 }
 

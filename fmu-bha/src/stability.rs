@@ -13,7 +13,7 @@
 //! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
 //!
 //! The torsional dampers (the joints' about the body axes and the top connection's) are taken
-//! implicitly in the kicks ([`crate::bha::damp_spins`]): they are not among the loads the
+//! implicitly in the kicks ([`crate::bha::SpinDampers`]): they are not among the loads the
 //! power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
 //!
 //! In the default scenario (coupled, the Table 5.3 BHA below the string) the stiffest mode is
@@ -453,21 +453,18 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
     };
     // The kicks' implicit torsional dampers, as `Bha::kick` takes them (on perturbations: the
     // top damper pulls towards 0).
-    let (props, dampers) = (bha.props.clone(), bha.spin_damping.clone());
-    let c_top = bha.top_spin_damper().0;
-    let (mut spin, mut sweep) = (vec![0.0; dim / 6], vec![0.0; dim / 6]);
+    let dampers = crate::bha::SpinDampers::new(
+        &bha.props,
+        &bha.spin_damping,
+        bha.top_spin_damper().0,
+        0.5 * h,
+    );
+    let mut spin = vec![0.0; dim / 6];
     let mut damp = |v: &mut [f64]| {
         for (i, w) in spin.iter_mut().enumerate() {
             *w = v[6 * i + 5];
         }
-        crate::bha::damp_spins(
-            &props,
-            &dampers,
-            (c_top, 0.0),
-            0.5 * h,
-            &mut spin,
-            &mut sweep,
-        );
+        dampers.solve(&mut spin, 0.0);
         for (i, w) in spin.iter().enumerate() {
             v[6 * i + 5] = *w;
         }
