@@ -447,13 +447,16 @@ impl Recorder {
     }
 }
 
-/// One CSV line: each value in Rust's `{:e}` (the shortest form that reads back exactly).
+/// One CSV line: each value in the shortest form that reads back exactly (NaN, inf as Rust
+/// writes them). Through zmij, not `{:e}`: at 114 columns every 1 ms, `{:e}` took a fifth of
+/// the default scenario's wall time.
 pub fn write_row(w: &mut impl Write, row: &[f64]) -> std::io::Result<()> {
+    let mut text = zmij::Buffer::new();
     for (k, x) in row.iter().enumerate() {
         if k > 0 {
             w.write_all(b",")?;
         }
-        write!(w, "{x:e}")?;
+        w.write_all(text.format(*x).as_bytes())?;
     }
     w.write_all(b"\n")
 }
