@@ -33,7 +33,7 @@ pub const MAX_INTERNAL_STEPS_PER_CALL: f64 = 1e7;
 /// physical (a damper thousands of times critical, a contact spring of 1e15 N/m), and the unit
 /// would be unusable: a 1e-4 s communication step would cost more than 100 internal steps, and
 /// the BHA's 0.5 s of settling at initialization more than 5e5 (~4 s at 35 bodies; 1e-9 s would
-/// make that an hour). Every unit's default is at least 50 times longer (BHA 8.9e-5 s, top
+/// make that an hour). Every unit's default is at least 50 times longer (BHA 1.2e-4 s, top
 /// drive 1e-4 s, drill string and bit-rock 1e-3 s at most). Units check it themselves where they
 /// can name the parameters responsible; the fmi2 layer checks it for all of them.
 pub const MIN_INTERNAL_STEP: f64 = 1e-6;
