@@ -923,13 +923,13 @@ impl SpinDampers {
     pub(crate) fn solve(&self, spin: &mut [f64], w_top: f64) {
         let n = spin.len();
         let mut prev = 0.0;
-        for i in 0..n {
-            let mut rhs = self.inertia[i] * spin[i] + self.below[i] * prev;
+        for (i, w) in spin.iter_mut().enumerate() {
+            let mut rhs = self.inertia[i] * *w + self.below[i] * prev;
             if i + 1 == n {
                 rhs += self.h * self.c_top * w_top;
             }
             prev = rhs * self.inv_pivot[i];
-            spin[i] = prev;
+            *w = prev;
         }
         for i in (0..n.saturating_sub(1)).rev() {
             prev = spin[i] - self.sweep[i] * prev;
