@@ -130,7 +130,7 @@ def housing_probes(run):
 def test_v10_motor_housing_shows_contact_shocks(fmu_dir, tmp_path_factory):
     """§5.5.1, Fig 5.34: the motor housing 4 m behind the bit strikes the wall again and again:
     at least 10 separate impacts in the 5 s window, in contact under a fifth of the time, peaks
-    above 5 kN (a 1 m housing body weighs 750 N in mud). Measured: 25 impacts, 1.7 %, 32.3 kN.
+    above 5 kN (a 1 m housing body weighs 750 N in mud). Measured: 25 impacts, 1.7 %, 30.3 kN.
     The default scenario's bit imbalance (1 % of WOB) and rotor nutation shake it."""
     for p in housing_probes(v10(fmu_dir, tmp_path_factory)):
         assert p["wall_impacts"] >= 10, p
@@ -152,17 +152,31 @@ def test_v10_with_the_thesis_balanced_bit_and_ideal_motor_the_housing_stays_off_
 
 
 def test_v10_cosimulation_matches_the_monolithic_reference(fmu_dir, tmp_path_factory, tmp_path):
-    """The default scenario, wall impacts and all: at the default step (1e-4 s) bit speed and
-    WOB differ from the monolithic run (1e-5 s) by < 1 % RMS of their means over the last 5 s,
+    """The default scenario, wall impacts and all: at the default step (1e-3 s) bit speed and
+    WOB differ from the monolithic run (1e-4 s) by < 1 % RMS of their means over the last 5 s,
     halving the step changes them by less, and the housing's shocks are no coupling artefact
-    (impacts within 20 %, peak within 10 %). Measured: 0.024 % / 0.005 % against the
-    monolithic run, 0.018 % / 0.005 % on halving; 25 / 25 / 24 impacts, 32.3 / 32.3 / 32.1 kN."""
+    (impacts within 20 %, the median strike's peak within 10 %). Measured: 0.20 % / 0.06 %
+    against the monolithic run, 0.13 % / 0.05 % on halving; 25 / 25 / 24 impacts, median
+    strikes 8.6 / 7.9 / 8.9 kN. Not the largest strike: one event of a chaotic sequence, it
+    spreads 24-51 kN over steps from 1e-3 to 1e-4 s, and 37 / 51 / 43 kN among monolithic runs
+    alone at 2e-4 / 1e-4 / 5e-5 s (median strikes 8.9 / 8.9 / 9.5 kN)."""
     cosim = v10(fmu_dir, tmp_path_factory)
     half, mono = assert_matches_monolithic(cosim, tmp_path, "V10", V10_WINDOW, stop=seconds(V10_STOP))
     for run in (half, mono):
         for p, ref in zip(housing_probes(run), housing_probes(cosim)):
             assert p["wall_impacts"] == pytest.approx(ref["wall_impacts"], rel=0.2), (p, ref)
-            assert p["peak_contact_force"] == pytest.approx(ref["peak_contact_force"], rel=0.1), (p, ref)
+            median, median_ref = (median_strike(r, p["probe"], V10_WINDOW) for r in (run, cosim))
+            assert median == pytest.approx(median_ref, rel=0.1), (p["probe"], median, median_ref)
+
+
+def median_strike(run, probe, window):
+    """The median over the window of each strike's peak contact force (a strike: a run of
+    records in contact) at a probe [N]."""
+    force = run.tail(f"bha.probe[{probe}].contact_force", window)
+    on = np.concatenate(([False], force > 0, [False]))
+    starts, ends = np.flatnonzero(~on[:-1] & on[1:]), np.flatnonzero(on[:-1] & ~on[1:])
+    assert len(starts) > 0, f"probe {probe}: no strike in the last {window} s"
+    return float(np.median([force[a:b].max() for a, b in zip(starts, ends)]))
 
 
 # §3.7 models the vertical well as a lumped string ending in the bit (no 3-D BHA): the cases
