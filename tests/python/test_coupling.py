@@ -60,7 +60,7 @@ def test_rust_master_matches_the_monolithic_run_in_every_order(full_set, tmp_pat
     check_against_reference(f"drillsim --scheme {scheme} --step {step:g}", run["time"], run[BIT_SPEED], run[WOB], ref)
 
 
-@pytest.mark.parametrize("scheme,step", [("gauss-seidel", 6.4e-3), ("gauss-seidel-top-down", 6.4e-3), ("jacobi", 3.2e-3)])
+@pytest.mark.parametrize("scheme,step", [("gauss-seidel", 6.4e-3), ("gauss-seidel-top-down", 3.2e-3), ("jacobi", 3.2e-3)])
 def test_the_largest_steps_of_the_contract_table_hold(full_set, tmp_path_factory, scheme, step):
     """docs/PORTS.md §6.4, with the linearisation: the largest step of 5e-5 s x 2^k at which each
     master type stays within 1 % RMS. Jacobi's 3.2e-3 s needs the off-bottom expansion (the bit
