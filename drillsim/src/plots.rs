@@ -90,6 +90,19 @@ type Panel = (String, Vec<(String, Vec<f64>)>);
 /// Stacked panels sharing the time axis; each panel may hold several labelled curves.
 fn panels(path: &Path, title: &str, time: &[f64], panels: &[Panel]) -> Result<(), String> {
     let e = err(path);
+    // A curve from another record (the indicators' window against the whole run's time) would
+    // be drawn squeezed against the wrong times: refuse it.
+    for (label, curves) in panels {
+        for (name, values) in curves {
+            if values.len() != time.len() {
+                return Err(e(format!(
+                    "{label}: {name} has {} points against {} times",
+                    values.len(),
+                    time.len()
+                )));
+            }
+        }
+    }
     let root = BitMapBackend::new(path, (1100, 260 * panels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
     let (t0, t1) = (
@@ -237,7 +250,7 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
             .iter()
             .filter_map(|k| {
                 results
-                    .series(&results.by_role(&format!("bha.probe[{k}].{field}")))
+                    .full_series(&results.by_role(&format!("bha.probe[{k}].{field}")))
                     .map(|s| {
                         (
                             probe_label(results, *k),
@@ -577,4 +590,28 @@ pub fn stability_map(csv: &Path, path: &Path) -> Result<bool, String> {
     }
     root.present().map_err(|x| e(x.to_string()))?;
     Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_curve_of_another_length_than_the_time_axis_is_refused() {
+        let path = std::env::temp_dir().join(format!("drillsim-panels-{}.png", std::process::id()));
+        let time = [0.0, 1.0, 2.0, 3.0];
+        let window = vec![("bha.probe[1].contact_force".to_string(), vec![1.0, 2.0])];
+        let e = panels(
+            &path,
+            "BHA",
+            &time,
+            &[("contact force [kN]".into(), window)],
+        )
+        .expect_err("a 2-point curve on a 4-point time axis");
+        assert!(
+            e.contains("bha.probe[1].contact_force has 2 points against 4 times"),
+            "{e}"
+        );
+        assert!(!path.exists(), "nothing drawn");
+    }
 }
