@@ -114,7 +114,14 @@ fn panels(path: &Path, title: &str, time: &[f64], panels: &[Panel]) -> Result<()
         let (lo, hi) = range(&all);
         let mut chart = ChartBuilder::on(area)
             .margin(8)
-            .caption(format!("{title}: {label}"), (FONT, 18))
+            .caption(
+                if title.is_empty() {
+                    label.clone()
+                } else {
+                    format!("{title}: {label}")
+                },
+                (FONT, 18),
+            )
             .x_label_area_size(28)
             .y_label_area_size(80)
             .build_cartesian_2d(t0..t1, lo..hi)
