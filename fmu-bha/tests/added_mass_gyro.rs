@@ -10,14 +10,10 @@
 //! (the rigid-rotor result, e.g. Genta, *Dynamics of Rotating Systems*, §3.4), measured from
 //! the spectrum of the shaft axis's free orbit.
 
-use fmu_bha::{modal, Bha, Blades, Component, ComponentKind, Config, FrictionMode, MotorMode};
+mod common;
 
-fn no_motor() -> fmu_bha::MudMotorConfig {
-    fmu_bha::MudMotorConfig {
-        mode: MotorMode::None,
-        ..Default::default()
-    }
-}
+use common::no_motor;
+use fmu_bha::{modal, Bha, Blades, Component, ComponentKind, Config, FrictionMode};
 
 fn free_collar(added_mass: bool) -> Config {
     let mut c = Config {

@@ -7,6 +7,7 @@
 mod common;
 
 use common::beam::{self, PointContact, Section};
+use common::relax;
 use fmu_bha::{Bha, Component, Config, FrictionMode, Inputs, MotorMode};
 
 const HOLE_RADIUS: f64 = 0.10795;
@@ -39,18 +40,6 @@ fn bent(inclination_deg: f64, toolface: f64) -> Config {
     c.top.lateral_stiffness = Some(1e-3);
     c.top.bending_stiffness = Some(1e-3);
     c
-}
-
-fn relax(bha: &mut Bha, seconds: f64, rate: f64) {
-    let h = 1e-3;
-    let decay = (-rate * h).exp();
-    for _ in 0..(seconds / h).round() as usize {
-        bha.step(h).expect("step");
-        for s in &mut bha.state {
-            s.velocity = s.velocity.map(|v| v * decay);
-            s.angular_velocity = s.angular_velocity.map(|v| v * decay);
-        }
-    }
 }
 
 fn start(cfg: &Config) -> Bha {

@@ -3,7 +3,10 @@
 //! of the same diameter) in a horizontal hole, turned at 5 rad/s: the torque to turn it is the
 //! sleeve bearing's μ_b F_n r_b (r_b the mandrel's radius), not the wall's μ_k F_n r_blade.
 
-use fmu_bha::{Bha, Blades, Component, ComponentKind, Config, FrictionMode, MotorMode, Sleeve};
+mod common;
+
+use common::no_motor;
+use fmu_bha::{Bha, Blades, Component, ComponentKind, Config, FrictionMode, Sleeve};
 
 const OD: f64 = 0.12;
 const SLEEVE_OD: f64 = 0.198;
@@ -21,10 +24,7 @@ fn assembly(kind: ComponentKind) -> Config {
         ],
         wellbore_radius: 0.1,
         friction_mode: FrictionMode::Separate,
-        mud_motor: fmu_bha::MudMotorConfig {
-            mode: MotorMode::None,
-            ..Default::default()
-        },
+        mud_motor: no_motor(),
         fluid_spin_damping: 0.0,
         ..Config::default()
     };

@@ -6,7 +6,8 @@
 mod common;
 
 use common::beam::{self, PointContact, Section};
-use fmu_bha::{Bha, Blades, Component, ComponentKind, Config, FrictionMode, Inputs, MotorMode};
+use common::{no_motor, relax};
+use fmu_bha::{Bha, Blades, Component, ComponentKind, Config, FrictionMode, Inputs};
 
 const HOLE_RADIUS: f64 = 0.10795; // 8½"
 const BIT_OD: f64 = 0.2150;
@@ -36,10 +37,7 @@ fn pendulum() -> Config {
         wellbore_radius: HOLE_RADIUS,
         inclination: INCLINATION_DEG.to_radians(),
         friction_mode: FrictionMode::Off,
-        mud_motor: fmu_bha::MudMotorConfig {
-            mode: MotorMode::None,
-            ..Default::default()
-        },
+        mud_motor: no_motor(),
         settle_at_start: false,
         ..Config::default()
     };
@@ -50,20 +48,6 @@ fn pendulum() -> Config {
 }
 
 /// Dynamic relaxation: 1 ms steps, velocities decayed at `rate` per second.
-fn relax(bha: &mut Bha, seconds: f64, rate: f64) {
-    let h = 1e-3;
-    let decay = (-rate * h).exp();
-    for _ in 0..(seconds / h).round() as usize {
-        bha.step(h).expect("step");
-        for s in &mut bha.state {
-            for k in 0..3 {
-                s.velocity[k] *= decay;
-                s.angular_velocity[k] *= decay;
-            }
-        }
-    }
-}
-
 /// Distance of body i's centre from the bit face [m].
 fn from_face(bha: &Bha, i: usize) -> f64 {
     let face = bha.state[0].position[2] + bha.body_props()[0].half_length;

@@ -6,9 +6,10 @@
 //! way along reads gravity (−g, the specific force of a gauge at rest) turning backwards in
 //! the collar's frame at the spin speed.
 
-use fmu_bha::{
-    fatigue::SnCurve, Bha, Component, Config, FrictionMode, Inputs, MotorMode, SensorSpec,
-};
+mod common;
+
+use common::{no_motor, relax};
+use fmu_bha::{fatigue::SnCurve, Bha, Component, Config, FrictionMode, Inputs, SensorSpec};
 
 const OD: f64 = 0.1651;
 const ID: f64 = 0.0714;
@@ -23,10 +24,7 @@ fn cantilever() -> Config {
         buoyancy_factor: 1.0,
         wall_contact: false,
         friction_mode: FrictionMode::Off,
-        mud_motor: fmu_bha::MudMotorConfig {
-            mode: MotorMode::None,
-            ..Default::default()
-        },
+        mud_motor: no_motor(),
         settle_at_start: false,
         sensors: vec![SensorSpec {
             name: "gauge".into(),
@@ -42,18 +40,6 @@ fn cantilever() -> Config {
     }
 }
 
-fn relax(bha: &mut Bha, seconds: f64) {
-    let h: f64 = 1e-3;
-    let decay = (-40.0 * h).exp();
-    for _ in 0..(seconds / h).round() as usize {
-        bha.step(h).expect("step");
-        for s in &mut bha.state {
-            s.velocity = s.velocity.map(|v| v * decay);
-            s.angular_velocity = s.angular_velocity.map(|v| v * decay);
-        }
-    }
-}
-
 #[test]
 fn bending_stress_is_m_c_over_i_rotating_bend_damage_is_n_over_n_f_and_the_gauge_reads_g() {
     let cfg = cantilever();
@@ -65,7 +51,7 @@ fn bending_stress_is_m_c_over_i_rotating_bend_damage_is_n_over_n_f_and_the_gauge
         },
     )
     .expect("valid cantilever");
-    relax(&mut bha, 3.0);
+    relax(&mut bha, 3.0, 40.0);
     let m = &cfg.material;
     let pi = std::f64::consts::PI;
     let (area, second) = (

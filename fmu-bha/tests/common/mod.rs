@@ -4,7 +4,7 @@
 pub mod beam;
 pub mod buckling;
 
-use fmu_bha::{Component, Config, FrictionMode, Material, MotorMode};
+use fmu_bha::{Bha, Component, Config, FrictionMode, Material, MotorMode, MudMotorConfig};
 
 /// Table 5.1 pipe: OD 0.1016, ID 0.08484, 7850 kg/m³, E 2.1e11.
 pub const OD: f64 = 0.1016;
@@ -28,12 +28,31 @@ pub fn cantilever(bodies: usize) -> Config {
         gravity: 0.0,
         wall_contact: false,
         friction_mode: FrictionMode::Off,
-        mud_motor: fmu_bha::MudMotorConfig {
-            mode: MotorMode::None,
-            ..Default::default()
-        },
+        mud_motor: no_motor(),
         settle_at_start: false,
         ..Config::default()
+    }
+}
+
+/// No mud motor: the BHA turns with its top.
+pub fn no_motor() -> MudMotorConfig {
+    MudMotorConfig {
+        mode: MotorMode::None,
+        ..Default::default()
+    }
+}
+
+/// Dynamic relaxation to a static equilibrium: 1 ms steps, every body's velocities decayed at
+/// `rate` per second after each.
+pub fn relax(bha: &mut Bha, seconds: f64, rate: f64) {
+    let h = 1e-3;
+    let decay = (-rate * h).exp();
+    for _ in 0..(seconds / h).round() as usize {
+        bha.step(h).expect("step");
+        for s in &mut bha.state {
+            s.velocity = s.velocity.map(|v| v * decay);
+            s.angular_velocity = s.angular_velocity.map(|v| v * decay);
+        }
     }
 }
 
