@@ -570,6 +570,30 @@ impl Checker {
             self.0.push(message());
         }
     }
+    /// A stabiliser's blades or a sleeve (`what`_od, `what`_length, where given): wider than
+    /// the tube it sits on, inside the hole, no longer than the component.
+    fn ring(
+        &mut self,
+        at: &str,
+        what: &str,
+        (od, length): (Option<f64>, Option<f64>),
+        (tube_od, tube_length): (f64, f64),
+        hole_radius: f64,
+    ) {
+        if let Some(d) = od {
+            self.that(d > tube_od && d < 2.0 * hole_radius, || {
+                format!(
+                    "{at}.{what}_od = {d} must be > od = {tube_od} and < the hole's diameter {}",
+                    2.0 * hole_radius
+                )
+            });
+        }
+        if let Some(l) = length {
+            self.that(l > 0.0 && l <= tube_length, || {
+                format!("{at}.{what}_length = {l} must be > 0 and ≤ length = {tube_length}")
+            });
+        }
+    }
     /// A string section or BHA component: a tube that must be real and fit the hole.
     fn tube(&mut self, at: &str, (length, od, id): (f64, f64, f64), hole_radius: f64) {
         self.positive(format!("{at}.length"), length);
@@ -856,23 +880,13 @@ impl Scenario {
                     c.that(od.is_some() && length.is_some() && mu.is_some(), || {
                         format!("{at}: a sleeve needs sleeve_od, sleeve_length and sleeve_bearing_friction")
                     });
-                    if let Some(d) = od {
-                        c.that(d > comp.od && d < 2.0 * w.hole_radius, || {
-                            format!(
-                                "{at}.sleeve_od = {d} must be > od = {} and < the hole's diameter {}",
-                                comp.od,
-                                2.0 * w.hole_radius
-                            )
-                        });
-                    }
-                    if let Some(l) = length {
-                        c.that(l > 0.0 && l <= comp.length, || {
-                            format!(
-                                "{at}.sleeve_length = {l} must be > 0 and ≤ length = {}",
-                                comp.length
-                            )
-                        });
-                    }
+                    c.ring(
+                        &at,
+                        "sleeve",
+                        (od, length),
+                        (comp.od, comp.length),
+                        w.hole_radius,
+                    );
                     if let Some(mu) = mu {
                         c.non_negative(format!("{at}.sleeve_bearing_friction"), mu);
                     }
@@ -882,23 +896,13 @@ impl Scenario {
                     c.that(od.is_some() && length.is_some(), || {
                         format!("{at}: a stabiliser needs blade_od and blade_length")
                     });
-                    if let Some(d) = od {
-                        c.that(d > comp.od && d < 2.0 * w.hole_radius, || {
-                            format!(
-                                "{at}.blade_od = {d} must be > od = {} and < the hole's diameter {}",
-                                comp.od,
-                                2.0 * w.hole_radius
-                            )
-                        });
-                    }
-                    if let Some(l) = length {
-                        c.that(l > 0.0 && l <= comp.length, || {
-                            format!(
-                                "{at}.blade_length = {l} must be > 0 and ≤ length = {}",
-                                comp.length
-                            )
-                        });
-                    }
+                    c.ring(
+                        &at,
+                        "blade",
+                        (od, length),
+                        (comp.od, comp.length),
+                        w.hole_radius,
+                    );
                     for (key, v) in &blade_keys[2..] {
                         if let Some(v) = v {
                             c.non_negative(format!("{at}.{key}"), *v);
