@@ -180,7 +180,7 @@ fn sensor_summary(results: &Results, k: usize, first: usize) -> Value {
 /// of successive differences where they change sign, −Δx_n Δx_{n+1} > 0, over the series' mean
 /// square magnitude. 0 for a series that does not reverse at every record; 4 for one that
 /// alternates between 0 and twice its mean. Measured on the default scenario's WOB: ≤ 1e-5
-/// wherever the coupling holds (every master type inside docs/PORTS.md §6.4), 0.08–8 where a
+/// wherever the coupling holds (every master type inside docs/PORTS.md §6.4), 0.08–13 where a
 /// step too large for the master type makes the bit bounce.
 pub fn step_alternation(x: &[f64]) -> f64 {
     let scale = mean(&x.iter().map(|v| v.abs()).collect::<Vec<_>>());
