@@ -70,6 +70,13 @@ pub struct Bha {
     pub time: f64,
     /// Start of the current communication step: inputs are extrapolated from here [s].
     pub(crate) step_start: f64,
+    /// The port's velocity and angular speed the last step was taken with (None before the
+    /// first step). The top link's dampers in `top_force`/`top_torque` use these, not inputs
+    /// set since: the output is the damper's load on the top body at the end of that step, so
+    /// a master that sets the string's new bottom speed and reads the torque again (OMSimulator
+    /// does) does not get c·(ω_new − ω_old), an explicit damper across the FMU boundary that
+    /// rings at twice the step (c = 1.4e4 N·m·s/rad on a 10 m drill-pipe segment).
+    pub(crate) stepped_port_rates: Option<(f64, f64)>,
     /// Internal step bound [s].
     pub internal_step: f64,
     pub stability: crate::stability::StabilityBound,
@@ -247,6 +254,7 @@ impl Bha {
             },
             time: 0.0,
             step_start: 0.0,
+            stepped_port_rates: None,
             internal_step: 0.0,
             stability: Default::default(),
             top_z0: 0.0,
@@ -351,6 +359,7 @@ impl Bha {
             .for_each(|f| *f = JointFatigue::new(gate));
         self.time = 0.0;
         self.step_start = 0.0;
+        self.stepped_port_rates = None;
         self.bit_z0 = self.state[0].position[2];
         Ok(())
     }
@@ -375,6 +384,7 @@ impl Bha {
         let dt = h / substeps as f64;
         let t0 = self.time;
         self.step_start = t0;
+        self.stepped_port_rates = Some((self.inputs.top_velocity, self.inputs.top_speed));
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
         for k in 0..substeps {
@@ -744,12 +754,15 @@ impl Bha {
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
         // The spring acts through the loads, the damper in the kicks (implicit).
         let spring = k.torsion * twist;
-        let torque = spring + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
         t[2] += spring;
         self.top_load = (f, t);
-        // Compression positive: the string pushes the BHA downhole (f_z > 0).
-        self.outputs.top_force = f[2];
-        self.outputs.top_torque = torque;
+        // Compression positive: the string pushes the BHA downhole (f_z > 0). The dampers at
+        // the rates of the last step (`stepped_port_rates`).
+        let (v_step, w_step) = self
+            .stepped_port_rates
+            .unwrap_or((inp.top_velocity, inp.top_speed));
+        self.outputs.top_force = f[2] + k.axial_damping * (v_step - inp.top_velocity);
+        self.outputs.top_torque = spring + k.torsion_damping * (w_step - s.angular_velocity[2]);
     }
 
     /// WOB and TOB now: held as set, or followed from the bit–rock unit's expansion

@@ -113,6 +113,11 @@ pub struct Config {
     /// stability limit of the stick-slip elements (the links are implicit). 5e-3 s: longer
     /// than a 10 m segment's stick limit, so the communication step (accuracy) sets it
     pub max_internal_step: f64,
+    /// stiffness [N/m] and damping [N·s/m] of the contact below the bottom port, for a unit
+    /// there that publishes no interface linearisation (docs/PORTS.md §6.3: a vendor's
+    /// bit–rock unit states its rock contact's); 0 and 0: its loads are held over the step
+    pub bottom_contact_stiffness: f64,
+    pub bottom_contact_damping: f64,
 }
 
 impl Default for Config {
@@ -143,6 +148,8 @@ impl Default for Config {
             agitator: AgitatorConfig::default(),
             bha_length,
             max_internal_step: 5e-3,
+            bottom_contact_stiffness: 0.0,
+            bottom_contact_damping: 0.0,
         }
     }
 }

@@ -83,12 +83,22 @@ impl Model for DrillStringUnit {
             Variable::input("bottom_force", "N", "Axial force in the BHA's top link, positive in compression (hanging BHA: negative)", |m: &mut U| &mut m.string.inputs.bottom_force),
             Variable::input("bottom_torque", "N.m", "Torque of the BHA on the string, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.inputs.bottom_torque),
             Variable::input("mud_flow_rate", "m3/s", "Mud flow rate, down the pipe and up the annulus", |m: &mut U| &mut m.string.inputs.mud_flow_rate),
+            Variable::input("bottom_force_d_position", "N/m", "Interface linearisation from a bit-rock unit below (docs/PORTS.md 6.1): d bottom_force/d bottom_position (all 0: the loads held over the step, or followed through bottom_contact_stiffness)", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_position),
+            Variable::input("bottom_force_d_velocity", "N.s/m", "Interface linearisation: d bottom_force/d bottom_velocity", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_velocity),
+            Variable::input("bottom_force_d_time", "N/s", "Interface linearisation: d bottom_force/dt with the bottom's axial motion held", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_time),
+            Variable::input("bottom_torque_d_force", "m", "Interface linearisation: d bottom_torque/d bottom_force at fixed speed", |m: &mut U| &mut m.string.inputs.bottom_linearisation.torque_d_force),
+            Variable::input("bottom_torque_d_speed", "N.m.s/rad", "Interface linearisation: d bottom_torque/d bottom_speed at fixed force", |m: &mut U| &mut m.string.inputs.bottom_linearisation.torque_d_speed),
+            Variable::input("bottom_reference_time", "s", "Interface linearisation: the time bottom_force and bottom_torque belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_time),
+            Variable::input("bottom_reference_position", "m", "Interface linearisation: the bottom position they belong to (off bottom: where the contact force would reach 0)", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_position),
+            Variable::input("bottom_reference_velocity", "m/s", "Interface linearisation: the bottom velocity they belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_velocity),
+            Variable::input("bottom_reference_speed", "rad/s", "Interface linearisation: the bottom speed they belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_speed),
             Variable::output("top_force", "N", "Axial force in the top link (quill to first segment), positive in compression; a hanging string gives a negative value", |m: &mut U| &mut m.string.outputs.top_force).depends_on(&TOP),
             Variable::output("top_torque", "N.m", "Torque of the string on the quill, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.outputs.top_torque).depends_on(&TOP),
             Variable::output("bottom_position", "m", "Axial displacement of the last segment from its initial position, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_position),
             Variable::output("bottom_velocity", "m/s", "Axial velocity of the last segment, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_velocity),
             Variable::output("bottom_angle", "rad", "Rotation of the last segment from its initial angle, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_angle),
             Variable::output("bottom_speed", "rad/s", "Angular speed of the last segment, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_speed),
+            Variable::output("bottom_motion_time", "s", "The time the bottom motion outputs belong to (docs/PORTS.md 6.2)", |m: &mut U| &mut m.string.outputs.bottom_motion_time),
             Variable::output("hook_load", "N", "Tension at the top of the string (-top_force), without the travelling block", |m: &mut U| &mut m.string.outputs.hook_load).depends_on(&TOP),
             Variable::output("surface_torque", "N.m", "Torque at the top of the string", |m: &mut U| &mut m.string.outputs.surface_torque).depends_on(&TOP),
             Variable::output("agitator_force", "N", "Axial force of the agitator on its segment, downhole positive", |m: &mut U| &mut m.string.outputs.agitator_force),
@@ -222,7 +232,9 @@ impl Model for DrillStringUnit {
         self.string.internal_step()
     }
 
-    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), StepError> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
+        // The master's clock: the bottom load's reference time is on it.
+        self.string.set_time(time);
         self.string
             .step(step)
             .map_err(|e| StepError::Error(format!("drillstring: {e}")))

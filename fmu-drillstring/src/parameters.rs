@@ -17,11 +17,13 @@ const MIN_GRAVITY: f64 = 0.1;
 const MIN_STICK_STIFFNESS: f64 = 1e3;
 
 #[rustfmt::skip]
-pub const PARAMETERS: [Parameter; 20] = [
+pub const PARAMETERS: [Parameter; 22] = [
     Parameter::real("wellbore_radius", "m", "Wellbore radius r_w (Appx C 0.10)", (MIN_WELLBORE_RADIUS, INF), |c| &mut c.wellbore_radius),
     Parameter::real("gravity", "m/s2", "Gravitational acceleration", (MIN_GRAVITY, INF), |c| &mut c.gravity),
     Parameter::real("bha_length", "m", "Length from the bottom port to the bit, to place the agitator behind the bit", (0.0, INF), |c| &mut c.bha_length),
     Parameter::real("max_internal_step", "s", "Upper limit of the internal integration step (the stability limit may set a smaller one)", (MIN_INTERNAL_STEP, INF), |c| &mut c.max_internal_step),
+    Parameter::real("bottom_contact_stiffness", "N/m", "Stiffness of the contact below the bottom port when the unit there publishes no interface linearisation (a vendor bit-rock unit's rock contact, docs/PORTS.md 6.3); 0 with bottom_contact_damping 0: its loads are held over the step", (0.0, INF), |c| &mut c.bottom_contact_stiffness),
+    Parameter::real("bottom_contact_damping", "N.s/m", "Damping of that contact (see bottom_contact_stiffness)", (0.0, INF), |c| &mut c.bottom_contact_damping),
     Parameter::real("mud_density", "kg/m3", "Mud density rho_m", (0.0, INF), |c| &mut c.fluid.mud_density),
     Parameter::real("friction_factor_inner", "1", "Weisbach friction factor of the pipe flow alpha_p (eq 3.14)", (0.0, INF), |c| &mut c.fluid.friction_factor_inner),
     Parameter::real("friction_factor_outer", "1", "Weisbach friction factor of the annular flow alpha_a (eq 3.13)", (0.0, INF), |c| &mut c.fluid.friction_factor_outer),

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::agitator::{AgitatorConfig, AgitatorState};
 use crate::config::{Config, ConfigError, MIN_INTERNAL_STEP};
 use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
-use crate::ports::{Inputs, Outputs};
+use crate::ports::{Inputs, LoadExpansion, Outputs};
 use crate::section::Segments;
 use crate::tridiagonal::Tridiagonal;
 
@@ -76,7 +76,13 @@ pub struct DrillString {
     torsional_system: Tridiagonal,
     /// the sub-step and spring share q the two systems are factored for (0: none yet) [s]
     factored: (f64, f64),
+    /// the master's clock when stepped through the FMU (the bottom load's reference time is
+    /// on it), else the time since construction [s]
     time: f64,
+    /// the contact's stiffness and damping below the bottom for a unit that publishes no
+    /// expansion of its loads, and the expansion the current step follows (None: held)
+    bottom_contact: (f64, f64),
+    bottom_expansion: Option<LoadExpansion>,
 }
 
 impl DrillString {
@@ -141,6 +147,11 @@ impl DrillString {
             torsional_system: Tridiagonal::new(n),
             factored: (0.0, 0.0),
             time: 0.0,
+            bottom_contact: (
+                config.bottom_contact_stiffness,
+                config.bottom_contact_damping,
+            ),
+            bottom_expansion: None,
         };
         s.update_outputs(0.0);
         Ok(s)
@@ -155,9 +166,14 @@ impl DrillString {
         self.layout.segments.is_empty()
     }
 
-    /// Time since construction [s].
+    /// Time since construction, or the master's clock once [`DrillString::set_time`] set it [s].
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Puts the string on the master's clock (the communication point a step starts at).
+    pub fn set_time(&mut self, time: f64) {
+        self.time = time;
     }
 
     /// The internal sub-step limit in use [s].
@@ -276,6 +292,23 @@ impl DrillString {
         }
         let substeps = (h / self.max_step).ceil().max(1.0);
         let dt = h / substeps;
+        let n = self.len();
+        let inp = &self.inputs;
+        self.bottom_expansion = if inp.bottom_linearisation.is_active() {
+            Some(inp.bottom_linearisation)
+        } else {
+            LoadExpansion::implied(
+                self.bottom_contact.0,
+                self.bottom_contact.1,
+                (inp.bottom_force, inp.bottom_torque),
+                self.time,
+                (
+                    self.state.x[n - 1] - self.x_ref[n - 1],
+                    self.state.v[n - 1],
+                    self.state.omega[n - 1],
+                ),
+            )
+        };
         for k in 0..substeps as usize {
             self.substep(k as f64 * dt, dt);
         }
@@ -434,13 +467,91 @@ impl DrillString {
             st.x[i] += half * st.v[i];
             st.theta[i] += half * st.omega[i];
         }
-        self.axial_system.solve(&mut st.v);
-        self.torsional_system.solve(&mut st.omega);
+        match self.bottom_expansion {
+            None => {
+                self.axial_system.solve(&mut st.v);
+                self.torsional_system.solve(&mut st.omega);
+            }
+            Some(e) => {
+                let held = (self.inputs.bottom_force, self.inputs.bottom_torque);
+                let last = st.x.len() - 1;
+                // the positions are half a step on already
+                let x_start = st.x[last] - self.x_ref[last] - half * st.v[last];
+                Self::solve_with_bottom_load(
+                    (&mut self.axial_system, &mut self.torsional_system),
+                    (&mut st.v, &mut st.omega),
+                    &e,
+                    held,
+                    x_start,
+                    (dt, self.time + age + dt),
+                );
+            }
+        }
         for i in 0..st.x.len() {
             st.x[i] += half * st.v[i];
             st.theta[i] += half * st.omega[i];
         }
         st.agitator.advance(&self.agitator, q, dt);
+    }
+
+    /// The sub-step's velocity solves with the bottom load followed implicitly
+    /// ([`LoadExpansion`]) at the end of the sub-step: F(v') = a + b v' with b = F_v + F_x dt/2
+    /// (the trapezoidal position), T(ω') = c + T_ω ω'; the right-hand sides hold the held loads,
+    /// which are swapped for these, and the matrices take b and T_ω on their last diagonal
+    /// (Sherman–Morrison, no new factoring). Where F would pull (the bit leaves the rock) both
+    /// loads are 0 instead.
+    fn solve_with_bottom_load(
+        (axial, torsional): (&mut Tridiagonal, &mut Tridiagonal),
+        (v, omega): (&mut [f64], &mut [f64]),
+        e: &LoadExpansion,
+        (held_force, held_torque): (f64, f64),
+        x_start: f64,
+        (dt, t_end): (f64, f64),
+    ) {
+        let last = v.len() - 1;
+        let b = e.force_d_velocity + dt * e.force_d_position;
+        let a = held_force + e.force_d_position * (x_start - e.reference_position)
+            - e.force_d_velocity * e.reference_velocity
+            + e.force_d_time * (t_end - e.reference_time);
+        // the node's load from below is −F (compression pushes it uphole)
+        axial.rhs[last] += dt * (held_force - a);
+        axial.solve(v);
+        let (z, delta) = (axial.last_column(), dt * b);
+        let scale = delta * v[last] / (1.0 + delta * z[last]);
+        let force = a + b * (v[last] - scale * z[last]);
+        if force > 0.0 {
+            v.iter_mut().zip(z).for_each(|(v, z)| *v -= scale * z);
+        } else {
+            v.iter_mut().zip(z).for_each(|(v, z)| *v += dt * a * z);
+        }
+        if force > 0.0 {
+            // Only a resisting slope is followed: a bit's torque falls with speed where its
+            // depth of cut grows as it slows (T_ω to −1.6e4 N·m·s/rad at 0.1 rad/s in the
+            // vertical case), and the expansion taken implicitly there would make the last
+            // segment's J + dt T_ω negative and throw it to −4700 rad/s; held, that part of
+            // the slope acts one step late, as it did without the expansion.
+            let slope = e.torque_d_speed.max(0.0);
+            let c =
+                held_torque + e.torque_d_force * (force - held_force) - slope * e.reference_speed;
+            torsional.rhs[last] += dt * (held_torque - c);
+            torsional.solve(omega);
+            let (z, delta) = (torsional.last_column(), dt * slope);
+            let mut scale = delta * omega[last] / (1.0 + delta * z[last]);
+            let turning = e.reference_speed;
+            if turning * (omega[last] - scale * z[last]) < 0.0 {
+                // The speed would pass through 0 inside the step, where a bit's torque jumps
+                // (it cuts turning forward only) and the expansion about the other sign does
+                // not hold: taken past it, the bit chattered ±0.3 rad/s from step to step
+                // where it should creep at 0.002 rad/s, and the string never wound up to the
+                // stick-slip cycle's peak. It slows to half its speed instead, and the next
+                // step starts from the expansion there, nearer standstill.
+                scale = (omega[last] - 0.5 * turning) / z[last];
+            }
+            omega.iter_mut().zip(z).for_each(|(w, z)| *w -= scale * z);
+        } else {
+            torsional.rhs[last] += dt * held_torque;
+            torsional.solve(omega);
+        }
     }
 
     /// Recomputes the outputs from the state, with the quill `age` seconds past the inputs.
@@ -481,6 +592,7 @@ impl DrillString {
         o.bottom_velocity = st.v[n - 1];
         o.bottom_angle = st.theta[n - 1] - self.theta_ref[n - 1];
         o.bottom_speed = st.omega[n - 1];
+        o.bottom_motion_time = self.time;
         o.agitator_force = if self.layout.agitator_segment.is_some() {
             st.agitator.force(&self.agitator)
         } else {

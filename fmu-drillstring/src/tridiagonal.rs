@@ -18,6 +18,8 @@ pub(crate) struct Tridiagonal {
     multiplier: Vec<f64>,
     /// 1 / d'[i], the eliminated diagonal's reciprocals.
     inverse_diag: Vec<f64>,
+    /// A⁻¹ e_n ([`Self::last_column`]).
+    last_column: Vec<f64>,
 }
 
 impl Tridiagonal {
@@ -29,6 +31,7 @@ impl Tridiagonal {
             rhs: vec![0.0; n],
             multiplier: vec![0.0; n],
             inverse_diag: vec![0.0; n],
+            last_column: vec![0.0; n],
         }
     }
 
@@ -46,6 +49,20 @@ impl Tridiagonal {
             d = self.diag[i] - m * self.upper[i - 1];
             self.inverse_diag[i] = 1.0 / d;
         }
+        let z = &mut self.last_column;
+        z[n - 1] = self.inverse_diag[n - 1];
+        for i in (0..n - 1).rev() {
+            z[i] = -self.upper[i] * z[i + 1] * self.inverse_diag[i];
+        }
+    }
+
+    /// The last column of the factored matrix's inverse, z = A⁻¹ e_n: the solution moves by
+    /// r z for a change r of the last right-hand side, and by Sherman–Morrison
+    /// (y − z δ y_n / (1 + δ z_n)) when δ is added to the last diagonal element, without
+    /// factoring again (the bottom load's linearisation changes every communication step, the
+    /// rest of the matrix never).
+    pub fn last_column(&self) -> &[f64] {
+        &self.last_column
     }
 
     /// Writes the solution for `rhs` (overwritten) into `out`, with the matrix of the last
@@ -86,6 +103,10 @@ mod tests {
             for xi in x {
                 assert!((xi - 1.0).abs() < 1e-14);
             }
+        }
+        // A⁻¹ e_3 of that matrix is [1 2 3]/4
+        for (z, want) in t.last_column().iter().zip([0.25, 0.5, 0.75]) {
+            assert!((z - want).abs() < 1e-15, "{z}");
         }
     }
 }
