@@ -213,6 +213,16 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     c
 }
 
+/// The rock contact's stiffness and damping of the scenario's bit–rock law: what the BHA
+/// follows the held WOB by when the bit–rock unit in the set publishes no expansion of its
+/// loads (the RGD unit, or a vendor's put in its place; docs/PORTS.md §6.3).
+fn rock_contact(s: &Scenario) -> (f64, f64) {
+    match bitrock_config(s) {
+        BitRockConfig::YigitChristoforou(p) => (p.rock_stiffness, p.rock_damping),
+        BitRockConfig::Rgd(p) => (p.contact_stiffness, p.contact_damping),
+    }
+}
+
 /// Springs in series.
 fn series(a: f64, b: f64) -> f64 {
     1.0 / (1.0 / a + 1.0 / b)
@@ -344,6 +354,7 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
     ));
     c.top.axial_damping = link.axial_damping.max(c.top.axial_damping);
     c.top.torsional_damping = link.torsional_damping.max(c.top.torsional_damping);
+    (c.bit_contact_stiffness, c.bit_contact_damping) = rock_contact(s);
     Ok(c)
 }
 

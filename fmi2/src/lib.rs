@@ -21,6 +21,7 @@ pub mod model;
 #[cfg(feature = "pack")]
 pub mod pack;
 pub mod parameter;
+pub mod port;
 pub mod resources;
 pub mod status;
 pub mod testing;

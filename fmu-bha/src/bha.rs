@@ -25,6 +25,7 @@ use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, Sens
 use crate::sensor;
 use crate::wall;
 use crate::BhaError;
+use fmi2::port::{HeldLoads, LoadExpansion};
 
 /// Resolved top-connection springs and dampers (inertial frame: the port is on the hole axis).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -77,6 +78,11 @@ pub struct Bha {
     /// does) does not get c·(ω_new − ω_old), an explicit damper across the FMU boundary that
     /// rings at twice the step (c = 1.4e4 N·m·s/rad on a 10 m drill-pipe segment).
     pub(crate) stepped_port_rates: Option<(f64, f64)>,
+    /// The bit loads' expansion the current step follows: the bit–rock unit's, or the one its
+    /// contact's stated stiffness implies (None: the loads held).
+    pub(crate) bit_expansion: Option<LoadExpansion>,
+    /// What following a held WOB needs of the steps before ([`HeldLoads`]).
+    pub(crate) held_loads: HeldLoads,
     /// Internal step bound [s].
     pub internal_step: f64,
     pub stability: crate::stability::StabilityBound,
@@ -255,6 +261,8 @@ impl Bha {
             time: 0.0,
             step_start: 0.0,
             stepped_port_rates: None,
+            bit_expansion: None,
+            held_loads: HeldLoads::default(),
             internal_step: 0.0,
             stability: Default::default(),
             top_z0: 0.0,
@@ -360,6 +368,8 @@ impl Bha {
         self.time = 0.0;
         self.step_start = 0.0;
         self.stepped_port_rates = None;
+        self.bit_expansion = None;
+        self.held_loads = HeldLoads::default();
         self.bit_z0 = self.state[0].position[2];
         Ok(())
     }
@@ -385,6 +395,24 @@ impl Bha {
         let t0 = self.time;
         self.step_start = t0;
         self.stepped_port_rates = Some((self.inputs.top_velocity, self.inputs.top_speed));
+        let bit = &self.state[0];
+        self.bit_expansion = if self.inputs.bit_linearisation.is_active() {
+            Some(self.inputs.bit_linearisation)
+        } else {
+            self.held_loads.start_step(
+                (
+                    self.config.bit_contact_stiffness,
+                    self.config.bit_contact_damping,
+                ),
+                (self.inputs.bit_force, self.inputs.bit_torque),
+                t0,
+                (
+                    bit.position[2] - self.bit_z0,
+                    bit.velocity[2],
+                    bit.angular_velocity[2],
+                ),
+            )
+        };
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
         for k in 0..substeps {
@@ -766,13 +794,12 @@ impl Bha {
     }
 
     /// WOB and TOB now: held as set, or followed from the bit–rock unit's expansion
-    /// ([`crate::outputs::BitLinearisation`]) at the bit's current motion and time.
+    /// ([`LoadExpansion`]: the bit–rock unit's or the implied one) at the bit's current motion and time.
     fn bit_loads(&self) -> (f64, f64) {
         let inp = &self.inputs;
-        let lin = &inp.bit_linearisation;
-        if !lin.is_active() {
+        let Some(lin) = &self.bit_expansion else {
             return (inp.bit_force, inp.bit_torque);
-        }
+        };
         let bit = &self.state[0];
         let force = inp.bit_force
             + lin.force_d_position * (bit.position[2] - self.bit_z0 - lin.reference_position)

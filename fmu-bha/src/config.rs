@@ -255,6 +255,14 @@ pub struct Config {
     pub fatigue: SnCurve,
     /// Cap on the internal step [s]; `None`: 0.85 × the stability bound computed at build.
     pub max_internal_step: Option<f64>,
+    /// The rock contact's stiffness [N/m] and damping [N·s/m] of a bit–rock unit that
+    /// publishes no expansion of its loads (docs/PORTS.md §6.3, a vendor's unit with the six
+    /// port variables): the BHA then follows the held WOB by them inside its step. 0 and 0:
+    /// the loads are held.
+    #[serde(default)]
+    pub bit_contact_stiffness: f64,
+    #[serde(default)]
+    pub bit_contact_damping: f64,
 }
 
 fn default_fluid_density() -> f64 {
@@ -338,6 +346,8 @@ impl Default for Config {
             sensors: Vec::new(),
             fatigue: SnCurve::default(),
             max_internal_step: None,
+            bit_contact_stiffness: 0.0,
+            bit_contact_damping: 0.0,
         }
     }
 }

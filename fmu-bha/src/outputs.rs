@@ -1,6 +1,7 @@
 //! What the BHA reports: port variables, per-body lateral motion and contact, joint loads and
 //! the named probes of thesis Figs 5.29–5.34. Plain fields, so an FMU adapter can point at them.
 
+use fmi2::port::LoadExpansion;
 use serde::{Deserialize, Serialize};
 
 /// Inputs from the neighbouring units (docs/PORTS.md): the drill string's bottom motion and the
@@ -25,55 +26,22 @@ pub struct Inputs {
     /// rolling shaft of §5.3.2; 0 in a drilling run).
     pub bit_drive_torque: f64,
     /// The bit–rock unit's expansion of `bit_force` and `bit_torque` (all 0: loads held).
-    pub bit_linearisation: BitLinearisation,
+    pub bit_linearisation: LoadExpansion,
 }
 
-/// The optional interface linearisation of the bit loads (docs/PORTS.md): with it the BHA
-/// integrates the stiff rock contact inside its own step, at every internal step,
-///
-///   F(τ) = max(0, F + F_x (x(τ) − x_r) + F_v (v(τ) − v_r) + F_t (τ − t_r)),
-///   T(τ) = T + T_F (F(τ) − F) + T_ω (ω(τ) − ω_r), and 0 when F(τ) = 0,
-///
-/// instead of holding the force the bit–rock unit computed for another instant. A unit that
-/// does not offer it leaves these inputs at 0, and the loads are held over the step.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct BitLinearisation {
-    /// F_x [N/m], F_v [N·s/m], F_t [N/s]
-    pub force_d_position: f64,
-    pub force_d_velocity: f64,
-    pub force_d_time: f64,
-    /// T_F [m], T_ω [N·m·s/rad]
-    pub torque_d_force: f64,
-    pub torque_d_speed: f64,
-    /// t_r [s], x_r [m], v_r [m/s], ω_r [rad/s]
-    pub reference_time: f64,
-    pub reference_position: f64,
-    pub reference_velocity: f64,
-    pub reference_speed: f64,
-}
-
-impl BitLinearisation {
-    /// Some derivative is given: the loads follow the bit's motion inside the step.
-    pub fn is_active(&self) -> bool {
-        self.force_d_position != 0.0
-            || self.force_d_velocity != 0.0
-            || self.force_d_time != 0.0
-            || self.torque_d_speed != 0.0
-    }
-
-    fn fields(&self) -> [(&'static str, f64); 9] {
-        [
-            ("bit_force_d_position", self.force_d_position),
-            ("bit_force_d_velocity", self.force_d_velocity),
-            ("bit_force_d_time", self.force_d_time),
-            ("bit_torque_d_force", self.torque_d_force),
-            ("bit_torque_d_speed", self.torque_d_speed),
-            ("bit_reference_time", self.reference_time),
-            ("bit_reference_position", self.reference_position),
-            ("bit_reference_velocity", self.reference_velocity),
-            ("bit_reference_speed", self.reference_speed),
-        ]
-    }
+/// The expansion's inputs by their variable names, for naming a non-finite one.
+fn bit_expansion_fields(e: &LoadExpansion) -> [(&'static str, f64); 9] {
+    [
+        ("bit_force_d_position", e.force_d_position),
+        ("bit_force_d_velocity", e.force_d_velocity),
+        ("bit_force_d_time", e.force_d_time),
+        ("bit_torque_d_force", e.torque_d_force),
+        ("bit_torque_d_speed", e.torque_d_speed),
+        ("bit_reference_time", e.reference_time),
+        ("bit_reference_position", e.reference_position),
+        ("bit_reference_velocity", e.reference_velocity),
+        ("bit_reference_speed", e.reference_speed),
+    ]
 }
 
 impl Default for Inputs {
@@ -87,7 +55,7 @@ impl Default for Inputs {
             bit_torque: 0.0,
             mud_flow_rate: 0.022,
             bit_drive_torque: 0.0,
-            bit_linearisation: BitLinearisation::default(),
+            bit_linearisation: LoadExpansion::default(),
         }
     }
 }
@@ -105,7 +73,7 @@ impl Inputs {
             ("bit_drive_torque", self.bit_drive_torque),
         ]
         .into_iter()
-        .chain(self.bit_linearisation.fields())
+        .chain(bit_expansion_fields(&self.bit_linearisation))
         .find(|(_, v)| !v.is_finite())
     }
 }

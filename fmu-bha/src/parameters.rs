@@ -11,7 +11,7 @@ type Parameter = fmi2::Parameter<Config>;
 const INF: f64 = f64::INFINITY;
 
 #[rustfmt::skip]
-pub const PARAMETERS: [Parameter; 24] = [
+pub const PARAMETERS: [Parameter; 26] = [
     Parameter::real("wellbore_radius", "m", "Radius of the hole", (MIN_WELLBORE_RADIUS, INF), |c| &mut c.wellbore_radius),
     Parameter::real("inclination", "rad", "Hole inclination at the bit: 0 vertical, pi/2 horizontal", (0.0, std::f64::consts::PI), |c| &mut c.inclination),
     Parameter::real("buoyancy_factor", "1", "Weight in mud / weight in air", (0.0, 1.0), |c| &mut c.buoyancy_factor),
@@ -34,6 +34,8 @@ pub const PARAMETERS: [Parameter; 24] = [
     Parameter::real("fatigue_endurance_limit", "Pa", "S-N curve: stress amplitude below which a cycle does no fatigue damage", (1.0, INF), |c| &mut c.fatigue.endurance_limit),
     Parameter::real("fatigue_cycles_at_endurance", "1", "S-N curve: cycles to failure at the endurance limit", (1.0, INF), |c| &mut c.fatigue.cycles_at_endurance),
     Parameter::real("fatigue_exponent", "1", "S-N curve: Basquin slope m, N = N_e (S_e / S_a)^m above the endurance limit", (1.0, INF), |c| &mut c.fatigue.exponent),
+    Parameter::real("bit_contact_stiffness", "N/m", "Rock contact stiffness of a bit-rock unit that publishes no interface linearisation (docs/PORTS.md 6.3): the held WOB is followed by it inside the step; 0 with bit_contact_damping 0: the loads are held", (0.0, INF), |c| &mut c.bit_contact_stiffness),
+    Parameter::real("bit_contact_damping", "N.s/m", "Rock contact damping of such a unit (see bit_contact_stiffness)", (0.0, INF), |c| &mut c.bit_contact_damping),
     Parameter::real("top_axial_damping", "N.s/m", "Damper of the top axial spring", (0.0, INF), |c| &mut c.top.axial_damping),
     Parameter::real("top_torsional_damping", "N.m.s/rad", "Damper of the top torsional spring", (0.0, INF), |c| &mut c.top.torsional_damping),
 ];

@@ -1,5 +1,6 @@
 //! The values that cross the unit's boundary: port inputs and everything it shows.
 
+use fmi2::port::LoadExpansion;
 use serde::{Deserialize, Serialize};
 
 /// Values set from outside before a step (the port inputs).
@@ -22,66 +23,6 @@ pub struct Inputs {
     /// the unit below's expansion of `bottom_force` and `bottom_torque` in the bottom's motion
     /// (docs/PORTS.md §6.1; all 0: not offered)
     pub bottom_linearisation: LoadExpansion,
-}
-
-/// A contact's loads expanded about the instant they were computed for (docs/PORTS.md §6.1),
-/// from a bit–rock unit that publishes it when the string sits on the bit:
-///
-///   F(t) = max(0, F + F_x (x − x_r) + F_v (v − v_r) + F_t (t − t_r)),
-///   T(t) = T + T_F (F(t) − F) + T_ω (ω − ω_r), and 0 where F(t) = 0,
-///
-/// with x, v, ω the last segment's motion. The string takes F_x, F_v and T_ω implicitly with
-/// its links, so the stiff rock contact does not ring at a step the contact's period exceeds.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct LoadExpansion {
-    /// F_x [N/m], F_v [N·s/m], F_t [N/s]
-    pub force_d_position: f64,
-    pub force_d_velocity: f64,
-    pub force_d_time: f64,
-    /// T_F [m], T_ω [N·m·s/rad]
-    pub torque_d_force: f64,
-    pub torque_d_speed: f64,
-    /// t_r [s], x_r [m], v_r [m/s], ω_r [rad/s]
-    pub reference_time: f64,
-    pub reference_position: f64,
-    pub reference_velocity: f64,
-    pub reference_speed: f64,
-}
-
-impl LoadExpansion {
-    /// Some derivative is given: the loads follow the motion inside the step.
-    pub fn is_active(&self) -> bool {
-        self.force_d_position != 0.0
-            || self.force_d_velocity != 0.0
-            || self.force_d_time != 0.0
-            || self.torque_d_speed != 0.0
-    }
-
-    /// What a unit that publishes no expansion implies, from its contact's stiffness and
-    /// damping stated as parameters (docs/PORTS.md §6.3): about the motion `x`, `v`, `w` at
-    /// `time` (the start of the step), the contact moving on at `v`, so the held force is kept
-    /// while the motion goes on as it started and only the departure from it changes the force;
-    /// the torque in proportion to the force. None while the held force is 0 (off bottom: a
-    /// phantom contact would press wherever the motion turned downhole).
-    pub fn implied(
-        stiffness: f64,
-        damping: f64,
-        (force, torque): (f64, f64),
-        time: f64,
-        (x, v, w): (f64, f64, f64),
-    ) -> Option<Self> {
-        (force > 0.0 && (stiffness > 0.0 || damping > 0.0)).then(|| LoadExpansion {
-            force_d_position: stiffness,
-            force_d_velocity: damping,
-            force_d_time: -stiffness * v,
-            torque_d_force: torque / force,
-            torque_d_speed: 0.0,
-            reference_time: time,
-            reference_position: x,
-            reference_velocity: v,
-            reference_speed: w,
-        })
-    }
 }
 
 /// What the unit shows.

@@ -17,13 +17,14 @@
 //! [`DrillString::stable_step`]), and accuracy sets it. One force evaluation per sub-step keeps
 //! the stick-slip elements' logic simple.
 
+use fmi2::port::{HeldLoads, LoadExpansion};
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
 
 use crate::agitator::{AgitatorConfig, AgitatorState};
 use crate::config::{Config, ConfigError, MIN_INTERNAL_STEP};
 use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
-use crate::ports::{Inputs, LoadExpansion, Outputs};
+use crate::ports::{Inputs, Outputs};
 use crate::section::Segments;
 use crate::tridiagonal::Tridiagonal;
 
@@ -83,6 +84,7 @@ pub struct DrillString {
     /// expansion of its loads, and the expansion the current step follows (None: held)
     bottom_contact: (f64, f64),
     bottom_expansion: Option<LoadExpansion>,
+    held_loads: HeldLoads,
 }
 
 impl DrillString {
@@ -152,6 +154,7 @@ impl DrillString {
                 config.bottom_contact_damping,
             ),
             bottom_expansion: None,
+            held_loads: HeldLoads::default(),
         };
         s.update_outputs(0.0);
         Ok(s)
@@ -297,9 +300,8 @@ impl DrillString {
         self.bottom_expansion = if inp.bottom_linearisation.is_active() {
             Some(inp.bottom_linearisation)
         } else {
-            LoadExpansion::implied(
-                self.bottom_contact.0,
-                self.bottom_contact.1,
+            self.held_loads.start_step(
+                self.bottom_contact,
                 (inp.bottom_force, inp.bottom_torque),
                 self.time,
                 (

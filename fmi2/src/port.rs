@@ -1,0 +1,239 @@
+//! What crosses a port beyond its motion and loads (docs/PORTS.md §6): the contact loads'
+//! expansion that one unit publishes and its neighbour follows inside its step. Plain data:
+//! the units' physics use it, their variable tables point at its fields.
+
+use serde::{Deserialize, Serialize};
+
+/// A contact's loads expanded about the instant they were computed for (docs/PORTS.md §6.1):
+/// what a bit–rock unit publishes with `bit_force` and `bit_torque`, and what the unit above
+/// it (the BHA at its bit, the drill string at its bottom when it sits on the bit) follows
+/// inside its step at its own motion x, v, ω and time t:
+///
+///   F(t) = max(0, F + F_x (x − x_r) + F_v (v − v_r) + F_t (t − t_r)),
+///   T(t) = T + T_F (F(t) − F) + T_ω (ω − ω_r), and 0 where F(t) = 0,
+///
+/// instead of holding loads computed for another instant. All 0: not offered.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct LoadExpansion {
+    /// F_x [N/m], F_v [N·s/m], F_t [N/s]
+    pub force_d_position: f64,
+    pub force_d_velocity: f64,
+    pub force_d_time: f64,
+    /// T_F [m], T_ω [N·m·s/rad]
+    pub torque_d_force: f64,
+    pub torque_d_speed: f64,
+    /// t_r [s], x_r [m], v_r [m/s], ω_r [rad/s]
+    pub reference_time: f64,
+    pub reference_position: f64,
+    pub reference_velocity: f64,
+    pub reference_speed: f64,
+}
+
+impl LoadExpansion {
+    /// Some derivative is given: the loads follow the motion inside the step.
+    pub fn is_active(&self) -> bool {
+        self.force_d_position != 0.0
+            || self.force_d_velocity != 0.0
+            || self.force_d_time != 0.0
+            || self.torque_d_speed != 0.0
+    }
+}
+
+/// A motion line sent: position and velocity at a time [m, m/s, s].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Line {
+    x: f64,
+    v: f64,
+    t: f64,
+}
+
+impl Line {
+    fn at(&self, t: f64) -> f64 {
+        self.x + self.v * (t - self.t)
+    }
+}
+
+/// How fast the order scores forget: a reading's weight after n exchanges is 0.9ⁿ.
+const MEMORY: f64 = 0.9;
+/// The time over which the drilling rate is averaged from the rock's position [s].
+const DRILLING_RATE_TIME: f64 = 0.02;
+
+/// Where the contact puts the rock.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Rock {
+    /// The hole bottom in the port's coordinates at `time` [m], and how fast it is drilled
+    /// away, averaged [m/s].
+    position: f64,
+    time: f64,
+    rate: f64,
+    /// TOB / WOB [m].
+    torque_per_force: f64,
+}
+
+/// Following a contact's loads that come without their expansion (docs/PORTS.md §6.3: a
+/// vendor's bit–rock unit with the six port variables), from the contact's stiffness k and
+/// damping c stated as parameters. The unit above keeps one and asks it, at the start of each
+/// step, for the expansion to follow.
+///
+/// Such a unit computes the force from the motion it was given, advanced along its velocity
+/// (PORTS.md §4.1): the force belongs to a *line* x_L + v_L (t − t_L) of the motion sent at some
+/// communication point, a step on along it. Inside its step the upper unit then applies
+///
+///   F(t) = max(0, F + k (x(t) − x_L(t_F) − ṡ (t − t_F)) + c (v(t) − v_L)),   T(t) = T F(t)/F,
+///
+/// the contact's response to the motion leaving that line, the rock drilled away at ṡ
+/// (averaged from where the readings put it). Which line depends on the master's order, which a
+/// unit cannot see: a Gauss–Seidel master that steps the bit–rock unit first (or last) hands
+/// over a force made from the motion sent at the start of this step; a Jacobi master (libcosim,
+/// ecos, OMSimulator) one made from the motion sent a step earlier. Taken with the wrong line
+/// the correction is a step out of phase and the bit bounces. So the two are told apart by the
+/// loads themselves: with a contact of stiffness k, the force changes from one exchange to the
+/// next by k times the shift between the two lines it was made from; each reading scores both
+/// orders by that prediction's error (squared, decaying over ~10 exchanges) and the step follows
+/// the better. In steady drilling they agree and the choice does not matter; in a bouncing
+/// contact they differ by the bounce. While the held force is 0 the contact is followed at the
+/// rock where the last contact left it (held at 0, a Jacobi master's bit fell onto the rock for
+/// a whole step and bounced off it).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct HeldLoads {
+    /// The motion at the last three step starts, newest first; `count` of them are set.
+    sent: [Line; 3],
+    count: usize,
+    /// The force received at the start of the last step (0: none, or off the rock).
+    last_force: f64,
+    /// Decaying sums of the squared prediction errors: the force made from the motion sent at
+    /// this step's start, and from the one a step before [N²].
+    scores: [f64; 2],
+    rock: Option<Rock>,
+}
+
+impl HeldLoads {
+    /// The expansion to follow over the step that starts at `time` with the port at `x`, `v`,
+    /// `w` and the held loads `force`, `torque`; None where nothing is known of the contact
+    /// (none stated, or never touched).
+    pub fn start_step(
+        &mut self,
+        (stiffness, damping): (f64, f64),
+        (force, torque): (f64, f64),
+        time: f64,
+        (x, v, w): (f64, f64, f64),
+    ) -> Option<LoadExpansion> {
+        if stiffness.is_nan() || stiffness <= 0.0 {
+            return None;
+        }
+        let step = time - self.sent[0].t;
+        self.sent = [Line { x, v, t: time }, self.sent[0], self.sent[1]];
+        self.count = (self.count + 1).min(3);
+        if self.count == 3 && force > 0.0 && self.last_force > 0.0 {
+            // Each force a step on along its line, the rock drilled on meanwhile.
+            let drilled = self.rock.map_or(0.0, |r| r.rate) * step;
+            let shift = |a: Line, b: Line| {
+                stiffness * (a.at(a.t + step) - b.at(b.t + step) - drilled) + damping * (a.v - b.v)
+            };
+            let change = force - self.last_force;
+            for (score, (a, b)) in self.scores.iter_mut().zip([(0, 1), (1, 2)]) {
+                let error = change - shift(self.sent[a], self.sent[b]);
+                *score = MEMORY * *score + error * error;
+            }
+        }
+        self.last_force = force;
+        let line = if self.scores[1] < self.scores[0] {
+            self.sent[1]
+        } else {
+            self.sent[0]
+        };
+        let t_force = line.t + step;
+        if force > 0.0 {
+            let position = line.at(t_force) - force / stiffness;
+            let rate = match self.rock {
+                Some(r) if t_force > r.time => {
+                    let weight = ((t_force - r.time) / DRILLING_RATE_TIME).min(1.0);
+                    r.rate + weight * ((position - r.position) / (t_force - r.time) - r.rate)
+                }
+                Some(r) => r.rate,
+                None => 0.0,
+            };
+            self.rock = Some(Rock {
+                position,
+                time: t_force,
+                rate,
+                torque_per_force: torque / force,
+            });
+            return Some(LoadExpansion {
+                force_d_position: stiffness,
+                force_d_velocity: damping,
+                force_d_time: -stiffness * rate,
+                torque_d_force: torque / force,
+                torque_d_speed: 0.0,
+                reference_time: t_force,
+                reference_position: line.at(t_force),
+                reference_velocity: line.v,
+                reference_speed: w,
+            });
+        }
+        // Off the rock by the held force, made from a motion a step old: the port may be back
+        // where the last contact left the rock (not drilled since).
+        self.rock.map(|rock| LoadExpansion {
+            force_d_position: stiffness,
+            force_d_velocity: damping,
+            torque_d_force: rock.torque_per_force,
+            reference_time: time,
+            reference_position: rock.position,
+            reference_speed: w,
+            ..LoadExpansion::default()
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A contact of stiffness k: F = k (x − s) with the rock s drilled away at a steady rate,
+    /// the force made by a Jacobi master from the motion sent a step earlier; the motion sent
+    /// rings at twice the step. The order is recognised, and the expansion's force at the motion
+    /// sent equals the contact's there.
+    #[test]
+    fn held_loads_recognise_the_master_order_and_follow_the_contact() {
+        let (k, h, rate) = (8e8, 1e-3, 5e-3);
+        let rock = |t: f64| rate * t;
+        let motion = |n: usize| {
+            let t = n as f64 * h;
+            let ring = if n.is_multiple_of(2) { 1e-6 } else { -1e-6 };
+            (rock(t) + 1e-4 + ring, rate - 2.0 * ring / h, t)
+        };
+        let mut held = HeldLoads::default();
+        let mut expansion = None;
+        for n in 1..120 {
+            let (x, v, t) = motion(n);
+            // the force a step on along the line sent a step before (Jacobi)
+            let (xp, vp, tp) = motion(n - 1);
+            let force = k * (xp + vp * (t - tp) - rock(t));
+            expansion = held.start_step((k, 0.0), (force, 0.1 * force), t, (x, v, 10.0));
+        }
+        assert!(held.scores[1] < 0.01 * held.scores[0], "{:?}", held.scores);
+        let e = expansion.expect("on the rock");
+        let (x, v, t) = motion(119);
+        let predicted = k * (x - e.reference_position)
+            + e.force_d_time * (t - e.reference_time)
+            + e.force_d_velocity * (v - e.reference_velocity);
+        let (xp, vp, tp) = motion(118);
+        let held_force = k * (xp + vp * (t - tp) - rock(t));
+        let truth = k * (x - rock(t));
+        assert!(
+            (held_force + predicted - truth).abs() < 1e-3 * truth,
+            "{} vs {truth}",
+            held_force + predicted
+        );
+        assert!(
+            (e.force_d_time + k * rate).abs() < 0.02 * k * rate,
+            "drilling rate {}",
+            -e.force_d_time / k
+        );
+        assert!((e.torque_d_force - 0.1).abs() < 1e-12);
+        // without a stated contact nothing is followed
+        assert!(HeldLoads::default()
+            .start_step((0.0, 0.0), (1e5, 1e4), 1.0, (0.0, 0.0, 1.0))
+            .is_none());
+    }
+}
