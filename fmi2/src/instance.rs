@@ -465,6 +465,12 @@ impl<M: Model> Instance<M> {
         self.outputs_stale = false;
         self.time = current + step;
         self.last_successful_time = self.time;
+        if let Some(why) = self.model.coupling_warning() {
+            return Err(Fail::warning(format!(
+                "fmi2DoStep to t = {}: {why}",
+                Shortest(self.time)
+            )));
+        }
         self.check_plausible()
     }
 

@@ -134,6 +134,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn implausible(&self) -> Option<Implausible> {
         None
     }
+
+    /// After a successful step: why the coupling with a neighbour does not hold at this
+    /// communication step (what the unit saw, and what to do), once; the wrapper logs it as
+    /// fmi2Warning. The default sees nothing.
+    fn coupling_warning(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// Access to one value inside the model. Every variable, output or not, is a field of the model

@@ -185,6 +185,48 @@ impl HeldLoads {
     }
 }
 
+/// How much a contact force reverses from one communication point to the next, as a unit that
+/// receives it sees it: the mean of −Δf_n Δf_{n+1} where successive differences reverse, over
+/// the mean |f| squared, both averaged over the last ~`ALTERNATION_MEMORY` exchanges (what
+/// `drillsim run` computes on the recorded WOB). Inside the coupling's range it stays below
+/// 1e-5 however much the bit vibrates; a bit that rings on the rock within a step makes the
+/// force alternate between 0 and twice its mean (0.08–13).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Alternation {
+    last: [f64; 2],
+    count: u32,
+    reversals: f64,
+    magnitude: f64,
+    warned: bool,
+}
+
+/// The exchanges [`Alternation`] averages over.
+pub const ALTERNATION_MEMORY: f64 = 200.0;
+/// Above this the coupling does not hold (`drillsim run`'s warning level).
+pub const ALTERNATION_LIMIT: f64 = 1e-2;
+
+impl Alternation {
+    /// One received force; the alternation the first time it passes [`ALTERNATION_LIMIT`]
+    /// after a full memory of exchanges, else None (once per run: a unit warns once).
+    pub fn record(&mut self, force: f64) -> Option<f64> {
+        let decay = 1.0 - 1.0 / ALTERNATION_MEMORY;
+        let [a, b] = self.last;
+        if self.count >= 2 {
+            self.reversals =
+                decay * self.reversals + (1.0 - decay) * (-(b - a) * (force - b)).max(0.0);
+        }
+        self.magnitude = decay * self.magnitude + (1.0 - decay) * force.abs();
+        self.last = [b, force];
+        self.count = self.count.saturating_add(1);
+        let ratio = self.reversals / (self.magnitude * self.magnitude);
+        let full = f64::from(self.count) > ALTERNATION_MEMORY;
+        (full && !self.warned && ratio > ALTERNATION_LIMIT).then(|| {
+            self.warned = true;
+            ratio
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,5 +277,20 @@ mod tests {
         assert!(HeldLoads::default()
             .start_step((0.0, 0.0), (1e5, 1e4), 1.0, (0.0, 0.0, 1.0))
             .is_none());
+    }
+
+    #[test]
+    fn alternation_tells_a_bouncing_coupling_from_a_vibrating_bit() {
+        let mut smooth = Alternation::default();
+        for n in 0..5000 {
+            let f = 1e5 * (1.0 + 0.3 * (2.0 * std::f64::consts::PI * 3.0 * n as f64 * 1e-3).sin());
+            assert_eq!(smooth.record(f), None, "at {n}");
+        }
+        let mut bouncing = Alternation::default();
+        let warned: Vec<_> = (0..5000)
+            .filter_map(|n| bouncing.record(if n % 2 == 0 { 0.0 } else { 2e5 }))
+            .collect();
+        assert_eq!(warned.len(), 1, "once");
+        assert!(warned[0] > 1.0, "{}", warned[0]);
     }
 }

@@ -25,7 +25,7 @@ use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, Sens
 use crate::sensor;
 use crate::wall;
 use crate::BhaError;
-use fmi2::port::{HeldLoads, LoadExpansion};
+use fmi2::port::{Alternation, HeldLoads, LoadExpansion};
 
 /// Resolved top-connection springs and dampers (inertial frame: the port is on the hole axis).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -83,6 +83,13 @@ pub struct Bha {
     pub(crate) bit_expansion: Option<LoadExpansion>,
     /// What following a held WOB needs of the steps before ([`HeldLoads`]).
     pub(crate) held_loads: HeldLoads,
+    /// The bit loads the BHA was settled under at `fmi2ExitInitializationMode`, until the first
+    /// step (see the FMU adapter's `do_step`).
+    pub(crate) settled_under: Option<(f64, f64)>,
+    /// The WOB's reversals from one communication point to the next, and the warning they
+    /// gave, until the wrapper reports it.
+    pub(crate) wob_alternation: Alternation,
+    pub(crate) coupling_warning: Option<String>,
     /// Internal step bound [s].
     pub internal_step: f64,
     pub stability: crate::stability::StabilityBound,
@@ -263,6 +270,9 @@ impl Bha {
             stepped_port_rates: None,
             bit_expansion: None,
             held_loads: HeldLoads::default(),
+            settled_under: None,
+            wob_alternation: Alternation::default(),
+            coupling_warning: None,
             internal_step: 0.0,
             stability: Default::default(),
             top_z0: 0.0,
@@ -413,6 +423,15 @@ impl Bha {
                 ),
             )
         };
+        // The torque's slope is followed explicitly at the internal step: where a bit's torque
+        // falls steeply with speed (T_ω to −1.6e4 N·m·s/rad near standstill, −5.8e3 on a bit
+        // bouncing at 6.4e-3 s) it would throw the bit's spin off at ω dt > 1 and on to a
+        // non-finite state. Bounded at half the bit's spin inertia per internal step (−1.3e3
+        // for the default bit; −690 at its 19 rad/s), past that it is held.
+        if let Some(e) = &mut self.bit_expansion {
+            let steepest = -0.5 * self.props[0].inertia[2] / self.internal_step;
+            e.torque_d_speed = e.torque_d_speed.max(steepest);
+        }
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
         for k in 0..substeps {

@@ -197,6 +197,7 @@ impl Model for Bha {
         let mut rebuilt = Bha::with_inputs(&self.config, self.inputs).map_err(|e| e.to_string())?;
         rebuilt.time = self.time;
         rebuilt.refresh_outputs();
+        rebuilt.settled_under = Some((rebuilt.inputs.bit_force, rebuilt.inputs.bit_torque));
         *self = rebuilt;
         Ok(())
     }
@@ -214,12 +215,32 @@ impl Model for Bha {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
+        // A master that sets the bit loads only after initialization (a container FMU that
+        // cuts the loop there hands every unit 0 for what comes round it) would start the BHA
+        // off its rest: it settles again under the loads of the first step.
+        if let Some(settled) = self.settled_under.take() {
+            if settled != (self.inputs.bit_force, self.inputs.bit_torque) {
+                self.exit_initialization().map_err(StepError::Error)?;
+                self.settled_under = None;
+            }
+        }
         // The master's clock: the bit loads' reference time is on it.
         self.time = time;
-        self.step(step).map_err(step_error)
+        self.step(step).map_err(step_error)?;
+        if let Some(ratio) = self.wob_alternation.record(self.inputs.bit_force) {
+            self.coupling_warning = Some(format!(
+                "bit_force reverses from one communication point to the next (step alternation {}, above {}): the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
+                fmi2::Shortest(ratio), fmi2::Shortest(fmi2::port::ALTERNATION_LIMIT), fmi2::Shortest((step * 1e9).round() / 1e9)
+            ));
+        }
+        Ok(())
     }
 
     fn implausible(&self) -> Option<Implausible> {
         Plausible::first_outside(&PLAUSIBLE, self)
+    }
+
+    fn coupling_warning(&mut self) -> Option<String> {
+        self.coupling_warning.take()
     }
 }

@@ -7,6 +7,7 @@
 //! under the bottom load then on the inputs, so a coupled run starts at rest. In
 //! initialization mode the outputs already show that static start for the inputs set so far.
 
+use fmi2::port::{Alternation, ALTERNATION_LIMIT};
 use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +27,13 @@ pub struct DrillStringUnit {
     start_at_static_equilibrium: bool,
     /// past `fmi2ExitInitializationMode`
     initialized: bool,
+    /// the BHA's load the string was settled under at `fmi2ExitInitializationMode`, until the
+    /// first step (see `do_step`)
+    settled_under: Option<(f64, f64)>,
+    /// the bottom force's reversals from one communication point to the next, and the warning
+    /// they gave, until the wrapper reports it
+    bottom_alternation: Alternation,
+    coupling_warning: Option<String>,
 }
 
 /// What a real drill string can reach; outside, a step returns fmi2Warning naming the output.
@@ -67,6 +75,9 @@ impl Model for DrillStringUnit {
             friction_mode,
             start_at_static_equilibrium: true,
             initialized: false,
+            settled_under: None,
+            bottom_alternation: Alternation::default(),
+            coupling_warning: None,
         };
         unit.string.settle_static();
         Ok(unit)
@@ -213,6 +224,8 @@ impl Model for DrillStringUnit {
         self.string.inputs = inputs;
         if self.start_at_static_equilibrium {
             self.string.settle_static();
+            let inputs = &self.string.inputs;
+            self.settled_under = Some((inputs.bottom_force, inputs.bottom_torque));
         }
         self.initialized = true;
         Ok(())
@@ -233,11 +246,34 @@ impl Model for DrillStringUnit {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
+        // A master that sets the BHA's load only after initialization (a container FMU that
+        // cuts the loop there hands the string 0 for what comes round it) would start it off
+        // its rest: it settles again under the load of the first step.
+        if let Some(settled) = self.settled_under.take() {
+            let inputs = &self.string.inputs;
+            if settled != (inputs.bottom_force, inputs.bottom_torque) {
+                self.string.settle_static();
+            }
+        }
         // The master's clock: the bottom load's reference time is on it.
         self.string.set_time(time);
         self.string
             .step(step)
-            .map_err(|e| StepError::Error(format!("drillstring: {e}")))
+            .map_err(|e| StepError::Error(format!("drillstring: {e}")))?;
+        if let Some(ratio) = self
+            .bottom_alternation
+            .record(self.string.inputs.bottom_force)
+        {
+            self.coupling_warning = Some(format!(
+                "bottom_force reverses from one communication point to the next (step alternation {}, above {}): what is below rings within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4)",
+                fmi2::Shortest(ratio), fmi2::Shortest(ALTERNATION_LIMIT), fmi2::Shortest((step * 1e9).round() / 1e9)
+            ));
+        }
+        Ok(())
+    }
+
+    fn coupling_warning(&mut self) -> Option<String> {
+        self.coupling_warning.take()
     }
 
     fn implausible(&self) -> Option<Implausible> {

@@ -19,6 +19,9 @@ pub struct TopDriveFmu {
     hoist_mode: i32,
     pole_pairs: i32,
     autodriller_state: i32,
+    /// The string's load the hoist was balanced against at `fmi2ExitInitializationMode`, until
+    /// the first step (see `do_step`).
+    balanced_under: Option<(f64, f64)>,
 }
 
 /// What the exporter writes into `resources/topdrive.json` from the scenario: the parameters
@@ -131,6 +134,7 @@ impl Model for TopDriveFmu {
             hoist_mode,
             pole_pairs,
             autodriller_state: 0,
+            balanced_under: None,
         };
         m.mirror_outputs();
         Ok(m)
@@ -182,6 +186,8 @@ impl Model for TopDriveFmu {
         let time = self.unit.time();
         self.unit.initialize(time).map_err(|e| e.to_string())?;
         self.mirror_outputs();
+        let inputs = self.unit.inputs;
+        self.balanced_under = Some((inputs.quill_force, inputs.quill_torque));
         Ok(())
     }
 
@@ -198,6 +204,17 @@ impl Model for TopDriveFmu {
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
         self.apply_integer_parameters().map_err(StepError::Error)?;
+        // A master that sets the string's load only after initialization (a container FMU that
+        // cuts the loop there hands the top drive 0 for the 700 kN string) would drop the
+        // block at 100 m/s²: the hoist is balanced again under the load of the first step.
+        if let Some(balanced) = self.balanced_under.take() {
+            let inputs = self.unit.inputs;
+            if balanced != (inputs.quill_force, inputs.quill_torque) {
+                self.unit
+                    .initialize(time)
+                    .map_err(|e| StepError::Error(e.to_string()))?;
+            }
+        }
         self.unit.set_time(time);
         self.unit.step(step).map_err(|e| match e {
             crate::StepError::NonFiniteInput { .. } | crate::StepError::BadStepSize(_) => {
