@@ -34,13 +34,25 @@ fn checkout_at(root: &Path) -> Result<PathBuf, String> {
     ))
 }
 
+/// The `DefaultExperiment` every exported FMU declares: the scenario's `[simulation]` stop time
+/// and communication step, so a tool that takes an FMU's defaults runs it at the step the set
+/// was exported for.
+pub fn experiment(scenario: &Scenario) -> fmi2::resources::Experiment {
+    fmi2::resources::Experiment {
+        start_time: 0.0,
+        stop_time: scenario.simulation.stop_time,
+        step_size: scenario.simulation.step,
+    }
+}
+
 /// Write one unit's `.fmu`, its connected inputs starting at `settled` (part, input, value;
-/// the unit plays `part`).
+/// the unit plays `part`), declaring `experiment` as its `DefaultExperiment`.
 pub fn export_unit<M: Model>(
     config: &M::Config,
     package: &str,
     part: &str,
     settled: &[Settled],
+    experiment: &fmi2::resources::Experiment,
     out: &Path,
 ) -> Result<PathBuf, String> {
     let id = M::INFO.model_identifier;
@@ -51,7 +63,10 @@ pub fn export_unit<M: Model>(
         .collect();
     let starts_json = serde_json::to_vec_pretty(&input_starts).map_err(|e| format!("{id}: {e}"))?;
     let input_starts: Vec<(String, f64)> = input_starts.into_iter().collect();
-    let description = fmi2::describe_config::<M>(config, &input_starts)?;
+    let description =
+        fmi2::describe_config_with_experiment::<M>(config, &input_starts, Some(experiment))?;
+    let experiment_json =
+        serde_json::to_vec_pretty(experiment).map_err(|e| format!("{id}: {e}"))?;
     let binaries = crate::platforms::binaries(&checkout()?, package)?;
     // The bytes the GUID covers (describe_config): the FMU refuses a file edited after export.
     let config_json = fmi2::resources::config_bytes(config).map_err(|e| format!("{id}: {e}"))?;
@@ -66,6 +81,7 @@ pub fn export_unit<M: Model>(
             resources: &[
                 (fmi2::resources::config_file_name(id), config_json),
                 (fmi2::resources::input_start_file_name(id), starts_json),
+                (fmi2::resources::experiment_file_name(id), experiment_json),
             ],
         },
     )?;

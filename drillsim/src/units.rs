@@ -53,7 +53,14 @@ fn entry<R: Registered + 'static>() -> Unit {
         part: R::PART,
         chosen: R::chosen,
         export: |s, settled, out| {
-            crate::export::export_unit::<R::M>(&R::config(s)?, R::PACKAGE, R::PART, settled, out)
+            crate::export::export_unit::<R::M>(
+                &R::config(s)?,
+                R::PACKAGE,
+                R::PART,
+                settled,
+                &crate::export::experiment(s),
+                out,
+            )
         },
         in_process: |s| Ok(Box::new(InProcess::<R::M>::new(R::PART, &R::config(s)?)?)),
         check: |s| R::validate(&R::config(s)?),

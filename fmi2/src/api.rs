@@ -12,7 +12,7 @@ use crate::ffi::*;
 use crate::instance::{Instance, Phase};
 use crate::logger::{log_raw, Logger};
 use crate::model::Model;
-use crate::resources::{load_input_starts, read_config};
+use crate::resources::{load_experiment, load_input_starts, read_config};
 use crate::status::{CallResult, Fail, Status};
 
 const TYPES_PLATFORM: &[u8] = b"default\0";
@@ -156,14 +156,20 @@ pub unsafe fn instantiate<M: Model>(
         let location = unsafe { string(resource_location) };
         let file = read_config::<M::Config>(location, M::INFO.model_identifier)?;
         let input_starts = load_input_starts(location, M::INFO.model_identifier)?;
+        let experiment = load_experiment(location, M::INFO.model_identifier)?;
         let logger = Logger::new(
             functions.logger,
             functions.componentEnvironment,
             name,
             logging_on != 0,
         );
-        let instance =
-            Instance::<M>::from_resource(logger, &file.config, &input_starts, &file.bytes)?;
+        let instance = Instance::<M>::from_resource(
+            logger,
+            &file.config,
+            &input_starts,
+            &file.bytes,
+            experiment.as_ref(),
+        )?;
         if given_guid != instance.guid {
             let layout = if file.as_exported() {
                 ""

@@ -6,20 +6,39 @@ use model_description::{CoSimulation, DefaultExperiment, Kind, ModelDescription,
 
 use crate::logger::CATEGORIES;
 use crate::model::{Model, Value, Variable};
-use crate::resources::config_bytes;
+use crate::resources::{config_bytes, Experiment};
 
 /// `generationTool` in every description.
 pub const GENERATION_TOOL: &str = concat!("drillsim ", env!("CARGO_PKG_VERSION"));
 
 /// Describe a model built from `config`, with start values read from `model` (a freshly built
 /// instance) through the same accessors the FMU uses; `resource_content` is the configuration
-/// file's bytes, which the GUID covers.
+/// file's bytes, which the GUID covers. The `DefaultExperiment` is the unit's built-in one.
 pub fn describe<M: Model>(
     model: &mut M,
     variables: &[Variable<M>],
     resource_content: &[u8],
 ) -> Result<ModelDescription, String> {
+    describe_with_experiment(model, variables, resource_content, None)
+}
+
+/// [`describe`] with the `DefaultExperiment` an export chose (the scenario's start, stop and
+/// step); `None`: the unit's built-in one ([`crate::UnitInfo`]).
+pub fn describe_with_experiment<M: Model>(
+    model: &mut M,
+    variables: &[Variable<M>],
+    resource_content: &[u8],
+    experiment: Option<&Experiment>,
+) -> Result<ModelDescription, String> {
     let info = M::INFO;
+    let experiment = experiment.copied().unwrap_or(Experiment {
+        start_time: info.default_start,
+        stop_time: info.default_stop,
+        step_size: info.default_step,
+    });
+    experiment
+        .check()
+        .map_err(|e| format!("{}: {e}", info.model_identifier))?;
     let mut scalars = Vec::with_capacity(variables.len());
     for v in variables {
         let kind = match &v.value {
@@ -87,9 +106,9 @@ pub fn describe<M: Model>(
             .map(|(n, d)| (n.to_string(), d.to_string()))
             .collect(),
         default_experiment: Some(DefaultExperiment {
-            start_time: info.default_start,
-            stop_time: info.default_stop,
-            step_size: info.default_step,
+            start_time: experiment.start_time,
+            stop_time: experiment.stop_time,
+            step_size: experiment.step_size,
         }),
         variables: scalars,
         output_dependencies,
@@ -106,10 +125,20 @@ pub fn describe_config<M: Model>(
     config: &M::Config,
     input_starts: &[(String, f64)],
 ) -> Result<ModelDescription, String> {
+    describe_config_with_experiment::<M>(config, input_starts, None)
+}
+
+/// [`describe_config`] with the experiment the exporter writes into the FMU's resources
+/// ([`crate::resources::experiment_file_name`]); the binary describes itself with the same one.
+pub fn describe_config_with_experiment<M: Model>(
+    config: &M::Config,
+    input_starts: &[(String, f64)],
+    experiment: Option<&Experiment>,
+) -> Result<ModelDescription, String> {
     let mut model = M::new(config)?;
     let variables = M::variables(config);
     set_input_starts(&mut model, &variables, input_starts)?;
-    describe(&mut model, &variables, &config_bytes(config)?)
+    describe_with_experiment(&mut model, &variables, &config_bytes(config)?, experiment)
 }
 
 /// Give Real inputs their start values (after `Model::new`, before anything reads them).

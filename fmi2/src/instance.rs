@@ -9,12 +9,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
-use crate::describe::{describe, set_input_starts};
+use crate::describe::{describe_with_experiment, set_input_starts};
 use crate::logger::Logger;
 use crate::model::{
     Accessor, Model, StepError, Value, Variable, MAX_INTERNAL_STEPS_PER_CALL, MIN_INTERNAL_STEP,
 };
-use crate::resources::config_bytes;
+use crate::resources::{config_bytes, Experiment};
 use crate::status::{CallResult, Fail};
 use model_description::{Causality, Shortest, Variability};
 
@@ -174,20 +174,22 @@ impl<M: Model> Instance<M> {
         config: &M::Config,
         input_starts: &[(String, f64)],
     ) -> Result<Self, String> {
-        Self::from_resource(logger, config, input_starts, &config_bytes(config)?)
+        Self::from_resource(logger, config, input_starts, &config_bytes(config)?, None)
     }
 
-    /// An instance of `config` read from the resource file `bytes` (the GUID covers them).
+    /// An instance of `config` read from the resource file `bytes` (the GUID covers them),
+    /// described with the exported `experiment` (`None`: the unit's built-in default).
     pub fn from_resource(
         logger: Logger,
         config: &M::Config,
         input_starts: &[(String, f64)],
         bytes: &[u8],
+        experiment: Option<&Experiment>,
     ) -> Result<Self, String> {
         let mut model = M::new(config)?;
         let variables = M::variables(config);
         set_input_starts(&mut model, &variables, input_starts)?;
-        let guid = describe(&mut model, &variables, bytes)?.guid();
+        let guid = describe_with_experiment(&mut model, &variables, bytes, experiment)?.guid();
         Ok(Instance::new(logger, model, variables, guid))
     }
 

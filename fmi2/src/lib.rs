@@ -25,7 +25,10 @@ pub mod resources;
 pub mod status;
 pub mod testing;
 
-pub use describe::{describe, describe_config, set_input_starts};
+pub use describe::{
+    describe, describe_config, describe_config_with_experiment, describe_with_experiment,
+    set_input_starts,
+};
 pub use model::{Implausible, Model, Plausible, StepError, UnitInfo, Value, Variable};
 /// Reals in messages: the shortest text that reads back to the same f64.
 pub use model_description::Shortest;

@@ -115,6 +115,72 @@ pub fn load_input_starts(
     Ok(starts.into_iter().collect())
 }
 
+/// The file the exporter writes the scenario's experiment into (start, stop, communication
+/// step): the FMU's `DefaultExperiment`, so a tool that takes an FMU's default steps it at the
+/// step the set was exported for. The binary reads it too, since the GUID covers the
+/// description it writes.
+pub fn experiment_file_name(model_identifier: &str) -> String {
+    format!("{model_identifier}.experiment.json")
+}
+
+/// `resources/<model_identifier>.experiment.json`: the `DefaultExperiment` of an exported unit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+impl Experiment {
+    /// A start before the stop and a positive step, all finite: what a `DefaultExperiment`
+    /// must be for an importer to use it.
+    pub fn check(&self) -> Result<(), String> {
+        let Experiment {
+            start_time,
+            stop_time,
+            step_size,
+        } = *self;
+        if !(start_time.is_finite() && stop_time.is_finite() && step_size.is_finite()) {
+            return Err(format!(
+                "experiment start {start_time}, stop {stop_time}, step {step_size}: not all finite"
+            ));
+        }
+        if stop_time <= start_time {
+            return Err(format!(
+                "experiment stop time {stop_time} s is not after its start time {start_time} s"
+            ));
+        }
+        if step_size <= 0.0 {
+            return Err(format!("experiment step {step_size} s is not positive"));
+        }
+        Ok(())
+    }
+}
+
+/// Read the experiment from the resource directory; none there (an FMU exported before the
+/// file existed, or a test instance): `None`, and the unit's built-in default applies.
+pub fn load_experiment(
+    location: Option<&str>,
+    model_identifier: &str,
+) -> Result<Option<Experiment>, String> {
+    let Some(uri) = location.filter(|s| !s.trim().is_empty()) else {
+        return Ok(None);
+    };
+    let file = resource_dir(uri)?.join(experiment_file_name(model_identifier));
+    if !file.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&file)
+        .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+    let experiment: Experiment =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    experiment
+        .check()
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    Ok(Some(experiment))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,6 +237,40 @@ mod tests {
         std::fs::write(dir.join("unit.json"), br#"{"length": 4344.0}"#).expect("writes");
         let edited = read_config::<serde_json::Value>(Some(&uri), "unit").expect("reads");
         assert!(!edited.as_exported());
+        std::fs::remove_dir_all(&dir).expect("cleans up");
+    }
+
+    #[test]
+    fn the_experiment_file_is_read_and_a_bad_one_refused_naming_it() {
+        let dir = std::env::temp_dir().join(format!("fmi2-experiment-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let uri = format!("file://{}", dir.display());
+        assert_eq!(load_experiment(Some(&uri), "unit").expect("no file"), None);
+        assert_eq!(load_experiment(None, "unit").expect("no location"), None);
+        let experiment = Experiment {
+            start_time: 0.0,
+            stop_time: 40.0,
+            step_size: 1e-3,
+        };
+        std::fs::write(
+            dir.join(experiment_file_name("unit")),
+            serde_json::to_vec(&experiment).expect("serializes"),
+        )
+        .expect("writes");
+        assert_eq!(
+            load_experiment(Some(&uri), "unit").expect("reads"),
+            Some(experiment)
+        );
+        std::fs::write(
+            dir.join(experiment_file_name("unit")),
+            br#"{"start_time": 0, "stop_time": 40, "step_size": 0}"#,
+        )
+        .expect("writes");
+        let e = load_experiment(Some(&uri), "unit").unwrap_err();
+        assert!(
+            e.contains("unit.experiment.json") && e.contains("step 0 s is not positive"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).expect("cleans up");
     }
 

@@ -50,3 +50,39 @@ fn no_location_is_refused_and_an_edited_configuration_no_longer_matches_the_guid
     assert!(instantiate("toy", &guid, Some(&uri)).is_null());
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// The exporter's experiment file sets the description's DefaultExperiment, and the binary
+/// describes itself with the same one: instantiated with the GUID of that description it
+/// accepts, with the GUID of the built-in experiment it refuses (the file is part of the FMU).
+#[test]
+fn the_experiment_file_sets_the_default_experiment_the_guid_covers() {
+    let config = ToyConfig::default();
+    let experiment = fmi2::resources::Experiment {
+        start_time: 0.0,
+        stop_time: 40.0,
+        step_size: 1e-3,
+    };
+    let built_in = fmi2::describe_config::<Toy>(&config, &[]).expect("describes");
+    let exported = fmi2::describe_config_with_experiment::<Toy>(&config, &[], Some(&experiment))
+        .expect("describes");
+    assert!(
+        exported
+            .to_xml()
+            .contains(r#"<DefaultExperiment startTime="0" stopTime="40" stepSize="1e-3"/>"#),
+        "{}",
+        exported.to_xml()
+    );
+    assert_ne!(exported.guid(), built_in.guid());
+    let (dir, uri) = resources("experiment", &config);
+    std::fs::write(
+        dir.join(fmi2::resources::experiment_file_name("toy")),
+        serde_json::to_vec(&experiment).expect("serializes"),
+    )
+    .expect("write");
+    let component = instantiate("toy", &exported.guid(), Some(&uri));
+    assert!(!component.is_null(), "the description as exported");
+    // SAFETY: from instantiate, freed once.
+    unsafe { fmi2::api::free_instance::<Toy>(component) };
+    assert!(instantiate("toy", &built_in.guid(), Some(&uri)).is_null());
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
