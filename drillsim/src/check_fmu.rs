@@ -47,8 +47,15 @@ pub enum Role {
 }
 
 impl Role {
+    /// The role called `name` in docs/PORTS.md (`bitrock`, `bha`, `drillstring`, `topdrive`).
+    pub fn named(name: &str) -> Option<Role> {
+        [Role::Bitrock, Role::Bha, Role::Drillstring, Role::Topdrive]
+            .into_iter()
+            .find(|r| r.unit() == name)
+    }
+
     /// The unit's name in docs/PORTS.md and in drillsim's chain (chain.rs).
-    fn unit(self) -> &'static str {
+    pub fn unit(self) -> &'static str {
         match self {
             Role::Bitrock => "bitrock",
             Role::Bha => "bha",
@@ -88,11 +95,11 @@ const MUD_FLOW_UNIT: &str = "m3/s";
 
 /// A variable docs/PORTS.md asks of the role.
 #[derive(Debug, Clone, PartialEq)]
-struct Expected {
-    name: String,
+pub struct Expected {
+    pub name: String,
     /// `input` or `output`.
-    causality: &'static str,
-    unit: &'static str,
+    pub causality: &'static str,
+    pub unit: &'static str,
 }
 
 fn expected(name: String, causality: &'static str, unit: &'static str) -> Expected {
@@ -104,7 +111,7 @@ fn expected(name: String, causality: &'static str, unit: &'static str) -> Expect
 }
 
 /// The role's port variables (§2, required) and the optional ones it may offer.
-fn contract(role: Role) -> (Vec<Expected>, Vec<Expected>) {
+pub fn contract(role: Role) -> (Vec<Expected>, Vec<Expected>) {
     let mut required = Vec::new();
     let mut optional = Vec::new();
     let Some(link) = CHAIN.iter().find(|l| l.unit == role.unit()) else {

@@ -71,11 +71,34 @@ enum Command {
         no_plots: bool,
     },
     /// Write drilling.ssp (SSP 1.0) from the unit FMUs in a directory.
+    ///
+    /// The units are found by their ports (docs/PORTS.md §2), not by their file names: one FMU
+    /// per role (topdrive, drillstring, bha, bitrock). A role no FMU in the directory fits, or
+    /// one that two FMUs fit, is refused naming the role and the files — except drillsim's own
+    /// two bit–rock units (bitrock.fmu, bitrock_rgd.fmu), between which the scenario's
+    /// [bit_rock] law chooses. FMUs that fit no role are listed and left out.
+    ///
+    /// --replace ROLE=FILE.fmu puts another FMU (a vendor's) in the role: it must have every
+    /// port variable of the role (§2; it is refused naming the one it lacks). The connections
+    /// it cannot take (the optional §6 variables it does not declare) are dropped with the
+    /// connectors only they used, the parameter values of the unit it replaces are kept for
+    /// the parameters it declares; every dropped and kept item is listed. The components keep
+    /// their role names; each FMU goes under resources/ by its file name.
     Ssp {
         scenario: Option<PathBuf>,
-        /// Directory with the .fmu files; drilling.ssp is written there.
+        /// Directory with the .fmu files; drilling.ssp is written there unless --out says.
         #[arg(long, default_value = "out")]
         fmus: PathBuf,
+        /// ROLE=FILE.fmu: this FMU plays the role instead of the directory's (repeatable).
+        #[arg(long)]
+        replace: Vec<String>,
+        /// Leave a role out on purpose (repeatable): the chain is bridged as `run --skip` does,
+        /// e.g. --skip bha connects the string to the bit.
+        #[arg(long)]
+        skip: Vec<String>,
+        /// The SSP file to write (default: DIR/drilling.ssp).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Check an FMU from elsewhere against one unit's port contract (docs/PORTS.md).
     ///
@@ -323,9 +346,20 @@ fn main() -> ExitCode {
             title,
             out,
         } => plot(&run, &signal, &title, &out),
-        Command::Ssp { scenario, fmus } => {
-            load(scenario).and_then(|s| ssp::write(&s, &fmus).map(|_| ()))
-        }
+        Command::Ssp {
+            scenario,
+            fmus,
+            replace,
+            skip,
+            out,
+        } => replace
+            .iter()
+            .map(|r| ssp::parse_replace(r))
+            .collect::<Result<Vec<_>, _>>()
+            .and_then(|replace| {
+                let request = ssp::Request { replace, skip, out };
+                load(scenario).and_then(|s| ssp::write_with(&s, &fmus, &request).map(|_| ()))
+            }),
         Command::Bench {
             scenario,
             run,

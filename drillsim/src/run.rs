@@ -195,8 +195,9 @@ pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
     run_ssp_with(path, args, &defaults)
 }
 
-/// What an SSP does not say: the step (and the stop time when it has no DefaultExperiment),
-/// and the bit's length for the probe indicators.
+/// What an SSP may not say: the step (when it has neither OSP's nor OMSimulator's step
+/// annotation) and the stop time (when it has no DefaultExperiment), and what it never says:
+/// the bit's length for the probe indicators.
 struct SspDefaults {
     step: f64,
     stop: f64,
@@ -245,7 +246,8 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
     for s in &args.set {
         overrides.push(parse_set(s)?);
     }
-    let step = args.step.unwrap_or(defaults.step);
+    // The step: --step, else the one the SSP was made for, else the default.
+    let step = args.step.or(loaded.step).unwrap_or(defaults.step);
     let options = Options {
         start: 0.0,
         stop: args.stop.or(loaded.stop_time).unwrap_or(defaults.stop),

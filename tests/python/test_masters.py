@@ -6,6 +6,7 @@ the same prescribed-motion source; with all four, the full chain."""
 import json
 import pathlib
 import shutil
+import types
 import zipfile
 
 import numpy as np
@@ -69,12 +70,11 @@ def test_fmpy_ssp_reads_the_system_file_against_the_ssp_schema(ssp, fmu_dir):
         assert c.source == f"resources/{name}.fmu"
         with zipfile.ZipFile(ssp) as z:
             assert c.source in z.namelist()
-        assert not c.parameterBindings, f"{name}: parameters are bound once, at the system"
-    (binding,) = ssd.system.parameterBindings
-    (values,) = binding.parameterValues
-    assert values.name == "septimus-horizontal", "one set, named after the scenario"
-    owners = {p.name.split(".", 1)[0] for p in values.parameters}
-    assert owners == set(components), "the one set carries every unit's parameters"
+        (binding,) = c.parameterBindings
+        (values,) = binding.parameterValues
+        assert values.name == "septimus-horizontal", f"{name}: its set is named after the scenario"
+        assert values.parameters, f"{name}: binds its parameters"
+    assert not ssd.system.parameterBindings, "parameters are bound once, at each component"
     connections = get_connections(ssd.system)
     units = {u.name for u in ssd.units}
     assert {"m", "N", "rad/s"} <= units
@@ -113,32 +113,31 @@ def test_a_unit_is_swapped_by_editing_one_component_entry(ssp, tmp_path):
 
 
 def test_values_edited_in_the_ssp_reach_every_unit(ssp, fmu_dir, tmp_path):
-    """Change one parameter per unit in the system's parameter set, load the set the way fmpy's
-    SSP runtime does (`component.parameter` names) and read the values back from each
-    instantiated FMU."""
+    """Change one parameter per unit in its component's parameter set, set the component's
+    values the way fmpy's SSP runtime sets a parameter, and read them back from each
+    instantiated FMU (test_ssp_tools.py does the same in libcosim and ecos)."""
     from fmpy.ssp.simulation import add_path, instantiate_fmu
 
     ssd = read_ssd(str(ssp))
-    (values,) = ssd.system.parameterBindings[0].parameterValues
-    by_unit = {}
-    for p in values.parameters:
-        unit, name = p.name.split(".", 1)
-        if p.type == "Real" and float(p.value) > 0 and unit not in by_unit and "[" not in name:
-            by_unit[unit] = (p, name)
-    assert set(by_unit) == set(present(fmu_dir))
-    for p, _ in by_unit.values():
+    changed = {}
+    for c in find_components(ssd.system):
+        (values,) = c.parameterBindings[0].parameterValues
+        p = next(p for p in values.parameters if p.type == "Real" and float(p.value) > 0 and "[" not in p.name)
         p.value = repr(1.25 * float(p.value))
+        # fmpy's set_parameters takes the system's hierarchical names: component.parameter.
+        changed[c.name] = (p, types.SimpleNamespace(parameters=[types.SimpleNamespace(name=f"{c.name}.{q.name}", value=q.value) for q in values.parameters]))
+    assert set(changed) == set(present(fmu_dir))
     add_path(ssd.system)
     unzipped = tmp_path / "ssp"
     with zipfile.ZipFile(ssp) as z:
         z.extractall(unzipped)
     for c in find_components(ssd.system):
-        p, name = by_unit[c.name]
+        p, values = changed[c.name]
         instantiate_fmu(c, str(unzipped), 0.0, 0.01, values)
-        got = c.fmu.getReal([c.variables[name].valueReference])[0]
+        got = c.fmu.getReal([c.variables[p.name].valueReference])[0]
         c.fmu.terminate()
         c.fmu.freeInstance()
-        assert got == pytest.approx(float(p.value), rel=1e-12), f"{c.name}.{name}: {got} after setting {p.value}"
+        assert got == pytest.approx(float(p.value), rel=1e-12), f"{c.name}.{p.name}: {got} after setting {p.value}"
 
 
 def test_the_connected_set_has_no_algebraic_loop_in_initialization(ssp):
@@ -192,7 +191,6 @@ def renamed(ssp, tmp_path, old, new):
                 text = data.decode()
                 for attr in ("name", "startElement", "endElement"):
                     text = text.replace(f'{attr}="{old}"', f'{attr}="{new}"')
-                text = text.replace(f'name="{old}.', f'name="{new}.')
                 data = text.encode()
             dst.writestr(item, data)
     return out
@@ -212,14 +210,15 @@ def test_drillsim_runs_the_ssp_and_finds_the_signals_by_port_role(ssp, fmu_dir, 
         pytest.skip("needs the four units")
 
     def run(path, out):
-        # The SSP carries no step (SSP 1.0's DefaultExperiment has none): give the scenario's.
-        cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(path), "--out", str(out), "--stop", "3", "--step", repr(STEP_DIRECT), "--no-plots"]
+        # No --step: the SSP's (its OSP and OMSimulator annotations), the scenario's.
+        cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(path), "--out", str(out), "--stop", "3", "--no-plots"]
         done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         assert done.returncode == 0, done.stderr[-2000:]
         return Run(out), done.stderr
 
     direct = drillsim(fmu_dir, tmp_path / "direct", stop=3.0, step=STEP_DIRECT)
     from_ssp, _ = run(ssp, tmp_path / "ssp")
+    assert from_ssp.summary["step_s"] == STEP_DIRECT, "the step the SSP was made for"
     assert from_ssp.names == direct.names
     for name in ("bha.bit_speed", "bitrock.bit_force", "topdrive.hook_load"):
         assert np.array_equal(from_ssp[name], direct[name]), name

@@ -1,8 +1,11 @@
 """A unit from elsewhere fits the port contract: the C bit-rock FMU of tests/vendor (FMI 2.0
 Co-Simulation written by hand, not with the project's fmi2 crate) passes fmpy's validation and
 `drillsim check-fmu`, is refused with a port variable renamed or its force sign reversed, and
-takes the bit-rock unit's place in drilling.ssp. Our own FMUs pass check-fmu for their roles."""
+takes the bit-rock unit's place in drilling.ssp with one command (`drillsim ssp --replace`),
+which fmpy, libcosim and `drillsim run --ssp` load. `drillsim ssp --fmus DIR` finds the units
+by their ports. Our own FMUs pass check-fmu for their roles."""
 
+import shutil
 import subprocess
 import zipfile
 
@@ -120,44 +123,162 @@ def test_our_own_fmus_fit_their_roles(fmu_dir, unit, role):
     assert any(line.startswith("sign test: ") for line in done.stdout.splitlines()), done.stdout
 
 
-def test_the_vendor_bit_takes_the_bitrock_place_in_the_ssp(fmu_dir, acme_bit, tmp_path):
+def drillsim_ssp(*args):
+    """`drillsim ssp ARGS` (the default scenario)."""
+    return subprocess.run(["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "ssp", *map(str, args)], cwd=ROOT, capture_output=True, text=True)
+
+
+# docs/PORTS.md §6: what a bit-rock unit with the six port variables cannot take: the motion
+# time from the BHA and the nine variables of the interface linearisation to it.
+OPTIONAL_AT_THE_BIT = ["bit_motion_time"] + [f"bit_{f}" for f in ("force_d_position", "force_d_velocity", "force_d_time", "torque_d_force", "torque_d_speed", "reference_time", "reference_position", "reference_velocity", "reference_speed")]
+
+
+@pytest.fixture(scope="module")
+def replaced(fmu_dir, acme_bit, tmp_path_factory):
+    """`drillsim ssp --replace bitrock=acme_bit.fmu`: the SSP and what the command printed."""
     require(fmu_dir, *UNITS)
-    swapped = vendor.swap_component(fmu_dir / "drilling.ssp", "bitrock", "acme_bit", acme_bit, out=tmp_path / "acme.ssp")
+    out = tmp_path_factory.mktemp("replaced") / "acme.ssp"
+    done = drillsim_ssp("--fmus", fmu_dir, "--replace", f"bitrock={acme_bit}", "--out", out)
+    assert done.returncode == 0, done.stderr
+    return out, done.stdout
+
+
+def test_replace_lists_what_the_vendor_bit_drops_and_keeps(replaced, acme_bit, fmu_dir):
+    _, printed = replaced
+    lines = printed.splitlines()
+    assert f"bitrock: {acme_bit} (--replace) in place of bitrock.fmu" in lines, printed
+    for var in OPTIONAL_AT_THE_BIT:
+        ends = ("bha", "bitrock") if var == "bit_motion_time" else ("bitrock", "bha")
+        causality = "input" if var == "bit_motion_time" else "output"
+        assert f"  dropped connection {ends[0]}.{var} -> {ends[1]}.{var}: acme_bit.fmu does not declare the {causality} {var}" in lines, printed
+        assert any(line.startswith(f"  dropped connector bha.{var} (") for line in lines), f"bha.{var}: {printed}"
+    assert sum(line.startswith("  kept connection ") for line in lines) == 6, "4 motion + 2 effort at the bit port"
+    # The scenario's values for the parameters the vendor declares under the same names.
+    kept = {line.split()[2] for line in lines if line.startswith("  kept parameter ")}
+    assert kept == {"bitrock.rock_stiffness", "bitrock.rock_damping", "bitrock.bit_radius"}, printed
+    assert any(line.startswith("  dropped parameter bitrock.rop_c1 = ") for line in lines), printed
+
+
+def test_the_vendor_bit_takes_the_bitrock_place_in_the_ssp(replaced):
+    swapped, _ = replaced
     ssd = read_ssd(str(swapped))  # validates SystemStructure.ssd against the SSP 1.0 XSD
-    sources = {c.name: c.source for c in find_components(ssd.system)}
-    assert sources == {"topdrive": "resources/topdrive.fmu", "drillstring": "resources/drillstring.fmu", "bha": "resources/bha.fmu", "acme_bit": "resources/acme_bit.fmu"}
+    components = {c.name: c for c in find_components(ssd.system)}
+    assert {n: c.source for n, c in components.items()} == {"topdrive": "resources/topdrive.fmu", "drillstring": "resources/drillstring.fmu", "bha": "resources/bha.fmu", "bitrock": "resources/acme_bit.fmu"}
     with zipfile.ZipFile(swapped) as z:
         assert "resources/acme_bit.fmu" in z.namelist() and "resources/bitrock.fmu" not in z.namelist()
-    (values,) = ssd.system.parameterBindings[0].parameterValues
-    assert {p.name.split(".", 1)[0] for p in values.parameters} == {"topdrive", "drillstring", "bha"}
+    (values,) = components["bitrock"].parameterBindings[0].parameterValues
+    assert {p.name: float(p.value) for p in values.parameters} == {"rock_stiffness": 1.16e9, "rock_damping": 1.5e5, "bit_radius": 0.0795}
     # docs/PORTS.md §3: 3 ports x (4 motion + 2 effort) + mud flow to string and BHA; the
     # vendor bit offers none of the optional §6 variables.
     add_path(ssd.system)
     pairs = {(a.path, b.path) for a, b in get_connections(ssd.system)}
     assert len(pairs) == 3 * 6 + 2
-    assert ("bha.bit_speed", "acme_bit.bit_speed") in pairs and ("acme_bit.bit_force", "bha.bit_force") in pairs
+    assert ("bha.bit_speed", "bitrock.bit_speed") in pairs and ("bitrock.bit_force", "bha.bit_force") in pairs
+    bha_connectors = {c.name for c in components["bha"].connectors}
+    assert not bha_connectors & set(OPTIONAL_AT_THE_BIT), "no connector left that nothing drives"
     result = simulate_ssp(str(swapped), stop_time=0.01, step_size=1e-4)
     assert len(result) >= 100
     for name in result.dtype.names:
         assert np.all(np.isfinite(result[name])), name
 
 
-def test_drillsim_runs_the_ssp_with_the_vendor_bit_and_reports_its_wob_and_rop(fmu_dir, acme_bit, tmp_path):
-    """The swapped system under our own master (`drillsim run --ssp`): the vendor unit is
-    found by its ports, and the summary's WOB and ROP are the vendor's."""
+def test_libcosim_loads_and_steps_the_ssp_with_the_vendor_bit(replaced):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
+    swapped, _ = replaced
+    execution = CosimExecution.from_ssp_file(str(swapped))
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    assert execution.step(20), "20 steps at the SSP's base step"
+    index = execution.slave_index_from_instance_name("bitrock")
+    variables = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
+    assert "bit_motion_time" not in variables, "the vendor's own variables"
+    force, speed = observer.last_real_values(index, [variables["bit_force"], variables["bit_speed"]])
+    assert np.isfinite(force) and force >= 0.0
+    assert speed > 1.0, f"the vendor bit is turned by the BHA: {speed} rad/s"
+
+
+def test_drillsim_runs_the_ssp_with_the_vendor_bit_and_reports_its_wob_and_rop(replaced, tmp_path):
+    """The swapped system under our own master (`drillsim run --ssp`): the summary's WOB and
+    ROP are the vendor's. At 1e-4 s: a unit with the six port variables alone couples up to
+    2e-4 s (docs/PORTS.md §6.4, ports only); at the SSP's 1e-3 s its bit bounces (issue 21)."""
     from drillsim_run import Run
 
-    require(fmu_dir, *UNITS)
-    swapped = vendor.swap_component(fmu_dir / "drilling.ssp", "bitrock", "acme_bit", acme_bit, out=tmp_path / "acme.ssp")
+    swapped, _ = replaced
     out = tmp_path / "run"
-    cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(swapped), "--out", str(out), "--stop", "3", "--no-plots"]
+    cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(swapped), "--out", str(out), "--stop", "3", "--step", "1e-4", "--no-plots"]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
-    assert "acme_bit plays the bitrock role" in done.stderr
     run = Run(out)
     s = run.summary
-    assert s["wob_signal"] == "acme_bit.bit_force" and s["rop_signal"] == "acme_bit.rop"
+    assert s["wob_signal"] == "bitrock.bit_force" and s["rop_signal"] == "bitrock.rop"
     assert s["mean_wob"] > 1e3, f"the vendor bit carries weight: {s['mean_wob']} N"
     assert s["mean_rop"] > 0.0
-    wob = run["acme_bit.bit_force"]
+    wob = run["bitrock.bit_force"]
     assert np.all(np.isfinite(wob)) and np.min(wob) >= 0.0
+
+
+def test_replace_refuses_a_unit_without_a_port_variable_of_the_role_naming_it(fmu_dir, vendor_dir, tmp_path):
+    require(fmu_dir, *UNITS)
+    renamed = vendor.build_vendor_fmu(vendor_dir / "renamed-for-ssp", rename={"bit_force": "bit_load"})
+    done = drillsim_ssp("--fmus", fmu_dir, "--replace", f"bitrock={renamed}", "--out", tmp_path / "x.ssp")
+    assert done.returncode != 0, done.stdout
+    assert "lacks bit_force, a port variable the bitrock role requires" in done.stderr, done.stderr
+    assert not (tmp_path / "x.ssp").exists()
+
+
+def unit_dir(fmu_dir, tmp_path, units, extra=()):
+    """A directory with some of the exported units and other FMUs."""
+    d = tmp_path / "units"
+    d.mkdir()
+    for u in units:
+        shutil.copy(fmu_dir / f"{u}.fmu", d)
+    for f in extra:
+        shutil.copy(f, d)
+    return d
+
+
+def test_ssp_finds_the_units_by_their_ports_not_their_file_names(fmu_dir, acme_bit, tmp_path):
+    require(fmu_dir, *UNITS)
+    d = unit_dir(fmu_dir, tmp_path, ["topdrive", "drillstring", "bha"], [acme_bit])
+    done = drillsim_ssp("--fmus", d)
+    assert done.returncode == 0, done.stderr
+    ssd = read_ssd(str(d / "drilling.ssp"))
+    assert {c.name: c.source for c in find_components(ssd.system)}["bitrock"] == "resources/acme_bit.fmu"
+
+
+def test_ssp_refuses_a_role_taken_twice_naming_the_role_and_files(fmu_dir, acme_bit, tmp_path):
+    require(fmu_dir, *UNITS)
+    d = unit_dir(fmu_dir, tmp_path, UNITS, [acme_bit])
+    done = drillsim_ssp("--fmus", d)
+    assert done.returncode != 0, done.stdout
+    assert "the bitrock role is taken twice" in done.stderr and "acme_bit.fmu, bitrock.fmu" in done.stderr, done.stderr
+    assert "--replace bitrock=FILE.fmu" in done.stderr
+    assert not (d / "drilling.ssp").exists()
+
+
+def test_ssp_refuses_a_missing_role_unless_it_is_left_out_on_purpose(fmu_dir, tmp_path):
+    require(fmu_dir, *UNITS)
+    d = unit_dir(fmu_dir, tmp_path, ["topdrive", "drillstring", "bitrock"])
+    done = drillsim_ssp("--fmus", d)
+    assert done.returncode != 0, done.stdout
+    assert "fits the bha role" in done.stderr and "--skip bha" in done.stderr, done.stderr
+    done = drillsim_ssp("--fmus", d, "--skip", "bha")
+    assert done.returncode == 0, done.stderr
+    ssd = read_ssd(str(d / "drilling.ssp"))
+    add_path(ssd.system)
+    pairs = {(a.path, b.path) for a, b in get_connections(ssd.system)}
+    assert ("drillstring.bottom_speed", "bitrock.bit_speed") in pairs, "the string drives the bit"
+
+
+def test_the_scenarios_law_picks_between_our_two_bit_rock_units(fmu_dir, tmp_path):
+    """tests/run puts bitrock_rgd.fmu next to bitrock.fmu: both fit the bitrock role, and the
+    default scenario's law chooses bitrock.fmu."""
+    require(fmu_dir, *UNITS, "bitrock_rgd")
+    d = unit_dir(fmu_dir, tmp_path, UNITS + ["bitrock_rgd"])
+    done = drillsim_ssp("--fmus", d)
+    assert done.returncode == 0, done.stderr
+    assert "bitrock: bitrock.fmu (the scenario's bitrock unit); left out bitrock_rgd.fmu" in done.stdout.splitlines(), done.stdout
+    ssd = read_ssd(str(d / "drilling.ssp"))
+    assert {c.name: c.source for c in find_components(ssd.system)}["bitrock"] == "resources/bitrock.fmu"

@@ -26,6 +26,10 @@ pub struct Description {
     /// (component, parameter, value) from the system's and the components' parameter sets.
     pub parameters: Vec<(String, String, f64)>,
     pub stop_time: Option<f64>,
+    /// The communication step the file was made for: OSP's `osp:FixedStepAlgorithm
+    /// baseStepSize` on the DefaultExperiment, else OMSimulator's `oms:FixedStepMaster
+    /// stepSize` on the system (SSP 1.0 itself has none).
+    pub step: Option<f64>,
 }
 
 fn attribute(e: &BytesStart, name: &str) -> Option<String> {
@@ -36,11 +40,25 @@ fn attribute(e: &BytesStart, name: &str) -> Option<String> {
 }
 
 /// Read `SystemStructure.ssd`. Parameter names of a set bound at the system are
-/// `component.parameter` (SSP 1.0 hierarchical names); in a set bound at a component, the
-/// component's own variable names (with the binding's `prefix`, if any).
+/// `component.parameter` (SSP 1.0 hierarchical names: the layout drillsim wrote before its
+/// sets moved to the components); in a set bound at a component, the component's own variable
+/// names (with the binding's `prefix`, if any).
 pub fn parse(xml: &str) -> Result<Description, String> {
     let mut reader = Reader::from_str(xml);
     let mut d = Description::default();
+    let (mut osp_step, mut oms_step) = (None, None);
+    let step = |e: &BytesStart, name: &str| -> Result<Option<f64>, String> {
+        let Some(text) = attribute(e, name) else {
+            return Ok(None);
+        };
+        match text.trim().parse::<f64>() {
+            Ok(h) if h > 0.0 && h.is_finite() => Ok(Some(h)),
+            _ => Err(format!(
+                "{}: {name}=\"{text}\" is not a positive step",
+                String::from_utf8_lossy(e.name().as_ref())
+            )),
+        }
+    };
     // Where we are: the component being read (None: the system level), the binding's prefix,
     // the parameter being read.
     let (mut component, mut prefix, mut parameter): (Option<String>, String, Option<String>) =
@@ -114,9 +132,12 @@ pub fn parse(xml: &str) -> Result<Description, String> {
             b"DefaultExperiment" => {
                 d.stop_time = attribute(e, "stopTime").and_then(|t| t.parse().ok());
             }
+            b"FixedStepAlgorithm" => osp_step = osp_step.or(step(e, "baseStepSize")?),
+            b"FixedStepMaster" => oms_step = oms_step.or(step(e, "stepSize")?),
             _ => {}
         }
     }
+    d.step = osp_step.or(oms_step);
     if d.components.is_empty() {
         return Err("SystemStructure.ssd has no components".into());
     }
@@ -156,6 +177,8 @@ pub struct Loaded {
     /// Parameter values to set in initialization mode: (component, variable, value).
     pub parameters: Vec<(String, String, f64)>,
     pub stop_time: Option<f64>,
+    /// The step the file says it was made for ([`Description::step`]).
+    pub step: Option<f64>,
 }
 
 /// Load an SSP: unzip it, load every component's FMU (host platform binary) under its
@@ -218,6 +241,7 @@ pub fn load(path: &Path) -> Result<Loaded, String> {
         name: d.name,
         parameters: d.parameters,
         stop_time: d.stop_time,
+        step: d.step,
     })
 }
 
@@ -271,6 +295,24 @@ mod tests {
         );
         assert_eq!(d.connections.len(), 2);
         assert_eq!(d.stop_time, Some(40.0));
+        assert_eq!(d.step, None, "this file names no step");
+    }
+
+    #[test]
+    fn the_step_comes_from_the_osp_annotation_else_the_omsimulator_one() {
+        let oms = r#"<ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations><oms:SimulationInformation><oms:FixedStepMaster description="oms-ma" stepSize="2e-3"/></oms:SimulationInformation></oms:Annotations></ssc:Annotation></ssd:Annotations>
+  </ssd:System>"#;
+        let osp = r#"<ssd:DefaultExperiment startTime="0" stopTime="4e1"><ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="0.001"/></osp:Algorithm></ssc:Annotation></ssd:Annotations></ssd:DefaultExperiment>"#;
+        let with_oms = SSD.replace("  </ssd:System>", oms);
+        assert_eq!(parse(&with_oms).expect("parses").step, Some(2e-3));
+        let with_both = with_oms.replace(
+            r#"<ssd:DefaultExperiment startTime="0" stopTime="4e1"/>"#,
+            osp,
+        );
+        let d = parse(&with_both).expect("parses");
+        assert_eq!((d.step, d.stop_time), (Some(1e-3), Some(40.0)));
+        let e = parse(&with_both.replace("0.001", "-1")).unwrap_err();
+        assert!(e.contains("baseStepSize") && e.contains("-1"), "{e}");
     }
 
     #[test]

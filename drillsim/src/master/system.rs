@@ -71,22 +71,34 @@ pub fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, St
     Ok(v.value_reference)
 }
 
+/// The roles of docs/PORTS.md §3, top of the chain first.
+pub const ROLES: [&str; 4] = ["topdrive", "drillstring", "bha", "bitrock"];
+
+/// Whether `slave` plays `role`, by its port variables (docs/PORTS.md §2), not by its name: a
+/// vendor's bit–rock unit is the one that takes `bit_position` and gives `bit_force`, whatever
+/// it is called. `source` is the master's prescribed-motion source.
+pub fn plays(slave: &dyn Slave, role: &str) -> bool {
+    match role {
+        "bitrock" => {
+            offered(slave, "bit_position", "input") && offered(slave, "bit_force", "output")
+        }
+        "bha" => {
+            offered(slave, "top_position", "input") && offered(slave, "bit_position", "output")
+        }
+        "drillstring" => {
+            offered(slave, "top_position", "input") && offered(slave, "bottom_position", "output")
+        }
+        "topdrive" => offered(slave, "quill_position", "output"),
+        _ => slave.name() == "source",
+    }
+}
+
 impl System {
-    /// Which slave plays which role, found by its port variables (docs/PORTS.md §2), not by
-    /// its name: a vendor's bit–rock unit is the one that takes `bit_position` and gives
-    /// `bit_force`, whatever it is called. (role, slave name), first match per role.
+    /// Which slave plays which role ([`plays`]): (role, slave name), first match per role.
     pub fn roles(&self) -> Vec<(String, String)> {
-        let plays = |s: &dyn Slave, role: &str| match role {
-            "bitrock" => offered(s, "bit_position", "input") && offered(s, "bit_force", "output"),
-            "bha" => offered(s, "top_position", "input") && offered(s, "bit_position", "output"),
-            "drillstring" => {
-                offered(s, "top_position", "input") && offered(s, "bottom_position", "output")
-            }
-            "topdrive" => offered(s, "quill_position", "output"),
-            _ => s.name() == "source",
-        };
-        ["topdrive", "drillstring", "bha", "bitrock", "source"]
+        ROLES
             .iter()
+            .chain(&["source"])
             .filter_map(|role| {
                 self.slaves
                     .iter()
