@@ -219,6 +219,62 @@ def test_drillsim_runs_the_ssp_with_the_vendor_bit_and_reports_its_wob_and_rop(r
     assert np.all(np.isfinite(wob)) and np.min(wob) >= 0.0
 
 
+VENDOR_STOP = 10.0
+
+
+@pytest.fixture(scope="module")
+def vendor_reference(replaced, tmp_path_factory):
+    """The swapped system at 5e-5 s, inside the ports-only range of every master type, the BHA
+    holding the vendor's loads over the step (bit_contact_* 0): the yardstick."""
+    from drillsim_run import Run
+
+    swapped, _ = replaced
+    out = tmp_path_factory.mktemp("vendor-reference")
+    cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(swapped), "--out", str(out), "--stop", repr(VENDOR_STOP), "--step", "5e-5", "--scheme", "jacobi", "--no-plots", "--set", "bha.bit_contact_stiffness=0", "--set", "bha.bit_contact_damping=0"]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return Run(out)
+
+
+def check_vendor_run(label, times, speed, wob, ref):
+    """Within 1 % RMS of the reference at the communication points, and the bit never off the
+    rock once on bottom (it bounced: WOB 0 in 76-88 % of the samples at 1e-3 s)."""
+    import tool_masters
+
+    errors = {name: tool_masters.rms_at_communication_points(times, series, ref["time"], ref[column]) for name, series, column in (("bit speed", speed, "bha.bit_speed"), ("WOB", wob, "bitrock.bit_force"))}
+    on_bottom = times >= 3.0
+    bouncing = float(np.mean(wob[on_bottom] <= 0.0))
+    print(f"{label}: " + ", ".join(f"{k} {100 * v:.3f} % RMS" for k, v in errors.items()) + f", WOB 0 in {100 * bouncing:.2f} % of samples")
+    for name, error in errors.items():
+        assert error < 0.01, f"{label}: {name} {100 * error:.2f} % RMS off the 5e-5 s run"
+    assert bouncing < 0.01, f"{label}: WOB 0 in {100 * bouncing:.1f} % of the samples on bottom"
+
+
+@pytest.mark.parametrize("scheme", ["gauss-seidel", "jacobi"])
+def test_the_vendor_bit_couples_at_the_default_step_in_drillsim(replaced, vendor_reference, tmp_path, scheme):
+    """docs/PORTS.md §6.3: the BHA follows a ports-only unit's held WOB by the rock contact's
+    stiffness and damping it is given (here the scenario's, 1.16e9 N/m against the vendor's
+    8e8: the coupling does not need them exact), at the SSP's 1e-3 s."""
+    from drillsim_run import Run
+
+    swapped, _ = replaced
+    out = tmp_path / "run"
+    cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(swapped), "--out", str(out), "--stop", repr(VENDOR_STOP), "--step", "1e-3", "--scheme", scheme, "--no-plots"]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "WARNING" not in done.stdout, done.stdout
+    run = Run(out)
+    check_vendor_run(f"drillsim --scheme {scheme}", run["time"], run["bha.bit_speed"], run["bitrock.bit_force"], vendor_reference)
+
+
+def test_the_vendor_bit_couples_at_the_default_step_in_libcosim(replaced, vendor_reference):
+    import tool_masters
+
+    swapped, _ = replaced
+    times, values = tool_masters.run_libcosim(swapped, 1e-3, VENDOR_STOP, ["bha.bit_speed", "bitrock.bit_force"])
+    check_vendor_run("libcosim", times, values["bha.bit_speed"], values["bitrock.bit_force"], vendor_reference)
+
+
 def test_replace_refuses_a_unit_without_a_port_variable_of_the_role_naming_it(fmu_dir, vendor_dir, tmp_path):
     require(fmu_dir, *UNITS)
     renamed = vendor.build_vendor_fmu(vendor_dir / "renamed-for-ssp", rename={"bit_force": "bit_load"})

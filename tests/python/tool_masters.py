@@ -11,7 +11,6 @@ import pathlib
 import shutil
 import subprocess
 import sys
-import tempfile
 import zipfile
 
 import numpy as np
@@ -23,16 +22,6 @@ class ToolStopped(RuntimeError):
     def __init__(self, tool, time, message):
         super().__init__(f"{tool} stopped at t = {time:.4f} s: {message}")
         self.tool, self.time, self.message = tool, time, message
-
-
-def _ssd_components(ssp):
-    """Component name -> FMU path inside the SSP, in SSD order."""
-    import xml.etree.ElementTree as ET
-
-    with zipfile.ZipFile(ssp) as z:
-        root = ET.fromstring(z.read("SystemStructure.ssd"))
-    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
-    return {c.get("name"): c.get("source") for c in root.iterfind(".//ssd:Component", ns)}
 
 
 def run_libcosim(ssp, step, stop, signals):
@@ -62,12 +51,27 @@ def run_libcosim(ssp, step, stop, signals):
     return times, dict(zip(signals, values))
 
 
+def parameter_set_name(ssp):
+    """The name of the parameter sets bound at the SSP's components (drillsim names them after
+    the scenario)."""
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+    names = {s.get("name") for s in root.iterfind(".//ssv:ParameterSet", ns)}
+    if len(names) != 1:
+        raise ValueError(f"{ssp}: parameter sets {sorted(names)}, expected one name")
+    return names.pop()
+
+
 def run_ecos(ssp, step, stop, signals):
-    """ecos's fixed-step master on the SSP (its parameter sets applied at init)."""
+    """ecos's fixed-step master on the SSP, its parameter sets applied at init (ecos applies a
+    set only when told its name)."""
     from ecospy import EcosSimulation
 
     with EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:
-        sim.init()
+        sim.init(parameter_set=parameter_set_name(ssp))
         n = round(stop / step)
         times = np.arange(1, n + 1) * step
         values = np.full((len(signals), n), np.nan)
@@ -82,15 +86,19 @@ def run_ecos(ssp, step, stop, signals):
 
 
 def build_container(ssp, directory, step):
-    """A container FMU of the SSP's units made by fmu_manipulation_toolbox's `fmucontainer`
-    (its own internal master: the units stepped one after the other at `step`)."""
+    """A container FMU of the SSP made by fmu_manipulation_toolbox's `fmucontainer`, which
+    reads the SSP itself; its own internal master steps the units from the same point at `step`
+    (its default, parallel mode) and initializes each once, cutting the loops. Returns the
+    container's path."""
     directory = pathlib.Path(directory)
-    with zipfile.ZipFile(ssp) as z:
-        z.extractall(directory)
-    components = _ssd_components(ssp)
-    for name, source in components.items():
-        shutil.copy(directory / source, directory / f"{name}.fmu")
-    return directory, components
+    directory.mkdir(parents=True, exist_ok=True)
+    shutil.copy(ssp, directory / "drilling.ssp")
+    tool = pathlib.Path(sys.executable).with_name("fmucontainer")
+    done = subprocess.run([str(tool), "-container", f"drilling.ssp:{step!r}", "-fmu-directory", str(directory)], cwd=directory, capture_output=True, text=True)
+    container = directory / "drilling.fmu"
+    if done.returncode != 0 or not container.exists():
+        raise RuntimeError(f"fmucontainer failed:\n{done.stdout[-2000:]}{done.stderr[-2000:]}")
+    return container
 
 
 def run_fmpy_container(container, step, stop, signals):
@@ -106,20 +114,9 @@ def run_fmpy_container(container, step, stop, signals):
     return times[keep], {s: result[s][keep] for s in signals}
 
 
-def rms_difference(times, values, reference_csv, signals, start=1.0):
-    """RMS difference of each signal against the reference results.csv, interpolated at `times`,
-    over t >= `start`, as a fraction of the reference's mean magnitude there."""
-    import csv
-
-    with open(reference_csv) as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        columns = [header.index("time")] + [header.index(s) for s in signals]
-        data = np.array([[float(row[c]) for c in columns] for row in reader])
-    out = {}
-    keep = times >= start
-    for j, s in enumerate(signals):
-        ref = np.interp(times[keep], data[:, 0], data[:, j + 1])
-        got = values[s][keep]
-        out[s] = float(np.sqrt(np.mean((got - ref) ** 2)) / np.mean(np.abs(ref)))
-    return out
+def rms_at_communication_points(times, series, ref_time, ref_series, start=1.0):
+    """RMS difference of a tool's series against a reference run's, the reference interpolated
+    at the tool's communication points over t >= `start`, as a fraction of its mean there."""
+    keep = times >= start - 1e-9
+    ref = np.interp(times[keep], ref_time, ref_series)
+    return float(np.sqrt(np.mean((series[keep] - ref) ** 2)) / abs(np.mean(ref)))
