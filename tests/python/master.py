@@ -141,20 +141,21 @@ def recorded_columns(slaves, connections):
 INITS = ("iterate", "once-bottom-up", "once-top-down")
 
 
-def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, scheme="gauss-seidel", init="iterate", linearisation=True):
+def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, scheme="gauss-seidel", init="iterate", linearisation=True, parameters=None):
     """Run and return (columns, rows as a 2-D array, wall seconds of the stepping loop).
     `scheme`: Gauss-Seidel bottom-up (the default), Gauss-Seidel top-down, or Jacobi (every
     unit from the same point with the previous step's outputs). `init`: iterate the ports in
     initialization mode (the default), or enter and leave it once per unit, bottom-up or
     top-down, exchanging nothing (what a container FMU does). `linearisation`: connect the
-    optional interface linearisation where both sides offer it."""
+    optional interface linearisation where both sides offer it. `parameters`: {"unit.name":
+    value} of Real parameters, set before initialization."""
     if scheme not in SCHEMES:
         raise ValueError(f"scheme {scheme!r} is not one of {SCHEMES}")
     if init not in INITS:
         raise ValueError(f"init {init!r} is not one of {INITS}")
     slaves, connections, tmp = assemble(fmu_dir, motion, skip, linearisation=linearisation)
     try:
-        return _run(slaves, connections, stop, step, record, start, scheme, init)
+        return _run(slaves, connections, stop, step, record, start, scheme, init, parameters or {})
     finally:
         for s in slaves:
             if isinstance(s, Unit):
@@ -166,7 +167,7 @@ def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, schem
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _run(slaves, connections, stop, step, record, start, scheme, init):
+def _run(slaves, connections, stop, step, record, start, scheme, init, parameters):
     signals = {}
     # Which outputs each unit publishes and which inputs it takes, with their value
     # references, worked out once: the step loop below only moves numbers.
@@ -203,6 +204,10 @@ def _run(slaves, connections, stop, step, record, start, scheme, init):
         else:
             s.fmu.instantiate()
             s.fmu.setupExperiment(startTime=start, stopTime=stop)
+            for key, value in parameters.items():
+                unit, name = key.split(".", 1)
+                if unit == s.name:
+                    s.fmu.setReal([s.var[name].valueReference], [value])
     if init == "iterate":
         for s in slaves:
             if not isinstance(s, Source):

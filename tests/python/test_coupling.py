@@ -89,13 +89,20 @@ def test_an_fmpy_jacobi_master_matches_the_monolithic_run(full_set, tmp_path_fac
     check_against_reference(f"fmpy Jacobi at {step:g} s", rows[:, col["time"]], rows[:, col[BIT_SPEED]], rows[:, col[WOB]], ref)
 
 
-def test_without_the_linearisation_jacobi_bounces(full_set, tmp_path_factory):
+def test_without_the_linearisation_jacobi_bounces_unless_the_bha_follows_the_held_loads(full_set, tmp_path_factory):
     """The finding the linearisation answers: an fmpy Jacobi master that does not connect the
-    optional outputs (a vendor BHA would not take them) holds the rock force over the step, and
-    at 1e-4 s the bit bounces. Short: the bounce starts at once."""
-    names, rows, _ = master.simulate(full_set, 2.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False)
-    wob = rows[:, names.index(WOB)][rows[:, 0] >= 1.0]
-    assert np.mean(wob == 0.0) > 0.2, f"WOB is zero in {100 * np.mean(wob == 0.0):.0f} % of the samples"
+    optional outputs holds the rock force over the step if the BHA is told no contact stiffness
+    (bit_contact_* 0), and at 1e-4 s the bit bounces; with the scenario's (docs/PORTS.md §6.3)
+    it does not. Short: the bounce starts at once."""
+    held = {"bha.bit_contact_stiffness": 0.0, "bha.bit_contact_damping": 0.0}
+    for parameters, bounces in ((held, True), ({}, False)):
+        names, rows, _ = master.simulate(full_set, 2.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
+        wob = rows[:, names.index(WOB)][rows[:, 0] >= 1.0]
+        zero = np.mean(wob == 0.0)
+        if bounces:
+            assert zero > 0.2, f"held: WOB is zero in {100 * zero:.0f} % of the samples"
+        else:
+            assert zero == 0.0, f"followed: WOB is zero in {100 * zero:.1f} % of the samples"
 
 
 def check_tool(label, times, values, ref):

@@ -201,8 +201,8 @@ def test_libcosim_loads_and_steps_the_ssp_with_the_vendor_bit(replaced):
 
 def test_drillsim_runs_the_ssp_with_the_vendor_bit_and_reports_its_wob_and_rop(replaced, tmp_path):
     """The swapped system under our own master (`drillsim run --ssp`): the summary's WOB and
-    ROP are the vendor's. At 1e-4 s: a unit with the six port variables alone couples up to
-    2e-4 s (docs/PORTS.md §6.4, ports only); at the SSP's 1e-3 s its bit bounces (issue 21)."""
+    ROP are the vendor's (3 s at 1e-4 s; the SSP's 1e-3 s is checked against a reference
+    below)."""
     from drillsim_run import Run
 
     swapped, _ = replaced
