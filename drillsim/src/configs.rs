@@ -216,7 +216,7 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
 /// The rock contact's stiffness and damping of the scenario's bit–rock law: what the BHA
 /// follows the held WOB by when the bit–rock unit in the set publishes no expansion of its
 /// loads (the RGD unit, or a vendor's put in its place; docs/PORTS.md §6.3).
-fn rock_contact(s: &Scenario) -> (f64, f64) {
+pub fn rock_contact(s: &Scenario) -> (f64, f64) {
     match bitrock_config(s) {
         BitRockConfig::YigitChristoforou(p) => (p.rock_stiffness, p.rock_damping),
         BitRockConfig::Rgd(p) => (p.contact_stiffness, p.contact_damping),
@@ -354,7 +354,12 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
     ));
     c.top.axial_damping = link.axial_damping.max(c.top.axial_damping);
     c.top.torsional_damping = link.torsional_damping.max(c.top.torsional_damping);
-    (c.bit_contact_stiffness, c.bit_contact_damping) = rock_contact(s);
+    // Our own Yigit–Christoforou unit publishes its loads' expansion and the BHA follows that;
+    // the RGD unit does not, and is followed by its contact's stiffness (docs/PORTS.md §6.3).
+    // 0 otherwise: a master that prescribes the bit loads (a test rig) gets them as it set them.
+    if matches!(s.bit_rock, BitRockSection::Rgd(_)) {
+        (c.bit_contact_stiffness, c.bit_contact_damping) = rock_contact(s);
+    }
     Ok(c)
 }
 

@@ -798,6 +798,9 @@ pub fn find_units(
             dir.display()
         ));
     }
+    if replaced("bitrock").is_some() {
+        state_rock_contact(scenario, &mut members, &mut notes);
+    }
     if !request.replace.is_empty() {
         notes.extend(compare_connections(&in_dir, &members)?);
     }
@@ -812,6 +815,54 @@ pub fn find_units(
         }
     }
     Ok((members, notes))
+}
+
+/// A bit–rock unit put in by `--replace` that publishes no expansion of its loads is followed
+/// by its rock contact's stiffness and damping, parameters of the unit above it (docs/PORTS.md
+/// §6.3): set them to the scenario's rock contact in that unit's binding, and say so (the
+/// vendor's own figures belong there).
+fn state_rock_contact(scenario: &Scenario, members: &mut [Member], notes: &mut Vec<String>) {
+    let Some(bit) = members.iter().position(|m| m.role == "bitrock") else {
+        return;
+    };
+    if members[bit]
+        .fmu
+        .vars
+        .iter()
+        .any(|v| v.name == "bit_force_d_position" && v.causality == "output")
+    {
+        return;
+    }
+    let Some(above) = members[..bit].last_mut() else {
+        return;
+    };
+    let port = if above.role == "bha" { "bit" } else { "bottom" };
+    let (stiffness, damping) = crate::configs::rock_contact(scenario);
+    for (quantity, value) in [("stiffness", stiffness), ("damping", damping)] {
+        let name = format!("{port}_contact_{quantity}");
+        let Some(declared) = above
+            .fmu
+            .vars
+            .iter()
+            .find(|v| v.name == name && v.causality == "parameter")
+        else {
+            notes.push(format!(
+                "  {}.{name}: not declared, so its held loads are held over the step",
+                above.role
+            ));
+            continue;
+        };
+        let mut p = declared.clone();
+        p.start = Some(value);
+        above.parameters.retain(|q| q.name != name);
+        above.parameters.push(p);
+        notes.push(format!(
+            "  set parameter {}.{name} = {}: the scenario's rock contact, by which the {} follows the vendor unit's held loads (state the vendor's own, docs/PORTS.md §6.3)",
+            above.role,
+            Shortest(value),
+            above.role
+        ));
+    }
 }
 
 /// The baseline's parameter values the vendor unit takes: those it declares as a parameter

@@ -219,24 +219,9 @@ pub fn evaluate(p: &BitRockParams, m: &BitMotion, drilled: f64) -> BitRockForces
 /// where k δ + c (v − ṡ) would reach 0 at the present velocity, so the upper unit sees the
 /// bit land inside its step instead of one exchange late (with a delayed touch a Jacobi
 /// master made the bit bounce from its first contact at 3.2e-3 s).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Linearisation {
-    /// ∂WOB/∂x [N/m]
-    pub force_d_position: f64,
-    /// ∂WOB/∂v [N·s/m]
-    pub force_d_velocity: f64,
-    /// ∂WOB/∂t at fixed axial motion [N/s]
-    pub force_d_time: f64,
-    /// ∂TOB/∂WOB at fixed speed [m]
-    pub torque_d_force: f64,
-    /// ∂TOB/∂φ̇ at fixed WOB [N·m·s/rad]
-    pub torque_d_speed: f64,
-    /// The time and motion the loads and derivatives belong to [s, m, m/s, rad/s].
-    pub reference_time: f64,
-    pub reference_position: f64,
-    pub reference_velocity: f64,
-    pub reference_speed: f64,
-}
+/// The type is the port contract's ([`fmi2::port::LoadExpansion`]), which the BHA and the string
+/// follow.
+pub use fmi2::port::LoadExpansion as Linearisation;
 
 /// [`Linearisation`] of [`evaluate`] at `m` and `time`, `at` being `evaluate`'s result there:
 /// the law's own derivatives in closed form, branch by branch as `evaluate` takes them (the

@@ -47,11 +47,15 @@ def rms_of_mean(time, series, ref_time, ref_series):
     return math.sqrt(np.mean((got - expect) ** 2)) / abs(np.mean(expect))
 
 
-def check_against_reference(label, time, speed, wob, ref):
-    errors = {name: rms_of_mean(time, series, ref["time"], ref[column]) for name, series, column in (("bit speed", speed, BIT_SPEED), ("WOB", wob, WOB))}
+def assert_within_one_percent(label, errors):
     print(f"{label}: " + ", ".join(f"{k} {100 * v:.3f} % RMS" for k, v in errors.items()))
     for name, error in errors.items():
         assert error < 0.01, f"{label}: {name} {100 * error:.2f} % RMS of its mean off the monolithic run"
+
+
+def check_against_reference(label, time, speed, wob, ref):
+    errors = {name: rms_of_mean(time, series, ref["time"], ref[column]) for name, series, column in (("bit speed", speed, BIT_SPEED), ("WOB", wob, WOB))}
+    assert_within_one_percent(label, errors)
 
 
 @pytest.mark.parametrize("step", [1e-4, 2e-4])
@@ -91,11 +95,12 @@ def test_an_fmpy_jacobi_master_matches_the_monolithic_run(full_set, tmp_path_fac
 
 def test_without_the_linearisation_jacobi_bounces_unless_the_bha_follows_the_held_loads(full_set, tmp_path_factory):
     """The finding the linearisation answers: an fmpy Jacobi master that does not connect the
-    optional outputs holds the rock force over the step if the BHA is told no contact stiffness
-    (bit_contact_* 0), and at 1e-4 s the bit bounces; with the scenario's (docs/PORTS.md §6.3)
-    it does not. Short: the bounce starts at once."""
-    held = {"bha.bit_contact_stiffness": 0.0, "bha.bit_contact_damping": 0.0}
-    for parameters, bounces in ((held, True), ({}, False)):
+    optional outputs holds the rock force over the step (the BHA's bit_contact_* are 0 unless
+    stated), and at 1e-4 s the bit bounces; told the scenario's rock contact (docs/PORTS.md
+    §6.3, what `drillsim ssp --replace bitrock=` sets) it does not. Short: the bounce starts at
+    once."""
+    stated = {"bha.bit_contact_stiffness": 1.16e9, "bha.bit_contact_damping": 1.5e5}
+    for parameters, bounces in (({}, True), (stated, False)):
         names, rows, _ = master.simulate(full_set, 2.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
         wob = rows[:, names.index(WOB)][rows[:, 0] >= 1.0]
         zero = np.mean(wob == 0.0)
@@ -108,9 +113,7 @@ def test_without_the_linearisation_jacobi_bounces_unless_the_bha_follows_the_hel
 def check_tool(label, times, values, ref):
     """A tool's bit speed and WOB at its communication points within 1 % RMS of the reference."""
     errors = {name: tool_masters.rms_at_communication_points(times, values[column], ref["time"], ref[column]) for name, column in (("bit speed", BIT_SPEED), ("WOB", WOB))}
-    print(f"{label}: " + ", ".join(f"{k} {100 * v:.3f} % RMS" for k, v in errors.items()))
-    for name, error in errors.items():
-        assert error < 0.01, f"{label}: {name} {100 * error:.2f} % RMS of its mean off the monolithic run"
+    assert_within_one_percent(label, errors)
 
 
 @pytest.mark.parametrize("step", [1e-3, 2e-3])
