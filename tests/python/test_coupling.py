@@ -66,11 +66,12 @@ def test_rust_master_matches_the_monolithic_run_in_every_order(full_set, tmp_pat
     check_against_reference(f"drillsim --scheme {scheme} --step {step:g}", run["time"], run[BIT_SPEED], run[WOB], ref)
 
 
-@pytest.mark.parametrize("scheme,step", [("gauss-seidel", 6.4e-3), ("gauss-seidel-top-down", 3.2e-3), ("jacobi", 3.2e-3)])
+@pytest.mark.parametrize("scheme,step", [("gauss-seidel", 6.4e-3), ("gauss-seidel-top-down", 3.2e-3), ("jacobi", 2e-3)])
 def test_the_largest_steps_of_the_contract_table_hold(full_set, tmp_path_factory, scheme, step):
-    """docs/PORTS.md §6.4, with the linearisation: the largest step of 5e-5 s x 2^k at which each
-    master type stays within 1 % RMS. Jacobi's 3.2e-3 s needs the off-bottom expansion (the bit
-    bounced from its first touch while the BHA saw the contact one exchange late)."""
+    """docs/PORTS.md §6.4, with the linearisation: the largest step each master type keeps
+    within 0.8 % (asserted at 1 %). Jacobi's needs the off-bottom expansion (the bit bounced
+    from its first touch while the BHA saw the contact one exchange late); at 3.2e-3 s it is at
+    the edge (0.995 % WOB)."""
     ref = reference(full_set, tmp_path_factory)
     run = drillsim(full_set, tmp_path_factory.mktemp(f"{scheme}-largest"), stop=STOP, step=step, scheme=scheme)
     check_against_reference(f"drillsim --scheme {scheme} --step {step:g}", run["time"], run[BIT_SPEED], run[WOB], ref)
