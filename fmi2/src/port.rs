@@ -185,44 +185,49 @@ impl HeldLoads {
     }
 }
 
-/// How much a contact force reverses from one communication point to the next, as a unit that
-/// receives it sees it: the mean of −Δf_n Δf_{n+1} where successive differences reverse, over
-/// the mean |f| squared, both averaged over the last ~`ALTERNATION_MEMORY` exchanges (what
-/// `drillsim run` computes on the recorded WOB). Inside the coupling's range it stays below
-/// 1e-5 however much the bit vibrates; a bit that rings on the rock within a step makes the
-/// force alternate between 0 and twice its mean (0.08–13).
+/// A contact force that keeps reversing from one communication point to the next, as a unit
+/// that receives it sees it: the sign of the force's change flips between successive exchanges,
+/// by more than a tenth of the force's level, at more than `ALTERNATION_SHARE` of the last
+/// ~`ALTERNATION_MEMORY` exchanges. That is a bit ringing on the rock within each step, the force
+/// jumping between 0 and up to twice its mean (libcosim at 6.4e-3 s: 56 % of the exchanges, in
+/// runs of up to 19). A vibration sampled finer than its period reverses at its turning points
+/// only, the bit's first taps on landing twice per tap (28 % for a tap every 7 exchanges), noise
+/// by less than a tenth of the level: none of them gets there. (`drillsim run`'s step
+/// alternation measures the same on the recorded WOB.)
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Alternation {
     last: [f64; 2],
     count: u32,
-    reversals: f64,
-    magnitude: f64,
+    /// The share of reversing exchanges, and the mean |force|, both averaged over the memory.
+    share: f64,
+    level: f64,
     warned: bool,
 }
 
-/// The exchanges [`Alternation`] averages over.
-pub const ALTERNATION_MEMORY: f64 = 200.0;
-/// Above this the coupling does not hold (`drillsim run`'s warning level).
-pub const ALTERNATION_LIMIT: f64 = 1e-2;
+/// The exchanges the share is averaged over.
+pub const ALTERNATION_MEMORY: f64 = 100.0;
+/// Above this share of reversing exchanges the coupling does not hold.
+pub const ALTERNATION_SHARE: f64 = 0.4;
 
 impl Alternation {
-    /// One received force; the alternation the first time it passes [`ALTERNATION_LIMIT`]
-    /// after a full memory of exchanges, else None (once per run: a unit warns once).
-    pub fn record(&mut self, force: f64) -> Option<f64> {
-        let decay = 1.0 - 1.0 / ALTERNATION_MEMORY;
+    /// One received force; the first time the share of reversals passes
+    /// [`ALTERNATION_SHARE`] after a full memory of exchanges, the share and the mean force
+    /// (once per run: a unit warns once), else None.
+    pub fn record(&mut self, force: f64) -> Option<(f64, f64)> {
         let [a, b] = self.last;
-        if self.count >= 2 {
-            self.reversals =
-                decay * self.reversals + (1.0 - decay) * (-(b - a) * (force - b)).max(0.0);
-        }
-        self.magnitude = decay * self.magnitude + (1.0 - decay) * force.abs();
+        let (before, after) = (b - a, force - b);
+        let floor = 0.1 * (a.abs() + b.abs() + force.abs()) / 3.0;
+        let reverses =
+            self.count >= 2 && before * after < 0.0 && before.abs().min(after.abs()) > floor;
+        let weight = 1.0 / ALTERNATION_MEMORY;
+        self.share += weight * (f64::from(u8::from(reverses)) - self.share);
+        self.level += weight * (force.abs() - self.level);
         self.last = [b, force];
         self.count = self.count.saturating_add(1);
-        let ratio = self.reversals / (self.magnitude * self.magnitude);
         let full = f64::from(self.count) > ALTERNATION_MEMORY;
-        (full && !self.warned && ratio > ALTERNATION_LIMIT).then(|| {
+        (full && !self.warned && self.share > ALTERNATION_SHARE).then(|| {
             self.warned = true;
-            ratio
+            (self.share, self.level)
         })
     }
 }
@@ -286,11 +291,25 @@ mod tests {
             let f = 1e5 * (1.0 + 0.3 * (2.0 * std::f64::consts::PI * 3.0 * n as f64 * 1e-3).sin());
             assert_eq!(smooth.record(f), None, "at {n}");
         }
+        // landing: taps of 50 kN every 7 exchanges, then on the rock with 1 % noise
+        let mut landing = Alternation::default();
+        for n in 0..5000u32 {
+            let f = if n < 1000 {
+                if n % 7 == 0 {
+                    5e4
+                } else {
+                    0.0
+                }
+            } else {
+                1e5 * (1.0 + 0.01 * if n.is_multiple_of(2) { 1.0 } else { -1.0 })
+            };
+            assert_eq!(landing.record(f), None, "at {n}");
+        }
         let mut bouncing = Alternation::default();
         let warned: Vec<_> = (0..5000)
             .filter_map(|n| bouncing.record(if n % 2 == 0 { 0.0 } else { 2e5 }))
             .collect();
         assert_eq!(warned.len(), 1, "once");
-        assert!(warned[0] > 1.0, "{}", warned[0]);
+        assert!(warned[0].0 > ALTERNATION_SHARE, "{:?}", warned[0]);
     }
 }

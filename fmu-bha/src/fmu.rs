@@ -227,10 +227,10 @@ impl Model for Bha {
         // The master's clock: the bit loads' reference time is on it.
         self.time = time;
         self.step(step).map_err(step_error)?;
-        if let Some(ratio) = self.wob_alternation.record(self.inputs.bit_force) {
+        if let Some((share, mean)) = self.wob_alternation.record(self.inputs.bit_force) {
             self.coupling_warning = Some(format!(
-                "bit_force reverses from one communication point to the next (step alternation {}, above {}): the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
-                fmi2::Shortest(ratio), fmi2::Shortest(fmi2::port::ALTERNATION_LIMIT), fmi2::Shortest((step * 1e9).round() / 1e9)
+                "bit_force reversed its change at {}% of the last {} communication points, about a mean of {} N: the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
+                (100.0 * share).round(), fmi2::port::ALTERNATION_MEMORY, fmi2::Shortest(mean.round()), fmi2::Shortest((step * 1e9).round() / 1e9)
             ));
         }
         Ok(())

@@ -7,7 +7,7 @@
 //! under the bottom load then on the inputs, so a coupled run starts at rest. In
 //! initialization mode the outputs already show that static start for the inputs set so far.
 
-use fmi2::port::{Alternation, ALTERNATION_LIMIT};
+use fmi2::port::Alternation;
 use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -260,14 +260,16 @@ impl Model for DrillStringUnit {
         self.string
             .step(step)
             .map_err(|e| StepError::Error(format!("drillstring: {e}")))?;
-        if let Some(ratio) = self
-            .bottom_alternation
-            .record(self.string.inputs.bottom_force)
-        {
-            self.coupling_warning = Some(format!(
-                "bottom_force reverses from one communication point to the next (step alternation {}, above {}): what is below rings within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4)",
-                fmi2::Shortest(ratio), fmi2::Shortest(ALTERNATION_LIMIT), fmi2::Shortest((step * 1e9).round() / 1e9)
+        // Only where the string sits on the bit (its loads followed): the BHA's top force has a
+        // mean near 0 in a horizontal well, and its own link is no contact.
+        if self.string.follows_bottom_load() {
+            let force = self.string.inputs.bottom_force;
+            if let Some((share, mean)) = self.bottom_alternation.record(force) {
+                self.coupling_warning = Some(format!(
+                    "bottom_force reversed its change at {}% of the last {} communication points, about a mean of {} N: the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
+                (100.0 * share).round(), fmi2::port::ALTERNATION_MEMORY, fmi2::Shortest(mean.round()), fmi2::Shortest((step * 1e9).round() / 1e9)
             ));
+            }
         }
         Ok(())
     }

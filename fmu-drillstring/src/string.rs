@@ -174,6 +174,12 @@ impl DrillString {
         self.time
     }
 
+    /// The last step followed the load below by its expansion (a bit–rock unit under the
+    /// string), not held.
+    pub fn follows_bottom_load(&self) -> bool {
+        self.bottom_expansion.is_some()
+    }
+
     /// Puts the string on the master's clock (the communication point a step starts at).
     pub fn set_time(&mut self, time: f64) {
         self.time = time;

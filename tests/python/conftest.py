@@ -40,10 +40,18 @@ def available_units(directory):
     return sorted(p.stem for p in pathlib.Path(directory).glob("*.fmu"))
 
 
+# Every logger handed to an FMU stays alive to the end of the session: fmpy's logger proxy keeps
+# the last Python logger in one global slot, and an FMU instantiated later with fmpy's default
+# callbacks (the fmpy master) logs through it. Freed with its test, the next warning an FMU
+# logged called freed memory and crashed the test process.
+_LOGGERS = []
+
+
 class Log:
     """An fmi2CallbackLogger that keeps every message (status, category, text)."""
 
     def __init__(self):
+        _LOGGERS.append(self)
         self.messages = []
 
         def logger(env, instance, status, category, message):

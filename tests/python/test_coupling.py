@@ -142,7 +142,7 @@ def test_a_tool_past_the_range_gets_a_warning_from_the_unit_not_an_error(full_se
     assert times[-1] == pytest.approx(12.0) and np.all(np.isfinite(values[WOB]))
     log = capfd.readouterr()
     text = log.out + log.err
-    warnings = [line for line in text.splitlines() if "bit_force reverses from one communication point to the next" in line]
+    warnings = [line for line in text.splitlines() if "bit_force reversed its change at" in line]
     assert len(warnings) == 1, text[-3000:]
     assert "0.0064 s" in warnings[0] and "docs/PORTS.md 6.4" in warnings[0], warnings[0]
 
