@@ -94,27 +94,27 @@ def test_an_fmpy_jacobi_master_matches_the_monolithic_run(full_set, tmp_path_fac
     check_against_reference(f"fmpy Jacobi at {step:g} s", rows[:, col["time"]], rows[:, col[BIT_SPEED]], rows[:, col[WOB]], ref)
 
 
-def test_without_the_linearisation_jacobi_bounces_unless_the_bha_follows_the_held_loads(full_set, tmp_path_factory):
+def test_without_the_linearisation_jacobi_pumps_the_bit_unless_the_bha_follows_the_held_loads(full_set, tmp_path_factory):
     """The finding the linearisation answers: an fmpy Jacobi master that does not connect the
     optional outputs holds the rock force over the step (the BHA's bit_contact_* are 0 unless
-    stated), and at 1e-4 s the bit bounces; told the scenario's rock contact (docs/PORTS.md
-    §6.3, what `drillsim ssp --replace bitrock=` sets) it does not. Short: the bounce starts at
-    once."""
+    stated), and at 1e-4 s the bit's first taps on the rock pump it: over 2.5-3 s, as the weight
+    comes on, the mean WOB is 53.9 kN against the monolithic run's 11.0 kN. Told the scenario's
+    rock contact (docs/PORTS.md §6.3, what `drillsim ssp --replace bitrock=` sets) the BHA
+    follows the held loads and gets 11.0 kN. (The taps themselves are physical: WOB is 0 in
+    ~80 % of the samples over 1-2 s in the monolithic run too.)"""
+    ref = reference(full_set, tmp_path_factory)
+    window = (ref["time"] >= 2.5) & (ref["time"] < 3.0)
+    expected = np.mean(ref[WOB][window])
     stated = {"bha.bit_contact_stiffness": 1.16e9, "bha.bit_contact_damping": 1.5e5}
-    for parameters, bounces in (({}, True), (stated, False)):
-        names, rows, _ = master.simulate(full_set, 2.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
-        wob = rows[:, names.index(WOB)][rows[:, 0] >= 1.0]
-        zero = np.mean(wob == 0.0)
-        if bounces:
-            assert zero > 0.2, f"held: WOB is zero in {100 * zero:.0f} % of the samples"
+    for parameters, label in (({}, "held"), (stated, "followed")):
+        names, rows, _ = master.simulate(full_set, 3.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
+        t = rows[:, 0]
+        mean = np.mean(rows[:, names.index(WOB)][(t >= 2.5) & (t < 3.0)])
+        print(f"{label}: mean WOB over 2.5-3 s {mean / 1e3:.1f} kN, monolithic {expected / 1e3:.1f} kN")
+        if label == "held":
+            assert mean > 2.0 * expected, f"held: {mean:.0f} N against {expected:.0f} N"
         else:
-            assert zero == 0.0, f"followed: WOB is zero in {100 * zero:.1f} % of the samples"
-
-
-def check_tool(label, times, values, ref):
-    """A tool's bit speed and WOB at its communication points within 1 % RMS of the reference."""
-    errors = {name: tool_masters.rms_at_communication_points(times, values[column], ref["time"], ref[column]) for name, column in (("bit speed", BIT_SPEED), ("WOB", WOB))}
-    assert_within_one_percent(label, errors)
+            assert mean == pytest.approx(expected, rel=0.1), f"followed: {mean:.0f} N against {expected:.0f} N"
 
 
 @pytest.mark.parametrize("step", [1e-3, 2e-3])
