@@ -427,7 +427,7 @@ impl Bha {
         // falls steeply with speed (T_ω to −1.6e4 N·m·s/rad near standstill, −5.8e3 on a bit
         // bouncing at 6.4e-3 s) it would throw the bit's spin off at ω dt > 1 and on to a
         // non-finite state. Bounded at half the bit's spin inertia per internal step (−1.3e3
-        // for the default bit; −690 at its 19 rad/s), past that it is held.
+        // for the default bit), past that it is held.
         if let Some(e) = &mut self.bit_expansion {
             let steepest = -0.5 * self.props[0].inertia[2] / self.internal_step;
             e.torque_d_speed = e.torque_d_speed.max(steepest);
@@ -813,7 +813,8 @@ impl Bha {
     }
 
     /// WOB and TOB now: held as set, or followed from the bit–rock unit's expansion
-    /// ([`LoadExpansion`]: the bit–rock unit's or the implied one) at the bit's current motion and time.
+    /// ([`LoadExpansion`]: the bit–rock unit's, or the held loads' by the stated contact) at
+    /// the bit's current motion and time.
     fn bit_loads(&self) -> (f64, f64) {
         let inp = &self.inputs;
         let Some(lin) = &self.bit_expansion else {
