@@ -58,6 +58,12 @@ def check_against_reference(label, time, speed, wob, ref):
     assert_within_one_percent(label, errors)
 
 
+def check_tool(label, times, values, ref):
+    """A tool's bit speed and WOB at its communication points within 1 % RMS of the reference."""
+    errors = {name: tool_masters.rms_at_communication_points(times, values[column], ref["time"], ref[column]) for name, column in (("bit speed", BIT_SPEED), ("WOB", WOB))}
+    assert_within_one_percent(label, errors)
+
+
 @pytest.mark.parametrize("step", [1e-4, 2e-4])
 @pytest.mark.parametrize("scheme", ["gauss-seidel", "gauss-seidel-top-down", "jacobi"])
 def test_rust_master_matches_the_monolithic_run_in_every_order(full_set, tmp_path_factory, scheme, step):
