@@ -100,8 +100,9 @@ def test_same_ports_as_bitrock(rgd, fmu_dir):
     for name in ports:
         assert ours[name] == theirs[name], name
     # Inputs: the four motion ports; bitrock's optional bit_motion_time and its optional
-    # interface linearisation outputs (docs/PORTS.md) are not offered, so masters hold WOB and
-    # TOB over a step for this unit, as for a vendor unit with the ports only.
+    # interface linearisation outputs (docs/PORTS.md) are not offered, so the BHA follows its
+    # held WOB and TOB by the contact's stiffness, as for a vendor unit with the ports only
+    # (docs/PORTS.md §6.3; the RGD scenario states it).
     assert {n for n, (c, _) in ours.items() if c == "input"} == set(ports[:4])
 
 
