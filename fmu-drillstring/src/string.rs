@@ -503,8 +503,9 @@ impl DrillString {
     }
 
     /// The sub-step's velocity solves with the bottom load followed implicitly
-    /// ([`LoadExpansion`]) at the end of the sub-step: F(v') = a + b v' with b = F_v + F_x dt/2
-    /// (the trapezoidal position), T(ω') = c + T_ω ω'; the right-hand sides hold the held loads,
+    /// ([`LoadExpansion`]) at the end of the sub-step: F(v') = a + b v' with b = F_v + F_x dt
+    /// (backward Euler for the contact's position: the trapezoidal rule, undamped at ω dt > 1,
+    /// let the stiff contact ring), T(ω') = c + T_ω ω'; the right-hand sides hold the held loads,
     /// which are swapped for these, and the matrices take b and T_ω on their last diagonal
     /// (Sherman–Morrison, no new factoring). Where F would pull (the bit leaves the rock) both
     /// loads are 0 instead.
