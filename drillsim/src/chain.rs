@@ -7,7 +7,6 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::master::fmu;
 use crate::master::slave::Slave;
 use crate::master::source::{Motion, Prescribed};
 use crate::master::system::{offered, real_vr, Connection, System, EFFORT, LINEARISATION, MOTION};
@@ -60,13 +59,17 @@ pub fn unit_fmu(dir: &Path, part: &str) -> Option<PathBuf> {
 }
 
 /// Load the FMU of every unit of the chain that exists in `dir` (except `skip`).
-pub fn load_fmus(dir: &Path, skip: &[String]) -> Result<Vec<Box<dyn Slave>>, String> {
+pub fn load_fmus(
+    dir: &Path,
+    skip: &[String],
+    isolation: crate::master::isolated::Isolation,
+) -> Result<Vec<Box<dyn Slave>>, String> {
     let mut units: Vec<Box<dyn Slave>> = Vec::new();
     for link in &CHAIN {
         if let Some(path) =
             unit_fmu(dir, link.unit).filter(|_| !skip.iter().any(|s| s == link.unit))
         {
-            units.push(Box::new(fmu::FmuSlave::load(&path, link.unit)?));
+            units.push(crate::master::isolated::load(&path, link.unit, isolation)?);
         }
     }
     if units.is_empty() {

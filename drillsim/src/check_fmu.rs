@@ -26,7 +26,6 @@
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::io::Read;
 use std::path::Path;
 
 use fmi_schema::fmi2::{
@@ -34,7 +33,9 @@ use fmi_schema::fmi2::{
 };
 
 use crate::chain::CHAIN;
-use crate::master::fmu::{host_platform, parse_description, real_units, FmuSlave};
+use crate::master::archive;
+use crate::master::fmu::{fmi_version, host_platform, parse_description, real_units};
+use crate::master::isolated::{self, Isolation, Mode};
 use crate::master::slave::Slave;
 
 /// The unit an FMU is checked as: its place in the chain of docs/PORTS.md §3.
@@ -241,8 +242,13 @@ struct Report {
 }
 
 /// Check `fmu` as `role`, print the report, and fail (with a one-line verdict) if it does not fit.
-pub fn run(fmu: &Path, role: Role) -> Result<(), String> {
-    let report = check(fmu, role);
+pub fn run(fmu: &Path, role: Role, unit_timeout: f64) -> Result<(), String> {
+    let isolation = Isolation {
+        mode: Mode::Always,
+        call_timeout: unit_timeout,
+    };
+    isolation.check()?;
+    let report = check(fmu, role, isolation);
     let mut out = String::new();
     for line in &report.lines {
         let _ = writeln!(out, "{line}");
@@ -266,52 +272,25 @@ pub fn run(fmu: &Path, role: Role) -> Result<(), String> {
     }
 }
 
-/// The file's modelDescription.xml and the names of its entries.
+/// The file's modelDescription.xml (bounded: [`archive::read_text`]) and the names of its
+/// entries.
 fn read_archive(fmu: &Path) -> Result<(String, Vec<String>), String> {
     let file =
         std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut archive = zip::ZipArchive::new(file).map_err(|e| {
+    let archive = zip::ZipArchive::new(file).map_err(|e| {
         format!(
             "{} is not a zip archive (an FMU is one): {e}",
             fmu.display()
         )
     })?;
     let entries = archive.file_names().map(str::to_string).collect();
-    let mut entry = archive
-        .by_name("modelDescription.xml")
-        .map_err(|_| "no modelDescription.xml at the top of the archive".to_string())?;
-    let mut xml = String::new();
-    entry
-        .read_to_string(&mut xml)
-        .map_err(|e| format!("cannot read modelDescription.xml: {e}"))?;
+    let xml = archive::read_text(fmu, "modelDescription.xml")?;
     Ok((xml, entries))
 }
 
-/// The `fmiVersion` attribute of the root element, read before the FMI 2.0 schema is applied
-/// (an FMI 1.0 or 3.0 description does not parse as 2.0, and the version is the clearer message).
-fn fmi_version(xml: &str) -> Result<Option<String>, String> {
-    use quick_xml::events::Event;
-    let mut reader = quick_xml::Reader::from_str(xml);
-    loop {
-        match reader
-            .read_event()
-            .map_err(|e| format!("modelDescription.xml: {e}"))?
-        {
-            Event::Start(e) | Event::Empty(e) => {
-                return Ok(e
-                    .attributes()
-                    .flatten()
-                    .find(|a| a.key.as_ref() == b"fmiVersion")
-                    .and_then(|a| a.unescape_value().ok())
-                    .map(|v| v.into_owned()));
-            }
-            Event::Eof => return Ok(None),
-            _ => {}
-        }
-    }
-}
-
-fn check(fmu: &Path, role: Role) -> Report {
+/// The sign test's instances run in a process of their own (`isolation`): a crash, exit or
+/// hang of the FMU is a problem of the report, naming the call.
+fn check(fmu: &Path, role: Role, isolation: Isolation) -> Report {
     let mut report = Report::default();
     report.lines.push(format!(
         "{} as {} (docs/PORTS.md)",
@@ -423,7 +402,7 @@ fn check(fmu: &Path, role: Role) -> Report {
         }
     }
     match (binary, drivable) {
-        (Some(_), true) => sign_test(fmu, role, &declared, &mut report),
+        (Some(_), true) => sign_test(fmu, role, &declared, &mut report, isolation),
         (None, _) => report
             .lines
             .push("sign test: not run (no binary for this host)".into()),
@@ -479,7 +458,7 @@ struct Ramp {
 }
 
 /// The unit's variable `name` (checked to exist as a Real before the test runs).
-fn value_reference(slave: &FmuSlave, name: &str) -> Result<u32, String> {
+fn value_reference(slave: &dyn Slave, name: &str) -> Result<u32, String> {
     slave
         .var(name)
         .map(|v| v.value_reference)
@@ -489,7 +468,7 @@ fn value_reference(slave: &FmuSlave, name: &str) -> Result<u32, String> {
 /// A port's motion inputs moving at `velocity` and `speed` from their start values
 /// (position and angle integrate them; docs/PORTS.md §4.1).
 fn port_motion(
-    slave: &FmuSlave,
+    slave: &dyn Slave,
     port: &str,
     velocity: f64,
     speed: f64,
@@ -516,13 +495,18 @@ fn port_motion(
 }
 
 /// The start value of a port input (0 where the description gives none).
-fn start_value(slave: &FmuSlave, name: &str) -> f64 {
+fn start_value(slave: &dyn Slave, name: &str) -> f64 {
     slave.var(name).and_then(|v| v.start).unwrap_or(0.0)
 }
 
 /// Load and initialize an instance with its start values, as the master does.
-fn instance(fmu: &Path, name: &str, duration: f64) -> Result<FmuSlave, String> {
-    let mut slave = FmuSlave::load(fmu, name)?;
+fn instance(
+    fmu: &Path,
+    name: &str,
+    duration: f64,
+    isolation: Isolation,
+) -> Result<Box<dyn Slave>, String> {
+    let mut slave = isolated::load(fmu, name, isolation)?;
     slave.enter_initialization(0.0, duration + 10.0 * STEP)?;
     slave.exit_initialization()?;
     Ok(slave)
@@ -531,7 +515,7 @@ fn instance(fmu: &Path, name: &str, duration: f64) -> Result<FmuSlave, String> {
 /// Step `slave` for `duration` with `ramps` set before each step; `outputs` after initialization
 /// and after each step. A non-finite output is an error naming it.
 fn drive(
-    slave: &mut FmuSlave,
+    slave: &mut dyn Slave,
     ramps: &[Ramp],
     outputs: &[&str],
     duration: f64,
@@ -546,7 +530,7 @@ fn drive(
     let steps = (duration / STEP).round() as usize;
     let mut samples = Vec::with_capacity(steps + 1);
     let mut values = vec![0.0; output_vrs.len()];
-    let mut sample = |slave: &mut FmuSlave, time: f64| -> Result<(), String> {
+    let mut sample = |slave: &mut dyn Slave, time: f64| -> Result<(), String> {
         slave.get_real(&output_vrs, &mut values)?;
         if let Some((name, value)) = outputs
             .iter()
@@ -579,16 +563,22 @@ fn last(samples: &[Vec<f64>], index: usize) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn sign_test(fmu: &Path, role: Role, declared: &HashMap<String, Declared>, report: &mut Report) {
+fn sign_test(
+    fmu: &Path,
+    role: Role,
+    declared: &HashMap<String, Declared>,
+    report: &mut Report,
+    isolation: Isolation,
+) {
     let outcome = match role {
-        Role::Bitrock => bitrock_sign_test(fmu),
-        Role::Drillstring => top_response_test(fmu, role, -0.1),
-        Role::Bha => top_response_test(fmu, role, 0.1),
+        Role::Bitrock => bitrock_sign_test(fmu, isolation),
+        Role::Drillstring => top_response_test(fmu, role, -0.1, isolation),
+        Role::Bha => top_response_test(fmu, role, 0.1, isolation),
         Role::Topdrive => {
             let has_setpoint = declared
                 .get("speed_setpoint")
                 .is_some_and(|v| v.type_name == "Real" && v.causality == "input");
-            topdrive_sign_test(fmu, has_setpoint)
+            topdrive_sign_test(fmu, has_setpoint, isolation)
         }
     };
     match outcome {
@@ -603,13 +593,13 @@ fn sign_test(fmu: &Path, role: Role, declared: &HashMap<String, Declared>, repor
 type Outcome = Result<(Vec<String>, Vec<String>), String>;
 
 /// Pressed down while turning, the bit must carry weight and torque (both positive).
-fn bitrock_sign_test(fmu: &Path) -> Outcome {
+fn bitrock_sign_test(fmu: &Path, isolation: Isolation) -> Outcome {
     const VELOCITY: f64 = 0.01;
     const SPEED: f64 = 10.0;
     const DURATION: f64 = 0.5;
-    let mut slave = instance(fmu, "check-bitrock", DURATION)?;
-    let ramps = port_motion(&slave, "bit", VELOCITY, SPEED)?;
-    let samples = drive(&mut slave, &ramps, &["bit_force", "bit_torque"], DURATION)?;
+    let mut slave = instance(fmu, "check-bitrock", DURATION, isolation)?;
+    let ramps = port_motion(&*slave, "bit", VELOCITY, SPEED)?;
+    let samples = drive(&mut *slave, &ramps, &["bit_force", "bit_torque"], DURATION)?;
     let (force, torque) = (last(&samples, 0), last(&samples, 1));
     let lowest = samples
         .iter()
@@ -649,17 +639,17 @@ fn bitrock_sign_test(fmu: &Path) -> Outcome {
 /// A string's or BHA's top moved against an instance whose top keeps its start motion: pushed
 /// axially at `push` m/s (negative: pulled up) the top force must change with the push's sign,
 /// turned 1 rad/s faster the top torque must grow.
-fn top_response_test(fmu: &Path, role: Role, push: f64) -> Outcome {
+fn top_response_test(fmu: &Path, role: Role, push: f64, isolation: Isolation) -> Outcome {
     const TURN: f64 = 1.0;
     const DURATION: f64 = 0.01;
     let unit = role.unit();
     let outputs = ["top_force", "top_torque"];
     let run = |name: &str, extra_velocity: f64, extra_speed: f64| -> Result<Vec<f64>, String> {
-        let mut slave = instance(fmu, &format!("check-{unit}-{name}"), DURATION)?;
-        let velocity = start_value(&slave, "top_velocity") + extra_velocity;
-        let speed = start_value(&slave, "top_speed") + extra_speed;
-        let ramps = port_motion(&slave, "top", velocity, speed)?;
-        let samples = drive(&mut slave, &ramps, &outputs, DURATION)?;
+        let mut slave = instance(fmu, &format!("check-{unit}-{name}"), DURATION, isolation)?;
+        let velocity = start_value(&*slave, "top_velocity") + extra_velocity;
+        let speed = start_value(&*slave, "top_speed") + extra_speed;
+        let ramps = port_motion(&*slave, "top", velocity, speed)?;
+        let samples = drive(&mut *slave, &ramps, &outputs, DURATION)?;
         Ok(vec![last(&samples, 0), last(&samples, 1)])
     };
     let held = run("held", 0.0, 0.0)?;
@@ -696,13 +686,13 @@ fn top_response_test(fmu: &Path, role: Role, push: f64) -> Outcome {
 }
 
 /// With the motor running, the quill turns clockwise from above: positive speed, growing angle.
-fn topdrive_sign_test(fmu: &Path, has_setpoint: bool) -> Outcome {
+fn topdrive_sign_test(fmu: &Path, has_setpoint: bool, isolation: Isolation) -> Outcome {
     const SETPOINT: f64 = 5.0;
     const DURATION: f64 = 1.0;
-    let mut slave = instance(fmu, "check-topdrive", DURATION)?;
+    let mut slave = instance(fmu, "check-topdrive", DURATION, isolation)?;
     let ramps = if has_setpoint {
         vec![Ramp {
-            value_reference: value_reference(&slave, "speed_setpoint")?,
+            value_reference: value_reference(&*slave, "speed_setpoint")?,
             value: SETPOINT,
             rate: 0.0,
         }]
@@ -710,7 +700,7 @@ fn topdrive_sign_test(fmu: &Path, has_setpoint: bool) -> Outcome {
         Vec::new()
     };
     let samples = drive(
-        &mut slave,
+        &mut *slave,
         &ramps,
         &["quill_speed", "quill_angle"],
         DURATION,
@@ -919,7 +909,7 @@ mod tests {
             std::process::id()
         ));
         fmu_without_binary(&path);
-        let report = check(&path, Role::Bitrock);
+        let report = check(&path, Role::Bitrock, Isolation::never());
         std::fs::remove_file(&path).ok();
         let (folder, extension) = host_platform().unwrap();
         assert_eq!(report.problems.len(), 2, "{:?}", report.problems);
@@ -936,7 +926,7 @@ mod tests {
     fn a_file_that_is_no_fmu_is_one_problem_not_a_panic() {
         let path = std::env::temp_dir().join(format!("drillsim-check-{}.fmu", std::process::id()));
         std::fs::write(&path, b"not a zip").unwrap();
-        let report = check(&path, Role::Bitrock);
+        let report = check(&path, Role::Bitrock, Isolation::never());
         std::fs::remove_file(&path).ok();
         assert_eq!(report.problems.len(), 1, "{:?}", report.problems);
         assert!(report.problems[0].contains("is not a zip archive"));

@@ -68,6 +68,11 @@ pub fn export_unit<M: Model>(
     let experiment_json =
         serde_json::to_vec_pretty(experiment).map_err(|e| format!("{id}: {e}"))?;
     let binaries = crate::platforms::binaries(&checkout()?, package)?;
+    // Its FMUs run in this process when drillsim loads them later (`--isolate foreign`).
+    let host = master::fmu::host_platform().ok().map(|(folder, _)| folder);
+    for binary in binaries.iter().filter(|b| Some(b.platform) == host) {
+        master::isolated::remember_own(&binary.source);
+    }
     // The bytes the GUID covers (describe_config): the FMU refuses a file edited after export.
     let config_json = fmi2::resources::config_bytes(config).map_err(|e| format!("{id}: {e}"))?;
     let path = out.join(format!("{id}.fmu"));

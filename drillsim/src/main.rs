@@ -124,6 +124,19 @@ enum Command {
         /// The unit it is to replace.
         #[arg(long, value_enum)]
         role: check_fmu::Role,
+        /// Seconds one FMI call may take before the unit is reported as hanging (the FMU runs
+        /// in a process of its own, so a crash, exit or hang is a problem reported, not the end
+        /// of the check).
+        #[arg(long, default_value_t = master::isolated::DEFAULT_CALL_TIMEOUT)]
+        unit_timeout: f64,
+    },
+    /// Not for users: host one unit's library for a master in another process (`--isolate`).
+    #[command(hide = true)]
+    UnitHost {
+        dir: PathBuf,
+        binary: String,
+        guid: String,
+        name: String,
     },
     /// Run every case of a parameter grid on a Dask cluster: sweep.csv and stability_map.png.
     ///
@@ -225,6 +238,15 @@ struct RunFlags {
     /// FMUs that honour docs/PORTS.md, under any names) instead of a scenario's FMUs.
     #[arg(long, conflicts_with_all = ["fmus", "skip", "with"])]
     ssp: Option<PathBuf>,
+    /// Which units run in a process of their own, where a crash, exit or hang of the unit's
+    /// library is an error naming the unit and the call instead of the end of drillsim:
+    /// `foreign` (the default) isolates every FMU whose library this machine's drillsim did not
+    /// build; `always`; `never`.
+    #[arg(long, value_enum, default_value = "foreign")]
+    isolate: master::isolated::Mode,
+    /// Seconds one FMI call of an isolated unit may take before it is stopped as hanging.
+    #[arg(long, default_value_t = master::isolated::DEFAULT_CALL_TIMEOUT)]
+    unit_timeout: f64,
 }
 
 impl RunFlags {
@@ -245,6 +267,10 @@ impl RunFlags {
             scheme: self.scheme,
             ports_only: self.ports_only,
             ssp: self.ssp,
+            isolation: master::isolated::Isolation {
+                mode: self.isolate,
+                call_timeout: self.unit_timeout,
+            },
         }
     }
 }
@@ -367,7 +393,17 @@ fn main() -> ExitCode {
             largest_step,
         } => load_with(scenario, &run.with.clone())
             .and_then(|s| run::bench(&s, &run.args(false, false), repeat, largest_step)),
-        Command::CheckFmu { fmu, role } => check_fmu::run(&fmu, role),
+        Command::CheckFmu {
+            fmu,
+            role,
+            unit_timeout,
+        } => check_fmu::run(&fmu, role, unit_timeout),
+        Command::UnitHost {
+            dir,
+            binary,
+            guid,
+            name,
+        } => return master::isolated::host(&dir, &binary, &guid, &name),
         Command::Parameters => {
             print!("{}", units::parameter_reference());
             Ok(())

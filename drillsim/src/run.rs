@@ -34,6 +34,8 @@ pub struct RunArgs {
     pub ports_only: bool,
     /// Run this SSP file instead of a scenario's FMUs.
     pub ssp: Option<PathBuf>,
+    /// Which units run in a process of their own, and their watchdog.
+    pub isolation: master::isolated::Isolation,
 }
 
 /// Parse `unit.variable=value`.
@@ -78,11 +80,12 @@ pub fn simulate(
     skip: &[String],
     mono: bool,
     options: &Options,
+    isolation: master::isolated::Isolation,
 ) -> Result<Results, String> {
     let units = if mono {
         monolithic::units(scenario, &available(dir, skip))?
     } else {
-        crate::chain::load_fmus(dir, skip)?
+        crate::chain::load_fmus(dir, skip, isolation)?
     };
     let first = available(dir, skip).into_iter().next().unwrap_or_default();
     let mut system = crate::chain::assemble(units, crate::chain::source_motion(scenario, &first))?;
@@ -167,7 +170,14 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     let source = args.out.join("source.json");
     std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string())
         .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
-    let results = simulate(scenario, &dir, &args.skip, args.monolithic, &options)?;
+    let results = simulate(
+        scenario,
+        &dir,
+        &args.skip,
+        args.monolithic,
+        &options,
+        args.isolation,
+    )?;
     let bit_length = scenario.bha.component.first().map_or(0.0, |c| c.length);
     let summary = write_outputs(
         &scenario.meta.name,
@@ -207,7 +217,7 @@ struct SspDefaults {
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
-    let mut loaded = master::ssp_system::load(path)?;
+    let mut loaded = master::ssp_system::load(path, args.isolation)?;
     if let Some(name) = &defaults.name {
         loaded.name.clone_from(name);
     }
@@ -417,9 +427,9 @@ pub fn bench(
     let mut base = None;
     let mut fmpy_error = None;
     for _ in 0..repeat {
-        let r = simulate(scenario, &dir, &args.skip, false, &options)?;
+        let r = simulate(scenario, &dir, &args.skip, false, &options, args.isolation)?;
         rust.push(r.real_time_factor());
-        match simulate(scenario, &dir, &args.skip, true, &options) {
+        match simulate(scenario, &dir, &args.skip, true, &options, args.isolation) {
             Ok(m) => mono.push(m.real_time_factor()),
             Err(e) => println!("  monolithic: not measured: {e}"),
         }
@@ -468,7 +478,15 @@ pub fn bench(
     let mut alone = Vec::new();
     for _ in 0..repeat {
         alone.push(
-            simulate(&string, &string_dir, &skip, false, &string_options)?.real_time_factor(),
+            simulate(
+                &string,
+                &string_dir,
+                &skip,
+                false,
+                &string_options,
+                args.isolation,
+            )?
+            .real_time_factor(),
         );
     }
     rtfs("Rust master, string alone", &alone);
@@ -505,7 +523,7 @@ pub fn bench(
             let substeps = (short.step / internal - 1e-9).ceil().max(1.0);
             let mut times = Vec::new();
             for _ in 0..repeat {
-                let r = simulate(&s, &dir, &args.skip, true, &short)?;
+                let r = simulate(&s, &dir, &args.skip, true, &short, args.isolation)?;
                 let t = r
                     .unit_time
                     .iter()
@@ -527,7 +545,7 @@ pub fn bench(
     }
     if largest {
         if let Some(r) = &base {
-            largest_stable_step(scenario, &dir, &args.skip, &options, r);
+            largest_stable_step(scenario, &dir, &args.skip, &options, r, args.isolation);
         }
     }
     Ok(())
@@ -544,6 +562,7 @@ fn largest_stable_step(
     skip: &[String],
     options: &Options,
     base: &Results,
+    isolation: master::isolated::Isolation,
 ) {
     let window = 0.5 * base.simulated;
     let summary = |r: &Results| {
@@ -561,7 +580,7 @@ fn largest_stable_step(
             record_interval: options.record_interval.max(step),
             ..options.clone()
         };
-        let verdict = match simulate(scenario, dir, skip, false, &o) {
+        let verdict = match simulate(scenario, dir, skip, false, &o, isolation) {
             Err(e) => Err(e),
             Ok(r) if r.stopped.is_some() => Err(r.stopped.clone().unwrap_or_default()),
             Ok(r) => {

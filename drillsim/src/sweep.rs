@@ -299,6 +299,9 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     if run.ports_only {
         options.push("--ports-only".into());
     }
+    // Each case is a drillsim process of its own with a timeout already, and the FMUs are the
+    // ones exported here: a remote worker that did not build them need not isolate them again.
+    options.extend(["--isolate".into(), "never".into()]);
     let plan = json!({
         "scenario_name": scenario.meta.name,
         "scenario_text": args.scenario_text,

@@ -5,8 +5,7 @@
 //! the unit's Rust code is linked; the C types are `fmi2::ffi`'s.
 
 use std::ffi::{c_void, CStr, CString};
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 // The status constants by path (`ffi::fmi2OK`): a bare lower-case constant in a pattern reads
 // like a binding.
@@ -16,6 +15,7 @@ use fmi2::ffi::{
 };
 use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
 
+use super::archive::{self, Unpacked};
 use super::slave::{Kind, Slave, VarInfo};
 
 /// The FMI 2.0 platform this master runs on: the `binaries/` folder and the shared library's
@@ -212,39 +212,6 @@ fn platforms_in(binaries: &Path) -> String {
     }
 }
 
-/// An unzipped archive (an FMU, an SSP) in a temporary directory, removed when dropped.
-pub(super) struct Unzipped(pub(super) PathBuf);
-
-impl Drop for Unzipped {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-pub(super) fn unzip(fmu: &Path) -> Result<Unzipped, String> {
-    let file =
-        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut archive = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
-    let stem = fmu.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
-    let dir = std::env::temp_dir().join(format!(
-        "drillsim-{}-{stem}-{}",
-        std::process::id(),
-        unique()
-    ));
-    let unzipped = Unzipped(dir.clone());
-    archive
-        .extract(&dir)
-        .map_err(|e| format!("cannot unzip {} into {}: {e}", fmu.display(), dir.display()))?;
-    Ok(unzipped)
-}
-
-fn unique() -> u64 {
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static NEXT: AtomicU64 = AtomicU64::new(0);
-    NEXT.fetch_add(1, Ordering::Relaxed)
-}
-
 /// The `unit` of every `<ScalarVariable name=..><Real unit=../>` (fmi-schema 0.8 does not keep it).
 pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>, String> {
     use quick_xml::events::Event;
@@ -281,23 +248,19 @@ pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>
     Ok(units)
 }
 
-/// Description plus the variables with their Real units, read from the archive.
+/// Description plus the variables with their Real units, read from the archive (bounded:
+/// [`archive::read_text`]).
 pub fn read_description_with_units(
     fmu: &Path,
 ) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
-    let file =
-        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut archive = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
-    let mut entry = archive
-        .by_name("modelDescription.xml")
-        .map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu.display()))?;
-    let mut xml = String::new();
-    entry
-        .read_to_string(&mut xml)
-        .map_err(|e| format!("{}: cannot read modelDescription.xml: {e}", fmu.display()))?;
-    let md = parse_description(&xml).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let units = real_units(&xml).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let xml = archive::read_text(fmu, "modelDescription.xml")?;
+    description_with_units(&xml).map_err(|e| format!("{}: {e}", fmu.display()))
+}
+
+/// [`read_description_with_units`] of the text itself.
+pub fn description_with_units(xml: &str) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
+    let md = parse_description(xml)?;
+    let units = real_units(xml)?;
     let mut vars = variables(&md);
     for v in &mut vars {
         if let Some(u) = units.get(&v.name) {
@@ -307,9 +270,45 @@ pub fn read_description_with_units(
     Ok((md, vars))
 }
 
+/// An FMI 2.0 Co-Simulation description: the version is checked before the schema is applied
+/// (a 1.0 or 3.0 description does not parse as 2.0, and the version is the clearer message).
 pub fn parse_description(xml: &str) -> Result<Fmi2ModelDescription, String> {
     use std::str::FromStr;
+    match fmi_version(xml)? {
+        Some(v) if v == "2.0" => {}
+        Some(v) => {
+            return Err(format!(
+                "modelDescription.xml: fmiVersion is \"{v}\", must be \"2.0\" (FMI 2.0)"
+            ))
+        }
+        None => {
+            return Err("modelDescription.xml has no fmiVersion: not an FMI description".into())
+        }
+    }
     Fmi2ModelDescription::from_str(xml).map_err(|e| format!("modelDescription.xml: {e}"))
+}
+
+/// The `fmiVersion` attribute of the root element.
+pub fn fmi_version(xml: &str) -> Result<Option<String>, String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader
+            .read_event()
+            .map_err(|e| format!("modelDescription.xml: {e}"))?
+        {
+            Event::Start(e) | Event::Empty(e) => {
+                return Ok(e
+                    .attributes()
+                    .flatten()
+                    .find(|a| a.key.as_ref() == b"fmiVersion")
+                    .and_then(|a| a.unescape_value().ok())
+                    .map(|v| v.into_owned()));
+            }
+            Event::Eof => return Ok(None),
+            _ => {}
+        }
+    }
 }
 
 /// The variables of a description in the master's terms.
@@ -344,6 +343,46 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
         .collect()
 }
 
+/// An FMU unpacked and checked, ready to be instantiated (here, or in a unit host process:
+/// [`super::isolated`]).
+pub struct Unit {
+    pub dir: Unpacked,
+    pub description: Fmi2ModelDescription,
+    pub vars: Vec<VarInfo>,
+    /// This host's library, relative to `dir`: `binaries/<platform>/<modelIdentifier>.<ext>`.
+    pub binary: String,
+}
+
+/// Unpack `fmu` ([`archive::unpack`]: nothing in it reaches outside it), read its description
+/// (FMI 2.0 Co-Simulation) and find this host's library by its `modelIdentifier`.
+pub fn open(fmu: &Path) -> Result<Unit, String> {
+    let shown = fmu.display();
+    let dir = archive::unpack(fmu)?;
+    let xml = archive::read_file(&dir.0.join("modelDescription.xml"))
+        .map_err(|e| format!("{shown}: {e}"))?;
+    let (description, vars) = description_with_units(&xml).map_err(|e| format!("{shown}: {e}"))?;
+    let id = description
+        .co_simulation
+        .as_ref()
+        .map(|c| c.model_identifier.clone())
+        .ok_or_else(|| format!("{shown}: no CoSimulation element (FMI 2.0 Co-Simulation only)"))?;
+    let id = archive::library_name(&id).map_err(|e| format!("{shown}: {e}"))?;
+    let (folder, extension) = host_platform().map_err(|e| format!("{shown}: {e}"))?;
+    let binary = format!("binaries/{folder}/{id}.{extension}");
+    if !dir.0.join(&binary).is_file() {
+        return Err(format!(
+            "{shown}: no {binary}, so no binary for this platform ({folder}); it has {}",
+            platforms_in(&dir.0.join("binaries"))
+        ));
+    }
+    Ok(Unit {
+        dir,
+        description,
+        vars,
+        binary,
+    })
+}
+
 /// One instance of a loaded FMU.
 pub struct FmuSlave {
     name: String,
@@ -354,7 +393,8 @@ pub struct FmuSlave {
     // callbacks are alive; then the callbacks go, then the library closes, then the directory.
     _callbacks: Box<fmi2CallbackFunctions>,
     _library: libloading::Library,
-    _dir: Unzipped,
+    /// The unpacked FMU, when this instance owns it (a unit host's belongs to its parent).
+    _dir: Option<Unpacked>,
     /// fmi2Terminate is due at the end: initialized and no fmi2Error/fmi2Fatal since (after
     /// either the standard allows only fmi2Reset and fmi2FreeInstance, after fmi2Fatal nothing).
     initialized: bool,
@@ -376,32 +416,38 @@ fn check(status: fmi2Status, what: &str, name: &str) -> Result<(), String> {
 }
 
 impl FmuSlave {
-    /// Load `fmu` and instantiate it as `instance_name`.
+    /// Load `fmu` and instantiate it as `instance_name`, in this process.
     pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, String> {
-        let (md, vars) = read_description_with_units(fmu)?;
-        let id = md
-            .co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.clone())
-            .ok_or_else(|| format!("{}: no CoSimulation element", fmu.display()))?;
-        let (folder, extension) = host_platform().map_err(|e| format!("{}: {e}", fmu.display()))?;
-        let dir = unzip(fmu)?;
-        let binary = format!("binaries/{folder}/{id}.{extension}");
-        let library_path = dir.0.join(&binary);
-        if !library_path.is_file() {
-            return Err(format!(
-                "{}: no {binary}, so no binary for this platform ({folder}); it has {}",
-                fmu.display(),
-                platforms_in(&dir.0.join("binaries"))
-            ));
-        }
+        let unit = open(fmu)?;
+        let guid = unit.description.guid.clone();
+        let dir = unit.dir.0.clone();
+        Self::instantiate(
+            &dir,
+            &unit.binary,
+            &guid,
+            unit.vars,
+            instance_name,
+            Some(unit.dir),
+        )
+        .map_err(|e| format!("{}: {e}", fmu.display()))
+    }
+
+    /// Load the library `binary` of the FMU unpacked in `dir` and instantiate it.
+    pub fn instantiate(
+        dir: &Path,
+        binary: &str,
+        guid: &str,
+        vars: Vec<VarInfo>,
+        instance_name: &str,
+        owned: Option<Unpacked>,
+    ) -> Result<Self, String> {
+        let library_path = dir.join(binary);
         // SAFETY: loading a shared library runs its initializers; that is what importing an FMU
         // means. The functions are resolved with the FMI 2.0 signatures (an FMI binary's).
         let (library, functions) = unsafe {
             let library = libloading::Library::new(&library_path)
-                .map_err(|e| format!("{}: cannot load {binary}: {e}", fmu.display()))?;
-            let functions = Fmi2Functions::resolve(&library, &library_path)
-                .map_err(|e| format!("{}: {e}", fmu.display()))?;
+                .map_err(|e| format!("cannot load {binary}: {e}"))?;
+            let functions = Fmi2Functions::resolve(&library, Path::new(binary))?;
             (library, functions)
         };
         let callbacks = Box::new(fmi2CallbackFunctions {
@@ -413,9 +459,8 @@ impl FmuSlave {
         });
         let name = CString::new(instance_name)
             .map_err(|_| format!("instance name {instance_name:?} contains NUL"))?;
-        let guid = CString::new(md.guid.clone())
-            .map_err(|_| format!("{}: GUID contains NUL", fmu.display()))?;
-        let resources = CString::new(file_uri(&dir.0.join("resources"))?)
+        let guid = CString::new(guid).map_err(|_| "the GUID contains NUL".to_string())?;
+        let resources = CString::new(file_uri(&dir.join("resources"))?)
             .map_err(|_| "resource path contains NUL".to_string())?;
         // SAFETY: every pointer is valid for the call; the callbacks outlive the instance (boxed,
         // dropped after it).
@@ -434,10 +479,7 @@ impl FmuSlave {
             let reason = super::logger::last_error(instance_name)
                 .map(|m| format!(": {m}"))
                 .unwrap_or_default();
-            return Err(format!(
-                "{}: fmi2Instantiate returned NULL{reason}",
-                fmu.display()
-            ));
+            return Err(format!("fmi2Instantiate returned NULL{reason}"));
         }
         Ok(FmuSlave {
             name: instance_name.to_string(),
@@ -446,7 +488,7 @@ impl FmuSlave {
             functions,
             _callbacks: callbacks,
             _library: library,
-            _dir: dir,
+            _dir: owned,
             initialized: false,
             fatal: false,
         })
@@ -585,7 +627,7 @@ mod tests {
         assert_eq!(uri, "file:///opt/a%20dir/100%25/resources/");
         assert_eq!(
             fmi2::resources::resource_dir(&uri).unwrap(),
-            PathBuf::from("/opt/a dir/100%/resources")
+            std::path::PathBuf::from("/opt/a dir/100%/resources")
         );
     }
 

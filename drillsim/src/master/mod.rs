@@ -5,8 +5,10 @@
 //! four units and its monolithic reference live outside it (`crate::chain`,
 //! `crate::monolithic`).
 
+pub mod archive;
 pub mod cosim;
 pub mod fmu;
+pub mod isolated;
 mod logger;
 pub mod slave;
 pub mod source;

@@ -11,7 +11,8 @@ use std::path::Path;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
-use super::fmu::{unzip, FmuSlave};
+use super::archive;
+use super::isolated::{self, Isolation};
 use super::slave::{Kind, Slave};
 use super::system::{Connection, System, MOTION};
 
@@ -144,29 +145,119 @@ pub fn parse(xml: &str) -> Result<Description, String> {
     Ok(d)
 }
 
-/// Top of the chain first: a component's depth is one more than that of any component that
-/// gives it motion (a `*_position`, `*_velocity`, `*_angle` or `*_speed` connection).
-fn chain_order(d: &Description) -> Vec<usize> {
-    let n = d.components.len();
+/// The (upper, lower) component indices of every motion connection (a `*_position`,
+/// `*_velocity`, `*_angle` or `*_speed` output feeding another component).
+fn motion_links(d: &Description) -> Vec<(usize, usize)> {
     let index = |name: &Option<String>| {
         name.as_ref()
             .and_then(|name| d.components.iter().position(|(c, _)| c == name))
     };
-    let motion: Vec<(usize, usize)> = d
-        .connections
+    d.connections
         .iter()
         .filter(|(_, from, _, _)| MOTION.iter().any(|m| from.ends_with(&format!("_{m}"))))
         .filter_map(|(a, _, b, _)| Some((index(a)?, index(b)?)))
-        .collect();
+        .collect()
+}
+
+/// Each component's depth in the chain: one more than that of any component that gives it
+/// motion; `None` if motion goes round in a circle.
+fn depths(d: &Description) -> Option<Vec<usize>> {
+    let n = d.components.len();
+    let motion = motion_links(d);
     let mut depth = vec![0usize; n];
-    for _ in 0..n {
+    for _ in 0..=n {
+        let mut changed = false;
         for &(upper, lower) in &motion {
-            depth[lower] = depth[lower].max(depth[upper] + 1).min(n);
+            if depth[lower] < depth[upper] + 1 {
+                depth[lower] = depth[upper] + 1;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(depth);
         }
     }
-    let mut order: Vec<usize> = (0..n).collect();
+    None
+}
+
+/// Top of the chain first ([`depths`]); ties keep the file's order.
+fn chain_order(d: &Description) -> Vec<usize> {
+    let depth = depths(d).unwrap_or_else(|| vec![0; d.components.len()]);
+    let mut order: Vec<usize> = (0..d.components.len()).collect();
     order.sort_by_key(|&i| (depth[i], i));
     order
+}
+
+/// Every structural problem of the system, each naming the component and connector, before
+/// anything is loaded: component names unique, connections between known components, each
+/// input driven at most once, every component connected, motion flowing one way.
+pub fn validate(d: &Description) -> Vec<String> {
+    let mut problems = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
+    for (name, _) in &d.components {
+        if !seen.insert(name.as_str()) {
+            problems.push(format!("two components are named {name}"));
+        }
+    }
+    if d.connections.is_empty() && d.components.len() > 1 {
+        problems.push("the system has no connections: its components would run unconnected".into());
+    }
+    let known = |e: &Option<String>| e.as_ref().is_none_or(|e| seen.contains(e.as_str()));
+    let mut driven: std::collections::BTreeMap<(String, String), Vec<String>> = Default::default();
+    for (a, from, b, to) in &d.connections {
+        let end = |e: &Option<String>, c: &str| match e {
+            Some(e) => format!("{e}.{c}"),
+            None => format!("the system's {c}"),
+        };
+        for (element, connector) in [(a, from), (b, to)] {
+            if !known(element) {
+                problems.push(format!(
+                    "the connection {} → {} names the component {}, which the system does not have",
+                    end(a, from),
+                    end(b, to),
+                    end(element, connector)
+                ));
+            }
+        }
+        if let Some(b) = b {
+            driven
+                .entry((b.clone(), to.clone()))
+                .or_default()
+                .push(end(a, from));
+        }
+    }
+    for ((component, input), sources) in &driven {
+        if sources.len() > 1 {
+            problems.push(format!(
+                "the input {component}.{input} is driven by {} connections ({}): one at most",
+                sources.len(),
+                sources.join(", ")
+            ));
+        }
+    }
+    if d.components.len() > 1 {
+        for (name, _) in &d.components {
+            let connected = d.connections.iter().any(|(a, _, b, _)| {
+                a.as_deref() == Some(name.as_str()) || b.as_deref() == Some(name.as_str())
+            });
+            if !connected && !d.connections.is_empty() {
+                problems.push(format!(
+                    "the component {name} is connected to nothing: its outputs would reach no unit (and its indicators would be read from a unit outside the system)"
+                ));
+            }
+        }
+    }
+    if depths(d).is_none() {
+        let names: Vec<String> = motion_links(d)
+            .iter()
+            .map(|&(u, l)| format!("{} → {}", d.components[u].0, d.components[l].0))
+            .collect();
+        problems.push(format!(
+            "motion goes round in a circle ({}): it must flow down the chain, top drive to bit (docs/PORTS.md §1)",
+            names.join(", ")
+        ));
+    }
+    problems
 }
 
 /// A loaded SSP, ready to run.
@@ -181,23 +272,32 @@ pub struct Loaded {
     pub step: Option<f64>,
 }
 
-/// Load an SSP: unzip it, load every component's FMU (host platform binary) under its
-/// component name, connect as the file says.
-pub fn load(path: &Path) -> Result<Loaded, String> {
-    // The archive's own copy is only read here: each FMU unzips itself again when loaded.
-    let unpacked = unzip(path)?;
+/// Load an SSP: unpack it ([`archive::unpack`]), check its structure ([`validate`]), load
+/// every component's FMU (host platform binary, from inside the archive) under its component
+/// name, in this process or its own ([`Isolation`]), and connect as the file says.
+pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
+    let unpacked = archive::unpack(path)?;
     let dir = &unpacked.0;
-    let xml = std::fs::read_to_string(dir.join("SystemStructure.ssd"))
-        .map_err(|e| format!("{}: no SystemStructure.ssd: {e}", path.display()))?;
+    let xml = archive::read_file(&dir.join("SystemStructure.ssd"))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     let d = parse(&xml).map_err(|e| format!("{}: {e}", path.display()))?;
+    let problems = validate(&d);
+    if !problems.is_empty() {
+        return Err(format!(
+            "{}: SystemStructure.ssd is refused:\n  {}",
+            path.display(),
+            problems.join("\n  ")
+        ));
+    }
     let order = chain_order(&d);
     let mut slaves: Vec<Box<dyn Slave>> = Vec::with_capacity(order.len());
     for &i in &order {
         let (name, source) = &d.components[i];
-        let fmu = dir.join(source);
-        slaves.push(Box::new(
-            FmuSlave::load(&fmu, name).map_err(|e| format!("component {name}: {e}"))?,
-        ));
+        let fmu = archive::inside(dir, source)
+            .map_err(|e| format!("{}: component {name}: source {e}", path.display()))?;
+        slaves.push(
+            isolated::load(&fmu, name, isolation).map_err(|e| format!("component {name}: {e}"))?,
+        );
     }
     let slot = |name: &str| slaves.iter().position(|s| s.name() == name);
     let mut connections = Vec::with_capacity(d.connections.len());

@@ -1,0 +1,675 @@
+//! A unit in a process of its own: the FMU's library is loaded by a child `drillsim unit-host`,
+//! which the master drives over a pipe with a watchdog on every call, so a unit that crashes,
+//! aborts, exits or hangs ends the run with an error naming the unit, the call and the time
+//! (and its temporary folder removed by this process), never by taking the master down. The
+//! same shape as libcosim's proxyfmu and fmpy's remoting: the importer keeps the unpacked FMU
+//! and the variable table, the child only makes the C calls.
+//!
+//! Which FMUs are isolated ([`Mode`]): by default those this machine's drillsim did not build.
+//! The exporter records the SHA-256 of every library it packs ([`remember_own`]); an FMU whose
+//! library is one of them runs in this process, at full speed; any other in its own.
+//!
+//! The protocol is framed little-endian binary over the child's stdin and a copy of its stdout
+//! (the child points its own stdout at stderr before loading the library, so a unit that prints
+//! cannot corrupt it). Every call is answered, but sets and steps are not waited for: their
+//! replies are read with the next get, so one `fmi2DoStep` with its exchange of outputs costs
+//! one round trip (measured in the README's "Reliability").
+
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::time::Duration;
+
+use super::archive::Unpacked;
+use super::fmu::{self, FmuSlave};
+use super::slave::{Slave, VarInfo};
+
+/// Which units run in a process of their own.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Mode {
+    /// Those whose library this machine's drillsim did not build (the default).
+    #[default]
+    Foreign,
+    /// Every unit.
+    Always,
+    /// None: every library is loaded into this process.
+    Never,
+}
+
+/// How units are loaded: where, and how long one FMI call of an isolated unit may take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Isolation {
+    pub mode: Mode,
+    /// Seconds one call (fmi2Instantiate included) may take before the unit is stopped.
+    pub call_timeout: f64,
+}
+
+impl Default for Isolation {
+    fn default() -> Self {
+        Isolation {
+            mode: Mode::Foreign,
+            call_timeout: DEFAULT_CALL_TIMEOUT,
+        }
+    }
+}
+
+/// Long enough for the slowest honest call (a BHA's fmi2Instantiate builds its mesh in well
+/// under a second), short enough that a hung unit is reported while someone is watching.
+pub const DEFAULT_CALL_TIMEOUT: f64 = 60.0;
+
+impl Isolation {
+    #[cfg(test)]
+    pub fn never() -> Self {
+        Isolation {
+            mode: Mode::Never,
+            ..Isolation::default()
+        }
+    }
+    /// A positive, finite timeout.
+    pub fn check(&self) -> Result<(), String> {
+        if self.call_timeout.is_finite() && self.call_timeout > 0.0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "--unit-timeout {}: must be a positive number of seconds",
+                self.call_timeout
+            ))
+        }
+    }
+}
+
+/// Load `fmu` as `name`, in this process or in its own as `isolation` says.
+pub fn load(fmu: &Path, name: &str, isolation: Isolation) -> Result<Box<dyn Slave>, String> {
+    isolation.check()?;
+    let unit = fmu::open(fmu)?;
+    let own = match isolation.mode {
+        Mode::Never => true,
+        Mode::Always => false,
+        Mode::Foreign => is_own(&unit.dir.0.join(&unit.binary)),
+    };
+    let guid = unit.description.guid.clone();
+    let dir = unit.dir.0.clone();
+    if own {
+        let slave =
+            FmuSlave::instantiate(&dir, &unit.binary, &guid, unit.vars, name, Some(unit.dir))
+                .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        Ok(Box::new(slave))
+    } else {
+        let timeout = Duration::from_secs_f64(isolation.call_timeout);
+        let slave = Isolated::start(unit.dir, &unit.binary, &guid, unit.vars, name, timeout)
+            .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        Ok(Box::new(slave))
+    }
+}
+
+// ---- what this machine built -------------------------------------------------------------
+
+/// The file of SHA-256 digests of the libraries this machine's drillsim packed into FMUs.
+fn own_list() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("LOCALAPPDATA").map(PathBuf::from))
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
+    Some(base.join("drillsim").join("own-libraries.sha256"))
+}
+
+fn digest(path: &Path) -> Option<String> {
+    use sha2::Digest;
+    let mut file = std::fs::File::open(path).ok()?;
+    let mut hasher = sha2::Sha256::new();
+    std::io::copy(&mut file, &mut hasher).ok()?;
+    Some(format!("{:x}", hasher.finalize()))
+}
+
+/// Record `library` (a binary the exporter packs) as this machine's own. A failure only means
+/// its FMUs will run isolated, so it is reported, not fatal.
+pub fn remember_own(library: &Path) {
+    let (Some(list), Some(digest)) = (own_list(), digest(library)) else {
+        return;
+    };
+    let known = std::fs::read_to_string(&list).unwrap_or_default();
+    if known.lines().any(|l| l == digest) {
+        return;
+    }
+    let written = std::fs::create_dir_all(list.parent().unwrap_or(Path::new(".")))
+        .and_then(|()| {
+            std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&list)
+        })
+        .and_then(|mut f| writeln!(f, "{digest}"));
+    if let Err(e) = written {
+        eprintln!(
+            "drillsim: cannot record {} as built here in {} ({e}): its FMUs will run in a process of their own",
+            library.display(),
+            list.display()
+        );
+    }
+}
+
+fn is_own(library: &Path) -> bool {
+    let (Some(list), Some(digest)) = (own_list(), digest(library)) else {
+        return false;
+    };
+    std::fs::read_to_string(list).is_ok_and(|known| known.lines().any(|l| l == digest))
+}
+
+// ---- the protocol ----------------------------------------------------------------------------
+
+const ENTER_INITIALIZATION: u8 = 1;
+const EXIT_INITIALIZATION: u8 = 2;
+const SET_REAL: u8 = 3;
+const SET_INTEGER: u8 = 4;
+const SET_BOOLEAN: u8 = 5;
+const GET_REAL: u8 = 6;
+const DO_STEP: u8 = 7;
+
+const REPLY_OK: u8 = 0;
+const REPLY_ERROR: u8 = 1;
+
+/// A reply, as the reader thread hands it over.
+enum Reply {
+    Ok(Vec<f64>),
+    Error(String),
+}
+
+fn put_u32(out: &mut impl Write, v: u32) -> std::io::Result<()> {
+    out.write_all(&v.to_le_bytes())
+}
+fn put_f64(out: &mut impl Write, v: f64) -> std::io::Result<()> {
+    out.write_all(&v.to_le_bytes())
+}
+fn take<const N: usize>(from: &mut impl Read) -> std::io::Result<[u8; N]> {
+    let mut b = [0u8; N];
+    from.read_exact(&mut b)?;
+    Ok(b)
+}
+fn get_u32(from: &mut impl Read) -> std::io::Result<u32> {
+    take::<4>(from).map(u32::from_le_bytes)
+}
+fn get_f64(from: &mut impl Read) -> std::io::Result<f64> {
+    take::<8>(from).map(f64::from_le_bytes)
+}
+/// A count from the other side, bounded so a corrupt frame cannot make it allocate without end.
+fn get_count(from: &mut impl Read) -> std::io::Result<usize> {
+    let n = get_u32(from)? as usize;
+    if n > 1 << 24 {
+        return Err(std::io::Error::other(format!(
+            "frame count {n} is implausible"
+        )));
+    }
+    Ok(n)
+}
+
+fn read_reply(from: &mut impl Read) -> std::io::Result<Reply> {
+    match take::<1>(from)?[0] {
+        REPLY_OK => {
+            let n = get_count(from)?;
+            (0..n)
+                .map(|_| get_f64(from))
+                .collect::<Result<_, _>>()
+                .map(Reply::Ok)
+        }
+        REPLY_ERROR => {
+            let n = get_count(from)?;
+            let mut text = vec![0u8; n];
+            from.read_exact(&mut text)?;
+            Ok(Reply::Error(String::from_utf8_lossy(&text).into_owned()))
+        }
+        other => Err(std::io::Error::other(format!("unknown reply tag {other}"))),
+    }
+}
+
+// ---- the master's side -----------------------------------------------------------------------
+
+/// A unit running in a `drillsim unit-host` child.
+pub struct Isolated {
+    name: String,
+    vars: Vec<VarInfo>,
+    child: Child,
+    /// `None` once closed (Drop).
+    to_child: Option<BufWriter<ChildStdin>>,
+    replies: Receiver<std::io::Result<Reply>>,
+    timeout: Duration,
+    /// Outputs read since the unit last changed (a set, a step): value by value reference.
+    /// A get the cache holds is answered here (FMI 2.0 getters have no side effects).
+    cache: std::collections::HashMap<u32, f64>,
+    /// Every value reference the master has read: fetched together with any get that goes
+    /// to the child, so the master's later reads of the same step (recording) cost nothing.
+    read: Vec<u32>,
+    /// The calls sent whose replies have not been read yet, oldest first.
+    outstanding: std::collections::VecDeque<String>,
+    /// Set once the child is gone: every later call returns it.
+    gone: Option<String>,
+    /// Removed after the child has ended (Drop).
+    _dir: Unpacked,
+}
+
+impl Isolated {
+    fn start(
+        dir: Unpacked,
+        binary: &str,
+        guid: &str,
+        vars: Vec<VarInfo>,
+        name: &str,
+        timeout: Duration,
+    ) -> Result<Self, String> {
+        let exe = std::env::current_exe()
+            .map_err(|e| format!("cannot find the drillsim executable to host the unit: {e}"))?;
+        let mut child = Command::new(exe)
+            .arg("unit-host")
+            .arg(&dir.0)
+            .arg(binary)
+            .arg(guid)
+            .arg(name)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .map_err(|e| format!("cannot start a process for the unit: {e}"))?;
+        let to_child = Some(BufWriter::new(
+            child.stdin.take().ok_or("no pipe to the unit")?,
+        ));
+        let mut from_child = BufReader::new(child.stdout.take().ok_or("no pipe from the unit")?);
+        let (send, replies) = std::sync::mpsc::channel();
+        std::thread::spawn(move || loop {
+            let reply = read_reply(&mut from_child);
+            let end = reply.is_err();
+            if send.send(reply).is_err() || end {
+                return;
+            }
+        });
+        let mut unit = Isolated {
+            name: name.to_string(),
+            vars,
+            child,
+            to_child,
+            replies,
+            timeout,
+            cache: Default::default(),
+            read: Vec::new(),
+            outstanding: ["fmi2Instantiate".to_string()].into(),
+            gone: None,
+            _dir: dir,
+        };
+        // The child's first reply is fmi2Instantiate's.
+        unit.answer()?;
+        Ok(unit)
+    }
+
+    /// Send what is buffered and read the replies of every outstanding call, in order; the
+    /// values of the last. The first call that failed is the error; a crash, an exit or the
+    /// watchdog (the time one reply may take) become an error naming the unit and the call.
+    fn answer(&mut self) -> Result<Vec<f64>, String> {
+        if let Some(gone) = &self.gone {
+            return Err(gone.clone());
+        }
+        let sent = self.to_child.as_mut().map(|pipe| pipe.flush());
+        let mut result = Ok(Vec::new());
+        while let Some(call) = self.outstanding.pop_front() {
+            let reply = match sent {
+                Some(Ok(())) => self.replies.recv_timeout(self.timeout),
+                _ => Err(RecvTimeoutError::Disconnected),
+            };
+            match reply {
+                Ok(Ok(Reply::Ok(values))) => {
+                    if result.is_ok() {
+                        result = Ok(values);
+                    }
+                }
+                Ok(Ok(Reply::Error(message))) => {
+                    if result.is_ok() {
+                        result = Err(message);
+                    }
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    let _ = self.child.kill();
+                    let _ = self.child.wait();
+                    return Err(self.end(format!(
+                        "{call} did not return within {} s (the unit hangs); its process was stopped",
+                        self.timeout.as_secs_f64()
+                    )));
+                }
+                Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
+                    let how = match self.child.wait() {
+                        Ok(status) => ended(status),
+                        Err(e) => format!("ended ({e})"),
+                    };
+                    return Err(self.end(format!("the unit's process {how} during {call}")));
+                }
+            }
+        }
+        result
+    }
+
+    /// Queue a call: its frame is sent with the next one that is waited for. Anything but a
+    /// get may change the outputs, so the cache goes.
+    fn call(
+        &mut self,
+        label: String,
+        frame: impl FnOnce(&mut BufWriter<ChildStdin>) -> std::io::Result<()>,
+    ) {
+        if label != "fmi2GetReal" {
+            self.cache.clear();
+        }
+        self.outstanding.push_back(label);
+        // A write to a child that is gone fails here; the wait that follows reports why.
+        if let Some(pipe) = self.to_child.as_mut() {
+            let _ = frame(pipe);
+        }
+    }
+
+    fn end(&mut self, what: String) -> String {
+        let message = format!("{}: {what}", self.name);
+        self.gone = Some(message.clone());
+        message
+    }
+
+    fn set<T: Copy>(
+        &mut self,
+        (op, label): (u8, &str),
+        vrs: &[u32],
+        values: &[T],
+        put: fn(&mut BufWriter<ChildStdin>, T) -> std::io::Result<()>,
+    ) -> Result<(), String> {
+        if let Some(gone) = &self.gone {
+            return Err(gone.clone());
+        }
+        let n = vrs.len().min(values.len());
+        self.call(label.to_string(), |out| {
+            out.write_all(&[op])?;
+            put_u32(out, n as u32)?;
+            for (vr, v) in vrs.iter().zip(values).take(n) {
+                put_u32(out, *vr)?;
+                put(out, *v)?;
+            }
+            Ok(())
+        });
+        Ok(())
+    }
+}
+
+/// How a child process ended, in words.
+fn ended(status: std::process::ExitStatus) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            let name = match signal {
+                4 => "SIGILL",
+                6 => "SIGABRT",
+                7 => "SIGBUS",
+                8 => "SIGFPE",
+                9 => "SIGKILL",
+                11 => "SIGSEGV",
+                15 => "SIGTERM",
+                _ => "a signal",
+            };
+            return format!("crashed ({name}, signal {signal})");
+        }
+    }
+    match status.code() {
+        Some(code) => format!("exited (status {code}: the unit's library ended the process)"),
+        None => "ended".into(),
+    }
+}
+
+impl Slave for Isolated {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn variables(&self) -> &[VarInfo] {
+        &self.vars
+    }
+    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
+        self.call("fmi2EnterInitializationMode".into(), |out| {
+            out.write_all(&[ENTER_INITIALIZATION])?;
+            put_f64(out, start)?;
+            put_f64(out, stop)
+        });
+        self.answer().map(drop)
+    }
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.call("fmi2ExitInitializationMode".into(), |out| {
+            out.write_all(&[EXIT_INITIALIZATION])
+        });
+        self.answer().map(drop)
+    }
+    // Sets and steps are answered too, but not waited for: their replies are read with the
+    // next call that returns something (a get, or initialization), and the first failure among
+    // them is that call's error, naming the call that failed. One step of a unit with its
+    // exchange of outputs is one round trip.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        self.set((SET_REAL, "fmi2SetReal"), vrs, values, |out, v| {
+            put_f64(out, v)
+        })
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        self.set((SET_INTEGER, "fmi2SetInteger"), vrs, values, |out, v| {
+            out.write_all(&v.to_le_bytes())
+        })
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
+        self.set((SET_BOOLEAN, "fmi2SetBoolean"), vrs, values, |out, v| {
+            out.write_all(&[u8::from(v)])
+        })
+    }
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        let n = vrs.len().min(values.len());
+        let cached = vrs[..n].iter().map(|vr| self.cache.get(vr).copied());
+        if let Some(found) = cached.collect::<Option<Vec<f64>>>() {
+            values[..n].copy_from_slice(&found);
+            return Ok(());
+        }
+        for vr in &vrs[..n] {
+            if !self.read.contains(vr) {
+                self.read.push(*vr);
+            }
+        }
+        let wanted = self.read.clone();
+        self.call("fmi2GetReal".into(), |out| {
+            out.write_all(&[GET_REAL])?;
+            put_u32(out, wanted.len() as u32)?;
+            wanted.iter().try_for_each(|vr| put_u32(out, *vr))
+        });
+        let got = self.answer()?;
+        if got.len() != wanted.len() {
+            return Err(self.end(format!(
+                "fmi2GetReal: the unit's process answered {} values for {}",
+                got.len(),
+                wanted.len()
+            )));
+        }
+        self.cache.extend(wanted.iter().copied().zip(got));
+        for (value, vr) in values[..n].iter_mut().zip(vrs) {
+            *value = self.cache[vr];
+        }
+        Ok(())
+    }
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        if let Some(gone) = &self.gone {
+            return Err(gone.clone());
+        }
+        self.call(format!("fmi2DoStep(t = {time}, h = {step})"), |out| {
+            out.write_all(&[DO_STEP])?;
+            put_f64(out, time)?;
+            put_f64(out, step)
+        });
+        Ok(())
+    }
+}
+
+impl Drop for Isolated {
+    fn drop(&mut self) {
+        // Closing the pipe ends the child's loop: it frees the instance and exits. One that has
+        // not ended within the call timeout is killed. Then `_dir` is removed.
+        if let Some(mut pipe) = self.to_child.take() {
+            let _ = pipe.flush();
+        }
+        let deadline = std::time::Instant::now() + self.timeout;
+        loop {
+            match self.child.try_wait() {
+                Ok(Some(_)) => break,
+                Ok(None) if std::time::Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(1))
+                }
+                _ => {
+                    let _ = self.child.kill();
+                    let _ = self.child.wait();
+                    break;
+                }
+            }
+        }
+    }
+}
+
+// ---- the child's side ------------------------------------------------------------------------
+
+/// `drillsim unit-host DIR BINARY GUID NAME`: instantiate the library and answer the master's
+/// calls until the pipe closes. Not for users: [`Isolated`] starts it.
+pub fn host(dir: &Path, binary: &str, guid: &str, name: &str) -> std::process::ExitCode {
+    let Ok(mut replies) = protocol_stdout() else {
+        eprintln!("drillsim unit-host: cannot set up the reply pipe");
+        return std::process::ExitCode::FAILURE;
+    };
+    let mut requests = BufReader::new(std::io::stdin().lock());
+    let slave = FmuSlave::instantiate(dir, binary, guid, Vec::new(), name, None)
+        .map_err(|e| format!("{name}: {e}"));
+    let reply = |out: &mut BufWriter<std::fs::File>,
+                 result: Result<Vec<f64>, String>|
+     -> std::io::Result<()> {
+        match result {
+            Ok(values) => {
+                out.write_all(&[REPLY_OK])?;
+                put_u32(out, values.len() as u32)?;
+                values.iter().try_for_each(|v| put_f64(out, *v))?;
+            }
+            Err(message) => {
+                out.write_all(&[REPLY_ERROR])?;
+                put_u32(out, message.len() as u32)?;
+                out.write_all(message.as_bytes())?;
+            }
+        }
+        Ok(())
+    };
+    let mut slave = match slave {
+        Ok(slave) => {
+            if reply(&mut replies, Ok(Vec::new()))
+                .and_then(|()| replies.flush())
+                .is_err()
+            {
+                return std::process::ExitCode::FAILURE;
+            }
+            slave
+        }
+        Err(e) => {
+            let _ = reply(&mut replies, Err(e)).and_then(|()| replies.flush());
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    loop {
+        // Replies go out when the master waits: when no request is buffered any more.
+        if requests.buffer().is_empty() && replies.flush().is_err() {
+            return std::process::ExitCode::FAILURE;
+        }
+        let Ok([op]) = take::<1>(&mut requests) else {
+            return std::process::ExitCode::SUCCESS; // the master closed the pipe
+        };
+        let result = match serve(op, &mut requests, &mut slave) {
+            Ok(result) => result,
+            Err(e) => {
+                eprintln!("drillsim unit-host {name}: {e}");
+                return std::process::ExitCode::FAILURE;
+            }
+        };
+        if reply(&mut replies, result).is_err() {
+            return std::process::ExitCode::FAILURE;
+        }
+    }
+}
+
+/// One request's result; `Err` for a broken frame.
+fn serve(
+    op: u8,
+    from: &mut impl Read,
+    slave: &mut FmuSlave,
+) -> std::io::Result<Result<Vec<f64>, String>> {
+    let none = |r: Result<(), String>| r.map(|()| Vec::new());
+    Ok(match op {
+        ENTER_INITIALIZATION => {
+            let (start, stop) = (get_f64(from)?, get_f64(from)?);
+            none(slave.enter_initialization(start, stop))
+        }
+        EXIT_INITIALIZATION => none(slave.exit_initialization()),
+        SET_REAL | SET_INTEGER | SET_BOOLEAN => {
+            let n = get_count(from)?;
+            let mut vrs = Vec::with_capacity(n);
+            let result = match op {
+                SET_REAL => {
+                    let mut values = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        vrs.push(get_u32(from)?);
+                        values.push(get_f64(from)?);
+                    }
+                    slave.set_real(&vrs, &values)
+                }
+                SET_INTEGER => {
+                    let mut values = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        vrs.push(get_u32(from)?);
+                        values.push(i32::from_le_bytes(take::<4>(from)?));
+                    }
+                    slave.set_integer(&vrs, &values)
+                }
+                _ => {
+                    let mut values = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        vrs.push(get_u32(from)?);
+                        values.push(take::<1>(from)?[0] != 0);
+                    }
+                    slave.set_boolean(&vrs, &values)
+                }
+            };
+            none(result)
+        }
+        GET_REAL => {
+            let n = get_count(from)?;
+            let vrs = (0..n)
+                .map(|_| get_u32(from))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut values = vec![0.0; n];
+            slave.get_real(&vrs, &mut values).map(|()| values)
+        }
+        DO_STEP => {
+            let (time, step) = (get_f64(from)?, get_f64(from)?);
+            none(slave.do_step(time, step))
+        }
+        other => return Err(std::io::Error::other(format!("unknown request {other}"))),
+    })
+}
+
+/// The replies' pipe: a copy of stdout, with stdout itself pointed at stderr, so that what the
+/// unit's library prints goes to the terminal and not into the protocol. SIGINT is ignored:
+/// Ctrl-C reaches the whole process group, and it is the master that stops the run cleanly.
+#[cfg(unix)]
+fn protocol_stdout() -> std::io::Result<BufWriter<std::fs::File>> {
+    use std::os::fd::AsFd;
+    let copy = std::io::stdout().as_fd().try_clone_to_owned()?;
+    // SAFETY: plain descriptor and signal calls on descriptors this process owns.
+    unsafe {
+        if libc::dup2(2, 1) < 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+        libc::signal(libc::SIGINT, libc::SIG_IGN);
+    }
+    Ok(BufWriter::new(std::fs::File::from(copy)))
+}
+
+#[cfg(not(unix))]
+fn protocol_stdout() -> std::io::Result<BufWriter<std::fs::File>> {
+    use std::os::windows::io::AsHandle;
+    let copy = std::io::stdout().as_handle().try_clone_to_owned()?;
+    Ok(BufWriter::new(std::fs::File::from(copy)))
+}
