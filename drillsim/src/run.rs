@@ -95,14 +95,44 @@ pub fn simulate(
     master::run(&mut system, options)
 }
 
+/// What the command line gives that no unit checks: a window of positive length, units to
+/// skip that the chain has, the isolation's timeout (the step, stop and record interval are
+/// the master's: [`Options::check`]).
+pub fn check_args(args: &RunArgs) -> Result<(), String> {
+    if let Some(window) = args.window {
+        if !(window > 0.0 && window.is_finite()) {
+            return Err(format!(
+                "--window {window}: must be a positive number of seconds"
+            ));
+        }
+    }
+    if !(args.record > 0.0 && args.record.is_finite()) {
+        return Err(format!(
+            "--record {}: must be a positive number of seconds",
+            args.record
+        ));
+    }
+    let units: Vec<&str> = crate::chain::CHAIN.iter().map(|c| c.unit).collect();
+    for s in &args.skip {
+        if !units.contains(&s.as_str()) {
+            return Err(format!(
+                "--skip {s}: no such unit (the units are {})",
+                units.join(", ")
+            ));
+        }
+    }
+    args.isolation.check()
+}
+
 pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
+    check_args(args)?;
     let step = args.step.unwrap_or(scenario.simulation.step);
     let overrides = args
         .set
         .iter()
         .map(|s| parse_set(s))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Options {
+    let options = Options {
         start: 0.0,
         stop: args.stop.unwrap_or(scenario.simulation.stop_time),
         step,
@@ -112,7 +142,9 @@ pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
         scheme: args.scheme,
         ports_only: args.ports_only,
         recording: Recording::default(),
-    })
+    };
+    options.check()?;
+    Ok(options)
 }
 
 /// What `run` keeps: results.csv written as the run goes, in memory only the indicators'
@@ -136,6 +168,9 @@ fn streamed(args: &RunArgs, stop: f64) -> Recording {
 /// process), `--skip` (drillsim's own chain, bridged and driven by a prescribed source) and
 /// `--fmus` (FMUs exported before, maybe without an SSP) build the system from the chain.
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
+    // The numbers first: exporting takes a while, a typo should not wait for it.
+    options(scenario, args)?;
+    master::cosim::stop_on_ctrl_c();
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
@@ -217,6 +252,8 @@ struct SspDefaults {
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
+    check_args(args)?;
+    master::cosim::stop_on_ctrl_c();
     let mut loaded = master::ssp_system::load(path, args.isolation)?;
     if let Some(name) = &defaults.name {
         loaded.name.clone_from(name);
@@ -269,6 +306,9 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         ports_only: args.ports_only,
         recording: Recording::default(),
     };
+    options
+        .check()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     let options = Options {
         recording: streamed(args, options.stop),
         ..options

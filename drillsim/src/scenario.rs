@@ -693,6 +693,15 @@ impl Scenario {
                 self.simulation.step, self.simulation.stop_time
             )
         });
+        if self.simulation.step > 0.0 && self.simulation.step <= self.simulation.stop_time {
+            let length = crate::master::cosim::check_run_length(
+                self.simulation.step,
+                self.simulation.stop_time,
+            );
+            c.that(length.is_ok(), || {
+                format!("simulation: {}", length.clone().err().unwrap_or_default())
+            });
+        }
 
         let td = &self.rig.top_drive;
         c.positive("rig.top_drive.speed_setpoint", td.speed_setpoint);

@@ -27,11 +27,12 @@ use std::time::Instant;
 use super::slave::{Kind, Slave};
 use super::system::{self, System};
 
-/// Set by Ctrl-C; the loop stops at the next step and keeps what it has.
+/// Set by Ctrl-C or SIGTERM; the loop stops at the next step and keeps what it has, and the
+/// units and their temporary folders are released as after any run.
 static STOP: AtomicBool = AtomicBool::new(false);
 static HANDLER: Once = Once::new();
 
-/// Install the Ctrl-C handler (once per process).
+/// Install the Ctrl-C and SIGTERM handler (once per process).
 pub fn stop_on_ctrl_c() {
     HANDLER.call_once(|| {
         if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
@@ -474,13 +475,56 @@ fn sweep(system: &mut System, plans: &mut [Plan], signals: &mut [f64]) -> Result
 /// a fixed point in initialization mode, so every unit starts from its neighbours' start
 /// values) and step to `options.stop`. A failed step or Ctrl-C ends the run with the results
 /// so far and the reason in `Results::stopped`; an error before the first step is an `Err`.
-pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
-    if !(options.step > 0.0 && options.step.is_finite()) {
+/// The most communication steps one run may take: more is a run that would not end while
+/// anyone waits for it (1e9 steps of four units take days), a step or stop time typed wrong.
+pub const MAX_STEPS: f64 = 1e9;
+
+impl Options {
+    /// The numbers a run needs to make sense: a positive finite step that fits between start
+    /// and stop, at most [`MAX_STEPS`] of them, a positive finite record interval.
+    pub fn check(&self) -> Result<(), String> {
+        let (step, span) = (self.step, self.stop - self.start);
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(format!(
+                "communication step {step} s: must be a positive number"
+            ));
+        }
+        if !(span.is_finite() && self.start.is_finite()) || span < 0.0 {
+            return Err(format!(
+                "stop time {} s: must be a finite time after the start ({} s)",
+                self.stop, self.start
+            ));
+        }
+        check_run_length(step, span)?;
+        if !(self.record_interval > 0.0 && self.record_interval.is_finite()) {
+            return Err(format!(
+                "record interval {} s: must be a positive number",
+                self.record_interval
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A step that fits the run at least once, and not more than [`MAX_STEPS`] times (shared with
+/// the scenario's own check).
+pub fn check_run_length(step: f64, span: f64) -> Result<(), String> {
+    if step > span * (1.0 + 1e-9) {
         return Err(format!(
-            "communication step {} s must be positive",
-            options.step
+            "the step {step} s is longer than the run ({span} s): not one step would be taken"
         ));
     }
+    let steps = span / step;
+    if steps > MAX_STEPS {
+        return Err(format!(
+            "{span} s at a step of {step} s is {steps:.3e} steps, more than the {MAX_STEPS:e} a run may take: use a larger step or a shorter run"
+        ));
+    }
+    Ok(())
+}
+
+pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
+    options.check()?;
     let (mut plans, n_signals, columns, units, descriptions) = plan(system);
     let mut signals = vec![0.0; n_signals];
     initialize(system, &mut plans, &mut signals, options)?;
@@ -643,7 +687,7 @@ fn step_to_stop(
     for n in 0..steps {
         if STOP.load(Ordering::Relaxed) {
             stopped = Some(format!(
-                "interrupted (Ctrl-C) at t = {} s",
+                "interrupted (Ctrl-C or SIGTERM) at t = {} s",
                 options.start + n as f64 * options.step
             ));
             break;

@@ -651,8 +651,9 @@ fn serve(
 }
 
 /// The replies' pipe: a copy of stdout, with stdout itself pointed at stderr, so that what the
-/// unit's library prints goes to the terminal and not into the protocol. SIGINT is ignored:
-/// Ctrl-C reaches the whole process group, and it is the master that stops the run cleanly.
+/// unit's library prints goes to the terminal and not into the protocol. SIGINT and SIGTERM
+/// are ignored: Ctrl-C reaches the whole process group, and it is the master that stops the run
+/// cleanly (the child ends when the master closes the pipe, or when it is gone).
 #[cfg(unix)]
 fn protocol_stdout() -> std::io::Result<BufWriter<std::fs::File>> {
     use std::os::fd::AsFd;
@@ -663,6 +664,7 @@ fn protocol_stdout() -> std::io::Result<BufWriter<std::fs::File>> {
             return Err(std::io::Error::last_os_error());
         }
         libc::signal(libc::SIGINT, libc::SIG_IGN);
+        libc::signal(libc::SIGTERM, libc::SIG_IGN);
     }
     Ok(BufWriter::new(std::fs::File::from(copy)))
 }
