@@ -415,6 +415,10 @@ fn check(fmu: &Path, role: Role, isolation: Isolation) -> Report {
 
 /// The path of this host's binary in the archive, or a problem naming what is there instead.
 fn binary_for_this_host(id: &str, entries: &[String], report: &mut Report) -> Option<String> {
+    if let Err(e) = archive::library_name(id) {
+        report.problems.push(e);
+        return None;
+    }
     let (folder, extension) = match host_platform() {
         Ok(platform) => platform,
         Err(e) => {

@@ -577,6 +577,12 @@ pub fn host(dir: &Path, binary: &str, guid: &str, name: &str) -> std::process::E
         let Ok([op]) = take::<1>(&mut requests) else {
             return std::process::ExitCode::SUCCESS; // the master closed the pipe
         };
+        // Before any call but a set, the replies so far go out: if this call crashes the
+        // process, the first call the master has no reply for is this one, and the error names
+        // it. (Sets are answered in the batch: a crash in one is still named a set.)
+        if !matches!(op, SET_REAL | SET_INTEGER | SET_BOOLEAN) && replies.flush().is_err() {
+            return std::process::ExitCode::FAILURE;
+        }
         let result = match serve(op, &mut requests, &mut slave) {
             Ok(result) => result,
             Err(e) => {

@@ -145,8 +145,15 @@ pub fn parse(xml: &str) -> Result<Description, String> {
     Ok(d)
 }
 
-/// The (upper, lower) component indices of every motion connection (a `*_position`,
-/// `*_velocity`, `*_angle` or `*_speed` output feeding another component).
+/// A port's motion variable: `<port>_<position|velocity|angle|speed>` (not the interface
+/// linearisation's `bit_reference_speed` or `bit_force_d_velocity`).
+fn is_motion(connector: &str) -> bool {
+    connector
+        .split_once('_')
+        .is_some_and(|(_, what)| MOTION.contains(&what))
+}
+
+/// The (upper, lower) component indices of every motion connection ([`is_motion`]).
 fn motion_links(d: &Description) -> Vec<(usize, usize)> {
     let index = |name: &Option<String>| {
         name.as_ref()
@@ -154,7 +161,7 @@ fn motion_links(d: &Description) -> Vec<(usize, usize)> {
     };
     d.connections
         .iter()
-        .filter(|(_, from, _, _)| MOTION.iter().any(|m| from.ends_with(&format!("_{m}"))))
+        .filter(|(_, from, _, _)| is_motion(from))
         .filter_map(|(a, _, b, _)| Some((index(a)?, index(b)?)))
         .collect()
 }
