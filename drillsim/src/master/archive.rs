@@ -196,18 +196,6 @@ pub fn read_text(archive: &Path, name: &str) -> Result<String, String> {
         .map_err(|e| format!("{}: {e}", archive.display()))
 }
 
-/// A file of an unpacked archive, read as text and refused past [`Limits::description_bytes`].
-pub fn read_file(path: &Path) -> Result<String, String> {
-    let limits = Limits::from_env()?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let file =
-        std::fs::File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    read_bounded(file, &name, limits.description_bytes)
-}
-
 fn read_bounded(from: impl Read, name: &str, bound: u64) -> Result<String, String> {
     let mut bytes = Vec::new();
     from.take(bound + 1)

@@ -357,9 +357,8 @@ pub struct Unit {
 /// (FMI 2.0 Co-Simulation) and find this host's library by its `modelIdentifier`.
 pub fn open(fmu: &Path) -> Result<Unit, String> {
     let shown = fmu.display();
-    let dir = archive::unpack(fmu)?;
-    let xml = archive::read_file(&dir.0.join("modelDescription.xml"))
-        .map_err(|e| format!("{shown}: {e}"))?;
+    // The description first, from the archive: a wrong one is refused before anything unpacks.
+    let xml = archive::read_text(fmu, "modelDescription.xml")?;
     let (description, vars) = description_with_units(&xml).map_err(|e| format!("{shown}: {e}"))?;
     let id = description
         .co_simulation
@@ -369,6 +368,7 @@ pub fn open(fmu: &Path) -> Result<Unit, String> {
     let id = archive::library_name(&id).map_err(|e| format!("{shown}: {e}"))?;
     let (folder, extension) = host_platform().map_err(|e| format!("{shown}: {e}"))?;
     let binary = format!("binaries/{folder}/{id}.{extension}");
+    let dir = archive::unpack(fmu)?;
     if !dir.0.join(&binary).is_file() {
         return Err(format!(
             "{shown}: no {binary}, so no binary for this platform ({folder}); it has {}",

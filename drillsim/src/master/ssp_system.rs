@@ -283,10 +283,8 @@ pub struct Loaded {
 /// every component's FMU (host platform binary, from inside the archive) under its component
 /// name, in this process or its own ([`Isolation`]), and connect as the file says.
 pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
-    let unpacked = archive::unpack(path)?;
-    let dir = &unpacked.0;
-    let xml = archive::read_file(&dir.join("SystemStructure.ssd"))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    // The description is read and checked from the archive before anything is unpacked.
+    let xml = archive::read_text(path, "SystemStructure.ssd")?;
     let d = parse(&xml).map_err(|e| format!("{}: {e}", path.display()))?;
     let problems = validate(&d);
     if !problems.is_empty() {
@@ -296,6 +294,8 @@ pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
             problems.join("\n  ")
         ));
     }
+    let unpacked = archive::unpack(path)?;
+    let dir = &unpacked.0;
     let order = chain_order(&d);
     let mut slaves: Vec<Box<dyn Slave>> = Vec::with_capacity(order.len());
     for &i in &order {
