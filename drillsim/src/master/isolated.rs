@@ -13,13 +13,13 @@
 //! (the child points its own stdout at stderr before loading the library, so a unit that prints
 //! cannot corrupt it). Every call is answered, but sets and steps are not waited for: their
 //! replies are read with the next get, so one `fmi2DoStep` with its exchange of outputs costs
-//! one round trip (measured in the README's "Reliability").
+//! one round trip (measured in the README's "Reliability"). The watchdog is `poll(2)` on the
+//! reply pipe; on hosts without it (Windows) the master waits for a hung unit without limit.
 
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, Command, Stdio};
-use std::sync::mpsc::{Receiver, RecvTimeoutError};
-use std::time::Duration;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::time::{Duration, Instant};
 
 use super::archive::Unpacked;
 use super::fmu::{self, FmuSlave};
@@ -231,7 +231,7 @@ pub struct Isolated {
     child: Child,
     /// `None` once closed (Drop).
     to_child: Option<BufWriter<ChildStdin>>,
-    replies: Receiver<std::io::Result<Reply>>,
+    from_child: BufReader<Watched>,
     timeout: Duration,
     /// Outputs read since the unit last changed (a set, a step): value by value reference.
     /// A get the cache holds is answered here (FMI 2.0 getters have no side effects).
@@ -272,21 +272,16 @@ impl Isolated {
         let to_child = Some(BufWriter::new(
             child.stdin.take().ok_or("no pipe to the unit")?,
         ));
-        let mut from_child = BufReader::new(child.stdout.take().ok_or("no pipe from the unit")?);
-        let (send, replies) = std::sync::mpsc::channel();
-        std::thread::spawn(move || loop {
-            let reply = read_reply(&mut from_child);
-            let end = reply.is_err();
-            if send.send(reply).is_err() || end {
-                return;
-            }
+        let from_child = BufReader::new(Watched {
+            pipe: child.stdout.take().ok_or("no pipe from the unit")?,
+            deadline: Instant::now() + timeout,
         });
         let mut unit = Isolated {
             name: name.to_string(),
             vars,
             child,
             to_child,
-            replies,
+            from_child,
             timeout,
             cache: Default::default(),
             read: Vec::new(),
@@ -309,22 +304,23 @@ impl Isolated {
         let sent = self.to_child.as_mut().map(|pipe| pipe.flush());
         let mut result = Ok(Vec::new());
         while let Some(call) = self.outstanding.pop_front() {
+            self.from_child.get_mut().deadline = Instant::now() + self.timeout;
             let reply = match sent {
-                Some(Ok(())) => self.replies.recv_timeout(self.timeout),
-                _ => Err(RecvTimeoutError::Disconnected),
+                Some(Ok(())) => read_reply(&mut self.from_child),
+                _ => Err(std::io::ErrorKind::BrokenPipe.into()),
             };
             match reply {
-                Ok(Ok(Reply::Ok(values))) => {
+                Ok(Reply::Ok(values)) => {
                     if result.is_ok() {
                         result = Ok(values);
                     }
                 }
-                Ok(Ok(Reply::Error(message))) => {
+                Ok(Reply::Error(message)) => {
                     if result.is_ok() {
                         result = Err(message);
                     }
                 }
-                Err(RecvTimeoutError::Timeout) => {
+                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => {
                     let _ = self.child.kill();
                     let _ = self.child.wait();
                     return Err(self.end(format!(
@@ -332,7 +328,7 @@ impl Isolated {
                         self.timeout.as_secs_f64()
                     )));
                 }
-                Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
+                Err(_) => {
                     let how = match self.child.wait() {
                         Ok(status) => ended(status),
                         Err(e) => format!("ended ({e})"),
@@ -388,6 +384,42 @@ impl Isolated {
             Ok(())
         });
         Ok(())
+    }
+}
+
+/// The child's replies, each read waiting at most until `deadline` (the watchdog): `poll(2)`
+/// on the pipe before each read, so no thread stands between the unit and the master.
+struct Watched {
+    pipe: ChildStdout,
+    deadline: Instant,
+}
+
+impl Read for Watched {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        #[cfg(unix)]
+        loop {
+            use std::os::fd::AsRawFd;
+            let left = self.deadline.saturating_duration_since(Instant::now());
+            let mut watched = libc::pollfd {
+                fd: self.pipe.as_raw_fd(),
+                events: libc::POLLIN,
+                revents: 0,
+            };
+            let milliseconds = left.as_millis().min(i32::MAX as u128) as i32;
+            // SAFETY: one valid pollfd for the call.
+            match unsafe { libc::poll(&mut watched, 1, milliseconds) } {
+                0 => return Err(std::io::ErrorKind::TimedOut.into()),
+                n if n > 0 => break,
+                _ => {
+                    let e = std::io::Error::last_os_error();
+                    if e.kind() != std::io::ErrorKind::Interrupted {
+                        return Err(e);
+                    }
+                }
+            }
+        }
+        // Elsewhere the read blocks: the watchdog needs poll(2) (README "Reliability").
+        self.pipe.read(buf)
     }
 }
 
