@@ -13,9 +13,10 @@
 //! 1e-4 s. Bottom-up Gauss–Seidel hands the upper mass the spring force at the *predicted end*
 //! of the step, which damps instead (stable for ω·h < √2, 2e-4 s at the bit). With the bit–rock
 //! unit's interface linearisation connected (this master connects it wherever both sides offer
-//! it), the BHA follows the rock force at every internal step and the order stops mattering:
-//! measured against the monolithic run, ≤ 0.06 % RMS in bit speed and WOB in all three schemes
-//! at 1e-4 and 2e-4 s (tests/python/test_coupling.py). Default: h = 1e-4 s.
+//! it), the BHA follows the rock force at every internal step and the order stops mattering.
+//! How close each scheme stays to the monolithic run, at which steps, is measured by
+//! tests/python/test_coupling.py and tabled in docs/PORTS.md §6.4; the step is the scenario's
+//! (or the SSP's), not this loop's.
 
 use std::collections::VecDeque;
 use std::io::Write;
