@@ -1,6 +1,7 @@
 //! `fmuResourceLocation` URIs and the unit's configuration file inside them.
 
-use std::path::PathBuf;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
 use percent_encoding::percent_decode_str;
 
@@ -31,6 +32,77 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
         decoded
     };
     Ok(PathBuf::from(path))
+}
+
+/// The most bytes the FMU reads of any one resource file. The largest the scenarios export is
+/// 4618 bytes (horizontal-agitator's drillstring.json; the inputs and experiment files are
+/// under 200); at about 420 bytes a string section and 100 a survey station, a thousand
+/// sections over 20 000 stations (one every 0.25 m of a 5 km well) are 2.4 MB. A file beyond
+/// the bound is refused, so a configuration replaced by a link to /dev/zero, or padded by
+/// 200 MB, cannot make fmi2Instantiate take the importer's memory.
+pub const MAX_RESOURCE_BYTES: u64 = 4 << 20;
+
+/// The bytes of the resource file `path`, or `None` if there is none. Only a regular file (a
+/// symlink to one is followed) of at most [`MAX_RESOURCE_BYTES`] is read: anything else is
+/// refused naming what it is. On unix it is opened without blocking, so a FIFO put there is
+/// refused at once instead of hanging fmi2Instantiate until something writes to it.
+fn read_resource(path: &Path) -> Result<Option<Vec<u8>>, String> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+    let file = match options.open(path) {
+        Ok(file) => file,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e.to_string()),
+    };
+    let metadata = file.metadata().map_err(|e| e.to_string())?;
+    if !metadata.is_file() {
+        return Err(format!(
+            "it is {}, not a regular file",
+            kind_of(&metadata.file_type())
+        ));
+    }
+    let too_big = |size: u64| {
+        format!("it holds {size} bytes, more than the {MAX_RESOURCE_BYTES} bytes a resource file of this FMU may have")
+    };
+    if metadata.len() > MAX_RESOURCE_BYTES {
+        return Err(too_big(metadata.len()));
+    }
+    // Read one byte past the bound: a file that grows while it is read is refused too.
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    file.take(MAX_RESOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_RESOURCE_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(Some(bytes))
+}
+
+/// What a file that is not a regular file is, for the refusal.
+fn kind_of(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    if kind.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
+    }
 }
 
 /// The file the exporter writes the unit's configuration into.
@@ -74,12 +146,15 @@ pub fn read_config<C: serde::de::DeserializeOwned>(
         ));
     };
     let path = resource_dir(uri)?.join(&name);
-    let bytes = std::fs::read(&path).map_err(|e| {
+    let cannot = |why: &str| {
         format!(
-            "cannot read the configuration resources/{name} at {} (fmuResourceLocation {uri}): {e}",
+            "cannot read the configuration resources/{name} at {} (fmuResourceLocation {uri}): {why}",
             path.display()
         )
-    })?;
+    };
+    let bytes = read_resource(&path)
+        .map_err(|e| cannot(&e))?
+        .ok_or_else(|| cannot("there is no such file"))?;
     let config = serde_json::from_slice(&bytes)
         .map_err(|e| format!("the configuration {}: {e}", path.display()))?;
     Ok(ConfigFile {
@@ -97,6 +172,9 @@ pub fn input_start_file_name(model_identifier: &str) -> String {
 }
 
 /// Read the input start values (name → value) from the resource directory; none there: none.
+/// The GUID covers them as the start values of the description, not the file's bytes: a file
+/// with another value is refused by the GUID check, one with other white space is not (the
+/// bound of [`MAX_RESOURCE_BYTES`] keeps such padding small).
 pub fn load_input_starts(
     location: Option<&str>,
     model_identifier: &str,
@@ -105,13 +183,13 @@ pub fn load_input_starts(
         return Ok(Vec::new());
     };
     let file = resource_dir(uri)?.join(input_start_file_name(model_identifier));
-    if !file.exists() {
+    let Some(bytes) =
+        read_resource(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?
+    else {
         return Ok(Vec::new());
-    }
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+    };
     let starts: std::collections::BTreeMap<String, f64> =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+        serde_json::from_slice(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
     Ok(starts.into_iter().collect())
 }
 
@@ -159,7 +237,8 @@ impl Experiment {
 }
 
 /// Read the experiment from the resource directory; none there (an FMU exported before the
-/// file existed, or a test instance): `None`, and the unit's built-in default applies.
+/// file existed, or a test instance): `None`, and the unit's built-in default applies. The GUID
+/// covers it as the description's `DefaultExperiment` (as the input starts, above).
 pub fn load_experiment(
     location: Option<&str>,
     model_identifier: &str,
@@ -168,13 +247,13 @@ pub fn load_experiment(
         return Ok(None);
     };
     let file = resource_dir(uri)?.join(experiment_file_name(model_identifier));
-    if !file.exists() {
+    let Some(bytes) =
+        read_resource(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?
+    else {
         return Ok(None);
-    }
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+    };
     let experiment: Experiment =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+        serde_json::from_slice(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
     experiment
         .check()
         .map_err(|e| format!("{}: {e}", file.display()))?;
@@ -237,6 +316,67 @@ mod tests {
         std::fs::write(dir.join("unit.json"), br#"{"length": 4344.0}"#).expect("writes");
         let edited = read_config::<serde_json::Value>(Some(&uri), "unit").expect("reads");
         assert!(!edited.as_exported());
+        std::fs::remove_dir_all(&dir).expect("cleans up");
+    }
+
+    /// Issue 22: a configuration linked to /dev/zero took memory without bound, a FIFO blocked
+    /// fmi2Instantiate for ever, and 200 MB of padding in the inputs file were read.
+    #[cfg(unix)]
+    #[test]
+    fn devices_fifos_and_oversized_files_are_refused_at_once_naming_what_they_are() {
+        let dir = std::env::temp_dir().join(format!("fmi2-not-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let uri = format!("file://{}", dir.display());
+        let config = dir.join("unit.json");
+        let begin = std::time::Instant::now();
+        std::os::unix::fs::symlink("/dev/zero", &config).expect("symlink");
+        let e = read_config::<serde_json::Value>(Some(&uri), "unit")
+            .err()
+            .expect("refused");
+        assert!(
+            e.contains("resources/unit.json")
+                && e.contains("a character device, not a regular file"),
+            "{e}"
+        );
+        std::fs::remove_file(&config).expect("cleans up");
+        let path = std::ffi::CString::new(config.display().to_string()).expect("no NUL");
+        // SAFETY: a NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(path.as_ptr(), 0o600) }, 0);
+        let e = read_config::<serde_json::Value>(Some(&uri), "unit")
+            .err()
+            .expect("refused");
+        assert!(e.contains("a FIFO (named pipe), not a regular file"), "{e}");
+        assert!(begin.elapsed().as_secs_f64() < 1.0, "{:?}", begin.elapsed());
+        std::fs::remove_file(&config).expect("cleans up");
+
+        // A symlink to a regular file is read; one byte past the bound is not.
+        std::fs::write(dir.join("real.json"), b"{}").expect("writes");
+        std::os::unix::fs::symlink(dir.join("real.json"), &config).expect("symlink");
+        assert!(read_config::<serde_json::Value>(Some(&uri), "unit").is_ok());
+        let mut padded = br#"{"quill_force": 0}"#.to_vec();
+        padded.resize(MAX_RESOURCE_BYTES as usize + 1, b' ');
+        std::fs::write(dir.join(input_start_file_name("unit")), &padded).expect("writes");
+        let e = load_input_starts(Some(&uri), "unit").unwrap_err();
+        assert!(
+            e.contains("unit.inputs.json")
+                && e.contains(&format!(
+                    "holds {} bytes, more than the {MAX_RESOURCE_BYTES}",
+                    padded.len()
+                )),
+            "{e}"
+        );
+        padded.truncate(MAX_RESOURCE_BYTES as usize);
+        std::fs::write(dir.join(input_start_file_name("unit")), &padded).expect("writes");
+        assert_eq!(
+            load_input_starts(Some(&uri), "unit").expect("at the bound"),
+            [("quill_force".to_string(), 0.0)]
+        );
+        std::fs::create_dir(dir.join(experiment_file_name("unit"))).expect("a directory");
+        let e = load_experiment(Some(&uri), "unit").unwrap_err();
+        assert!(
+            e.contains("unit.experiment.json") && e.contains("a directory"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).expect("cleans up");
     }
 

@@ -149,6 +149,28 @@ def test_a_configuration_edited_after_export_is_refused(unit, tmp_path):
     assert any("edited after export" in m and f"{unit.name}.json" in m for _, _, m in log.messages), log.text()
 
 
+@pytest.mark.parametrize("kind", ["/dev/zero", "fifo"])
+def test_a_configuration_that_is_no_regular_file_is_refused_at_once_naming_it(unit, tmp_path, kind):
+    """Issue 22: resources/<id>.json linked to /dev/zero made fmi2Instantiate take memory
+    without bound (out of memory at 1 GB under a 2 GB limit); a FIFO there blocked it for ever."""
+    import os
+
+    resources = tmp_path / "resources"
+    shutil.copytree(pathlib.Path(unit.dir, "resources"), resources)
+    config = resources / f"{unit.name}.json"
+    config.unlink()
+    if kind == "fifo":
+        os.mkfifo(config)
+    else:
+        config.symlink_to(kind)
+    began = time.monotonic()
+    fmu, log, component = raw_instantiate(unit, resources=resources.as_uri().encode())
+    assert time.monotonic() - began < 1.0
+    assert component is None
+    what = "a FIFO (named pipe)" if kind == "fifo" else "a character device"
+    assert any(f"resources/{unit.name}.json" in m and f"{what}, not a regular file" in m for _, _, m in log.messages), log.text()
+
+
 def test_do_step_before_initialization_is_an_error(unit):
     fmu, log = unit.slave()
     fmu.instantiate(callbacks=log.callbacks)
