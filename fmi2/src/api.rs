@@ -4,6 +4,7 @@
 //! Call flow: exported shim (macro) → function here (pointers → slices, guard) → safe method of
 //! [`Instance`] returning a `CallResult`.
 
+use std::cell::Cell;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -26,12 +27,46 @@ pub fn version() -> *const c_char {
     VERSION.as_ptr() as *const c_char
 }
 
+thread_local! {
+    /// This thread is inside [`catch_panic`], and where its last panic there happened.
+    static GUARDED: Cell<bool> = const { Cell::new(false) };
+    static PANICKED_AT: Cell<Option<String>> = const { Cell::new(None) };
+}
+
+/// Run `f`, catching a panic: the guard of every call from C. A panic inside prints nothing
+/// (the default hook wrote "thread panicked at …" and a backtrace note to the importer's
+/// stderr, beside the guard's log line); where it happened goes into that line instead
+/// ([`panic_message`]). Panics outside it (a test harness linking this crate) reach the hook
+/// that was there before, as they did.
+pub fn catch_panic<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if GUARDED.get() {
+                PANICKED_AT.set(info.location().map(|l| l.to_string()));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+    let outer = GUARDED.replace(true);
+    let result = catch_unwind(AssertUnwindSafe(f));
+    GUARDED.set(outer);
+    result
+}
+
+/// A caught panic's message and, if the hook saw it, where it happened.
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
+    let message = payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
+        .unwrap_or_else(|| "unknown panic".into());
+    match PANICKED_AT.take() {
+        Some(at) => format!("{message} (at {at})"),
+        None => message,
+    }
 }
 
 /// The one guard every instance call goes through: NULL check, panic catch, result → status
@@ -50,7 +85,7 @@ unsafe fn guard<M: Model>(
     let instance = c as *mut Instance<M>;
     // SAFETY: per the contract above, `c` points to a live Instance<M>; FMI forbids concurrent
     // calls on one instance, so this is the only reference.
-    let result = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *instance })));
+    let result = catch_panic(|| f(unsafe { &mut *instance }));
     let instance = unsafe { &mut *instance };
     match result {
         Ok(Ok(())) => {
@@ -139,7 +174,7 @@ pub unsafe fn instantiate<M: Model>(
         );
         std::ptr::null_mut()
     };
-    let result = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
+    let result = catch_panic(|| -> Result<Instance<M>, String> {
         // FMI 2.0: "a non empty string (i.e. must have at least one character that is no white
         // space)".
         if name.trim().is_empty() {
@@ -183,7 +218,7 @@ pub unsafe fn instantiate<M: Model>(
             ));
         }
         Ok(instance)
-    }));
+    });
     match result {
         Ok(Ok(instance)) => Box::into_raw(Box::new(instance)) as fmi2Component,
         Ok(Err(message)) => refuse(message),
@@ -201,9 +236,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         return;
     }
     // Dropping plain data cannot reasonably panic; guard anyway so nothing unwinds into C.
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) })
-    }));
+    let _ = catch_panic(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) }));
 }
 
 /// # Safety
@@ -604,4 +637,21 @@ pub fn real_status<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<f6
 pub fn boolean_status<M: Model>(_i: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
     // The slave never asks the master to end the simulation.
     (kind == fmi2Terminated).then_some(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_caught_by_the_guard_says_where_it_happened() {
+        let payload = catch_panic(|| panic!("the test's panic")).unwrap_err();
+        let message = panic_message(&*payload);
+        assert!(
+            message.starts_with("the test's panic (at fmi2/src/api.rs:"),
+            "{message}"
+        );
+        // Said once: the next message has no stale place.
+        assert_eq!(panic_message(&"no hook saw this"), "no hook saw this");
+    }
 }
