@@ -541,6 +541,8 @@ impl<M: Model> Instance<M> {
             })
     }
 
+    /// fmi2SetFMUstate. Every state this instance holds is its own or one
+    /// [`Instance::deserialize_state`] found to fit it, so none is checked again here.
     pub fn set_state(&mut self, handle: usize) -> CallResult {
         self.check(Call::State, "fmi2SetFMUstate")?;
         let slot = self.slot(handle, "fmi2SetFMUstate")?;
@@ -621,7 +623,41 @@ impl<M: Model> Instance<M> {
                 bytes.len() - rest.len()
             )));
         }
+        self.fits(&snapshot)
+            .map_err(|e| Fail::error(format!("{call}: {e}")))?;
         self.keep(Box::new(snapshot), handle, call)
+    }
+
+    /// A snapshot read back from bytes fits this instance: its model fits the configuration
+    /// ([`Model::check_restored`]), its times are finite and, past initialization, the internal
+    /// step it needs is one this unit accepts (as `fmi2ExitInitializationMode` checks it), so
+    /// a damaged or forged state is refused here rather than failing, panicking or running
+    /// 1e7 internal steps per call later.
+    fn fits(&self, s: &Snapshot<M>) -> Result<(), String> {
+        s.model
+            .check_restored(&self.start_model)
+            .map_err(|e| format!("the state does not fit this FMU's configuration: {e}"))?;
+        for (what, time) in [
+            ("time", s.time),
+            ("last successful time", s.last_successful_time),
+        ] {
+            if !time.is_finite() {
+                return Err(format!("the state's {what} is {time}"));
+            }
+        }
+        let initialized = !matches!(
+            s.phase,
+            Phase::Instantiated | Phase::ExperimentSetUp | Phase::InitializationMode
+        );
+        let internal_step = s.model.internal_step();
+        if initialized && (internal_step.is_nan() || internal_step < MIN_INTERNAL_STEP) {
+            return Err(format!(
+                "the state needs an internal step of {} s, below the {} s this unit accepts",
+                Shortest(internal_step),
+                Shortest(MIN_INTERNAL_STEP)
+            ));
+        }
+        Ok(())
     }
 }
 

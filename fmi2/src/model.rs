@@ -135,11 +135,33 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         None
     }
 
+    /// A model read back by `fmi2DeSerializeFMUstate`: whether it fits the configuration
+    /// `configured` (this instance's model as [`Model::new`] built it) was made from — every
+    /// count the variable table was built for, every length and index the step follows —
+    /// naming what differs ("the state holds 45 segments, this configuration 30"). The state's
+    /// header names the FMU it came from, but only as the importer's word: a state of the same
+    /// unit exported for another scenario, under this FMU's header, stepped and then panicked
+    /// reading a per-segment output. The default accepts (a unit whose state has no vectors).
+    fn check_restored(&self, _configured: &Self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// After a successful step: why the coupling with a neighbour does not hold at this
     /// communication step (what the unit saw, and what to do), once; the wrapper logs it as
     /// fmi2Warning. The default sees nothing.
     fn coupling_warning(&mut self) -> Option<String> {
         None
+    }
+}
+
+/// For [`Model::check_restored`]: the first of `lengths` (what, its length, the length the
+/// configuration gives it) that differs, as "`what` has 44 entries, 45 expected".
+pub fn check_lengths(lengths: &[(&str, usize, usize)]) -> Result<(), String> {
+    match lengths.iter().find(|(_, len, expected)| len != expected) {
+        Some((what, len, expected)) => {
+            Err(format!("{what} has {len} entries, {expected} expected"))
+        }
+        None => Ok(()),
     }
 }
 

@@ -46,3 +46,86 @@ pub fn set_real<M: Model>(
     let vr = value_reference(instance, name);
     instance.set(&[vr], &[value]).map_err(|f| f.message)
 }
+
+/// `state`, serialized by any instance of any configuration, under `instance`'s header (magic,
+/// format, GUID): what an importer can hand fmi2DeSerializeFMUstate, since the header is only
+/// its word.
+pub fn under_header_of<M: Model>(state: &[u8], instance: &Instance<M>) -> Vec<u8> {
+    let guid_len = u32::from_le_bytes([state[6], state[7], state[8], state[9]]) as usize;
+    let mut forged = state[..6].to_vec();
+    forged.extend_from_slice(&(instance.guid.len() as u32).to_le_bytes());
+    forged.extend_from_slice(instance.guid.as_bytes());
+    forged.extend_from_slice(&state[10 + guid_len..]);
+    forged
+}
+
+/// Every variable read, as an importer reads them after a step (Reals, Integers, Booleans).
+fn read_every_variable<M: Model>(instance: &mut Instance<M>) {
+    use crate::model::Value;
+    for vr in 0..instance.variables.len() as u32 {
+        let _ = match instance.variables[vr as usize].value {
+            Value::Real { .. } => instance.get(&[vr], &mut [0.0]),
+            Value::Integer { .. } => instance.get(&[vr], &mut [0]),
+            Value::Boolean { .. } => instance.get(&[vr], &mut [false]),
+        };
+    }
+}
+
+/// Flip one bit at a time of `state` (a serialized state of `instance`'s configuration),
+/// `count` times (every bit once if the state has no more bits than that, else bits drawn from
+/// `seed` by xorshift: the same bits every run), and restore each mutant into `instance`, take
+/// `steps` steps of `step` s and read every variable: the panics caught, as "bit N: message".
+/// What an importer handing the FMU a damaged or forged state can reach; every mutant must be
+/// refused or run, none may panic.
+pub fn panics_of_mutated_states<M: Model>(
+    instance: &mut Instance<M>,
+    state: &[u8],
+    count: usize,
+    seed: u64,
+    steps: usize,
+    step: f64,
+) -> Vec<String> {
+    let bits = 8 * state.len();
+    let mut x = seed.max(1);
+    let mut panics = Vec::new();
+    for k in 0..count.min(bits) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let bit = if bits <= count {
+            k
+        } else {
+            (x % bits as u64) as usize
+        };
+        let mut mutant = state.to_vec();
+        mutant[bit / 8] ^= 1 << (bit % 8);
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let Ok(handle) = instance.deserialize_state(&mutant, 0) else {
+                return;
+            };
+            let restored = instance.set_state(handle);
+            let _ = instance.free_state(handle);
+            if restored.is_err() {
+                return;
+            }
+            read_every_variable(instance);
+            let mut t = instance.time;
+            for _ in 0..steps {
+                if instance.do_step(t, step).is_err() {
+                    break;
+                }
+                t += step;
+            }
+            read_every_variable(instance);
+        }));
+        if let Err(payload) = run {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            panics.push(format!("bit {bit}: {message}"));
+        }
+    }
+    panics
+}

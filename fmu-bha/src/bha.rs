@@ -927,6 +927,77 @@ impl Bha {
         self.evaluate_boundary();
         self.update_outputs();
     }
+
+    /// Every per-body vector as long as the bodies' states, every per-joint one a body less,
+    /// the contact points' ranges in order and within the points, and every body or joint an
+    /// index names among them: what a BHA read back from a serialized state must hold before
+    /// a step indexes it.
+    pub fn check_lengths(&self) -> Result<(), String> {
+        let n = self.state.len();
+        let joints = n.saturating_sub(1);
+        let o = &self.outputs;
+        let d = &self.spin_dampers;
+        fmi2::model::check_lengths(&[
+            ("the body properties", self.props.len(), n),
+            ("the rotations", self.rot.len(), n),
+            ("the angular velocities", self.omega.len(), n),
+            ("the forces", self.force.len(), n),
+            ("the torques", self.torque.len(), n),
+            ("the spins", self.spin.len(), n),
+            ("the body outputs", o.bodies.len(), n),
+            ("the joints", self.joints.len(), joints),
+            ("the joint moments", self.joint_moment.len(), joints),
+            ("the joint spin dampers", self.spin_damping.len(), joints),
+            ("the joint sections", self.joint_sections.len(), joints),
+            ("the fatigue counters", self.fatigue.len(), joints),
+            ("the joint outputs", o.joints.len(), joints),
+            ("the contact ranges", self.contact_first.len(), n + 1),
+            (
+                "the friction elements",
+                self.friction.len(),
+                self.contacts.len(),
+            ),
+        ])?;
+        // Unfactored (h = 0) until the first step factors it for its h.
+        if d.h != 0.0
+            && [&d.inertia, &d.below, &d.sweep, &d.inv_pivot]
+                .iter()
+                .any(|v| v.len() != n)
+        {
+            return Err(format!("the spin dampers are not factored for {n} bodies"));
+        }
+        let first = &self.contact_first;
+        if first[0] != 0 || first.windows(2).any(|w| w[0] > w[1]) || first[n] != self.contacts.len()
+        {
+            return Err(format!(
+                "the bodies' contact points are not {} points in order",
+                self.contacts.len()
+            ));
+        }
+        let range = &self.power_section;
+        if range.start > range.end || range.end > n {
+            return Err(format!(
+                "the power section spans bodies {}..{}, of {n}",
+                range.start, range.end
+            ));
+        }
+        if let Some(p) = o.probes.iter().find(|p| p.body >= n) {
+            return Err(format!("a probe is on body {}, of {n}", p.body));
+        }
+        for s in &o.sensors {
+            let at = s.placement;
+            if at.body >= n || at.joint.is_some_and(|j| j >= joints) {
+                return Err(format!(
+                    "a sensor is on body {} (joint {:?}), of {n} bodies",
+                    at.body, at.joint
+                ));
+            }
+        }
+        if !self.fatigue.iter().all(JointFatigue::within_its_stacks) {
+            return Err("a fatigue counter holds more reversals than its stack".into());
+        }
+        Ok(())
+    }
 }
 
 /// Backward Euler over `h` of the torsional dampers alone on the bodies' spins (in: after the

@@ -147,6 +147,11 @@ impl JointFatigue {
         }
     }
 
+    /// Every fibre's counter within its stack ([`Rainflow::within_its_stack`]).
+    pub fn within_its_stacks(&self) -> bool {
+        self.fibres.iter().all(Rainflow::within_its_stack)
+    }
+
     /// Miner's sum of the worst fibre so far (closed cycles plus the open halves).
     pub fn damage(&self) -> f64 {
         (0..4)

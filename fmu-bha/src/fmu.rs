@@ -243,4 +243,44 @@ impl Model for Bha {
     fn coupling_warning(&mut self) -> Option<String> {
         self.coupling_warning.take()
     }
+
+    /// The bodies, probes and sensors the variable table has, in the BHA and in the
+    /// configuration it is rebuilt from at `fmi2ExitInitializationMode`, component by
+    /// component.
+    fn check_restored(&self, configured: &Self) -> Result<(), String> {
+        let counts = |m: &Bha| {
+            [
+                ("bodies", m.state.len()),
+                ("probes", m.outputs.probes.len()),
+                ("sensors", m.outputs.sensors.len()),
+                ("configured probes", m.config.probes.len()),
+                ("configured sensors", m.config.sensors.len()),
+                ("components", m.config.components.len()),
+            ]
+        };
+        for ((what, held), (_, expected)) in counts(self).into_iter().zip(counts(configured)) {
+            if held != expected {
+                return Err(format!(
+                    "the state holds {held} {what}, this configuration {expected}"
+                ));
+            }
+        }
+        let pairs = self
+            .config
+            .components
+            .iter()
+            .zip(&configured.config.components);
+        for (i, (c, e)) in pairs.enumerate() {
+            if c.bodies != e.bodies {
+                return Err(format!(
+                    "the state's component {} ({}) has {} bodies, this configuration's {}",
+                    i + 1,
+                    e.name,
+                    c.bodies,
+                    e.bodies
+                ));
+            }
+        }
+        self.check_lengths()
+    }
 }

@@ -136,7 +136,10 @@ pub fn motor_torque(
         MotorMode::Pdm => {
             let no_load = cfg.speed_per_flow * flow.max(0.0);
             let stall = cfg.torque_per_speed * no_load;
-            (cfg.torque_per_speed * (no_load - relative_speed)).clamp(-stall, stall)
+            // max/min, not clamp: no panic on a degenerate bound (a forged state's, issue 22).
+            (cfg.torque_per_speed * (no_load - relative_speed))
+                .max(-stall)
+                .min(stall)
         }
     }
 }

@@ -38,6 +38,12 @@ pub struct Rainflow {
 }
 
 impl Rainflow {
+    /// No more reversals open than the stack holds (a counter read back from a serialized
+    /// state may claim more).
+    pub fn within_its_stack(&self) -> bool {
+        self.len <= STACK
+    }
+
     pub fn new(gate: f64) -> Self {
         Rainflow {
             stack: [0.0; STACK],

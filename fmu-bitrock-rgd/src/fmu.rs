@@ -66,6 +66,12 @@ impl Model for BitRockRgd {
         self.step(step);
         self.state_is_finite().map_err(StepError::Error)
     }
+
+    /// The surface history indexable (its length follows the blades, a parameter, so it is
+    /// checked against itself, not against this configuration's).
+    fn check_restored(&self, _configured: &Self) -> Result<(), String> {
+        self.surface.check_lengths()
+    }
 }
 
 #[cfg(test)]

@@ -73,6 +73,28 @@ impl Surface {
         }
     }
 
+    /// N ≥ 2 nodes per blade period, N + 2 of them kept and a positive node spacing, as
+    /// [`Surface::flat`] makes it: what a surface read back from a serialized state must be
+    /// before a node is looked up.
+    pub fn check_lengths(&self) -> Result<(), String> {
+        let cells = self.per_period.checked_add(2).map(usize::try_from);
+        let spacing = self.spacing;
+        if self.per_period < 2
+            || cells != Some(Ok(self.depth.len()))
+            || self.time.len() != self.depth.len()
+            || !(spacing > 0.0 && spacing.is_finite())
+        {
+            return Err(format!(
+                "the surface history keeps {} depths and {} times for {} nodes per blade period {} rad apart",
+                self.depth.len(),
+                self.time.len(),
+                self.per_period,
+                spacing
+            ));
+        }
+        Ok(())
+    }
+
     /// Blade period 2π/n [rad].
     pub fn period(&self) -> f64 {
         self.spacing * self.per_period as f64
@@ -205,6 +227,33 @@ impl Surface {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_history_that_cannot_be_indexed_is_named() {
+        let flat = Surface::flat(4, 0.0, 0.0, 0.0);
+        assert_eq!(flat.check_lengths(), Ok(()));
+        for broken in [
+            Surface {
+                per_period: flat.per_period + 1,
+                ..flat.clone()
+            },
+            Surface {
+                per_period: -2,
+                ..flat.clone()
+            },
+            Surface {
+                time: vec![0.0; 3],
+                ..flat.clone()
+            },
+            Surface {
+                spacing: f64::NAN,
+                ..flat.clone()
+            },
+        ] {
+            let e = broken.check_lengths().unwrap_err();
+            assert!(e.contains("the surface history keeps"), "{e}");
+        }
+    }
 
     /// Turn at `speed(t)` while the bit is at `position(t)`, recording every `dt`.
     fn turn(

@@ -278,6 +278,37 @@ impl Model for DrillStringUnit {
         self.coupling_warning.take()
     }
 
+    /// The segments the variable table has, in the string and in the configuration it is
+    /// rebuilt from at `fmi2ExitInitializationMode`, section by section.
+    fn check_restored(&self, configured: &Self) -> Result<(), String> {
+        let (held, expected) = (self.string.len(), configured.string.len());
+        if held != expected {
+            return Err(format!(
+                "the state holds {held} segments, this configuration {expected}"
+            ));
+        }
+        let (sections, expected) = (&self.config.sections, &configured.config.sections);
+        if sections.len() != expected.len() {
+            return Err(format!(
+                "the state's configuration has {} sections, this one {}",
+                sections.len(),
+                expected.len()
+            ));
+        }
+        for (i, (s, e)) in sections.iter().zip(expected).enumerate() {
+            if s.segments != e.segments {
+                return Err(format!(
+                    "the state's section {} ({}) has {} segments, this configuration's {}",
+                    i + 1,
+                    e.name,
+                    s.segments,
+                    e.segments
+                ));
+            }
+        }
+        self.string.check_lengths()
+    }
+
     fn implausible(&self) -> Option<Implausible> {
         Plausible::first_outside(&PLAUSIBLE, self)
     }

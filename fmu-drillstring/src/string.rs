@@ -169,6 +169,50 @@ impl DrillString {
         self.layout.segments.is_empty()
     }
 
+    /// Every per-segment vector of the state, the scratch and the outputs [`DrillString::len`]
+    /// long (the link tensions and torques one more), and the agitator on one of the segments:
+    /// what a string read back from a serialized state must hold before a step indexes it.
+    pub fn check_lengths(&self) -> Result<(), String> {
+        let n = self.len();
+        let (s, o) = (&self.state, &self.outputs);
+        fmi2::model::check_lengths(&[
+            ("the links", self.layout.links.len(), n),
+            ("the axial state", s.x.len(), n),
+            ("the axial velocities", s.v.len(), n),
+            ("the angles", s.theta.len(), n),
+            ("the angular speeds", s.omega.len(), n),
+            ("the axial contacts", s.axial_contact.len(), n),
+            ("the tangential contacts", s.tangential_contact.len(), n),
+            ("the reference positions", self.x_ref.len(), n),
+            ("the reference angles", self.theta_ref.len(), n),
+            ("the link tensions", self.tension.len(), n + 1),
+            ("the link torques", self.torque.len(), n + 1),
+            ("the spring tensions", self.spring_tension.len(), n),
+            ("the spring torques", self.spring_torque.len(), n),
+            ("the tension output", o.tension.len(), n),
+            ("the torque output", o.torque.len(), n),
+            ("the displacement output", o.displacement.len(), n),
+            ("the velocity output", o.velocity.len(), n),
+            ("the speed output", o.speed.len(), n),
+            ("the normal force output", o.normal_force.len(), n),
+            ("the friction force output", o.friction_force.len(), n),
+            ("the friction torque output", o.friction_torque.len(), n),
+            ("the stuck output", o.stuck.len(), n),
+        ])?;
+        if !(self.axial_system.has_length(n) && self.torsional_system.has_length(n)) {
+            return Err(format!(
+                "the damping systems are not sized for {n} segments"
+            ));
+        }
+        match self.layout.agitator_segment {
+            Some(i) if i >= n => Err(format!(
+                "the agitator is on segment {}, of {n}",
+                i.saturating_add(1)
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// Time since construction, or the master's clock once [`DrillString::set_time`] set it [s].
     pub fn time(&self) -> f64 {
         self.time

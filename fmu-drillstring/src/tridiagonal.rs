@@ -35,6 +35,22 @@ impl Tridiagonal {
         }
     }
 
+    /// Every vector `n` long, as [`Self::new`] makes them (a system read back from a
+    /// serialized state may not be).
+    pub fn has_length(&self, n: usize) -> bool {
+        [
+            &self.lower,
+            &self.diag,
+            &self.upper,
+            &self.rhs,
+            &self.multiplier,
+            &self.inverse_diag,
+            &self.last_column,
+        ]
+        .iter()
+        .all(|v| v.len() == n)
+    }
+
     /// Eliminates the matrix `lower`, `diag`, `upper` (left as they are) for [`Self::solve`].
     pub fn factor(&mut self) {
         let n = self.diag.len();

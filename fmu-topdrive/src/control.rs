@@ -236,7 +236,10 @@ pub fn speed_loop(
         }
         ControlMode::ZTorque => {
             let limit = params.z_torque_correction_limit * quill_setpoint.abs();
-            let correction = (band_passed_torque / params.z_torque_impedance).clamp(-limit, limit);
+            // max/min, not clamp: no panic on a degenerate bound (a forged state's, issue 22).
+            let correction = (band_passed_torque / params.z_torque_impedance)
+                .max(-limit)
+                .min(limit);
             SpeedLoop {
                 setpoint: (quill_setpoint - correction) * ratio,
                 gain: stiff_gain,

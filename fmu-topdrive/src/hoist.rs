@@ -147,7 +147,8 @@ pub fn drawworks_command(
     let vmax = ad.max_feed_velocity;
     let error = d.wob_setpoint - d.wob_estimate;
     let unlimited = ad.wob_gain() * error + d.integrator;
-    let wob_feed = unlimited.clamp(-vmax, vmax);
+    // max/min, not clamp: no panic on a degenerate bound (a forged state's, issue 22).
+    let wob_feed = unlimited.max(-vmax).min(vmax);
     let saturated = (unlimited > vmax && error > 0.0) || (unlimited < -vmax && error < 0.0);
     let rate = if saturated {
         0.0
@@ -159,7 +160,7 @@ pub fn drawworks_command(
         HoistMode::Wob if d.wob_loop_on => (wob_feed, rate, AutoDrillerState::WobControl),
         HoistMode::Wob => (d.block_velocity_setpoint, 0.0, AutoDrillerState::Manual),
         HoistMode::Rop => {
-            let rop_feed = d.rop_setpoint.clamp(-vmax, vmax);
+            let rop_feed = d.rop_setpoint.max(-vmax).min(vmax);
             if d.wob_loop_on && wob_feed < rop_feed {
                 (wob_feed, rate, AutoDrillerState::WobLimited)
             } else {

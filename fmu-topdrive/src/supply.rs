@@ -144,7 +144,8 @@ pub fn variable_frequency(vfd: &VfdParams, motor: &MotorParams, fb: &DriveFeedba
     };
     let limit = vfd.torque_limit * current_fold_back;
     let unlimited = vfd.speed_gain * error + fb.integrator + fb.torque_feedforward;
-    let torque_demand = unlimited.clamp(-limit, limit);
+    // max/min, not clamp: no panic on a degenerate bound (a forged state's, issue 22).
+    let torque_demand = unlimited.max(-limit).min(limit);
     // Conditional integration (anti-windup): stop integrating while the output is saturated
     // and the error would push it further into saturation.
     let saturated = (unlimited > limit && error > 0.0) || (unlimited < -limit && error < 0.0);
@@ -156,7 +157,8 @@ pub fn variable_frequency(vfd: &VfdParams, motor: &MotorParams, fb: &DriveFeedba
     // Floor on the flux: at start-up λ_r = 0 and the slip limit takes over.
     let flux = fb.rotor_flux.max(0.05 * motor.rated_rotor_flux());
     let slip_frequency = (torque_demand * motor.rotor_resistance / (p * flux * flux))
-        .clamp(-vfd.slip_limit, vfd.slip_limit);
+        .max(-vfd.slip_limit)
+        .min(vfd.slip_limit);
     let stator_frequency = p * fb.rotor_speed + slip_frequency;
     let line_voltage = (vfd.boost_voltage
         + (motor.rated_voltage - vfd.boost_voltage) * stator_frequency.abs() / vfd.base_frequency)

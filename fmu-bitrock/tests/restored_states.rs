@@ -1,0 +1,64 @@
+//! A state read back from bytes (issue 22): the bit–rock unit's state holds its parameters, so a state of
+//! another configuration is one this FMU runs as it ran there; no damaged state may panic.
+
+use fmi2::instance::Instance;
+use fmi2::testing::{panics_of_mutated_states, set_real, started, under_header_of};
+use fmi2::Model;
+
+type Unit = fmu_bitrock::BitRock;
+type Config = fmu_bitrock::BitRockParams;
+
+/// An instance of `config` drilling (the fmpy contract tests' inputs), 200 steps in.
+fn drilling(config: &Config) -> Instance<Unit> {
+    let mut i = started::<Unit>(config, |i| {
+        for (name, value) in [
+            ("bit_position", 2e-4),
+            ("bit_velocity", 5e-3),
+            ("bit_speed", 18.9),
+        ] {
+            set_real(i, name, value).expect("an input");
+        }
+    })
+    .expect("valid");
+    let h = Unit::INFO.default_step;
+    for k in 0..200 {
+        i.do_step(k as f64 * h, h).expect("steps");
+    }
+    i
+}
+
+fn serialized(i: &mut Instance<Unit>) -> Vec<u8> {
+    let handle = i.get_state(0).expect("state");
+    i.serialize_state(handle).expect("bytes")
+}
+
+#[test]
+fn a_state_of_another_configuration_runs_as_it_ran_there() {
+    let other = Config {
+        rock_stiffness: 2.0 * Config::default().rock_stiffness,
+        ..Config::default()
+    };
+    let mut there = drilling(&other);
+    let mut here = drilling(&Config::default());
+    let forged = under_header_of(&serialized(&mut there), &here);
+    let handle = here.deserialize_state(&forged, 0).expect("fits");
+    here.set_state(handle).expect("restores");
+    let (t, h) = (there.time, Unit::INFO.default_step);
+    for k in 0..10 {
+        there.do_step(t + k as f64 * h, h).expect("steps");
+        here.do_step(t + k as f64 * h, h).expect("steps");
+    }
+    assert_eq!(
+        here.model.forces.wob.to_bits(),
+        there.model.forces.wob.to_bits()
+    );
+}
+
+#[test]
+fn no_state_with_a_bit_flipped_panics() {
+    let mut a = drilling(&Config::default());
+    let state = serialized(&mut a);
+    let h = Unit::INFO.default_step;
+    let panics = panics_of_mutated_states(&mut a, &state, 8000, 22, 5, h);
+    assert!(panics.is_empty(), "{panics:?}");
+}

@@ -1,0 +1,61 @@
+//! A state read back from bytes (issue 22): the top drive's state holds its parameters and no
+//! vector, so a state of another configuration is one this FMU runs as it ran there; no
+//! damaged state may panic (a flipped bit made a limit negative, and f64::clamp panicked).
+
+use fmi2::instance::Instance;
+use fmi2::testing::{panics_of_mutated_states, set_real, started, under_header_of};
+use fmi2::Model;
+use fmu_topdrive::fmu::{TopDriveConfig, TopDriveFmu as Unit};
+
+/// An instance of `config` turning the string (the fmpy contract tests' inputs), 200 steps in.
+fn turning(config: &TopDriveConfig) -> Instance<Unit> {
+    let mut i = started::<Unit>(config, |i| {
+        for (name, value) in [
+            ("quill_force", -300e3),
+            ("quill_torque", 5e3),
+            ("speed_setpoint", 5.2),
+        ] {
+            set_real(i, name, value).expect("an input");
+        }
+    })
+    .expect("valid");
+    let h = Unit::INFO.default_step;
+    for k in 0..200 {
+        i.do_step(k as f64 * h, h).expect("steps");
+    }
+    i
+}
+
+fn serialized(i: &mut Instance<Unit>) -> Vec<u8> {
+    let handle = i.get_state(0).expect("state");
+    i.serialize_state(handle).expect("bytes")
+}
+
+#[test]
+fn a_state_of_another_configuration_runs_as_it_ran_there() {
+    let mut other = TopDriveConfig::default();
+    other.params.gearbox.ratio *= 1.5;
+    other.params.drive_mode = fmu_topdrive::supply::DriveMode::VariableFrequency;
+    let mut there = turning(&other);
+    let mut here = turning(&TopDriveConfig::default());
+    let forged = under_header_of(&serialized(&mut there), &here);
+    let handle = here.deserialize_state(&forged, 0).expect("fits");
+    here.set_state(handle).expect("restores");
+    let (t, h) = (there.time, Unit::INFO.default_step);
+    for k in 0..10 {
+        there.do_step(t + k as f64 * h, h).expect("steps");
+        here.do_step(t + k as f64 * h, h).expect("steps");
+    }
+    let speed = |i: &Instance<Unit>| i.model.unit.outputs().quill_speed.to_bits();
+    assert_eq!(speed(&here), speed(&there));
+}
+
+#[test]
+fn no_state_with_a_bit_flipped_panics() {
+    let mut a = turning(&TopDriveConfig::default());
+    let state = serialized(&mut a);
+    let h = Unit::INFO.default_step;
+    // Every bit of its 750 bytes.
+    let panics = panics_of_mutated_states(&mut a, &state, 8 * state.len(), 22, 5, h);
+    assert!(panics.is_empty(), "{panics:?}");
+}
