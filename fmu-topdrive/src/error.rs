@@ -9,12 +9,12 @@ pub enum ParamError {
     /// Outside its declared range (`parameters::PARAMETERS`).
     #[error("{0}")]
     Range(String),
-    /// Fine alone, wrong against another parameter.
+    /// Fine alone, wrong against another parameter (the reason names it and the rule).
     #[error("parameter `{name}` = {}: {reason}", Shortest(*value))]
     Inconsistent {
         name: &'static str,
         value: f64,
-        reason: &'static str,
+        reason: String,
     },
 }
 

@@ -144,13 +144,17 @@ impl Model for TopDriveFmu {
     fn variables(_config: &TopDriveConfig) -> Vec<Variable<Self>> {
         type M = TopDriveFmu;
         const DRAWWORKS: [&str; 3] = ["block_velocity_setpoint", "wob_setpoint", "rop_setpoint"];
+        // The setpoints' ranges are the scenario's (drillsim/src/scenario.rs refuses a negative
+        // one; a speed of 0, which stops the quill, is the FMU's to accept), so fmi2SetReal
+        // refuses what a scenario does: a sweep axis through one is refused before any case
+        // runs, where a negative WOB setpoint ran and was recorded as a coupling failure.
         let mut v = vec![
             Variable::input("quill_force", "N", "Axial force from the drill string on the quill, positive in compression (a hanging string gives a negative value)", |m: &mut M| &mut m.unit.inputs.quill_force),
             Variable::input("quill_torque", "N.m", "Torque from the drill string on the quill, positive when it resists clockwise rotation", |m: &mut M| &mut m.unit.inputs.quill_torque),
-            Variable::input("speed_setpoint", "rad/s", "Quill speed setpoint of the V/f drive (ignored direct-on-line)", |m: &mut M| &mut m.unit.inputs.speed_setpoint),
+            Variable::input("speed_setpoint", "rad/s", "Quill speed setpoint of the V/f drive (ignored direct-on-line); 0 stops the quill", |m: &mut M| &mut m.unit.inputs.speed_setpoint).range(0.0, f64::INFINITY),
             Variable::input("block_velocity_setpoint", "m/s", "Drawworks line speed in manual hoisting, downhole positive (lowering)", |m: &mut M| &mut m.unit.inputs.block_velocity_setpoint),
-            Variable::input("wob_setpoint", "N", "Auto-driller WOB setpoint; switching it above 0 tares the off-bottom hook load and starts the WOB loop (hoist_mode 1, and as a limit in hoist_mode 2)", |m: &mut M| &mut m.unit.inputs.wob_setpoint),
-            Variable::input("rop_setpoint", "m/s", "Auto-driller feed rate in hoist_mode 2", |m: &mut M| &mut m.unit.inputs.rop_setpoint),
+            Variable::input("wob_setpoint", "N", "Auto-driller WOB setpoint; switching it above 0 tares the off-bottom hook load and starts the WOB loop (hoist_mode 1, and as a limit in hoist_mode 2)", |m: &mut M| &mut m.unit.inputs.wob_setpoint).range(0.0, f64::INFINITY),
+            Variable::input("rop_setpoint", "m/s", "Auto-driller feed rate in hoist_mode 2", |m: &mut M| &mut m.unit.inputs.rop_setpoint).range(0.0, f64::INFINITY),
             Variable::boolean_input("pumps_on", "Mud pumps running", |m: &mut M| &mut m.unit.inputs.pumps_on),
             Variable::output("quill_position", "m", "Axial displacement of the quill (block) from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_position),
             Variable::output("quill_velocity", "m/s", "Axial velocity of the quill, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_velocity),

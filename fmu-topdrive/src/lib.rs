@@ -91,11 +91,11 @@ impl Params {
     /// are the table's (`parameters::PARAMETERS`); what one value alone cannot say is here.
     pub fn validate(&self) -> Result<(), ParamError> {
         fmi2::parameter::check(&parameters::PARAMETERS, self).map_err(ParamError::Range)?;
-        let inconsistent = |name, value, reason| {
+        let inconsistent = |name, value, reason: &str| {
             Err(ParamError::Inconsistent {
                 name,
                 value,
-                reason,
+                reason: reason.to_string(),
             })
         };
         if self.motor.pole_pairs == 0 || self.motor.pole_pairs > 64 {
@@ -130,11 +130,15 @@ impl Params {
                 "must be > 0 with control_mode = 1 (soft_torque): the drive would not hold the speed",
             );
         }
-        if self.pumps.pulsation_amplitude > self.pumps.mean_flow_rate {
+        let pumps = &self.pumps;
+        if pumps.pulsation_amplitude > pumps.mean_flow_rate {
             return inconsistent(
                 "mud_flow_pulsation_amplitude",
-                self.pumps.pulsation_amplitude,
-                "must not exceed mud_flow_mean (pumps cannot run backwards)",
+                pumps.pulsation_amplitude,
+                &format!(
+                    "exceeds mud_flow_mean = {} m3/s; the rule is mud_flow_pulsation_amplitude <= mud_flow_mean, for the flow Q_m + Q_a sin(q t) would run the pumps backwards (with mud_flow_mean = 0, set mud_flow_pulsation_amplitude = 0 too)",
+                    fmi2::Shortest(pumps.mean_flow_rate)
+                ),
             );
         }
         Ok(())

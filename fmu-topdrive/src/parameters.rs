@@ -60,8 +60,8 @@ pub const PARAMETERS: [Parameter; 40] = [
     Parameter::real("autodriller_wob_integral_time", "s", "Auto-driller: integral time of the WOB loop", (TIME, INF), |p| &mut p.autodriller.wob_integral_time).tunable(),
     Parameter::real("autodriller_max_feed_velocity", "m/s", "Auto-driller: largest line speed it commands, lowering or raising", (1e-6, INF), |p| &mut p.autodriller.max_feed_velocity).tunable(),
     Parameter::real("autodriller_tare_delay", "s", "Auto-driller: time the WOB setpoint must be on before the hook load is tared and the WOB loop starts", (0.0, INF), |p| &mut p.autodriller.tare_delay).tunable(),
-    Parameter::real("mud_flow_mean", "m3/s", "Mud pumps: mean flow rate Q_m (Appx C: 0.022)", (0.0, INF), |p| &mut p.pumps.mean_flow_rate).tunable(),
-    Parameter::real("mud_flow_pulsation_amplitude", "m3/s", "Mud pumps: flow pulsation amplitude Q_a (Appx C: 0.002)", (0.0, INF), |p| &mut p.pumps.pulsation_amplitude).tunable(),
+    Parameter::real("mud_flow_mean", "m3/s", "Mud pumps: mean flow rate Q_m (Appx C: 0.022); at least mud_flow_pulsation_amplitude, or the pumps would run backwards (checked at initialization: with 0 here, set the amplitude to 0 too)", (0.0, INF), |p| &mut p.pumps.mean_flow_rate).tunable(),
+    Parameter::real("mud_flow_pulsation_amplitude", "m3/s", "Mud pumps: flow pulsation amplitude Q_a (Appx C: 0.002); at most mud_flow_mean", (0.0, INF), |p| &mut p.pumps.pulsation_amplitude).tunable(),
     Parameter::real("mud_flow_pulsation_frequency", "rad/s", "Mud pumps: flow pulsation frequency q (Appx C: 25.13)", (0.0, INF), |p| &mut p.pumps.pulsation_frequency).tunable(),
     Parameter::real("max_internal_step", "s", "Longest internal RK4 step; 1e-4 s resolves the 60 Hz electrical dynamics to < 0.001 % torque error", (MIN_INTERNAL_STEP, 1e-3), |p| &mut p.max_internal_step),
 ];

@@ -257,3 +257,41 @@ def test_an_absurd_quill_force_returns_a_warning_naming_the_variable(topdrive):
     assert len(warnings) == 1 and "block_velocity" in warnings[0] and "plausible range [-10, 10] m/s" in warnings[0], log.text()
     fmu.terminate()
     fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", ["wob_setpoint", "rop_setpoint", "speed_setpoint"])
+def test_a_negative_setpoint_is_refused_naming_the_variable_and_its_range(topdrive, name):
+    """Issue 22: the scenario refuses a negative WOB setpoint, the FMU accepted it, so a sweep
+    axis through it ran and was recorded as a coupling failure. The declared range refuses it."""
+    from fmpy.fmi1 import FMICallException
+
+    assert float(topdrive.var[name].min) == 0.0
+    fmu, log = topdrive.started(inputs={"quill_force": -300e3, "speed_setpoint": 5.2})
+    before = fmu.getReal([topdrive.vr[name]])[0]
+    with pytest.raises(FMICallException):
+        fmu.setReal([topdrive.vr[name]], [-1.0])
+    assert any(f"'{name}' = -1" in m and "outside its range [0, inf]" in m for _, _, m in log.messages), log.text()
+    assert fmu.getReal([topdrive.vr[name]])[0] == before
+    fmu.freeInstance()
+
+
+def test_a_mean_flow_below_the_pulsation_is_refused_naming_both_and_the_rule(topdrive):
+    """Issue 22: mud_flow_mean = 0 is inside its range, but the default pulsation amplitude then
+    exceeds it; the refusal at initialization named only the amplitude. Both descriptions state
+    the rule too (they are docs/PARAMETERS.md's)."""
+    from fmpy.fmi1 import FMICallException
+
+    assert "at least mud_flow_pulsation_amplitude" in topdrive.var["mud_flow_mean"].description
+    fmu, log = topdrive.slave("pumps")
+    fmu.instantiate(callbacks=log.callbacks)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal([topdrive.vr["mud_flow_mean"]], [0.0])
+    with pytest.raises(FMICallException):
+        fmu.exitInitializationMode()
+    assert any(
+        "mud_flow_pulsation_amplitude` = 0.002" in m and "exceeds mud_flow_mean = 0 m3/s" in m
+        and "mud_flow_pulsation_amplitude <= mud_flow_mean" in m
+        for _, _, m in log.messages
+    ), log.text()
+    fmu.freeInstance()
