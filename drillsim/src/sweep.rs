@@ -5,7 +5,8 @@
 //! reads and checks the grid against them before any case runs (an unknown variable, an empty
 //! range, a value the unit refuses: each named), and writes the cases for
 //! `drillsim/python/sweep.py`, which runs them on the workers, each as a `drillsim run` on the
-//! FMUs, and writes `sweep.csv` row by row. Then it draws `stability_map.png` from the CSV.
+//! FMUs, records each case as it finishes and writes `sweep.csv` from the records. Then it draws
+//! `stability_map.png` from the CSV.
 
 use std::path::Path;
 use std::process::Command;
