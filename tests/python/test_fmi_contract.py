@@ -149,6 +149,23 @@ def test_a_configuration_edited_after_export_is_refused(unit, tmp_path):
     assert any("edited after export" in m and f"{unit.name}.json" in m for _, _, m in log.messages), log.text()
 
 
+@pytest.mark.parametrize("which", ["inputs", "experiment"])
+def test_input_starts_or_experiment_edited_after_export_are_refused_by_the_guid(unit, tmp_path, which):
+    """Issue 22: the GUID covers the configuration file's bytes, and these two files through what
+    they set: the description's start values and DefaultExperiment (their layout it does not
+    cover; the 4 MiB bound keeps padding small)."""
+    resources = tmp_path / "resources"
+    shutil.copytree(pathlib.Path(unit.dir, "resources"), resources)
+    path = resources / f"{unit.name}.{which}.json"
+    values = json.loads(path.read_text())
+    name = "stop_time" if which == "experiment" else next(iter(values))
+    values[name] += 1.0
+    path.write_text(json.dumps(values))
+    fmu, log, component = raw_instantiate(unit, resources=resources.as_uri().encode())
+    assert component is None
+    assert any("fmuGUID" in m and "does not match" in m for _, _, m in log.messages), log.text()
+
+
 @pytest.mark.parametrize("kind", ["/dev/zero", "fifo"])
 def test_a_configuration_that_is_no_regular_file_is_refused_at_once_naming_it(unit, tmp_path, kind):
     """Issue 22: resources/<id>.json linked to /dev/zero made fmi2Instantiate take memory

@@ -290,7 +290,7 @@ def test_a_mean_flow_below_the_pulsation_is_refused_naming_both_and_the_rule(top
     with pytest.raises(FMICallException):
         fmu.exitInitializationMode()
     assert any(
-        "mud_flow_pulsation_amplitude` = 0.002" in m and "exceeds mud_flow_mean = 0 m3/s" in m
+        "mud_flow_pulsation_amplitude` = 2e-3" in m and "exceeds mud_flow_mean = 0 m3/s" in m
         and "mud_flow_pulsation_amplitude <= mud_flow_mean" in m
         for _, _, m in log.messages
     ), log.text()
