@@ -306,6 +306,25 @@ def test_a_description_past_the_bound_is_refused_before_it_is_read(hostile, tmp_
     assert left == []
 
 
+def test_a_write_that_fails_while_unpacking_is_reported_with_its_reason(hostile, tmp_path):
+    """A full disk, played by the file-size limit (RLIMIT_FSIZE of 4 kB, SIGXFSZ ignored so the
+    write fails instead of killing the process; a real full disk, a 600 kB tmpfs, gave "No
+    space left on device (os error 28)" the same way): the system's reason reaches the
+    message, and the half-unpacked folder is removed."""
+    import resource
+
+    def small_files():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+    temp = tmp_path / "tmpdir"
+    temp.mkdir()
+    done = subprocess.run([str(DRILLSIM), "check-fmu", str(hostile), "--role", "bitrock"], capture_output=True, text=True, env={**os.environ, "TMPDIR": str(temp)}, preexec_fn=small_files, timeout=60)
+    text = done.stdout + done.stderr
+    assert done.returncode != 0 and re.search(r"cannot unpack .*hostile_bit\.fmu \(entry '[^']+'\) into .*: File too large \(os error 27\)", text), text
+    assert list(temp.iterdir()) == []
+
+
 # ---- command-line numbers ------------------------------------------------------------------
 
 CLI_CASES = [
