@@ -34,6 +34,36 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
     Ok(PathBuf::from(path))
 }
 
+/// The importer's side of [`resource_dir`]: the `file:///…/` URI of a directory, absolute,
+/// percent-encoded (a temporary directory with spaces or `%` survives the FMU's decoding),
+/// with a trailing slash; a Windows path `C:\x` becomes `file:///C:/x/`.
+pub fn file_uri(dir: &Path) -> Result<String, String> {
+    use percent_encoding::{utf8_percent_encode, AsciiSet, CONTROLS};
+    const PATH: &AsciiSet = &CONTROLS
+        .add(b' ')
+        .add(b'"')
+        .add(b'#')
+        .add(b'%')
+        .add(b'<')
+        .add(b'>')
+        .add(b'?')
+        .add(b'`')
+        .add(b'{')
+        .add(b'}');
+    let absolute = std::path::absolute(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut path = absolute
+        .to_str()
+        .ok_or_else(|| format!("{}: not UTF-8", absolute.display()))?
+        .replace('\\', "/");
+    if !path.starts_with('/') {
+        path.insert(0, '/');
+    }
+    if !path.ends_with('/') {
+        path.push('/');
+    }
+    Ok(format!("file://{}", utf8_percent_encode(&path, PATH)))
+}
+
 /// The most bytes the FMU reads of any one resource file. The largest the scenarios export is
 /// 4618 bytes (horizontal-agitator's drillstring.json; the inputs and experiment files are
 /// under 200); at about 420 bytes a string section and 100 a survey station, a thousand
@@ -281,6 +311,16 @@ mod tests {
                 "{uri}"
             );
         }
+    }
+
+    #[test]
+    fn importer_uris_are_absolute_with_a_trailing_slash_and_decode_back() {
+        let uri = file_uri(Path::new("/opt/a dir/100%/resources")).unwrap();
+        assert_eq!(uri, "file:///opt/a%20dir/100%25/resources/");
+        assert_eq!(
+            resource_dir(&uri).unwrap(),
+            PathBuf::from("/opt/a dir/100%/resources")
+        );
     }
 
     #[test]

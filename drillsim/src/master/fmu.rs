@@ -165,36 +165,6 @@ unsafe extern "C" fn release(ptr: *mut c_void) {
     unsafe { free(ptr) }
 }
 
-/// `file:///...` URI of a directory with a trailing slash; a Windows path `C:\x` becomes
-/// `file:///C:/x/`. Percent-encoded, so a temporary directory with spaces or `%` survives
-/// the FMU's decoding.
-fn file_uri(dir: &Path) -> Result<String, String> {
-    use percent_encoding::{utf8_percent_encode, AsciiSet, CONTROLS};
-    const PATH: &AsciiSet = &CONTROLS
-        .add(b' ')
-        .add(b'"')
-        .add(b'#')
-        .add(b'%')
-        .add(b'<')
-        .add(b'>')
-        .add(b'?')
-        .add(b'`')
-        .add(b'{')
-        .add(b'}');
-    let absolute = std::path::absolute(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut path = absolute
-        .to_str()
-        .ok_or_else(|| format!("{}: not UTF-8", absolute.display()))?
-        .replace('\\', "/");
-    if !path.starts_with('/') {
-        path.insert(0, '/');
-    }
-    if !path.ends_with('/') {
-        path.push('/');
-    }
-    Ok(format!("file://{}", utf8_percent_encode(&path, PATH)))
-}
-
 /// The `binaries/<folder>` directories an FMU has, for the error when this host's is missing.
 fn platforms_in(binaries: &Path) -> String {
     let mut folders: Vec<String> = std::fs::read_dir(binaries)
@@ -460,7 +430,7 @@ impl FmuSlave {
         let name = CString::new(instance_name)
             .map_err(|_| format!("instance name {instance_name:?} contains NUL"))?;
         let guid = CString::new(guid).map_err(|_| "the GUID contains NUL".to_string())?;
-        let resources = CString::new(file_uri(&dir.join("resources"))?)
+        let resources = CString::new(fmi2::resources::file_uri(&dir.join("resources"))?)
             .map_err(|_| "resource path contains NUL".to_string())?;
         // SAFETY: every pointer is valid for the call; the callbacks outlive the instance (boxed,
         // dropped after it).
@@ -619,16 +589,6 @@ mod tests {
         if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
             assert_eq!(host_platform(), Ok(("linux64", "so")));
         }
-    }
-
-    #[test]
-    fn resource_uris_are_absolute_file_uris_with_a_trailing_slash() {
-        let uri = file_uri(Path::new("/opt/a dir/100%/resources")).unwrap();
-        assert_eq!(uri, "file:///opt/a%20dir/100%25/resources/");
-        assert_eq!(
-            fmi2::resources::resource_dir(&uri).unwrap(),
-            std::path::PathBuf::from("/opt/a dir/100%/resources")
-        );
     }
 
     /// A zip with a modelDescription.xml of `id` and the given entries.

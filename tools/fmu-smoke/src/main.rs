@@ -212,31 +212,6 @@ fn read_description(xml: &str) -> Result<Description, String> {
     Ok(d)
 }
 
-/// `file:///...` URI of a directory; a Windows path `C:\x` becomes `file:///C:/x`.
-fn file_uri(dir: &Path) -> Result<String, String> {
-    use percent_encoding::{utf8_percent_encode, AsciiSet, CONTROLS};
-    const PATH: &AsciiSet = &CONTROLS
-        .add(b' ')
-        .add(b'"')
-        .add(b'#')
-        .add(b'%')
-        .add(b'<')
-        .add(b'>')
-        .add(b'?')
-        .add(b'`')
-        .add(b'{')
-        .add(b'}');
-    let absolute = std::path::absolute(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut path = absolute
-        .to_str()
-        .ok_or_else(|| format!("{}: not UTF-8", absolute.display()))?
-        .replace('\\', "/");
-    if !path.starts_with('/') {
-        path.insert(0, '/');
-    }
-    Ok(format!("file://{}", utf8_percent_encode(&path, PATH)))
-}
-
 fn extract(fmu: &Path, into: &Path) -> Result<(), String> {
     let file =
         std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
@@ -360,7 +335,7 @@ fn run(options: &Options, dir: &Path) -> Result<(), String> {
         };
         let name = CString::new("smoke").unwrap();
         let guid = CString::new(md.guid.clone()).map_err(|e| format!("guid: {e}"))?;
-        let resources = CString::new(file_uri(&dir.join("resources"))?)
+        let resources = CString::new(fmi2::resources::file_uri(&dir.join("resources"))?)
             .map_err(|e| format!("resource URI: {e}"))?;
         // The variadic logger across the C ABI: a wrong GUID must come back NULL with the
         // FMU's message formatted through the logger's "%s".
