@@ -54,8 +54,8 @@ impl Default for Isolation {
     }
 }
 
-/// Long enough for the slowest honest call (a BHA's fmi2Instantiate builds its mesh in well
-/// under a second), short enough that a hung unit is reported while someone is watching.
+/// Long enough for the slowest honest call (the default BHA's fmi2Instantiate, which builds its
+/// mesh, takes 0.15 s in fmpy), short enough that a hung unit is reported while someone watches.
 pub const DEFAULT_CALL_TIMEOUT: f64 = 60.0;
 
 impl Isolation {
@@ -387,29 +387,44 @@ impl Isolated {
     }
 }
 
-/// The child's replies, each read waiting at most until `deadline` (the watchdog): `poll(2)`
-/// on the pipe before each read, so no thread stands between the unit and the master.
-struct Watched {
-    pipe: ChildStdout,
-    deadline: Instant,
-}
+/// How long a side of the pipe polls without sleeping before it blocks. A process that sleeps
+/// on an otherwise idle machine takes tens of µs to be woken (measured: a round trip of the
+/// bit–rock unit alone cost 22–29 µs blocking at once, on a quiet machine), more than the
+/// call it waits for; a reply or the next request mostly comes within this.
+const SPIN: Duration = Duration::from_micros(200);
 
-impl Read for Watched {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        #[cfg(unix)]
+/// Wait until `fd` can be read, at most until `deadline` (`Err(TimedOut)` then): polled
+/// without sleeping for [`SPIN`], then `poll(2)` asleep. Elsewhere than unix it returns at once
+/// (the read then blocks: there is no watchdog; README "Reliability").
+fn wait_readable(
+    #[allow(unused)] fd: i32,
+    #[allow(unused)] spin: Duration,
+    #[allow(unused)] deadline: Option<Instant>,
+) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        let spin_until = Instant::now() + spin;
         loop {
-            use std::os::fd::AsRawFd;
-            let left = self.deadline.saturating_duration_since(Instant::now());
+            let now = Instant::now();
+            let milliseconds = if now < spin_until {
+                0
+            } else {
+                deadline.map_or(-1, |d| {
+                    d.saturating_duration_since(now)
+                        .as_millis()
+                        .min(i32::MAX as u128) as i32
+                })
+            };
             let mut watched = libc::pollfd {
-                fd: self.pipe.as_raw_fd(),
+                fd,
                 events: libc::POLLIN,
                 revents: 0,
             };
-            let milliseconds = left.as_millis().min(i32::MAX as u128) as i32;
             // SAFETY: one valid pollfd for the call.
             match unsafe { libc::poll(&mut watched, 1, milliseconds) } {
-                0 => return Err(std::io::ErrorKind::TimedOut.into()),
-                n if n > 0 => break,
+                n if n > 0 => return Ok(()),
+                0 if milliseconds != 0 => return Err(std::io::ErrorKind::TimedOut.into()),
+                0 => std::hint::spin_loop(),
                 _ => {
                     let e = std::io::Error::last_os_error();
                     if e.kind() != std::io::ErrorKind::Interrupted {
@@ -418,8 +433,41 @@ impl Read for Watched {
                 }
             }
         }
-        // Elsewhere the read blocks: the watchdog needs poll(2) (README "Reliability").
+    }
+    #[cfg(not(unix))]
+    Ok(())
+}
+
+#[cfg(unix)]
+fn raw_fd(of: &impl std::os::fd::AsRawFd) -> i32 {
+    of.as_raw_fd()
+}
+#[cfg(not(unix))]
+fn raw_fd<T>(_: &T) -> i32 {
+    -1
+}
+
+/// The child's replies, each read waiting at most until `deadline` (the watchdog), so no
+/// thread stands between the unit and the master.
+struct Watched {
+    pipe: ChildStdout,
+    deadline: Instant,
+}
+
+impl Read for Watched {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        wait_readable(raw_fd(&self.pipe), SPIN, Some(self.deadline))?;
         self.pipe.read(buf)
+    }
+}
+
+/// The master's requests, as the child reads them: awake for [`SPIN`] before it sleeps.
+struct Requests(std::io::Stdin);
+
+impl Read for Requests {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        wait_readable(raw_fd(&self.0), Duration::ZERO, None)?;
+        self.0.lock().read(buf)
     }
 }
 
@@ -566,7 +614,7 @@ pub fn host(dir: &Path, binary: &str, guid: &str, name: &str) -> std::process::E
         eprintln!("drillsim unit-host: cannot set up the reply pipe");
         return std::process::ExitCode::FAILURE;
     };
-    let mut requests = BufReader::new(std::io::stdin().lock());
+    let mut requests = BufReader::new(Requests(std::io::stdin()));
     let slave = FmuSlave::instantiate(dir, binary, guid, Vec::new(), name, None)
         .map_err(|e| format!("{name}: {e}"));
     let reply = |out: &mut BufWriter<std::fs::File>,
