@@ -174,9 +174,12 @@ def run_ssp(ssp, tmp_path, env=None):
     return drillsim(["run", "--ssp", ssp, "--stop", "0.01", "--no-plots", "--out", tmp_path / "out"], tmp_path, env)
 
 
-@pytest.mark.parametrize("source", ["../bitrock.fmu", "/tmp/bitrock.fmu", "file:///tmp/bitrock.fmu", "resources/../../bitrock.fmu"])
+@pytest.mark.parametrize("source", ["../bitrock.fmu", "ABSOLUTE", "URI", "resources/../../bitrock.fmu"])
 def test_a_component_source_outside_the_archive_is_refused(own_ssp, fmu_dir, tmp_path, source):
-    shutil.copy(fmu_dir / "bitrock.fmu", tmp_path / "bitrock.fmu")
+    """ABSOLUTE and URI name a real copy of the unit outside the archive, in this test's folder."""
+    outside = tmp_path / "bitrock.fmu"
+    shutil.copy(fmu_dir / "bitrock.fmu", outside)
+    source = {"ABSOLUTE": str(outside), "URI": outside.as_uri()}.get(source, source)
     bad = ssd_changed(own_ssp, tmp_path / "bad.ssp", lambda x: re.sub(r'source="resources/bitrock\.fmu"', f'source="{source}"', x))
     done, _, left = run_ssp(bad, tmp_path)
     assert done.returncode != 0
@@ -184,8 +187,10 @@ def test_a_component_source_outside_the_archive_is_refused(own_ssp, fmu_dir, tmp
     assert left == []
 
 
-@pytest.mark.parametrize("entry", ["../../escaped.txt", "/tmp/escaped.txt"])
+@pytest.mark.parametrize("entry", ["../../escaped.txt", "ABSOLUTE"])
 def test_an_entry_outside_the_archive_is_refused_by_name(own_ssp, tmp_path, entry):
+    if entry == "ABSOLUTE":
+        entry = str(tmp_path / "escaped.txt")
     bad = rewrite_zip(own_ssp, tmp_path / "bad.ssp", add=[(entry, b"x")])
     done, _, left = run_ssp(bad, tmp_path)
     assert done.returncode != 0 and f"entry '{entry}' is refused" in done.stderr, done.stderr
@@ -193,7 +198,7 @@ def test_an_entry_outside_the_archive_is_refused_by_name(own_ssp, tmp_path, entr
 
 
 def test_a_symbolic_link_in_an_archive_is_refused(own_ssp, tmp_path):
-    bad = rewrite_zip(own_ssp, tmp_path / "bad.ssp", links=[("resources/extra.fmu", "/etc/passwd")])
+    bad = rewrite_zip(own_ssp, tmp_path / "bad.ssp", links=[("resources/extra.fmu", str(tmp_path / "outside.txt"))])
     done, _, left = run_ssp(bad, tmp_path)
     assert done.returncode != 0 and "entry 'resources/extra.fmu' is refused: it is a symbolic link" in done.stderr, done.stderr
     assert left == []

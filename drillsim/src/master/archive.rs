@@ -7,7 +7,8 @@
 //! The bounds are set by two environment variables (README "Reliability"):
 //! `DRILLSIM_MAX_UNPACKED_MB` (everything one archive unpacks to, default 2048 MB) and
 //! `DRILLSIM_MAX_DESCRIPTION_MB` (one `modelDescription.xml` or `SystemStructure.ssd`, default
-//! 64 MB). drillsim's own FMUs unpack to 10–30 MB and describe themselves in under 1 MB.
+//! 64 MB). drillsim's own FMUs of the default scenario unpack to 1.6–2.9 MB each and describe
+//! themselves in at most 0.3 MB (the BHA's).
 
 use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};
@@ -285,7 +286,8 @@ mod tests {
     #[test]
     fn entries_that_climb_out_or_are_absolute_or_links_are_refused_by_name() {
         let dir = scratch("refused");
-        for (entry, why) in [("../evil.txt", ".."), ("/etc/evil", "absolute")] {
+        let absolute = dir.join("evil.txt").to_string_lossy().into_owned();
+        for (entry, why) in [("../evil.txt", ".."), (absolute.as_str(), "absolute")] {
             let zip = dir.join("a.zip");
             write_zip(&zip, &[("ok.txt", b"x"), (entry, b"y")], None);
             let e = unpack(&zip).err().expect("refused");
@@ -295,7 +297,10 @@ mod tests {
         write_zip(
             &zip,
             &[("ok.txt", b"x")],
-            Some(("resources/config.json", "/dev/zero")),
+            Some((
+                "resources/config.json",
+                &*dir.join("outside.txt").to_string_lossy(),
+            )),
         );
         let e = unpack(&zip).err().expect("refused");
         assert!(
@@ -324,12 +329,10 @@ mod tests {
     fn sources_outside_the_archive_are_refused() {
         let dir = scratch("inside");
         std::fs::write(dir.join("x.fmu"), b"").unwrap();
-        for bad in [
-            "../x.fmu",
-            "/tmp/x.fmu",
-            "file:///tmp/x.fmu",
-            "resources/../../x.fmu",
-        ] {
+        // A real file outside, by absolute path and by URI.
+        let absolute = dir.join("x.fmu").to_string_lossy().into_owned();
+        let uri = format!("file://{absolute}");
+        for bad in ["../x.fmu", &absolute, &uri, "resources/../../x.fmu"] {
             assert!(inside(&dir.join("sub"), bad).is_err(), "{bad} accepted");
         }
         assert!(inside(&dir, "./x.fmu").is_ok());
