@@ -47,6 +47,28 @@ pub fn set_real<M: Model>(
     instance.set(&[vr], &[value]).map_err(|f| f.message)
 }
 
+/// An instance of `config` [`started`] with `inputs` set by name, then `steps` steps of the
+/// unit's default step: a unit at work, for the state tests.
+pub fn stepped<M: Model>(config: &M::Config, inputs: &[(&str, f64)], steps: usize) -> Instance<M> {
+    let mut instance = started::<M>(config, |i| {
+        for (name, value) in inputs {
+            set_real(i, name, *value).expect("an input");
+        }
+    })
+    .expect("valid");
+    let h = M::INFO.default_step;
+    for k in 0..steps {
+        instance.do_step(k as f64 * h, h).expect("steps");
+    }
+    instance
+}
+
+/// The bytes of `instance`'s state now (fmi2GetFMUstate, then fmi2SerializeFMUstate).
+pub fn serialized<M: Model>(instance: &mut Instance<M>) -> Vec<u8> {
+    let handle = instance.get_state(0).expect("state");
+    instance.serialize_state(handle).expect("bytes")
+}
+
 /// `state`, serialized by any instance of any configuration, under `instance`'s header (magic,
 /// format, GUID): what an importer can hand fmi2DeSerializeFMUstate, since the header is only
 /// its word.

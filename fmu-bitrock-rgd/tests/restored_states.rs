@@ -2,7 +2,7 @@
 //! another configuration is one this FMU runs as it ran there; no damaged state may panic.
 
 use fmi2::instance::Instance;
-use fmi2::testing::{panics_of_mutated_states, set_real, started, under_header_of};
+use fmi2::testing::{panics_of_mutated_states, serialized, stepped, under_header_of};
 use fmi2::Model;
 
 type Unit = fmu_bitrock_rgd::BitRockRgd;
@@ -10,26 +10,15 @@ type Config = fmu_bitrock_rgd::RgdParams;
 
 /// An instance of `config` drilling (the fmpy contract tests' inputs), 200 steps in.
 fn drilling(config: &Config) -> Instance<Unit> {
-    let mut i = started::<Unit>(config, |i| {
-        for (name, value) in [
+    stepped(
+        config,
+        &[
             ("bit_position", 2e-4),
             ("bit_velocity", 5e-3),
             ("bit_speed", 18.9),
-        ] {
-            set_real(i, name, value).expect("an input");
-        }
-    })
-    .expect("valid");
-    let h = Unit::INFO.default_step;
-    for k in 0..200 {
-        i.do_step(k as f64 * h, h).expect("steps");
-    }
-    i
-}
-
-fn serialized(i: &mut Instance<Unit>) -> Vec<u8> {
-    let handle = i.get_state(0).expect("state");
-    i.serialize_state(handle).expect("bytes")
+        ],
+        200,
+    )
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! panicked when a per-segment output was read. No damaged state may panic either.
 
 use fmi2::instance::Instance;
-use fmi2::testing::{panics_of_mutated_states, set_real, started, under_header_of};
+use fmi2::testing::{panics_of_mutated_states, serialized, stepped, under_header_of};
 use fmi2::Model;
 use fmu_drillstring::Config;
 
@@ -11,27 +11,16 @@ type Unit = fmu_drillstring::DrillStringUnit;
 
 /// An instance of `config` drilling (the fmpy contract tests' inputs), 200 steps in.
 fn drilling(config: &Config) -> Instance<Unit> {
-    let mut i = started::<Unit>(config, |i| {
-        for (name, value) in [
+    stepped(
+        config,
+        &[
             ("top_velocity", -0.1),
             ("top_speed", 5.2),
             ("bottom_force", -50e3),
             ("mud_flow_rate", 0.022),
-        ] {
-            set_real(i, name, value).expect("an input");
-        }
-    })
-    .expect("valid");
-    let h = Unit::INFO.default_step;
-    for k in 0..200 {
-        i.do_step(k as f64 * h, h).expect("steps");
-    }
-    i
-}
-
-fn serialized(i: &mut Instance<Unit>) -> Vec<u8> {
-    let handle = i.get_state(0).expect("state");
-    i.serialize_state(handle).expect("bytes")
+        ],
+        200,
+    )
 }
 
 #[test]

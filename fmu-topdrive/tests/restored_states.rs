@@ -3,32 +3,21 @@
 //! damaged state may panic (a flipped bit made a limit negative, and f64::clamp panicked).
 
 use fmi2::instance::Instance;
-use fmi2::testing::{panics_of_mutated_states, set_real, started, under_header_of};
+use fmi2::testing::{panics_of_mutated_states, serialized, stepped, under_header_of};
 use fmi2::Model;
 use fmu_topdrive::fmu::{TopDriveConfig, TopDriveFmu as Unit};
 
 /// An instance of `config` turning the string (the fmpy contract tests' inputs), 200 steps in.
 fn turning(config: &TopDriveConfig) -> Instance<Unit> {
-    let mut i = started::<Unit>(config, |i| {
-        for (name, value) in [
+    stepped(
+        config,
+        &[
             ("quill_force", -300e3),
             ("quill_torque", 5e3),
             ("speed_setpoint", 5.2),
-        ] {
-            set_real(i, name, value).expect("an input");
-        }
-    })
-    .expect("valid");
-    let h = Unit::INFO.default_step;
-    for k in 0..200 {
-        i.do_step(k as f64 * h, h).expect("steps");
-    }
-    i
-}
-
-fn serialized(i: &mut Instance<Unit>) -> Vec<u8> {
-    let handle = i.get_state(0).expect("state");
-    i.serialize_state(handle).expect("bytes")
+        ],
+        200,
+    )
 }
 
 #[test]
