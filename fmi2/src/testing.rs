@@ -81,6 +81,23 @@ pub fn under_header_of<M: Model>(state: &[u8], instance: &Instance<M>) -> Vec<u8
     forged
 }
 
+/// `there`'s state, under `here`'s header, restored into `here`, then both stepped `steps`
+/// default steps on: a state of another configuration that fits must run on as it ran there.
+pub fn restore_and_step_both<M: Model>(
+    there: &mut Instance<M>,
+    here: &mut Instance<M>,
+    steps: usize,
+) {
+    let forged = under_header_of(&serialized(there), here);
+    let handle = here.deserialize_state(&forged, 0).expect("fits");
+    here.set_state(handle).expect("restores");
+    let (t, h) = (there.time, M::INFO.default_step);
+    for k in 0..steps {
+        there.do_step(t + k as f64 * h, h).expect("steps");
+        here.do_step(t + k as f64 * h, h).expect("steps");
+    }
+}
+
 /// Every variable read, as an importer reads them after a step (Reals, Integers, Booleans).
 fn read_every_variable<M: Model>(instance: &mut Instance<M>) {
     use crate::model::Value;

@@ -2,7 +2,7 @@
 //! another configuration is one this FMU runs as it ran there; no damaged state may panic.
 
 use fmi2::instance::Instance;
-use fmi2::testing::{panics_of_mutated_states, serialized, stepped, under_header_of};
+use fmi2::testing::{panics_of_mutated_states, restore_and_step_both, serialized, stepped};
 use fmi2::Model;
 
 type Unit = fmu_bitrock_rgd::BitRockRgd;
@@ -29,14 +29,7 @@ fn a_state_of_another_configuration_runs_as_it_ran_there() {
     };
     let mut there = drilling(&other);
     let mut here = drilling(&Config::default());
-    let forged = under_header_of(&serialized(&mut there), &here);
-    let handle = here.deserialize_state(&forged, 0).expect("fits");
-    here.set_state(handle).expect("restores");
-    let (t, h) = (there.time, Unit::INFO.default_step);
-    for k in 0..10 {
-        there.do_step(t + k as f64 * h, h).expect("steps");
-        here.do_step(t + k as f64 * h, h).expect("steps");
-    }
+    restore_and_step_both(&mut there, &mut here, 10);
     assert_eq!(
         here.model.forces.wob.to_bits(),
         there.model.forces.wob.to_bits()

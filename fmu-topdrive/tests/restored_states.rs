@@ -3,7 +3,7 @@
 //! damaged state may panic (a flipped bit made a limit negative, and f64::clamp panicked).
 
 use fmi2::instance::Instance;
-use fmi2::testing::{panics_of_mutated_states, serialized, stepped, under_header_of};
+use fmi2::testing::{panics_of_mutated_states, restore_and_step_both, serialized, stepped};
 use fmi2::Model;
 use fmu_topdrive::fmu::{TopDriveConfig, TopDriveFmu as Unit};
 
@@ -27,14 +27,7 @@ fn a_state_of_another_configuration_runs_as_it_ran_there() {
     other.params.drive_mode = fmu_topdrive::supply::DriveMode::VariableFrequency;
     let mut there = turning(&other);
     let mut here = turning(&TopDriveConfig::default());
-    let forged = under_header_of(&serialized(&mut there), &here);
-    let handle = here.deserialize_state(&forged, 0).expect("fits");
-    here.set_state(handle).expect("restores");
-    let (t, h) = (there.time, Unit::INFO.default_step);
-    for k in 0..10 {
-        there.do_step(t + k as f64 * h, h).expect("steps");
-        here.do_step(t + k as f64 * h, h).expect("steps");
-    }
+    restore_and_step_both(&mut there, &mut here, 10);
     let speed = |i: &Instance<Unit>| i.model.unit.outputs().quill_speed.to_bits();
     assert_eq!(speed(&here), speed(&there));
 }
