@@ -85,7 +85,7 @@ pub fn load_fmus(
 /// speed (top drive plus mud motor) and the steady feed at which the scenario's bit–rock law
 /// drills at the WOB setpoint (eq 3.34, or RGD's closed form), so a bit–rock unit alone settles
 /// at it.
-pub fn source_motion(s: &Scenario, first_unit: &str) -> Motion {
+pub fn source_motion(s: &Scenario, first_unit: &str) -> Result<Motion, String> {
     let motor = if s.bha.mud_motor.mode == MudMotorMode::None {
         0.0
     } else {
@@ -97,17 +97,17 @@ pub fn source_motion(s: &Scenario, first_unit: &str) -> Motion {
     } else {
         s.rig.top_drive.speed_setpoint
     };
-    let velocity =
-        crate::configs::bitrock_config(s).steady_rop(s.rig.hoist.wob_setpoint, bit_speed);
+    let law = crate::units::bit_rock_law(s)?;
+    let velocity = (law.steady_rop)(s, s.rig.hoist.wob_setpoint, bit_speed)?;
     let p = &s.rig.pumps;
     let on = if p.on { 1.0 } else { 0.0 };
-    Motion {
+    Ok(Motion {
         velocity,
         speed,
         flow_mean: on * p.flow_rate_mean,
         flow_amplitude: on * p.flow_rate_amplitude,
         flow_frequency: p.flow_rate_frequency,
-    }
+    })
 }
 
 /// Order `units` along the chain, add a source if the top drive is missing, and connect.

@@ -6,73 +6,7 @@
 #![allow(clippy::field_reassign_with_default)]
 
 use crate::keys;
-use crate::scenario::{BitRockSection, DriveMode, HoistMode, Scenario};
-
-/// The bit–rock unit's part of the scenario, for the law `[bit_rock] law` names.
-#[derive(Debug, Clone, PartialEq)]
-pub enum BitRockConfig {
-    /// `bitrock.fmu`.
-    YigitChristoforou(fmu_bitrock::BitRockParams),
-    /// `bitrock_rgd.fmu`.
-    Rgd(fmu_bitrock_rgd::RgdParams),
-}
-
-impl BitRockConfig {
-    /// The steady ROP [m/s] at which the law carries `wob` with the bit turning at `speed`
-    /// (what a prescribed-motion source feeds a bit–rock unit alone).
-    pub fn steady_rop(&self, wob: f64, speed: f64) -> f64 {
-        match self {
-            // ROP = C1 · WOB · √ω + C2 (eq 3.34).
-            BitRockConfig::YigitChristoforou(p) => {
-                (p.rop_c1 * wob * speed.max(0.0).sqrt() + p.rop_c2).max(0.0)
-            }
-            BitRockConfig::Rgd(p) => fmu_bitrock_rgd::rgd::steady_rop(p, wob, speed),
-        }
-    }
-}
-
-pub fn bitrock_config(s: &Scenario) -> BitRockConfig {
-    match &s.bit_rock {
-        BitRockSection::YigitChristoforou(r) => {
-            let mut p = fmu_bitrock::BitRockParams {
-                bit_radius: s.bha.component[0].od / 2.0,
-                initial_hole_depth: s.bit_depth() + r.off_bottom,
-                ..Default::default()
-            };
-            keys::apply(
-                &keys::BITROCK,
-                &fmu_bitrock::bit_rock::PARAMETERS,
-                r,
-                &mut p,
-            );
-            BitRockConfig::YigitChristoforou(p)
-        }
-        BitRockSection::Rgd(_) => BitRockConfig::Rgd(rgd_config(s)),
-    }
-}
-
-/// The RGD unit's parameters: the unit's defaults, the bit's radius and depth from the BHA
-/// and string, then every key `[bit_rock]` gives (by the unit's parameter table). For a
-/// scenario of the other law: the defaults with this scenario's geometry.
-pub fn rgd_config(s: &Scenario) -> fmu_bitrock_rgd::RgdParams {
-    use fmu_bitrock_rgd::rgd::PARAMETERS;
-    let mut p = fmu_bitrock_rgd::RgdParams {
-        bit_radius: s.bha.component.first().map_or(0.0, |b| b.od / 2.0),
-        ..Default::default()
-    };
-    let BitRockSection::Rgd(given) = &s.bit_rock else {
-        return p;
-    };
-    p.initial_gap = given.initial_gap();
-    p.initial_hole_depth = s.bit_depth() + p.initial_gap;
-    for spec in &PARAMETERS {
-        // Integers are whole here (the scenario parser refuses a float for them).
-        if let Some(value) = given.get(spec.name) {
-            spec.set(&mut p, value);
-        }
-    }
-    p
-}
+use crate::scenario::{DriveMode, HoistMode, Scenario};
 
 /// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
 /// design stiffness (WOB per metre of block travel once on bottom).
@@ -213,24 +147,18 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     c
 }
 
-/// The rock contact's stiffness and damping of the scenario's bit–rock law: what the BHA
-/// follows the held WOB by when the bit–rock unit in the set publishes no expansion of its
-/// loads (the RGD unit, or a vendor's put in its place; docs/PORTS.md §6.3).
-pub fn rock_contact(s: &Scenario) -> (f64, f64) {
-    match bitrock_config(s) {
-        BitRockConfig::YigitChristoforou(p) => (p.rock_stiffness, p.rock_damping),
-        BitRockConfig::Rgd(p) => (p.contact_stiffness, p.contact_damping),
-    }
-}
-
 /// Springs in series.
 fn series(a: f64, b: f64) -> f64 {
     1.0 / (1.0 / a + 1.0 / b)
 }
 
 /// The BHA's part: components bit upward, the hole at the bit, wall contact and friction, the
-/// mud motor, and the top link to the drill string.
-pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
+/// mud motor, and the top link to the drill string. `bit_contact`: the rock contact's
+/// stiffness and damping when the bit–rock law publishes no expansion of its loads.
+pub fn bha_config(
+    s: &Scenario,
+    bit_contact: Option<(f64, f64)>,
+) -> Result<fmu_bha::config::Config, String> {
     use crate::scenario::MudMotorMode;
     use fmu_bha::config::{Component, FrictionMode, Material};
     use fmu_bha::mud_motor::MotorMode;
@@ -354,11 +282,11 @@ pub fn bha_config(s: &Scenario) -> Result<fmu_bha::config::Config, String> {
     ));
     c.top.axial_damping = link.axial_damping.max(c.top.axial_damping);
     c.top.torsional_damping = link.torsional_damping.max(c.top.torsional_damping);
-    // Our own Yigit–Christoforou unit publishes its loads' expansion and the BHA follows that;
-    // the RGD unit does not, and is followed by its contact's stiffness (docs/PORTS.md §6.3).
-    // 0 otherwise: a master that prescribes the bit loads (a test rig) gets them as it set them.
-    if matches!(s.bit_rock, BitRockSection::Rgd(_)) {
-        (c.bit_contact_stiffness, c.bit_contact_damping) = rock_contact(s);
+    // A law that publishes its loads' expansion is followed by that; one that does not, by its
+    // contact's stiffness (docs/PORTS.md §6.3). 0 otherwise: a master that prescribes the bit
+    // loads (a test rig) gets them as it set them.
+    if let Some(contact) = bit_contact {
+        (c.bit_contact_stiffness, c.bit_contact_damping) = contact;
     }
     Ok(c)
 }
@@ -374,19 +302,14 @@ mod tests {
     #[test]
     fn unit_configs_of_the_default_scenario_are_valid() {
         let s = default_scenario();
-        let BitRockConfig::YigitChristoforou(bitrock) = bitrock_config(&s) else {
-            panic!("the default scenario uses the thesis's bit-rock law");
-        };
-        fmu_bitrock::BitRock::new(bitrock.clone()).unwrap();
         let td = topdrive_config(&s);
         td.params.validate().unwrap();
         // Appx C: n = 188.4 / desired string speed.
         assert!((td.params.gearbox.ratio - 188.4 / 5.2).abs() < 1e-9);
-        assert!((bitrock.bit_radius - 0.0795).abs() < 1e-12);
         let ds = drillstring_config(&s);
         ds.validate().unwrap();
         assert_eq!(ds.segment_count(), 45);
-        let bha = bha_config(&s).unwrap();
+        let bha = bha_config(&s, None).unwrap();
         bha.validate().unwrap();
         assert!(
             (bha.inclination - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
@@ -400,23 +323,31 @@ mod tests {
     }
 
     #[test]
-    fn the_rgd_scenario_configures_the_rgd_unit() {
-        let s = Scenario::parse(include_str!("../../scenarios/vertical-rgd.toml")).unwrap();
-        let BitRockConfig::Rgd(p) = bitrock_config(&s) else {
-            panic!("law = \"rgd\"");
-        };
-        fmu_bitrock_rgd::BitRockRgd::new(p.clone()).unwrap();
-        assert_eq!(p.blades, 4);
-        assert!((p.bit_radius - 0.0795).abs() < 1e-12, "half the bit's OD");
-        assert!(
-            (p.initial_hole_depth - 1720.0).abs() < 1e-9,
-            "the bit's depth"
+    fn the_directional_scenario_builds_its_stabilisers_bend_and_sensor() {
+        let text = include_str!("../../scenarios/septimus-directional.toml");
+        let s = Scenario::parse(text).unwrap();
+        let c = bha_config(&s, None).unwrap();
+        c.validate().unwrap();
+        let stabilisers = c
+            .components
+            .iter()
+            .filter(|x| matches!(x.kind, fmu_bha::ComponentKind::Stabiliser(_)))
+            .count();
+        assert_eq!(stabilisers, 2);
+        assert!((c.mud_motor.bend_angle - 1.5f64.to_radians()).abs() < 1e-12);
+        assert_eq!(c.sensors.len(), 1);
+        assert!(c.added_mass && c.gyroscopic);
+        // A blade key on a tube is refused by name.
+        let bad = text.replacen(
+            "name = \"MWD collars\"",
+            "name = \"MWD collars\"\nblade_od = 0.19",
+            1,
         );
-        assert_eq!(p.intrinsic_specific_energy, 150e6);
-        // The source feeds the bit at the steady ROP of the law at the WOB setpoint.
-        let v = bitrock_config(&s).steady_rop(100e3, 6.0);
-        let (_, wob, _) = fmu_bitrock_rgd::rgd::steady_state(&p, v, 6.0);
-        assert!((wob - 100e3).abs() < 1e-6, "{wob}");
+        let e = Scenario::parse(&bad).unwrap_err();
+        assert!(
+            e.contains("blade_od: only a kind = \"stabiliser\" has blades"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -16,8 +16,8 @@ pub fn check(s: &Scenario) -> Result<String, String> {
             (unit.check)(s)?;
         }
     }
-    let bha = configs::bha_config(s)?;
-    Ok(describe(s, &bha))
+    let bha = configs::bha_config(s, crate::units::bit_contact(s)?)?;
+    describe(s, &bha)
 }
 
 /// A scenario's enum as it is spelled in the file.
@@ -28,7 +28,7 @@ pub fn spelled(value: &impl Serialize) -> String {
         .unwrap_or_else(|| "?".into())
 }
 
-fn describe(s: &Scenario, bha: &fmu_bha::Config) -> String {
+fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
     let mut out = vec![format!("{}: {}", s.meta.name, s.meta.description)];
     let last = s.well.survey.last().map_or(0.0, |x| x.md);
     out.push(format!(
@@ -118,47 +118,31 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> String {
             100.0 * b.bit_imbalance
         ));
     }
-    out.push(bit_rock_line(s));
+    out.push(bit_rock_line(s)?);
     out.push(format!(
         "simulation: {} s at a {} s communication step",
         s.simulation.stop_time, s.simulation.step
     ));
-    out.join("\n") + "\n"
+    Ok(out.join("\n") + "\n")
 }
 
 /// The bit–rock law, its unit and the steady drilling it gives at the WOB setpoint and the
 /// bit's speed (top drive plus motor).
-fn bit_rock_line(s: &Scenario) -> String {
-    let config = configs::bitrock_config(s);
+fn bit_rock_line(s: &Scenario) -> Result<String, String> {
+    let law = crate::units::bit_rock_law(s)?;
     let motor = match s.bha.mud_motor.mode {
         crate::scenario::MudMotorMode::None => 0.0,
         _ => s.bha.mud_motor.speed,
     };
     let speed = s.rig.top_drive.speed_setpoint + motor;
     let wob = s.rig.hoist.wob_setpoint;
-    let rop = config.steady_rop(wob, speed);
-    let law = match &config {
-        configs::BitRockConfig::YigitChristoforou(p) => format!(
-            "yigit_christoforou (bitrock.fmu): rock {:.3e} N/m, C1 {:.3e}, C2 {:.3e} m/s",
-            p.rock_stiffness, p.rop_c1, p.rop_c2
-        ),
-        configs::BitRockConfig::Rgd(p) => format!(
-            "rgd (bitrock_rgd.fmu): a {} m, {} blades, eps {:.0} MPa, zeta {}, sigma {:.0} MPa, l {} mm, mu {}, gamma {}",
-            p.bit_radius,
-            p.blades,
-            p.intrinsic_specific_energy * 1e-6,
-            p.cutter_inclination,
-            p.contact_strength * 1e-6,
-            p.wear_flat_length * 1e3,
-            p.contact_friction,
-            p.bit_geometry_factor
-        ),
-    };
-    format!(
-        "bit-rock law {law}; steady ROP at {:.0} kN and {speed} rad/s: {:.1} m/h",
+    let rop = (law.steady_rop)(s, wob, speed)?;
+    Ok(format!(
+        "bit-rock law {}; steady ROP at {:.0} kN and {speed} rad/s: {:.1} m/h",
+        (law.summary)(s)?,
         wob * 1e-3,
         rop * 3600.0
-    )
+    ))
 }
 
 #[cfg(test)]

@@ -103,7 +103,7 @@ fn settled_ports(scenario: &Scenario) -> Result<Vec<Settled>, String> {
         .collect();
     let units = crate::monolithic::units(scenario, &names)?;
     let mut system =
-        crate::chain::assemble(units, crate::chain::source_motion(scenario, &names[0]))?;
+        crate::chain::assemble(units, crate::chain::source_motion(scenario, &names[0])?)?;
     let options = master::Options {
         start: 0.0,
         stop: scenario.simulation.stop_time,

@@ -8,7 +8,7 @@
 
 use fmi2::Parameter;
 
-use crate::scenario::{Scenario, YigitChristoforouSection};
+use crate::scenario::Scenario;
 
 /// A scenario key and the unit parameter it sets.
 pub struct Key<S> {
@@ -83,25 +83,6 @@ pub const BHA: [Key<Scenario>; 12] = [
     key("bha.mud_motor.bend_position", "bend_position", |s| s.bha.mud_motor.bend_position),
 ];
 
-/// `[bit_rock]` of the thesis's law: its keys are the unit's parameter names, but for the gap.
-#[rustfmt::skip]
-pub const BITROCK: [Key<YigitChristoforouSection>; 14] = [
-    key("bit_rock.rock_stiffness", "rock_stiffness", |r| r.rock_stiffness),
-    key("bit_rock.rock_damping", "rock_damping", |r| r.rock_damping),
-    key("bit_rock.profile_amplitude", "profile_amplitude", |r| r.profile_amplitude),
-    key("bit_rock.profile_lobes", "profile_lobes", |r| r.profile_lobes),
-    key("bit_rock.friction_mu0", "friction_mu0", |r| r.friction_mu0),
-    key("bit_rock.friction_alpha", "friction_alpha", |r| r.friction_alpha),
-    key("bit_rock.friction_beta", "friction_beta", |r| r.friction_beta),
-    key("bit_rock.friction_gamma", "friction_gamma", |r| r.friction_gamma),
-    key("bit_rock.friction_nu", "friction_nu", |r| r.friction_nu),
-    key("bit_rock.cutting_xi", "cutting_xi", |r| r.cutting_xi),
-    key("bit_rock.rop_c1", "rop_c1", |r| r.rop_c1),
-    key("bit_rock.rop_c2", "rop_c2", |r| r.rop_c2),
-    key("bit_rock.cutting_threshold_wob", "cutting_threshold_wob", |r| r.cutting_threshold_wob),
-    key("bit_rock.off_bottom", "initial_gap", |r| r.off_bottom),
-];
-
 fn parameter<'a, P>(table: &'a [Parameter<P>], name: &str) -> &'a Parameter<P> {
     table.iter().find(|p| p.name == name).unwrap_or_else(|| {
         panic!(
@@ -154,14 +135,6 @@ pub fn check_all(s: &Scenario) -> Vec<String> {
         s,
     ));
     problems.extend(check("bha", &BHA, &fmu_bha::parameters::PARAMETERS, s));
-    if let crate::scenario::BitRockSection::YigitChristoforou(r) = &s.bit_rock {
-        problems.extend(check(
-            "bitrock",
-            &BITROCK,
-            &fmu_bitrock::bit_rock::PARAMETERS,
-            r,
-        ));
-    }
     // A key that sets two parameters (the hole radius: string and BHA) is said once.
     let mut said = std::collections::BTreeSet::new();
     problems.retain(|p| said.insert(p.split(" = ").next().unwrap_or(p).to_string()));
@@ -187,10 +160,6 @@ mod tests {
             (
                 names(&BHA.map(|k| k.parameter)),
                 names(&fmu_bha::parameters::PARAMETERS.map(|p| p.name)),
-            ),
-            (
-                names(&BITROCK.map(|k| k.parameter)),
-                names(&fmu_bitrock::bit_rock::PARAMETERS.map(|p| p.name)),
             ),
         ] {
             for k in keys {

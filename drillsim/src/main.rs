@@ -75,8 +75,8 @@ enum Command {
     /// The units are found by their ports (docs/PORTS.md §2), not by their file names: one FMU
     /// per role (topdrive, drillstring, bha, bitrock). A role no FMU in the directory fits, or
     /// one that two FMUs fit, is refused naming the role and the files — except drillsim's own
-    /// two bit–rock units (bitrock.fmu, bitrock_rgd.fmu), between which the scenario's
-    /// [bit_rock] law chooses. FMUs that fit no role are listed and left out.
+    /// bit–rock units (one per law), between which the scenario's [bit_rock] law chooses.
+    /// FMUs that fit no role are listed and left out.
     ///
     /// --replace ROLE=FILE.fmu puts another FMU (a vendor's) in the role: it must have every
     /// port variable of the role (§2; it is refused naming the one it lacks). The connections
@@ -281,11 +281,18 @@ fn load(path: Option<PathBuf>) -> Result<Scenario, String> {
 
 fn load_with(path: Option<PathBuf>, with: &[String]) -> Result<Scenario, String> {
     match path {
-        Some(path) if with.is_empty() => Scenario::load(&path),
-        Some(path) => Scenario::load_with(&path, with),
-        None if with.is_empty() => Scenario::parse(DEFAULT_SCENARIO)
-            .map_err(|e| format!("scenario {DEFAULT_SCENARIO_FILE} (built in): {e}")),
-        None => Scenario::parse_with(DEFAULT_SCENARIO, with)
+        Some(path) => Scenario::read_file(&path, with)
+            .and_then(units::checked)
+            .map_err(|e| {
+                // read_file names the file already.
+                if e.starts_with("scenario ") || e.starts_with("cannot read") {
+                    e
+                } else {
+                    format!("scenario {}: {e}", path.display())
+                }
+            }),
+        None => Scenario::read(DEFAULT_SCENARIO, with)
+            .and_then(units::checked)
             .map_err(|e| format!("scenario {DEFAULT_SCENARIO_FILE} (built in): {e}")),
     }
 }

@@ -88,7 +88,7 @@ pub fn simulate(
         crate::chain::load_fmus(dir, skip, isolation)?
     };
     let first = available(dir, skip).into_iter().next().unwrap_or_default();
-    let mut system = crate::chain::assemble(units, crate::chain::source_motion(scenario, &first))?;
+    let mut system = crate::chain::assemble(units, crate::chain::source_motion(scenario, &first)?)?;
     if options.ports_only {
         system.keep_ports_only();
     }
@@ -176,8 +176,11 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
     if !args.monolithic && args.skip.is_empty() && args.fmus.is_none() {
         let source = args.out.join("source.json");
-        std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string())
-            .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
+        std::fs::write(
+            &source,
+            source_json(scenario, &dir, &args.skip)?.to_string(),
+        )
+        .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
         let defaults = SspDefaults {
             step: scenario.simulation.step,
             stop: scenario.simulation.stop_time,
@@ -203,8 +206,11 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         options.stop
     );
     let source = args.out.join("source.json");
-    std::fs::write(&source, source_json(scenario, &dir, &args.skip).to_string())
-        .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
+    std::fs::write(
+        &source,
+        source_json(scenario, &dir, &args.skip)?.to_string(),
+    )
+    .map_err(|e| format!("cannot write {}: {e}", source.display()))?;
     let results = simulate(
         scenario,
         &dir,
@@ -550,9 +556,12 @@ pub fn bench(
             }
             let internal = match unit {
                 "bha" => {
-                    fmu_bha::Bha::new(&crate::configs::bha_config(&s)?)
-                        .map_err(|e| e.to_string())?
-                        .internal_step
+                    fmu_bha::Bha::new(&crate::configs::bha_config(
+                        &s,
+                        crate::units::bit_contact(&s)?,
+                    )?)
+                    .map_err(|e| e.to_string())?
+                    .internal_step
                 }
                 _ => fmu_drillstring::string::DrillString::new(
                     &crate::configs::drillstring_config(&s),
@@ -727,7 +736,7 @@ fn fmpy_rtf(
     let scenario_json = args.out.join("scenario.json");
     std::fs::write(
         &scenario_json,
-        serde_json::to_string(&source_json(scenario, dir, &args.skip))
+        serde_json::to_string(&source_json(scenario, dir, &args.skip)?)
             .map_err(|e| e.to_string())?,
     )
     .map_err(|e| format!("cannot write {}: {e}", scenario_json.display()))?;
@@ -774,10 +783,16 @@ fn fmpy_rtf(
 }
 
 /// What the fmpy master needs to reproduce the source: the prescribed motion as JSON.
-pub fn source_json(scenario: &Scenario, dir: &Path, skip: &[String]) -> serde_json::Value {
+pub fn source_json(
+    scenario: &Scenario,
+    dir: &Path,
+    skip: &[String],
+) -> Result<serde_json::Value, String> {
     let first = available(dir, skip).into_iter().next().unwrap_or_default();
-    let m = crate::chain::source_motion(scenario, &first);
-    json!({ "velocity": m.velocity, "speed": m.speed, "flow_mean": m.flow_mean, "flow_amplitude": m.flow_amplitude, "flow_frequency": m.flow_frequency })
+    let m = crate::chain::source_motion(scenario, &first)?;
+    Ok(
+        json!({ "velocity": m.velocity, "speed": m.speed, "flow_mean": m.flow_mean, "flow_amplitude": m.flow_amplitude, "flow_frequency": m.flow_frequency }),
+    )
 }
 
 #[cfg(test)]
@@ -791,7 +806,9 @@ mod tests {
         for entry in std::fs::read_dir(&dir).expect("scenarios/") {
             let path = entry.expect("entry").path();
             if path.extension().is_some_and(|e| e == "toml") {
-                let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                let s =
+                    crate::units::checked(Scenario::load(&path).unwrap_or_else(|e| panic!("{e}")))
+                        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 assert_eq!(
                     path.file_stem().and_then(|x| x.to_str()),
                     Some(s.meta.name.as_str()),
@@ -846,7 +863,7 @@ mod tests {
         (f.axial_static, f.axial_kinetic) = (0.0, 0.0);
         (f.rotating_static, f.rotating_kinetic) = (0.0, 0.0);
         let units = crate::monolithic::units(&s, &["drillstring".to_string()]).expect("units");
-        let motion = crate::chain::source_motion(&s, "drillstring");
+        let motion = crate::chain::source_motion(&s, "drillstring").expect("motion");
         let mut system = crate::chain::assemble(units, motion).expect("assembled");
         let step = s.simulation.step;
         let options = Options {

@@ -19,6 +19,9 @@ pub struct Scenario {
     pub string: DrillString,
     pub bha: Bha,
     pub bit_rock: BitRockSection,
+    /// The folder of the scenario file: files the scenario names are read from there.
+    #[serde(skip)]
+    pub dir: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -369,171 +372,38 @@ pub struct Bha {
     pub fatigue: Option<BhaFatigue>,
 }
 
-/// `[bit_rock]`: which bit–rock law drives the bit (`law`, default `"yigit_christoforou"`,
-/// the thesis's), and that law's constants. Keys of the other law are refused by name.
-#[derive(Debug, Clone, Serialize)]
-#[serde(tag = "law", rename_all = "snake_case")]
-pub enum BitRockSection {
-    /// The thesis's law (docs/MODEL.md §5), the `bitrock` unit.
-    YigitChristoforou(YigitChristoforouSection),
-    /// Richard–Germay–Detournay's drag-bit law, the `bitrock_rgd` unit.
-    Rgd(RgdSection),
-}
-
-/// The laws a scenario may name, as spelled in the file.
-pub const BIT_ROCK_LAWS: [&str; 2] = ["yigit_christoforou", "rgd"];
-
-/// Bit–rock constants of docs/MODEL.md §5 (bit radius: half the OD of the first BHA component).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct YigitChristoforouSection {
-    pub rock_stiffness: f64,
-    pub rock_damping: f64,
-    pub profile_amplitude: f64,
-    pub profile_lobes: f64,
-    pub friction_mu0: f64,
-    pub friction_alpha: f64,
-    pub friction_beta: f64,
-    pub friction_gamma: f64,
-    pub friction_nu: f64,
-    pub cutting_xi: f64,
-    pub rop_c1: f64,
-    pub rop_c2: f64,
-    pub cutting_threshold_wob: f64,
-    /// Bit above the hole bottom at the start [m].
-    pub off_bottom: f64,
-}
-
-const YIGIT_CHRISTOFOROU_KEYS: [&str; 14] = [
-    "rock_stiffness",
-    "rock_damping",
-    "profile_amplitude",
-    "profile_lobes",
-    "friction_mu0",
-    "friction_alpha",
-    "friction_beta",
-    "friction_gamma",
-    "friction_nu",
-    "cutting_xi",
-    "rop_c1",
-    "rop_c2",
-    "cutting_threshold_wob",
-    "off_bottom",
-];
-
-/// The RGD unit's parameters as given, by their FMU names (the table
-/// `fmu_bitrock_rgd::rgd::PARAMETERS`, the only place they are declared). Every law constant
-/// is required; `bit_radius` defaults to half the bit's OD, `initial_gap` to 0 and
-/// `initial_hole_depth` to the bit's depth plus the gap.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct RgdSection(pub std::collections::BTreeMap<String, f64>);
-
-/// RGD keys the scenario may leave out (their defaults come from the rest of the scenario).
-const RGD_OPTIONAL: [&str; 3] = ["bit_radius", "initial_gap", "initial_hole_depth"];
-
-impl RgdSection {
-    pub fn get(&self, name: &str) -> Option<f64> {
-        self.0.get(name).copied()
-    }
-
-    /// The gap between bit and hole bottom at the start [m].
-    pub fn initial_gap(&self) -> f64 {
-        self.get("initial_gap").unwrap_or(0.0)
-    }
-
-    fn from_table(table: toml::Table) -> Result<RgdSection, String> {
-        use fmi2::parameter::Field;
-        use fmu_bitrock_rgd::rgd::PARAMETERS;
-        let mut values = std::collections::BTreeMap::new();
-        for (key, value) in table {
-            let Some(spec) = PARAMETERS.iter().find(|p| p.name == key) else {
-                return Err(if YIGIT_CHRISTOFOROU_KEYS.contains(&key.as_str()) {
-                    format!("bit_rock.{key} belongs to law = \"yigit_christoforou\", not to law = \"rgd\"")
-                } else {
-                    let known: Vec<&str> = PARAMETERS.iter().map(|p| p.name).collect();
-                    format!(
-                        "bit_rock.{key}: unknown key for law = \"rgd\" (its keys: {})",
-                        known.join(", ")
-                    )
-                });
-            };
-            let number = match (&value, spec.field) {
-                (toml::Value::Integer(i), _) => *i as f64,
-                (toml::Value::Float(x), Field::Real(_)) => *x,
-                _ => {
-                    let kind = if matches!(spec.field, Field::Integer(_)) {
-                        "an integer"
-                    } else {
-                        "a number"
-                    };
-                    return Err(format!("bit_rock.{key} = {value}: must be {kind}"));
-                }
-            };
-            values.insert(key, number);
-        }
-        let missing: Vec<&str> = PARAMETERS
-            .iter()
-            .map(|p| p.name)
-            .filter(|n| !RGD_OPTIONAL.contains(n) && !values.contains_key(*n))
-            .collect();
-        if !missing.is_empty() {
-            return Err(format!(
-                "bit_rock (law = \"rgd\"): missing {}",
-                missing.join(", ")
-            ));
-        }
-        Ok(RgdSection(values))
-    }
-}
-
-impl<'de> Deserialize<'de> for BitRockSection {
-    /// `law` picks the section's shape; the rest is read as that law's keys.
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let mut table = toml::Table::deserialize(deserializer)?;
-        let law = match table.remove("law") {
-            None => BIT_ROCK_LAWS[0].to_string(),
-            Some(toml::Value::String(law)) => law,
-            Some(other) => {
-                return Err(D::Error::custom(format!(
-                    "bit_rock.law = {other}: must be a string, one of \"{}\"",
-                    BIT_ROCK_LAWS.join("\", \"")
-                )))
-            }
-        };
-        match law.as_str() {
-            "yigit_christoforou" => {
-                if let Some(key) = table.keys().find(|k| {
-                    fmu_bitrock_rgd::rgd::PARAMETERS
-                        .iter()
-                        .any(|p| p.name == k.as_str())
-                }) {
-                    return Err(D::Error::custom(format!(
-                        "bit_rock.{key} belongs to law = \"rgd\", not to law = \"yigit_christoforou\" (the default)"
-                    )));
-                }
-                YigitChristoforouSection::deserialize(toml::Value::Table(table))
-                    .map(BitRockSection::YigitChristoforou)
-                    .map_err(|e| D::Error::custom(format!("bit_rock: {e}")))
-            }
-            "rgd" => RgdSection::from_table(table)
-                .map(BitRockSection::Rgd)
-                .map_err(D::Error::custom),
-            other => Err(D::Error::custom(format!(
-                "bit_rock.law = \"{other}\": unknown bit-rock law (known: \"{}\")",
-                BIT_ROCK_LAWS.join("\", \"")
-            ))),
-        }
-    }
+/// `[bit_rock]`: `law` names the bit–rock unit that drives the bit (omitted: the first law
+/// the registry lists, the thesis's); every other key is one of that unit's parameters by its
+/// FMU name (docs/PARAMETERS.md). The unit's registry entry reads and checks them
+/// (`units.rs`), so nothing here knows any law's constants.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct BitRockSection {
+    pub law: Option<String>,
+    #[serde(flatten)]
+    pub keys: toml::Table,
 }
 
 impl BitRockSection {
-    /// The gap between bit and hole bottom at the start [m].
-    pub fn off_bottom(&self) -> f64 {
-        match self {
-            BitRockSection::YigitChristoforou(r) => r.off_bottom,
-            BitRockSection::Rgd(r) => r.initial_gap(),
-        }
+    /// Older scenario spellings of parameter names, still read: `off_bottom` is every law's
+    /// `initial_gap`.
+    pub const ALIASES: [(&'static str, &'static str); 1] = [("off_bottom", "initial_gap")];
+
+    /// The parameter a key of the section sets.
+    pub fn parameter(key: &str) -> &str {
+        Self::ALIASES
+            .iter()
+            .find(|(old, _)| *old == key)
+            .map_or(key, |(_, name)| name)
+    }
+
+    /// The gap between bit and hole bottom at the start [m] (`initial_gap`, a parameter of
+    /// every law; 0 unless given; a value that is not a number is the law's to refuse).
+    pub fn initial_gap(&self) -> f64 {
+        self.keys
+            .iter()
+            .find(|(k, _)| Self::parameter(k) == "initial_gap")
+            .and_then(|(_, v)| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .unwrap_or(0.0)
     }
 }
 
@@ -623,25 +493,39 @@ impl Checker {
 }
 
 impl Scenario {
-    /// Read and check a scenario file. Errors name the file, the field and the value.
+    /// Read a scenario file and check what the scenario itself knows (tests; a run also
+    /// asks the units: `units::checked`).
+    #[cfg(test)]
     pub fn load(path: &Path) -> Result<Scenario, String> {
-        Self::load_with(path, &[])
+        let s = Self::read_file(path, &[])?;
+        report(s.problems()).map_err(|e| format!("scenario {}: {e}", path.display()))?;
+        Ok(s)
     }
 
-    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scenario, String> {
+    /// Read a scenario file without checking its values (its structure is checked).
+    pub fn read_file(path: &Path, overrides: &[String]) -> Result<Scenario, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
-        Self::parse_with(&text, overrides).map_err(|e| format!("scenario {}: {e}", path.display()))
+        let mut s = Self::read(&text, overrides)
+            .map_err(|e| format!("scenario {}: {e}", path.display()))?;
+        s.dir = path.parent().map(Path::to_path_buf);
+        Ok(s)
     }
 
     pub fn parse(text: &str) -> Result<Scenario, String> {
         Self::parse_with(text, &[])
     }
 
+    pub fn parse_with(text: &str, overrides: &[String]) -> Result<Scenario, String> {
+        let s = Self::read(text, overrides)?;
+        report(s.problems())?;
+        Ok(s)
+    }
+
     /// Parse with `key.path=value` overrides (`--with`, e.g. `rig.top_drive.drive=vfd`) put
     /// into the TOML before it is read, so an override is checked like the file's own value.
     /// The value is read as TOML (a number, a boolean) and otherwise taken as a string.
-    pub fn parse_with(text: &str, overrides: &[String]) -> Result<Scenario, String> {
+    pub fn read(text: &str, overrides: &[String]) -> Result<Scenario, String> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
         for o in overrides {
             let (path, value) = o
@@ -673,7 +557,6 @@ impl Scenario {
         let scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| e.to_string())?;
-        scenario.validate()?;
         Ok(scenario)
     }
 
@@ -683,7 +566,9 @@ impl Scenario {
             + self.bha.component.iter().map(|c| c.length).sum::<f64>()
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    /// What is wrong with the scenario that no unit is asked about (the units' own checks of
+    /// their parts are the registry's: `units::problems`).
+    pub fn problems(&self) -> Vec<String> {
         let mut c = Checker(Vec::new());
         c.positive("simulation.stop_time", self.simulation.stop_time);
         c.positive("simulation.step", self.simulation.step);
@@ -705,8 +590,6 @@ impl Scenario {
 
         let td = &self.rig.top_drive;
         c.positive("rig.top_drive.speed_setpoint", td.speed_setpoint);
-        // The unit parameters the scenario sets as they stand: their ranges are the units'.
-        c.0.extend(crate::keys::check_all(self));
         c.that(
             td.control == fmu_topdrive::control::ControlMode::Stiff || td.drive == DriveMode::Vfd,
             || {
@@ -946,17 +829,7 @@ impl Scenario {
             c.positive("bha.fatigue.exponent", f.exponent);
         }
 
-        match &self.bit_rock {
-            // Checked with the other units' keys above.
-            BitRockSection::YigitChristoforou(_) => {}
-            // The unit's own table checks every value (ranges, integer blades).
-            BitRockSection::Rgd(_) => {
-                if let Err(e) = crate::configs::rgd_config(self).validate() {
-                    c.0.push(format!("bit_rock: {e}"));
-                }
-            }
-        }
-        let off_bottom = self.bit_rock.off_bottom();
+        let off_bottom = self.bit_rock.initial_gap();
 
         if let Some(last) = w.survey.last() {
             let depth = self.bit_depth() + off_bottom;
@@ -967,11 +840,20 @@ impl Scenario {
                 )
             });
         }
-        if c.0.is_empty() {
-            Ok(())
-        } else {
-            Err(format!("{} problem(s):\n  {}", c.0.len(), c.0.join("\n  ")))
-        }
+        c.0
+    }
+}
+
+/// One message for every problem found, or none.
+pub fn report(problems: Vec<String>) -> Result<(), String> {
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} problem(s):\n  {}",
+            problems.len(),
+            problems.join("\n  ")
+        ))
     }
 }
 
@@ -995,39 +877,6 @@ mod tests {
             "Table 5.3"
         );
         assert!((s.bha.component.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
-    }
-
-    #[test]
-    fn the_directional_scenario_builds_its_stabilisers_bend_and_sensor() {
-        let text = include_str!("../../scenarios/septimus-directional.toml");
-        let s = Scenario::parse(text).unwrap();
-        let c = crate::configs::bha_config(&s).unwrap();
-        c.validate().unwrap();
-        let stabilisers = c
-            .components
-            .iter()
-            .filter(|x| matches!(x.kind, fmu_bha::ComponentKind::Stabiliser(_)))
-            .count();
-        assert_eq!(stabilisers, 2);
-        assert!((c.mud_motor.bend_angle - 1.5f64.to_radians()).abs() < 1e-12);
-        assert_eq!(c.sensors.len(), 1);
-        assert!(c.added_mass && c.gyroscopic);
-        // A blade key on a tube is refused by name.
-        let bad = text.replacen(
-            "name = \"MWD collars\"",
-            "name = \"MWD collars\"\nblade_od = 0.19",
-            1,
-        );
-        let e = Scenario::parse(&bad).unwrap_err();
-        assert!(
-            e.contains("blade_od: only a kind = \"stabiliser\" has blades"),
-            "{e}"
-        );
-    }
-
-    fn broken(from: &str, to: &str) -> String {
-        assert!(DEFAULT.contains(from), "{from}");
-        Scenario::parse(&DEFAULT.replacen(from, to, 1)).unwrap_err()
     }
 
     #[test]
@@ -1077,8 +926,11 @@ mod tests {
             e.contains("bha.mud_motor.rotor: a power section needs a motor"),
             "{e}"
         );
-        let e = broken("bit_imbalance = 0.01", "bit_imbalance = -0.01");
-        assert!(e.contains("bha.bit_imbalance"), "{e}");
+    }
+
+    fn broken(from: &str, to: &str) -> String {
+        assert!(DEFAULT.contains(from), "{from}");
+        Scenario::parse(&DEFAULT.replacen(from, to, 1)).unwrap_err()
     }
 
     #[test]
@@ -1086,58 +938,6 @@ mod tests {
         let e = broken("md = 1720.0", "md = 0.0");
         assert!(
             e.contains("well.survey[1].md = 0: measured depth must increase"),
-            "{e}"
-        );
-    }
-
-    const RGD: &str = include_str!("../../scenarios/vertical-rgd.toml");
-
-    fn rgd_broken(from: &str, to: &str) -> String {
-        assert!(RGD.contains(from), "{from}");
-        Scenario::parse(&RGD.replacen(from, to, 1)).unwrap_err()
-    }
-
-    #[test]
-    fn the_bit_rock_law_is_named_and_its_keys_belong_to_it() {
-        let s = Scenario::parse(RGD).unwrap();
-        let BitRockSection::Rgd(r) = &s.bit_rock else {
-            panic!("law = \"rgd\"");
-        };
-        assert_eq!(r.get("blades"), Some(4.0));
-        assert!(matches!(
-            Scenario::parse(DEFAULT).unwrap().bit_rock,
-            BitRockSection::YigitChristoforou(_)
-        ));
-        let e = rgd_broken("law = \"rgd\"", "law = \"detournay\"");
-        assert!(
-            e.contains("bit_rock.law = \"detournay\": unknown bit-rock law"),
-            "{e}"
-        );
-        let e = rgd_broken("blades = 4", "blades = 4\nrop_c1 = 4e-8");
-        assert!(
-            e.contains("bit_rock.rop_c1 belongs to law = \"yigit_christoforou\""),
-            "{e}"
-        );
-        let e = broken("off_bottom = 0.0", "off_bottom = 0.0\nblades = 4");
-        assert!(
-            e.contains("bit_rock.blades belongs to law = \"rgd\""),
-            "{e}"
-        );
-        let e = rgd_broken("blades = 4", "blade = 4");
-        assert!(
-            e.contains("bit_rock.blade: unknown key for law = \"rgd\""),
-            "{e}"
-        );
-        let e = rgd_broken("blades = 4", "");
-        assert!(e.contains("missing blades"), "{e}");
-        let e = rgd_broken("blades = 4", "blades = 4.5");
-        assert!(
-            e.contains("bit_rock.blades = 4.5: must be an integer"),
-            "{e}"
-        );
-        let e = rgd_broken("contact_strength = 150e6", "contact_strength = -150e6");
-        assert!(
-            e.contains("parameter contact_strength = -1.5e8 Pa is outside"),
             "{e}"
         );
     }

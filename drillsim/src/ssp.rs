@@ -799,7 +799,7 @@ pub fn find_units(
         ));
     }
     if replaced("bitrock").is_some() {
-        state_rock_contact(scenario, &mut members, &mut notes);
+        state_rock_contact(scenario, &mut members, &mut notes)?;
     }
     if !request.replace.is_empty() {
         notes.extend(compare_connections(&in_dir, &members)?);
@@ -821,9 +821,13 @@ pub fn find_units(
 /// by its rock contact's stiffness and damping, parameters of the unit above it (docs/PORTS.md
 /// §6.3): set them to the scenario's rock contact in that unit's binding, and say so (the
 /// vendor's own figures belong there).
-fn state_rock_contact(scenario: &Scenario, members: &mut [Member], notes: &mut Vec<String>) {
+fn state_rock_contact(
+    scenario: &Scenario,
+    members: &mut [Member],
+    notes: &mut Vec<String>,
+) -> Result<(), String> {
     let Some(bit) = members.iter().position(|m| m.role == "bitrock") else {
-        return;
+        return Ok(());
     };
     if members[bit]
         .fmu
@@ -831,13 +835,14 @@ fn state_rock_contact(scenario: &Scenario, members: &mut [Member], notes: &mut V
         .iter()
         .any(|v| v.name == "bit_force_d_position" && v.causality == "output")
     {
-        return;
+        return Ok(());
     }
     let Some(above) = members[..bit].last_mut() else {
-        return;
+        return Ok(());
     };
     let port = if above.role == "bha" { "bit" } else { "bottom" };
-    let (stiffness, damping) = crate::configs::rock_contact(scenario);
+    let law = crate::units::bit_rock_law(scenario)?;
+    let (stiffness, damping) = (law.rock_contact)(scenario)?;
     for (quantity, value) in [("stiffness", stiffness), ("damping", damping)] {
         let name = format!("{port}_contact_{quantity}");
         let Some(declared) = above
@@ -863,6 +868,7 @@ fn state_rock_contact(scenario: &Scenario, members: &mut [Member], notes: &mut V
             above.role
         ));
     }
+    Ok(())
 }
 
 /// The baseline's parameter values the vendor unit takes: those it declares as a parameter

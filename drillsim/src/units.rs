@@ -5,14 +5,18 @@
 
 use std::path::{Path, PathBuf};
 
+use fmi2::parameter::{Field, Parameter};
 use fmi2::Model;
 
-use crate::configs::{self, BitRockConfig};
+use crate::configs;
 use crate::master::slave::{InProcess, Slave};
-use crate::scenario::Scenario;
+use crate::scenario::{BitRockSection, Scenario};
 
 /// An input's settled start value: (part, input, value).
 pub type Settled = (String, String, f64);
+
+/// A registered unit's configuration type.
+type Config<R> = <<R as Registered>::M as Model>::Config;
 
 /// What drillsim needs to know of one unit.
 pub trait Registered {
@@ -21,15 +25,38 @@ pub trait Registered {
     const PART: &'static str;
     /// The cargo package of its cdylib.
     const PACKAGE: &'static str;
+    /// What its parameter table's fields are in (its configuration, or a part of it).
+    type Parameters: Default + 'static;
+    /// Its parameter table (docs/PARAMETERS.md; a law's `[bit_rock]` keys).
+    const PARAMETERS: &'static [Parameter<Self::Parameters>];
     /// Its configuration for the scenario.
-    fn config(s: &Scenario) -> Result<<Self::M as Model>::Config, String>;
+    fn config(s: &Scenario) -> Result<Config<Self>, String>;
     /// Everything the unit checks before it runs (what an export would refuse).
-    fn validate(config: &<Self::M as Model>::Config) -> Result<(), String>;
-    /// Its parameter table as Markdown (docs/PARAMETERS.md).
-    fn parameters() -> String;
-    /// The scenario asks for this unit in its part (one of several that play the same part).
-    fn chosen(_s: &Scenario) -> bool {
-        true
+    fn validate(config: &Config<Self>) -> Result<(), String>;
+}
+
+/// A unit of the bit–rock part: a law, which `[bit_rock] law` names and whose parameters are
+/// the section's keys ([`read_law`]).
+pub trait Law: Registered<Parameters = Config<Self>> {
+    /// `[bit_rock] law = "<NAME>"`.
+    const NAME: &'static str;
+    /// The parameters that say which bit and rock it is, in `drillsim check`'s line.
+    const SUMMARY: &'static [&'static str];
+    /// The ROP [m/s] at which it carries `wob` [N] with the bit turning at `speed` [rad/s]
+    /// (what a prescribed-motion source feeds a bit–rock unit alone).
+    fn steady_rop(c: &Config<Self>, wob: f64, speed: f64) -> f64;
+    /// Its rock contact's stiffness [N/m] and damping [N·s/m]: what the unit above follows
+    /// its held loads by when it publishes no expansion of them (docs/PORTS.md §6.3).
+    fn rock_contact(c: &Config<Self>) -> (f64, f64);
+    /// A section key that is none of its parameters (a file the law reads), set in `c`;
+    /// `None`: the law has no such key.
+    fn other_key(
+        _c: &mut Config<Self>,
+        _key: &str,
+        _value: &toml::Value,
+        _s: &Scenario,
+    ) -> Option<Result<(), String>> {
+        None
     }
 }
 
@@ -45,13 +72,28 @@ pub struct Unit {
     pub in_process: fn(&Scenario) -> Result<Box<dyn Slave>, String>,
     pub check: fn(&Scenario) -> Result<(), String>,
     pub parameters: fn() -> String,
+    pub parameter_names: fn() -> Vec<&'static str>,
+    /// A bit–rock law's part of the entry.
+    pub law: Option<LawEntry>,
+}
+
+/// [`Law`] as plain function pointers, each of the scenario's configuration of the law.
+#[derive(Clone, Copy)]
+pub struct LawEntry {
+    pub name: &'static str,
+    pub steady_rop: fn(&Scenario, f64, f64) -> Result<f64, String>,
+    pub rock_contact: fn(&Scenario) -> Result<(f64, f64), String>,
+    /// It publishes the expansion of its loads in the bit's motion (docs/PORTS.md §6.3).
+    pub publishes_expansion: fn(&Scenario) -> Result<bool, String>,
+    /// `name (id.fmu): parameter value unit, ...`.
+    pub summary: fn(&Scenario) -> Result<String, String>,
 }
 
 fn entry<R: Registered + 'static>() -> Unit {
     Unit {
         id: R::M::INFO.model_identifier,
         part: R::PART,
-        chosen: R::chosen,
+        chosen: |_| true,
         export: |s, settled, out| {
             crate::export::export_unit::<R::M>(
                 &R::config(s)?,
@@ -64,18 +106,56 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         in_process: |s| Ok(Box::new(InProcess::<R::M>::new(R::PART, &R::config(s)?)?)),
         check: |s| R::validate(&R::config(s)?),
-        parameters: R::parameters,
+        parameters: || fmi2::parameter::markdown(R::PARAMETERS),
+        parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
+        law: None,
     }
 }
 
-/// Every unit, top of the chain first.
+fn law<R: Law + 'static>() -> Unit {
+    Unit {
+        chosen: |s| law_name(s) == R::NAME,
+        law: Some(LawEntry {
+            name: R::NAME,
+            steady_rop: |s, wob, speed| Ok(R::steady_rop(&R::config(s)?, wob, speed)),
+            rock_contact: |s| Ok(R::rock_contact(&R::config(s)?)),
+            publishes_expansion: |s| {
+                let variables = R::M::variables(&R::config(s)?);
+                Ok(variables.iter().any(|v| v.name == "bit_force_d_position"))
+            },
+            summary: |s| {
+                let mut c = R::config(s)?;
+                let values: Vec<String> = R::SUMMARY
+                    .iter()
+                    .filter_map(|name| R::PARAMETERS.iter().find(|p| p.name == *name))
+                    .map(|p| {
+                        let unit = match p.unit {
+                            "" | "1" => String::new(),
+                            u => format!(" {u}"),
+                        };
+                        format!("{} {}{unit}", p.name, fmi2::Shortest(p.get(&mut c)))
+                    })
+                    .collect();
+                Ok(format!(
+                    "{} ({}.fmu): {}",
+                    R::NAME,
+                    R::M::INFO.model_identifier,
+                    values.join(", ")
+                ))
+            },
+        }),
+        ..entry::<R>()
+    }
+}
+
+/// Every unit, top of the chain first; the bit–rock laws last, the default law first of them.
 pub fn all() -> [Unit; 5] {
     [
         entry::<TopDrive>(),
         entry::<DrillString>(),
         entry::<Bha>(),
-        entry::<BitRock>(),
-        entry::<BitRockRgd>(),
+        law::<BitRock>(),
+        law::<BitRockRgd>(),
     ]
 }
 
@@ -93,19 +173,167 @@ pub fn ids_for(part: &str) -> Vec<&'static str> {
         .collect()
 }
 
+/// The names of the registered bit–rock laws, the default first.
+pub fn law_names() -> Vec<&'static str> {
+    all().iter().filter_map(|u| u.law.map(|l| l.name)).collect()
+}
+
+/// The law `[bit_rock]` names, or the default.
+fn law_name(s: &Scenario) -> String {
+    s.bit_rock
+        .law
+        .clone()
+        .or_else(|| law_names().first().map(|n| n.to_string()))
+        .unwrap_or_default()
+}
+
+/// The scenario's bit–rock law.
+pub fn bit_rock_law(s: &Scenario) -> Result<LawEntry, String> {
+    chosen(s, "bitrock").and_then(|u| u.law).ok_or_else(|| {
+        format!(
+            "bit_rock.law = \"{}\": unknown bit-rock law (known: \"{}\")",
+            law_name(s),
+            law_names().join("\", \"")
+        )
+    })
+}
+
+/// The rock contact the BHA follows the bit's held loads by, when the scenario's law publishes
+/// no expansion of them (docs/PORTS.md §6.3); `None` when it does.
+pub fn bit_contact(s: &Scenario) -> Result<Option<(f64, f64)>, String> {
+    let law = bit_rock_law(s)?;
+    Ok(if (law.publishes_expansion)(s)? {
+        None
+    } else {
+        Some((law.rock_contact)(s)?)
+    })
+}
+
+/// Every problem of the units' parts of the scenario: the keys that are unit parameters as
+/// they stand (`keys.rs`) and the bit–rock law's section.
+pub fn problems(s: &Scenario) -> Vec<String> {
+    let mut problems = crate::keys::check_all(s);
+    match chosen(s, "bitrock") {
+        Some(unit) => {
+            if let Err(e) = (unit.check)(s) {
+                problems.extend(e.split("\n").map(str::to_string));
+            }
+        }
+        None => problems.extend(bit_rock_law(s).err()),
+    }
+    problems
+}
+
+/// A scenario read from a file (or the built-in one) checked whole: its own problems and its
+/// units' parts, in one message.
+pub fn checked(s: Scenario) -> Result<Scenario, String> {
+    let mut all = s.problems();
+    all.extend(problems(&s));
+    crate::scenario::report(all)?;
+    Ok(s)
+}
+
+/// The law's configuration from `[bit_rock]`: the unit's defaults, the bit's radius from the
+/// BHA, then each key by the unit's parameter table (or [`Law::other_key`]), and the hole
+/// bottom the gap below the bit unless given. Every problem is named, one per line.
+pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
+    let mut c = Config::<R>::default();
+    let set = |c: &mut Config<R>, name: &str, value: f64| {
+        if let Some(p) = R::PARAMETERS.iter().find(|p| p.name == name) {
+            p.set(c, value);
+        }
+    };
+    let bit_radius = s.bha.component.first().map_or(0.0, |b| b.od / 2.0);
+    set(&mut c, "bit_radius", bit_radius);
+    let mut problems = Vec::new();
+    for (key, value) in &s.bit_rock.keys {
+        let name = BitRockSection::parameter(key);
+        let Some(spec) = R::PARAMETERS.iter().find(|p| p.name == name) else {
+            match R::other_key(&mut c, key, value, s) {
+                Some(Ok(())) => {}
+                Some(Err(e)) => problems.push(format!("bit_rock.{key}: {e}")),
+                None => problems.push(unknown_key::<R>(key)),
+            }
+            continue;
+        };
+        let number = match (value, spec.field) {
+            (toml::Value::Integer(i), _) => Ok(*i as f64),
+            (toml::Value::Float(x), Field::Real(_)) => Ok(*x),
+            (_, Field::Integer(_)) => Err("an integer"),
+            _ => Err("a number"),
+        };
+        match number {
+            Ok(v) => match spec.check(v) {
+                Ok(()) => spec.set(&mut c, v),
+                Err(e) => {
+                    // "parameter <name> = <v> ..." → "bit_rock.<key> = <v> ... (<id> parameter <name>)"
+                    let said = e.trim_start_matches("parameter ").trim_start_matches(name);
+                    problems.push(format!(
+                        "bit_rock.{key}{said} ({} parameter {name})",
+                        R::M::INFO.model_identifier
+                    ));
+                }
+            },
+            Err(kind) => problems.push(format!("bit_rock.{key} = {value}: must be {kind}")),
+        }
+    }
+    let given = |name: &str| {
+        s.bit_rock
+            .keys
+            .keys()
+            .any(|k| BitRockSection::parameter(k) == name)
+    };
+    if !given("initial_hole_depth") {
+        set(
+            &mut c,
+            "initial_hole_depth",
+            s.bit_depth() + s.bit_rock.initial_gap(),
+        );
+    }
+    if problems.is_empty() {
+        Ok(c)
+    } else {
+        Err(problems.join("\n"))
+    }
+}
+
+/// A `[bit_rock]` key the law does not know, and the law it belongs to if another has it.
+fn unknown_key<R: Law>(key: &str) -> String {
+    let name = BitRockSection::parameter(key);
+    let owner = all()
+        .into_iter()
+        .filter_map(|u| u.law.map(|l| (l.name, (u.parameter_names)())))
+        .find(|(_, names)| names.contains(&name));
+    match owner {
+        Some((law, _)) => format!(
+            "bit_rock.{key} belongs to law = \"{law}\", not to law = \"{}\"",
+            R::NAME
+        ),
+        None => format!(
+            "bit_rock.{key}: unknown key for law = \"{}\" (its keys: {})",
+            R::NAME,
+            R::PARAMETERS
+                .iter()
+                .map(|p| p.name)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
 struct TopDrive;
 impl Registered for TopDrive {
     type M = fmu_topdrive::fmu::TopDriveFmu;
     const PART: &'static str = "topdrive";
     const PACKAGE: &'static str = "topdrive-cdylib";
+    type Parameters = fmu_topdrive::Params;
+    const PARAMETERS: &'static [Parameter<fmu_topdrive::Params>] =
+        &fmu_topdrive::parameters::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_topdrive::fmu::TopDriveConfig, String> {
         Ok(configs::topdrive_config(s))
     }
     fn validate(c: &fmu_topdrive::fmu::TopDriveConfig) -> Result<(), String> {
         c.params.validate().map_err(|e| format!("top drive: {e}"))
-    }
-    fn parameters() -> String {
-        fmi2::parameter::markdown(&fmu_topdrive::parameters::PARAMETERS)
     }
 }
 
@@ -114,14 +342,14 @@ impl Registered for DrillString {
     type M = fmu_drillstring::fmu::DrillStringUnit;
     const PART: &'static str = "drillstring";
     const PACKAGE: &'static str = "drillstring-cdylib";
+    type Parameters = fmu_drillstring::config::Config;
+    const PARAMETERS: &'static [Parameter<fmu_drillstring::config::Config>] =
+        &fmu_drillstring::parameters::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_drillstring::config::Config, String> {
         Ok(configs::drillstring_config(s))
     }
     fn validate(c: &fmu_drillstring::config::Config) -> Result<(), String> {
         c.validate().map_err(|e| format!("drill string: {e}"))
-    }
-    fn parameters() -> String {
-        fmi2::parameter::markdown(&fmu_drillstring::parameters::PARAMETERS)
     }
 }
 
@@ -130,14 +358,13 @@ impl Registered for Bha {
     type M = fmu_bha::Bha;
     const PART: &'static str = "bha";
     const PACKAGE: &'static str = "bha-cdylib";
+    type Parameters = fmu_bha::Config;
+    const PARAMETERS: &'static [Parameter<fmu_bha::Config>] = &fmu_bha::parameters::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_bha::Config, String> {
-        configs::bha_config(s)
+        configs::bha_config(s, bit_contact(s)?)
     }
     fn validate(c: &fmu_bha::Config) -> Result<(), String> {
         c.validate().map_err(|e| format!("BHA: {e}"))
-    }
-    fn parameters() -> String {
-        fmi2::parameter::markdown(&fmu_bha::parameters::PARAMETERS)
     }
 }
 
@@ -146,23 +373,24 @@ impl Registered for BitRock {
     type M = fmu_bitrock::BitRock;
     const PART: &'static str = "bitrock";
     const PACKAGE: &'static str = "bitrock-cdylib";
+    type Parameters = fmu_bitrock::BitRockParams;
+    const PARAMETERS: &'static [Parameter<fmu_bitrock::BitRockParams>] =
+        &fmu_bitrock::bit_rock::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_bitrock::BitRockParams, String> {
-        match configs::bitrock_config(s) {
-            BitRockConfig::YigitChristoforou(p) => Ok(p),
-            BitRockConfig::Rgd(_) => Err("the scenario's bit-rock law is rgd".into()),
-        }
+        read_law::<Self>(s)
     }
     fn validate(c: &fmu_bitrock::BitRockParams) -> Result<(), String> {
         c.validate()
     }
-    fn parameters() -> String {
-        fmi2::parameter::markdown(&fmu_bitrock::bit_rock::PARAMETERS)
+}
+impl Law for BitRock {
+    const NAME: &'static str = "yigit_christoforou";
+    const SUMMARY: &'static [&'static str] = &["rock_stiffness", "rop_c1", "rop_c2"];
+    fn steady_rop(c: &fmu_bitrock::BitRockParams, wob: f64, speed: f64) -> f64 {
+        fmu_bitrock::bit_rock::steady_rop(c, wob, speed)
     }
-    fn chosen(s: &Scenario) -> bool {
-        matches!(
-            configs::bitrock_config(s),
-            BitRockConfig::YigitChristoforou(_)
-        )
+    fn rock_contact(c: &fmu_bitrock::BitRockParams) -> (f64, f64) {
+        (c.rock_stiffness, c.rock_damping)
     }
 }
 
@@ -171,17 +399,33 @@ impl Registered for BitRockRgd {
     type M = fmu_bitrock_rgd::BitRockRgd;
     const PART: &'static str = "bitrock";
     const PACKAGE: &'static str = "bitrock-rgd-cdylib";
+    type Parameters = fmu_bitrock_rgd::RgdParams;
+    const PARAMETERS: &'static [Parameter<fmu_bitrock_rgd::RgdParams>] =
+        &fmu_bitrock_rgd::rgd::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_bitrock_rgd::RgdParams, String> {
-        Ok(configs::rgd_config(s))
+        read_law::<Self>(s)
     }
     fn validate(c: &fmu_bitrock_rgd::RgdParams) -> Result<(), String> {
         c.validate()
     }
-    fn parameters() -> String {
-        fmi2::parameter::markdown(&fmu_bitrock_rgd::rgd::PARAMETERS)
+}
+impl Law for BitRockRgd {
+    const NAME: &'static str = "rgd";
+    const SUMMARY: &'static [&'static str] = &[
+        "bit_radius",
+        "blades",
+        "intrinsic_specific_energy",
+        "cutter_inclination",
+        "contact_strength",
+        "wear_flat_length",
+        "contact_friction",
+        "bit_geometry_factor",
+    ];
+    fn steady_rop(c: &fmu_bitrock_rgd::RgdParams, wob: f64, speed: f64) -> f64 {
+        fmu_bitrock_rgd::rgd::steady_rop(c, wob, speed)
     }
-    fn chosen(s: &Scenario) -> bool {
-        !BitRock::chosen(s)
+    fn rock_contact(c: &fmu_bitrock_rgd::RgdParams) -> (f64, f64) {
+        (c.contact_stiffness, c.contact_damping)
     }
 }
 
@@ -221,16 +465,120 @@ mod tests {
         );
     }
 
+    fn scenario(text: &str) -> Scenario {
+        checked(Scenario::parse(text).expect("parses")).expect("valid")
+    }
+
+    const DEFAULT: &str = include_str!("../../scenarios/septimus-horizontal.toml");
+    const RGD: &str = include_str!("../../scenarios/vertical-rgd.toml");
+
     #[test]
     fn one_unit_per_part_is_chosen_and_the_law_picks_the_bit_rock_unit() {
-        let default = Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml"))
-            .expect("default");
-        let rgd = Scenario::parse(include_str!("../../scenarios/vertical-rgd.toml")).expect("rgd");
+        let default = scenario(DEFAULT);
+        let rgd = scenario(RGD);
         for part in ["topdrive", "drillstring", "bha", "bitrock"] {
             assert!(chosen(&default, part).is_some(), "{part}");
         }
         assert_eq!(chosen(&default, "bitrock").map(|u| u.id), Some("bitrock"));
         assert_eq!(chosen(&rgd, "bitrock").map(|u| u.id), Some("bitrock_rgd"));
         assert_eq!(ids_for("bitrock"), ["bitrock", "bitrock_rgd"]);
+        assert_eq!(law_names(), ["yigit_christoforou", "rgd"]);
+    }
+
+    #[test]
+    fn the_default_law_reads_its_section_by_parameter_name() {
+        let s = scenario(DEFAULT);
+        let p = BitRock::config(&s).unwrap();
+        assert!((p.bit_radius - 0.0795).abs() < 1e-12, "half the bit's OD");
+        assert_eq!(p.rop_c1, 1.35e-8);
+        assert!((p.initial_hole_depth - s.bit_depth()).abs() < 1e-9);
+        fmu_bitrock::BitRock::new(p).unwrap();
+        // off_bottom, the older name of initial_gap, moves the hole bottom below the bit.
+        let off = scenario(&DEFAULT.replacen("off_bottom = 0.0", "off_bottom = 0.05", 1));
+        let p = BitRock::config(&off).unwrap();
+        assert_eq!(p.initial_gap, 0.05);
+        assert!((p.initial_hole_depth - (s.bit_depth() + 0.05)).abs() < 1e-9);
+        assert_eq!(
+            bit_contact(&s).unwrap(),
+            None,
+            "publishes its loads' expansion"
+        );
+    }
+
+    #[test]
+    fn the_rgd_scenario_configures_the_rgd_unit() {
+        let s = scenario(RGD);
+        let p = BitRockRgd::config(&s).unwrap();
+        fmu_bitrock_rgd::BitRockRgd::new(p.clone()).unwrap();
+        assert_eq!(p.blades, 4);
+        assert!((p.bit_radius - 0.0795).abs() < 1e-12, "half the bit's OD");
+        assert!(
+            (p.initial_hole_depth - 1720.0).abs() < 1e-9,
+            "the bit's depth"
+        );
+        assert_eq!(p.intrinsic_specific_energy, 150e6);
+        // The source feeds the bit at the steady ROP of the law at the WOB setpoint.
+        let law = bit_rock_law(&s).unwrap();
+        let v = (law.steady_rop)(&s, 100e3, 6.0).unwrap();
+        let (_, wob, _) = fmu_bitrock_rgd::rgd::steady_state(&p, v, 6.0);
+        assert!((wob - 100e3).abs() < 1e-6, "{wob}");
+        // It publishes no expansion: the BHA follows it by its contact.
+        assert_eq!(bit_contact(&s).unwrap(), Some((1.16e9, 1.5e5)));
+        assert_eq!(
+            (law.summary)(&s).unwrap(),
+            "rgd (bitrock_rgd.fmu): bit_radius 0.0795 m, blades 4, intrinsic_specific_energy 1.5e8 Pa, \
+             cutter_inclination 0.6, contact_strength 1.5e8 Pa, wear_flat_length 0.0012 m, \
+             contact_friction 0.6, bit_geometry_factor 1"
+        );
+    }
+
+    fn broken(text: &str, from: &str, to: &str) -> String {
+        assert!(text.contains(from), "{from}");
+        let s = Scenario::parse(&text.replacen(from, to, 1)).expect("parses");
+        checked(s).unwrap_err()
+    }
+
+    #[test]
+    fn the_bit_rock_law_is_named_and_its_keys_belong_to_it() {
+        let e = broken(RGD, "law = \"rgd\"", "law = \"detournay\"");
+        assert!(
+            e.contains("bit_rock.law = \"detournay\": unknown bit-rock law (known: \"yigit_christoforou\", \"rgd\")"),
+            "{e}"
+        );
+        let e = broken(RGD, "blades = 4", "blades = 4\nrop_c1 = 4e-8");
+        assert!(
+            e.contains(
+                "bit_rock.rop_c1 belongs to law = \"yigit_christoforou\", not to law = \"rgd\""
+            ),
+            "{e}"
+        );
+        let e = broken(DEFAULT, "off_bottom = 0.0", "off_bottom = 0.0\nblades = 4");
+        assert!(
+            e.contains("bit_rock.blades belongs to law = \"rgd\""),
+            "{e}"
+        );
+        let e = broken(RGD, "blades = 4", "blade = 4");
+        assert!(
+            e.contains("bit_rock.blade: unknown key for law = \"rgd\" (its keys: bit_radius, "),
+            "{e}"
+        );
+        let e = broken(RGD, "blades = 4", "blades = 4.5");
+        assert!(
+            e.contains("bit_rock.blades = 4.5: must be an integer"),
+            "{e}"
+        );
+        let e = broken(RGD, "contact_strength = 150e6", "contact_strength = -150e6");
+        assert!(
+            e.contains("bit_rock.contact_strength = -1.5e8 Pa is outside its physical range [0, inf] (bitrock_rgd parameter contact_strength)"),
+            "{e}"
+        );
+        let e = broken(DEFAULT, "rop_c1 = 1.35e-8", "rop_c1 = \"fast\"");
+        assert!(
+            e.contains("bit_rock.rop_c1 = \"fast\": must be a number"),
+            "{e}"
+        );
+        // Every problem of the file at once, the scenario's own and the units'.
+        let e = broken(DEFAULT, "rop_c1 = 1.35e-8", "rop_c1 = -1\nblade = 3");
+        assert!(e.starts_with("2 problem(s)"), "{e}");
     }
 }

@@ -286,6 +286,12 @@ pub fn linearise(p: &BitRockParams, m: &BitMotion, at: &BitRockForces, time: f64
     lin
 }
 
+/// The steady ROP [m/s] at which the law carries `wob` with the bit turning at `speed`:
+/// eq 3.34, ROP = C1 · WOB · √ω + C2, and 0 where that is negative (the bit only rubs).
+pub fn steady_rop(p: &BitRockParams, wob: f64, speed: f64) -> f64 {
+    (p.rop_c1 * wob * speed.max(0.0).sqrt() + p.rop_c2).max(0.0)
+}
+
 /// The closed-form steady state for a bit advancing at `velocity` while turning at `speed`
 /// with the profile flat: the hole is drilled as fast as the bit advances, ROP = v, so
 /// WOB = (v − C2)/(C1 √φ̇) and δ = WOB/k. Used by the tests as the analytic reference.
