@@ -1,12 +1,10 @@
 //! `drillsim check`: every unit accepts its part of the scenario, then what the case is, in a
 //! few lines an engineer can check against the well plan.
 
-use serde::Serialize;
-
 use fmu_bha::mud_motor;
 
 use crate::configs;
-use crate::scenario::Scenario;
+use crate::scenario::{spelled, Scenario};
 
 /// Build and validate each unit's configuration as the exporter would (so `check` refuses what
 /// an export would), then describe the case.
@@ -18,14 +16,6 @@ pub fn check(s: &Scenario) -> Result<String, String> {
     }
     let bha = configs::bha_config(s, crate::units::bit_contact(s)?)?;
     describe(s, &bha)
-}
-
-/// A scenario's enum as it is spelled in the file.
-pub fn spelled(value: &impl Serialize) -> String {
-    serde_json::to_value(value)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| "?".into())
 }
 
 fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {

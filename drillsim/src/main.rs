@@ -13,6 +13,7 @@ mod export;
 mod keys;
 mod master;
 mod monolithic;
+mod pack;
 mod platforms;
 mod plots;
 mod results;

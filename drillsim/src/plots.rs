@@ -422,8 +422,9 @@ fn severity_color(s: f64) -> RGBColor {
 /// `stability_map.png` from a sweep's CSV: severity over WOB × speed (or the first two numeric
 /// axes), one panel per control mode, each cell labelled, the edge between cells where the bit
 /// stops (severity ≥ 1) and cells where it does not drawn thick. Other axes: the worst case per
-/// cell. Returns false (and draws nothing) when the grid has fewer than two numeric axes.
-pub fn stability_map(csv: &Path, path: &Path) -> Result<bool, String> {
+/// cell. `control`: the column of the control modes, one panel each. Returns false (and draws
+/// nothing) when the grid has fewer than two numeric axes.
+pub fn stability_map(csv: &Path, control: &str, path: &Path) -> Result<bool, String> {
     register_font();
     let (header, rows) = read_csv(csv)?;
     let col = |name: &str| header.iter().position(|c| c == name);
@@ -431,7 +432,7 @@ pub fn stability_map(csv: &Path, path: &Path) -> Result<bool, String> {
         return Err(format!("{}: no status/severity columns", csv.display()));
     };
     let axes: Vec<usize> = (1..status).collect();
-    let control = col(crate::sweep::CONTROL);
+    let control = col(control);
     let numeric: Vec<usize> = axes
         .iter()
         .copied()

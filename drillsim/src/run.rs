@@ -730,7 +730,7 @@ fn fmpy_rtf(
     args: &RunArgs,
     options: &Options,
 ) -> Result<f64, String> {
-    let root = crate::export::checkout()?;
+    let root = crate::pack::checkout()?;
     let python = root.join(".venv/bin/python");
     let script = root.join("tests/python/master.py");
     let scenario_json = args.out.join("scenario.json");

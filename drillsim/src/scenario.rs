@@ -595,7 +595,7 @@ impl Scenario {
             || {
                 format!(
                     "rig.top_drive.control = \"{}\" acts through the V/f drive's speed loop: needs drive = \"vfd\"",
-                    crate::describe::spelled(&td.control)
+                    spelled(&td.control)
                 )
             },
         );
@@ -842,6 +842,14 @@ impl Scenario {
         }
         c.0
     }
+}
+
+/// A scenario's enum as it is spelled in the file.
+pub fn spelled(value: &impl Serialize) -> String {
+    serde_json::to_value(value)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| "?".into())
 }
 
 /// One message for every problem found, or none.

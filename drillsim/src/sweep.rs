@@ -19,7 +19,7 @@ use crate::run::{self, RunArgs};
 use crate::scenario::Scenario;
 
 /// The grid axis named by words: the top drive's control mode, set as its `control_mode`.
-pub const CONTROL: &str = "topdrive.control";
+const CONTROL: &str = "topdrive.control";
 const CONTROL_VARIABLE: &str = "control_mode";
 /// The words and the `control_mode` values (fmu-topdrive/src/fmu.rs).
 const CONTROL_MODES: [&str; 3] = ["stiff", "soft_torque", "z_torque"];
@@ -321,7 +321,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     )
     .map_err(|e| format!("cannot write {}: {e}", plan_path.display()))?;
 
-    let root = crate::export::checkout()?;
+    let root = crate::pack::checkout()?;
     let python = root.join(".venv/bin/python");
     let script = root.join("drillsim/python/sweep.py");
     let mut command = Command::new(&python);
@@ -344,7 +344,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     }
     let csv = run.out.join("sweep.csv");
     let map = run.out.join("stability_map.png");
-    if crate::plots::stability_map(&csv, &map)? {
+    if crate::plots::stability_map(&csv, CONTROL, &map)? {
         eprintln!("drillsim: wrote {}", map.display());
     }
     Ok(())

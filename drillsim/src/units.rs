@@ -12,8 +12,7 @@ use crate::configs;
 use crate::master::slave::{InProcess, Slave};
 use crate::scenario::{BitRockSection, Scenario};
 
-/// An input's settled start value: (part, input, value).
-pub type Settled = (String, String, f64);
+pub use crate::pack::Settled;
 
 /// A registered unit's configuration type.
 type Config<R> = <<R as Registered>::M as Model>::Config;
@@ -95,12 +94,12 @@ fn entry<R: Registered + 'static>() -> Unit {
         part: R::PART,
         chosen: |_| true,
         export: |s, settled, out| {
-            crate::export::export_unit::<R::M>(
+            crate::pack::export_unit::<R::M>(
                 &R::config(s)?,
                 R::PACKAGE,
                 R::PART,
                 settled,
-                &crate::export::experiment(s),
+                &crate::pack::experiment(s),
                 out,
             )
         },
