@@ -1,0 +1,498 @@
+//! A data-driven bit–rock law: the bit's response is a user's measured bit-performance table
+//! ([`BitPerformance`]: ROP and TOB over a WOB × rotary-speed grid), the route the thesis
+//! recommends for an experimentally parameterised bit model; the rock contact is the other
+//! laws' (docs/MODEL.md §5.1).
+//!
+//! # The law
+//!
+//! - **Contact.** δ = x − g_0 − d, x the bit position (downhole positive), g_0 the start gap,
+//!   d = ∫ROP dt the depth drilled (the only state). In contact (δ > 0) the rock pushes with
+//!   WOB = k δ + c dδ/dt, dδ/dt = ẋ − ROP; off bottom, or while the bit leaves faster than the
+//!   rock relaxes (k δ + c ẋ ≤ 0), WOB = 0. Never negative.
+//! - **ROP** = ρ(ω) · R(WOB, ω) while in contact and turning forward (ω > 0), else 0; R the
+//!   table's ROP. WOB appears on both sides (through the damper), and R is piecewise linear in
+//!   WOB at a fixed speed, so WOB + c ρ R(WOB, ω) = k δ + c ẋ is solved exactly, cell by cell,
+//!   instead of lagging ROP (as the thesis law solves its linear ROP in closed form).
+//!   [`TableParams::validate`] refuses a table whose ROP falls with WOB so steeply (slope below
+//!   −1/c) that the left side would not increase: then the contact force is unique.
+//! - **TOB** = sign(ω) · ρ(|ω|) · T(WOB, |ω|), T the table's TOB: it resists the rotation
+//!   either way. (The thesis law resists a backward turn with its friction part only; a table
+//!   does not split friction from cutting, so backwards it gives the whole measured torque.)
+//! - **ρ(|ω|) = min(1, |ω|/ω_s)**, ω_s = `regularisation_speed`: the regularisation at
+//!   standstill (below).
+//!
+//! # Why the regularisation at ω = 0, and why this one
+//!
+//! A measured table holds the torque a bit takes at (or near) zero speed, T(W, 0) > 0: the
+//! static torque that makes a bit stick. Taken as sign(ω) T, that is a jump of 2 T(W, 0) at
+//! ω = 0: set-valued at standstill, and a unit that must answer a speed with one torque, to a
+//! neighbour that integrates the bit's spin explicitly, cannot give it (the torque would flip
+//! sign every step as the speed dithers about 0). The thesis law (`fmu-bitrock`) has no jump
+//! there: its friction μ(ω) = μ0 (tanh ω + …) is odd and smooth with μ(0) = 0, and its cutting
+//! torque rises continuously from 0 once the ROP threshold is passed (0 at 0.02 rad/s, 3.5 kN·m
+//! at 0.08 rad/s at 100 kN with the thesis constants, a slope ≈ 6e4 N·m·s/rad), so TOB(0) = 0
+//! and a bit sticks by creeping where the torque of the string above balances the steep
+//! torque near standstill. This law does the equivalent: TOB is odd, continuous, 0 at ω = 0,
+//! and reaches the table's value at |ω| = ω_s, with a bounded slope T(W, 0)/ω_s in between —
+//! a steep viscous friction the neighbour can step (it is published as ∂TOB/∂ω, so a unit that
+//! takes the interface linearisation implicitly takes it so too). A bit turned by less torque
+//! than the table's near standstill creeps below ω_s: it sticks (test
+//! `a_spring_driven_bit_sticks_and_slips`).
+//! - A linear ramp, not the thesis's tanh: tanh(|ω|/ω_s) never reaches 1, so it would bias the
+//!   measured table at every speed (0.5 % still at 3 ω_s); the ramp reproduces the table exactly
+//!   for |ω| ≥ ω_s, and for a given width it has the smallest largest slope, which is what the
+//!   explicit stepping of the neighbour sees.
+//! - The same factor on ROP: a bit that does not turn does not cut, and the depth of cut per
+//!   revolution 2π ROP/ω stays bounded (≤ 2π R/ω_s) as ω → 0 even if the table gives a ROP at
+//!   its zero-speed column.
+//! - Default ω_s = 0.05 rad/s: the slope T(W, 0)/ω_s is then of the order of the thesis law's
+//!   own rise near standstill (7e4 N·m·s/rad for 3.5 kN·m), and a creeping bit counts as stuck
+//!   in drillsim's indicators (below 0.1 rad/s).
+//!
+//! Outside the grid the table is clamped (below its lowest WOB it goes to 0 at WOB = 0):
+//! [`crate::performance`] says why. Integration: the drilled depth by RK4, the bit's motion
+//! extrapolated inside the step (docs/PORTS.md §4.1), as the thesis unit does.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+use crate::performance::BitPerformance;
+
+/// The configuration (the FMU's resources JSON): the table and the scalar parameters of
+/// [`PARAMETERS`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TableParams {
+    /// The bit's measured response (SI).
+    pub performance: BitPerformance,
+    /// Bit radius r_b [m] (the mechanical specific energy's area).
+    pub bit_radius: f64,
+    /// Rock contact stiffness k [N/m].
+    pub rock_stiffness: f64,
+    /// Rock contact damping c [N·s/m].
+    pub rock_damping: f64,
+    /// ω_s [rad/s]: below this |bit speed| TOB and ROP are scaled by |ω|/ω_s (module docs).
+    pub regularisation_speed: f64,
+    /// Distance between the bit and the hole bottom at bit_position = 0 [m].
+    pub initial_gap: f64,
+    /// Measured depth of the hole bottom at the start [m].
+    pub initial_hole_depth: f64,
+}
+
+impl Default for TableParams {
+    /// The default table (the thesis law sampled, [`BitPerformance::default`]) on the thesis's
+    /// bit and rock (fmu-bitrock's defaults: r_b, k_c, c_r, hole depth).
+    fn default() -> Self {
+        TableParams {
+            performance: BitPerformance::default(),
+            bit_radius: 0.0795,
+            rock_stiffness: 1.16e9,
+            rock_damping: 1.5e5,
+            regularisation_speed: 0.05,
+            initial_gap: 0.0,
+            initial_hole_depth: 4340.0,
+        }
+    }
+}
+
+type Parameter = fmi2::Parameter<TableParams>;
+
+const INF: f64 = f64::INFINITY;
+
+/// The scalar parameters (the table itself is in the resources JSON only). Names, units and
+/// ranges as the other bit–rock laws declare them where the meaning is the same.
+#[rustfmt::skip]
+pub const PARAMETERS: [Parameter; 6] = [
+    Parameter::real("bit_radius", "m", "Bit radius r_b (the area of the mechanical specific energy; the bit's response is the table's)", (0.01, INF), |p| &mut p.bit_radius).tunable(),
+    Parameter::real("rock_stiffness", "N/m", "Rock contact stiffness k_c: WOB = k_c penetration + c_r penetration rate", (1e3, INF), |p| &mut p.rock_stiffness).tunable(),
+    Parameter::real("rock_damping", "N.s/m", "Rock contact damping c_r", (0.0, INF), |p| &mut p.rock_damping).tunable(),
+    Parameter::real("regularisation_speed", "rad/s", "Below this |bit speed| the table's TOB and ROP are scaled by |speed|/regularisation_speed: TOB continuous through 0 at standstill, a sticking bit creeps below it", (1e-6, INF), |p| &mut p.regularisation_speed).tunable(),
+    Parameter::real("initial_gap", "m", "Gap between bit and hole bottom at bit_position = 0 (start off bottom)", (0.0, INF), |p| &mut p.initial_gap),
+    Parameter::real("initial_hole_depth", "m", "Measured depth of the hole bottom at the start", (0.0, INF), |p| &mut p.initial_hole_depth),
+];
+
+impl TableParams {
+    /// Refuse values outside the physical range and an unusable table, naming the parameter or
+    /// the table entry and the value.
+    pub fn validate(&self) -> Result<(), String> {
+        fmi2::parameter::check(&PARAMETERS, self).map_err(|e| format!("bit-rock (table) {e}"))?;
+        self.performance
+            .validate()
+            .map_err(|e| format!("bit-rock (table): {e}"))?;
+        let falling = self.performance.min_rop_slope();
+        if 1.0 + self.rock_damping * falling <= 0.0 {
+            return Err(format!(
+                "bit-rock (table): the table's ROP falls with WOB at {falling:e} m/s per N: with rock_damping = {} N.s/m, WOB + rock_damping ROP(WOB) does not increase there and the contact force is not unique (ROP may fall with WOB no faster than 1/rock_damping)",
+                self.rock_damping
+            ));
+        }
+        Ok(())
+    }
+
+    /// ρ(|ω|) = min(1, |ω|/ω_s) and dρ/d|ω|.
+    fn ramp(&self, speed_abs: f64) -> (f64, f64) {
+        if speed_abs < self.regularisation_speed {
+            let inv = 1.0 / self.regularisation_speed;
+            (speed_abs * inv, inv)
+        } else {
+            (1.0, 0.0)
+        }
+    }
+}
+
+/// The bit's motion as the law sees it (the FMU's inputs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BitMotion {
+    /// Axial displacement from the start, downhole positive [m].
+    pub position: f64,
+    pub velocity: f64,
+    /// Rotation, clockwise from above positive [rad].
+    pub angle: f64,
+    pub speed: f64,
+}
+
+/// Everything the law gives at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TableForces {
+    /// Weight on bit [N], ≥ 0.
+    pub wob: f64,
+    /// Torque on bit [N·m], positive resisting clockwise rotation.
+    pub tob: f64,
+    /// Rate of penetration [m/s], ≥ 0.
+    pub rop: f64,
+    /// Depth of cut per revolution 2π ROP/ω [m]; 0 while the bit does not cut.
+    pub depth_of_cut: f64,
+    /// Penetration of the bit into the rock spring [m]; negative: off bottom.
+    pub penetration: f64,
+    /// Mechanical specific energy WOB/A + ω TOB/(A ROP) [Pa]; 0 while the bit does not cut.
+    pub mse: f64,
+    pub on_bottom: bool,
+    /// On bottom with the WOB or |speed| outside the table's grid (clamped there).
+    pub outside_table: bool,
+}
+
+/// The law's slopes where it was evaluated: what [`linearise`] needs.
+#[derive(Debug, Clone, Copy, Default)]
+struct Slopes {
+    /// k δ + c ẋ [N].
+    elastic: f64,
+    /// ∂ROP/∂WOB at fixed speed [m/(s·N)], ρ included (0 unless turning forward).
+    rop_d_wob: f64,
+    /// ∂TOB/∂WOB at fixed speed [m].
+    tob_d_wob: f64,
+    /// ∂TOB/∂ω at fixed WOB [N·m·s/rad].
+    tob_d_speed: f64,
+}
+
+/// The WOB and ROP at `elastic` = k δ + c ẋ > 0 and bit speed `speed`, with ρ = `rho`:
+/// WOB = elastic − c ROP(WOB) (the damper sees dδ/dt = ẋ − ROP), solved exactly: ROP is
+/// piecewise linear in WOB at a fixed speed (knots at 0 and at the table's WOB values, held
+/// beyond the last), so WOB + c ρ R(WOB) is too, and the root is found on the first knot
+/// interval that brackets it (the lowest root, and the only one for a table that
+/// [`TableParams::validate`] accepts).
+fn solve(p: &TableParams, elastic: f64, speed: f64, rho: f64) -> (f64, f64) {
+    let t = &p.performance;
+    let cr = p.rock_damping * rho;
+    // A bit that does not turn forward does not cut.
+    if !(speed > 0.0) {
+        return (elastic, 0.0);
+    }
+    let rate = |wob: f64| t.rop(wob, speed).value;
+    if cr == 0.0 {
+        return (elastic, rho * rate(elastic));
+    }
+    let g = |(w, r): (f64, f64)| w + cr * r;
+    let mut below = (0.0, rate(0.0));
+    if elastic <= g(below) {
+        // Only for a table that drills at WOB 0: the damper takes it all, c ROP = elastic.
+        return (0.0, elastic / p.rock_damping);
+    }
+    for &w in &t.wob {
+        if w <= below.0 {
+            continue;
+        }
+        let knot = (w, rate(w));
+        if elastic <= g(knot) {
+            let f = (elastic - g(below)) / (g(knot) - g(below));
+            let wob = below.0 + f * (w - below.0);
+            return (wob, rho * rate(wob));
+        }
+        below = knot;
+    }
+    // Beyond the highest WOB the table's ROP is held: WOB = elastic − c ρ R(W_max).
+    (elastic - cr * below.1, rho * below.1)
+}
+
+/// The loads and the law's slopes for a motion and a drilled depth.
+fn contact(p: &TableParams, m: &BitMotion, drilled: f64) -> (TableForces, Slopes) {
+    let penetration = m.position - p.initial_gap - drilled;
+    let elastic = p.rock_stiffness * penetration + p.rock_damping * m.velocity;
+    let mut out = TableForces {
+        penetration,
+        ..Default::default()
+    };
+    let speed_abs = m.speed.abs();
+    let (rho, rho_d) = p.ramp(speed_abs);
+    let sign = if m.speed < 0.0 { -1.0 } else { 1.0 };
+    let forward = m.speed > 0.0;
+    let t = &p.performance;
+    // The slopes at WOB → 0+: what the expansion about the point of touch uses.
+    let mut slopes = Slopes {
+        elastic,
+        rop_d_wob: if forward { rho * t.rop(0.0, m.speed).d_wob } else { 0.0 },
+        tob_d_wob: sign * rho * t.tob(0.0, speed_abs).d_wob,
+        tob_d_speed: 0.0,
+    };
+    // A NaN penetration or force passes both tests: NaN loads, which the step reports.
+    if penetration <= 0.0 || elastic <= 0.0 {
+        return (out, slopes);
+    }
+    let (wob, rop) = solve(p, elastic, m.speed, rho);
+    if wob <= 0.0 {
+        // Only for a table that drills at WOB 0: the damper carries the push, nothing the rock.
+        out.rop = rop;
+        return (out, slopes);
+    }
+    let tob = t.tob(wob, speed_abs);
+    out.wob = wob;
+    out.rop = rop;
+    out.tob = sign * rho * tob.value;
+    out.on_bottom = true;
+    out.outside_table = t.is_outside(wob, speed_abs);
+    out.depth_of_cut = if forward && rop > 0.0 {
+        2.0 * PI * rop / m.speed
+    } else {
+        0.0
+    };
+    let area = PI * p.bit_radius * p.bit_radius;
+    out.mse = if rop > 0.0 {
+        wob / area + m.speed * out.tob / (area * rop)
+    } else {
+        0.0
+    };
+    slopes.rop_d_wob = if forward {
+        rho * t.rop(wob, m.speed).d_wob
+    } else {
+        0.0
+    };
+    slopes.tob_d_wob = sign * rho * tob.d_wob;
+    // d/dω of sign(ω) ρ(|ω|) T(W, |ω|): even in ω.
+    slopes.tob_d_speed = rho_d * tob.value + rho * tob.d_speed;
+    (out, slopes)
+}
+
+/// WOB, TOB, ROP for a given motion and drilled depth.
+pub fn evaluate(p: &TableParams, m: &BitMotion, drilled: f64) -> TableForces {
+    contact(p, m, drilled).0
+}
+
+/// The loads' expansion for the unit that integrates the bit's motion (docs/PORTS.md §6.1),
+/// the type of the port contract.
+pub use fmi2::port::LoadExpansion as Linearisation;
+
+/// [`Linearisation`] of the law at `m`, `drilled` and `time`: the slopes of the contact and of
+/// the table's cell, in closed form (the tests check them against central differences).
+///
+/// On bottom, with D = 1 + c ∂ROP/∂WOB: F_x = k/D, F_v = c/D, F_t = −k ROP/D (with the bit
+/// held the rock recedes at the ROP), T_F = sign(ω) ρ ∂T/∂WOB, T_ω = ρ' T + ρ ∂T/∂|ω|. Off bottom
+/// (F = T = 0) the expansion is the contact's own about its point of touch, as the thesis unit
+/// gives it: the slopes of the law at WOB → 0+ and the reference position where k δ + c ẋ
+/// would reach 0 at the present velocity, so the unit above sees the bit land inside its step.
+pub fn linearise(p: &TableParams, m: &BitMotion, drilled: f64, time: f64) -> Linearisation {
+    let (at, s) = contact(p, m, drilled);
+    let mut lin = Linearisation {
+        reference_time: time,
+        reference_position: m.position,
+        reference_velocity: m.velocity,
+        reference_speed: m.speed,
+        ..Default::default()
+    };
+    let divisor = 1.0 + p.rock_damping * s.rop_d_wob;
+    lin.force_d_position = p.rock_stiffness / divisor;
+    lin.force_d_velocity = p.rock_damping / divisor;
+    lin.torque_d_force = s.tob_d_wob;
+    if at.wob > 0.0 {
+        lin.force_d_time = -p.rock_stiffness * at.rop / divisor;
+        lin.torque_d_speed = s.tob_d_speed;
+    } else {
+        // (≤ 0: where δ ≤ 0 the law gives no force even if c ẋ would push; the expansion then
+        // starts from 0 here too.)
+        lin.reference_position = m.position - s.elastic.min(0.0) / p.rock_stiffness;
+    }
+    lin
+}
+
+/// The steady ROP [m/s] at which the law carries `wob` [N] with the bit turning at `speed`
+/// [rad/s]: the table's ROP there (ρ included), 0 unless the bit turns forward. What a
+/// prescribed-motion source feeds a bit–rock unit alone to settle at `wob`.
+pub fn steady_rop(p: &TableParams, wob: f64, speed: f64) -> f64 {
+    if !(speed > 0.0) {
+        return 0.0;
+    }
+    p.ramp(speed).0 * p.performance.rop(wob.max(0.0), speed).value
+}
+
+/// The steady state for a bit advancing at `velocity` while turning at `speed` (the shape of
+/// the other laws' `steady_state`): the hole is drilled as fast as the bit advances, so the WOB
+/// is the lowest at which the table's ROP is `velocity` at this speed (exact on its piecewise
+/// linear ROP), δ = WOB/k, and the loads are the law's there. `None` where the table never
+/// drills at `velocity` at this speed (ROP is held beyond the grid, so it is bounded), for a
+/// negative velocity or a bit not turning forward.
+pub fn steady_state(p: &TableParams, velocity: f64, speed: f64) -> Option<TableForces> {
+    if !(speed > 0.0) || !(velocity >= 0.0) {
+        return None;
+    }
+    let rate = |wob: f64| steady_rop(p, wob, speed);
+    let mut below = (0.0, rate(0.0));
+    let mut wob = (below.1 == velocity).then_some(0.0);
+    for &w in &p.performance.wob {
+        if wob.is_some() {
+            break;
+        }
+        if w <= below.0 {
+            continue;
+        }
+        let knot = (w, rate(w));
+        let (lo, hi) = (below.1.min(knot.1), below.1.max(knot.1));
+        if lo <= velocity && velocity <= hi {
+            wob = Some(if knot.1 == below.1 {
+                below.0
+            } else {
+                below.0 + (velocity - below.1) / (knot.1 - below.1) * (w - below.0)
+            });
+        }
+        below = knot;
+    }
+    let wob = wob?;
+    let motion = BitMotion {
+        position: 0.0,
+        velocity,
+        angle: 0.0,
+        speed,
+    };
+    Some(evaluate(p, &motion, -wob / p.rock_stiffness - p.initial_gap))
+}
+
+/// Largest internal step [s], the thesis unit's: RK4 on dd/dt = ROP(d) is stable for
+/// h |λ| < 2.78; here λ = ∂ROP/∂d = −k s/(1 + c s) for the table's slope s = ∂ROP/∂WOB, at most
+/// 58 1/s for the default table (so h |λ| ≤ 0.06).
+pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+
+/// The internal step for `p`: [`MAX_INTERNAL_STEP`], shorter where the table is steep enough
+/// that h |λ| would pass 0.5 (|λ| ≤ k s/(1 + c s) ≤ k/c for the steepest rising slope s,
+/// k |s|/(1 − c |s|) for the steepest falling one).
+pub fn internal_step(p: &TableParams) -> f64 {
+    let (k, c) = (p.rock_stiffness, p.rock_damping);
+    let steepest = p.performance.max_rop_slope();
+    let falling = -p.performance.min_rop_slope();
+    let lambda = (k * steepest / (1.0 + c * steepest)).max(k * falling / (1.0 - c * falling));
+    // max/min: a NaN (a damaged state) gives the default, and the step reports the NaN loads.
+    MAX_INTERNAL_STEP.min(0.5 / lambda)
+}
+
+/// The bit–rock unit: parameters, inputs, the drilled depth (its only state) and outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BitRockTable {
+    pub params: TableParams,
+    pub motion: BitMotion,
+    /// Depth drilled since the start, ∫ROP dt [m].
+    pub drilled: f64,
+    pub forces: TableForces,
+    /// The loads' expansion for the unit that moves the bit.
+    pub linearisation: Linearisation,
+    /// Measured depth of the hole bottom [m].
+    pub hole_depth: f64,
+    /// Time the motion and outputs belong to [s].
+    pub time: f64,
+    /// The time the motion inputs belong to, when the unit above says (`bit_motion_time`);
+    /// earlier than `time` (or never set): they belong to the start of the step [s].
+    pub motion_time: f64,
+}
+
+impl BitRockTable {
+    pub fn new(params: TableParams) -> Result<Self, String> {
+        params.validate()?;
+        let mut unit = BitRockTable {
+            hole_depth: params.initial_hole_depth,
+            params,
+            motion: BitMotion::default(),
+            drilled: 0.0,
+            forces: TableForces::default(),
+            linearisation: Linearisation::default(),
+            time: 0.0,
+            motion_time: 0.0,
+        };
+        unit.update_outputs();
+        Ok(unit)
+    }
+
+    /// The bit's motion at this unit's time: the inputs moved back by how far they lead it.
+    fn motion_now(&self) -> BitMotion {
+        let lead = (self.motion_time - self.time).max(0.0);
+        BitMotion {
+            position: self.motion.position - self.motion.velocity * lead,
+            angle: self.motion.angle - self.motion.speed * lead,
+            ..self.motion
+        }
+    }
+
+    pub fn update_outputs(&mut self) {
+        let now = self.motion_now();
+        self.forces = evaluate(&self.params, &now, self.drilled);
+        self.linearisation = linearise(&self.params, &now, self.drilled, self.time);
+        self.hole_depth = self.params.initial_hole_depth + self.drilled;
+    }
+
+    /// Advance by `h` with the bit's velocity and speed held and its position and angle
+    /// extrapolated from them (docs/PORTS.md §4.1), classic RK4 on the drilled depth. The motion
+    /// is left at its extrapolated value at the end of the step, so the outputs belong to `t + h`.
+    pub fn step(&mut self, h: f64) {
+        // max/min: never 0 or NaN internal steps, never unbounded (the FMU's guard refuses a
+        // step of more than fmi2's limit before it gets here).
+        let n = (h / internal_step(&self.params))
+            .ceil()
+            .max(1.0)
+            .min(fmi2::model::MAX_INTERNAL_STEPS_PER_CALL);
+        let dt = h / n;
+        let start = self.motion_now();
+        let rate = |tau: f64, drilled: f64| {
+            let m = BitMotion {
+                position: start.position + start.velocity * tau,
+                angle: start.angle + start.speed * tau,
+                ..start
+            };
+            evaluate(&self.params, &m, drilled).rop
+        };
+        let mut d = self.drilled;
+        for k in 0..n as usize {
+            let tau = k as f64 * dt;
+            let k1 = rate(tau, d);
+            let k2 = rate(tau + 0.5 * dt, d + 0.5 * dt * k1);
+            let k3 = rate(tau + 0.5 * dt, d + 0.5 * dt * k2);
+            let k4 = rate(tau + dt, d + dt * k3);
+            d += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        self.drilled = d;
+        self.time += h;
+        self.motion.position = start.position + start.velocity * h;
+        self.motion.angle = start.angle + start.speed * h;
+        self.update_outputs();
+    }
+
+    /// The state and the loads are finite (the FMU adapter's check after a step).
+    pub fn state_is_finite(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("the drilled depth", self.drilled),
+            ("the weight on bit", self.forces.wob),
+            ("the torque on bit", self.forces.tob),
+        ] {
+            if !v.is_finite() {
+                return Err(format!(
+                    "bit-rock (table): {name} became {v} at t = {}",
+                    self.time
+                ));
+            }
+        }
+        Ok(())
+    }
+}
