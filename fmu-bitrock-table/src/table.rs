@@ -375,7 +375,7 @@ pub fn steady_state(p: &TableParams, velocity: f64, speed: f64) -> Option<TableF
 
 /// Largest internal step [s], the thesis unit's: RK4 on dd/dt = ROP(d) is stable for
 /// h |λ| < 2.78; here λ = ∂ROP/∂d = −k s/(1 + c s) for the table's slope s = ∂ROP/∂WOB, at most
-/// 58 1/s for the default table (so h |λ| ≤ 0.06).
+/// 78 1/s for the default table (so h |λ| ≤ 0.08).
 pub const MAX_INTERNAL_STEP: f64 = 1e-3;
 
 /// The internal step for `p`: [`MAX_INTERNAL_STEP`], shorter where the table is steep enough
@@ -494,5 +494,453 @@ impl BitRockTable {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const KN: f64 = 1e3;
+    const RPM: f64 = PI / 30.0;
+    const M_PER_H: f64 = 1.0 / 3600.0;
+
+    fn run(unit: &mut BitRockTable, seconds: f64, h: f64) {
+        for _ in 0..(seconds / h).round() as usize {
+            unit.step(h);
+        }
+    }
+
+    /// A unit pushed down at `velocity` while turning at `speed`, from touching the rock,
+    /// stepped as the FMU steps it (1e-4 s) for `seconds`.
+    fn drilling(p: TableParams, velocity: f64, speed: f64, seconds: f64) -> BitRockTable {
+        let mut unit = BitRockTable::new(p).unwrap();
+        unit.motion = BitMotion {
+            velocity,
+            speed,
+            ..Default::default()
+        };
+        run(&mut unit, seconds, 1e-4);
+        unit
+    }
+
+    #[test]
+    fn steady_drilling_settles_on_the_table() {
+        // The bit pushed down at the table's ROP for a WOB: it must settle at that WOB, drill
+        // at that ROP and take the table's torque there. Expected values by hand from the
+        // default table (field units, BitPerformance::default): a grid point, the middle of a
+        // cell, and a point off the middle of another.
+        // (100 kN, 60 rpm): the grid point itself, 11.50 m/h and 2.249 kN·m.
+        // (75 kN, 40 rpm): the middle of [50, 100] kN × [20, 60] rpm, the corners' mean:
+        //   ROP (2.833 + 5.407 + 6.349 + 11.50)/4, TOB (1.107 + 0.8739 + 2.895 + 2.249)/4.
+        // (120 kN, 100 rpm): 0.4 of [100, 150] kN, 2/9 of [60, 240] rpm:
+        //   at 100 kN 11.50 + (23.68 − 11.50)·2/9, at 150 kN 17.59 + (35.86 − 17.59)·2/9, …
+        let between = |a: f64, b: f64, f: f64| a + (b - a) * f;
+        let cases = [
+            (100.0, 60.0, 11.50, 2.249),
+            (
+                75.0,
+                40.0,
+                (2.833 + 5.407 + 6.349 + 11.50) / 4.0,
+                (1.107 + 0.8739 + 2.895 + 2.249) / 4.0,
+            ),
+            (
+                120.0,
+                100.0,
+                between(
+                    between(11.50, 23.68, 2.0 / 9.0),
+                    between(17.59, 35.86, 2.0 / 9.0),
+                    0.4,
+                ),
+                between(
+                    between(2.249, 1.778, 2.0 / 9.0),
+                    between(3.939, 3.063, 2.0 / 9.0),
+                    0.4,
+                ),
+            ),
+        ];
+        for (wob_kn, rpm, rop_m_per_h, tob_knm) in cases {
+            let p = TableParams::default();
+            let (wob, speed) = (wob_kn * KN, rpm * RPM);
+            let (rop, tob) = (rop_m_per_h * M_PER_H, tob_knm * KN);
+            let velocity = steady_rop(&p, wob, speed);
+            assert!((velocity / rop - 1.0).abs() < 1e-12, "steady_rop {velocity} vs {rop}");
+            let unit = drilling(p.clone(), velocity, speed, 2.0);
+            let f = unit.forces;
+            let reached = p.performance.tob(f.wob, speed).value;
+            for (name, got, want) in [
+                ("WOB", f.wob, wob),
+                ("ROP", f.rop, rop),
+                ("TOB", f.tob, tob),
+                ("TOB vs the table at the reached WOB", f.tob, reached),
+                (
+                    "ROP vs the table at the reached WOB",
+                    f.rop,
+                    p.performance.rop(f.wob, speed).value,
+                ),
+            ] {
+                let error = got / want - 1.0;
+                println!("{wob_kn} kN, {rpm} rpm: {name} {got:.6e} vs {want:.6e}: {error:+.1e}");
+                assert!(error.abs() < 5e-3, "{wob_kn} kN, {rpm} rpm: {name} {got} vs {want}");
+            }
+            assert!(f.on_bottom && !f.outside_table);
+            // The hole deepens as fast as the bit advances.
+            let mut later = unit.clone();
+            run(&mut later, 0.1, 1e-4);
+            let rate = (later.hole_depth - unit.hole_depth) / 0.1;
+            assert!((rate / velocity - 1.0).abs() < 5e-3, "hole {rate} m/s vs {velocity}");
+        }
+    }
+
+    #[test]
+    fn steady_state_inverts_steady_rop() {
+        let p = TableParams::default();
+        for (wob, speed) in [(100e3, 2.0 * PI), (75e3, 3.0), (140e3, 20.0), (10e3, 25.0)] {
+            let v = steady_rop(&p, wob, speed);
+            let s = steady_state(&p, v, speed).unwrap();
+            assert!((s.wob - wob).abs() < 1e-9 * wob, "{} vs {wob}", s.wob);
+            assert!((s.rop - v).abs() < 1e-12 * v, "{} vs {v}", s.rop);
+            assert!((s.penetration - wob / p.rock_stiffness).abs() < 1e-15);
+            assert_eq!(s.tob, p.performance.tob(s.wob, speed).value);
+        }
+        // Faster than the table drills at this speed (36 m/h at 150 kN, 240 rpm): none.
+        assert!(steady_state(&p, 40.0 * M_PER_H, 240.0 * RPM).is_none());
+        assert!(steady_state(&p, 1e-3, 0.0).is_none());
+        assert!(steady_state(&p, -1e-3, 5.0).is_none());
+        assert_eq!(steady_rop(&p, 100e3, -5.0), 0.0);
+    }
+
+    /// A table with a static torque (TOB at speed 0) falling with speed, ROP 0 (nothing
+    /// drilled, so a held bit keeps its WOB); no damping, so WOB = k δ exactly.
+    fn sticky() -> TableParams {
+        let tob = |scale: f64| vec![4000.0 * scale, 3000.0 * scale, 2500.0 * scale];
+        TableParams {
+            performance: BitPerformance {
+                wob: vec![0.0, 100e3, 200e3],
+                speed: vec![0.0, 1.0, 10.0],
+                rop: vec![vec![0.0; 3]; 3],
+                tob: vec![tob(0.0), tob(1.0), tob(2.0)],
+            },
+            rock_damping: 0.0,
+            ..Default::default()
+        }
+    }
+
+    fn at(p: &TableParams, wob: f64, speed: f64) -> TableForces {
+        let m = BitMotion {
+            position: wob / p.rock_stiffness,
+            speed,
+            ..Default::default()
+        };
+        evaluate(p, &m, 0.0)
+    }
+
+    #[test]
+    fn tob_is_odd_and_continuous_through_standstill() {
+        let p = sticky();
+        let w_s = p.regularisation_speed;
+        // The table at 100 kN: 4000 N·m at rest, 3000 at 1 rad/s.
+        assert_eq!(at(&p, 100e3, 0.0).tob, 0.0);
+        let half = at(&p, 100e3, 0.5 * w_s);
+        let table = p.performance.tob(100e3, 0.5 * w_s).value;
+        assert!((half.tob - 0.5 * table).abs() < 1e-9, "{} vs {table}/2", half.tob);
+        assert!((at(&p, 100e3, -0.5 * w_s).tob + half.tob).abs() < 1e-12);
+        // Continuous: a nano-rad/s gives a micro-fraction of the static torque.
+        let tiny = at(&p, 100e3, 1e-9).tob;
+        assert!(tiny > 0.0 && tiny < 4000.0 * 1e-9 / w_s * 1.0001, "{tiny}");
+        assert!(at(&p, 100e3, -1e-9).tob < 0.0);
+        // From ω_s on, the table itself, either way.
+        for speed in [w_s, 0.5, 3.0, 12.0] {
+            let f = at(&p, 100e3, speed);
+            let t = p.performance.tob(f.wob, speed).value;
+            assert_eq!(f.tob, t);
+            assert_eq!(at(&p, 100e3, -speed).tob, -t);
+        }
+        // ROP: 0 turning backwards or at rest, ramped like TOB in the band.
+        let q = TableParams::default();
+        assert_eq!(at(&q, 100e3, -3.0).rop, 0.0);
+        assert_eq!(at(&q, 100e3, 0.0).rop, 0.0);
+        let f = at(&q, 100e3, 0.02);
+        let (rop, table) = (f.rop, q.performance.rop(f.wob, 0.02).value);
+        assert!((rop - 0.4 * table).abs() < 1e-6 * table, "{rop} vs 0.4 × {table}");
+    }
+
+    /// A bit of inertia J on a torsional spring k_t wound from above at Ω (the simplest
+    /// string), its spin stepped explicitly (semi-implicit Euler) at `h`, the torque on bit
+    /// from the unit stepped at the same time: the fraction of the time the bit is stuck
+    /// (below 0.1 rad/s), the largest bit speed, and how often the bit speed changed sign.
+    fn spring_driven(p: TableParams, h: f64, seconds: f64) -> (f64, f64, usize) {
+        let (inertia, k_t, top_speed) = (10.0, 2000.0, 1.0);
+        let mut unit = BitRockTable::new(p).unwrap();
+        unit.motion.position = 100e3 / unit.params.rock_stiffness;
+        let (mut angle, mut speed) = (0.0, 0.0);
+        let (mut stuck, mut fastest, mut flips) = (0, 0.0_f64, 0);
+        let n = (seconds / h).round() as usize;
+        for k in 0..n {
+            let t = k as f64 * h;
+            unit.motion.angle = angle;
+            unit.motion.speed = speed;
+            unit.update_outputs();
+            let torque = k_t * (top_speed * t - angle) - unit.forces.tob;
+            let before = speed;
+            speed += h * torque / inertia;
+            angle += h * speed;
+            unit.step(h);
+            stuck += usize::from(speed.abs() < 0.1);
+            fastest = fastest.max(speed);
+            flips += usize::from(before * speed < 0.0);
+        }
+        (stuck as f64 / n as f64, fastest, flips)
+    }
+
+    #[test]
+    fn a_spring_driven_bit_sticks_and_slips() {
+        // The string winds 4000 N·m (the static torque at 100 kN) in 2 s at 1 rad/s; the bit
+        // creeps below the regularisation speed meanwhile (stuck), then slips and overshoots.
+        let (stuck, fastest, flips) = spring_driven(sticky(), 1e-4, 20.0);
+        println!("ω_s = 0.05 rad/s: stuck {:.0} %, fastest {fastest:.2} rad/s, {flips} sign changes", 100.0 * stuck);
+        assert!(stuck > 0.3 && stuck < 0.95, "stuck {stuck}");
+        assert!(fastest > 1.5, "slips to {fastest} rad/s");
+        // Each stop can cross 0 once or twice; a chattering bit crosses it every step or two.
+        assert!(flips < 100, "{flips} sign changes of the bit speed in 2e5 steps");
+        // Without the regularisation (ω_s → 1e-6 rad/s, TOB nearly the jump sign(ω) T): the
+        // same explicit step cannot take it and the stuck bit chatters about 0.
+        let jump = TableParams {
+            regularisation_speed: 1e-6,
+            ..sticky()
+        };
+        let (_, _, chatter) = spring_driven(jump, 1e-4, 20.0);
+        println!("ω_s = 1e-6 rad/s: {chatter} sign changes");
+        assert!(chatter > 10 * flips.max(100), "{chatter} sign changes");
+    }
+
+    #[test]
+    fn the_damper_s_share_is_solved_not_lagged() {
+        // WOB + c ROP(WOB) = k δ + c ẋ exactly, in every part of the table: inside, beyond the
+        // highest WOB, on the line below the lowest.
+        let mut low = TableParams::default();
+        low.performance.wob[0] = 20e3;
+        low.performance.rop[0] = vec![0.0, 1e-4, 5e-4, 1e-3];
+        low.performance.tob[0] = vec![0.0, 200.0, 180.0, 150.0];
+        for p in [TableParams::default(), low] {
+            for elastic in [5e3, 30e3, 77e3, 120e3, 149e3, 400e3] {
+                for speed in [0.03, 3.0, 2.0 * PI, 25.0, 40.0] {
+                    // Half from the spring, half from the damper.
+                    let m = BitMotion {
+                        position: 0.5 * elastic / p.rock_stiffness,
+                        velocity: 0.5 * elastic / p.rock_damping,
+                        angle: 0.0,
+                        speed,
+                    };
+                    let f = evaluate(&p, &m, 0.0);
+                    let residual = f.wob + p.rock_damping * f.rop - elastic;
+                    assert!(residual.abs() < 1e-9 * elastic, "{elastic} N at {speed} rad/s: {f:?}");
+                    assert_eq!(f.rop, steady_rop(&p, f.wob, speed));
+                    assert_eq!(f.outside_table, f.wob > 150e3 || speed > 240.0 * RPM || f.wob < p.performance.wob[0]);
+                }
+            }
+        }
+    }
+
+    /// Central differences of `evaluate`, steps small against the table's cells and large
+    /// against rounding (as the thesis unit's test takes them).
+    fn finite_differences(p: &TableParams, m: &BitMotion, time: f64) -> Linearisation {
+        let at = evaluate(p, m, 0.0);
+        let shifted = |dx: f64, dv: f64, dw: f64, dt: f64| {
+            let moved = BitMotion {
+                position: m.position + dx,
+                velocity: m.velocity + dv,
+                angle: m.angle + m.speed * dt,
+                speed: m.speed + dw,
+            };
+            evaluate(p, &moved, at.rop * dt)
+        };
+        let (dx, dv, dt) = (1e-8, 1e-5, 1e-6);
+        let dw = 1e-6 * m.speed.abs().max(1.0);
+        let (xp, xm) = (shifted(dx, 0.0, 0.0, 0.0), shifted(-dx, 0.0, 0.0, 0.0));
+        let (vp, vm) = (shifted(0.0, dv, 0.0, 0.0), shifted(0.0, -dv, 0.0, 0.0));
+        let (tp, tm) = (shifted(0.0, 0.0, 0.0, dt), shifted(0.0, 0.0, 0.0, -dt));
+        let (wp, wm) = (shifted(0.0, 0.0, dw, 0.0), shifted(0.0, 0.0, -dw, 0.0));
+        let torque_d_force = (xp.tob - xm.tob) / (xp.wob - xm.wob);
+        Linearisation {
+            force_d_position: (xp.wob - xm.wob) / (2.0 * dx),
+            force_d_velocity: (vp.wob - vm.wob) / (2.0 * dv),
+            force_d_time: (tp.wob - tm.wob) / (2.0 * dt),
+            torque_d_force,
+            // ∂T/∂ω at fixed x, less what comes through WOB's own (small) speed dependence.
+            torque_d_speed: (wp.tob - wm.tob - torque_d_force * (wp.wob - wm.wob)) / (2.0 * dw),
+            reference_time: time,
+            reference_position: m.position,
+            reference_velocity: m.velocity,
+            reference_speed: m.speed,
+        }
+    }
+
+    #[test]
+    fn the_linearisation_matches_finite_differences_of_the_law() {
+        let p = TableParams::default();
+        let cases = [
+            (6.5e-5, 3e-3, 4.0),    // 75 kN, between the 20 and 60 rpm columns
+            (1.1e-4, 5e-3, 12.0),   // 128 kN, between 60 and 240 rpm
+            (6.5e-5, -1e-3, 0.02),  // in the regularisation band, backing off
+            (6.5e-5, 1e-3, -3.0),   // turning backwards: no cutting, TOB < 0
+            (2.0e-4, 1e-3, 8.0),    // 232 kN: beyond the highest WOB, held
+        ];
+        for (position, velocity, speed) in cases {
+            let m = BitMotion {
+                position,
+                velocity,
+                angle: 0.3,
+                speed,
+            };
+            let at = evaluate(&p, &m, 0.0);
+            assert!(at.wob > 0.0, "{m:?} must press on the rock");
+            let (got, want) = (linearise(&p, &m, 0.0, 1.0), finite_differences(&p, &m, 1.0));
+            for (name, g, e, scale) in [
+                ("dW/dx", got.force_d_position, want.force_d_position, p.rock_stiffness),
+                ("dW/dv", got.force_d_velocity, want.force_d_velocity, p.rock_damping),
+                ("dW/dt", got.force_d_time, want.force_d_time, 1e-3 * p.rock_stiffness),
+                ("dT/dW", got.torque_d_force, want.torque_d_force, at.tob.abs() / at.wob),
+                ("dT/dspeed", got.torque_d_speed, want.torque_d_speed, at.tob.abs() / speed.abs()),
+            ] {
+                assert!(
+                    (g - e).abs() <= 1e-5 * scale,
+                    "{m:?} {name}: {g} vs differences {e}"
+                );
+            }
+            assert_eq!(got.reference_time, 1.0);
+        }
+        // The band's slope is the ramp's: ρ' T + ρ ∂T/∂ω.
+        let m = BitMotion {
+            position: 6.5e-5,
+            velocity: 0.0,
+            angle: 0.0,
+            speed: 0.02,
+        };
+        let at = evaluate(&p, &m, 0.0);
+        let t = p.performance.tob(at.wob, 0.02);
+        let lin = linearise(&p, &m, 0.0, 0.0);
+        let expect = t.value / 0.05 + 0.4 * t.d_speed;
+        assert!((lin.torque_d_speed - expect).abs() < 1e-9 * expect);
+    }
+
+    /// Off bottom the loads are 0 and the expansion is the contact's about its point of
+    /// touch: 0 at the motion it was made for, the law itself once the bit has landed.
+    #[test]
+    fn off_bottom_the_expansion_lands_the_bit_where_the_law_does() {
+        let p = TableParams::default();
+        let m = BitMotion {
+            position: -3e-4, // 0.3 mm above the rock
+            velocity: 2e-3,
+            angle: 0.0,
+            speed: 12.0,
+        };
+        let at = evaluate(&p, &m, 0.0);
+        assert!(!at.on_bottom && at.wob == 0.0 && at.tob == 0.0);
+        let lin = linearise(&p, &m, 0.0, 2.0);
+        let expanded = |x: f64, v: f64| {
+            (lin.force_d_position * (x - lin.reference_position)
+                + lin.force_d_velocity * (v - lin.reference_velocity))
+                .max(0.0)
+        };
+        assert_eq!(expanded(m.position, m.velocity), 0.0);
+        // Landed: 20 µm into the rock at 1 mm/s, WOB ≈ 23 kN, inside the first WOB cell.
+        let (x, v) = (2e-5, 1e-3);
+        let law = evaluate(&p, &BitMotion { position: x, velocity: v, ..m }, 0.0);
+        assert!(law.wob > 1e4 && law.wob < 50e3 && law.rop > 0.0, "{law:?}");
+        let force = expanded(x, v);
+        assert!((force - law.wob).abs() < 1e-9 * law.wob, "WOB {force} vs {}", law.wob);
+        let torque = lin.torque_d_force * force;
+        assert!((torque - law.tob).abs() < 1e-9 * law.tob, "TOB {torque} vs {}", law.tob);
+    }
+
+    #[test]
+    fn wob_is_never_negative_and_zero_off_bottom() {
+        let p = TableParams::default();
+        for (position, velocity) in [(-1e-3, 0.0), (1e-6, -1.0), (0.0, 0.0), (-1e-6, 1.0)] {
+            let f = evaluate(
+                &p,
+                &BitMotion {
+                    position,
+                    velocity,
+                    speed: 10.0,
+                    ..Default::default()
+                },
+                0.0,
+            );
+            assert_eq!((f.wob, f.rop, f.tob), (0.0, 0.0, 0.0), "{position}, {velocity}");
+            assert!(!f.on_bottom);
+        }
+    }
+
+    #[test]
+    fn an_initial_gap_keeps_the_bit_off_bottom_until_it_closes() {
+        let p = TableParams {
+            initial_gap: 0.01,
+            ..Default::default()
+        };
+        let mut unit = BitRockTable::new(p).unwrap();
+        unit.motion = BitMotion {
+            velocity: 0.02,
+            speed: 10.0,
+            ..Default::default()
+        };
+        run(&mut unit, 0.4, 1e-4);
+        assert_eq!(unit.forces.wob, 0.0, "gap 10 mm, 8 mm travelled");
+        run(&mut unit, 0.2, 1e-4);
+        assert!(unit.forces.wob > 0.0);
+    }
+
+    #[test]
+    fn the_internal_step_shortens_for_a_steep_table() {
+        let p = TableParams::default();
+        assert_eq!(internal_step(&p), MAX_INTERNAL_STEP);
+        // ROP 100 times the default's: the steepest slope is then 100 × 12.18 m/h per 50 kN
+        // (at 240 rpm) = 6.77e-6 m/(s·N), λ = k s/(1 + c s) = 3.9e3 1/s, h = 0.5/λ = 1.3e-4 s.
+        let mut steep = p.clone();
+        for row in &mut steep.performance.rop {
+            row.iter_mut().for_each(|r| *r *= 100.0);
+        }
+        let s = (23.68 - 11.50) * M_PER_H / 50e3 * 100.0;
+        let lambda = 1.16e9 * s / (1.0 + 1.5e5 * s);
+        assert!((internal_step(&steep) - 0.5 / lambda).abs() < 1e-12, "{}", internal_step(&steep));
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_by_name() {
+        let refused = |p: TableParams, expect: &str| {
+            let e = BitRockTable::new(p).unwrap_err();
+            assert!(e.contains(expect), "{e}: want '{expect}'");
+        };
+        refused(
+            TableParams {
+                bit_radius: -0.1,
+                ..Default::default()
+            },
+            "bit_radius = -0.1",
+        );
+        refused(
+            TableParams {
+                rock_damping: f64::NAN,
+                ..Default::default()
+            },
+            "rock_damping",
+        );
+        refused(
+            TableParams {
+                regularisation_speed: 0.0,
+                ..Default::default()
+            },
+            "regularisation_speed = 0",
+        );
+        let mut bad = TableParams::default();
+        bad.performance.speed[2] = bad.performance.speed[1];
+        refused(bad, "speed axis is not strictly increasing");
+        // ROP falling from 1.2 m/s at 100 kN to 0 at 150 kN (240 rpm): −2.4e-5 m/s per N,
+        // steeper than 1/c = 6.7e-6: WOB + c ROP(WOB) would fall, the WOB not be unique.
+        let mut founder = TableParams::default();
+        founder.performance.rop[2][3] = 1.2;
+        founder.performance.rop[3][3] = 0.0;
+        refused(founder, "does not increase there");
     }
 }
