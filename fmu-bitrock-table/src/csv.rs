@@ -86,7 +86,10 @@ fn units(q: Quantity) -> &'static [Unit] {
 }
 
 fn name(q: Quantity) -> &'static str {
-    QUANTITIES.iter().find(|(x, _)| *x == q).map_or("", |(_, n)| n)
+    QUANTITIES
+        .iter()
+        .find(|(x, _)| *x == q)
+        .map_or("", |(_, n)| n)
 }
 
 const EXAMPLE: &str = "wob [kN], speed [rpm], rop [m/h], tob [kN.m]";
@@ -201,7 +204,10 @@ impl BitPerformance {
                 "the CSV has no header line, only blank lines and comments (the header is e.g. `{EXAMPLE}`)"
             ));
         };
-        let Header { order: columns, unit } = header(header_line, header_text)?;
+        let Header {
+            order: columns,
+            unit,
+        } = header(header_line, header_text)?;
         let order: Vec<&str> = columns.iter().map(|(q, _)| name(*q)).collect();
         let mut rows: Vec<Row> = Vec::new();
         for (line, text) in lines {
@@ -289,7 +295,11 @@ impl BitPerformance {
         let si = |v: f64, u: Unit| v * u.times / u.over;
         let matrix = |k: usize, u: Unit| -> Vec<Vec<f64>> {
             grid.iter()
-                .map(|r| r.iter().map(|c| c.map_or(f64::NAN, |row| si(row.values[k], u))).collect())
+                .map(|r| {
+                    r.iter()
+                        .map(|c| c.map_or(f64::NAN, |row| si(row.values[k], u)))
+                        .collect()
+                })
                 .collect()
         };
         let table = BitPerformance {
@@ -338,7 +348,11 @@ wob [N], speed [rad/s], rop [m/s], tob [N.m]
                     2, 4, 60, 2\r\n";
         let t = BitPerformance::from_csv(text).unwrap();
         assert_eq!(t.wob, [4448.2216152605, 2.0 * 4448.2216152605]);
-        assert!((t.speed[0] - 2.0 * PI).abs() < 4e-15, "60 rpm = 2π rad/s: {}", t.speed[0]);
+        assert!(
+            (t.speed[0] - 2.0 * PI).abs() < 4e-15,
+            "60 rpm = 2π rad/s: {}",
+            t.speed[0]
+        );
         assert!((t.speed[1] - 4.0 * PI).abs() < 1e-14);
         // row wob 1 klbf: (60 rpm: rop 1 ft/h, tob 1 kft.lbf), (120 rpm: 2 ft/h, 1 kft.lbf)
         assert_eq!(t.rop[0][0], 0.3048 / 3600.0);
@@ -354,11 +368,20 @@ wob [N], speed [rad/s], rop [m/s], tob [N.m]
         let rpm = "speed [rpm], rop [m/s], tob [N.m]";
         assert_eq!(one(&format!("wob [lbf], {rpm}"), 0), 4.4482216152605);
         assert_eq!(one(&format!("wob [kN], {rpm}"), 0), 1e3);
-        assert_eq!(one("wob [N], speed [rpm], rop [m/s], tob [N.m]", 1), 2.0 * PI / 60.0);
-        assert_eq!(one("wob [N], speed [rad/s], rop [m/h], tob [N.m]", 2), 1.0 / 3600.0);
+        assert_eq!(
+            one("wob [N], speed [rpm], rop [m/s], tob [N.m]", 1),
+            2.0 * PI / 60.0
+        );
+        assert_eq!(
+            one("wob [N], speed [rad/s], rop [m/h], tob [N.m]", 2),
+            1.0 / 3600.0
+        );
         assert_eq!(one("wob [N], speed [rad/s], rop [m/s], tob [kN.m]", 3), 1e3);
         let ft_lbf = one("wob [N], speed [rad/s], rop [m/s], tob [ft.lbf]", 3);
-        assert!((ft_lbf - 0.3048 * 4.4482216152605).abs() < 1e-15, "{ft_lbf}");
+        assert!(
+            (ft_lbf - 0.3048 * 4.4482216152605).abs() < 1e-15,
+            "{ft_lbf}"
+        );
     }
 
     /// The error for `text`, which must name every one of `expect`.

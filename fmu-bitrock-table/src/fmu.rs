@@ -140,7 +140,10 @@ mod tests {
         let ours = BitRockTable::variables(&TableParams::default());
         let theirs = fmu_bitrock::BitRock::variables(&fmu_bitrock::BitRockParams::default());
         let mut compared = Vec::new();
-        for t in theirs.iter().filter(|t| t.causality != Causality::Parameter) {
+        for t in theirs
+            .iter()
+            .filter(|t| t.causality != Causality::Parameter)
+        {
             let Some(o) = ours.iter().find(|o| o.name == t.name) else {
                 continue;
             };

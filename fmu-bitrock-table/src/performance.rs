@@ -120,7 +120,10 @@ fn cell(axis: &[f64], x: f64) -> Cell {
             inside: false,
         }
     } else {
-        let index = axis.partition_point(|&a| a <= x).saturating_sub(1).min(last - 1);
+        let index = axis
+            .partition_point(|&a| a <= x)
+            .saturating_sub(1)
+            .min(last - 1);
         Cell {
             index,
             fraction: (x - axis[index]) / (axis[index + 1] - axis[index]),
@@ -355,7 +358,10 @@ mod tests {
         let high = t.tob(150e3, 6.0);
         assert_eq!(high.value, 4400.0);
         assert_eq!(high.d_wob, 0.0);
-        assert!((high.d_speed + 100.0).abs() < 1e-9, "along the speed axis: {high:?}");
+        assert!(
+            (high.d_speed + 100.0).abs() < 1e-9,
+            "along the speed axis: {high:?}"
+        );
         let fast = t.rop(60e3, 30.0);
         assert_eq!((fast.value, fast.d_speed), (6e-3, 0.0));
         let slow = t.rop(60e3, 0.5);

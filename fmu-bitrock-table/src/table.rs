@@ -193,8 +193,8 @@ struct Slopes {
 fn solve(p: &TableParams, elastic: f64, speed: f64, rho: f64) -> (f64, f64) {
     let t = &p.performance;
     let cr = p.rock_damping * rho;
-    // A bit that does not turn forward does not cut.
-    if !(speed > 0.0) {
+    // A bit that does not turn forward does not cut (a NaN speed neither).
+    if speed.is_nan() || speed <= 0.0 {
         return (elastic, 0.0);
     }
     let rate = |wob: f64| t.rop(wob, speed).value;
@@ -239,7 +239,11 @@ fn contact(p: &TableParams, m: &BitMotion, drilled: f64) -> (TableForces, Slopes
     // The slopes at WOB → 0+: what the expansion about the point of touch uses.
     let mut slopes = Slopes {
         elastic,
-        rop_d_wob: if forward { rho * t.rop(0.0, m.speed).d_wob } else { 0.0 },
+        rop_d_wob: if forward {
+            rho * t.rop(0.0, m.speed).d_wob
+        } else {
+            0.0
+        },
         tob_d_wob: sign * rho * t.tob(0.0, speed_abs).d_wob,
         tob_d_speed: 0.0,
     };
@@ -326,7 +330,7 @@ pub fn linearise(p: &TableParams, m: &BitMotion, drilled: f64, time: f64) -> Lin
 /// [rad/s]: the table's ROP there (ρ included), 0 unless the bit turns forward. What a
 /// prescribed-motion source feeds a bit–rock unit alone to settle at `wob`.
 pub fn steady_rop(p: &TableParams, wob: f64, speed: f64) -> f64 {
-    if !(speed > 0.0) {
+    if speed.is_nan() || speed <= 0.0 {
         return 0.0;
     }
     p.ramp(speed).0 * p.performance.rop(wob.max(0.0), speed).value
@@ -339,7 +343,7 @@ pub fn steady_rop(p: &TableParams, wob: f64, speed: f64) -> f64 {
 /// drills at `velocity` at this speed (ROP is held beyond the grid, so it is bounded), for a
 /// negative velocity or a bit not turning forward.
 pub fn steady_state(p: &TableParams, velocity: f64, speed: f64) -> Option<TableForces> {
-    if !(speed > 0.0) || !(velocity >= 0.0) {
+    if speed.is_nan() || speed <= 0.0 || velocity.is_nan() || velocity < 0.0 {
         return None;
     }
     let rate = |wob: f64| steady_rop(p, wob, speed);
@@ -370,7 +374,11 @@ pub fn steady_state(p: &TableParams, velocity: f64, speed: f64) -> Option<TableF
         angle: 0.0,
         speed,
     };
-    Some(evaluate(p, &motion, -wob / p.rock_stiffness - p.initial_gap))
+    Some(evaluate(
+        p,
+        &motion,
+        -wob / p.rock_stiffness - p.initial_gap,
+    ))
 }
 
 /// Largest internal step [s], the thesis unit's: RK4 on dd/dt = ROP(d) is stable for
@@ -447,12 +455,11 @@ impl BitRockTable {
     /// extrapolated from them (docs/PORTS.md §4.1), classic RK4 on the drilled depth. The motion
     /// is left at its extrapolated value at the end of the step, so the outputs belong to `t + h`.
     pub fn step(&mut self, h: f64) {
-        // max/min: never 0 or NaN internal steps, never unbounded (the FMU's guard refuses a
-        // step of more than fmi2's limit before it gets here).
+        // Never 0 internal steps, never unbounded (the FMU's guard refuses a step of more than
+        // fmi2's limit before it gets here).
         let n = (h / internal_step(&self.params))
             .ceil()
-            .max(1.0)
-            .min(fmi2::model::MAX_INTERNAL_STEPS_PER_CALL);
+            .clamp(1.0, fmi2::model::MAX_INTERNAL_STEPS_PER_CALL);
         let dt = h / n;
         let start = self.motion_now();
         let rate = |tau: f64, drilled: f64| {
@@ -564,7 +571,10 @@ mod tests {
             let (wob, speed) = (wob_kn * KN, rpm * RPM);
             let (rop, tob) = (rop_m_per_h * M_PER_H, tob_knm * KN);
             let velocity = steady_rop(&p, wob, speed);
-            assert!((velocity / rop - 1.0).abs() < 1e-12, "steady_rop {velocity} vs {rop}");
+            assert!(
+                (velocity / rop - 1.0).abs() < 1e-12,
+                "steady_rop {velocity} vs {rop}"
+            );
             let unit = drilling(p.clone(), velocity, speed, 2.0);
             let f = unit.forces;
             let reached = p.performance.tob(f.wob, speed).value;
@@ -581,14 +591,20 @@ mod tests {
             ] {
                 let error = got / want - 1.0;
                 println!("{wob_kn} kN, {rpm} rpm: {name} {got:.6e} vs {want:.6e}: {error:+.1e}");
-                assert!(error.abs() < 5e-3, "{wob_kn} kN, {rpm} rpm: {name} {got} vs {want}");
+                assert!(
+                    error.abs() < 5e-3,
+                    "{wob_kn} kN, {rpm} rpm: {name} {got} vs {want}"
+                );
             }
             assert!(f.on_bottom && !f.outside_table);
             // The hole deepens as fast as the bit advances.
             let mut later = unit.clone();
             run(&mut later, 0.1, 1e-4);
             let rate = (later.hole_depth - unit.hole_depth) / 0.1;
-            assert!((rate / velocity - 1.0).abs() < 5e-3, "hole {rate} m/s vs {velocity}");
+            assert!(
+                (rate / velocity - 1.0).abs() < 5e-3,
+                "hole {rate} m/s vs {velocity}"
+            );
         }
     }
 
@@ -643,7 +659,11 @@ mod tests {
         assert_eq!(at(&p, 100e3, 0.0).tob, 0.0);
         let half = at(&p, 100e3, 0.5 * w_s);
         let table = p.performance.tob(100e3, 0.5 * w_s).value;
-        assert!((half.tob - 0.5 * table).abs() < 1e-9, "{} vs {table}/2", half.tob);
+        assert!(
+            (half.tob - 0.5 * table).abs() < 1e-9,
+            "{} vs {table}/2",
+            half.tob
+        );
         assert!((at(&p, 100e3, -0.5 * w_s).tob + half.tob).abs() < 1e-12);
         // Continuous: a nano-rad/s gives a micro-fraction of the static torque.
         let tiny = at(&p, 100e3, 1e-9).tob;
@@ -662,7 +682,10 @@ mod tests {
         assert_eq!(at(&q, 100e3, 0.0).rop, 0.0);
         let f = at(&q, 100e3, 0.02);
         let (rop, table) = (f.rop, q.performance.rop(f.wob, 0.02).value);
-        assert!((rop - 0.4 * table).abs() < 1e-6 * table, "{rop} vs 0.4 × {table}");
+        assert!(
+            (rop - 0.4 * table).abs() < 1e-6 * table,
+            "{rop} vs 0.4 × {table}"
+        );
     }
 
     /// A bit of inertia J on a torsional spring k_t wound from above at Ω (the simplest
@@ -698,11 +721,17 @@ mod tests {
         // The string winds 4000 N·m (the static torque at 100 kN) in 2 s at 1 rad/s; the bit
         // creeps below the regularisation speed meanwhile (stuck), then slips and overshoots.
         let (stuck, fastest, flips) = spring_driven(sticky(), 1e-4, 20.0);
-        println!("ω_s = 0.05 rad/s: stuck {:.0} %, fastest {fastest:.2} rad/s, {flips} sign changes", 100.0 * stuck);
+        println!(
+            "ω_s = 0.05 rad/s: stuck {:.0} %, fastest {fastest:.2} rad/s, {flips} sign changes",
+            100.0 * stuck
+        );
         assert!(stuck > 0.3 && stuck < 0.95, "stuck {stuck}");
         assert!(fastest > 1.5, "slips to {fastest} rad/s");
         // Each stop can cross 0 once or twice; a chattering bit crosses it every step or two.
-        assert!(flips < 100, "{flips} sign changes of the bit speed in 2e5 steps");
+        assert!(
+            flips < 100,
+            "{flips} sign changes of the bit speed in 2e5 steps"
+        );
         // Without the regularisation (ω_s → 1e-6 rad/s, TOB nearly the jump sign(ω) T): the
         // same explicit step cannot take it and the stuck bit chatters about 0.
         let jump = TableParams {
@@ -734,9 +763,15 @@ mod tests {
                     };
                     let f = evaluate(&p, &m, 0.0);
                     let residual = f.wob + p.rock_damping * f.rop - elastic;
-                    assert!(residual.abs() < 1e-9 * elastic, "{elastic} N at {speed} rad/s: {f:?}");
+                    assert!(
+                        residual.abs() < 1e-9 * elastic,
+                        "{elastic} N at {speed} rad/s: {f:?}"
+                    );
                     assert_eq!(f.rop, steady_rop(&p, f.wob, speed));
-                    assert_eq!(f.outside_table, f.wob > 150e3 || speed > 240.0 * RPM || f.wob < p.performance.wob[0]);
+                    assert_eq!(
+                        f.outside_table,
+                        f.wob > 150e3 || speed > 240.0 * RPM || f.wob < p.performance.wob[0]
+                    );
                 }
             }
         }
@@ -780,11 +815,11 @@ mod tests {
     fn the_linearisation_matches_finite_differences_of_the_law() {
         let p = TableParams::default();
         let cases = [
-            (6.5e-5, 3e-3, 4.0),    // 75 kN, between the 20 and 60 rpm columns
-            (1.1e-4, 5e-3, 12.0),   // 128 kN, between 60 and 240 rpm
-            (6.5e-5, -1e-3, 0.02),  // in the regularisation band, backing off
-            (6.5e-5, 1e-3, -3.0),   // turning backwards: no cutting, TOB < 0
-            (2.0e-4, 1e-3, 8.0),    // 232 kN: beyond the highest WOB, held
+            (6.5e-5, 3e-3, 4.0),   // 75 kN, between the 20 and 60 rpm columns
+            (1.1e-4, 5e-3, 12.0),  // 128 kN, between 60 and 240 rpm
+            (6.5e-5, -1e-3, 0.02), // in the regularisation band, backing off
+            (6.5e-5, 1e-3, -3.0),  // turning backwards: no cutting, TOB < 0
+            (2.0e-4, 1e-3, 8.0),   // 232 kN: beyond the highest WOB, held
         ];
         for (position, velocity, speed) in cases {
             let m = BitMotion {
@@ -797,11 +832,36 @@ mod tests {
             assert!(at.wob > 0.0, "{m:?} must press on the rock");
             let (got, want) = (linearise(&p, &m, 0.0, 1.0), finite_differences(&p, &m, 1.0));
             for (name, g, e, scale) in [
-                ("dW/dx", got.force_d_position, want.force_d_position, p.rock_stiffness),
-                ("dW/dv", got.force_d_velocity, want.force_d_velocity, p.rock_damping),
-                ("dW/dt", got.force_d_time, want.force_d_time, 1e-3 * p.rock_stiffness),
-                ("dT/dW", got.torque_d_force, want.torque_d_force, at.tob.abs() / at.wob),
-                ("dT/dspeed", got.torque_d_speed, want.torque_d_speed, at.tob.abs() / speed.abs()),
+                (
+                    "dW/dx",
+                    got.force_d_position,
+                    want.force_d_position,
+                    p.rock_stiffness,
+                ),
+                (
+                    "dW/dv",
+                    got.force_d_velocity,
+                    want.force_d_velocity,
+                    p.rock_damping,
+                ),
+                (
+                    "dW/dt",
+                    got.force_d_time,
+                    want.force_d_time,
+                    1e-3 * p.rock_stiffness,
+                ),
+                (
+                    "dT/dW",
+                    got.torque_d_force,
+                    want.torque_d_force,
+                    at.tob.abs() / at.wob,
+                ),
+                (
+                    "dT/dspeed",
+                    got.torque_d_speed,
+                    want.torque_d_speed,
+                    at.tob.abs() / speed.abs(),
+                ),
             ] {
                 assert!(
                     (g - e).abs() <= 1e-5 * scale,
@@ -846,12 +906,28 @@ mod tests {
         assert_eq!(expanded(m.position, m.velocity), 0.0);
         // Landed: 20 µm into the rock at 1 mm/s, WOB ≈ 23 kN, inside the first WOB cell.
         let (x, v) = (2e-5, 1e-3);
-        let law = evaluate(&p, &BitMotion { position: x, velocity: v, ..m }, 0.0);
+        let law = evaluate(
+            &p,
+            &BitMotion {
+                position: x,
+                velocity: v,
+                ..m
+            },
+            0.0,
+        );
         assert!(law.wob > 1e4 && law.wob < 50e3 && law.rop > 0.0, "{law:?}");
         let force = expanded(x, v);
-        assert!((force - law.wob).abs() < 1e-9 * law.wob, "WOB {force} vs {}", law.wob);
+        assert!(
+            (force - law.wob).abs() < 1e-9 * law.wob,
+            "WOB {force} vs {}",
+            law.wob
+        );
         let torque = lin.torque_d_force * force;
-        assert!((torque - law.tob).abs() < 1e-9 * law.tob, "TOB {torque} vs {}", law.tob);
+        assert!(
+            (torque - law.tob).abs() < 1e-9 * law.tob,
+            "TOB {torque} vs {}",
+            law.tob
+        );
     }
 
     #[test]
@@ -868,7 +944,11 @@ mod tests {
                 },
                 0.0,
             );
-            assert_eq!((f.wob, f.rop, f.tob), (0.0, 0.0, 0.0), "{position}, {velocity}");
+            assert_eq!(
+                (f.wob, f.rop, f.tob),
+                (0.0, 0.0, 0.0),
+                "{position}, {velocity}"
+            );
             assert!(!f.on_bottom);
         }
     }
@@ -903,7 +983,11 @@ mod tests {
         }
         let s = (23.68 - 11.50) * M_PER_H / 50e3 * 100.0;
         let lambda = 1.16e9 * s / (1.0 + 1.5e5 * s);
-        assert!((internal_step(&steep) - 0.5 / lambda).abs() < 1e-12, "{}", internal_step(&steep));
+        assert!(
+            (internal_step(&steep) - 0.5 / lambda).abs() < 1e-12,
+            "{}",
+            internal_step(&steep)
+        );
     }
 
     #[test]

@@ -137,9 +137,8 @@ fn the_yc_sample_file_is_the_thesis_law_sampled() {
     let read = BitPerformance::from_csv(&text).expect("the file reads");
     assert_eq!(read.wob, law.wob);
     assert_eq!(read.speed, law.speed);
-    for i in 0..law.wob.len() {
-        for j in 0..law.speed.len() {
-            let (w, s) = (WOB_KN[i], SPEED_RPM[j]);
+    for (i, w) in WOB_KN.iter().enumerate() {
+        for (j, s) in SPEED_RPM.iter().enumerate() {
             for (name, file, law, resolution) in [
                 ("rop", read.rop[i][j], law.rop[i][j], ROP_RESOLUTION),
                 ("tob", read.tob[i][j], law.tob[i][j], TOB_RESOLUTION),
@@ -166,17 +165,15 @@ fn the_default_table_is_the_thesis_law_rounded() {
     let wob_kn: Vec<f64> = d.wob.iter().map(|w| w / KN).collect();
     let speed_rpm: Vec<f64> = d.speed.iter().map(|s| (s / rpm(1.0)).round()).collect();
     let law = sampled(&BitRockParams::default(), &wob_kn, &speed_rpm);
-    for i in 0..d.wob.len() {
-        for j in 0..d.speed.len() {
+    for (i, w) in wob_kn.iter().enumerate() {
+        for (j, s) in speed_rpm.iter().enumerate() {
             for (name, got, want) in [
                 ("rop", d.rop[i][j], law.rop[i][j]),
                 ("tob", d.tob[i][j], law.tob[i][j]),
             ] {
                 assert!(
                     (got - want).abs() <= 5e-4 * want.abs(),
-                    "{name} at {} kN, {} rpm: {got} vs the law {want}",
-                    wob_kn[i],
-                    speed_rpm[j]
+                    "{name} at {w} kN, {s} rpm: {got} vs the law {want}"
                 );
             }
         }
@@ -240,8 +237,10 @@ fn a_table_sampled_from_the_thesis_law_reproduces_it_between_grid_points() {
         let rop = steady_rop(&table, wob, speed);
         let tob = t.tob(wob, speed).value;
         let (cw, cs) = (cell(&t.wob, wob), cell(&t.speed, speed));
-        let rop_bound = bilinear_bound(|w, s| yc(&p, w, s).0, (wob, speed), cw, cs) + ROP_RESOLUTION;
-        let tob_bound = bilinear_bound(|w, s| yc(&p, w, s).1, (wob, speed), cw, cs) + TOB_RESOLUTION;
+        let rop_bound =
+            bilinear_bound(|w, s| yc(&p, w, s).0, (wob, speed), cw, cs) + ROP_RESOLUTION;
+        let tob_bound =
+            bilinear_bound(|w, s| yc(&p, w, s).1, (wob, speed), cw, cs) + TOB_RESOLUTION;
         println!(
             "{wob_kn} kN, {speed_rpm} rpm: ROP {:.4} m/h vs the law {:.4} ({:+.2e}, bound {:.2e}); TOB {:.2} N.m vs {:.2} ({:+.2e}, bound {:.2e})",
             rop / M_PER_H,
