@@ -468,6 +468,18 @@ wob [N], speed [rad/s], rop [m/s], tob [N.m]
     }
 
     #[test]
+    fn the_readme_example_reads() {
+        let readme = include_str!("../README.md");
+        let start = readme.find("```text\n# Comments").expect("the example") + 8;
+        let end = start + readme[start..].find("```").unwrap();
+        let t = BitPerformance::from_csv(&readme[start..end]).unwrap();
+        assert_eq!(t.wob, [0.0, 100e3]);
+        assert!((t.speed[1] - 2.0 * PI).abs() < 4e-15);
+        assert_eq!(t.rop[1][1], 11.50 / 3600.0);
+        assert_eq!(t.tob[1][1], 2249.0);
+    }
+
+    #[test]
     fn a_single_wob_or_speed_is_refused_naming_its_lines() {
         let text = "wob [N], speed [rad/s], rop [m/s], tob [N.m]\n1000, 1, 0.001, 10\n1000, 2, 0.002, 20\n";
         refused(text, &["lines 2–3: only one WOB value (1000, line 2)"]);
