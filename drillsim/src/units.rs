@@ -41,6 +41,8 @@ pub trait Law: Registered<Parameters = Config<Self>> {
     const NAME: &'static str;
     /// The parameters that say which bit and rock it is, in `drillsim check`'s line.
     const SUMMARY: &'static [&'static str];
+    /// Section keys without which it cannot run (its parameters have defaults).
+    const REQUIRED: &'static [&'static str] = &[];
     /// The ROP [m/s] at which it carries `wob` [N] with the bit turning at `speed` [rad/s]
     /// (what a prescribed-motion source feeds a bit–rock unit alone).
     fn steady_rop(c: &Config<Self>, wob: f64, speed: f64) -> f64;
@@ -148,13 +150,14 @@ fn law<R: Law + 'static>() -> Unit {
 }
 
 /// Every unit, top of the chain first; the bit–rock laws last, the default law first of them.
-pub fn all() -> [Unit; 5] {
+pub fn all() -> [Unit; 6] {
     [
         entry::<TopDrive>(),
         entry::<DrillString>(),
         entry::<Bha>(),
         law::<BitRock>(),
         law::<BitRockRgd>(),
+        law::<BitRockTable>(),
     ]
 }
 
@@ -282,6 +285,9 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
             .keys()
             .any(|k| BitRockSection::parameter(k) == name)
     };
+    for key in R::REQUIRED.iter().filter(|k| !given(k)) {
+        problems.push(format!("bit_rock (law = \"{}\"): missing {key}", R::NAME));
+    }
     if !given("initial_hole_depth") {
         set(
             &mut c,
@@ -425,6 +431,50 @@ impl Law for BitRockRgd {
     }
     fn rock_contact(c: &fmu_bitrock_rgd::RgdParams) -> (f64, f64) {
         (c.contact_stiffness, c.contact_damping)
+    }
+}
+
+struct BitRockTable;
+impl Registered for BitRockTable {
+    type M = fmu_bitrock_table::BitRockTable;
+    const PART: &'static str = "bitrock";
+    const PACKAGE: &'static str = "bitrock-table-cdylib";
+    type Parameters = fmu_bitrock_table::TableParams;
+    const PARAMETERS: &'static [Parameter<fmu_bitrock_table::TableParams>] =
+        &fmu_bitrock_table::table::PARAMETERS;
+    fn config(s: &Scenario) -> Result<fmu_bitrock_table::TableParams, String> {
+        read_law::<Self>(s)
+    }
+    fn validate(c: &fmu_bitrock_table::TableParams) -> Result<(), String> {
+        c.validate()
+    }
+}
+impl Law for BitRockTable {
+    const NAME: &'static str = "table";
+    const SUMMARY: &'static [&'static str] = &["rock_stiffness", "regularisation_speed"];
+    const REQUIRED: &'static [&'static str] = &["performance"];
+    fn steady_rop(c: &fmu_bitrock_table::TableParams, wob: f64, speed: f64) -> f64 {
+        fmu_bitrock_table::table::steady_rop(c, wob, speed)
+    }
+    fn rock_contact(c: &fmu_bitrock_table::TableParams) -> (f64, f64) {
+        (c.rock_stiffness, c.rock_damping)
+    }
+    /// `performance = "FILE.csv"`: the measured table, beside the scenario file.
+    fn other_key(
+        c: &mut fmu_bitrock_table::TableParams,
+        key: &str,
+        value: &toml::Value,
+        s: &Scenario,
+    ) -> Option<Result<(), String>> {
+        (key == "performance").then(|| {
+            let file = value.as_str().ok_or("must be a file name (a string)")?;
+            let path = s.dir.clone().unwrap_or_default().join(file);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            c.performance = fmu_bitrock_table::BitPerformance::from_csv(&text)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok(())
+        })
     }
 }
 

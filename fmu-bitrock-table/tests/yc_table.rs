@@ -1,4 +1,5 @@
-//! A table sampled from the thesis law (Yigit–Christoforou, `fmu-bitrock` with its defaults)
+//! A table sampled from the thesis law (Yigit–Christoforou, `fmu-bitrock` with the vertical
+//! scenarios' constants)
 //! reproduces that law between its grid points within the bilinear interpolation error, and
 //! `scenarios/bit-performance-yc.csv` is that sample: regenerated here and compared, so it cannot
 //! drift from the law (`UPDATE_YC_TABLE=1 cargo test -p fmu-bitrock-table --test yc_table`
@@ -93,7 +94,7 @@ const TOB_RESOLUTION: f64 = 1e-5 * KN;
 fn csv(p: &BitRockParams, t: &BitPerformance) -> String {
     let mut s = format!(
         "# Bit-performance table sampled from the Yigit-Christoforou law (thesis eq 3.27-3.34) with the\n\
-         # thesis constants (fmu-bitrock's defaults: C1 = {:e} m/(s N sqrt(rad/s)), C2 = {:e} m/s,\n\
+         # constants of scenarios/vertical-stick-slip.toml (C1 = {:e} m/(s N sqrt(rad/s)), C2 = {:e} m/s,\n\
          # r_b = {} m, mu0 = {}, alpha = {}, beta = {}, gamma = {}, nu = {}, xi = {}, W_fs = {} kN), in steady\n\
          # drilling on a flat bottom. Written and checked by fmu-bitrock-table/tests/yc_table.rs, test\n\
          # the_yc_sample_file_is_the_thesis_law_sampled (it fails when this file and the law differ;\n\
@@ -122,13 +123,23 @@ fn csv(p: &BitRockParams, t: &BitPerformance) -> String {
     s
 }
 
+/// The law the sample file is drawn from: the thesis constants (fmu-bitrock's defaults) with
+/// the field torque's C1 = 4e-8 of the vertical-well scenarios (thesis Table 3.3), so that
+/// `scenarios/vertical-table.toml` drills the rock `scenarios/vertical-stick-slip.toml` does.
+fn sample_law() -> BitRockParams {
+    BitRockParams {
+        rop_c1: 4e-8,
+        ..Default::default()
+    }
+}
+
 fn file() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/bit-performance-yc.csv")
 }
 
 #[test]
 fn the_yc_sample_file_is_the_thesis_law_sampled() {
-    let p = BitRockParams::default();
+    let p = sample_law();
     let law = sampled(&p, &WOB_KN, &SPEED_RPM);
     if std::env::var_os("UPDATE_YC_TABLE").is_some() {
         std::fs::write(file(), csv(&p, &law)).unwrap();
@@ -209,7 +220,7 @@ fn bilinear_bound(
 
 #[test]
 fn a_table_sampled_from_the_thesis_law_reproduces_it_between_grid_points() {
-    let p = BitRockParams::default();
+    let p = sample_law();
     let text = std::fs::read_to_string(file()).expect("scenarios/bit-performance-yc.csv");
     let table = TableParams {
         performance: BitPerformance::from_csv(&text).unwrap(),

@@ -18,6 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXERCISE = {
     "bitrock": {"bit_position": 2e-4, "bit_velocity": 5e-3, "bit_speed": 18.9},
     "bitrock_rgd": {"bit_position": 2e-4, "bit_velocity": 5e-3, "bit_speed": 18.9},
+    "bitrock_table": {"bit_position": 2e-4, "bit_velocity": 5e-3, "bit_speed": 18.9},
     "topdrive": {"quill_force": -300e3, "quill_torque": 5e3, "speed_setpoint": 5.2},
     "drillstring": {"top_velocity": -0.1, "top_speed": 5.2, "bottom_force": -50e3, "mud_flow_rate": 0.022},
     "bha": {"top_speed": 5.2, "bit_force": 50e3, "bit_torque": 1e3, "mud_flow_rate": 0.022},

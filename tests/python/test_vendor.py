@@ -109,8 +109,9 @@ def test_check_fmu_refuses_a_reversed_force_sign_naming_bit_force(vendor_dir):
     assert "does not fit the bitrock contract" in done.stderr
 
 
-# Each exported FMU and the role it plays; bitrock_rgd.fmu (the RGD law's unit) is a bit-rock unit.
-OWN = [(unit, unit) for unit in UNITS] + [("bitrock_rgd", "bitrock")]
+# Each exported FMU and the role it plays; bitrock_rgd.fmu and bitrock_table.fmu (the other
+# laws' units) are bit-rock units.
+OWN = [(unit, unit) for unit in UNITS] + [("bitrock_rgd", "bitrock"), ("bitrock_table", "bitrock")]
 
 
 @pytest.mark.parametrize("unit, role", OWN)
