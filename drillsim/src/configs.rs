@@ -6,7 +6,7 @@
 #![allow(clippy::field_reassign_with_default)]
 
 use crate::keys;
-use crate::scenario::{DriveMode, HoistMode, Scenario};
+use crate::scenario::{HoistMode, Scenario};
 
 /// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
 /// design stiffness (WOB per metre of block travel once on bottom).
@@ -16,12 +16,12 @@ fn string_axial_stiffness(s: &Scenario) -> f64 {
         .string
         .section
         .iter()
-        .map(|x| x.length / (s.string.material.young_modulus * area(x.od, x.id)))
+        .map(|x| x.length / (s.string.material.youngs_modulus * area(x.od, x.id)))
         .sum::<f64>()
         + s.bha
             .component
             .iter()
-            .map(|x| x.length / (s.bha.material.young_modulus * area(x.od, x.id)))
+            .map(|x| x.length / (s.bha.material.youngs_modulus * area(x.od, x.id)))
             .sum::<f64>();
     1.0 / compliance
 }
@@ -55,7 +55,7 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
 /// The top drive's part: motor, drive, gearbox, hoist and pumps, and the setpoints as the
 /// start values of its (normally unconnected) command inputs.
 pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
-    use fmu_topdrive::{control::ControlParams, gearbox::GearboxParams, hoist, supply};
+    use fmu_topdrive::{control::ControlParams, gearbox::GearboxParams};
     let (td, h, p) = (&s.rig.top_drive, &s.rig.hoist, &s.rig.pumps);
     let mut c = fmu_topdrive::fmu::TopDriveConfig::default();
     keys::apply(
@@ -65,20 +65,13 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
         &mut c.params,
     );
     c.params.motor.pole_pairs = td.pole_pairs;
-    c.params.drive_mode = match td.drive {
-        DriveMode::DirectOnLine => supply::DriveMode::DirectOnLine,
-        DriveMode::Vfd => supply::DriveMode::VariableFrequency,
-    };
+    c.params.drive_mode = td.drive;
     c.params.gearbox.ratio = GearboxParams::ratio_for(td.speed_setpoint);
     c.params.control = ControlParams {
         mode: td.control,
         ..control_tuning(s).gains()
     };
-    c.params.hoist_mode = match h.mode {
-        HoistMode::PrescribedVelocity => hoist::HoistMode::PrescribedVelocity,
-        HoistMode::AutoDrillerWob => hoist::HoistMode::Wob,
-        HoistMode::AutoDrillerRop => hoist::HoistMode::Rop,
-    };
+    c.params.hoist_mode = h.mode;
     c.params.autodriller.design_string_stiffness = string_axial_stiffness(s);
     c.inputs.speed_setpoint = td.speed_setpoint;
     c.inputs.block_velocity_setpoint = h.block_velocity;
@@ -95,10 +88,9 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
 /// The drill string's part: sections top down, the survey, fluid, friction and agitator.
 pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     use fmu_drillstring::config::{Damping, Material, Section};
-    use fmu_drillstring::friction::FrictionMode;
     let m = &s.string.material;
     let material = Material {
-        youngs_modulus: m.young_modulus,
+        youngs_modulus: m.youngs_modulus,
         shear_modulus: m.shear_modulus,
         density: m.density,
     };
@@ -137,10 +129,7 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     // Buoyancy from the mud and steel densities (1 - 1198/7860 = 0.848; Appx C rounds to 0.85).
     c.fluid.buoyancy_factor = None;
     let f = &s.string.friction;
-    c.friction.mode = match f.mode {
-        crate::scenario::FrictionMode::Separate => FrictionMode::Separate,
-        crate::scenario::FrictionMode::Combined => FrictionMode::Combined,
-    };
+    c.friction.mode = f.mode;
     c.friction.vertical_section_friction = f.in_vertical;
     c.agitator.enabled = s.string.agitator.enabled;
     c.bha_length = s.bha.component.iter().map(|x| x.length).sum();
@@ -159,8 +148,7 @@ pub fn bha_config(
     s: &Scenario,
     bit_contact: Option<(f64, f64)>,
 ) -> Result<fmu_bha::config::Config, String> {
-    use crate::scenario::MudMotorMode;
-    use fmu_bha::config::{Component, FrictionMode, Material};
+    use fmu_bha::config::{Component, FrictionMode};
     use fmu_bha::mud_motor::MotorMode;
     let mut c = fmu_bha::config::Config::default();
     c.components = s
@@ -213,12 +201,7 @@ pub fn bha_config(
         };
     }
     let m = &s.bha.material;
-    c.material = Material {
-        youngs_modulus: m.young_modulus,
-        shear_modulus: m.shear_modulus,
-        density: m.density,
-        poisson_ratio: m.poisson_ratio,
-    };
+    c.material = *m;
     keys::apply(&keys::BHA, &fmu_bha::parameters::PARAMETERS, s, &mut c);
     // The BHA lies straight along the hole's direction at its middle (the default well is
     // horizontal there, 90°).
@@ -231,8 +214,8 @@ pub fn bha_config(
     c.buoyancy_factor = 1.0 - s.fluid.density / m.density;
     let f = &s.string.friction;
     c.friction_mode = match f.mode {
-        crate::scenario::FrictionMode::Separate => FrictionMode::Separate,
-        crate::scenario::FrictionMode::Combined => FrictionMode::Combined,
+        fmu_drillstring::friction::FrictionMode::Separate => FrictionMode::Separate,
+        fmu_drillstring::friction::FrictionMode::Combined => FrictionMode::Combined,
     };
     // The stick element is the string's (one wall).
     for params in [&mut c.tangential_friction, &mut c.axial_friction] {
@@ -251,21 +234,18 @@ pub fn bha_config(
         c.mud_motor.rotor_lobes = r.lobes;
         c.mud_motor.power_section_length = r.power_section_length;
     }
-    c.mud_motor.mode = match motor.mode {
-        MudMotorMode::None => MotorMode::None,
-        MudMotorMode::ConstantSpeed => MotorMode::ConstantSpeed,
-        MudMotorMode::PositiveDisplacement => {
-            if !(s.rig.pumps.flow_rate_mean > 0.0 && motor.speed_drop_per_torque > 0.0) {
-                return Err(format!(
-                    "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {}) and speed_drop_per_torque > 0 (is {})",
-                    s.rig.pumps.flow_rate_mean, motor.speed_drop_per_torque
-                ));
-            }
-            c.mud_motor.speed_per_flow = motor.speed / s.rig.pumps.flow_rate_mean;
-            c.mud_motor.torque_per_speed = 1.0 / motor.speed_drop_per_torque;
-            MotorMode::Pdm
+    c.mud_motor.mode = motor.mode;
+    if motor.mode == MotorMode::Pdm {
+        if !(s.rig.pumps.flow_rate_mean > 0.0 && motor.speed_drop_per_torque > 0.0) {
+            return Err(format!(
+                "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {}) and speed_drop_per_torque > 0 (is {})",
+                s.rig.pumps.flow_rate_mean, motor.speed_drop_per_torque
+            ));
         }
-    };
+        c.mud_motor.speed_per_flow = motor.speed / s.rig.pumps.flow_rate_mean;
+        c.mud_motor.torque_per_speed = 1.0 / motor.speed_drop_per_torque;
+    }
+
     // The top link stands for the drill string's last half segment in series with the top
     // body's upper half, so splitting the string into two units does not change its compliance
     // (docs/PORTS.md §3: the lower unit owns the link, the exporter sets it from the scenario).
@@ -275,7 +255,7 @@ pub fn bha_config(
     let half = 0.5 * top.length / top.bodies as f64;
     let area = std::f64::consts::FRAC_PI_4 * (top.od * top.od - top.id * top.id);
     let polar = std::f64::consts::PI / 32.0 * (top.od.powi(4) - top.id.powi(4));
-    c.top.axial_stiffness = Some(series(link.axial_stiffness, m.young_modulus * area / half));
+    c.top.axial_stiffness = Some(series(link.axial_stiffness, m.youngs_modulus * area / half));
     c.top.torsional_stiffness = Some(series(
         link.torsional_stiffness,
         m.shear_modulus * polar / half,

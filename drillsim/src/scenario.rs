@@ -8,6 +8,13 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+// The units' own types where the scenario says what the unit says.
+pub use fmu_bha::config::Material;
+pub use fmu_bha::mud_motor::MotorMode as MudMotorMode;
+pub use fmu_drillstring::friction::FrictionMode;
+pub use fmu_topdrive::hoist::HoistMode;
+pub use fmu_topdrive::supply::DriveMode;
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
@@ -48,15 +55,6 @@ pub struct Rig {
     pub pumps: Pumps,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DriveMode {
-    /// Motor on the fixed supply (the thesis).
-    DirectOnLine,
-    /// V/f variable-frequency drive with a PI speed controller.
-    Vfd,
-}
-
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TopDrive {
@@ -79,17 +77,6 @@ pub struct TopDrive {
     pub pole_pairs: u32,
     pub supply_frequency: f64,
     pub line_voltage: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum HoistMode {
-    /// The block moves at `block_velocity`.
-    PrescribedVelocity,
-    /// The auto-driller holds `wob_setpoint`.
-    AutoDrillerWob,
-    /// The auto-driller holds `rop_setpoint`.
-    AutoDrillerRop,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -151,16 +138,6 @@ pub struct Well {
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Material {
-    /// Young's modulus [Pa], shear modulus [Pa], density [kg/m³], Poisson's ratio [1].
-    pub young_modulus: f64,
-    pub shear_modulus: f64,
-    pub density: f64,
-    pub poisson_ratio: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct StringSection {
     pub name: String,
     /// [m].
@@ -173,15 +150,6 @@ pub struct StringSection {
     /// thesis multiplies by the segment length).
     pub axial_damping: f64,
     pub torsional_damping: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrictionMode {
-    /// Axial and rotational friction each with their own coefficients (the thesis).
-    Separate,
-    /// One pair of coefficients opposing the resultant sliding velocity of the contact point.
-    Combined,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -287,16 +255,6 @@ pub struct BhaFatigue {
     pub cycles_at_endurance: f64,
     /// m [-]
     pub exponent: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MudMotorMode {
-    None,
-    /// Fixed speed of the bit relative to the motor housing (the thesis).
-    ConstantSpeed,
-    /// Positive-displacement motor: speed follows the flow and drops with torque.
-    PositiveDisplacement,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -480,7 +438,7 @@ impl Checker {
         });
     }
     fn material(&mut self, at: &str, m: &Material) {
-        self.positive(format!("{at}.young_modulus"), m.young_modulus);
+        self.positive(format!("{at}.young_modulus"), m.youngs_modulus);
         self.positive(format!("{at}.shear_modulus"), m.shear_modulus);
         self.positive(format!("{at}.density"), m.density);
         self.that((0.0..0.5).contains(&m.poisson_ratio), || {
@@ -591,7 +549,7 @@ impl Scenario {
         let td = &self.rig.top_drive;
         c.positive("rig.top_drive.speed_setpoint", td.speed_setpoint);
         c.that(
-            td.control == fmu_topdrive::control::ControlMode::Stiff || td.drive == DriveMode::Vfd,
+            td.control == fmu_topdrive::control::ControlMode::Stiff || td.drive == DriveMode::VariableFrequency,
             || {
                 format!(
                     "rig.top_drive.control = \"{}\" acts through the V/f drive's speed loop: needs drive = \"vfd\"",
@@ -844,12 +802,21 @@ impl Scenario {
     }
 }
 
-/// A scenario's enum as it is spelled in the file.
+/// A scenario's enum in snake_case, as a file may spell it (the units' enums serialise as
+/// their variant names, `ConstantSpeed`, and read the file's `constant_speed` as an alias).
 pub fn spelled(value: &impl Serialize) -> String {
-    serde_json::to_value(value)
+    let name = serde_json::to_value(value)
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_else(|| "?".into())
+        .unwrap_or_else(|| "?".into());
+    let mut out = String::new();
+    for (i, ch) in name.chars().enumerate() {
+        if ch.is_ascii_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.push(ch.to_ascii_lowercase());
+    }
+    out
 }
 
 /// One message for every problem found, or none.
@@ -963,7 +930,7 @@ mod tests {
             ],
         )
         .expect("valid");
-        assert_eq!(s.rig.top_drive.drive, DriveMode::Vfd);
+        assert_eq!(s.rig.top_drive.drive, DriveMode::VariableFrequency);
         assert_eq!(s.rig.top_drive.control, ControlMode::ZTorque);
         assert_eq!(s.simulation.stop_time, 7.0);
         // The file's own drive is direct-on-line: a mitigating mode is refused, naming both.

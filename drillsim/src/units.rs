@@ -530,8 +530,11 @@ mod tests {
         }
         assert_eq!(chosen(&default, "bitrock").map(|u| u.id), Some("bitrock"));
         assert_eq!(chosen(&rgd, "bitrock").map(|u| u.id), Some("bitrock_rgd"));
-        assert_eq!(ids_for("bitrock"), ["bitrock", "bitrock_rgd"]);
-        assert_eq!(law_names(), ["yigit_christoforou", "rgd"]);
+        assert_eq!(
+            ids_for("bitrock"),
+            ["bitrock", "bitrock_rgd", "bitrock_table"]
+        );
+        assert_eq!(law_names(), ["yigit_christoforou", "rgd", "table"]);
     }
 
     #[test]
@@ -581,6 +584,47 @@ mod tests {
         );
     }
 
+    #[test]
+    fn the_table_scenario_reads_its_performance_file_beside_it() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+        let read = |text: &str| {
+            let mut s = Scenario::parse(text).expect("parses");
+            s.dir = Some(dir.clone());
+            s
+        };
+        const TABLE: &str = include_str!("../../scenarios/vertical-table.toml");
+        let s = checked(read(TABLE)).expect("valid");
+        let p = BitRockTable::config(&s).unwrap();
+        let csv = std::fs::read_to_string(dir.join("bit-performance-yc.csv")).unwrap();
+        assert_eq!(
+            p.performance,
+            fmu_bitrock_table::BitPerformance::from_csv(&csv).unwrap()
+        );
+        assert!((p.bit_radius - 0.0795).abs() < 1e-12, "half the bit's OD");
+        assert_eq!(
+            bit_contact(&s).unwrap(),
+            None,
+            "publishes its loads' expansion"
+        );
+        let line = "performance = \"bit-performance-yc.csv\"";
+        let problems = |to: &str| problems(&read(&TABLE.replacen(line, to, 1)));
+        assert_eq!(
+            problems(""),
+            ["bit_rock (law = \"table\"): missing performance"]
+        );
+        assert_eq!(
+            problems("performance = 3"),
+            ["bit_rock.performance: must be a file name (a string)"]
+        );
+        let missing = problems("performance = \"nowhere.csv\"");
+        assert!(
+            missing.len() == 1
+                && missing[0].starts_with("bit_rock.performance: cannot read ")
+                && missing[0].contains("nowhere.csv"),
+            "{missing:?}"
+        );
+    }
+
     fn broken(text: &str, from: &str, to: &str) -> String {
         assert!(text.contains(from), "{from}");
         let s = Scenario::parse(&text.replacen(from, to, 1)).expect("parses");
@@ -591,7 +635,7 @@ mod tests {
     fn the_bit_rock_law_is_named_and_its_keys_belong_to_it() {
         let e = broken(RGD, "law = \"rgd\"", "law = \"detournay\"");
         assert!(
-            e.contains("bit_rock.law = \"detournay\": unknown bit-rock law (known: \"yigit_christoforou\", \"rgd\")"),
+            e.contains("bit_rock.law = \"detournay\": unknown bit-rock law (known: \"yigit_christoforou\", \"rgd\", \"table\")"),
             "{e}"
         );
         let e = broken(RGD, "blades = 4", "blades = 4\nrop_c1 = 4e-8");

@@ -102,10 +102,13 @@ impl Component {
     }
 }
 
-/// Steel (Appx C "Material properties").
+/// Steel (Appx C "Material properties"); also the scenario's `[string.material]` and
+/// `[bha.material]`, where E is spelled `young_modulus`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Material {
     /// E [Pa]
+    #[serde(alias = "young_modulus")]
     pub youngs_modulus: f64,
     /// G [Pa]
     pub shear_modulus: f64,

@@ -18,13 +18,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MotorMode {
     /// No motor: the bit joint is an ordinary torsional joint.
+    #[serde(alias = "none")]
     None,
     /// The thesis: a constant relative speed, enforced by a stiff torsional spring-damper whose
     /// reference angle advances at `speed` (a flow source made causal).
+    #[serde(alias = "constant_speed")]
     ConstantSpeed,
     /// Positive-displacement motor: no-load speed proportional to the mud flow, dropping
     /// linearly with torque (leakage past the rotor/stator seal grows with differential
     /// pressure, which is proportional to torque); torque capped at the stall torque.
+    #[serde(alias = "positive_displacement")]
     Pdm,
 }
 

@@ -19,8 +19,10 @@ use crate::config::{non_negative, ConfigError};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FrictionMode {
     /// independent axial and rotating elements, each with its own coefficients (thesis)
+    #[serde(alias = "separate")]
     Separate,
     /// one element opposing the resultant contact-point velocity, with `FrictionConfig::combined`
+    #[serde(alias = "combined")]
     Combined,
 }
 
