@@ -24,18 +24,17 @@ pub struct UnitInfo {
 
 /// Most internal steps one `fmi2DoStep` may cost. The guard refuses a longer call with
 /// `fmi2Discard` before the model steps, so an importer asking for one huge step gets an answer
-/// instead of a hang: 1e7 steps of the slowest unit (the BHA, ~8 µs each at 35 bodies) are
-/// ~80 s of work, and 1000 s of simulated time at a 1e-4 s internal step.
+/// instead of a hang: 1e7 internal steps are 1000 s of simulated time at a 1e-4 s internal
+/// step, a long but finite call for the slowest unit (its cost per step: README "Benchmarks").
 pub const MAX_INTERNAL_STEPS_PER_CALL: f64 = 1e7;
 
 /// The shortest internal step a unit may need [s], checked when `fmi2ExitInitializationMode`
 /// has fixed the parameters. A stability limit below it means parameters far outside the
 /// physical (a damper thousands of times critical, a contact spring of 1e15 N/m), and the unit
 /// would be unusable: a 1e-4 s communication step would cost more than 100 internal steps, and
-/// the BHA's 0.5 s of settling at initialization more than 5e5 (~4 s at 35 bodies; 1e-9 s would
-/// make that an hour). Every unit's default is at least 50 times longer (BHA 1.2e-4 s, top
-/// drive 1e-4 s, drill string and bit-rock 1e-3 s at most). Units check it themselves where they
-/// can name the parameters responsible; the fmi2 layer checks it for all of them.
+/// the BHA's 0.5 s of settling at initialization more than 5e5. Every unit's default internal
+/// step is far above it. Units check it themselves where they can name the parameters
+/// responsible; the fmi2 layer checks it for all of them (`tests/stiffness_floor.rs`).
 pub const MIN_INTERNAL_STEP: f64 = 1e-6;
 
 /// A variable outside the range a real rig can reach after a step that otherwise succeeded
