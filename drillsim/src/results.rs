@@ -197,12 +197,103 @@ pub fn step_alternation(x: &[f64]) -> f64 {
 /// Above this `step_alternation` of the WOB the summary warns that the coupling does not hold.
 pub const ALTERNATION_WARNING: f64 = 1e-2;
 
+/// What the run was asked to do, so that the summary can say when the well did not do it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Intent {
+    /// The auto-driller's WOB set-point [N] when it holds WOB (hoist mode 1), else `None`.
+    pub wob_setpoint: Option<f64>,
+}
+
+/// The auto-driller has reached its set-point when the window's mean WOB is within this
+/// fraction below it.
+pub const WOB_TOLERANCE: f64 = 0.2;
+/// Above this stuck fraction the bit is stuck more than it turns: the severity's mean speed is
+/// then near 0 and its ratio no measure.
+pub const MOSTLY_STUCK: f64 = 0.5;
+
+/// Warnings about the drilling itself: a set-point the well did not reach, a bit that never
+/// touched bottom, a string that hangs up (the block moves off bottom, the bit does not), each
+/// with what usually causes it.
+fn drilling_warnings(
+    results: &Results,
+    summary: &Map<String, Value>,
+    intent: &Intent,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let window = summary
+        .get("window_s")
+        .and_then(Value::as_f64)
+        .unwrap_or(0.0);
+    let whole_wob = pick_full(results, &WOB).map(|(_, w)| w);
+    let touched = whole_wob.as_ref().map(|w| w.iter().any(|f| *f > 0.0));
+    if touched == Some(false) {
+        warnings.push(format!(
+            "the bit never touched bottom in {:.1} s: it started off bottom by more than the block \
+             travelled ([bit_rock] initial_gap, the hoist's block velocity or WOB set-point), or the \
+             string hangs on the wall before the bit reaches bottom",
+            results.simulated
+        ));
+    }
+    if let (Some(setpoint), Some(mean_wob)) = (
+        intent.wob_setpoint,
+        summary.get("mean_wob").and_then(Value::as_f64),
+    ) {
+        if setpoint > 0.0 && touched != Some(false) && mean_wob < (1.0 - WOB_TOLERANCE) * setpoint {
+            warnings.push(format!(
+                "the auto-driller asks {:.1} kN of WOB but the bit gets {:.1} kN over the last {window:.1} s \
+                 (more than {:.0} % short): the string's weight hangs on the wall (axial wall friction; \
+                 with [string.friction] mode = \"separate\" rotation does not relieve it, \"combined\" \
+                 does), or the run ends before the block has slacked off (a longer --stop)",
+                1e-3 * setpoint,
+                1e-3 * mean_wob,
+                100.0 * WOB_TOLERANCE
+            ));
+        }
+    }
+    // Off bottom the bit follows the block but for the string's stretch: a block that travels
+    // while the bit stays put is a string held by the wall.
+    let travel =
+        |name: &[&str]| pick(results, name).and_then(|(_, x)| Some(x.last()? - x.first()?));
+    if let (Some(block), Some(bit)) = (
+        travel(&["topdrive.block_position"]),
+        travel(&[
+            "bitrock.bit_position",
+            "bha.bit_position",
+            "drillstring.bottom_position",
+        ]),
+    ) {
+        let off_bottom =
+            summary.get("mean_wob").and_then(Value::as_f64) == Some(0.0) || touched == Some(false);
+        if off_bottom && block.abs() > 0.5 && bit.abs() < 0.1 * block.abs() {
+            warnings.push(format!(
+                "the string hangs up: over the last {window:.1} s the block moved {block:.2} m and the \
+                 bit {bit:.3} m (wall friction holds the string: a lower friction factor, rotation with \
+                 mode = \"combined\", or less dogleg)"
+            ));
+        }
+    }
+    let stuck = summary
+        .get("stick_slip")
+        .and_then(|s| s["stuck_fraction"].as_f64())
+        .unwrap_or(0.0);
+    if stuck >= MOSTLY_STUCK {
+        warnings.push(format!(
+            "the bit is stuck {:.0} % of the last {window:.1} s: stick-slip severity (max − min)/(2 mean) \
+             is no measure when the mean speed is near 0; read the stuck fraction (more rotary speed, \
+             less WOB, or a mitigating top-drive mode)",
+            100.0 * stuck
+        ));
+    }
+    warnings
+}
+
 /// The indicators over the last `window` seconds. `bit_length`: probes closer to the bit than
 /// this spin with the bit, the others with the string above the motor.
 pub fn summary(
     results: &Results,
     window: f64,
     bit_length: f64,
+    intent: &Intent,
     extra: Map<String, Value>,
 ) -> Value {
     let t_end = results.rows.last().map_or(0.0, |r| r[0]);
@@ -339,6 +430,8 @@ pub fn summary(
                 .collect(),
         ),
     );
+    let warnings = drilling_warnings(results, &out, intent);
+    out.insert("warnings".into(), json!(warnings));
     out.extend(extra);
     Value::Object(out)
 }
@@ -356,6 +449,9 @@ pub fn digest(summary: &Value) -> String {
             summary["coupling"]["signal"].as_str().unwrap_or("WOB"),
             num(&summary["coupling"]["step_alternation"]),
         );
+    }
+    for w in summary["warnings"].as_array().into_iter().flatten() {
+        out += &format!("  WARNING: {}\n", w.as_str().unwrap_or("?"));
     }
     if summary["bit_speed"].is_object() {
         out += &format!(
@@ -484,6 +580,58 @@ mod tests {
             &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 1e-6, "holds": true}}),
         );
         assert!(!fine.contains("WARNING"), "{fine}");
+    }
+
+    /// 10 s at 10 ms of a bit whose speed and WOB are given per sample.
+    fn run(speed: impl Fn(usize) -> f64, wob: impl Fn(usize) -> f64) -> Results {
+        Results {
+            columns: ["time", "bitrock.bit_speed", "bitrock.bit_force"]
+                .map(String::from)
+                .into(),
+            rows: (0..=1000)
+                .map(|k| vec![0.01 * k as f64, speed(k), wob(k)])
+                .collect(),
+            simulated: 10.0,
+            ..Default::default()
+        }
+    }
+
+    fn warnings(r: &Results, setpoint: Option<f64>) -> Vec<String> {
+        let intent = Intent {
+            wob_setpoint: setpoint,
+        };
+        let s = summary(r, 5.0, 0.0, &intent, Map::new());
+        serde_json::from_value(s["warnings"].clone()).unwrap()
+    }
+
+    #[test]
+    fn a_run_that_does_not_drill_says_why() {
+        // Drilling at the set-point: nothing to say.
+        let drilling = run(|_| 6.0, |_| 98e3);
+        assert!(warnings(&drilling, Some(100e3)).is_empty());
+        // 25 % short of it: named with both figures.
+        let short = warnings(&run(|_| 6.0, |_| 75e3), Some(100e3));
+        assert!(
+            short.len() == 1 && short[0].contains("asks 100.0 kN of WOB but the bit gets 75.0 kN"),
+            "{short:?}"
+        );
+        // A set-point of another mode (none given) is not checked.
+        assert!(warnings(&run(|_| 6.0, |_| 75e3), None).is_empty());
+        // Never on bottom: said once, not as a WOB shortfall too.
+        let off = warnings(&run(|_| 6.0, |_| 0.0), Some(100e3));
+        assert!(
+            off.len() == 1 && off[0].starts_with("the bit never touched bottom in 10.0 s"),
+            "{off:?}"
+        );
+        // Stuck 90 % of the time: the stuck fraction is the measure, not the severity.
+        let stuck = warnings(
+            &run(|k| if k % 10 == 0 { 8.0 } else { 0.0 }, |_| 99e3),
+            Some(100e3),
+        );
+        assert!(
+            stuck.len() == 1 && stuck[0].starts_with("the bit is stuck 90 % of the last 5.0 s"),
+            "{stuck:?}"
+        );
     }
 
     #[test]

@@ -220,9 +220,15 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args.isolation,
     )?;
     let bit_length = scenario.bha.component.first().map_or(0.0, |c| c.length);
+    let intent = results::Intent {
+        wob_setpoint: (scenario.rig.hoist.mode == crate::scenario::HoistMode::Wob)
+            .then_some(scenario.rig.hoist.wob_setpoint),
+    };
+    let intent = with_overrides(intent, "topdrive", &options.overrides);
     let summary = write_outputs(
         &scenario.meta.name,
         bit_length,
+        &intent,
         &results,
         args,
         kind,
@@ -340,16 +346,58 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
             eprintln!("drillsim: {component} plays the {role} role (found by its ports)");
         }
     }
+    let intent = ssp_intent(&loaded.system, &options.overrides);
     let results = master::run(&mut loaded.system, &options)?;
     let summary = write_outputs(
         &loaded.name,
         defaults.bit_length,
+        &intent,
         &results,
         args,
         kind,
         &units,
     )?;
     finish(&results, &summary, args)
+}
+
+/// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
+/// values its FMU declares, then the SSP's parameter values and `--set` (`overrides`).
+fn ssp_intent(system: &master::System, overrides: &[(String, String, f64)]) -> results::Intent {
+    let Some((_, component)) = system
+        .roles()
+        .into_iter()
+        .find(|(role, _)| role == "topdrive")
+    else {
+        return results::Intent::default();
+    };
+    let Some(slave) = system.slaves.iter().find(|s| s.name() == component) else {
+        return results::Intent::default();
+    };
+    let start = |name: &str| slave.var(name).and_then(|v| v.start);
+    let (mode, setpoint) = (start("hoist_mode"), start("wob_setpoint"));
+    let intent = results::Intent {
+        wob_setpoint: (mode == Some(1.0)).then_some(setpoint).flatten(),
+    };
+    with_overrides(intent, &component, overrides)
+}
+
+/// `intent` with the top drive's hoist mode and WOB set-point as `overrides` set them.
+fn with_overrides(
+    mut intent: results::Intent,
+    component: &str,
+    overrides: &[(String, String, f64)],
+) -> results::Intent {
+    let mut mode = intent.wob_setpoint.map(|_| 1.0);
+    let mut setpoint = intent.wob_setpoint;
+    for (_, variable, value) in overrides.iter().filter(|(c, ..)| c == component) {
+        match variable.as_str() {
+            "hoist_mode" => mode = Some(*value),
+            "wob_setpoint" => setpoint = Some(*value),
+            _ => {}
+        }
+    }
+    intent.wob_setpoint = if mode == Some(1.0) { setpoint } else { None };
+    intent
 }
 
 fn finish(results: &Results, summary: &Value, args: &RunArgs) -> Result<(), String> {
@@ -373,6 +421,7 @@ fn finish(results: &Results, summary: &Value, args: &RunArgs) -> Result<(), Stri
 fn write_outputs(
     name: &str,
     bit_length: f64,
+    intent: &results::Intent,
     r: &Results,
     args: &RunArgs,
     kind: &str,
@@ -388,7 +437,7 @@ fn write_outputs(
     extra.insert("wall_time_s".into(), json!(r.wall_time));
     extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
     extra.insert("stopped".into(), json!(r.stopped));
-    let summary = results::summary(r, window, bit_length, extra);
+    let summary = results::summary(r, window, bit_length, intent, extra);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| format!("summary.json: {e}"))?;
     let path = args.out.join("summary.json");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -615,7 +664,7 @@ fn largest_stable_step(
 ) {
     let window = 0.5 * base.simulated;
     let summary = |r: &Results| {
-        let s = results::summary(r, window, 0.0, Map::new());
+        let s = results::summary(r, window, 0.0, &results::Intent::default(), Map::new());
         (s["mean_wob"].as_f64(), s["bit_speed"]["mean"].as_f64())
     };
     let reference = summary(base);

@@ -155,6 +155,10 @@ pub struct StringSection {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
+    /// Omitted: `combined`, where rotation relieves the axial drag, as it does in a real well
+    /// (the thesis's `separate` keeps the axial static friction of a string at rest, so a
+    /// deviated string can hang on the wall while it turns; its scenarios say so).
+    #[serde(default = "combined")]
     pub mode: FrictionMode,
     pub axial_static: f64,
     pub axial_kinetic: f64,
@@ -817,6 +821,10 @@ pub fn spelled(value: &impl Serialize) -> String {
         out.push(ch.to_ascii_lowercase());
     }
     out
+}
+
+fn combined() -> FrictionMode {
+    FrictionMode::Combined
 }
 
 /// One message for every problem found, or none.
