@@ -32,11 +32,12 @@ use fmi_schema::fmi2::{
     Fmi2ModelDescription, ScalarVariableElement, SimpleTypeElement, Variability,
 };
 
+use master::archive;
+use master::fmu::{fmi_version, host_platform, parse_description, real_units};
+use master::isolated::{self, Isolation, Mode};
+use master::slave::Slave;
+
 use crate::chain::CHAIN;
-use crate::master::archive;
-use crate::master::fmu::{fmi_version, host_platform, parse_description, real_units};
-use crate::master::isolated::{self, Isolation, Mode};
-use crate::master::slave::Slave;
 
 /// The unit an FMU is checked as: its place in the chain of docs/PORTS.md §3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -192,7 +193,7 @@ fn declared_variables(
         declared.insert(
             v.name.clone(),
             Declared {
-                causality: crate::master::fmu::causality_name(&v.causality).into(),
+                causality: master::fmu::causality_name(&v.causality).into(),
                 type_name,
                 // FMI 2.0: continuous when the attribute is absent.
                 variability: v.variability.unwrap_or_default(),
@@ -742,7 +743,7 @@ fn topdrive_sign_test(fmu: &Path, has_setpoint: bool, isolation: Isolation) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::master::system::{EFFORT, LINEARISATION, MOTION};
+    use master::system::{EFFORT, LINEARISATION, MOTION};
 
     #[test]
     fn the_unit_tables_name_the_masters_port_variables() {

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use crate::master;
 use crate::scenario::Scenario;
 use crate::units::{self, Settled};
 

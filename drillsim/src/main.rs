@@ -11,7 +11,6 @@ mod configs;
 mod describe;
 mod export;
 mod keys;
-mod master;
 mod monolithic;
 mod pack;
 mod platforms;

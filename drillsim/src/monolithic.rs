@@ -6,7 +6,8 @@
 //! coupling updated at every integration step: the yardstick for co-simulation error. Run at
 //! the co-simulation step it measures the cost of the FMI boundary.
 
-use crate::master::slave::Slave;
+use master::slave::Slave;
+
 use crate::scenario::Scenario;
 
 /// The in-process units of the parts named in `names` (the ones the exporter wrote FMUs for),

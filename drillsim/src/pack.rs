@@ -9,7 +9,6 @@ use std::path::{Path, PathBuf};
 use fmi2::pack::{write_fmu, FmuContents};
 use fmi2::Model;
 
-use crate::master;
 use crate::scenario::Scenario;
 
 /// An input's settled start value: (part, input, value).

@@ -8,7 +8,8 @@ use std::sync::Once;
 
 use plotters::prelude::*;
 
-use crate::master::Results;
+use master::Results;
+
 use crate::results::{
     pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB,
 };

@@ -3,7 +3,7 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::master::Results;
+use master::Results;
 
 /// Bit speed below this counts as stuck [rad/s].
 pub const STUCK_SPEED: f64 = 0.1;

@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use serde_json::{json, Map, Value};
 
-use crate::master::{self, Options, Recording, Results};
+use master::{Options, Recording, Results};
+
 use crate::monolithic;
 use crate::scenario::Scenario;
 use crate::{export, plots, results, ssp};

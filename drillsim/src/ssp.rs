@@ -26,11 +26,12 @@ use quick_xml::Writer;
 
 use fmi2::Shortest;
 
+use master::fmu::read_description_with_units;
+use master::slave::{Kind, Slave, VarInfo};
+use master::system::{plays, ROLES};
+use master::System;
+
 use crate::check_fmu::{contract, Role};
-use crate::master::fmu::read_description_with_units;
-use crate::master::slave::{Kind, Slave, VarInfo};
-use crate::master::system::{plays, ROLES};
-use crate::master::System;
 use crate::scenario::Scenario;
 
 pub const FILE_NAME: &str = "drilling.ssp";
@@ -236,7 +237,7 @@ fn assemble(members: &[(&'static str, &UnitFmu)]) -> Result<System, String> {
         .iter()
         .map(|(role, fmu)| Box::new(fmu.described(role)) as Box<dyn Slave>)
         .collect();
-    let still = crate::master::source::Motion {
+    let still = master::source::Motion {
         velocity: 0.0,
         speed: 0.0,
         flow_mean: 0.0,
@@ -1024,7 +1025,7 @@ pub fn write(scenario: &Scenario, dir: &Path) -> Result<PathBuf, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::master::ssp_system::parse;
+    use master::ssp_system::parse;
 
     fn scenario() -> Scenario {
         Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml")).expect("parses")

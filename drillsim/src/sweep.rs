@@ -13,8 +13,9 @@ use std::process::Command;
 
 use serde_json::{json, Value};
 
-use crate::master::cosim::apply_override;
-use crate::master::slave::Slave;
+use master::cosim::apply_override;
+use master::slave::Slave;
+
 use crate::run::{self, RunArgs};
 use crate::scenario::Scenario;
 
@@ -194,7 +195,7 @@ fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<(), String> {
             .ok_or_else(|| format!("--grid {name}: no FMU for unit '{}'", axis.unit))?;
         for value in &axis.values {
             let (_, _, v) = run::parse_set(&set_text(&name, value))?;
-            let mut unit = crate::master::fmu::FmuSlave::load(&fmu, &axis.unit)?;
+            let mut unit = master::fmu::FmuSlave::load(&fmu, &axis.unit)?;
             if unit.var(variable).is_none() {
                 return Err(format!(
                     "--grid {name}: unit '{}' has no variable '{variable}'",

@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 use fmi2::parameter::{Field, Parameter};
 use fmi2::Model;
 
+use master::slave::{InProcess, Slave};
+
 use crate::configs;
-use crate::master::slave::{InProcess, Slave};
 use crate::scenario::{BitRockSection, Scenario};
 
 pub use crate::pack::Settled;

@@ -1,5 +1,5 @@
 """An independent co-simulation master in Python: the same FMUs driven through
-fmpy.fmi2.FMU2Slave with the same scheme as the Rust master (drillsim/src/master/):
+fmpy.fmi2.FMU2Slave with the same scheme as the Rust master (master/src/):
 
 - chain topdrive -> drillstring -> bha -> bitrock (docs/PORTS.md), missing units bridged, a
   prescribed-motion source at the top when the top drive is missing

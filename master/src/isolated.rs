@@ -5,6 +5,10 @@
 //! same shape as libcosim's proxyfmu and fmpy's remoting: the importer keeps the unpacked FMU
 //! and the variable table, the child only makes the C calls.
 //!
+//! The child is the running executable itself (`std::env::current_exe()`) started as
+//! `<exe> unit-host DIR BINARY GUID NAME`: a program that isolates units must hand that
+//! command to [`host`] (drillsim's `main` does, as a hidden subcommand).
+//!
 //! Which FMUs are isolated ([`Mode`]): by default those this machine's drillsim did not build.
 //! The exporter records the SHA-256 of every library it packs ([`remember_own`]); an FMU whose
 //! library is one of them runs in this process, at full speed; any other in its own.
@@ -26,7 +30,8 @@ use super::fmu::{self, FmuSlave};
 use super::slave::{Slave, VarInfo};
 
 /// Which units run in a process of their own.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Mode {
     /// Those whose library this machine's drillsim did not build (the default).
     #[default]
@@ -59,7 +64,7 @@ impl Default for Isolation {
 pub const DEFAULT_CALL_TIMEOUT: f64 = 60.0;
 
 impl Isolation {
-    #[cfg(test)]
+    /// Every unit in this process (`--isolate never`), at the default timeout.
     pub fn never() -> Self {
         Isolation {
             mode: Mode::Never,

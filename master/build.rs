@@ -1,10 +1,10 @@
-//! Compiles the master's FMI logger (src/master/logger.c): `fmi2CallbackLogger` is C-variadic,
+//! Compiles the master's FMI logger (src/logger.c): `fmi2CallbackLogger` is C-variadic,
 //! which stable Rust cannot define. gcc (or the target's C compiler) is all it needs — no
 //! bindgen, no libclang.
 fn main() {
-    println!("cargo:rerun-if-changed=src/master/logger.c");
+    println!("cargo:rerun-if-changed=src/logger.c");
     cc::Build::new()
-        .file("src/master/logger.c")
+        .file("src/logger.c")
         .warnings(true)
         .compile("drillsim_fmi2_logger");
 }

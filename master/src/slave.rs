@@ -1,6 +1,6 @@
 //! What the master drives: a co-simulation slave seen through the calls every FMI 2.0 importer
 //! makes (set/get by value reference, initialization mode, `doStep`). Two kinds implement it:
-//! [`crate::master::fmu::FmuSlave`] (a `.fmu` loaded through its C API) and [`InProcess`] (a
+//! [`crate::fmu::FmuSlave`] (a `.fmu` loaded through its C API) and [`InProcess`] (a
 //! unit's `fmi2::Model` stepped in this process: the monolithic reference).
 
 use fmi2::{Model, Value, Variable};

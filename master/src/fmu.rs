@@ -569,7 +569,7 @@ impl Drop for FmuSlave {
 }
 
 /// A causality as modelDescription.xml spells it.
-pub(crate) fn causality_name(causality: &Causality) -> &'static str {
+pub fn causality_name(causality: &Causality) -> &'static str {
     match causality {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
