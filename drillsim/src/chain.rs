@@ -222,9 +222,9 @@ pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System
 #[cfg(test)]
 mod tests {
     //! The master's stepping loop driving real bit–rock units (moved here from the master's
-    //! cosim.rs, which depends on no unit).
+    //! former cosim.rs: the master depends on no unit).
     use super::*;
-    use master::cosim::write_row;
+    use master::observer::write_row;
     use master::slave::InProcess;
     use master::source::Motion;
     use master::{run, Options, Recording, Results, Scheme};

@@ -171,7 +171,7 @@ fn streamed(args: &RunArgs, stop: f64) -> Recording {
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     // The numbers first: exporting takes a while, a typo should not wait for it.
     options(scenario, args)?;
-    master::cosim::stop_on_ctrl_c();
+    master::stop_on_ctrl_c();
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
@@ -192,7 +192,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     }
     let mut options = options(scenario, args)?;
     options.recording = streamed(args, options.stop);
-    master::cosim::stop_on_ctrl_c();
+    master::stop_on_ctrl_c();
     let kind = if args.monolithic {
         "monolithic"
     } else {
@@ -260,7 +260,7 @@ struct SspDefaults {
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
     check_args(args)?;
-    master::cosim::stop_on_ctrl_c();
+    master::stop_on_ctrl_c();
     let mut loaded = master::ssp_system::load(path, args.isolation)?;
     if let Some(name) = &defaults.name {
         loaded.name.clone_from(name);
@@ -320,7 +320,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         recording: streamed(args, options.stop),
         ..options
     };
-    master::cosim::stop_on_ctrl_c();
+    master::stop_on_ctrl_c();
     let units: Vec<String> = loaded
         .system
         .slaves

@@ -537,8 +537,10 @@ impl Scenario {
             )
         });
         if self.simulation.step > 0.0 && self.simulation.step <= self.simulation.stop_time {
-            let length =
-                master::cosim::check_run_length(self.simulation.step, self.simulation.stop_time);
+            let length = master::algorithm::check_run_length(
+                self.simulation.step,
+                self.simulation.stop_time,
+            );
             c.that(length.is_ok(), || {
                 format!("simulation: {}", length.clone().err().unwrap_or_default())
             });

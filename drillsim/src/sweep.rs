@@ -13,7 +13,7 @@ use std::process::Command;
 
 use serde_json::{json, Value};
 
-use master::cosim::apply_override;
+use master::overrides::apply_override;
 use master::slave::Slave;
 
 use crate::run::{self, RunArgs};

@@ -7,8 +7,7 @@
 //! The bounds are set by two environment variables (README "Reliability"):
 //! `DRILLSIM_MAX_UNPACKED_MB` (everything one archive unpacks to, default 2048 MB) and
 //! `DRILLSIM_MAX_DESCRIPTION_MB` (one `modelDescription.xml` or `SystemStructure.ssd`, default
-//! 64 MB). drillsim's own FMUs of the default scenario unpack to 1.6–2.9 MB each and describe
-//! themselves in at most 0.3 MB (the BHA's).
+//! 64 MB). What drillsim's own FMUs unpack to, far below both, is measured in master/README.md.
 
 use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};

@@ -59,8 +59,9 @@ impl Default for Isolation {
     }
 }
 
-/// Long enough for the slowest honest call (the default BHA's fmi2Instantiate, which builds its
-/// mesh, takes 0.15 s in fmpy), short enough that a hung unit is reported while someone watches.
+/// Long enough for the slowest honest call (drillsim's BHA's fmi2Instantiate, which builds its
+/// mesh: measured in master/README.md), short enough that a hung unit is reported while someone
+/// watches.
 pub const DEFAULT_CALL_TIMEOUT: f64 = 60.0;
 
 impl Isolation {
@@ -393,9 +394,8 @@ impl Isolated {
 }
 
 /// How long a side of the pipe polls without sleeping before it blocks. A process that sleeps
-/// on an otherwise idle machine takes tens of µs to be woken (measured: a round trip of the
-/// bit–rock unit alone cost 22–29 µs blocking at once, on a quiet machine), more than the
-/// call it waits for; a reply or the next request mostly comes within this.
+/// on an otherwise idle machine takes tens of µs to be woken (measured: master/README.md), more
+/// than the call it waits for; a reply or the next request mostly comes within this.
 const SPIN: Duration = Duration::from_micros(200);
 
 /// Wait until `fd` can be read, at most until `deadline` (`Err(TimedOut)` then): polled

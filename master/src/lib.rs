@@ -1,20 +1,24 @@
 //! An FMI 2.0 Co-Simulation master: loads `.fmu` files through their C API (like any
 //! importer, [`fmu`], unpacked safely by [`archive`], foreign ones in a child process of their
 //! own, [`isolated`]), takes the system from an SSP file ([`ssp_system`]) or from the caller
-//! ([`System`]), and steps it with a fixed communication step (see [`cosim`] for the schemes
-//! and why). It knows the FMI C API, SSP and the port contract of docs/PORTS.md — not the
+//! ([`System`]), and steps it with a fixed communication step: the schemes and the loop in
+//! [`algorithm`], what is recorded in [`observer`], start values set by name in
+//! [`overrides`]. It knows the FMI C API, SSP and the port contract of docs/PORTS.md — not the
 //! units: it depends on no unit crate. drillsim's own chain of four units and its monolithic
 //! reference live outside it (drillsim's `chain` and `monolithic`).
 
+pub mod algorithm;
 pub mod archive;
-pub mod cosim;
 pub mod fmu;
 pub mod isolated;
 mod logger;
+pub mod observer;
+pub mod overrides;
 pub mod slave;
 pub mod source;
 pub mod ssp_system;
 pub mod system;
 
-pub use cosim::{run, settled_inputs, Options, Recording, Results, Scheme};
+pub use algorithm::{run, settled_inputs, stop_on_ctrl_c, Options, Scheme};
+pub use observer::{Recording, Results};
 pub use system::System;
