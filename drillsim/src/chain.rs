@@ -221,20 +221,15 @@ pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System
 
 #[cfg(test)]
 mod tests {
-    //! The master's stepping loop driving real bit–rock units (moved here from the master's
-    //! former cosim.rs: the master depends on no unit).
     use super::*;
-    use master::observer::write_row;
     use master::slave::InProcess;
-    use master::source::Motion;
-    use master::{run, Options, Recording, Results, Scheme};
+    use master::{run, Options, Recording, Scheme};
 
-    fn bitrock_alone(step: f64, stop: f64) -> Results {
-        bitrock_recorded(step, stop, Recording::default())
-    }
-
-    fn bitrock_recorded(step: f64, stop: f64, recording: Recording) -> Results {
-        // (every 1e-2 s, or every step when that is longer)
+    /// The master's source and loop with a real unit (the master's own tests use mock units):
+    /// the bit–rock unit alone, driven at a steady feed and speed for 3 s, settles at its law's
+    /// closed-form WOB.
+    #[test]
+    fn a_source_drives_the_bit_rock_unit_to_its_closed_form_steady_state() {
         let params = fmu_bitrock::BitRockParams {
             profile_amplitude: 0.0,
             ..Default::default()
@@ -250,26 +245,17 @@ mod tests {
         let mut system = assemble(vec![Box::new(unit)], motion).expect("assembled");
         let options = Options {
             start: 0.0,
-            stop,
-            step,
-            record_interval: step.max(1e-2),
+            stop: 3.0,
+            step: 1e-4,
+            record_interval: 1e-2,
             progress: false,
             overrides: Vec::new(),
             scheme: Scheme::GaussSeidel,
             ports_only: false,
-            recording,
+            recording: Recording::default(),
         };
-        run(&mut system, &options).expect("ran")
-    }
-
-    #[test]
-    fn a_source_drives_the_bit_rock_unit_to_its_closed_form_steady_state() {
-        let r = bitrock_alone(1e-4, 3.0);
-        let p = fmu_bitrock::BitRockParams {
-            profile_amplitude: 0.0,
-            ..Default::default()
-        };
-        let expect = fmu_bitrock::bit_rock::steady_state(&p, 5e-3, 18.9);
+        let r = run(&mut system, &options).expect("ran");
+        let expect = fmu_bitrock::bit_rock::steady_state(&params, 5e-3, 18.9);
         let wob = r.series("bitrock.bit_force").expect("recorded");
         let last = wob[wob.len() - 1];
         assert!(
@@ -279,155 +265,5 @@ mod tests {
         );
         assert_eq!(r.rows.len(), 301);
         assert!(r.stopped.is_none());
-    }
-
-    /// A step that does not divide the run: full steps, then a shorter one that ends on the
-    /// stop time (no step past it, which an FMU set up with that stop time refuses).
-    #[test]
-    fn a_step_that_does_not_divide_the_run_ends_on_the_stop_time() {
-        let r = bitrock_alone(6e-3, 0.1);
-        assert!(r.stopped.is_none(), "{:?}", r.stopped);
-        assert_eq!(r.steps, 17, "16 steps of 6 ms and one of 4 ms");
-        assert_eq!(r.simulated, 0.1);
-        let time = r.series("time").expect("time column");
-        assert_eq!(time[time.len() - 1], 0.1);
-        assert!(
-            (time[1] - 0.012).abs() < 1e-15,
-            "every other step: {}",
-            time[1]
-        );
-        // and a step that divides it is not followed by a sliver of rounding
-        let r = bitrock_alone(1e-3, 0.3);
-        assert_eq!(r.steps, 300);
-        let time = r.series("time").expect("time");
-        assert_eq!((time.len(), time[time.len() - 1]), (31, 0.3));
-    }
-
-    /// A streamed run writes every record to the file, keeps only the last `keep_last`
-    /// seconds in memory and a history that halves its resolution instead of growing.
-    #[test]
-    fn a_streamed_run_keeps_its_window_and_a_bounded_history() {
-        let dir = std::env::temp_dir().join(format!("drillsim-stream-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
-        let csv = dir.join("results.csv");
-        // records every 1e-2 s step for 800 s: 80 001, more than the history's 65 536
-        let (step, stop) = (1e-2, 800.0);
-        let r = bitrock_recorded(
-            step,
-            stop,
-            Recording {
-                csv: Some(csv.clone()),
-                keep_last: Some(5.0),
-                history: vec!["bitrock.bit_force".into()],
-                unit_times: true,
-            },
-        );
-        let all = bitrock_alone(step, stop);
-        assert_eq!(all.rows.len(), 80_001);
-        let text = std::fs::read_to_string(&csv).expect("streamed file");
-        let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], all.columns.join(","));
-        assert_eq!(lines.len(), 1 + all.rows.len(), "every record in the file");
-        let mut last = Vec::new();
-        write_row(&mut last, &all.rows[all.rows.len() - 1]).expect("format");
-        assert_eq!(
-            lines[lines.len() - 1],
-            String::from_utf8(last).expect("utf8").trim_end()
-        );
-        // in memory: the last 5 s (plus the two-record margin), the same values
-        let first = r.rows[0][0];
-        assert!(
-            first <= stop - 5.0 && first > stop - 5.0 - 3.0 * step,
-            "kept from {first}"
-        );
-        assert_eq!(r.rows[..], all.rows[all.rows.len() - r.rows.len()..]);
-        // the history: every 2nd record of the whole run, and the last one
-        let h = r.history.as_ref().expect("history");
-        assert_eq!(h.stride, 2);
-        let t = r.full_series("time").expect("time");
-        assert_eq!(t.len(), 40_001);
-        assert_eq!(
-            (t[0], t[1], t[t.len() - 1]),
-            (0.0, f64::from(0.02_f32), stop)
-        );
-        let wob = r.full_series("bitrock.bit_force").expect("kept");
-        let exact = all.series("bitrock.bit_force").expect("recorded");
-        assert_eq!(wob[1], f64::from(exact[2] as f32));
-        assert!(
-            r.full_series("bitrock.rop").is_none(),
-            "only the columns asked for"
-        );
-        assert_eq!(r.unit_time.len(), 2, "{:?}", r.unit_time);
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn time_is_start_plus_n_steps() {
-        let r = bitrock_alone(1e-4, 0.05);
-        assert_eq!(r.steps, 500);
-        let t = r.series("time").expect("time");
-        assert_eq!(t[5], 5.0 * 100.0 * 1e-4);
-    }
-
-    /// A bit–rock unit alone, driven at 1 mm/s and 10 rad/s for 10 ms, with `overrides`.
-    fn bit_rock_unit_with(
-        unit: Box<dyn Slave>,
-        overrides: Vec<(String, String, f64)>,
-    ) -> Result<Results, String> {
-        let motion = Motion {
-            velocity: 1e-3,
-            speed: 10.0,
-            flow_mean: 0.0,
-            flow_amplitude: 0.0,
-            flow_frequency: 0.0,
-        };
-        let mut system = assemble(vec![unit], motion).expect("assembled");
-        let options = Options {
-            start: 0.0,
-            stop: 0.01,
-            step: 1e-3,
-            record_interval: 1e-3,
-            progress: false,
-            overrides,
-            scheme: Scheme::GaussSeidel,
-            ports_only: false,
-            recording: Recording::default(),
-        };
-        run(&mut system, &options)
-    }
-
-    fn rgd_with(overrides: Vec<(String, String, f64)>) -> Result<Results, String> {
-        let unit = InProcess::<fmu_bitrock_rgd::BitRockRgd>::new("bitrock", &Default::default())
-            .expect("valid");
-        bit_rock_unit_with(Box::new(unit), overrides)
-    }
-
-    #[test]
-    fn an_unknown_override_is_refused_by_name() {
-        let unit =
-            InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("valid");
-        let set = vec![("bitrock".into(), "bit_force".into(), 1.0)];
-        let Err(e) = bit_rock_unit_with(Box::new(unit), set) else {
-            panic!("an output override must be refused")
-        };
-        assert!(e.contains("bit_force") && e.contains("output"), "{e}");
-    }
-
-    #[test]
-    fn integer_parameters_are_set_and_a_fraction_is_refused() {
-        let set = |v: f64| vec![("bitrock".to_string(), "blades".to_string(), v)];
-        assert!(rgd_with(set(8.0)).is_ok());
-        // The value reaches the unit: it refuses a bit without blades, naming the parameter.
-        let Err(e) = rgd_with(set(0.0)) else {
-            panic!("0 blades refused")
-        };
-        assert!(e.contains("blades = 0"), "{e}");
-        let Err(e) = rgd_with(set(2.5)) else {
-            panic!("2.5 blades refused")
-        };
-        assert!(
-            e.contains("blades = 2.5") && e.contains("whole number"),
-            "{e}"
-        );
     }
 }

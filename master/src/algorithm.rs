@@ -14,11 +14,13 @@
 //! Every scheme holds an input over the step, so a set coupled by its port variables alone is
 //! first order in h, and a held force lags the motion: for a spring across a port that is a
 //! negative damping of order k·h, its size set by the order. For two equal masses joined by a
-//! spring (the tests below, against the closed form) it is 3k·h/4 under Jacobi and k·h/4 under
-//! either Gauss–Seidel order. The cure for a stiff link is in the units, not here: a lower
-//! unit's interface linearisation, which this master connects wherever both sides offer it
-//! (docs/PORTS.md §6). What each scheme does to drillsim's chain, at which steps, was measured
-//! with its units and is in master/README.md ("Schemes"), not here: the step is the caller's.
+//! spring it is k·h/4 under either Gauss–Seidel order and 5k·h/4 under Jacobi (whose force is
+//! the spring's output after its last step, computed with the motion of the step before): the
+//! tests below assert both, and the first order, against the pair's closed form. The cure for
+//! a stiff link is in the units, not here: a lower unit's interface linearisation, which this
+//! master connects wherever both sides offer it (docs/PORTS.md §6). What each scheme does to
+//! drillsim's chain, at which steps, was measured with its units and is in master/README.md
+//! ("Schemes"), not here: the step is the caller's.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Once;
@@ -462,4 +464,207 @@ fn progress_bar(show: bool, steps: usize) -> Option<indicatif::ProgressBar> {
         bar.set_style(style);
     }
     Some(bar)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mock::{self, SpringConfig};
+
+    /// The pair of masses for `stop` s at `h` under `scheme`, recorded every 1e-2 s.
+    fn pair_run(spring: &SpringConfig, h: f64, stop: f64, scheme: Scheme) -> Results {
+        let mut system = mock::pair(spring);
+        run(&mut system, &mock::options(h, stop, 1e-2, scheme)).expect("ran")
+    }
+
+    /// The largest distance of either mass from the closed form over the run [m].
+    fn error(r: &Results, spring: &SpringConfig) -> f64 {
+        let (t, x1, x2) = (
+            r.series("time").expect("time"),
+            r.series("mass.bit_position").expect("x1"),
+            r.series("spring.position").expect("x2"),
+        );
+        (0..t.len())
+            .map(|i| {
+                let (e1, e2) = mock::exact(1.0, spring, t[i]);
+                (x1[i] - e1).abs().max((x2[i] - e2).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The pair's energy at the end of the run over its energy at the start (all in the
+    /// spring: ½ k d²).
+    fn energy_gain(r: &Results, spring: &SpringConfig) -> f64 {
+        let last = |name: &str| *r.series(name).expect(name).last().expect("records");
+        let y = last("spring.probe[1]");
+        let energy = 0.5 * last("mass.bit_velocity").powi(2)
+            + 0.5 * spring.mass * last("spring.velocity").powi(2)
+            + 0.5 * spring.stiffness * y * y;
+        energy / (0.5 * spring.stiffness * spring.position.powi(2))
+    }
+
+    const SCHEMES: [Scheme; 3] = [
+        Scheme::GaussSeidel,
+        Scheme::GaussSeidelTopDown,
+        Scheme::Jacobi,
+    ];
+
+    /// Every scheme holds an input over the step, so each is first order: halving the step
+    /// halves the distance from the closed form (measured over 4 s, two periods of the
+    /// stretch, d = 0.1 m: at 1e-3 s 1.5 mm bottom-up, 3.5 mm top-down, 5.5 mm Jacobi, each
+    /// ×0.50 at 5e-4 s).
+    #[test]
+    fn each_scheme_converges_to_the_closed_form_at_first_order_in_the_step() {
+        let spring = SpringConfig::default();
+        for scheme in SCHEMES {
+            let errors: Vec<f64> = [2e-3, 1e-3, 5e-4]
+                .iter()
+                .map(|&h| error(&pair_run(&spring, h, 4.0, scheme), &spring))
+                .collect();
+            for pair in errors.windows(2) {
+                let ratio = pair[0] / pair[1];
+                assert!(
+                    (1.95..2.1).contains(&ratio),
+                    "{scheme:?}: errors {errors:?}, ratio {ratio}"
+                );
+            }
+            // and small: the closed form is what they converge to
+            assert!(errors[2] < 0.03 * spring.position, "{scheme:?}: {errors:?}");
+        }
+    }
+
+    /// A held force lags the motion and pumps the spring: the stretch grows as e^(σt) with
+    /// σ = c/2 for a negative damping c of k·h/4 under either Gauss–Seidel order (one unit
+    /// holds its input half a step late on average, the other gets one half a step early
+    /// from a unit stepped before it) and 5k·h/4 under Jacobi (the force handed up is the
+    /// spring's output after its last step, computed with the upper motion of the step before:
+    /// a step and a half late). Measured within 0.1 % of these at 1e-3 s.
+    #[test]
+    fn a_held_input_pumps_the_spring_at_the_rate_the_order_gives() {
+        let spring = SpringConfig::default();
+        let (h, stop) = (1e-3, 4.0);
+        for (scheme, c) in [
+            (Scheme::GaussSeidel, 0.25),
+            (Scheme::GaussSeidelTopDown, 0.25),
+            (Scheme::Jacobi, 1.25),
+        ] {
+            let r = pair_run(&spring, h, stop, scheme);
+            // energy ∝ amplitude²: e^(2σT) = e^(c k h T)
+            let sigma = energy_gain(&r, &spring).ln() / (2.0 * stop);
+            let expected = c * spring.stiffness * h / 2.0;
+            assert!(
+                ((sigma - expected) / expected).abs() < 0.01,
+                "{scheme:?}: σ = {sigma:e} 1/s, {expected:e} expected"
+            );
+        }
+    }
+
+    /// A step that does not divide the run: full steps, then a shorter one that ends on the
+    /// stop time (no step past it, which an FMU set up with that stop time refuses).
+    #[test]
+    fn a_step_that_does_not_divide_the_run_ends_on_the_stop_time() {
+        let (mut system, steps) = mock::pair_and_clock(&SpringConfig::default());
+        let r = run(
+            &mut system,
+            &mock::options(6e-3, 0.1, 1e-2, Scheme::GaussSeidel),
+        )
+        .expect("ran");
+        assert!(r.stopped.is_none(), "{:?}", r.stopped);
+        assert_eq!(r.steps, 17, "16 steps of 6 ms and one of 4 ms");
+        assert_eq!(r.simulated, 0.1);
+        let taken = steps.borrow();
+        assert_eq!(taken.len(), 17);
+        for (n, &(t, h)) in taken[..16].iter().enumerate() {
+            assert_eq!((t, h), (n as f64 * 6e-3, 6e-3));
+        }
+        assert_eq!(taken[16], (16.0 * 6e-3, 0.1 - 16.0 * 6e-3));
+        let time = r.series("time").expect("time column");
+        assert_eq!(time[time.len() - 1], 0.1);
+        assert!(
+            (time[1] - 0.012).abs() < 1e-15,
+            "every other step: {}",
+            time[1]
+        );
+        // and a step that divides it is not followed by a sliver of rounding
+        let mut system = mock::pair(&SpringConfig::default());
+        let r = run(
+            &mut system,
+            &mock::options(1e-3, 0.3, 1e-2, Scheme::GaussSeidel),
+        )
+        .expect("ran");
+        assert_eq!(r.steps, 300);
+        let time = r.series("time").expect("time");
+        assert_eq!((time.len(), time[time.len() - 1]), (31, 0.3));
+    }
+
+    /// Communication points are start + n·h, not a running sum.
+    #[test]
+    fn time_is_start_plus_n_steps() {
+        let (mut system, steps) = mock::pair_and_clock(&SpringConfig::default());
+        let r = run(
+            &mut system,
+            &mock::options(1e-4, 0.05, 1e-2, Scheme::GaussSeidel),
+        )
+        .expect("ran");
+        assert_eq!(r.steps, 500);
+        let t = r.series("time").expect("time");
+        assert_eq!(t[5], 5.0 * 100.0 * 1e-4);
+        let taken = steps.borrow();
+        assert!(taken
+            .iter()
+            .enumerate()
+            .all(|(n, &(t, _))| t == n as f64 * 1e-4));
+    }
+
+    /// A failed step ends the run with the records so far and the unit's reason, which names
+    /// the unit and the time; the run is not an `Err`.
+    #[test]
+    fn a_failed_step_ends_the_run_with_its_records_naming_the_unit_and_the_time() {
+        let spring = SpringConfig {
+            fail_at: 0.5,
+            ..SpringConfig::default()
+        };
+        let r = pair_run(&spring, 1e-2, 1.0, Scheme::GaussSeidel);
+        let why = r.stopped.as_deref().expect("stopped");
+        assert!(
+            why.starts_with("spring: step at t = 0.5 s:") && why.contains("stretched past"),
+            "{why}"
+        );
+        assert_eq!((r.steps, r.simulated, r.rows.len()), (50, 0.5, 51));
+        assert_eq!(r.series("time").expect("time")[50], 0.5);
+    }
+
+    /// A unit that refuses to leave initialization fails the run, by its name, before a step.
+    #[test]
+    fn an_error_before_the_first_step_is_an_err_naming_the_unit() {
+        let mut system = mock::pair_of(&mock::MassConfig { mass: 0.0 }, &SpringConfig::default());
+        let Err(e) = run(
+            &mut system,
+            &mock::options(1e-3, 0.01, 1e-3, Scheme::GaussSeidel),
+        ) else {
+            panic!("a massless unit ran")
+        };
+        assert_eq!(e, "mass: exit initialization: mass = 0: must be positive");
+    }
+
+    /// What the exporter writes as start values: every connected input at rest, the optional
+    /// extensions left out (their 0 means "not offered").
+    #[test]
+    fn settled_inputs_are_the_ports_at_rest_without_the_optional_extensions() {
+        let spring = SpringConfig::default();
+        let mut system = mock::pair(&spring);
+        let options = mock::options(1e-3, 1.0, 1e-3, Scheme::GaussSeidel);
+        let settled = settled_inputs(&mut system, &options).expect("settled");
+        assert_eq!(
+            settled,
+            [
+                ("spring".to_string(), "bit_position".to_string(), 0.0),
+                (
+                    "mass".to_string(),
+                    "bit_force".to_string(),
+                    spring.stiffness * spring.position
+                ),
+            ]
+        );
+    }
 }

@@ -12,6 +12,8 @@ pub mod archive;
 pub mod fmu;
 pub mod isolated;
 mod logger;
+#[cfg(test)]
+mod mock;
 pub mod observer;
 pub mod overrides;
 pub mod slave;

@@ -368,3 +368,128 @@ pub fn write_row(w: &mut impl Write, row: &[f64]) -> std::io::Result<()> {
     }
     w.write_all(b"\n")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mock::{self, SpringConfig};
+    use crate::{run, Scheme};
+
+    /// Every Real output (of the arrays only probes and sensors) and every connected input,
+    /// unit by unit in the order they list them; a record every `record_interval` in whole
+    /// steps, and one at the end.
+    #[test]
+    fn outputs_and_connected_inputs_are_recorded_every_interval_and_at_the_end() {
+        let mut system = mock::pair(&SpringConfig::default());
+        let r = run(
+            &mut system,
+            &mock::options(1e-3, 0.01, 3e-3, Scheme::GaussSeidel),
+        )
+        .expect("ran");
+        assert_eq!(
+            r.columns,
+            [
+                "time",
+                "mass.bit_force",
+                "mass.bit_force_d_position",
+                "mass.bit_position",
+                "mass.bit_velocity",
+                "spring.bit_position",
+                "spring.bit_force",
+                "spring.bit_force_d_position",
+                "spring.position",
+                "spring.velocity",
+                "spring.probe[1]",
+            ]
+        );
+        assert_eq!(r.units[..4], ["s", "N", "N/m", "m"]);
+        assert_eq!(r.descriptions.len(), r.columns.len());
+        // every 3rd step (n·h) and the last
+        let h = 1e-3;
+        assert_eq!(
+            r.series("time").expect("time"),
+            [0.0, 3.0 * h, 6.0 * h, 9.0 * h, 0.01]
+        );
+        assert!(r.rows.iter().all(|row| row.len() == r.columns.len()));
+        assert_eq!(r.roles, [("bitrock".to_string(), "spring".to_string())]);
+        assert_eq!(r.by_role("bitrock.bit_force"), "spring.bit_force");
+    }
+
+    /// A streamed run writes every record to the file, keeps only the last `keep_last`
+    /// seconds in memory and a history that halves its resolution instead of growing.
+    #[test]
+    fn a_streamed_run_keeps_its_window_and_a_bounded_history() {
+        let dir = std::env::temp_dir().join(format!("master-stream-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let csv = dir.join("results.csv");
+        // records every 1e-2 s step for 800 s: 80 001, more than the history's 65 536
+        let (step, stop) = (1e-2, 800.0);
+        let run_with = |recording: Recording| {
+            let mut system = mock::pair(&SpringConfig::default());
+            let options = crate::Options {
+                recording,
+                ..mock::options(step, stop, step, Scheme::GaussSeidel)
+            };
+            run(&mut system, &options).expect("ran")
+        };
+        let r = run_with(Recording {
+            csv: Some(csv.clone()),
+            keep_last: Some(5.0),
+            // by role: the component playing `bitrock` is the spring
+            history: vec!["bitrock.bit_force".into()],
+            unit_times: true,
+        });
+        let all = run_with(Recording::default());
+        assert_eq!(all.rows.len(), 80_001);
+        let text = std::fs::read_to_string(&csv).expect("streamed file");
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], all.columns.join(","));
+        assert_eq!(lines.len(), 1 + all.rows.len(), "every record in the file");
+        let mut last = Vec::new();
+        write_row(&mut last, &all.rows[all.rows.len() - 1]).expect("format");
+        assert_eq!(
+            lines[lines.len() - 1],
+            String::from_utf8(last).expect("utf8").trim_end()
+        );
+        // in memory: the last 5 s (plus the two-record margin), the same values
+        let first = r.rows[0][0];
+        assert!(
+            first <= stop - 5.0 && first > stop - 5.0 - 3.0 * step,
+            "kept from {first}"
+        );
+        assert_eq!(r.rows[..], all.rows[all.rows.len() - r.rows.len()..]);
+        // the history: every 2nd record of the whole run, and the last one
+        let h = r.history.as_ref().expect("history");
+        assert_eq!(h.columns, ["time", "spring.bit_force"]);
+        assert_eq!(h.stride, 2);
+        let t = r.full_series("time").expect("time");
+        assert_eq!(t.len(), 40_001);
+        assert_eq!(
+            (t[0], t[1], t[t.len() - 1]),
+            (0.0, f64::from(0.02_f32), stop)
+        );
+        let force = r.full_series("spring.bit_force").expect("kept");
+        let exact = all.series("spring.bit_force").expect("recorded");
+        assert_eq!(force[1], f64::from(exact[2] as f32));
+        assert!(
+            r.full_series("spring.position").is_none(),
+            "only the columns asked for"
+        );
+        assert_eq!(r.unit_time.len(), 2, "{:?}", r.unit_time);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A history's names: `role.variable` (the component playing the role), a trailing `*`
+    /// for a prefix, `time` always first.
+    #[test]
+    fn a_history_takes_roles_and_prefixes() {
+        let columns: Vec<String> = ["time", "a.x", "a.x_dot", "b.x", "b.y"]
+            .map(String::from)
+            .to_vec();
+        let roles = [("bitrock".to_string(), "b".to_string())];
+        let wanted = ["a.x*".to_string(), "bitrock.y".to_string()];
+        let h = History::new(&columns, &wanted, &roles).expect("asked for");
+        assert_eq!(h.columns, ["time", "a.x", "a.x_dot", "b.y"]);
+        assert!(History::new(&columns, &[], &roles).is_none());
+    }
+}
