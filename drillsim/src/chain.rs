@@ -7,9 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::master::slave::Slave;
-use crate::master::source::{Motion, Prescribed};
-use crate::master::system::{offered, real_vr, Connection, System, EFFORT, LINEARISATION, MOTION};
+use master::slave::Slave;
+use master::source::{Motion, Prescribed};
+use master::system::{offered, real_vr, Connection, System, EFFORT, LINEARISATION, MOTION};
+
 use crate::scenario::{MudMotorMode, Scenario};
 
 /// One unit of the chain: name, the port it offers upwards (driven by the unit above), the
@@ -62,14 +63,14 @@ pub fn unit_fmu(dir: &Path, part: &str) -> Option<PathBuf> {
 pub fn load_fmus(
     dir: &Path,
     skip: &[String],
-    isolation: crate::master::isolated::Isolation,
+    isolation: master::isolated::Isolation,
 ) -> Result<Vec<Box<dyn Slave>>, String> {
     let mut units: Vec<Box<dyn Slave>> = Vec::new();
     for link in &CHAIN {
         if let Some(path) =
             unit_fmu(dir, link.unit).filter(|_| !skip.iter().any(|s| s == link.unit))
         {
-            units.push(crate::master::isolated::load(&path, link.unit, isolation)?);
+            units.push(master::isolated::load(&path, link.unit, isolation)?);
         }
     }
     if units.is_empty() {
@@ -216,4 +217,53 @@ pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System
         slaves,
         connections,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use master::slave::InProcess;
+    use master::{run, Options, Recording, Scheme};
+
+    /// The master's source and loop with a real unit (the master's own tests use mock units):
+    /// the bit–rock unit alone, driven at a steady feed and speed for 3 s, settles at its law's
+    /// closed-form WOB.
+    #[test]
+    fn a_source_drives_the_bit_rock_unit_to_its_closed_form_steady_state() {
+        let params = fmu_bitrock::BitRockParams {
+            profile_amplitude: 0.0,
+            ..Default::default()
+        };
+        let unit = InProcess::<fmu_bitrock::BitRock>::new("bitrock", &params).expect("valid");
+        let motion = Motion {
+            velocity: 5e-3,
+            speed: 18.9,
+            flow_mean: 0.0,
+            flow_amplitude: 0.0,
+            flow_frequency: 0.0,
+        };
+        let mut system = assemble(vec![Box::new(unit)], motion).expect("assembled");
+        let options = Options {
+            start: 0.0,
+            stop: 3.0,
+            step: 1e-4,
+            record_interval: 1e-2,
+            progress: false,
+            overrides: Vec::new(),
+            scheme: Scheme::GaussSeidel,
+            ports_only: false,
+            recording: Recording::default(),
+        };
+        let r = run(&mut system, &options).expect("ran");
+        let expect = fmu_bitrock::bit_rock::steady_state(&params, 5e-3, 18.9);
+        let wob = r.series("bitrock.bit_force").expect("recorded");
+        let last = wob[wob.len() - 1];
+        assert!(
+            ((last - expect.wob) / expect.wob).abs() < 1e-3,
+            "WOB {last} vs {}",
+            expect.wob
+        );
+        assert_eq!(r.rows.len(), 301);
+        assert!(r.stopped.is_none());
+    }
 }

@@ -541,7 +541,7 @@ impl Scenario {
             )
         });
         if self.simulation.step > 0.0 && self.simulation.step <= self.simulation.stop_time {
-            let length = crate::master::cosim::check_run_length(
+            let length = master::algorithm::check_run_length(
                 self.simulation.step,
                 self.simulation.stop_time,
             );

@@ -5,6 +5,10 @@
 //! same shape as libcosim's proxyfmu and fmpy's remoting: the importer keeps the unpacked FMU
 //! and the variable table, the child only makes the C calls.
 //!
+//! The child is the running executable itself (`std::env::current_exe()`) started as
+//! `<exe> unit-host DIR BINARY GUID NAME`: a program that isolates units must hand that
+//! command to [`host`] (drillsim's `main` does, as a hidden subcommand).
+//!
 //! Which FMUs are isolated ([`Mode`]): by default those this machine's drillsim did not build.
 //! The exporter records the SHA-256 of every library it packs ([`remember_own`]); an FMU whose
 //! library is one of them runs in this process, at full speed; any other in its own.
@@ -26,7 +30,8 @@ use super::fmu::{self, FmuSlave};
 use super::slave::{Slave, VarInfo};
 
 /// Which units run in a process of their own.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Mode {
     /// Those whose library this machine's drillsim did not build (the default).
     #[default]
@@ -54,12 +59,13 @@ impl Default for Isolation {
     }
 }
 
-/// Long enough for the slowest honest call (the default BHA's fmi2Instantiate, which builds its
-/// mesh, takes 0.15 s in fmpy), short enough that a hung unit is reported while someone watches.
+/// Long enough for the slowest honest call (drillsim's BHA's fmi2Instantiate, which builds its
+/// mesh: measured in master/README.md), short enough that a hung unit is reported while someone
+/// watches.
 pub const DEFAULT_CALL_TIMEOUT: f64 = 60.0;
 
 impl Isolation {
-    #[cfg(test)]
+    /// Every unit in this process (`--isolate never`), at the default timeout.
     pub fn never() -> Self {
         Isolation {
             mode: Mode::Never,
@@ -388,9 +394,8 @@ impl Isolated {
 }
 
 /// How long a side of the pipe polls without sleeping before it blocks. A process that sleeps
-/// on an otherwise idle machine takes tens of µs to be woken (measured: a round trip of the
-/// bit–rock unit alone cost 22–29 µs blocking at once, on a quiet machine), more than the
-/// call it waits for; a reply or the next request mostly comes within this.
+/// on an otherwise idle machine takes tens of µs to be woken (measured: master/README.md), more
+/// than the call it waits for; a reply or the next request mostly comes within this.
 const SPIN: Duration = Duration::from_micros(200);
 
 /// Wait until `fd` can be read, at most until `deadline` (`Err(TimedOut)` then): polled
