@@ -129,12 +129,14 @@ def test_a_missing_resource_location_is_refused_naming_the_configuration_file(un
 
 def edited_configuration(text, unit_name):
     """The configuration with one number changed that no variable shows: a section length of
-    the drill string (the campaign's case), else the first number found."""
+    the drill string (the campaign's case), else the first non-zero number found."""
     config = json.loads(text)
     if unit_name == "drillstring":
         config["sections"][0]["length"] -= 1.0
         return json.dumps(config, indent=2)
-    return re.sub(r"(\d+\.\d+)", lambda m: repr(float(m.group(1)) * (1 + 1e-9)), text, count=1)
+    # The first number that scaling changes (a table may start with zeros).
+    first = next(m for m in re.finditer(r"\d+\.\d+", text) if float(m.group()) != 0.0)
+    return text[: first.start()] + repr(float(first.group()) * (1 + 1e-9)) + text[first.end():]
 
 
 def test_a_configuration_edited_after_export_is_refused(unit, tmp_path):
