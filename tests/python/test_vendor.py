@@ -263,8 +263,12 @@ def test_the_vendor_bit_couples_at_the_default_step_in_drillsim(replaced, vendor
     cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run", "--ssp", str(swapped), "--out", str(out), "--stop", repr(VENDOR_STOP), "--step", "1e-3", "--scheme", scheme, "--no-plots"]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
-    assert "WARNING" not in done.stdout, done.stdout
+    # No coupling warning (a 10 s run also hears that the auto-driller is still short of its
+    # 100 kN: the default well takes about 30 s to wind up).
+    assert "reverses from one record to the next" not in done.stdout, done.stdout
     run = Run(out)
+    assert run.summary["coupling"]["holds"], run.summary["coupling"]
+    assert not [w for w in run.summary["warnings"] if "never touched" in w], run.summary["warnings"]
     check_vendor_run(f"drillsim --scheme {scheme}", run["time"], run["bha.bit_speed"], run["bitrock.bit_force"], vendor_reference)
 
 
