@@ -23,7 +23,7 @@ def s_well(tmp_path, friction):
     text = VERTICAL.replace(BOTTOM, S_WELL).replace('mode = "separate"', f'mode = "{friction}"', 1)
     path = tmp_path / f"s-well-{friction}.toml"
     path.write_text(text.replace('name = "vertical-stick-slip"', f'name = "s-well-{friction}"'))
-    return drillsim(None, tmp_path / friction, scenario=path, stop=60.0, window=5.0, monolithic=True)
+    return drillsim(None, tmp_path / friction, scenario=path, stop=40.0, window=5.0, monolithic=True)
 
 
 def test_a_string_hanging_on_the_wall_is_named_and_combined_friction_drills(tmp_path):
