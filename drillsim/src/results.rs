@@ -214,8 +214,10 @@ pub const MOSTLY_STUCK: f64 = 0.5;
 /// Warnings about the drilling itself: a set-point the well did not reach, a bit that never
 /// touched bottom, a string that hangs up (the block moves off bottom, the bit does not), each
 /// with what usually causes it.
+/// `first`: the first row of the window the summary reads.
 fn drilling_warnings(
     results: &Results,
+    first: usize,
     summary: &Map<String, Value>,
     intent: &Intent,
 ) -> Vec<String> {
@@ -253,7 +255,7 @@ fn drilling_warnings(
     // Off bottom the bit follows the block but for the string's stretch: a block that travels
     // while the bit stays put is a string held by the wall.
     let travel =
-        |name: &[&str]| pick(results, name).and_then(|(_, x)| Some(x.last()? - x.first()?));
+        |name: &[&str]| pick(results, name).and_then(|(_, x)| Some(x.last()? - x.get(first)?));
     if let (Some(block), Some(bit)) = (
         travel(&["topdrive.block_position"]),
         travel(&[
@@ -430,7 +432,7 @@ pub fn summary(
                 .collect(),
         ),
     );
-    let warnings = drilling_warnings(results, &out, intent);
+    let warnings = drilling_warnings(results, first, &out, intent);
     out.insert("warnings".into(), json!(warnings));
     out.extend(extra);
     Value::Object(out)
@@ -622,6 +624,28 @@ mod tests {
         assert!(
             off.len() == 1 && off[0].starts_with("the bit never touched bottom in 10.0 s"),
             "{off:?}"
+        );
+        // Off bottom, the block lowered 2 m and the bit not moved: the string hangs up.
+        let hung = Results {
+            columns: [
+                "time",
+                "bitrock.bit_force",
+                "topdrive.block_position",
+                "bitrock.bit_position",
+            ]
+            .map(String::from)
+            .into(),
+            rows: (0..=1000)
+                .map(|k| vec![0.01 * k as f64, 0.0, 2e-3 * k as f64, 0.0])
+                .collect(),
+            simulated: 10.0,
+            ..Default::default()
+        };
+        let said = warnings(&hung, None);
+        assert!(
+            said.len() == 2
+                && said[1].starts_with("the string hangs up: over the last 5.0 s the block moved 1.00 m and the bit 0.000 m"),
+            "{said:?}"
         );
         // Stuck 90 % of the time: the stuck fraction is the measure, not the severity.
         let stuck = warnings(

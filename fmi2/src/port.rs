@@ -1,8 +1,104 @@
-//! What crosses a port beyond its motion and loads (docs/PORTS.md §6): the contact loads'
-//! expansion that one unit publishes and its neighbour follows inside its step. Plain data:
-//! the units' physics use it, their variable tables point at its fields.
+//! What crosses the bit port (docs/PORTS.md §2, §6): the bit's motion as a bit–rock unit
+//! receives it, and the contact loads' expansion that the unit publishes and its neighbour
+//! follows inside its step. Plain data the units' physics use, and the variable rows every
+//! bit–rock unit that offers them declares the same way.
 
 use serde::{Deserialize, Serialize};
+
+use crate::model::Variable;
+
+/// The bit's motion as a bit–rock unit receives it (docs/PORTS.md §2: `bit_position`,
+/// `bit_velocity`, `bit_angle`, `bit_speed`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BitMotion {
+    /// Axial displacement from the start, downhole positive [m].
+    pub position: f64,
+    pub velocity: f64,
+    /// Rotation, clockwise from above positive [rad].
+    pub angle: f64,
+    pub speed: f64,
+}
+
+impl BitMotion {
+    /// The motion `tau` later along its held velocity and speed (§4.1); a negative `tau`
+    /// moves it back.
+    pub fn advanced(&self, tau: f64) -> BitMotion {
+        BitMotion {
+            position: self.position + self.velocity * tau,
+            angle: self.angle + self.speed * tau,
+            ..*self
+        }
+    }
+}
+
+/// The motion inputs the bit–rock unit's loads depend on within a step (their feedthrough).
+pub const BIT_MOTION: [&str; 4] = ["bit_position", "bit_velocity", "bit_angle", "bit_speed"];
+
+/// A bit–rock unit's motion inputs: the four of [`BIT_MOTION`] at `motion`, and the optional
+/// `bit_motion_time` (§6.2) at `motion_time`.
+pub fn bit_motion_inputs<M: 'static>(
+    motion: fn(&mut M) -> &mut BitMotion,
+    motion_time: fn(&mut M) -> &mut f64,
+) -> Vec<Variable<M>> {
+    let advanced =
+        " Held over a step, the position/angle advanced by velocity/speed x step until set again.";
+    vec![
+        Variable::input(
+            "bit_position",
+            "m",
+            format!("Axial displacement of the bit from its start, downhole positive.{advanced}"),
+            move |m: &mut M| &mut motion(m).position,
+        ),
+        Variable::input(
+            "bit_velocity",
+            "m/s",
+            "Axial velocity of the bit, downhole positive",
+            move |m: &mut M| &mut motion(m).velocity,
+        ),
+        Variable::input(
+            "bit_angle",
+            "rad",
+            format!("Rotation of the bit, clockwise from above positive, unbounded.{advanced}"),
+            move |m: &mut M| &mut motion(m).angle,
+        ),
+        Variable::input(
+            "bit_speed",
+            "rad/s",
+            "Angular speed of the bit, clockwise from above positive",
+            move |m: &mut M| &mut motion(m).speed,
+        ),
+        Variable::input(
+            "bit_motion_time",
+            "s",
+            "Optional: the time bit_position, bit_velocity, bit_angle and bit_speed belong to (the BHA's bit_motion_time); before the step's start or unconnected, they belong to the start of the step",
+            motion_time,
+        ),
+    ]
+}
+
+/// A bit–rock unit's [`LoadExpansion`] at `expansion` as its nine outputs (§6.1), each but the
+/// reference time depending on the bit's motion.
+#[rustfmt::skip]
+pub fn expansion_outputs<M: 'static>(expansion: fn(&mut M) -> &mut LoadExpansion) -> Vec<Variable<M>> {
+    type Field = fn(&mut LoadExpansion) -> &mut f64;
+    let rows: [(&str, &'static str, &str, Field); 9] = [
+        ("bit_force_d_position", "N/m", "Interface linearisation: dWOB/d bit_position", |e| &mut e.force_d_position),
+        ("bit_force_d_velocity", "N.s/m", "Interface linearisation: dWOB/d bit_velocity", |e| &mut e.force_d_velocity),
+        ("bit_force_d_time", "N/s", "Interface linearisation: dWOB/dt with the bit's axial motion held (the hole drilled on, the bit turning on)", |e| &mut e.force_d_time),
+        ("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |e| &mut e.torque_d_force),
+        ("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |e| &mut e.torque_d_speed),
+        ("bit_reference_time", "s", "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to", |e| &mut e.reference_time),
+        ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0", |e| &mut e.reference_position),
+        ("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |e| &mut e.reference_velocity),
+        ("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |e| &mut e.reference_speed),
+    ];
+    rows.into_iter()
+        .map(|(name, unit, description, field)| {
+            let output = Variable::output(name, unit, description, move |m: &mut M| field(expansion(m)));
+            if name == "bit_reference_time" { output } else { output.depends_on(&BIT_MOTION) }
+        })
+        .collect()
+}
 
 /// A contact's loads expanded about the instant they were computed for (docs/PORTS.md §6.1):
 /// what a bit–rock unit publishes with `bit_force` and `bit_torque`, and what the unit above

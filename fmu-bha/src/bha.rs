@@ -428,10 +428,10 @@ impl Bha {
         // bouncing at 6.4e-3 s) it would throw the bit's spin off at ω dt > 1 and on to a
         // non-finite state. Bounded at half the bit's spin inertia per internal step (−1.3e3
         // for the default bit), past that it is held. A torque that rises steeply with speed
-        // (the thesis law's cutting torque near standstill at C1 = 4e-8: T_ω ≈ 1e6) is a damper
-        // the explicit kick overshoots once T_ω dt / J > 2 (the bit's spin then rings from
-        // sample to sample, to ±1000 rad/s): bounded at J/dt, which brings the spin to where
-        // the torque balances within one internal step, as the steeper slope would.
+        // (the thesis law's cutting torque near standstill) is a damper the explicit kick
+        // overshoots once T_ω dt / J > 2, and the bit's spin rings from sample to sample
+        // (README "Not done yet" has the figures): bounded at J/dt, which brings the spin to
+        // where the torque balances within one internal step, as the steeper slope would.
         if let Some(e) = &mut self.bit_expansion {
             let per_step = self.props[0].inertia[2] / self.internal_step;
             e.torque_d_speed = e.torque_d_speed.clamp(-0.5 * per_step, per_step);

@@ -179,16 +179,8 @@ pub fn steady_rop(p: &RgdParams, wob: f64, speed: f64) -> f64 {
     (wob - p.wear_flat_force()).max(0.0) / cutting * speed / (2.0 * PI)
 }
 
-/// The bit's motion as the law sees it (the FMU's inputs).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct BitMotion {
-    /// Axial displacement from the start, downhole positive [m].
-    pub position: f64,
-    pub velocity: f64,
-    /// Rotation, clockwise from above positive [rad].
-    pub angle: f64,
-    pub speed: f64,
-}
+/// The bit's motion as the law sees it (the FMU's inputs): the bit port's.
+pub use fmi2::port::BitMotion;
 
 /// Everything the law gives at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -371,11 +363,7 @@ impl BitRockRgd {
         let (k_t, c_t) = p.torsional();
         for i in 1..=n as usize {
             let tau = i as f64 * dt;
-            let m = BitMotion {
-                position: start.position + start.velocity * tau,
-                angle: start.angle + start.speed * tau,
-                ..start
-            };
+            let m = start.advanced(tau);
             let (psi0, z0, t0) = (self.cut_angle, self.cut_depth, self.time);
             // Torsion: backward Euler on k_θ(φ − ψ) + c_θ(φ̇ − ψ̇) = bound, when the trial
             // torque (slider held) leaves [−T_f, T_c + T_f].

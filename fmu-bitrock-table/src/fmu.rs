@@ -7,9 +7,6 @@ use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 
 use crate::table::{BitRockTable, TableParams, PARAMETERS};
 
-/// Where a Real variable lives in the unit.
-type Field = fn(&mut BitRockTable) -> &mut f64;
-
 /// What a real bit can see; outside, a step returns fmi2Warning naming the output (the
 /// bounds of `bitrock.fmu`: ten times the largest bit rating in WOB, ten times a big bit's
 /// stall torque, several times the fastest drilling).
@@ -42,14 +39,9 @@ impl Model for BitRockTable {
         // bitrock.fmu's dependencies, kept although no output here depends on the angle (the
         // table law has no bottom-hole profile): a unit that replaces another declares what
         // the master already plans for.
-        const MOTION: [&str; 4] = ["bit_position", "bit_velocity", "bit_angle", "bit_speed"];
-        let advanced = " Held over a step, the position/angle advanced by velocity/speed x step until set again.";
-        let mut v = vec![
-            Variable::input("bit_position", "m", format!("Axial displacement of the bit from its start, downhole positive.{advanced}"), |m: &mut M| &mut m.motion.position),
-            Variable::input("bit_velocity", "m/s", "Axial velocity of the bit, downhole positive", |m: &mut M| &mut m.motion.velocity),
-            Variable::input("bit_angle", "rad", format!("Rotation of the bit, clockwise from above positive, unbounded.{advanced}"), |m: &mut M| &mut m.motion.angle),
-            Variable::input("bit_speed", "rad/s", "Angular speed of the bit, clockwise from above positive", |m: &mut M| &mut m.motion.speed),
-            Variable::input("bit_motion_time", "s", "Optional: the time bit_position, bit_velocity, bit_angle and bit_speed belong to (the BHA's bit_motion_time); before the step's start or unconnected, they belong to the start of the step", |m: &mut M| &mut m.motion_time),
+        use fmi2::port::{bit_motion_inputs, expansion_outputs, BIT_MOTION as MOTION};
+        let mut v = bit_motion_inputs(|m: &mut M| &mut m.motion, |m| &mut m.motion_time);
+        v.extend([
             Variable::output("bit_force", "N", "Weight on bit (WOB): axial force of the rock on the bit, positive in compression; rock_stiffness penetration + rock_damping penetration rate", |m: &mut M| &mut m.forces.wob).depends_on(&MOTION),
             Variable::output("bit_torque", "N.m", "Torque on bit (TOB), positive when it resists clockwise rotation: the table's TOB at (WOB, |speed|) with the sign of the speed, to 0 below regularisation_speed", |m: &mut M| &mut m.forces.tob).depends_on(&MOTION),
             Variable::output("rop", "m/s", "Rate of penetration: the table's ROP at (WOB, speed) while turning forward, >= 0", |m: &mut M| &mut m.forces.rop).depends_on(&MOTION),
@@ -59,22 +51,8 @@ impl Model for BitRockTable {
             Variable::output("mse", "Pa", "Mechanical specific energy WOB/A + speed TOB/(A ROP); 0 while not drilling", |m: &mut M| &mut m.forces.mse).depends_on(&MOTION),
             Variable::boolean_output("on_bottom", "The bit presses on the rock", |m: &mut M| &mut m.forces.on_bottom).depends_on(&MOTION),
             Variable::boolean_output("outside_table", "On bottom with the WOB or |speed| outside the bit-performance table's grid, where it is held at its edge", |m: &mut M| &mut m.forces.outside_table).depends_on(&MOTION),
-        ];
-        let linearisation: [(&str, &str, &str, Field); 9] = [
-            ("bit_force_d_position", "N/m", "Interface linearisation: dWOB/d bit_position", |m| &mut m.linearisation.force_d_position),
-            ("bit_force_d_velocity", "N.s/m", "Interface linearisation: dWOB/d bit_velocity", |m| &mut m.linearisation.force_d_velocity),
-            ("bit_force_d_time", "N/s", "Interface linearisation: dWOB/dt with the bit's axial motion held (the hole drilled on, the bit turning on)", |m| &mut m.linearisation.force_d_time),
-            ("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |m| &mut m.linearisation.torque_d_force),
-            ("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |m| &mut m.linearisation.torque_d_speed),
-            ("bit_reference_time", "s", "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to", |m| &mut m.linearisation.reference_time),
-            ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0", |m| &mut m.linearisation.reference_position),
-            ("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |m| &mut m.linearisation.reference_velocity),
-            ("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |m| &mut m.linearisation.reference_speed),
-        ];
-        for (name, unit, description, field) in linearisation {
-            let output = Variable::output(name, unit, description, field);
-            v.push(if name == "bit_reference_time" { output } else { output.depends_on(&MOTION) });
-        }
+        ]);
+        v.extend(expansion_outputs(|m: &mut M| &mut m.linearisation));
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut M| &mut m.params));
         v
     }

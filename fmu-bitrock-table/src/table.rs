@@ -140,16 +140,8 @@ impl TableParams {
     }
 }
 
-/// The bit's motion as the law sees it (the FMU's inputs).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct BitMotion {
-    /// Axial displacement from the start, downhole positive [m].
-    pub position: f64,
-    pub velocity: f64,
-    /// Rotation, clockwise from above positive [rad].
-    pub angle: f64,
-    pub speed: f64,
-}
+/// The bit's motion as the law sees it (the FMU's inputs): the bit port's.
+pub use fmi2::port::BitMotion;
 
 /// Everything the law gives at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -436,12 +428,7 @@ impl BitRockTable {
 
     /// The bit's motion at this unit's time: the inputs moved back by how far they lead it.
     fn motion_now(&self) -> BitMotion {
-        let lead = (self.motion_time - self.time).max(0.0);
-        BitMotion {
-            position: self.motion.position - self.motion.velocity * lead,
-            angle: self.motion.angle - self.motion.speed * lead,
-            ..self.motion
-        }
+        fmu_bitrock::bit_rock::motion_at(&self.motion, self.motion_time, self.time)
     }
 
     pub fn update_outputs(&mut self) {
@@ -462,27 +449,11 @@ impl BitRockTable {
             .clamp(1.0, fmi2::model::MAX_INTERNAL_STEPS_PER_CALL);
         let dt = h / n;
         let start = self.motion_now();
-        let rate = |tau: f64, drilled: f64| {
-            let m = BitMotion {
-                position: start.position + start.velocity * tau,
-                angle: start.angle + start.speed * tau,
-                ..start
-            };
-            evaluate(&self.params, &m, drilled).rop
-        };
-        let mut d = self.drilled;
-        for k in 0..n as usize {
-            let tau = k as f64 * dt;
-            let k1 = rate(tau, d);
-            let k2 = rate(tau + 0.5 * dt, d + 0.5 * dt * k1);
-            let k3 = rate(tau + 0.5 * dt, d + 0.5 * dt * k2);
-            let k4 = rate(tau + dt, d + dt * k3);
-            d += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        }
-        self.drilled = d;
+        self.drilled = fmu_bitrock::bit_rock::drill(&start, self.drilled, n, dt, |m, d| {
+            evaluate(&self.params, m, d).rop
+        });
         self.time += h;
-        self.motion.position = start.position + start.velocity * h;
-        self.motion.angle = start.angle + start.speed * h;
+        self.motion = start.advanced(h);
         self.update_outputs();
     }
 

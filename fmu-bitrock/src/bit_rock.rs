@@ -105,16 +105,8 @@ impl BitRockParams {
     }
 }
 
-/// The bit's motion as the bit–rock law sees it (the FMU's inputs).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct BitMotion {
-    /// Axial displacement from the start, downhole positive [m].
-    pub position: f64,
-    pub velocity: f64,
-    /// Rotation, clockwise from above positive [rad].
-    pub angle: f64,
-    pub speed: f64,
-}
+/// The bit's motion as the bit–rock law sees it (the FMU's inputs): the bit port's.
+pub use fmi2::port::BitMotion;
 
 /// Everything the law gives at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -356,12 +348,7 @@ impl BitRock {
 
     /// The bit's motion at this unit's time: the inputs moved back by how far they lead it.
     fn motion_now(&self) -> BitMotion {
-        let lead = (self.motion_time - self.time).max(0.0);
-        BitMotion {
-            position: self.motion.position - self.motion.velocity * lead,
-            angle: self.motion.angle - self.motion.speed * lead,
-            ..self.motion
-        }
+        motion_at(&self.motion, self.motion_time, self.time)
     }
 
     pub fn update_outputs(&mut self) {
@@ -380,29 +367,42 @@ impl BitRock {
         // A master that steps the BHA before this unit hands over the bit's motion at the end
         // of the step; with `motion_time` it is extrapolated from when it belongs to.
         let start = self.motion_now();
-        let rate = |tau: f64, drilled: f64| {
-            let m = BitMotion {
-                position: start.position + start.velocity * tau,
-                angle: start.angle + start.speed * tau,
-                ..start
-            };
-            evaluate(&self.params, &m, drilled).rop
-        };
-        let mut d = self.drilled;
-        for k in 0..n as usize {
-            let tau = k as f64 * dt;
-            let k1 = rate(tau, d);
-            let k2 = rate(tau + 0.5 * dt, d + 0.5 * dt * k1);
-            let k3 = rate(tau + 0.5 * dt, d + 0.5 * dt * k2);
-            let k4 = rate(tau + dt, d + dt * k3);
-            d += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        }
-        self.drilled = d;
+        self.drilled = drill(&start, self.drilled, n, dt, |m, d| {
+            evaluate(&self.params, m, d).rop
+        });
         self.time += h;
-        self.motion.position = start.position + start.velocity * h;
-        self.motion.angle = start.angle + start.speed * h;
+        self.motion = start.advanced(h);
         self.update_outputs();
     }
+}
+
+/// The bit's motion `motion` (its inputs, belonging to `motion_time`) at the unit's `time`:
+/// moved back by how far it leads, held where it lags (then it belongs to the step's start).
+pub fn motion_at(motion: &BitMotion, motion_time: f64, time: f64) -> BitMotion {
+    motion.advanced(-(motion_time - time).max(0.0))
+}
+
+/// The depth drilled after `n` internal steps of `dt` from `drilled`: classic RK4 on
+/// dd/dt = `rop`(motion, d), the motion advanced from `start` along its held velocity and speed
+/// (docs/PORTS.md §4.1). The rock contact every drilling law shares (the table law's too).
+pub fn drill(
+    start: &BitMotion,
+    drilled: f64,
+    n: f64,
+    dt: f64,
+    rop: impl Fn(&BitMotion, f64) -> f64,
+) -> f64 {
+    let rate = |tau: f64, drilled: f64| rop(&start.advanced(tau), drilled);
+    let mut d = drilled;
+    for k in 0..n as usize {
+        let tau = k as f64 * dt;
+        let k1 = rate(tau, d);
+        let k2 = rate(tau + 0.5 * dt, d + 0.5 * dt * k1);
+        let k3 = rate(tau + 0.5 * dt, d + 0.5 * dt * k2);
+        let k4 = rate(tau + dt, d + dt * k3);
+        d += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    d
 }
 
 #[cfg(test)]

@@ -4,9 +4,6 @@ use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 
 use crate::bit_rock::{BitRock, BitRockParams, PARAMETERS};
 
-/// Where a Real variable lives in the unit.
-type Field = fn(&mut BitRock) -> &mut f64;
-
 /// What a real bit can see; outside, a step returns fmi2Warning naming the output (the law
 /// itself is finite for any input). 2e6 N of WOB is ten times the largest bit rating (~90 t for
 /// a 12 1/4 in PDC), 2e5 N.m of torque ten times a big bit's stall torque, 0.1 m/s (360 m/h)
@@ -35,41 +32,9 @@ impl Model for BitRock {
     }
 
     fn variables(_config: &BitRockParams) -> Vec<Variable<Self>> {
-        const MOTION: [&str; 4] = ["bit_position", "bit_velocity", "bit_angle", "bit_speed"];
-        let advanced = " Held over a step, the position/angle advanced by velocity/speed x step until set again.";
-        let mut v = vec![
-            Variable::input(
-                "bit_position",
-                "m",
-                format!(
-                    "Axial displacement of the bit from its start, downhole positive.{advanced}"
-                ),
-                |m: &mut BitRock| &mut m.motion.position,
-            ),
-            Variable::input(
-                "bit_velocity",
-                "m/s",
-                "Axial velocity of the bit, downhole positive",
-                |m: &mut BitRock| &mut m.motion.velocity,
-            ),
-            Variable::input(
-                "bit_angle",
-                "rad",
-                format!("Rotation of the bit, clockwise from above positive, unbounded.{advanced}"),
-                |m: &mut BitRock| &mut m.motion.angle,
-            ),
-            Variable::input(
-                "bit_speed",
-                "rad/s",
-                "Angular speed of the bit, clockwise from above positive",
-                |m: &mut BitRock| &mut m.motion.speed,
-            ),
-            Variable::input(
-                "bit_motion_time",
-                "s",
-                "Optional: the time bit_position, bit_velocity, bit_angle and bit_speed belong to (the BHA's bit_motion_time); before the step's start or unconnected, they belong to the start of the step",
-                |m: &mut BitRock| &mut m.motion_time,
-            ),
+        use fmi2::port::{bit_motion_inputs, expansion_outputs, BIT_MOTION as MOTION};
+        let mut v = bit_motion_inputs(|m: &mut BitRock| &mut m.motion, |m| &mut m.motion_time);
+        v.extend([
             Variable::output(
                 "bit_force",
                 "N",
@@ -138,27 +103,8 @@ impl Model for BitRock {
                 |m: &mut BitRock| &mut m.forces.on_bottom,
             )
             .depends_on(&MOTION),
-        ];
-        #[rustfmt::skip]
-        let linearisation: [(&str, &str, &str, Field); 9] = [
-            ("bit_force_d_position", "N/m", "Interface linearisation: dWOB/d bit_position", |m| &mut m.linearisation.force_d_position),
-            ("bit_force_d_velocity", "N.s/m", "Interface linearisation: dWOB/d bit_velocity", |m| &mut m.linearisation.force_d_velocity),
-            ("bit_force_d_time", "N/s", "Interface linearisation: dWOB/dt with the bit's axial motion held (the hole drilled on, the bit turning on)", |m| &mut m.linearisation.force_d_time),
-            ("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |m| &mut m.linearisation.torque_d_force),
-            ("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |m| &mut m.linearisation.torque_d_speed),
-            ("bit_reference_time", "s", "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to", |m| &mut m.linearisation.reference_time),
-            ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0", |m| &mut m.linearisation.reference_position),
-            ("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |m| &mut m.linearisation.reference_velocity),
-            ("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |m| &mut m.linearisation.reference_speed),
-        ];
-        for (name, unit, description, field) in linearisation {
-            let output = Variable::output(name, unit, description, field);
-            v.push(if name == "bit_reference_time" {
-                output
-            } else {
-                output.depends_on(&MOTION)
-            });
-        }
+        ]);
+        v.extend(expansion_outputs(|m: &mut BitRock| &mut m.linearisation));
         v.extend(fmi2::parameter::variables(
             &PARAMETERS,
             |m: &mut BitRock| &mut m.params,

@@ -45,11 +45,11 @@ def test_drilling_steadily_the_unit_reads_its_table(tmp_path):
     run = drillsim(None, tmp_path, scenario="vertical-table", stop=3.0, window=1.0,
                    skip=("topdrive", "drillstring", "bha"))
     wob_axis, speed_axis, rop, tob = read_table(TABLE)
-    assert run.summary["mean_wob"] == pytest.approx(100e3, rel=1e-6)
+    assert run.summary["mean_wob"] == pytest.approx(100e3, rel=1e-9)
     speed = run.summary["bit_speed"]["mean"]
     assert speed == pytest.approx(6.28, rel=1e-9)
-    assert run.summary["mean_tob"] == pytest.approx(bilinear(wob_axis, speed_axis, tob, 100e3, speed), rel=1e-5)
-    assert run.summary["mean_rop"] == pytest.approx(bilinear(wob_axis, speed_axis, rop, 100e3, speed), rel=1e-5)
+    assert run.summary["mean_tob"] == pytest.approx(bilinear(wob_axis, speed_axis, tob, 100e3, speed), rel=1e-9)
+    assert run.summary["mean_rop"] == pytest.approx(bilinear(wob_axis, speed_axis, rop, 100e3, speed), rel=1e-9)
     # The unit's own FMU plays the bitrock role by the port contract.
     fmu = tmp_path / "fmus" / "bitrock_table.fmu"
     done = subprocess.run(["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "check-fmu", str(fmu), "--role", "bitrock"],
