@@ -11,7 +11,7 @@ use master::slave::Slave;
 use master::source::{Motion, Prescribed};
 use master::system::{offered, real_vr, Connection, System, EFFORT, LINEARISATION, MOTION};
 
-use crate::scenario::{MudMotorMode, Scenario};
+use crate::scenario::Scenario;
 
 /// One unit of the chain: name, the port it offers upwards (driven by the unit above), the
 /// port it offers downwards (drives the unit below).
@@ -87,7 +87,7 @@ pub fn load_fmus(
 /// drills at the WOB setpoint (eq 3.34, or RGD's closed form), so a bit–rock unit alone settles
 /// at it.
 pub fn source_motion(s: &Scenario, first_unit: &str) -> Result<Motion, String> {
-    let motor = if s.bha.mud_motor.mode == MudMotorMode::None {
+    let motor = if s.bha.mud_motor.mode == fmu_bha::mud_motor::MotorMode::None {
         0.0
     } else {
         s.bha.mud_motor.speed

@@ -19,9 +19,12 @@ fn string_axial_stiffness(s: &Scenario) -> f64 {
         .map(|x| x.length / (s.string.material.youngs_modulus * area(x.od, x.id)))
         .sum::<f64>()
         + s.bha
-            .component
+            .components
             .iter()
-            .map(|x| x.length / (s.bha.material.youngs_modulus * area(x.od, x.id)))
+            .map(|x| {
+                x.length
+                    / (s.bha.material.youngs_modulus * area(x.outer_diameter, x.inner_diameter))
+            })
             .sum::<f64>();
     1.0 / compliance
 }
@@ -39,7 +42,12 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
         .section
         .iter()
         .map(|x| (x.length, x.od, x.id))
-        .chain(s.bha.component.iter().map(|x| (x.length, x.od, x.id)))
+        .chain(
+            s.bha
+                .components
+                .iter()
+                .map(|x| (x.length, x.outer_diameter, x.inner_diameter)),
+        )
         .map(|(length, od, id)| Section { length, od, id })
         .collect();
     let top = &s.string.section[0];
@@ -132,7 +140,7 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     c.friction.mode = f.mode;
     c.friction.vertical_section_friction = f.in_vertical;
     c.agitator.enabled = s.string.agitator.enabled;
-    c.bha_length = s.bha.component.iter().map(|x| x.length).sum();
+    c.bha_length = s.bha.components.iter().map(|x| x.length).sum();
     c
 }
 
@@ -141,72 +149,22 @@ fn series(a: f64, b: f64) -> f64 {
     1.0 / (1.0 / a + 1.0 / b)
 }
 
-/// The BHA's part: components bit upward, the hole at the bit, wall contact and friction, the
-/// mud motor, and the top link to the drill string. `bit_contact`: the rock contact's
+/// The BHA's configuration: the scenario's `[bha]` with what the rest of the scenario sets in
+/// it (`scenario::BHA_DERIVED`): the hole at the bit, the mud, the string's wall friction and
+/// stick element, and the top link to the drill string. `bit_contact`: the rock contact's
 /// stiffness and damping when the bit–rock law publishes no expansion of its loads.
 pub fn bha_config(
     s: &Scenario,
     bit_contact: Option<(f64, f64)>,
 ) -> Result<fmu_bha::config::Config, String> {
-    use fmu_bha::config::{Component, FrictionMode};
-    use fmu_bha::mud_motor::MotorMode;
-    let mut c = fmu_bha::config::Config::default();
-    c.components = s
-        .bha
-        .component
-        .iter()
-        .map(|x| Component {
-            mass: x.mass,
-            kind: match (x.kind, x.blade_od, x.blade_length) {
-                (crate::scenario::ComponentKind::Stabiliser, Some(d), Some(l)) => {
-                    fmu_bha::ComponentKind::Stabiliser(fmu_bha::Blades {
-                        stiffness: x.blade_stiffness,
-                        damping: x.blade_damping,
-                        static_friction: x.blade_friction_static,
-                        kinetic_friction: x.blade_friction_kinetic,
-                        ..fmu_bha::Blades::new(d, l)
-                    })
-                }
-                (crate::scenario::ComponentKind::Sleeve, _, _) => {
-                    match (x.sleeve_od, x.sleeve_length, x.sleeve_bearing_friction) {
-                        (Some(diameter), Some(length), Some(bearing_friction)) => {
-                            fmu_bha::ComponentKind::Sleeve(fmu_bha::Sleeve {
-                                diameter,
-                                length,
-                                bearing_friction,
-                            })
-                        }
-                        _ => fmu_bha::ComponentKind::Tube,
-                    }
-                }
-                _ => fmu_bha::ComponentKind::Tube,
-            },
-            ..Component::new(&x.name, x.length, x.bodies as usize, x.od, x.id)
-        })
-        .collect();
-    c.sensors = s
-        .bha
-        .sensor
-        .iter()
-        .map(|x| fmu_bha::SensorSpec {
-            name: x.name.clone(),
-            distance_from_bit: x.distance_from_bit,
-        })
-        .collect();
-    if let Some(f) = &s.bha.fatigue {
-        c.fatigue = fmu_bha::fatigue::SnCurve {
-            endurance_limit: f.endurance_limit,
-            cycles_at_endurance: f.cycles_at_endurance,
-            exponent: f.exponent,
-        };
-    }
+    use fmu_bha::config::FrictionMode;
+    let mut c = s.bha.clone();
     let m = &s.bha.material;
-    c.material = *m;
     keys::apply(&keys::BHA, &fmu_bha::parameters::PARAMETERS, s, &mut c);
     // The BHA lies straight along the hole's direction at its middle (the default well is
     // horizontal there, 90°).
     let string = drillstring_config(s);
-    let bha_length: f64 = s.bha.component.iter().map(|x| x.length).sum();
+    let bha_length: f64 = s.bha.components.iter().map(|x| x.length).sum();
     let path = fmu_drillstring::survey::WellPath::new(&string.survey);
     let tangent = path.at(s.bit_depth() - 0.5 * bha_length).tangent;
     c.inclination = tangent[2].clamp(-1.0, 1.0).acos();
@@ -223,38 +181,16 @@ pub fn bha_config(
         params.stick_damping = f.stick_damping;
         params.stick_velocity = f.stick_velocity;
     }
-    c.added_mass = s.bha.added_mass;
-    c.gyroscopic = s.bha.gyroscopic;
-    c.tube_contact_at_ends = s.bha.contact_at_ends;
-    let motor = &s.bha.mud_motor;
-    c.mud_motor.bend_angle = motor.bend_angle.to_radians();
-    c.mud_motor.toolface = motor.toolface.to_radians();
-    if let Some(r) = &motor.rotor {
-        c.mud_motor.rotor_eccentricity = r.eccentricity;
-        c.mud_motor.rotor_lobes = r.lobes;
-        c.mud_motor.power_section_length = r.power_section_length;
-    }
-    c.mud_motor.mode = motor.mode;
-    if motor.mode == MotorMode::Pdm {
-        if !(s.rig.pumps.flow_rate_mean > 0.0 && motor.speed_drop_per_torque > 0.0) {
-            return Err(format!(
-                "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {}) and speed_drop_per_torque > 0 (is {})",
-                s.rig.pumps.flow_rate_mean, motor.speed_drop_per_torque
-            ));
-        }
-        c.mud_motor.speed_per_flow = motor.speed / s.rig.pumps.flow_rate_mean;
-        c.mud_motor.torque_per_speed = 1.0 / motor.speed_drop_per_torque;
-    }
-
     // The top link stands for the drill string's last half segment in series with the top
     // body's upper half, so splitting the string into two units does not change its compliance
     // (docs/PORTS.md §3: the lower unit owns the link, the exporter sets it from the scenario).
     let link = fmu_drillstring::section::bottom_half_link(&string)
         .map_err(|e| format!("drill string: {e}"))?;
-    let top = s.bha.component.last().ok_or("bha.component is empty")?;
+    let top = s.bha.components.last().ok_or("bha.components is empty")?;
     let half = 0.5 * top.length / top.bodies as f64;
-    let area = std::f64::consts::FRAC_PI_4 * (top.od * top.od - top.id * top.id);
-    let polar = std::f64::consts::PI / 32.0 * (top.od.powi(4) - top.id.powi(4));
+    let (od, id) = (top.outer_diameter, top.inner_diameter);
+    let area = std::f64::consts::FRAC_PI_4 * (od * od - id * id);
+    let polar = std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4));
     c.top.axial_stiffness = Some(series(link.axial_stiffness, m.youngs_modulus * area / half));
     c.top.torsional_stiffness = Some(series(
         link.torsional_stiffness,

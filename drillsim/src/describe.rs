@@ -9,11 +9,7 @@ use crate::scenario::{spelled, Scenario};
 /// Build and validate each unit's configuration as the exporter would (so `check` refuses what
 /// an export would), then describe the case.
 pub fn check(s: &Scenario) -> Result<String, String> {
-    for unit in crate::units::all() {
-        if (unit.chosen)(s) {
-            (unit.check)(s)?;
-        }
-    }
+    crate::scenario::report(crate::units::problems(s))?;
     let bha = configs::bha_config(s, crate::units::bit_contact(s)?)?;
     describe(s, &bha)
 }
@@ -73,31 +69,31 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
     let b = &s.bha;
     out.push(format!(
         "BHA, bit upward: {} components, {} bodies; wall friction {}/{}",
-        b.component.len(),
-        b.component.iter().map(|x| x.bodies).sum::<u32>(),
-        b.wall_friction_static,
-        b.wall_friction_kinetic
+        b.components.len(),
+        b.body_count(),
+        b.tangential_friction.static_coefficient,
+        b.tangential_friction.kinetic_coefficient
     ));
-    for x in &b.component {
+    for x in &b.components {
         let mass = x.mass.map_or(String::new(), |m| format!(", {m} kg"));
         out.push(format!(
             "  {:<34} {:>7.1} m  OD {:.3} ID {:.3} m  {:>2} bodies{mass}",
-            x.name, x.length, x.od, x.id, x.bodies
+            x.name, x.length, x.outer_diameter, x.inner_diameter, x.bodies
         ));
     }
     let m = &b.mud_motor;
     let mut motor = format!("  mud motor {} at {} rad/s", spelled(&m.mode), m.speed);
-    if let Some(r) = &m.rotor {
+    if m.rotor_mass > 0.0 {
         // With the string at its set speed and the motor at its own (what the BHA computes).
         let spin = rig.top_drive.speed_setpoint;
         let orbit = mud_motor::orbit_rate(&bha.mud_motor, m.speed, spin);
         let force = mud_motor::nutation_force(&bha.mud_motor, (0.0, m.speed), spin, 1);
         motor += &format!(
             "; rotor {} kg, {} mm off axis, {} lobes in the top {} m (at full speed: {:.0} N at {orbit:.1} rad/s)",
-            r.mass,
-            r.eccentricity * 1e3,
-            r.lobes,
-            r.power_section_length,
+            m.rotor_mass,
+            m.rotor_eccentricity * 1e3,
+            m.rotor_lobes,
+            m.power_section_length,
             force[0].hypot(force[1])
         );
     }
@@ -121,7 +117,7 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
 fn bit_rock_line(s: &Scenario) -> Result<String, String> {
     let law = crate::units::bit_rock_law(s)?;
     let motor = match s.bha.mud_motor.mode {
-        crate::scenario::MudMotorMode::None => 0.0,
+        fmu_bha::mud_motor::MotorMode::None => 0.0,
         _ => s.bha.mud_motor.speed,
     };
     let speed = s.rig.top_drive.speed_setpoint + motor;
@@ -157,15 +153,14 @@ mod tests {
     }
 
     #[test]
-    fn check_refuses_what_an_export_would() {
-        // A PDM without flow: the scenario reads, the BHA's configuration cannot be built.
+    fn a_motor_without_its_torque_law_is_refused() {
+        // A PDM with no speed drop per torque: its configuration cannot be made.
         let text = include_str!("../../scenarios/septimus-horizontal.toml").replacen(
             "mode = \"constant_speed\"",
             "mode = \"positive_displacement\"",
             1,
         );
-        let s = Scenario::parse(&text).unwrap();
-        let e = check(&s).unwrap_err();
+        let e = Scenario::parse(&text).unwrap_err();
         assert!(e.contains("speed_drop_per_torque > 0"), "{e}");
     }
 }

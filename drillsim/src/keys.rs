@@ -65,22 +65,15 @@ pub const DRILLSTRING: [Key<Scenario>; 17] = [
     key("string.agitator.distance_behind_bit", "agitator_distance_behind_bit", |s| s.string.agitator.distance_behind_bit),
 ];
 
-/// The axial wall friction is the string's (one wall, one axial pair); the BHA's tangential
-/// pair is its own.
+/// What the scenario sets in the BHA from elsewhere: the hole, the mud, and the axial wall
+/// friction, which is the string's (one wall, one axial pair). The rest of the BHA's
+/// parameters are its section's own (`[bha]`, the unit's configuration).
 #[rustfmt::skip]
-pub const BHA: [Key<Scenario>; 12] = [
+pub const BHA: [Key<Scenario>; 4] = [
     key("well.hole_radius", "wellbore_radius", |s| s.well.hole_radius),
-    key("bha.wall_stiffness", "wall_stiffness", |s| s.bha.wall_stiffness),
-    key("bha.wall_damping", "wall_damping", |s| s.bha.wall_damping),
-    key("bha.wall_friction_static", "tangential_static_friction", |s| s.bha.wall_friction_static),
-    key("bha.wall_friction_kinetic", "tangential_kinetic_friction", |s| s.bha.wall_friction_kinetic),
     key("string.friction.axial_static", "axial_static_friction", |s| s.string.friction.axial_static),
     key("string.friction.axial_kinetic", "axial_kinetic_friction", |s| s.string.friction.axial_kinetic),
-    key("bha.bit_imbalance", "bit_imbalance", |s| s.bha.bit_imbalance),
-    key("bha.mud_motor.speed", "motor_speed_setpoint", |s| s.bha.mud_motor.speed),
-    key("bha.mud_motor.rotor.mass", "motor_rotor_mass", |s| s.bha.mud_motor.rotor.as_ref().map_or(0.0, |r| r.mass)),
     key("fluid.density", "fluid_density", |s| s.fluid.density),
-    key("bha.mud_motor.bend_position", "bend_position", |s| s.bha.mud_motor.bend_position),
 ];
 
 fn parameter<'a, P>(table: &'a [Parameter<P>], name: &str) -> &'a Parameter<P> {
@@ -118,6 +111,18 @@ pub fn check<S, P>(
             })
         })
         .collect()
+}
+
+/// The unit parameters the keys set.
+pub fn parameters() -> Vec<&'static str> {
+    let names = TOPDRIVE
+        .iter()
+        .chain(&DRILLSTRING)
+        .chain(&BHA)
+        .map(|k| k.parameter);
+    let mut names: Vec<&str> = names.collect();
+    names.dedup();
+    names
 }
 
 /// Every key of the scenario, for every unit, against the unit's declaration.
@@ -174,12 +179,12 @@ mod tests {
             .expect("default");
         assert!(check_all(&s).is_empty(), "{:?}", check_all(&s));
         s.rig.top_drive.line_voltage = -1.0;
-        s.bha.wall_stiffness = 10.0;
+        s.fluid.density = -1.0;
         assert_eq!(
             check_all(&s),
             [
                 "rig.top_drive.line_voltage = -1 V is outside its physical range [1, inf] (topdrive parameter motor_rated_voltage)",
-                "bha.wall_stiffness = 10 N/m is outside its physical range [1e4, inf] (bha parameter wall_stiffness)",
+                "fluid.density = -1 kg/m3 is outside its physical range [0, inf] (drillstring parameter mud_density)",
             ]
         );
     }

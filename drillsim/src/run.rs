@@ -185,7 +185,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         let defaults = SspDefaults {
             step: scenario.simulation.step,
             stop: scenario.simulation.stop_time,
-            bit_length: scenario.bha.component.first().map_or(0.0, |c| c.length),
+            bit_length: scenario.bha.components.first().map_or(0.0, |c| c.length),
             name: Some(scenario.meta.name.clone()),
         };
         return run_ssp_with(&dir.join(ssp::FILE_NAME), args, &defaults);
@@ -220,7 +220,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         &options,
         args.isolation,
     )?;
-    let bit_length = scenario.bha.component.first().map_or(0.0, |c| c.length);
+    let bit_length = scenario.bha.components.first().map_or(0.0, |c| c.length);
     let intent = results::Intent {
         wob_setpoint: (scenario.rig.hoist.mode == crate::scenario::HoistMode::Wob)
             .then_some(scenario.rig.hoist.wob_setpoint),
@@ -602,7 +602,10 @@ pub fn bench(
             if unit == "drillstring" {
                 s.string.section.iter_mut().for_each(|x| x.segments *= k);
             } else {
-                s.bha.component.iter_mut().for_each(|c| c.bodies *= k);
+                s.bha
+                    .components
+                    .iter_mut()
+                    .for_each(|c| c.bodies *= k as usize);
             }
             let internal = match unit {
                 "bha" => {

@@ -8,9 +8,10 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::section::Derived;
+
 // The units' own types where the scenario says what the unit says.
 pub use fmu_bha::config::Material;
-pub use fmu_bha::mud_motor::MotorMode as MudMotorMode;
 pub use fmu_drillstring::friction::FrictionMode;
 pub use fmu_topdrive::hoist::HoistMode;
 pub use fmu_topdrive::supply::DriveMode;
@@ -24,7 +25,11 @@ pub struct Scenario {
     pub fluid: Fluid,
     pub well: Well,
     pub string: DrillString,
-    pub bha: Bha,
+    /// `[bha]`: the BHA unit's configuration (`fmu_bha::Config`, the schema of its
+    /// `resources/bha.json`), read over its defaults (`section.rs`); what the scenario derives
+    /// for it is set at export (`configs.rs`).
+    #[serde(skip)]
+    pub bha: fmu_bha::Config,
     pub bit_rock: BitRockSection,
     /// The folder of the scenario file: files the scenario names are read from there.
     #[serde(skip)]
@@ -194,145 +199,23 @@ pub struct DrillString {
     pub section: Vec<StringSection>,
 }
 
-fn yes() -> bool {
-    true
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BhaComponent {
-    pub name: String,
-    pub length: f64,
-    pub od: f64,
-    /// 0 for a solid body.
-    pub id: f64,
-    pub bodies: u32,
-    /// Mass of the whole component [kg]; omitted: from the steel section.
-    pub mass: Option<f64>,
-    /// `"tube"` (the default: touches the wall at its body centres) or `"stabiliser"`
-    /// (touches at its blades, `od` being the mandrel's).
-    #[serde(default)]
-    pub kind: ComponentKind,
-    /// Stabiliser: diameter over the blades and their length, centred on the component [m].
-    pub blade_od: Option<f64>,
-    pub blade_length: Option<f64>,
-    /// Stabiliser: contact stiffness [N/m] and damping [N·s/m] of each blade end, and the
-    /// blade–rock friction; omitted: the wall's.
-    pub blade_stiffness: Option<f64>,
-    pub blade_damping: Option<f64>,
-    pub blade_friction_static: Option<f64>,
-    pub blade_friction_kinetic: Option<f64>,
-    /// Sleeve: its OD and length, centred on the component, and the friction coefficient of
-    /// its bearing on the mandrel (`od`).
-    pub sleeve_od: Option<f64>,
-    pub sleeve_length: Option<f64>,
-    pub sleeve_bearing_friction: Option<f64>,
-}
-
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ComponentKind {
-    #[default]
-    Tube,
-    Stabiliser,
-    /// A non-rotating sleeve: touches the wall without turning with the pipe.
-    Sleeve,
-}
-
-/// `[[bha.sensor]]`: a virtual downhole dynamics sub (memory gauge).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BhaSensor {
-    /// Letters, digits and _.
-    pub name: String,
-    /// Along the BHA from the bit face [m].
-    pub distance_from_bit: f64,
-}
-
-/// `[bha.fatigue]`: the S–N curve of the joints' fatigue damage, N = N_e (S_e / S_a)^m.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BhaFatigue {
-    /// S_e: stress amplitude below which a cycle does no damage [Pa].
-    pub endurance_limit: f64,
-    /// N_e [-]
-    pub cycles_at_endurance: f64,
-    /// m [-]
-    pub exponent: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MudMotor {
-    pub mode: MudMotorMode,
-    /// Relative speed [rad/s] (constant) or at the mean flow rate and no load (PDM).
-    pub speed: f64,
-    /// PDM: speed drop per torque [rad/(s·N·m)].
-    pub speed_drop_per_torque: f64,
-    /// The power section's rotor, whose nutation shakes the housing; absent: an ideal motor
-    /// (the thesis).
-    #[serde(default)]
-    pub rotor: Option<MotorRotor>,
-    /// Bent housing: the bend [deg] (absent or 0: straight, the thesis), its distance above
-    /// the bit face [m] (it goes to the nearest joint inside the housing), and the toolface
-    /// [deg] clockwise looking downhole from the high side (0: the bit points to the high
-    /// side). The bend turns with the housing; sliding, it stays at the toolface.
-    #[serde(default)]
-    pub bend_angle: f64,
-    #[serde(default)]
-    pub bend_position: f64,
-    #[serde(default)]
-    pub toolface: f64,
-}
-
-/// A Moineau power section: `lobes` rotor lobes in `lobes + 1` stator lobes, the rotor axis
-/// `eccentricity` off the stator's, orbiting `lobes` times per motor revolution, backward.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MotorRotor {
-    /// [kg]
-    pub mass: f64,
-    /// [m]
-    pub eccentricity: f64,
-    pub lobes: u32,
-    /// Length of the motor housing, from its top, that holds the power section [m].
-    pub power_section_length: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bha {
-    pub material: Material,
-    /// Wall contact stiffness [N/m] and damping [N·s/m] (eq 5.15–5.18, Appx C).
-    pub wall_stiffness: f64,
-    pub wall_damping: f64,
-    /// Contact friction static/kinetic [1].
-    pub wall_friction_static: f64,
-    pub wall_friction_kinetic: f64,
-    /// Side force of the bit's cutting structure, turning with the bit, as a fraction of WOB
-    /// [-]; absent or 0: a perfectly balanced bit (the thesis).
-    #[serde(default)]
-    pub bit_imbalance: f64,
-    /// The mud inside and around the BHA moves with it laterally (confined-annulus added
-    /// mass from fluid.density, the ODs and the hole); absent: on.
-    #[serde(default = "yes")]
-    pub added_mass: bool,
-    /// The spin's gyroscopic moment (forward/backward whirl split); absent: on.
-    #[serde(default = "yes")]
-    pub gyroscopic: bool,
-    /// Tubes touch the wall at their body ends instead of their centres (buckling converges
-    /// with the body count; about half the internal step); absent: off, the thesis.
-    #[serde(default)]
-    pub contact_at_ends: bool,
-    pub mud_motor: MudMotor,
-    /// Components bit upward; the first is the bit.
-    pub component: Vec<BhaComponent>,
-    #[serde(default)]
-    pub sensor: Vec<BhaSensor>,
-    /// Omitted: illustrative values (100 MPa at 1e7 cycles, slope 5).
-    #[serde(default)]
-    pub fatigue: Option<BhaFatigue>,
-}
+/// What the exporter sets in the BHA's configuration from the rest of the scenario
+/// (`configs::bha_config`), refused in `[bha]`.
+#[rustfmt::skip]
+const BHA_DERIVED: [Derived; 12] = [
+    Derived { key: "wellbore_radius", from: "well.hole_radius" },
+    Derived { key: "inclination", from: "well.survey (the hole's direction at the BHA's middle)" },
+    Derived { key: "buoyancy_factor", from: "fluid.density and bha.material.density" },
+    Derived { key: "fluid_density", from: "fluid.density" },
+    Derived { key: "friction_mode", from: "string.friction.mode" },
+    Derived { key: "axial_friction", from: "string.friction (one wall)" },
+    Derived { key: "tangential_friction.stick_stiffness", from: "string.friction.stick_stiffness" },
+    Derived { key: "tangential_friction.stick_damping", from: "string.friction.stick_damping" },
+    Derived { key: "tangential_friction.stick_velocity", from: "string.friction.stick_velocity" },
+    Derived { key: "top", from: "the drill string (its last half segment: docs/PORTS.md §3)" },
+    Derived { key: "bit_contact_stiffness", from: "[bit_rock] (the law's rock contact)" },
+    Derived { key: "bit_contact_damping", from: "[bit_rock] (the law's rock contact)" },
+];
 
 /// `[bit_rock]`: `law` names the bit–rock unit that drives the bit (omitted: the first law
 /// the registry lists, the thesis's); every other key is one of that unit's parameters by its
@@ -402,31 +285,7 @@ impl Checker {
             self.0.push(message());
         }
     }
-    /// A stabiliser's blades or a sleeve (`what`_od, `what`_length, where given): wider than
-    /// the tube it sits on, inside the hole, no longer than the component.
-    fn ring(
-        &mut self,
-        at: &str,
-        what: &str,
-        (od, length): (Option<f64>, Option<f64>),
-        (tube_od, tube_length): (f64, f64),
-        hole_radius: f64,
-    ) {
-        if let Some(d) = od {
-            self.that(d > tube_od && d < 2.0 * hole_radius, || {
-                format!(
-                    "{at}.{what}_od = {d} must be > od = {tube_od} and < the hole's diameter {}",
-                    2.0 * hole_radius
-                )
-            });
-        }
-        if let Some(l) = length {
-            self.that(l > 0.0 && l <= tube_length, || {
-                format!("{at}.{what}_length = {l} must be > 0 and ≤ length = {tube_length}")
-            });
-        }
-    }
-    /// A string section or BHA component: a tube that must be real and fit the hole.
+    /// A string section: a tube that must be real and fit the hole.
     fn tube(&mut self, at: &str, (length, od, id): (f64, f64, f64), hole_radius: f64) {
         self.positive(format!("{at}.length"), length);
         self.positive(format!("{at}.od"), od);
@@ -516,16 +375,28 @@ impl Scenario {
             }
             table.insert(last.to_string(), parsed);
         }
-        let scenario: Scenario = toml::Value::Table(doc)
+        for part in ["string", "bha"] {
+            if let Some(toml::Value::Table(section)) = doc.get_mut(part) {
+                crate::legacy::material(section);
+            }
+        }
+        let bha = doc.remove("bha");
+        let mut scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| e.to_string())?;
+        let Some(toml::Value::Table(mut bha)) = bha else {
+            return Err("missing field `bha`: the scenario needs its [bha] section".into());
+        };
+        let flow = scenario.rig.pumps.flow_rate_mean;
+        crate::legacy::bha(&mut bha, Some(flow)).map_err(in_one)?;
+        scenario.bha = crate::section::read("bha", bha, &BHA_DERIVED).map_err(in_one)?;
         Ok(scenario)
     }
 
     /// Measured depth of the bit at the start: string plus BHA [m].
     pub fn bit_depth(&self) -> f64 {
         self.string.section.iter().map(|s| s.length).sum::<f64>()
-            + self.bha.component.iter().map(|c| c.length).sum::<f64>()
+            + self.bha.components.iter().map(|c| c.length).sum::<f64>()
     }
 
     /// What is wrong with the scenario that no unit is asked about (the units' own checks of
@@ -633,164 +504,6 @@ impl Scenario {
             c.non_negative(format!("{at}.torsional_damping"), sec.torsional_damping);
         }
 
-        let b = &self.bha;
-        c.material("bha.material", &b.material);
-        c.that(b.wall_friction_kinetic <= b.wall_friction_static, || {
-            format!(
-                "bha.wall_friction_kinetic = {} exceeds wall_friction_static = {}",
-                b.wall_friction_kinetic, b.wall_friction_static
-            )
-        });
-        c.non_negative(
-            "bha.mud_motor.speed_drop_per_torque",
-            b.mud_motor.speed_drop_per_torque,
-        );
-        let bend = b.mud_motor.bend_angle;
-        c.that(bend.is_finite() && (0.0..=5.7).contains(&bend), || {
-            format!("bha.mud_motor.bend_angle = {bend} must be in [0, 5.7] deg")
-        });
-        if bend > 0.0 {
-            let (lo, hi) = match (b.component.first(), b.component.get(1)) {
-                (Some(bit), Some(h)) => (bit.length, bit.length + h.length),
-                _ => (0.0, 0.0),
-            };
-            let at = b.mud_motor.bend_position;
-            c.that(at > lo && at <= hi, || {
-                format!("bha.mud_motor.bend_position = {at} must be in ({lo}, {hi}] m above the bit face: inside the motor housing (the second component)")
-            });
-            c.finite("bha.mud_motor.toolface", b.mud_motor.toolface);
-        }
-        if let Some(r) = &b.mud_motor.rotor {
-            c.non_negative("bha.mud_motor.rotor.eccentricity", r.eccentricity);
-            c.that(r.lobes >= 1, || {
-                "bha.mud_motor.rotor.lobes = 0: must be ≥ 1".into()
-            });
-            // The rotor pushes the housing bodies whose centres lie in the power section.
-            let (housing, half_body) = b.component.get(1).map_or((0.0, 0.0), |h| {
-                (h.length, 0.5 * h.length / f64::from(h.bodies.max(1)))
-            });
-            c.that(
-                r.power_section_length >= half_body
-                    && r.power_section_length > 0.0
-                    && r.power_section_length <= housing,
-                || {
-                    format!(
-                        "bha.mud_motor.rotor.power_section_length = {} must be in [{half_body}, {housing}] m: from half a body to the whole of the motor housing (the second component)",
-                        r.power_section_length
-                    )
-                },
-            );
-            c.that(b.mud_motor.mode != MudMotorMode::None, || {
-                "bha.mud_motor.rotor: a power section needs a motor (mode is \"none\")".into()
-            });
-        }
-        c.that(!b.component.is_empty(), || {
-            "bha.component: at least the bit is needed".into()
-        });
-        for (i, comp) in b.component.iter().enumerate() {
-            let at = format!("bha.component[{i}] ({})", comp.name);
-            c.tube(&at, (comp.length, comp.od, comp.id), w.hole_radius);
-            c.that(comp.bodies >= 1, || {
-                format!("{at}.bodies = {}: at least 1", comp.bodies)
-            });
-            if let Some(m) = comp.mass {
-                c.positive(format!("{at}.mass"), m);
-            }
-            let blade_keys = [
-                ("blade_od", comp.blade_od),
-                ("blade_length", comp.blade_length),
-                ("blade_stiffness", comp.blade_stiffness),
-                ("blade_damping", comp.blade_damping),
-                ("blade_friction_static", comp.blade_friction_static),
-                ("blade_friction_kinetic", comp.blade_friction_kinetic),
-            ];
-            let sleeve_keys = [
-                ("sleeve_od", comp.sleeve_od),
-                ("sleeve_length", comp.sleeve_length),
-                ("sleeve_bearing_friction", comp.sleeve_bearing_friction),
-            ];
-            if comp.kind != ComponentKind::Stabiliser {
-                for (key, v) in blade_keys {
-                    c.that(v.is_none(), || {
-                        format!("{at}.{key}: only a kind = \"stabiliser\" has blades")
-                    });
-                }
-            }
-            if comp.kind != ComponentKind::Sleeve {
-                for (key, v) in sleeve_keys {
-                    c.that(v.is_none(), || {
-                        format!("{at}.{key}: only a kind = \"sleeve\" has a sleeve")
-                    });
-                }
-            }
-            match comp.kind {
-                ComponentKind::Tube => {}
-                ComponentKind::Sleeve => {
-                    let (od, length, mu) = (
-                        comp.sleeve_od,
-                        comp.sleeve_length,
-                        comp.sleeve_bearing_friction,
-                    );
-                    c.that(od.is_some() && length.is_some() && mu.is_some(), || {
-                        format!("{at}: a sleeve needs sleeve_od, sleeve_length and sleeve_bearing_friction")
-                    });
-                    c.ring(
-                        &at,
-                        "sleeve",
-                        (od, length),
-                        (comp.od, comp.length),
-                        w.hole_radius,
-                    );
-                    if let Some(mu) = mu {
-                        c.non_negative(format!("{at}.sleeve_bearing_friction"), mu);
-                    }
-                }
-                ComponentKind::Stabiliser => {
-                    let (od, length) = (comp.blade_od, comp.blade_length);
-                    c.that(od.is_some() && length.is_some(), || {
-                        format!("{at}: a stabiliser needs blade_od and blade_length")
-                    });
-                    c.ring(
-                        &at,
-                        "blade",
-                        (od, length),
-                        (comp.od, comp.length),
-                        w.hole_radius,
-                    );
-                    for (key, v) in &blade_keys[2..] {
-                        if let Some(v) = v {
-                            c.non_negative(format!("{at}.{key}"), *v);
-                        }
-                    }
-                }
-            }
-        }
-        let bha_length: f64 = b.component.iter().map(|x| x.length).sum();
-        for (i, sensor) in b.sensor.iter().enumerate() {
-            let at = format!("bha.sensor[{i}] ({})", sensor.name);
-            let ident = sensor
-                .name
-                .chars()
-                .next()
-                .is_some_and(|ch| ch.is_ascii_alphabetic())
-                && sensor
-                    .name
-                    .chars()
-                    .all(|ch| ch.is_ascii_alphanumeric() || ch == '_');
-            c.that(ident, || {
-                format!("{at}.name: must be an identifier (letters, digits, _)")
-            });
-            let d = sensor.distance_from_bit;
-            c.that(d.is_finite() && (0.0..=bha_length).contains(&d), || {
-                format!("{at}.distance_from_bit = {d} must be in [0, {bha_length}] m (the BHA)")
-            });
-        }
-        if let Some(f) = &b.fatigue {
-            c.positive("bha.fatigue.endurance_limit", f.endurance_limit);
-            c.positive("bha.fatigue.cycles_at_endurance", f.cycles_at_endurance);
-            c.positive("bha.fatigue.exponent", f.exponent);
-        }
-
         let off_bottom = self.bit_rock.initial_gap();
 
         if let Some(last) = w.survey.last() {
@@ -832,12 +545,17 @@ pub fn report(problems: Vec<String>) -> Result<(), String> {
     if problems.is_empty() {
         Ok(())
     } else {
-        Err(format!(
-            "{} problem(s):\n  {}",
-            problems.len(),
-            problems.join("\n  ")
-        ))
+        Err(in_one(problems))
     }
+}
+
+/// Problems as one message.
+fn in_one(problems: Vec<String>) -> String {
+    format!(
+        "{} problem(s):\n  {}",
+        problems.len(),
+        problems.join("\n  ")
+    )
 }
 
 #[cfg(test)]
@@ -854,12 +572,8 @@ mod tests {
             45,
             "Table 5.2"
         );
-        assert_eq!(
-            s.bha.component.iter().map(|c| c.bodies).sum::<u32>(),
-            35,
-            "Table 5.3"
-        );
-        assert!((s.bha.component.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
+        assert_eq!(s.bha.body_count(), 35, "Table 5.3");
+        assert!((s.bha.components.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
     }
 
     #[test]
@@ -895,20 +609,6 @@ mod tests {
         let text = format!("{}{}", &DEFAULT[..start], &DEFAULT[end..]);
         let e = Scenario::parse(&text).unwrap_err();
         assert!(e.contains("missing field `fluid`"), "{e}");
-    }
-
-    #[test]
-    fn a_power_section_longer_than_the_housing_or_without_a_motor_is_refused() {
-        let e = broken("power_section_length = 4.0", "power_section_length = 9.0");
-        assert!(
-            e.contains("bha.mud_motor.rotor.power_section_length = 9 must be in [0.5, 8] m"),
-            "{e}"
-        );
-        let e = broken("mode = \"constant_speed\"", "mode = \"none\"");
-        assert!(
-            e.contains("bha.mud_motor.rotor: a power section needs a motor"),
-            "{e}"
-        );
     }
 
     fn broken(from: &str, to: &str) -> String {

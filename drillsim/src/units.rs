@@ -31,8 +31,9 @@ pub trait Registered {
     const PARAMETERS: &'static [Parameter<Self::Parameters>];
     /// Its configuration for the scenario.
     fn config(s: &Scenario) -> Result<Config<Self>, String>;
-    /// Everything the unit checks before it runs (what an export would refuse).
-    fn validate(config: &Config<Self>) -> Result<(), String>;
+    /// Everything the unit checks before it runs (what an export would refuse), one message
+    /// per problem.
+    fn problems(config: &Config<Self>) -> Vec<String>;
 }
 
 /// A unit of the bit–rock part: a law, which `[bit_rock] law` names and whose parameters are
@@ -72,7 +73,8 @@ pub struct Unit {
     pub export: fn(&Scenario, &[Settled], &Path) -> Result<PathBuf, String>,
     /// Its physics in this process, named by its part.
     pub in_process: fn(&Scenario) -> Result<Box<dyn Slave>, String>,
-    pub check: fn(&Scenario) -> Result<(), String>,
+    /// Every problem of its configuration (`Registered::problems`).
+    pub check: fn(&Scenario) -> Vec<String>,
     pub parameters: fn() -> String,
     pub parameter_names: fn() -> Vec<&'static str>,
     /// A bit–rock law's part of the entry.
@@ -107,7 +109,10 @@ fn entry<R: Registered + 'static>() -> Unit {
             )
         },
         in_process: |s| Ok(Box::new(InProcess::<R::M>::new(R::PART, &R::config(s)?)?)),
-        check: |s| R::validate(&R::config(s)?),
+        check: |s| match R::config(s) {
+            Ok(c) => R::problems(&c),
+            Err(e) => e.lines().map(str::to_string).collect(),
+        },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
         law: None,
@@ -213,16 +218,23 @@ pub fn bit_contact(s: &Scenario) -> Result<Option<(f64, f64)>, String> {
 }
 
 /// Every problem of the units' parts of the scenario: the keys that are unit parameters as
-/// they stand (`keys.rs`) and the bit–rock law's section.
+/// they stand (`keys.rs`), then each chosen unit's own check of its configuration, less the
+/// range of a parameter a key already named.
 pub fn problems(s: &Scenario) -> Vec<String> {
     let mut problems = crate::keys::check_all(s);
-    match chosen(s, "bitrock") {
-        Some(unit) => {
-            if let Err(e) = (unit.check)(s) {
-                problems.extend(e.split("\n").map(str::to_string));
+    let covered = crate::keys::parameters();
+    if chosen(s, "bitrock").is_none() {
+        problems.extend(bit_rock_law(s).err());
+    }
+    for unit in all().into_iter().filter(|u| (u.chosen)(s)) {
+        for p in (unit.check)(s) {
+            let said = covered
+                .iter()
+                .any(|name| p.contains(&format!("parameter {name} = ")));
+            if !said && !problems.contains(&p) {
+                problems.push(p);
             }
         }
-        None => problems.extend(bit_rock_law(s).err()),
     }
     problems
 }
@@ -246,7 +258,11 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
             p.set(c, value);
         }
     };
-    let bit_radius = s.bha.component.first().map_or(0.0, |b| b.od / 2.0);
+    let bit_radius = s
+        .bha
+        .components
+        .first()
+        .map_or(0.0, |b| b.outer_diameter / 2.0);
     set(&mut c, "bit_radius", bit_radius);
     let mut problems = Vec::new();
     for (key, value) in &s.bit_rock.keys {
@@ -338,8 +354,13 @@ impl Registered for TopDrive {
     fn config(s: &Scenario) -> Result<fmu_topdrive::fmu::TopDriveConfig, String> {
         Ok(configs::topdrive_config(s))
     }
-    fn validate(c: &fmu_topdrive::fmu::TopDriveConfig) -> Result<(), String> {
-        c.params.validate().map_err(|e| format!("top drive: {e}"))
+    fn problems(c: &fmu_topdrive::fmu::TopDriveConfig) -> Vec<String> {
+        c.params
+            .validate()
+            .err()
+            .map(|e| format!("top drive: {e}"))
+            .into_iter()
+            .collect()
     }
 }
 
@@ -354,8 +375,12 @@ impl Registered for DrillString {
     fn config(s: &Scenario) -> Result<fmu_drillstring::config::Config, String> {
         Ok(configs::drillstring_config(s))
     }
-    fn validate(c: &fmu_drillstring::config::Config) -> Result<(), String> {
-        c.validate().map_err(|e| format!("drill string: {e}"))
+    fn problems(c: &fmu_drillstring::config::Config) -> Vec<String> {
+        c.validate()
+            .err()
+            .map(|e| format!("drill string: {e}"))
+            .into_iter()
+            .collect()
     }
 }
 
@@ -369,8 +394,22 @@ impl Registered for Bha {
     fn config(s: &Scenario) -> Result<fmu_bha::Config, String> {
         configs::bha_config(s, bit_contact(s)?)
     }
-    fn validate(c: &fmu_bha::Config) -> Result<(), String> {
-        c.validate().map_err(|e| format!("BHA: {e}"))
+    /// Named as the scenario's `[bha]` holds them (its section is the unit's configuration).
+    fn problems(c: &fmu_bha::Config) -> Vec<String> {
+        c.problems()
+            .into_iter()
+            .map(|e| match e {
+                fmu_bha::BhaError::Config {
+                    field,
+                    value,
+                    reason,
+                } => {
+                    format!("bha.{field} = {value}: {reason}")
+                }
+                fmu_bha::BhaError::Parameter(e) => format!("bha: {e}"),
+                e => format!("bha: {e}"),
+            })
+            .collect()
     }
 }
 
@@ -385,8 +424,8 @@ impl Registered for BitRock {
     fn config(s: &Scenario) -> Result<fmu_bitrock::BitRockParams, String> {
         read_law::<Self>(s)
     }
-    fn validate(c: &fmu_bitrock::BitRockParams) -> Result<(), String> {
-        c.validate()
+    fn problems(c: &fmu_bitrock::BitRockParams) -> Vec<String> {
+        c.validate().err().into_iter().collect()
     }
 }
 impl Law for BitRock {
@@ -411,8 +450,8 @@ impl Registered for BitRockRgd {
     fn config(s: &Scenario) -> Result<fmu_bitrock_rgd::RgdParams, String> {
         read_law::<Self>(s)
     }
-    fn validate(c: &fmu_bitrock_rgd::RgdParams) -> Result<(), String> {
-        c.validate()
+    fn problems(c: &fmu_bitrock_rgd::RgdParams) -> Vec<String> {
+        c.validate().err().into_iter().collect()
     }
 }
 impl Law for BitRockRgd {
@@ -446,8 +485,8 @@ impl Registered for BitRockTable {
     fn config(s: &Scenario) -> Result<fmu_bitrock_table::TableParams, String> {
         read_law::<Self>(s)
     }
-    fn validate(c: &fmu_bitrock_table::TableParams) -> Result<(), String> {
-        c.validate()
+    fn problems(c: &fmu_bitrock_table::TableParams) -> Vec<String> {
+        c.validate().err().into_iter().collect()
     }
 }
 impl Law for BitRockTable {
@@ -512,6 +551,40 @@ mod tests {
         assert!(
             written == parameter_reference(),
             "docs/PARAMETERS.md is stale: run `cargo run --release -p drillsim -- parameters > docs/PARAMETERS.md`"
+        );
+    }
+
+    /// The default scenario with `from` replaced by `to`, checked whole: its problems.
+    fn problems_of_default_with(from: &str, to: &str) -> String {
+        let text = include_str!("../../scenarios/septimus-horizontal.toml");
+        assert!(text.contains(from), "{from}");
+        let s = Scenario::read(&text.replacen(from, to, 1), &[]).expect("reads");
+        checked(s).expect_err("refused")
+    }
+
+    #[test]
+    fn the_bhas_own_checks_are_named_by_their_bha_keys() {
+        let e =
+            problems_of_default_with("power_section_length = 4.0", "power_section_length = 9.0");
+        assert!(
+            e.contains("bha.mud_motor.power_section_length = 9: must be in [0.5, 8] m"),
+            "{e}"
+        );
+        let e = problems_of_default_with("mode = \"constant_speed\"", "mode = \"none\"");
+        assert!(
+            e.contains("bha.mud_motor.rotor_mass = 70: a nutating rotor needs a motor"),
+            "{e}"
+        );
+        // Every problem at once, the component by its name.
+        let e = problems_of_default_with("id = 0.06\nbodies = 20", "id = 0.2\nbodies = 0");
+        assert!(e.contains("2 problem(s)"), "{e}");
+        assert!(
+            e.contains("bha.components[2] (collars).bodies = 0: must be ≥ 1"),
+            "{e}"
+        );
+        assert!(
+            e.contains("bha.components[2] (collars).inner_diameter = 0.2: must be ≥ 0 and < outer_diameter"),
+            "{e}"
         );
     }
 

@@ -124,11 +124,19 @@ impl<P> Parameter<P> {
 /// not. The unit's own validation adds what one value alone cannot say (one field against
 /// another, the structure).
 pub fn check<P: Clone>(table: &[Parameter<P>], p: &P) -> Result<(), String> {
+    problems(table, p).into_iter().next().map_or(Ok(()), Err)
+}
+
+/// Every parameter of `table` in `p` that is outside its range, one message each.
+pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<String> {
     let mut p = p.clone();
-    table.iter().try_for_each(|spec| {
-        let value = spec.get(&mut p);
-        spec.check(value)
-    })
+    table
+        .iter()
+        .filter_map(|spec| {
+            let value = spec.get(&mut p);
+            spec.check(value).err()
+        })
+        .collect()
 }
 
 /// The FMU's parameter variables of `table`, reached in the model `M` through `config`.

@@ -13,6 +13,7 @@ use crate::BhaError;
 
 /// One component of the BHA, listed bit upward.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Component {
     /// e.g. "bit", "motor housing", "collars".
     pub name: String,
@@ -36,15 +37,19 @@ pub struct Component {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub enum ComponentKind {
     #[default]
+    #[serde(alias = "tube")]
     Tube,
+    #[serde(alias = "stabiliser")]
     Stabiliser(Blades),
     /// A non-rotating sleeve (a drill-pipe protector, a steering pad): it touches the wall
     /// without turning with the pipe, so it carries side force with little torque.
+    #[serde(alias = "sleeve")]
     Sleeve(Sleeve),
 }
 
 /// A sleeve centred on its component, riding on the mandrel (`outer_diameter`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sleeve {
     /// Outer diameter and length [m].
     pub diameter: f64,
@@ -55,6 +60,7 @@ pub struct Sleeve {
 
 /// A stabiliser's blades: centred on the component, `outer_diameter` being the mandrel's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Blades {
     /// Diameter over the blades [m] (in gauge: the hole's; under gauge: less).
     pub diameter: f64,
@@ -102,13 +108,11 @@ impl Component {
     }
 }
 
-/// Steel (Appx C "Material properties"); also the scenario's `[string.material]` and
-/// `[bha.material]`, where E is spelled `young_modulus`.
+/// Steel (Appx C "Material properties"); also the scenario's `[string.material]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// E [Pa]
-    #[serde(alias = "young_modulus")]
     pub youngs_modulus: f64,
     /// G [Pa]
     pub shear_modulus: f64,
@@ -143,7 +147,7 @@ pub enum TopBoundary {
 /// half-length boundary joint, i.e. double the body's own stiffness), the choice that puts the
 /// clamp where beam theory has it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TopConnection {
     pub boundary: TopBoundary,
     /// [N/m]
@@ -180,6 +184,7 @@ impl Default for TopConnection {
 
 /// A named output point, a distance behind the bit face.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
     pub name: String,
     /// [m]
@@ -188,7 +193,7 @@ pub struct ProbeSpec {
 
 /// Everything the BHA unit is built from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Config {
     /// Bit upward. The first is the bit; with a motor the second is the motor housing.
     pub components: Vec<Component>,
@@ -374,170 +379,195 @@ fn bad(field: impl Into<String>, value: impl std::fmt::Display, reason: &str) ->
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), BhaError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(bad(field, Shortest(v), "must be finite and > 0"))
-    }
-}
+/// Collects every problem of a configuration, so one check reports all of them.
+struct Problems(Vec<BhaError>);
 
-fn non_negative(field: &str, v: f64) -> Result<(), BhaError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(bad(field, Shortest(v), "must be finite and ≥ 0"))
+impl Problems {
+    fn that(
+        &mut self,
+        ok: bool,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: &str,
+    ) {
+        if !ok {
+            self.0.push(bad(field, value, reason));
+        }
     }
-}
 
-/// A name that becomes part of FMI variable descriptions (`probe[k].x` at <name>).
-fn identifier(field: &str, name: &str) -> Result<(), BhaError> {
-    let ident = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if ident {
-        Ok(())
-    } else {
-        Err(bad(
+    fn positive(&mut self, field: &str, v: f64) {
+        self.that(
+            v.is_finite() && v > 0.0,
+            field,
+            Shortest(v),
+            "must be finite and > 0",
+        );
+    }
+
+    fn non_negative(&mut self, field: &str, v: f64) {
+        self.that(
+            v.is_finite() && v >= 0.0,
+            field,
+            Shortest(v),
+            "must be finite and ≥ 0",
+        );
+    }
+
+    /// A name that becomes part of FMI variable descriptions (`probe[k].x` at <name>).
+    fn identifier(&mut self, field: &str, name: &str) {
+        let ident = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        self.that(
+            ident,
             field,
             name,
             "must be an identifier (letters, digits, _)",
-        ))
+        );
     }
-}
 
-/// The coefficients' ranges are the parameter table's; here what they are against each other
-/// and the stick element.
-fn check_friction(field: &str, f: &FrictionParams) -> Result<(), BhaError> {
-    if f.static_coefficient < f.kinetic_coefficient {
-        return Err(bad(
+    /// The coefficients' ranges are the parameter table's; here what they are against each
+    /// other and the stick element.
+    fn friction(&mut self, field: &str, f: &FrictionParams) {
+        self.that(
+            f.static_coefficient >= f.kinetic_coefficient,
             format!("{field}.static_coefficient"),
             Shortest(f.static_coefficient),
             "must be finite and ≥ kinetic_coefficient",
-        ));
+        );
+        self.positive(&format!("{field}.stick_stiffness"), f.stick_stiffness);
+        self.non_negative(&format!("{field}.stick_damping"), f.stick_damping);
+        self.positive(&format!("{field}.stick_velocity"), f.stick_velocity);
     }
-    positive(&format!("{field}.stick_stiffness"), f.stick_stiffness)?;
-    non_negative(&format!("{field}.stick_damping"), f.stick_damping)?;
-    positive(&format!("{field}.stick_velocity"), f.stick_velocity)
+
+    /// A stabiliser's blades or a sleeve on a component of outer diameter `tube_od` and
+    /// length `tube_length`: wider than the tube, inside the hole, no longer than the component.
+    fn ring(
+        &mut self,
+        at: &str,
+        (diameter, length): (f64, f64),
+        (tube_od, tube_length): (f64, f64),
+        wellbore_radius: f64,
+    ) {
+        self.that(
+            diameter.is_finite() && diameter > tube_od && 0.5 * diameter < wellbore_radius,
+            format!("{at}.diameter"),
+            Shortest(diameter),
+            "must be > outer_diameter and < 2 × wellbore_radius",
+        );
+        self.that(
+            length.is_finite() && length > 0.0 && length <= tube_length,
+            format!("{at}.length"),
+            Shortest(length),
+            "must be > 0 and ≤ the component's length",
+        );
+    }
 }
 
 impl Config {
-    /// Check every field; the error names the field and the value.
-    /// The ranges are the parameter table's (`parameters::PARAMETERS`); the structure and
-    /// what one value alone cannot say are checked here.
+    /// Check every field; the error names the first problem's field and value.
     pub fn validate(&self) -> Result<(), BhaError> {
-        fmi2::parameter::check(&crate::parameters::PARAMETERS, self)
-            .map_err(BhaError::Parameter)?;
-        if self.components.is_empty() {
-            return Err(bad("components", "[]", "needs at least the bit"));
-        }
+        self.problems().into_iter().next().map_or(Ok(()), Err)
+    }
+
+    /// Every problem of the configuration, each naming its field and value. The ranges are the
+    /// parameter table's (`parameters::PARAMETERS`); the structure and what one value alone
+    /// cannot say are checked here.
+    pub fn problems(&self) -> Vec<BhaError> {
+        let mut p = Problems(
+            fmi2::parameter::problems(&crate::parameters::PARAMETERS, self)
+                .into_iter()
+                .map(BhaError::Parameter)
+                .collect(),
+        );
+        p.that(
+            !self.components.is_empty(),
+            "components",
+            "[]",
+            "needs at least the bit",
+        );
         for (i, c) in self.components.iter().enumerate() {
-            let f = |n: &str| format!("components[{i}].{n}");
-            positive(&f("length"), c.length)?;
-            if c.bodies == 0 {
-                return Err(bad(f("bodies"), 0, "must be ≥ 1"));
-            }
-            positive(&f("outer_diameter"), c.outer_diameter)?;
-            if !(c.inner_diameter.is_finite()
-                && c.inner_diameter >= 0.0
-                && c.inner_diameter < c.outer_diameter)
-            {
-                return Err(bad(
-                    f("inner_diameter"),
-                    Shortest(c.inner_diameter),
-                    "must be ≥ 0 and < outer_diameter",
-                ));
-            }
+            let at = format!("components[{i}] ({})", c.name);
+            let f = |n: &str| format!("{at}.{n}");
+            p.positive(&f("length"), c.length);
+            p.that(c.bodies > 0, f("bodies"), c.bodies, "must be ≥ 1");
+            p.positive(&f("outer_diameter"), c.outer_diameter);
+            p.that(
+                c.inner_diameter.is_finite()
+                    && c.inner_diameter >= 0.0
+                    && c.inner_diameter < c.outer_diameter,
+                f("inner_diameter"),
+                Shortest(c.inner_diameter),
+                "must be ≥ 0 and < outer_diameter",
+            );
             if let Some(m) = c.mass {
-                positive(&f("mass"), m)?;
+                p.positive(&f("mass"), m);
             }
-            if 0.5 * c.outer_diameter >= self.wellbore_radius {
-                return Err(bad(
-                    f("outer_diameter"),
-                    Shortest(c.outer_diameter),
-                    "must be < 2 × wellbore_radius",
-                ));
-            }
-            if let ComponentKind::Sleeve(sl) = &c.kind {
-                if !(sl.diameter.is_finite()
-                    && sl.diameter > c.outer_diameter
-                    && 0.5 * sl.diameter < self.wellbore_radius)
-                {
-                    return Err(bad(
-                        f("sleeve.diameter"),
-                        Shortest(sl.diameter),
-                        "must be > outer_diameter and < 2 × wellbore_radius",
-                    ));
+            p.that(
+                0.5 * c.outer_diameter < self.wellbore_radius,
+                f("outer_diameter"),
+                Shortest(c.outer_diameter),
+                "must be < 2 × wellbore_radius",
+            );
+            let tube = (c.outer_diameter, c.length);
+            match &c.kind {
+                ComponentKind::Tube => {}
+                ComponentKind::Sleeve(sl) => {
+                    p.ring(
+                        &f("sleeve"),
+                        (sl.diameter, sl.length),
+                        tube,
+                        self.wellbore_radius,
+                    );
+                    p.non_negative(&f("sleeve.bearing_friction"), sl.bearing_friction);
                 }
-                if !(sl.length.is_finite() && sl.length > 0.0 && sl.length <= c.length) {
-                    return Err(bad(
-                        f("sleeve.length"),
-                        Shortest(sl.length),
-                        "must be > 0 and ≤ the component's length",
-                    ));
-                }
-                non_negative(&f("sleeve.bearing_friction"), sl.bearing_friction)?;
-            }
-            if let ComponentKind::Stabiliser(b) = &c.kind {
-                if !(b.diameter.is_finite()
-                    && b.diameter > c.outer_diameter
-                    && 0.5 * b.diameter < self.wellbore_radius)
-                {
-                    return Err(bad(
-                        f("blades.diameter"),
-                        Shortest(b.diameter),
-                        "must be > outer_diameter and < 2 × wellbore_radius",
-                    ));
-                }
-                if !(b.length.is_finite() && b.length > 0.0 && b.length <= c.length) {
-                    return Err(bad(
-                        f("blades.length"),
-                        Shortest(b.length),
-                        "must be > 0 and ≤ the component's length",
-                    ));
-                }
-                if let Some(k) = b.stiffness {
-                    if !(k.is_finite() && k >= MIN_WALL_STIFFNESS) {
-                        return Err(bad(
+                ComponentKind::Stabiliser(b) => {
+                    p.ring(
+                        &f("blades"),
+                        (b.diameter, b.length),
+                        tube,
+                        self.wellbore_radius,
+                    );
+                    if let Some(k) = b.stiffness {
+                        p.that(
+                            k.is_finite() && k >= MIN_WALL_STIFFNESS,
                             f("blades.stiffness"),
                             Shortest(k),
                             &format!("must be finite and ≥ {}", Shortest(MIN_WALL_STIFFNESS)),
-                        ));
+                        );
                     }
-                }
-                for (n, v) in [
-                    ("blades.damping", b.damping),
-                    ("blades.kinetic_friction", b.kinetic_friction),
-                ] {
-                    if let Some(v) = v {
-                        non_negative(&f(n), v)?;
+                    for (n, v) in [
+                        ("blades.damping", b.damping),
+                        ("blades.kinetic_friction", b.kinetic_friction),
+                    ] {
+                        if let Some(v) = v {
+                            p.non_negative(&f(n), v);
+                        }
                     }
-                }
-                let kinetic = b
-                    .kinetic_friction
-                    .unwrap_or(self.tangential_friction.kinetic_coefficient);
-                if let Some(s) = b.static_friction {
-                    if !(s.is_finite() && s >= kinetic) {
-                        return Err(bad(
+                    let kinetic = b
+                        .kinetic_friction
+                        .unwrap_or(self.tangential_friction.kinetic_coefficient);
+                    if let Some(s) = b.static_friction {
+                        p.that(
+                            s.is_finite() && s >= kinetic,
                             f("blades.static_friction"),
                             Shortest(s),
                             "must be finite and ≥ the blades' kinetic friction",
-                        ));
+                        );
                     }
                 }
             }
         }
-        positive("material.youngs_modulus", self.material.youngs_modulus)?;
-        positive("material.shear_modulus", self.material.shear_modulus)?;
-        positive("material.density", self.material.density)?;
+        p.positive("material.youngs_modulus", self.material.youngs_modulus);
+        p.positive("material.shear_modulus", self.material.shear_modulus);
+        p.positive("material.density", self.material.density);
         let nu = self.material.poisson_ratio;
-        if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
-            return Err(bad(
-                "material.poisson_ratio",
-                Shortest(nu),
-                "must be in (−1, 0.5)",
-            ));
-        }
-        non_negative("gravity", self.gravity)?;
+        p.that(
+            nu.is_finite() && nu > -1.0 && nu < 0.5,
+            "material.poisson_ratio",
+            Shortest(nu),
+            "must be in (−1, 0.5)",
+        );
+        p.non_negative("gravity", self.gravity);
         for (name, v) in [
             ("joint_damping", self.joint_damping),
             ("joint_rotational_damping", self.joint_rotational_damping),
@@ -547,7 +577,7 @@ impl Config {
             ("top.lateral_damping", self.top.lateral_damping),
             ("top.bending_damping", self.top.bending_damping),
         ] {
-            non_negative(name, v)?;
+            p.non_negative(name, v);
         }
         for (name, v) in [
             ("top.axial_stiffness", self.top.axial_stiffness),
@@ -557,96 +587,98 @@ impl Config {
             ("max_internal_step", self.max_internal_step),
         ] {
             if let Some(v) = v {
-                positive(name, v)?;
+                p.positive(name, v);
             }
         }
-        check_friction("tangential_friction", &self.tangential_friction)?;
-        check_friction("axial_friction", &self.axial_friction)?;
-        if self.mud_motor.mode != crate::mud_motor::MotorMode::None && self.components.len() < 2 {
-            return Err(bad(
-                "mud_motor.mode",
-                format!("{:?}", self.mud_motor.mode),
-                "needs a motor housing above the bit (components[1])",
-            ));
-        }
+        p.friction("tangential_friction", &self.tangential_friction);
+        p.friction("axial_friction", &self.axial_friction);
         let motor = &self.mud_motor;
-        non_negative("mud_motor.power_section_length", motor.power_section_length)?;
-        if motor.rotor_lobes == 0 {
-            return Err(bad("mud_motor.rotor_lobes", 0, "must be ≥ 1"));
-        }
+        let housing = self.components.get(1);
+        p.that(
+            motor.mode == crate::mud_motor::MotorMode::None || housing.is_some(),
+            "mud_motor.mode",
+            format!("{:?}", motor.mode),
+            "needs a motor housing above the bit (components[1])",
+        );
+        p.non_negative("mud_motor.power_section_length", motor.power_section_length);
+        p.that(
+            motor.rotor_lobes > 0,
+            "mud_motor.rotor_lobes",
+            motor.rotor_lobes,
+            "must be ≥ 1",
+        );
         if motor.rotor_mass > 0.0 {
-            if motor.mode == crate::mud_motor::MotorMode::None {
-                return Err(bad(
-                    "mud_motor.rotor_mass",
-                    Shortest(motor.rotor_mass),
-                    "a nutating rotor needs a motor (mud_motor.mode is None)",
-                ));
-            }
-            let housing = &self.components[1];
-            // The force goes to the housing bodies whose centres lie in the power section.
-            let half_body = 0.5 * housing.length / housing.bodies as f64;
-            if !(motor.power_section_length >= half_body
-                && motor.power_section_length <= housing.length)
-            {
-                return Err(bad(
+            p.that(
+                motor.mode != crate::mud_motor::MotorMode::None,
+                "mud_motor.rotor_mass",
+                Shortest(motor.rotor_mass),
+                "a nutating rotor needs a motor (mud_motor.mode is None)",
+            );
+            if let Some(housing) = housing {
+                // The force goes to the housing bodies whose centres lie in the power section.
+                let half_body = 0.5 * housing.length / housing.bodies.max(1) as f64;
+                p.that(
+                    motor.power_section_length >= half_body
+                        && motor.power_section_length <= housing.length,
                     "mud_motor.power_section_length",
                     Shortest(motor.power_section_length),
                     &format!(
                         "must be in [{half_body}, {}] m: from half a housing body to the motor housing's length",
                         housing.length
                     ),
-                ));
+                );
             }
         }
         if motor.bend_angle > 0.0 {
-            if self.components.len() < 2 {
-                return Err(bad(
+            match (self.components.first(), housing) {
+                (Some(bit), Some(housing)) => {
+                    let (lo, hi) = (bit.length, bit.length + housing.length);
+                    p.that(
+                        motor.bend_position > lo && motor.bend_position <= hi,
+                        "mud_motor.bend_position",
+                        Shortest(motor.bend_position),
+                        &format!("must be in ({lo}, {hi}] m above the bit face: inside the motor housing"),
+                    );
+                }
+                _ => p.that(
+                    false,
                     "mud_motor.bend_angle",
                     Shortest(motor.bend_angle),
                     "a bent housing needs a motor housing above the bit (components[1])",
-                ));
+                ),
             }
-            let (bit, housing) = (&self.components[0], &self.components[1]);
-            let (lo, hi) = (bit.length, bit.length + housing.length);
-            if !(motor.bend_position > lo && motor.bend_position <= hi) {
-                return Err(bad(
-                    "mud_motor.bend_position",
-                    Shortest(motor.bend_position),
-                    &format!(
-                        "must be in ({lo}, {hi}] m above the bit face: inside the motor housing"
-                    ),
-                ));
-            }
-            if !motor.toolface.is_finite() {
-                return Err(bad(
-                    "mud_motor.toolface",
-                    Shortest(motor.toolface),
-                    "must be finite",
-                ));
-            }
-        }
-        if !self.initial_spin.is_finite() {
-            return Err(bad(
-                "initial_spin",
-                Shortest(self.initial_spin),
+            p.that(
+                motor.toolface.is_finite(),
+                "mud_motor.toolface",
+                Shortest(motor.toolface),
                 "must be finite",
-            ));
+            );
         }
-        for (i, p) in self.probes.iter().enumerate() {
-            non_negative(
+        p.that(
+            self.initial_spin.is_finite(),
+            "initial_spin",
+            Shortest(self.initial_spin),
+            "must be finite",
+        );
+        for (i, probe) in self.probes.iter().enumerate() {
+            p.non_negative(
                 &format!("probes[{i}].distance_behind_bit"),
-                p.distance_behind_bit,
-            )?;
-            identifier(&format!("probes[{i}].name"), &p.name)?;
+                probe.distance_behind_bit,
+            );
+            p.identifier(&format!("probes[{i}].name"), &probe.name);
         }
+        let length: f64 = self.components.iter().map(|c| c.length).sum();
         for (i, s) in self.sensors.iter().enumerate() {
-            non_negative(
-                &format!("sensors[{i}].distance_from_bit"),
-                s.distance_from_bit,
-            )?;
-            identifier(&format!("sensors[{i}].name"), &s.name)?;
+            let d = s.distance_from_bit;
+            p.that(
+                d.is_finite() && (0.0..=length).contains(&d),
+                format!("sensors[{i}] ({}).distance_from_bit", s.name),
+                Shortest(d),
+                &format!("must be in [0, {}] m (the BHA)", Shortest(length)),
+            );
+            p.identifier(&format!("sensors[{i}].name"), &s.name);
         }
-        Ok(())
+        p.0
     }
 
     /// Number of rigid bodies.
@@ -674,7 +706,7 @@ mod tests {
         c.components[2].inner_diameter = 0.2;
         let e = c.validate().expect_err("ID > OD").to_string();
         assert!(
-            e.contains("components[2].inner_diameter") && e.contains("0.2"),
+            e.contains("components[2] (collars).inner_diameter") && e.contains("0.2"),
             "{e}"
         );
         let mut c = Config::default();

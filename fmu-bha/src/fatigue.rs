@@ -17,6 +17,7 @@ use crate::rainflow::{Cycle, Rainflow};
 /// Basquin's S–N curve with an endurance limit: N_f = N_e (S_e / S_a)^m for a stress
 /// amplitude S_a above S_e, no damage at or below it. No mean-stress correction.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SnCurve {
     /// S_e: amplitude below which a cycle does no damage [Pa].
     pub endurance_limit: f64,

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 /// Coefficients and stick spring of one friction element.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct FrictionParams {
     /// μ_s [-]
     pub static_coefficient: f64,

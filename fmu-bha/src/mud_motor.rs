@@ -33,7 +33,7 @@ pub enum MotorMode {
 
 /// Mud motor parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct MudMotorConfig {
     pub mode: MotorMode,
     /// Constant relative speed bit − housing [rad/s] (thesis 13.7).

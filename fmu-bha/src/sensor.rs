@@ -12,6 +12,7 @@ use crate::math::{self, Mat3, Vec3};
 
 /// A sensor asked for in the configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SensorSpec {
     /// An identifier (it becomes part of the FMU's variable descriptions).
     pub name: String,

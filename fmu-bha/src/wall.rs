@@ -7,6 +7,7 @@ use crate::math::Vec3;
 
 /// Stiffness and damping of the wall (Appx C "Contact spring-damper constants").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WallParams {
     /// k_w [N/m]
     pub stiffness: f64,

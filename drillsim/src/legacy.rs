@@ -1,0 +1,203 @@
+//! The scenario layout from before the sections were the units' configurations, still read:
+//! its keys are moved to where the unit has them, each converted as the exporter used to, so
+//! an old file builds the same FMUs. A `[bha]` with `[[bha.component]]` is the old layout.
+
+use toml::{Table, Value};
+
+/// `material` of `section` with E spelled as the scenarios spell it, `young_modulus`, as the
+/// units spell it (`youngs_modulus`); the other keys are the same.
+pub fn material(section: &mut Table) {
+    if let Some(Value::Table(m)) = section.get_mut("material") {
+        if let Some(e) = m.remove("young_modulus") {
+            m.insert("youngs_modulus".into(), e);
+        }
+    }
+}
+
+/// Moves `[bha]` of the old layout to the BHA unit's own keys; `pumps_mean_flow` is the
+/// scenario's `rig.pumps.flow_rate_mean` (the old positive-displacement motor was given per
+/// mean flow). A section in the unit's layout is left as it is.
+pub fn bha(section: &mut Table, pumps_mean_flow: Option<f64>) -> Result<(), Vec<String>> {
+    let Some(components) = section.remove("component") else {
+        return Ok(());
+    };
+    let mut problems = Vec::new();
+    for (old, new) in [
+        ("wall_stiffness", "wall.stiffness"),
+        ("wall_damping", "wall.damping"),
+        (
+            "wall_friction_static",
+            "tangential_friction.static_coefficient",
+        ),
+        (
+            "wall_friction_kinetic",
+            "tangential_friction.kinetic_coefficient",
+        ),
+        ("contact_at_ends", "tube_contact_at_ends"),
+        ("sensor", "sensors"),
+    ] {
+        if let Some(v) = section.remove(old) {
+            put(section, new, v);
+        }
+    }
+    // The old layout moved the mud with the BHA unless told otherwise.
+    section.entry("added_mass").or_insert(Value::Boolean(true));
+    let components = match components {
+        Value::Array(list) => list
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| match c {
+                Value::Table(t) => Value::Table(component(i, t, &mut problems)),
+                other => other,
+            })
+            .collect(),
+        other => vec![other],
+    };
+    section.insert("components".into(), Value::Array(components));
+    if let Some(Value::Table(motor)) = section.get_mut("mud_motor") {
+        if let Err(e) = mud_motor(motor, pumps_mean_flow) {
+            problems.push(e);
+        }
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
+}
+
+/// A stabiliser's flat keys and the unit's names for them in its blades.
+const BLADE_KEYS: [(&str, &str); 6] = [
+    ("blade_od", "diameter"),
+    ("blade_length", "length"),
+    ("blade_stiffness", "stiffness"),
+    ("blade_damping", "damping"),
+    ("blade_friction_static", "static_friction"),
+    ("blade_friction_kinetic", "kinetic_friction"),
+];
+/// A sleeve's.
+const SLEEVE_KEYS: [(&str, &str); 3] = [
+    ("sleeve_od", "diameter"),
+    ("sleeve_length", "length"),
+    ("sleeve_bearing_friction", "bearing_friction"),
+];
+
+/// `[[bha.component]]` i: `od`/`id`, and `kind` with its flat `blade_*`/`sleeve_*` keys as the
+/// unit's kind.
+fn component(i: usize, mut c: Table, problems: &mut Vec<String>) -> Table {
+    for (old, new) in [("od", "outer_diameter"), ("id", "inner_diameter")] {
+        if let Some(v) = c.remove(old) {
+            c.insert(new.into(), v);
+        }
+    }
+    let name = c.get("name").and_then(Value::as_str).unwrap_or("?");
+    let at = format!("bha.component[{i}] ({name})");
+    let kind = c.remove("kind");
+    let kind = kind.as_ref().map_or(Some("tube"), Value::as_str);
+    let misplaced = |c: &Table, keys: &[(&str, &str)], kind: &str, what: &str| -> Vec<String> {
+        keys.iter()
+            .filter(|(old, _)| c.contains_key(*old))
+            .map(|(old, _)| format!("{at}.{old}: only a kind = \"{kind}\" has {what}"))
+            .collect()
+    };
+    if kind != Some("stabiliser") {
+        problems.extend(misplaced(&c, &BLADE_KEYS, "stabiliser", "blades"));
+    }
+    if kind != Some("sleeve") {
+        problems.extend(misplaced(&c, &SLEEVE_KEYS, "sleeve", "a sleeve"));
+    }
+    let blades = take(&mut c, &BLADE_KEYS);
+    let sleeve = take(&mut c, &SLEEVE_KEYS);
+    let tagged = |variant: &str, fields: Table| {
+        Value::Table(Table::from_iter([(
+            variant.to_string(),
+            Value::Table(fields),
+        )]))
+    };
+    match kind {
+        Some("tube") => {}
+        Some("stabiliser") if blades.contains_key("diameter") && blades.contains_key("length") => {
+            c.insert("kind".into(), tagged("Stabiliser", blades));
+        }
+        Some("stabiliser") => problems.push(format!(
+            "{at}: a stabiliser needs blade_od and blade_length"
+        )),
+        Some("sleeve") if sleeve.len() == SLEEVE_KEYS.len() => {
+            c.insert("kind".into(), tagged("Sleeve", sleeve));
+        }
+        Some("sleeve") => problems.push(format!(
+            "{at}: a sleeve needs sleeve_od, sleeve_length and sleeve_bearing_friction"
+        )),
+        other => problems.push(format!(
+            "{at}.kind = {}: must be \"tube\", \"stabiliser\" or \"sleeve\"",
+            other.map_or("?".to_string(), |k| format!("\"{k}\""))
+        )),
+    }
+    c
+}
+
+/// The keys of `c` named in `keys` (old → new), removed from it, under their new names.
+fn take(c: &mut Table, keys: &[(&str, &str)]) -> Table {
+    keys.iter()
+        .filter_map(|(old, new)| c.remove(*old).map(|v| (new.to_string(), v)))
+        .collect()
+}
+
+/// `[bha.mud_motor]`: angles in degrees, the rotor as a sub-table, the motor's speed per
+/// torque; the unit has radians, `rotor_*` keys and its torque and speed per flow.
+fn mud_motor(m: &mut Table, pumps_mean_flow: Option<f64>) -> Result<(), String> {
+    for key in ["bend_angle", "toolface"] {
+        if let Some(deg) = m.get(key).and_then(number) {
+            m.insert(key.into(), Value::Float(deg.to_radians()));
+        }
+    }
+    // The old exporter set the bend's position whether given or not.
+    m.entry("bend_position").or_insert(Value::Float(0.0));
+    if let Some(Value::Table(rotor)) = m.remove("rotor") {
+        for (key, v) in rotor {
+            let key = if key == "power_section_length" {
+                key
+            } else {
+                format!("rotor_{key}")
+            };
+            m.insert(key, v);
+        }
+    }
+    let drop = m.remove("speed_drop_per_torque");
+    let pdm = matches!(
+        m.get("mode").and_then(Value::as_str),
+        Some("positive_displacement" | "Pdm")
+    );
+    if pdm {
+        let drop = drop.as_ref().and_then(number).unwrap_or(0.0);
+        let flow = pumps_mean_flow.unwrap_or(0.0);
+        let speed = m.get("speed").and_then(number).unwrap_or(0.0);
+        if !(flow > 0.0 && drop > 0.0) {
+            return Err(format!(
+                "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {flow}) and speed_drop_per_torque > 0 (is {drop})"
+            ));
+        }
+        m.insert("speed_per_flow".into(), Value::Float(speed / flow));
+        m.insert("torque_per_speed".into(), Value::Float(1.0 / drop));
+    }
+    Ok(())
+}
+
+fn number(v: &Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+/// Put `v` at `path` (`a.b`) in `t`, making the tables on the way.
+fn put(t: &mut Table, path: &str, v: Value) {
+    match path.split_once('.') {
+        None => {
+            t.insert(path.into(), v);
+        }
+        Some((head, rest)) => {
+            let inner = t.entry(head).or_insert_with(|| Value::Table(Table::new()));
+            if let Value::Table(inner) = inner {
+                put(inner, rest, v);
+            }
+        }
+    }
+}
