@@ -253,15 +253,11 @@ mod tests {
         assert!((c.mud_motor.bend_angle - 1.5f64.to_radians()).abs() < 1e-12);
         assert_eq!(c.sensors.len(), 1);
         assert!(c.added_mass && c.gyroscopic);
-        // A blade key on a tube is refused by name.
-        let bad = text.replacen(
-            "name = \"MWD collars\"",
-            "name = \"MWD collars\"\nblade_od = 0.19",
-            1,
-        );
+        // A key the scenario derives is refused where it is written.
+        let bad = text.replacen("[bha]\n", "[bha]\nwellbore_radius = 0.2\n", 1);
         let e = Scenario::parse(&bad).unwrap_err();
         assert!(
-            e.contains("blade_od: only a kind = \"stabiliser\" has blades"),
+            e.contains("bha.wellbore_radius: set by well.hole_radius, not here"),
             "{e}"
         );
     }

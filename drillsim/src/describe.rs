@@ -157,10 +157,14 @@ mod tests {
         // A PDM with no speed drop per torque: its configuration cannot be made.
         let text = include_str!("../../scenarios/septimus-horizontal.toml").replacen(
             "mode = \"constant_speed\"",
-            "mode = \"positive_displacement\"",
+            "mode = \"positive_displacement\"\ntorque_per_speed = 0.0",
             1,
         );
-        let e = Scenario::parse(&text).unwrap_err();
-        assert!(e.contains("speed_drop_per_torque > 0"), "{e}");
+        let s = Scenario::parse(&text).expect("reads");
+        let e = crate::units::checked(s).unwrap_err();
+        assert!(
+            e.contains("bha.mud_motor.torque_per_speed = 0: must be finite and > 0"),
+            "{e}"
+        );
     }
 }

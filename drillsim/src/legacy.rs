@@ -201,3 +201,46 @@ fn put(t: &mut Table, path: &str, v: Value) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::Scenario;
+
+    const OLD: &str = include_str!("../tests/data/septimus-directional-old-layout.toml");
+    const NEW: &str = include_str!("../../scenarios/septimus-directional.toml");
+
+    #[test]
+    fn the_old_layout_reads_as_the_units_own() {
+        // Stabilisers, a bend in degrees, a rotor table, a sensor, the fatigue curve.
+        let old = Scenario::parse(OLD).expect("old layout");
+        let new = Scenario::parse(NEW).expect("unit layout");
+        assert_eq!(old.bha, new.bha);
+        assert_eq!(old.bha.mud_motor.bend_angle, 1.5f64.to_radians());
+    }
+
+    #[test]
+    fn the_old_layouts_mistakes_are_named_with_its_keys() {
+        let bad = OLD.replacen(
+            "name = \"MWD collars\"",
+            "name = \"MWD collars\"\nblade_od = 0.19",
+            1,
+        );
+        let e = Scenario::parse(&bad).unwrap_err();
+        assert!(
+            e.contains(
+                "bha.component[3] (MWD collars).blade_od: only a kind = \"stabiliser\" has blades"
+            ),
+            "{e}"
+        );
+        let bad = OLD.replacen("blade_length = 0.4\n", "", 1);
+        let e = Scenario::parse(&bad).unwrap_err();
+        assert!(e.contains("bha.component[2] (near-bit stabiliser): a stabiliser needs blade_od and blade_length"), "{e}");
+        let pdm = OLD.replacen(
+            "mode = \"constant_speed\"",
+            "mode = \"positive_displacement\"",
+            1,
+        );
+        let e = Scenario::parse(&pdm).unwrap_err();
+        assert!(e.contains("speed_drop_per_torque > 0 (is 0)"), "{e}");
+    }
+}

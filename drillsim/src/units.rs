@@ -576,7 +576,10 @@ mod tests {
             "{e}"
         );
         // Every problem at once, the component by its name.
-        let e = problems_of_default_with("id = 0.06\nbodies = 20", "id = 0.2\nbodies = 0");
+        let e = problems_of_default_with(
+            "inner_diameter = 0.06\nbodies = 20",
+            "inner_diameter = 0.2\nbodies = 0",
+        );
         assert!(e.contains("2 problem(s)"), "{e}");
         assert!(
             e.contains("bha.components[2] (collars).bodies = 0: must be ≥ 1"),

@@ -600,6 +600,11 @@ impl Config {
             format!("{:?}", motor.mode),
             "needs a motor housing above the bit (components[1])",
         );
+        if motor.mode == crate::mud_motor::MotorMode::Pdm {
+            // A positive-displacement motor that gives no speed or no torque turns no bit.
+            p.positive("mud_motor.speed_per_flow", motor.speed_per_flow);
+            p.positive("mud_motor.torque_per_speed", motor.torque_per_speed);
+        }
         p.non_negative("mud_motor.power_section_length", motor.power_section_length);
         p.that(
             motor.rotor_lobes > 0,

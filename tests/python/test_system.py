@@ -24,12 +24,9 @@ def full_set(fmu_dir):
     return fmu_dir
 
 
-def scenario_file(tmp_path, name, replacements, drop_tables=()):
-    """The default scenario with text replacements and whole tables (header to blank line) cut."""
+def scenario_file(tmp_path, name, replacements):
+    """The default scenario with text replacements."""
     text = (SCENARIOS / "septimus-horizontal.toml").read_text()
-    for table in drop_tables:
-        start = text.index(f"[{table}]\n")
-        text = text[:start] + text[text.index("\n\n", start) + 2:]
     for old, new in replacements:
         assert old in text, old
         text = text.replace(old, new, 1)
@@ -50,8 +47,8 @@ def test_equilibrium_start_stays_at_rest(full_set, tmp_path):
             ("[rig.pumps]\non = true", "[rig.pumps]\non = false"),
             ('mode = "constant_speed"', 'mode = "none"'),
             ("off_bottom = 0.0", "off_bottom = 0.05"),
+            ("rotor_mass = 70.0", "rotor_mass = 0.0"),  # no motor, no power section
         ],
-        drop_tables=("bha.mud_motor.rotor",),  # no motor, no power section
     )
     run = drillsim(None, tmp_path / "run", scenario=path, stop=2.0, sets=["topdrive.speed_setpoint=0"])
     bit = run["bitrock.bit_position"]
