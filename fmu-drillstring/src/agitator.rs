@@ -9,7 +9,7 @@ use crate::config::{non_negative, ConfigError};
 
 /// The agitator tool.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AgitatorConfig {
     pub enabled: bool,
     /// force amplitude A [N] (§4.8: 200 kN)

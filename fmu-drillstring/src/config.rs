@@ -14,6 +14,7 @@ use fmi2::Shortest;
 
 /// Elastic and inertial properties of the pipe steel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Material {
     /// Young's modulus [Pa]
     pub youngs_modulus: f64,
@@ -43,14 +44,17 @@ impl Default for Material {
 pub enum Damping {
     /// The thesis's form (Appx C): a damper R = r·Δx beside each spring, so the damping
     /// depends on the discretization. axial r [N·s/m²], torsional r [N·m·s/(rad·m)].
+    #[serde(alias = "per_length")]
     PerLength { axial: f64, torsional: f64 },
     /// Kelvin–Voigt: R = τ·k for every spring, independent of the mesh. The loss factor at
     /// angular frequency ω is ω·τ. retardation time τ [s].
+    #[serde(alias = "kelvin_voigt")]
     KelvinVoigt { retardation_time: f64 },
 }
 
 /// One string section, listed top down.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Section {
     /// e.g. "kelly", "DP", "HWDP", "agitator"
     pub name: String,
@@ -60,6 +64,8 @@ pub struct Section {
     pub outer_diameter: f64,
     /// inner diameter [m] (0 for solid)
     pub inner_diameter: f64,
+    /// Steel (Appx C) when absent.
+    #[serde(default)]
     pub material: Material,
     pub damping: Damping,
     /// number of lumped segments
@@ -93,7 +99,7 @@ pub const HWDP_DAMPING: Damping = Damping::PerLength {
 
 /// Everything the scenario decides about the drill string.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Config {
     /// string sections from the top (quill) down to the BHA
     pub sections: Vec<Section>,
@@ -228,81 +234,113 @@ impl Config {
 
     /// Checks every field; the error names the first bad one and its value.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.problems().into_iter().next().map_or(Ok(()), Err)
+    }
+
+    /// Every problem of the configuration, each naming its field and value.
+    pub fn problems(&self) -> Vec<ConfigError> {
+        let mut problems: Vec<ConfigError> =
+            fmi2::parameter::problems(&crate::parameters::PARAMETERS, self)
+                .into_iter()
+                .map(ConfigError::Parameter)
+                .collect();
         if self.sections.is_empty() {
-            return Err(ConfigError::NoSections);
+            problems.push(ConfigError::NoSections);
         }
-        fmi2::parameter::check(&crate::parameters::PARAMETERS, self)
-            .map_err(ConfigError::Parameter)?;
         for (index, s) in self.sections.iter().enumerate() {
-            let bad = |field, value, why| ConfigError::Section {
-                index,
-                name: s.name.clone(),
-                field,
-                value,
-                why,
-            };
-            let finite_pos = |field, value: f64| {
-                if value.is_finite() && value > 0.0 {
-                    Ok(())
-                } else {
-                    Err(bad(field, value, "must be finite and > 0"))
+            let mut bad = |ok: bool, field, value, why| {
+                if !ok {
+                    problems.push(ConfigError::Section {
+                        index,
+                        name: s.name.clone(),
+                        field,
+                        value,
+                        why,
+                    });
                 }
             };
-            finite_pos("length", s.length)?;
-            finite_pos("outer_diameter", s.outer_diameter)?;
-            if !(s.inner_diameter.is_finite() && s.inner_diameter >= 0.0) {
-                return Err(bad(
-                    "inner_diameter",
-                    s.inner_diameter,
-                    "must be finite and >= 0",
-                ));
-            }
-            if s.outer_diameter <= s.inner_diameter {
-                return Err(bad(
-                    "outer_diameter",
-                    s.outer_diameter,
-                    "must exceed inner_diameter",
-                ));
-            }
-            if s.outer_diameter >= 2.0 * self.wellbore_radius {
-                return Err(bad(
-                    "outer_diameter",
-                    s.outer_diameter,
-                    "must be smaller than the wellbore diameter",
-                ));
-            }
-            if s.segments == 0 {
-                return Err(bad("segments", 0.0, "needs at least one segment"));
-            }
-            finite_pos("material.youngs_modulus", s.material.youngs_modulus)?;
-            finite_pos("material.shear_modulus", s.material.shear_modulus)?;
-            finite_pos("material.density", s.material.density)?;
+            let positive = |v: f64| v.is_finite() && v > 0.0;
+            let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+            bad(
+                positive(s.length),
+                "length",
+                s.length,
+                "must be finite and > 0",
+            );
+            bad(
+                positive(s.outer_diameter),
+                "outer_diameter",
+                s.outer_diameter,
+                "must be finite and > 0",
+            );
+            bad(
+                non_negative(s.inner_diameter),
+                "inner_diameter",
+                s.inner_diameter,
+                "must be finite and >= 0",
+            );
+            bad(
+                s.outer_diameter > s.inner_diameter,
+                "outer_diameter",
+                s.outer_diameter,
+                "must exceed inner_diameter",
+            );
+            bad(
+                s.outer_diameter < 2.0 * self.wellbore_radius,
+                "outer_diameter",
+                s.outer_diameter,
+                "must be smaller than the wellbore diameter",
+            );
+            bad(
+                s.segments > 0,
+                "segments",
+                0.0,
+                "needs at least one segment",
+            );
+            let m = &s.material;
+            bad(
+                positive(m.youngs_modulus),
+                "material.youngs_modulus",
+                m.youngs_modulus,
+                "must be finite and > 0",
+            );
+            bad(
+                positive(m.shear_modulus),
+                "material.shear_modulus",
+                m.shear_modulus,
+                "must be finite and > 0",
+            );
+            bad(
+                positive(m.density),
+                "material.density",
+                m.density,
+                "must be finite and > 0",
+            );
             match s.damping {
                 Damping::PerLength { axial, torsional } => {
-                    if !(axial.is_finite() && axial >= 0.0) {
-                        return Err(bad("damping.axial", axial, "must be finite and >= 0"));
-                    }
-                    if !(torsional.is_finite() && torsional >= 0.0) {
-                        return Err(bad(
-                            "damping.torsional",
-                            torsional,
-                            "must be finite and >= 0",
-                        ));
-                    }
+                    bad(
+                        non_negative(axial),
+                        "damping.axial",
+                        axial,
+                        "must be finite and >= 0",
+                    );
+                    bad(
+                        non_negative(torsional),
+                        "damping.torsional",
+                        torsional,
+                        "must be finite and >= 0",
+                    );
                 }
-                Damping::KelvinVoigt { retardation_time } => {
-                    if !(retardation_time.is_finite() && retardation_time >= 0.0) {
-                        return Err(bad(
-                            "damping.retardation_time",
-                            retardation_time,
-                            "must be finite and >= 0",
-                        ));
-                    }
-                }
+                Damping::KelvinVoigt { retardation_time } => bad(
+                    non_negative(retardation_time),
+                    "damping.retardation_time",
+                    retardation_time,
+                    "must be finite and >= 0",
+                ),
             }
         }
         if self.survey.is_empty() {
-            return Err(ConfigError::NoSurvey);
+            problems.push(ConfigError::NoSurvey);
         }
         for (index, st) in self.survey.iter().enumerate() {
             for (field, value) in [
@@ -311,7 +349,7 @@ impl Config {
                 ("azimuth", st.azimuth),
             ] {
                 if !value.is_finite() {
-                    return Err(ConfigError::SurveyNotFinite {
+                    problems.push(ConfigError::SurveyNotFinite {
                         index,
                         field,
                         value,
@@ -319,7 +357,7 @@ impl Config {
                 }
             }
             if index > 0 && st.md <= self.survey[index - 1].md {
-                return Err(ConfigError::SurveyNotIncreasing {
+                problems.push(ConfigError::SurveyNotIncreasing {
                     index,
                     value: st.md,
                     previous: self.survey[index - 1].md,
@@ -333,19 +371,20 @@ impl Config {
                 };
                 let dogleg = crate::survey::dogleg(t(&self.survey[index - 1]), t(st));
                 if dogleg > std::f64::consts::PI - 1e-6 {
-                    return Err(ConfigError::SurveyReversal { index, dogleg });
+                    problems.push(ConfigError::SurveyReversal { index, dogleg });
                 }
             }
         }
-        let bottom = self.string_length();
-        let end = self.survey[self.survey.len() - 1].md;
-        if end < bottom {
-            return Err(ConfigError::SurveyTooShort { end, bottom });
+        if let Some(last) = self.survey.last() {
+            let (end, bottom) = (last.md, self.string_length());
+            if end < bottom {
+                problems.push(ConfigError::SurveyTooShort { end, bottom });
+            }
         }
-        self.fluid.validate()?;
-        self.friction.validate()?;
-        self.agitator.validate()?;
-        Ok(())
+        problems.extend(self.fluid.validate().err());
+        problems.extend(self.friction.validate().err());
+        problems.extend(self.agitator.validate().err());
+        problems
     }
 }
 

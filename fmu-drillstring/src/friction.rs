@@ -28,6 +28,7 @@ pub enum FrictionMode {
 
 /// A static/kinetic coefficient pair.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Coefficients {
     /// μ_s [-]
     pub static_coefficient: f64,
@@ -46,7 +47,7 @@ impl Coefficients {
 
 /// Friction options (Appx C "Friction constant", §4.6.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FrictionConfig {
     pub mode: FrictionMode,
     /// axial pair in `Separate` mode (§4.6.2: 0.40 / 0.35)

@@ -7,7 +7,7 @@ use crate::config::ConfigError;
 
 /// Mud properties and flow-loss coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FluidConfig {
     /// mud density [kg/m³] (docs/MODEL.md §3.4: 1198; Appx C 1200)
     pub mud_density: f64,
