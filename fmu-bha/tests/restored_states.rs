@@ -5,7 +5,8 @@
 
 use fmi2::instance::Instance;
 use fmi2::testing::{
-    panics_of_mutated_states, serialized, set_real, started, stepped, under_header_of,
+    panics_of_mutated_states, restore_and_step_both, serialized, set_real, started, stepped,
+    under_header_of,
 };
 use fmi2::Model;
 use fmu_bha::Config;
@@ -92,4 +93,20 @@ fn no_state_with_a_bit_flipped_panics() {
     let h = Unit::INFO.default_step;
     let panics = panics_of_mutated_states(&mut a, &state, 4000, 22, 5, h);
     assert!(panics.is_empty(), "{panics:?}");
+}
+
+#[test]
+fn a_restored_state_runs_on_bit_for_bit() {
+    // The loads of the last evaluation are state (the next half-kick starts from them); only
+    // the spin dampers' factorisation is rebuilt.
+    let mut there = drilling(&Config::default());
+    let mut here = drilling(&Config::default());
+    for _ in 0..7 {
+        here.do_step(here.time, Unit::INFO.default_step).expect("steps");
+    }
+    restore_and_step_both(&mut there, &mut here, 300);
+    assert_eq!(
+        serde_json::to_string(&there.model).expect("plain data"),
+        serde_json::to_string(&here.model).expect("plain data")
+    );
 }
