@@ -15,7 +15,7 @@ fn main() {
             c.body_count(),
             t.elapsed().as_secs_f64(),
             bha.internal_step,
-            bha.stability.critical_step
+            bha.stability().critical_step
         );
     }
 }

@@ -66,7 +66,7 @@ fn main() {
             (Some(a), Some(b)) if b > a => format!("{:.1}", sim_time / (b - a)),
             _ => "-".into(),
         };
-        let s = bha.stability;
+        let s = bha.stability();
         println!(
             "{:6}  {:17.3e}  {:13}  {:19.0}  {:17.0}  {:7.0}  ({:3}, {})            {:8.1}  {cpu:>7}",
             cfg.body_count(),

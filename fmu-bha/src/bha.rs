@@ -8,65 +8,55 @@
 //! exception: taken implicitly in the kicks (see [`Bha::kick`]), since on the light drill-pipe
 //! bodies their rate alone would set the step. The internal step is fixed at build time just
 //! under the explicit stability limit of the stiffest mode (see [`crate::stability`]) and a
-//! communication step is split into equal sub-steps. Loads are evaluated into a workspace
-//! sized once; `step` allocates nothing.
+//! communication step is split into equal sub-steps. Loads are evaluated into vectors sized
+//! once; `step` allocates nothing.
 
 use serde::{Deserialize, Serialize};
 
+use crate::assembly::Assembly;
 use crate::body::{BodyProps, BodyState};
-use crate::config::{Config, FrictionMode, TopBoundary};
-use crate::contact::{self, ContactPoint};
-use crate::fatigue::{self, JointFatigue, Section};
+use crate::config::{Config, FrictionMode};
+use crate::fatigue::{self, JointFatigue};
 use crate::friction::{friction_force, FrictionState};
-use crate::joint::{self, JointParams, Side};
+use crate::joint::{self, Side};
 use crate::math::{self, Mat3, Vec3, ZERO};
 use crate::mud_motor::{motor_torque, nutation_force, MotorMode, MudMotorState};
 use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, SensorOutput};
 use crate::sensor;
+use crate::spin_dampers::SpinDampers;
 use crate::wall;
 use crate::BhaError;
-use fmi2::port::{Alternation, HeldLoads, LoadExpansion};
+use fmi2::port::{HeldLoads, LoadExpansion};
 
-/// Resolved top-connection springs and dampers (inertial frame: the port is on the hole axis).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub(crate) struct TopSprings {
-    pub lateral: f64,
-    pub axial: f64,
-    pub bending: f64,
-    pub torsion: f64,
-    pub lateral_damping: f64,
-    pub axial_damping: f64,
-    pub bending_damping: f64,
-    pub torsion_damping: f64,
-}
-
-/// The BHA model: parameters, state, workspace, inputs and outputs in one plain-data value.
+/// The BHA model: what the build made, what the step advances, the loads it advanced by, the
+/// inputs and the outputs, in one plain-data value (the FMU's state is all of it).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Bha {
-    pub(crate) config: Config,
-    pub(crate) props: Vec<BodyProps>,
-    /// Where each body may touch the wall: body i owns `contacts[contact_first[i]..
-    /// contact_first[i + 1]]` (one centre point for a tube, the blade ends of a stabiliser).
-    pub(crate) contacts: Vec<ContactPoint>,
-    pub(crate) contact_first: Vec<usize>,
-    /// Joint j between body j (lower) and j + 1 (upper).
-    pub(crate) joints: Vec<JointParams>,
-    /// Constant-speed motor spring and damper [N·m/rad, N·m·s/rad].
-    pub(crate) motor_spring: (f64, f64),
-    /// The housing bodies alongside the power section (the rotor's nutation acts on them).
-    pub(crate) power_section: std::ops::Range<usize>,
-    pub(crate) top: Option<TopSprings>,
-    /// Per joint, the torsional damper taken implicitly in the kicks, about the body axes
-    /// [N·m·s/rad] (0 at a bearing); the loads carry only what the exact damper differs by.
-    pub(crate) spin_damping: Vec<f64>,
-    /// Buoyed gravity, inertial [m/s²].
-    pub(crate) gravity: Vec3,
-    pub state: Vec<BodyState>,
+    pub(crate) assembly: Assembly,
+    /// Internal step bound [s]: fixed by the build, like the assembly, but public on its own
+    /// since drillsim's timing reads it.
+    pub internal_step: f64,
+    pub state: State,
+    pub(crate) loads: Loads,
+    /// The kicks' implicit dampers factored at the last half step: refactored whenever the
+    /// half step changes, so not saved (a restored BHA factors them again, to the same bits).
+    #[serde(skip)]
+    pub(crate) spin_dampers: SpinDampers,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+    pub(crate) adapter: crate::fmu::AdapterState,
+}
+
+/// What a step advances and the next one starts from.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct State {
+    /// Bit (0) upward.
+    pub bodies: Vec<BodyState>,
     /// Friction elements (tangential, axial) per contact point.
     pub(crate) friction: Vec<[FrictionState; 2]>,
     pub(crate) motor: MudMotorState,
-    pub inputs: Inputs,
-    pub outputs: Outputs,
+    /// Each joint's fatigue counters.
+    pub(crate) fatigue: Vec<JointFatigue>,
     /// Simulated time [s].
     pub time: f64,
     /// Start of the current communication step: inputs are extrapolated from here [s].
@@ -83,35 +73,25 @@ pub struct Bha {
     pub(crate) bit_expansion: Option<LoadExpansion>,
     /// What following a held WOB needs of the steps before ([`HeldLoads`]).
     pub(crate) held_loads: HeldLoads,
-    /// The bit loads the BHA was settled under at `fmi2ExitInitializationMode`, until the first
-    /// step (see the FMU adapter's `do_step`).
-    pub(crate) settled_under: Option<(f64, f64)>,
-    /// The WOB's reversals from one communication point to the next, and the warning they
-    /// gave, until the wrapper reports it.
-    pub(crate) wob_alternation: Alternation,
-    pub(crate) coupling_warning: Option<String>,
-    /// Internal step bound [s].
-    pub internal_step: f64,
-    pub stability: crate::stability::StabilityBound,
-    /// Port point and bit centre at the start, axial [m].
-    pub(crate) top_z0: f64,
-    pub(crate) bit_z0: f64,
-    // Workspace: loads of the last evaluation (internal, then boundary), rotations.
+}
+
+/// The last load evaluation, at the current state. Saved with it: the next half-kick starts
+/// from these loads, and evaluating them again would advance the friction springs and the
+/// motor a second time.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct Loads {
+    /// Per body: joints, wall, fluid, gravity and motor (internal), force inertial, torque in
+    /// the body frame.
     pub(crate) force: Vec<Vec3>,
     pub(crate) torque: Vec<Vec3>,
+    /// Per body: attitude as a matrix, and the angular velocity in inertial components.
     pub(crate) rot: Vec<Mat3>,
-    /// Angular velocities in inertial components, per body.
     pub(crate) omega: Vec<Vec3>,
-    pub(crate) top_load: (Vec3, Vec3),
-    pub(crate) bit_load: (Vec3, Vec3),
-    /// The joints' spring moments of the last evaluation (upper body frame) [N·m].
+    /// The top link's load on the last body and the bit's on the first (boundary).
+    pub(crate) top: (Vec3, Vec3),
+    pub(crate) bit: (Vec3, Vec3),
+    /// The joints' spring moments (upper body frame) [N·m].
     pub(crate) joint_moment: Vec<Vec3>,
-    /// The spins of the kicks' implicit dampers, and their factored matrix at the last h.
-    pub(crate) spin: Vec<f64>,
-    pub(crate) spin_dampers: SpinDampers,
-    /// Where each joint's stresses are taken, and their fatigue counters.
-    pub(crate) joint_sections: Vec<Section>,
-    pub(crate) fatigue: Vec<JointFatigue>,
 }
 
 impl Bha {
@@ -127,105 +107,18 @@ impl Bha {
             return Err(BhaError::NonFiniteInput { name, value });
         }
         config.validate()?;
-        let m = &config.material;
-        let mut props = Vec::with_capacity(config.body_count());
-        for c in &config.components {
-            let dz = c.length / c.bodies as f64;
-            let mass = c.mass.map(|total| total / c.bodies as f64);
-            for _ in 0..c.bodies {
-                props.push(BodyProps::cylinder(
-                    dz,
-                    c.outer_diameter,
-                    c.inner_diameter,
-                    m.density,
-                    m.poisson_ratio,
-                    mass,
-                ));
-            }
-        }
-        if config.added_mass {
-            for p in &mut props {
-                *p = p
-                    .clone()
-                    .with_fluid(config.fluid_density, config.wellbore_radius);
-            }
-        }
+        let mut assembly = Assembly::new(config);
+        let bodies = assembly.straight();
+        let props = &assembly.props;
         let n = props.len();
-        let damping = (config.joint_damping, config.joint_rotational_damping);
-        let mut joints: Vec<JointParams> = (0..n.saturating_sub(1))
-            .map(|j| {
-                JointParams::between(
-                    &props[j],
-                    Some(&props[j + 1]),
-                    m.youngs_modulus,
-                    m.shear_modulus,
-                    damping,
-                )
-            })
-            .collect();
-        let motor_spring = match joints.first_mut() {
-            Some(j) if config.mud_motor.mode != MotorMode::None => {
-                let k = j.rotational_stiffness[2];
-                *j = j.as_bearing();
-                (k, config.joint_rotational_damping)
-            }
-            _ => (0.0, 0.0),
-        };
-        if let Some(j) = crate::mud_motor::bend_joint(config) {
-            let q0 = crate::mud_motor::bend_rotation(&config.mud_motor);
-            joints[j].rest = Some((q0, q0.to_matrix()));
-        }
-        let power_section = power_section_bodies(config);
-        let top = match config.top.boundary {
-            TopBoundary::Free => None,
-            TopBoundary::Port => {
-                let half = JointParams::between(
-                    &props[n - 1],
-                    None,
-                    m.youngs_modulus,
-                    m.shear_modulus,
-                    damping,
-                );
-                let t = &config.top;
-                Some(TopSprings {
-                    lateral: t
-                        .lateral_stiffness
-                        .unwrap_or(half.translational_stiffness[0]),
-                    axial: t.axial_stiffness.unwrap_or(half.translational_stiffness[2]),
-                    bending: t.bending_stiffness.unwrap_or(half.rotational_stiffness[0]),
-                    torsion: t
-                        .torsional_stiffness
-                        .unwrap_or(half.rotational_stiffness[2]),
-                    lateral_damping: t.lateral_damping,
-                    axial_damping: t.axial_damping,
-                    bending_damping: t.bending_damping,
-                    torsion_damping: t.torsional_damping,
-                })
-            }
-        };
-        let g = config.gravity * config.buoyancy_factor;
-        let gravity = [
-            0.0,
-            -g * libm::sin(config.inclination),
-            g * libm::cos(config.inclination),
-        ];
-        let (contacts, contact_first) = contact::points(config, &props);
-        // Straight, on the axis: the top point at z = 0, bodies below it.
-        let mut state = vec![BodyState::default(); n];
-        let mut z = 0.0;
-        for i in (0..n).rev() {
-            z += props[i].half_length;
-            state[i].position = [0.0, 0.0, z];
-            z += props[i].half_length;
-        }
         let probes = config
             .probes
             .iter()
             .map(|p| {
-                let face = state[0].position[2] + props[0].half_length;
+                let face = bodies[0].position[2] + props[0].half_length;
                 let body = (0..n).min_by(|&a, &b| {
-                    let da = (face - state[a].position[2] - p.distance_behind_bit).abs();
-                    let db = (face - state[b].position[2] - p.distance_behind_bit).abs();
+                    let da = (face - bodies[a].position[2] - p.distance_behind_bit).abs();
+                    let db = (face - bodies[b].position[2] - p.distance_behind_bit).abs();
                     da.total_cmp(&db)
                 });
                 ProbeOutput {
@@ -234,72 +127,57 @@ impl Bha {
                 }
             })
             .collect();
-        let spin_damping = joints
-            .iter()
-            .map(|j| if j.bearing { 0.0 } else { j.rotational_damping })
-            .collect();
-        let mut bha = Bha {
-            config: config.clone(),
-            friction: vec![[FrictionState::default(); 2]; contacts.len()],
-            contacts,
-            contact_first,
-            joints,
-            motor_spring,
-            power_section,
-            top,
-            spin_damping,
-            gravity,
-            motor: MudMotorState::default(),
-            inputs,
-            outputs: Outputs {
-                bodies: vec![BodyOutput::default(); n],
-                joints: vec![JointOutput::default(); n.saturating_sub(1)],
-                probes,
-                sensors: config
-                    .sensors
-                    .iter()
-                    .map(|s| SensorOutput {
-                        placement: sensor::place(&props, s.distance_from_bit),
-                        ..Default::default()
-                    })
-                    .collect(),
-                ..Default::default()
-            },
-            time: 0.0,
-            step_start: 0.0,
-            stepped_port_rates: None,
-            bit_expansion: None,
-            held_loads: HeldLoads::default(),
-            settled_under: None,
-            wob_alternation: Alternation::default(),
-            coupling_warning: None,
-            internal_step: 0.0,
-            stability: Default::default(),
-            top_z0: 0.0,
-            bit_z0: state[0].position[2],
-            force: vec![ZERO; n],
-            torque: vec![ZERO; n],
-            rot: vec![[[0.0; 3]; 3]; n],
-            omega: vec![ZERO; n],
-            top_load: (ZERO, ZERO),
-            bit_load: (ZERO, ZERO),
-            joint_moment: vec![ZERO; n.saturating_sub(1)],
-            spin: vec![0.0; n],
-            spin_dampers: SpinDampers::default(),
-            joint_sections: (0..n.saturating_sub(1))
-                .map(|j| Section::of_joint(&props[j], &props[j + 1]))
+        let outputs = Outputs {
+            bodies: vec![BodyOutput::default(); n],
+            joints: vec![JointOutput::default(); n.saturating_sub(1)],
+            probes,
+            sensors: config
+                .sensors
+                .iter()
+                .map(|s| SensorOutput {
+                    placement: sensor::place(props, s.distance_from_bit),
+                    ..Default::default()
+                })
                 .collect(),
-            fatigue: vec![JointFatigue::new(config.fatigue.endurance_limit); n.saturating_sub(1)],
-            props,
-            state,
+            ..Default::default()
+        };
+        let mut bha = Bha {
+            state: State {
+                bodies,
+                friction: vec![[FrictionState::default(); 2]; assembly.contacts.len()],
+                motor: MudMotorState::default(),
+                fatigue: vec![
+                    JointFatigue::new(config.fatigue.endurance_limit);
+                    n.saturating_sub(1)
+                ],
+                time: 0.0,
+                step_start: 0.0,
+                stepped_port_rates: None,
+                bit_expansion: None,
+                held_loads: HeldLoads::default(),
+            },
+            loads: Loads {
+                force: vec![ZERO; n],
+                torque: vec![ZERO; n],
+                rot: vec![[[0.0; 3]; 3]; n],
+                omega: vec![ZERO; n],
+                top: (ZERO, ZERO),
+                bit: (ZERO, ZERO),
+                joint_moment: vec![ZERO; n.saturating_sub(1)],
+            },
+            assembly,
+            internal_step: 0.0,
+            spin_dampers: SpinDampers::default(),
+            inputs,
+            outputs,
+            adapter: Default::default(),
         };
         // Bounded work (a fixed number of load evaluations, ~0.15 s at 35 bodies) whatever the
         // parameters; what takes unbounded time at a tiny step is the settling below and every
         // step after, so a step below the floor is refused here, before either.
-        bha.stability = crate::stability::bound(&mut bha);
-        bha.internal_step = config
-            .max_internal_step
-            .map_or(bha.stability.step, |cap| cap.min(bha.stability.step));
+        bha.assembly.stability = crate::stability::bound(&mut bha);
+        let bound = bha.assembly.stability.step;
+        bha.internal_step = config.max_internal_step.map_or(bound, |cap| cap.min(bound));
         let step = bha.internal_step;
         if step.is_nan() || step < crate::stability::MIN_INTERNAL_STEP {
             return Err(BhaError::TooStiff {
@@ -310,8 +188,8 @@ impl Bha {
         }
         if config.settle_at_start {
             // No motor torque while settling: the start has the pumps' flow but no rotation.
-            let mode = bha.config.mud_motor.mode;
-            bha.config.mud_motor.mode = if mode == MotorMode::None {
+            let mode = bha.assembly.config.mud_motor.mode;
+            bha.assembly.config.mud_motor.mode = if mode == MotorMode::None {
                 mode
             } else {
                 MotorMode::Pdm
@@ -325,10 +203,10 @@ impl Bha {
             bha.inputs.bit_linearisation = Default::default();
             bha.evaluate_internal(0.0);
             bha.settle()?;
-            bha.config.mud_motor.mode = mode;
+            bha.assembly.config.mud_motor.mode = mode;
             bha.inputs = inputs;
         }
-        for s in &mut bha.state {
+        for s in &mut bha.state.bodies {
             s.angular_velocity[2] = config.initial_spin;
         }
         bha.evaluate_internal(0.0);
@@ -348,48 +226,54 @@ impl Bha {
         let steps = (0.5 / h).ceil() as usize;
         // A bent housing grows its bend over the first half of the settling: all at once, the
         // straight start would spring into the wall with the bend's full moment.
-        let bend = crate::mud_motor::bend_joint(&self.config);
+        let bend = crate::mud_motor::bend_joint(&self.assembly.config);
         for k in 0..steps {
             if let Some(j) = bend {
-                let mut motor = self.config.mud_motor;
+                let mut motor = self.assembly.config.mud_motor;
                 motor.bend_angle *= (k as f64 / (0.5 * steps as f64)).min(1.0);
                 let q0 = crate::mud_motor::bend_rotation(&motor);
-                self.joints[j].rest = Some((q0, q0.to_matrix()));
+                self.assembly.joints[j].rest = Some((q0, q0.to_matrix()));
             }
             self.step(h)?;
-            for s in &mut self.state {
+            for s in &mut self.state.bodies {
                 s.velocity = math::scale(decay, s.velocity);
                 s.angular_velocity = math::scale(decay, s.angular_velocity);
             }
         }
-        for s in &mut self.state {
-            s.velocity = ZERO;
-            s.angular_velocity = ZERO;
-            s.spin_angle = 0.0;
+        let s = &mut self.state;
+        for b in &mut s.bodies {
+            b.velocity = ZERO;
+            b.angular_velocity = ZERO;
+            b.spin_angle = 0.0;
         }
-        self.friction
+        s.friction
             .iter_mut()
             .for_each(|f| *f = [FrictionState::default(); 2]);
-        self.motor = MudMotorState::default();
-        let gate = self.config.fatigue.endurance_limit;
-        self.fatigue
+        s.motor = MudMotorState::default();
+        let gate = self.assembly.config.fatigue.endurance_limit;
+        s.fatigue
             .iter_mut()
             .for_each(|f| *f = JointFatigue::new(gate));
-        self.time = 0.0;
-        self.step_start = 0.0;
-        self.stepped_port_rates = None;
-        self.bit_expansion = None;
-        self.held_loads = HeldLoads::default();
-        self.bit_z0 = self.state[0].position[2];
+        s.time = 0.0;
+        s.step_start = 0.0;
+        s.stepped_port_rates = None;
+        s.bit_expansion = None;
+        s.held_loads = HeldLoads::default();
+        self.assembly.bit_z0 = s.bodies[0].position[2];
         Ok(())
     }
 
     pub fn config(&self) -> &Config {
-        &self.config
+        &self.assembly.config
     }
 
     pub fn body_props(&self) -> &[BodyProps] {
-        &self.props
+        &self.assembly.props
+    }
+
+    /// What limits the internal step.
+    pub fn stability(&self) -> &crate::stability::StabilityBound {
+        &self.assembly.stability
     }
 
     /// Advance by `h` seconds with the inputs held (port motion extrapolated with its velocity).
@@ -402,22 +286,22 @@ impl Bha {
         }
         let substeps = (h / self.internal_step - 1e-9).ceil().max(1.0) as usize;
         let dt = h / substeps as f64;
-        let t0 = self.time;
-        self.step_start = t0;
-        self.stepped_port_rates = Some((self.inputs.top_velocity, self.inputs.top_speed));
-        let bit = &self.state[0];
-        self.bit_expansion = if self.inputs.bit_linearisation.is_active() {
+        let t0 = self.state.time;
+        self.state.step_start = t0;
+        self.state.stepped_port_rates = Some((self.inputs.top_velocity, self.inputs.top_speed));
+        let bit = &self.state.bodies[0];
+        self.state.bit_expansion = if self.inputs.bit_linearisation.is_active() {
             Some(self.inputs.bit_linearisation)
         } else {
-            self.held_loads.start_step(
+            self.state.held_loads.start_step(
                 (
-                    self.config.bit_contact_stiffness,
-                    self.config.bit_contact_damping,
+                    self.assembly.config.bit_contact_stiffness,
+                    self.assembly.config.bit_contact_damping,
                 ),
                 (self.inputs.bit_force, self.inputs.bit_torque),
                 t0,
                 (
-                    bit.position[2] - self.bit_z0,
+                    bit.position[2] - self.assembly.bit_z0,
                     bit.velocity[2],
                     bit.angular_velocity[2],
                 ),
@@ -432,31 +316,31 @@ impl Bha {
         // overshoots once T_ω dt / J > 2, and the bit's spin rings from sample to sample
         // (README "Not done yet" has the figures): bounded at J/dt, which brings the spin to
         // where the torque balances within one internal step, as the steeper slope would.
-        if let Some(e) = &mut self.bit_expansion {
-            let per_step = self.props[0].inertia[2] / self.internal_step;
+        if let Some(e) = &mut self.state.bit_expansion {
+            let per_step = self.assembly.props[0].inertia[2] / self.internal_step;
             e.torque_d_speed = e.torque_d_speed.clamp(-0.5 * per_step, per_step);
         }
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
         for k in 0..substeps {
             self.kick(0.5 * dt);
-            for s in &mut self.state {
+            for s in &mut self.state.bodies {
                 s.drift(dt);
             }
-            self.time = t0 + (k + 1) as f64 * dt;
+            self.state.time = t0 + (k + 1) as f64 * dt;
             self.evaluate_internal(dt);
             self.evaluate_boundary();
             self.kick(0.5 * dt);
         }
-        self.time = t0 + h;
-        self.step_start = self.time;
+        self.state.time = t0 + h;
+        self.state.step_start = self.state.time;
         // The port goes on at its velocity until its inputs are set again (docs/PORTS.md).
         self.inputs.top_position += self.inputs.top_velocity * h;
         self.inputs.top_angle += self.inputs.top_speed * h;
-        if let Some(i) = self.state.iter().position(|s| !s.is_finite()) {
+        if let Some(i) = self.state.bodies.iter().position(|s| !s.is_finite()) {
             return Err(BhaError::NonFinite {
                 body: i,
-                time: self.time,
+                time: self.state.time,
             });
         }
         self.update_outputs();
@@ -467,10 +351,10 @@ impl Bha {
     /// One sample of every joint's fibres into its rainflow counters: once per communication
     /// step (work per joint: four compares, more only at a turning point).
     fn count_fatigue(&mut self) {
-        let sn = self.config.fatigue;
-        for (j, f) in self.fatigue.iter_mut().enumerate() {
-            let s = &self.joint_sections[j];
-            let m = self.joint_moment[j];
+        let sn = self.assembly.config.fatigue;
+        for (j, f) in self.state.fatigue.iter_mut().enumerate() {
+            let s = &self.assembly.joint_sections[j];
+            let m = self.loads.joint_moment[j];
             let axial = -self.outputs.joints[j].axial_force / s.area;
             f.sample(&sn, [m[0], m[1]], axial, s.outer_radius / s.second_moment);
             let d = f.damage();
@@ -486,14 +370,14 @@ impl Bha {
     /// first body and the top link's on the last.
     #[inline(always)]
     fn total_load(&self, i: usize) -> ([f64; 3], [f64; 3]) {
-        let (mut f, mut t) = (self.force[i], self.torque[i]);
+        let (mut f, mut t) = (self.loads.force[i], self.loads.torque[i]);
         if i == 0 {
-            math::add_assign(&mut f, self.bit_load.0);
-            math::add_assign(&mut t, self.bit_load.1);
+            math::add_assign(&mut f, self.loads.bit.0);
+            math::add_assign(&mut t, self.loads.bit.1);
         }
-        if i == self.state.len() - 1 {
-            math::add_assign(&mut f, self.top_load.0);
-            math::add_assign(&mut t, self.top_load.1);
+        if i == self.state.bodies.len() - 1 {
+            math::add_assign(&mut f, self.loads.top.0);
+            math::add_assign(&mut t, self.loads.top.1);
         }
         (f, t)
     }
@@ -504,40 +388,43 @@ impl Bha {
     /// scenario's internal step at 8.9e-5 s (now 1.19e-4 s) and the top link's (in a coupled run
     /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s.
     fn kick(&mut self, h: f64) {
-        for i in 0..self.state.len() {
+        for i in 0..self.state.bodies.len() {
             let (f, t) = self.total_load(i);
-            self.state[i].kick(&self.props[i], f, t, h, self.config.gyroscopic);
+            self.state.bodies[i].kick(
+                &self.assembly.props[i],
+                f,
+                t,
+                h,
+                self.assembly.config.gyroscopic,
+            );
         }
         let (c_top, w_top) = self.top_spin_damper();
         if self.spin_dampers.step() != h {
-            self.spin_dampers = SpinDampers::new(&self.props, &self.spin_damping, c_top, h);
+            let a = &self.assembly;
+            self.spin_dampers = SpinDampers::new(&a.props, &a.spin_damping, c_top, h);
         }
-        for (w, s) in self.spin.iter_mut().zip(&self.state) {
-            *w = s.angular_velocity[2];
-        }
-        self.spin_dampers.solve(&mut self.spin, w_top);
-        for (s, w) in self.state.iter_mut().zip(&self.spin) {
-            s.angular_velocity[2] = *w;
-        }
+        let spin: fn(&mut BodyState) -> &mut f64 = |s| &mut s.angular_velocity[2];
+        self.spin_dampers.solve(&mut self.state.bodies, spin, w_top);
     }
 
     /// The top link's torsional damper and the speed it pulls the top body towards.
     pub(crate) fn top_spin_damper(&self) -> (f64, f64) {
-        self.top
+        self.assembly
+            .top
             .map_or((0.0, 0.0), |k| (k.torsion_damping, self.inputs.top_speed))
     }
 
     /// The torque about its axis that the implicit dampers put on body `i` at the current spins
     /// (what the loads leave out).
     fn spin_damper_torque(&self, i: usize) -> f64 {
-        let n = self.state.len();
-        let w = |k: usize| self.state[k].angular_velocity[2];
+        let n = self.state.bodies.len();
+        let w = |k: usize| self.state.bodies[k].angular_velocity[2];
         let mut t = 0.0;
         if i > 0 {
-            t -= self.spin_damping[i - 1] * (w(i) - w(i - 1));
+            t -= self.assembly.spin_damping[i - 1] * (w(i) - w(i - 1));
         }
         if i + 1 < n {
-            t -= self.spin_damping[i] * (w(i) - w(i + 1));
+            t -= self.assembly.spin_damping[i] * (w(i) - w(i + 1));
         }
         if i == n - 1 {
             let (c, target) = self.top_spin_damper();
@@ -549,16 +436,17 @@ impl Bha {
     /// Loads that do not depend on the inputs, at the current state. `h` is the time the
     /// friction springs and the motor reference advance over (0: evaluate only).
     pub(crate) fn evaluate_internal(&mut self, h: f64) {
-        let cfg = &self.config;
-        let n = self.state.len();
+        let a = &self.assembly;
+        let cfg = &a.config;
+        let n = self.state.bodies.len();
         for i in 0..n {
-            let s = &self.state[i];
-            let p = &self.props[i];
+            let s = &self.state.bodies[i];
+            let p = &a.props[i];
             let r = s.attitude.to_matrix();
-            self.rot[i] = r;
+            self.loads.rot[i] = r;
             let w_in = math::mat_vec(&r, s.angular_velocity);
-            self.omega[i] = w_in;
-            let mut f = math::scale(p.mass, self.gravity);
+            self.loads.omega[i] = w_in;
+            let mut f = math::scale(p.mass, a.gravity);
             // Fluid damping in the body frame (Appx C Rfluid = diag(4, 4, 5), Rfluid_tor 0.1):
             // R diag(c_l, c_l, c_a) Rᵀ v = c_l v + (c_a − c_l)(ẑ·v) ẑ with ẑ the body axis (R
             // orthonormal), one dot product instead of two matrix products.
@@ -572,8 +460,8 @@ impl Bha {
             out.contact_force = 0.0;
             out.in_contact = false;
             out.sliding = false;
-            for k in self.contact_first[i]..self.contact_first[i + 1] {
-                let cp = &self.contacts[k];
+            for k in a.contact_first[i]..a.contact_first[i + 1] {
+                let cp = &a.contacts[k];
                 // A point off the centre (a blade end) moves with the body's rotation too.
                 let arm = math::scale(cp.offset, math::column_z(&r));
                 let (pos, vel) = if cp.offset == 0.0 {
@@ -620,7 +508,7 @@ impl Bha {
                                 [&cfg.tangential_friction, &cfg.axial_friction],
                                 |[t, a]| [t, a],
                             );
-                            let fr = &mut self.friction[k];
+                            let fr = &mut self.state.friction[k];
                             let (ft, fa) = match cfg.friction_mode {
                                 FrictionMode::Combined => {
                                     let f2 = friction_force(
@@ -668,79 +556,89 @@ impl Bha {
                     }
                     _ => {
                         if h > 0.0 {
-                            self.friction[k] = [FrictionState::default(); 2];
+                            self.state.friction[k] = [FrictionState::default(); 2];
                         }
                     }
                 }
             }
-            self.force[i] = f;
-            self.torque[i] = t;
+            self.loads.force[i] = f;
+            self.loads.torque[i] = t;
         }
         for j in 0..n.saturating_sub(1) {
             let loads = joint::evaluate(
-                &self.joints[j],
+                &a.joints[j],
                 &Side {
-                    props: &self.props[j],
-                    state: &self.state[j],
-                    rot: &self.rot[j],
-                    omega: self.omega[j],
+                    props: &a.props[j],
+                    state: &self.state.bodies[j],
+                    rot: &self.loads.rot[j],
+                    omega: self.loads.omega[j],
                 },
                 &Side {
-                    props: &self.props[j + 1],
-                    state: &self.state[j + 1],
-                    rot: &self.rot[j + 1],
-                    omega: self.omega[j + 1],
+                    props: &a.props[j + 1],
+                    state: &self.state.bodies[j + 1],
+                    rot: &self.loads.rot[j + 1],
+                    omega: self.loads.omega[j + 1],
                 },
             );
-            math::add_assign(&mut self.force[j], loads.lower_force);
-            math::add_assign(&mut self.torque[j], loads.lower_torque);
-            math::add_assign(&mut self.force[j + 1], loads.upper_force);
-            math::add_assign(&mut self.torque[j + 1], loads.upper_torque);
+            math::add_assign(&mut self.loads.force[j], loads.lower_force);
+            math::add_assign(&mut self.loads.torque[j], loads.lower_torque);
+            math::add_assign(&mut self.loads.force[j + 1], loads.upper_force);
+            math::add_assign(&mut self.loads.torque[j + 1], loads.upper_torque);
             // The torsional damper about the body axes is the kicks' (implicit); the loads keep
             // what the exact damper, on the relative angular velocity, differs from it by.
-            let slip = self.spin_damping[j]
-                * (self.state[j].angular_velocity[2] - self.state[j + 1].angular_velocity[2]);
-            self.torque[j][2] += slip;
-            self.torque[j + 1][2] -= slip;
+            let slip = a.spin_damping[j]
+                * (self.state.bodies[j].angular_velocity[2]
+                    - self.state.bodies[j + 1].angular_velocity[2]);
+            self.loads.torque[j][2] += slip;
+            self.loads.torque[j + 1][2] -= slip;
             let out = &mut self.outputs.joints[j];
             out.bending_moment = loads.bending_moment;
             out.axial_force = loads.axial_force;
-            self.joint_moment[j] = loads.moment;
+            self.loads.joint_moment[j] = loads.moment;
         }
         if cfg.mud_motor.mode != MotorMode::None && n >= 2 {
             // Motor torque about the housing axis: +T on the bit, −T on the housing.
-            let axis = math::column_z(&self.rot[1]);
-            let (w_bit, w_housing) = (self.omega[0], self.omega[1]);
+            let axis = math::column_z(&self.loads.rot[1]);
+            let (w_bit, w_housing) = (self.loads.omega[0], self.loads.omega[1]);
             let rel = (
-                self.state[0].spin_angle - self.state[1].spin_angle,
+                self.state.bodies[0].spin_angle - self.state.bodies[1].spin_angle,
                 math::dot(math::sub(w_bit, w_housing), axis),
             );
             let torque = motor_torque(
                 &cfg.mud_motor,
-                &mut self.motor,
+                &mut self.state.motor,
                 rel,
                 self.inputs.mud_flow_rate,
-                self.motor_spring,
+                a.motor_spring,
                 h,
             );
             let t_in = math::scale(torque, axis);
-            math::add_assign(&mut self.torque[0], math::mat_t_vec(&self.rot[0], t_in));
-            math::sub_assign(&mut self.torque[1], math::mat_t_vec(&self.rot[1], t_in));
+            math::add_assign(
+                &mut self.loads.torque[0],
+                math::mat_t_vec(&self.loads.rot[0], t_in),
+            );
+            math::sub_assign(
+                &mut self.loads.torque[1],
+                math::mat_t_vec(&self.loads.rot[1], t_in),
+            );
             self.outputs.motor_torque = torque;
             self.outputs.motor_speed = rel.1;
             if cfg.mud_motor.rotor_mass > 0.0 {
-                let bodies = self.power_section.len();
-                for i in self.power_section.clone() {
-                    let s = &self.state[i];
+                let bodies = a.power_section.len();
+                for i in a.power_section.clone() {
+                    let s = &self.state.bodies[i];
                     let rel = (
-                        self.state[0].spin_angle - s.spin_angle,
+                        self.state.bodies[0].spin_angle - s.spin_angle,
                         math::dot(
-                            math::sub(w_bit, self.omega[i]),
-                            math::column_z(&self.rot[i]),
+                            math::sub(w_bit, self.loads.omega[i]),
+                            math::column_z(&self.loads.rot[i]),
                         ),
                     );
                     let f = nutation_force(&cfg.mud_motor, rel, s.angular_velocity[2], bodies);
-                    math::add_assign(&mut self.force[i], math::mat_vec(&self.rot[i], f));
+                    math::add_assign(
+                        &mut self.loads.force[i],
+                        math::mat_vec(&self.loads.rot[i], f),
+                    );
                 }
             }
         }
@@ -749,15 +647,15 @@ impl Bha {
     /// Loads from the inputs: the top connection (port motion extrapolated from the start of
     /// the communication step) and the bit force and torque. Needs `rot` of the current state.
     pub(crate) fn evaluate_boundary(&mut self) {
-        let n = self.state.len();
+        let n = self.state.bodies.len();
         let inp = self.inputs;
         // Bit: WOB pushes the bit face uphole, TOB resists the spin (docs/PORTS.md signs). An
         // imbalanced cutting structure adds a side force that turns with the bit (along its
         // body x axis), in proportion to WOB: the classic trigger of bit whirl.
-        let r0 = &self.rot[0];
-        let face = math::scale(self.props[0].half_length, math::column_z(r0));
+        let r0 = &self.loads.rot[0];
+        let face = math::scale(self.assembly.props[0].half_length, math::column_z(r0));
         let (bit_force, bit_torque) = self.bit_loads();
-        let side = self.config.bit_imbalance * bit_force.max(0.0);
+        let side = self.assembly.config.bit_imbalance * bit_force.max(0.0);
         let wob = [
             side * r0[0][0],
             side * r0[1][0],
@@ -765,19 +663,19 @@ impl Bha {
         ];
         let mut t_bit = math::mat_t_vec(r0, math::cross(face, wob));
         t_bit[2] += inp.bit_drive_torque - bit_torque;
-        self.bit_load = (wob, t_bit);
-        let Some(k) = self.top else {
-            self.top_load = (ZERO, ZERO);
+        self.loads.bit = (wob, t_bit);
+        let Some(k) = self.assembly.top else {
+            self.loads.top = (ZERO, ZERO);
             return;
         };
-        let dt = self.time - self.step_start;
-        let s = &self.state[n - 1];
-        let r = &self.rot[n - 1];
-        let lever = math::scale(-self.props[n - 1].half_length, math::column_z(r));
+        let dt = self.state.time - self.state.step_start;
+        let s = &self.state.bodies[n - 1];
+        let r = &self.loads.rot[n - 1];
+        let lever = math::scale(-self.assembly.props[n - 1].half_length, math::column_z(r));
         let port = [
             0.0,
             0.0,
-            self.top_z0 + inp.top_position + inp.top_velocity * dt,
+            self.assembly.top_z0 + inp.top_position + inp.top_velocity * dt,
         ];
         let d = math::sub(math::add(s.position, lever), port);
         let w_in = math::mat_vec(r, s.angular_velocity);
@@ -806,10 +704,11 @@ impl Bha {
         // The spring acts through the loads, the damper in the kicks (implicit).
         let spring = k.torsion * twist;
         t[2] += spring;
-        self.top_load = (f, t);
+        self.loads.top = (f, t);
         // Compression positive: the string pushes the BHA downhole (f_z > 0). The dampers at
         // the rates of the last step (`stepped_port_rates`).
         let (v_step, w_step) = self
+            .state
             .stepped_port_rates
             .unwrap_or((inp.top_velocity, inp.top_speed));
         self.outputs.top_force = f[2] + k.axial_damping * (v_step - inp.top_velocity);
@@ -821,14 +720,15 @@ impl Bha {
     /// the bit's current motion and time.
     fn bit_loads(&self) -> (f64, f64) {
         let inp = &self.inputs;
-        let Some(lin) = &self.bit_expansion else {
+        let Some(lin) = &self.state.bit_expansion else {
             return (inp.bit_force, inp.bit_torque);
         };
-        let bit = &self.state[0];
+        let bit = &self.state.bodies[0];
         let force = inp.bit_force
-            + lin.force_d_position * (bit.position[2] - self.bit_z0 - lin.reference_position)
+            + lin.force_d_position
+                * (bit.position[2] - self.assembly.bit_z0 - lin.reference_position)
             + lin.force_d_velocity * (bit.velocity[2] - lin.reference_velocity)
-            + lin.force_d_time * (self.time - lin.reference_time);
+            + lin.force_d_time * (self.state.time - lin.reference_time);
         if force <= 0.0 {
             return (0.0, 0.0);
         }
@@ -839,13 +739,13 @@ impl Bha {
     }
 
     fn update_outputs(&mut self) {
-        let s0 = &self.state[0];
-        self.outputs.bit_position = s0.position[2] - self.bit_z0;
+        let s0 = &self.state.bodies[0];
+        self.outputs.bit_position = s0.position[2] - self.assembly.bit_z0;
         self.outputs.bit_velocity = s0.velocity[2];
         self.outputs.bit_angle = s0.spin_angle;
         self.outputs.bit_speed = s0.angular_velocity[2];
-        self.outputs.bit_motion_time = self.time;
-        for (s, out) in self.state.iter().zip(self.outputs.bodies.iter_mut()) {
+        self.outputs.bit_motion_time = self.state.time;
+        for (s, out) in self.state.bodies.iter().zip(self.outputs.bodies.iter_mut()) {
             let [x, y, _] = s.position;
             let r2 = x * x + y * y;
             out.x = x;
@@ -861,13 +761,13 @@ impl Bha {
         }
         for (j, out) in self.outputs.joints.iter_mut().enumerate() {
             // At the motor's bearing the torque is the motor's, not a spring's.
-            out.torque = if self.joints[j].bearing {
+            out.torque = if self.assembly.joints[j].bearing {
                 self.outputs.motor_torque
             } else {
-                self.joint_moment[j][2]
+                self.loads.joint_moment[j][2]
             };
             let st = fatigue::stresses(
-                &self.joint_sections[j],
+                &self.assembly.joint_sections[j],
                 out.bending_moment,
                 out.axial_force,
                 out.torque,
@@ -888,14 +788,14 @@ impl Bha {
     /// The sensors from the loads of the last evaluation: the body's acceleration (its
     /// internal loads plus the bit's or the port's), Euler's equation for its angular one.
     fn read_sensors(&mut self) {
-        let g = self.config.gravity;
-        let inc = self.config.inclination;
+        let g = self.assembly.config.gravity;
+        let inc = self.assembly.config.inclination;
         let gravity = [0.0, -g * libm::sin(inc), g * libm::cos(inc)];
         for k in 0..self.outputs.sensors.len() {
             let i = self.outputs.sensors[k].placement.body;
             let (f, mut t) = self.total_load(i);
             t[2] += self.spin_damper_torque(i);
-            let (s, p) = (&self.state[i], &self.props[i]);
+            let (s, p) = (&self.state.bodies[i], &self.assembly.props[i]);
             let out = &mut self.outputs.sensors[k];
             let w = s.angular_velocity;
             let net = math::sub(t, math::cross(w, math::hadamard(p.inertia, w)));
@@ -905,7 +805,7 @@ impl Bha {
                 net[2] / p.inertia[2],
             ];
             let a = sensor::specific_force(
-                &self.rot[i],
+                &self.loads.rot[i],
                 [f[0] / p.lateral_mass, f[1] / p.lateral_mass, f[2] / p.mass],
                 w,
                 alpha,
@@ -927,7 +827,7 @@ impl Bha {
     /// Recompute the outputs that depend on the inputs (top force and torque) without
     /// advancing; call after changing inputs to read consistent outputs.
     pub fn refresh_outputs(&mut self) {
-        self.step_start = self.time;
+        self.state.step_start = self.state.time;
         self.evaluate_boundary();
         self.update_outputs();
     }
@@ -937,48 +837,37 @@ impl Bha {
     /// index names among them: what a BHA read back from a serialized state must hold before
     /// a step indexes it.
     pub fn check_lengths(&self) -> Result<(), String> {
-        let n = self.state.len();
+        let (a, l, o) = (&self.assembly, &self.loads, &self.outputs);
+        let n = self.state.bodies.len();
         let joints = n.saturating_sub(1);
-        let o = &self.outputs;
-        let d = &self.spin_dampers;
         fmi2::model::check_lengths(&[
-            ("the body properties", self.props.len(), n),
-            ("the rotations", self.rot.len(), n),
-            ("the angular velocities", self.omega.len(), n),
-            ("the forces", self.force.len(), n),
-            ("the torques", self.torque.len(), n),
-            ("the spins", self.spin.len(), n),
+            ("the body properties", a.props.len(), n),
+            ("the rotations", l.rot.len(), n),
+            ("the angular velocities", l.omega.len(), n),
+            ("the forces", l.force.len(), n),
+            ("the torques", l.torque.len(), n),
             ("the body outputs", o.bodies.len(), n),
-            ("the joints", self.joints.len(), joints),
-            ("the joint moments", self.joint_moment.len(), joints),
-            ("the joint spin dampers", self.spin_damping.len(), joints),
-            ("the joint sections", self.joint_sections.len(), joints),
-            ("the fatigue counters", self.fatigue.len(), joints),
+            ("the joints", a.joints.len(), joints),
+            ("the joint moments", l.joint_moment.len(), joints),
+            ("the joint spin dampers", a.spin_damping.len(), joints),
+            ("the joint sections", a.joint_sections.len(), joints),
+            ("the fatigue counters", self.state.fatigue.len(), joints),
             ("the joint outputs", o.joints.len(), joints),
-            ("the contact ranges", self.contact_first.len(), n + 1),
+            ("the contact ranges", a.contact_first.len(), n + 1),
             (
                 "the friction elements",
-                self.friction.len(),
-                self.contacts.len(),
+                self.state.friction.len(),
+                a.contacts.len(),
             ),
         ])?;
-        // Unfactored (h = 0) until the first step factors it for its h.
-        if d.h != 0.0
-            && [&d.inertia, &d.below, &d.sweep, &d.inv_pivot]
-                .iter()
-                .any(|v| v.len() != n)
-        {
-            return Err(format!("the spin dampers are not factored for {n} bodies"));
-        }
-        let first = &self.contact_first;
-        if first[0] != 0 || first.windows(2).any(|w| w[0] > w[1]) || first[n] != self.contacts.len()
-        {
+        let first = &a.contact_first;
+        if first[0] != 0 || first.windows(2).any(|w| w[0] > w[1]) || first[n] != a.contacts.len() {
             return Err(format!(
                 "the bodies' contact points are not {} points in order",
-                self.contacts.len()
+                a.contacts.len()
             ));
         }
-        let range = &self.power_section;
+        let range = &a.power_section;
         if range.start > range.end || range.end > n {
             return Err(format!(
                 "the power section spans bodies {}..{}, of {n}",
@@ -997,95 +886,14 @@ impl Bha {
                 ));
             }
         }
-        if !self.fatigue.iter().all(JointFatigue::within_its_stacks) {
+        if !self
+            .state
+            .fatigue
+            .iter()
+            .all(JointFatigue::within_its_stacks)
+        {
             return Err("a fatigue counter holds more reversals than its stack".into());
         }
         Ok(())
     }
-}
-
-/// Backward Euler over `h` of the torsional dampers alone on the bodies' spins (in: after the
-/// explicit part of the kick; out: after the dampers): (I_z + h L) ω' = I_z ω + h c_top ω_top,
-/// L the dampers' tridiagonal matrix (joint j between body j and j + 1), c_top the top link's
-/// damper and ω_top the speed it pulls towards. Stable for any h·c/I_z, exact in a steady slip.
-/// The matrix is factored once per h (Thomas algorithm); a solve is then two passes of
-/// multiply–adds, no division.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub(crate) struct SpinDampers {
-    h: f64,
-    c_top: f64,
-    inertia: Vec<f64>,
-    /// h times the damper below body i (0 for the bit).
-    below: Vec<f64>,
-    /// The forward sweep's −above/pivot and 1/pivot.
-    sweep: Vec<f64>,
-    inv_pivot: Vec<f64>,
-}
-
-impl SpinDampers {
-    /// `dampers[j]`: joint j's torsional damper (0 at a bearing) [N·m·s/rad].
-    pub(crate) fn new(props: &[BodyProps], dampers: &[f64], c_top: f64, h: f64) -> Self {
-        let n = props.len();
-        let mut f = SpinDampers {
-            h,
-            c_top,
-            inertia: props.iter().map(|p| p.inertia[2]).collect(),
-            below: vec![0.0; n],
-            sweep: vec![0.0; n],
-            inv_pivot: vec![0.0; n],
-        };
-        for i in 0..n {
-            let above = if i + 1 < n { h * dampers[i] } else { 0.0 };
-            let mut pivot = f.inertia[i] + above;
-            if i > 0 {
-                f.below[i] = h * dampers[i - 1];
-                pivot += f.below[i] * (1.0 + f.sweep[i - 1]);
-            }
-            if i + 1 == n {
-                pivot += h * c_top;
-            }
-            f.sweep[i] = -above / pivot;
-            f.inv_pivot[i] = 1.0 / pivot;
-        }
-        f
-    }
-
-    pub(crate) fn step(&self) -> f64 {
-        self.h
-    }
-
-    /// Solve in place: `spin` holds ω_z of every body, bit first.
-    pub(crate) fn solve(&self, spin: &mut [f64], w_top: f64) {
-        let n = spin.len();
-        let mut prev = 0.0;
-        for (i, w) in spin.iter_mut().enumerate() {
-            let mut rhs = self.inertia[i] * *w + self.below[i] * prev;
-            if i + 1 == n {
-                rhs += self.h * self.c_top * w_top;
-            }
-            prev = rhs * self.inv_pivot[i];
-            *w = prev;
-        }
-        for i in (0..n.saturating_sub(1)).rev() {
-            prev = spin[i] - self.sweep[i] * prev;
-            spin[i] = prev;
-        }
-    }
-}
-
-/// The motor-housing bodies (components[1], numbered from the bit) whose centres lie within
-/// the power section, which ends at the housing's top. Empty without a nutating rotor.
-fn power_section_bodies(config: &Config) -> std::ops::Range<usize> {
-    let motor = &config.mud_motor;
-    if motor.rotor_mass <= 0.0 || motor.mode == MotorMode::None || config.components.len() < 2 {
-        return 0..0;
-    }
-    let first = config.components[0].bodies;
-    let housing = &config.components[1];
-    let dz = housing.length / housing.bodies as f64;
-    // Body k (0 next to the bit) has its centre (housing.bodies − k − ½) dz below the top.
-    let inside = (0..housing.bodies)
-        .filter(|&k| (housing.bodies - k) as f64 - 0.5 <= motor.power_section_length / dz)
-        .count();
-    first + housing.bodies - inside..first + housing.bodies
 }

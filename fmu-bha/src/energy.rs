@@ -9,15 +9,14 @@ impl Bha {
     /// Mechanical energy [J]: kinetic + joint springs + top connection + wall + gravity (with
     /// the port at its input position). Friction stick springs are not included.
     pub fn mechanical_energy(&self) -> f64 {
+        let (a, bodies) = (&self.assembly, &self.state.bodies);
         let mut e = 0.0;
-        let n = self.state.len();
-        for i in 0..n {
-            let s = &self.state[i];
-            e += s.kinetic_energy(&self.props[i])
-                - self.props[i].mass * math::dot(self.gravity, s.position);
-            if self.config.wall_contact {
+        let n = bodies.len();
+        for (i, s) in bodies.iter().enumerate() {
+            e += s.kinetic_energy(&a.props[i]) - a.props[i].mass * math::dot(a.gravity, s.position);
+            if a.config.wall_contact {
                 let axis = math::column_z(&s.attitude.to_matrix());
-                for cp in &self.contacts[self.contact_first[i]..self.contact_first[i + 1]] {
+                for cp in &a.contacts[a.contact_first[i]..a.contact_first[i + 1]] {
                     let p = math::add(s.position, math::scale(cp.offset, axis));
                     let pen = (p[0].powi(2) + p[1].powi(2)).sqrt() - cp.clearance;
                     if pen > 0.0 {
@@ -26,26 +25,26 @@ impl Bha {
                 }
             }
         }
-        let rot: Vec<Mat3> = self.state.iter().map(|s| s.attitude.to_matrix()).collect();
+        let rot: Vec<Mat3> = bodies.iter().map(|s| s.attitude.to_matrix()).collect();
         for j in 0..n.saturating_sub(1) {
             let lower = Side {
-                props: &self.props[j],
-                state: &self.state[j],
+                props: &a.props[j],
+                state: &bodies[j],
                 rot: &rot[j],
-                omega: math::mat_vec(&rot[j], self.state[j].angular_velocity),
+                omega: math::mat_vec(&rot[j], bodies[j].angular_velocity),
             };
             let upper = Side {
-                props: &self.props[j + 1],
-                state: &self.state[j + 1],
+                props: &a.props[j + 1],
+                state: &bodies[j + 1],
                 rot: &rot[j + 1],
-                omega: math::mat_vec(&rot[j + 1], self.state[j + 1].angular_velocity),
+                omega: math::mat_vec(&rot[j + 1], bodies[j + 1].angular_velocity),
             };
-            e += joint::evaluate(&self.joints[j], &lower, &upper).potential_energy;
+            e += joint::evaluate(&a.joints[j], &lower, &upper).potential_energy;
         }
-        if let Some(k) = self.top {
-            let s = &self.state[n - 1];
-            let lever = math::scale(-self.props[n - 1].half_length, math::column_z(&rot[n - 1]));
-            let port = [0.0, 0.0, self.top_z0 + self.inputs.top_position];
+        if let Some(k) = a.top {
+            let s = &bodies[n - 1];
+            let lever = math::scale(-a.props[n - 1].half_length, math::column_z(&rot[n - 1]));
+            let port = [0.0, 0.0, a.top_z0 + self.inputs.top_position];
             let d = math::sub(math::add(s.position, lever), port);
             let twist = self.inputs.top_angle - s.spin_angle;
             let q: Quat = s.attitude;

@@ -5,7 +5,9 @@
 //! `exit_initialization` rebuilds the BHA from them (the internal step and the rest shape on
 //! the low side depend on them).
 
+use fmi2::port::Alternation;
 use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
+use serde::{Deserialize, Serialize};
 
 use crate::parameters::PARAMETERS;
 use crate::{Bha, BhaError, BodyOutput, Config, JointOutput, ProbeOutput, SensorOutput};
@@ -74,6 +76,18 @@ const PLAUSIBLE: [Plausible<Bha>; 3] = [
     Plausible { variable: "bit_velocity", unit: "m/s", min: -10.0, max: 10.0, value: |m| m.outputs.bit_velocity },
     Plausible { variable: "top_force", unit: "N", min: -2e7, max: 2e7, value: |m| m.outputs.top_force },
 ];
+
+/// What the adapter keeps between its calls, saved with the model.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub(crate) struct AdapterState {
+    /// The bit loads the BHA was settled under at `fmi2ExitInitializationMode`, until the first
+    /// step (see `do_step`).
+    settled_under: Option<(f64, f64)>,
+    /// The WOB's reversals from one communication point to the next, and the warning they
+    /// gave, until the wrapper reports it.
+    wob_alternation: Alternation,
+    coupling_warning: Option<String>,
+}
 
 fn step_error(e: BhaError) -> StepError {
     match e {
@@ -188,16 +202,17 @@ impl Model for Bha {
             }
         }
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut Bha| {
-            &mut m.config
+            &mut m.assembly.config
         }));
         v
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let mut rebuilt = Bha::with_inputs(&self.config, self.inputs).map_err(|e| e.to_string())?;
-        rebuilt.time = self.time;
+        let mut rebuilt =
+            Bha::with_inputs(&self.assembly.config, self.inputs).map_err(|e| e.to_string())?;
+        rebuilt.state.time = self.state.time;
         rebuilt.refresh_outputs();
-        rebuilt.settled_under = Some((rebuilt.inputs.bit_force, rebuilt.inputs.bit_torque));
+        rebuilt.adapter.settled_under = Some((rebuilt.inputs.bit_force, rebuilt.inputs.bit_torque));
         *self = rebuilt;
         Ok(())
     }
@@ -207,7 +222,7 @@ impl Model for Bha {
     }
 
     fn set_start_time(&mut self, start: f64) {
-        self.time = start;
+        self.state.time = start;
     }
 
     fn internal_step(&self) -> f64 {
@@ -218,17 +233,17 @@ impl Model for Bha {
         // A master that sets the bit loads only after initialization (a container FMU that
         // cuts the loop there hands every unit 0 for what comes round it) would start the BHA
         // off its rest: it settles again under the loads of the first step.
-        if let Some(settled) = self.settled_under.take() {
+        if let Some(settled) = self.adapter.settled_under.take() {
             if settled != (self.inputs.bit_force, self.inputs.bit_torque) {
                 self.exit_initialization().map_err(StepError::Error)?;
-                self.settled_under = None;
+                self.adapter.settled_under = None;
             }
         }
         // The master's clock: the bit loads' reference time is on it.
-        self.time = time;
+        self.state.time = time;
         self.step(step).map_err(step_error)?;
-        if let Some((share, mean)) = self.wob_alternation.record(self.inputs.bit_force) {
-            self.coupling_warning = Some(format!(
+        if let Some((share, mean)) = self.adapter.wob_alternation.record(self.inputs.bit_force) {
+            self.adapter.coupling_warning = Some(format!(
                 "bit_force reversed its change at {}% of the last {} communication points, about a mean of {} N: the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
                 (100.0 * share).round(), fmi2::port::ALTERNATION_MEMORY, fmi2::Shortest(mean.round()), fmi2::Shortest((step * 1e9).round() / 1e9)
             ));
@@ -241,7 +256,7 @@ impl Model for Bha {
     }
 
     fn coupling_warning(&mut self) -> Option<String> {
-        self.coupling_warning.take()
+        self.adapter.coupling_warning.take()
     }
 
     /// The bodies, probes and sensors the variable table has, in the BHA and in the
@@ -250,12 +265,12 @@ impl Model for Bha {
     fn check_restored(&self, configured: &Self) -> Result<(), String> {
         let counts = |m: &Bha| {
             [
-                ("bodies", m.state.len()),
+                ("bodies", m.state.bodies.len()),
                 ("probes", m.outputs.probes.len()),
                 ("sensors", m.outputs.sensors.len()),
-                ("configured probes", m.config.probes.len()),
-                ("configured sensors", m.config.sensors.len()),
-                ("components", m.config.components.len()),
+                ("configured probes", m.assembly.config.probes.len()),
+                ("configured sensors", m.assembly.config.sensors.len()),
+                ("components", m.assembly.config.components.len()),
             ]
         };
         for ((what, held), (_, expected)) in counts(self).into_iter().zip(counts(configured)) {
@@ -266,10 +281,11 @@ impl Model for Bha {
             }
         }
         let pairs = self
+            .assembly
             .config
             .components
             .iter()
-            .zip(&configured.config.components);
+            .zip(&configured.assembly.config.components);
         for (i, (c, e)) in pairs.enumerate() {
             if c.bodies != e.bodies {
                 return Err(format!(

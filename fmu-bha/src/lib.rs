@@ -6,6 +6,7 @@
 //! The physics knows nothing of FMI: build a [`Bha`] from a [`Config`], set `inputs`, call
 //! [`Bha::step`], read `outputs`.
 
+mod assembly;
 pub mod bha;
 pub mod body;
 pub mod config;
@@ -22,6 +23,7 @@ pub mod outputs;
 pub mod parameters;
 pub mod rainflow;
 pub mod sensor;
+mod spin_dampers;
 pub mod stability;
 pub mod wall;
 

@@ -72,7 +72,7 @@ pub fn symmetric_eigen(a: &mut [f64], n: usize) -> (Vec<f64>, Vec<f64>) {
 
 /// Stiffness matrix (row-major, 6n × 6n, symmetrised) around the current state.
 pub fn stiffness_matrix(bha: &mut Bha) -> Vec<f64> {
-    let base = bha.state.clone();
+    let base = bha.state.bodies.clone();
     let dim = 6 * base.len();
     let mut k = vec![0.0; dim * dim];
     let mut e = vec![0.0; dim];

@@ -13,8 +13,8 @@
 //! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
 //!
 //! The torsional dampers (the joints' about the body axes and the top connection's) are taken
-//! implicitly in the kicks ([`crate::bha::SpinDampers`]): they are not among the loads the
-//! power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
+//! implicitly in the kicks ([`crate::spin_dampers::SpinDampers`]): they are not among the loads
+//! the power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
 //!
 //! In the default scenario (coupled, the Table 5.3 BHA below the string) the stiffest mode is
 //! the shear–rocking mode of the 1 m motor-housing bodies next to the bit (ω ≈ 1.22e4 rad/s:
@@ -67,8 +67,8 @@ pub fn describe_culprits(culprits: &[Culprit]) -> String {
 /// [`MIN_INTERNAL_STEP`] are returned, shortest first; if none is alone, the three shortest
 /// (their combination is). Cheap: no load evaluation.
 pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
-    let cfg = &bha.config;
-    let props = &bha.props;
+    let cfg = &bha.assembly.config;
+    let props = &bha.assembly.props;
     let min_of = |f: &dyn Fn(&crate::body::BodyProps) -> f64| {
         props.iter().map(f).fold(f64::INFINITY, f64::min)
     };
@@ -120,7 +120,7 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             }
         }
     }
-    if let Some(t) = &bha.top {
+    if let Some(t) = &bha.assembly.top {
         let c = &cfg.top;
         rates.push((
             "top_axial_damping",
@@ -189,7 +189,8 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             0.0,
             2.0 * cfg.joint_rotational_damping / ix_min,
         ));
-        let joint_omega2 = bha.stability.joint_omega * bha.stability.joint_omega;
+        let joint_omega = bha.assembly.stability.joint_omega;
+        let joint_omega2 = joint_omega * joint_omega;
         rates.push((
             "material.youngs_modulus",
             cfg.material.youngs_modulus,
@@ -246,16 +247,16 @@ pub struct StabilityBound {
 pub(crate) fn generalized_loads(bha: &mut Bha, out: &mut [f64]) {
     bha.evaluate_internal(0.0);
     bha.evaluate_boundary();
-    let n = bha.state.len();
+    let n = bha.state.bodies.len();
     for i in 0..n {
-        let (mut f, mut t) = (bha.force[i], bha.torque[i]);
+        let (mut f, mut t) = (bha.loads.force[i], bha.loads.torque[i]);
         if i == 0 {
-            crate::math::add_assign(&mut f, bha.bit_load.0);
-            crate::math::add_assign(&mut t, bha.bit_load.1);
+            crate::math::add_assign(&mut f, bha.loads.bit.0);
+            crate::math::add_assign(&mut t, bha.loads.bit.1);
         }
         if i == n - 1 {
-            crate::math::add_assign(&mut f, bha.top_load.0);
-            crate::math::add_assign(&mut t, bha.top_load.1);
+            crate::math::add_assign(&mut f, bha.loads.top.0);
+            crate::math::add_assign(&mut t, bha.loads.top.1);
         }
         out[6 * i..6 * i + 3].copy_from_slice(&f);
         out[6 * i + 3..6 * i + 6].copy_from_slice(&t);
@@ -264,7 +265,8 @@ pub(crate) fn generalized_loads(bha: &mut Bha, out: &mut [f64]) {
 
 /// Diagonal of the mass matrix in the coordinates (translation, body-frame rotation).
 pub(crate) fn mass_diagonal(bha: &Bha) -> Vec<f64> {
-    bha.props
+    bha.assembly
+        .props
         .iter()
         .flat_map(|p| {
             [
@@ -288,7 +290,7 @@ pub(crate) enum Perturb {
 
 /// Set the state to `base` moved by `u` (6 per body).
 pub(crate) fn apply(bha: &mut Bha, base: &[BodyState], u: &[f64], what: Perturb) {
-    for (i, s) in bha.state.iter_mut().enumerate() {
+    for (i, s) in bha.state.bodies.iter_mut().enumerate() {
         *s = base[i];
         let d = &u[6 * i..6 * i + 6];
         match what {
@@ -329,12 +331,12 @@ pub(crate) fn directional(
     for k in 0..dim {
         out[k] = -(plus[k] - minus[k]) / (2.0 * eps);
     }
-    bha.state.copy_from_slice(base);
+    bha.state.bodies.copy_from_slice(base);
 }
 
 /// Rayleigh quotient yᵀ M^{-1/2} A M^{-1/2} y of a unit `y`.
 fn rayleigh(bha: &mut Bha, y: &[f64], what: Perturb) -> f64 {
-    let base = bha.state.clone();
+    let base = bha.state.bodies.clone();
     let m = mass_diagonal(bha);
     let u: Vec<f64> = y.iter().zip(&m).map(|(y, m)| y / m.sqrt()).collect();
     let mut au = vec![0.0; u.len()];
@@ -345,7 +347,7 @@ fn rayleigh(bha: &mut Bha, y: &[f64], what: Perturb) -> f64 {
 /// Largest eigenvalue of M^{-1/2} A M^{-1/2} (A = K or C) by power iteration; returns it with
 /// its eigenvector (in M^{1/2}-scaled coordinates).
 fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
-    let base = bha.state.clone();
+    let base = bha.state.bodies.clone();
     let m = mass_diagonal(bha);
     let dim = m.len();
     // A deterministic start with a share of every DOF and no symmetry.
@@ -371,7 +373,7 @@ fn largest(bha: &mut Bha, what: Perturb, iterations: usize) -> (f64, Vec<f64>) {
         }
         std::mem::swap(&mut y, &mut ku);
     }
-    bha.state.copy_from_slice(&base);
+    bha.state.bodies.copy_from_slice(&base);
     let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300);
     y.iter_mut().for_each(|x| *x /= norm);
     (lambda.max(0.0), y)
@@ -399,10 +401,12 @@ fn contact_term(bha: &Bha, c: &Contact, x: &[f64], which: usize, out: &mut [f64]
         return;
     }
     let pick = |p: (f64, f64)| if which == 0 { p.0 } else { p.1 };
-    for i in 0..bha.props.len() {
+    for i in 0..bha.assembly.props.len() {
         let d = &x[6 * i..6 * i + 6];
         let o = &mut out[6 * i..6 * i + 6];
-        for cp in &bha.contacts[bha.contact_first[i]..bha.contact_first[i + 1]] {
+        for cp in
+            &bha.assembly.contacts[bha.assembly.contact_first[i]..bha.assembly.contact_first[i + 1]]
+        {
             let (r, s) = (cp.radius, cp.offset);
             // A point s along the axis: lateral y − s θ_x, x + s θ_y.
             let wall = pick((cp.wall.stiffness, cp.wall.damping)) * (d[1] - s * d[3]);
@@ -453,9 +457,9 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
     };
     // The kicks' implicit torsional dampers, as `Bha::kick` takes them (on perturbations: the
     // top damper pulls towards 0).
-    let dampers = crate::bha::SpinDampers::new(
-        &bha.props,
-        &bha.spin_damping,
+    let dampers = crate::spin_dampers::SpinDampers::new(
+        &bha.assembly.props,
+        &bha.assembly.spin_damping,
         bha.top_spin_damper().0,
         0.5 * h,
     );
@@ -464,7 +468,7 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
         for (i, w) in spin.iter_mut().enumerate() {
             *w = v[6 * i + 5];
         }
-        dampers.solve(&mut spin, 0.0);
+        dampers.solve(&mut spin, |w| w, 0.0);
         for (i, w) in spin.iter().enumerate() {
             v[6 * i + 5] = *w;
         }
@@ -497,10 +501,10 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
 
 /// Largest stable step between `stable` (known stable) and `limit` by bisection.
 fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
-    let base = bha.state.clone();
+    let base = bha.state.bodies.clone();
     let (mut lo, mut hi) = (stable, limit);
     if hi <= lo || !unstable(bha, &base, c, hi) {
-        bha.state.copy_from_slice(&base);
+        bha.state.bodies.copy_from_slice(&base);
         return hi.max(lo);
     }
     for _ in 0..6 {
@@ -511,7 +515,7 @@ fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
             lo = mid;
         }
     }
-    bha.state.copy_from_slice(&base);
+    bha.state.bodies.copy_from_slice(&base);
     lo
 }
 
@@ -521,15 +525,17 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let (lambda_c, damped) = largest(bha, Perturb::Velocity, 200);
     let gamma_of_stiffest = rayleigh(bha, &mode, Perturb::Velocity).max(0.0);
     let omega2_of_damped = rayleigh(bha, &damped, Perturb::Displacement).max(0.0);
-    let cfg = bha.config.clone();
+    let cfg = bha.assembly.config.clone();
     // Per-body bounds of the wall (lateral) and of the stick springs (contact point: lateral
     // and spin), added to the joint operator.
     let (mut k_wall, mut c_wall, mut k_stick, mut c_stick) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     if cfg.wall_contact {
-        for (i, p) in bha.props.iter().enumerate() {
+        for (i, p) in bha.assembly.props.iter().enumerate() {
             // Each point adds k (1/m + s²/I_x) laterally (a blade end also rocks the body).
             let (mut kw, mut cw, mut ks, mut cs) = (0.0, 0.0, 0.0, 0.0);
-            for cp in &bha.contacts[bha.contact_first[i]..bha.contact_first[i + 1]] {
+            for cp in &bha.assembly.contacts
+                [bha.assembly.contact_first[i]..bha.assembly.contact_first[i + 1]]
+            {
                 // Written so a centre point (s = 0) gives exactly the k/m of before.
                 let rock = cp.offset * cp.offset / p.inertia[0];
                 kw += cp.wall.stiffness / p.mass + cp.wall.stiffness * rock;

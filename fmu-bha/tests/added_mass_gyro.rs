@@ -94,12 +94,12 @@ fn rotor(spin: f64, gyroscopic: bool) -> Config {
 fn whirl(spin: f64, gyroscopic: bool) -> (f64, f64) {
     let mut bha = Bha::new(&rotor(spin, gyroscopic)).expect("valid rotor");
     // A kick of tilt rate: only the conical modes (the bearings are symmetric).
-    bha.state[0].angular_velocity[0] = 1e-3;
+    bha.state.bodies[0].angular_velocity[0] = 1e-3;
     let (h, n) = (1e-4, 6000);
     let mut z = Vec::with_capacity(n);
     for _ in 0..n {
         bha.step(h).expect("step");
-        let q = bha.state[0].attitude.to_matrix();
+        let q = bha.state.bodies[0].attitude.to_matrix();
         z.push((q[0][2], q[1][2]));
     }
     (
@@ -180,17 +180,17 @@ fn flexible_shaft_first_mode_splits_as_the_rayleigh_beam() {
     cfg.top.boundary = fmu_bha::TopBoundary::Free;
     let mut bha = Bha::new(&cfg).expect("valid shaft");
     let l = span + pin; // between the pins (the pin bodies' centres)
-    let top = bha.state.last().expect("bodies").position[2];
-    for s in &mut bha.state {
+    let top = bha.state.bodies.last().expect("bodies").position[2];
+    for s in &mut bha.state.bodies {
         let z = s.position[2] - top;
         s.velocity[0] = 1e-3 * (std::f64::consts::PI * z / l).sin();
     }
-    let mid = bha.state.len() / 2;
+    let mid = bha.state.bodies.len() / 2;
     let (h, n) = (2e-4, 10_000);
     let mut orbit = Vec::with_capacity(n);
     for _ in 0..n {
         bha.step(h).expect("step");
-        let p = bha.state[mid].position;
+        let p = bha.state.bodies[mid].position;
         orbit.push((p[0], p[1]));
     }
     let pi = std::f64::consts::PI;

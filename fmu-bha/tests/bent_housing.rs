@@ -90,7 +90,7 @@ fn sliding_bent_motor_matches_the_kinked_beam_column_within_two_percent() {
     let early = bha.outputs.bodies[0].contact_force;
     relax(&mut bha, 1.0, 15.0);
     let bit = bha.outputs.bodies[0];
-    let r0 = bha.state[0].attitude.to_matrix();
+    let r0 = bha.state.bodies[0].attitude.to_matrix();
     let tilt = r0[1][2].atan2(r0[2][2]);
 
     let r = reference(&cfg);
@@ -133,8 +133,8 @@ fn rotating_bent_motor_side_force_turns_with_the_housing() {
     let mut bha = start(&cfg);
     relax(&mut bha, 1.5, 15.0);
     let speed = 3.0;
-    let n = bha.state.len();
-    bha.inputs.top_angle = bha.state[n - 1].spin_angle;
+    let n = bha.state.bodies.len();
+    bha.inputs.top_angle = bha.state.bodies[n - 1].spin_angle;
     // The string spun up over 1 s (a step in speed would ring the BHA's bending modes), a
     // revolution to settle into the turning, then two averaged.
     let h = 1e-4;

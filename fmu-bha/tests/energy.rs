@@ -49,7 +49,7 @@ fn free_bha_keeps_its_energy_in_smooth_motion() {
     let mut bha = free_bha(None);
     let length: f64 = bha.config().components.iter().map(|c| c.length).sum();
     let k = std::f64::consts::PI / length;
-    for s in bha.state.iter_mut() {
+    for s in bha.state.bodies.iter_mut() {
         let z = s.position[2];
         let (x, dx) = (0.003 * (2.0 * k * z).sin(), 0.006 * k * (2.0 * k * z).cos());
         let (y, dy) = (0.005 * (k * z).sin(), 0.005 * k * (k * z).cos());
@@ -71,8 +71,8 @@ fn free_bha_keeps_its_energy_when_every_mode_is_excited() {
     // stability limit: report it at the default step, require 0.1 % at 4e-5 s (a quarter of
     // this free BHA's limit).
     let kick = |bha: &mut Bha| {
-        let n = bha.state.len();
-        for (i, s) in bha.state.iter_mut().enumerate() {
+        let n = bha.state.bodies.len();
+        for (i, s) in bha.state.bodies.iter_mut().enumerate() {
             let x = i as f64 / n as f64;
             s.velocity = [
                 0.3 * (3.0 * x).sin(),

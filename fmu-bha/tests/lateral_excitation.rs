@@ -24,7 +24,7 @@ fn free_bit_and_housing(spin: f64, motor: f64, tune: impl FnOnce(&mut Config)) -
     tune(&mut c);
     let mut bha = Bha::new(&c).expect("valid");
     // The motor already at its speed: its spring and damper then carry no torque.
-    bha.state[0].angular_velocity[2] = spin + motor;
+    bha.state.bodies[0].angular_velocity[2] = spin + motor;
     bha
 }
 
@@ -35,6 +35,7 @@ fn worst_momentum_error(bha: &mut Bha, force: f64, rate: f64, steps: usize) -> f
         bha.step(H).expect("step");
         let p = bha
             .state
+            .bodies
             .iter()
             .zip(bha.body_props())
             .fold([0.0; 2], |p, (s, b)| {

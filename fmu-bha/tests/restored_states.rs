@@ -56,7 +56,7 @@ fn a_state_with_another_bend_fits_the_same_configuration() {
     let state = serialized(&mut bent);
     let mut straight = drilling(&Config::default());
     let points = |m: &Unit| {
-        serde_json::to_value(m).expect("plain data")["contacts"]
+        serde_json::to_value(m).expect("plain data")["assembly"]["contacts"]
             .as_array()
             .map_or(0, Vec::len)
     };
@@ -102,7 +102,8 @@ fn a_restored_state_runs_on_bit_for_bit() {
     let mut there = drilling(&Config::default());
     let mut here = drilling(&Config::default());
     for _ in 0..7 {
-        here.do_step(here.time, Unit::INFO.default_step).expect("steps");
+        here.do_step(here.time, Unit::INFO.default_step)
+            .expect("steps");
     }
     restore_and_step_both(&mut there, &mut here, 300);
     assert_eq!(

@@ -38,11 +38,11 @@ fn assembly(kind: ComponentKind) -> Config {
 fn turn(kind: ComponentKind) -> (f64, f64) {
     let mut bha = Bha::new(&assembly(kind)).expect("valid assembly");
     let speed = 5.0;
-    for s in &mut bha.state {
+    for s in &mut bha.state.bodies {
         s.angular_velocity[2] = speed;
     }
-    let n = bha.state.len();
-    bha.inputs.top_angle = bha.state[n - 1].spin_angle;
+    let n = bha.state.bodies.len();
+    bha.inputs.top_angle = bha.state.bodies[n - 1].spin_angle;
     bha.inputs.top_speed = speed;
     let h = 1e-4;
     let (mut torque, mut normal, mut samples) = (0.0, 0.0, 0);

@@ -50,8 +50,8 @@ fn pendulum() -> Config {
 /// Dynamic relaxation: 1 ms steps, velocities decayed at `rate` per second.
 /// Distance of body i's centre from the bit face [m].
 fn from_face(bha: &Bha, i: usize) -> f64 {
-    let face = bha.state[0].position[2] + bha.body_props()[0].half_length;
-    face - bha.state[i].position[2]
+    let face = bha.state.bodies[0].position[2] + bha.body_props()[0].half_length;
+    face - bha.state.bodies[i].position[2]
 }
 
 fn reference(cfg: &Config) -> beam::Solution {

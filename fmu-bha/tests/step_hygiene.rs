@@ -24,7 +24,8 @@ fn step_does_not_allocate_and_is_deterministic() {
     assert_eq!(a.outputs, b.outputs);
     assert!(a
         .state
+        .bodies
         .iter()
-        .zip(&b.state)
+        .zip(&b.state.bodies)
         .all(|(x, y)| x.position == y.position && x.angular_velocity == y.angular_velocity));
 }

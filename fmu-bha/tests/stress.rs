@@ -91,14 +91,14 @@ fn bending_stress_is_m_c_over_i_rotating_bend_damage_is_n_over_n_f_and_the_gauge
 
     // Turn it at 20 rad/s for 30 revolutions.
     let speed = 20.0;
-    for s in &mut bha.state {
+    for s in &mut bha.state.bodies {
         s.angular_velocity[2] = speed;
     }
-    bha.inputs.top_angle = bha.state[BODIES - 1].spin_angle;
+    bha.inputs.top_angle = bha.state.bodies[BODIES - 1].spin_angle;
     bha.inputs.top_speed = speed;
     let before = bha.outputs.joints[clamp].fatigue_damage;
     let turns = 30.0;
-    let angle0 = bha.state[BODIES - 1].spin_angle;
+    let angle0 = bha.state.bodies[BODIES - 1].spin_angle;
     let h = 1e-4;
     let steps = (turns * std::f64::consts::TAU / speed / h).round() as usize;
     let (mut magnitude, mut unwrapped, mut last, mut samples) = (0.0, 0.0, None, 0);
@@ -127,7 +127,7 @@ fn bending_stress_is_m_c_over_i_rotating_bend_damage_is_n_over_n_f_and_the_gauge
     assert!((magnitude - g).abs() < 0.01 * g);
     assert!((rate + speed).abs() < 0.01 * speed);
     assert!((bha.outputs.sensors[0].speed - speed).abs() < 0.01 * speed);
-    let n = (bha.state[BODIES - 1].spin_angle - angle0) / std::f64::consts::TAU;
+    let n = (bha.state.bodies[BODIES - 1].spin_angle - angle0) / std::f64::consts::TAU;
     let d = bha.outputs.joints[clamp].fatigue_damage - before;
     let want = n / cfg.fatigue.cycles_to_failure(sigma);
     let err = (d - want) / want;

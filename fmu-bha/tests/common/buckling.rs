@@ -75,7 +75,7 @@ pub struct Onsets {
 /// [N/s] up to `until` [N] (or until the first coil when `stop_at_coil`).
 pub fn ramp(config: &Config, rate: f64, until: f64, stop_at_coil: bool) -> Onsets {
     let mut bha = Bha::new(config).expect("valid pipe");
-    for s in &mut bha.state {
+    for s in &mut bha.state.bodies {
         s.angular_velocity[2] = SPEED;
     }
     bha.inputs.top_speed = SPEED;
@@ -87,7 +87,7 @@ pub fn ramp(config: &Config, rate: f64, until: f64, stop_at_coil: bool) -> Onset
     let decay = (-40.0 * h).exp();
     for _ in 0..2000 {
         bha.step(h).expect("step");
-        for s in &mut bha.state {
+        for s in &mut bha.state.bodies {
             s.velocity[0] *= decay;
             s.velocity[1] *= decay;
             s.angular_velocity[0] *= decay;

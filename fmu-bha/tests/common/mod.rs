@@ -49,7 +49,7 @@ pub fn relax(bha: &mut Bha, seconds: f64, rate: f64) {
     let decay = (-rate * h).exp();
     for _ in 0..(seconds / h).round() as usize {
         bha.step(h).expect("step");
-        for s in &mut bha.state {
+        for s in &mut bha.state.bodies {
             s.velocity = s.velocity.map(|v| v * decay);
             s.angular_velocity = s.angular_velocity.map(|v| v * decay);
         }
