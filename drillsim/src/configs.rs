@@ -14,9 +14,9 @@ fn string_axial_stiffness(s: &Scenario) -> f64 {
     let area = |od: f64, id: f64| std::f64::consts::FRAC_PI_4 * (od * od - id * id);
     let compliance: f64 = s
         .string
-        .section
+        .sections
         .iter()
-        .map(|x| x.length / (s.string.material.youngs_modulus * area(x.od, x.id)))
+        .map(|x| x.length / (x.material.youngs_modulus * area(x.outer_diameter, x.inner_diameter)))
         .sum::<f64>()
         + s.bha
             .components
@@ -34,14 +34,13 @@ fn string_axial_stiffness(s: &Scenario) -> f64 {
 /// string, BHA included, clamped at the top (the stick-slip mode).
 pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
     use fmu_topdrive::control::{lowest_mode, pipe_impedance, Section, Tuning};
-    let m = &s.string.material;
-    // The BHA's steel may differ from the pipe's; its 10-100 m barely move the mode of a
-    // kilometre of pipe, so its sections are taken in the pipe's material.
+    // The BHA's steel (and the lower sections') may differ from the top pipe's; the mode of a
+    // kilometre of pipe barely feels it, so every section is taken in the top pipe's material.
     let sections: Vec<Section> = s
         .string
-        .section
+        .sections
         .iter()
-        .map(|x| (x.length, x.od, x.id))
+        .map(|x| (x.length, x.outer_diameter, x.inner_diameter))
         .chain(
             s.bha
                 .components
@@ -50,10 +49,16 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
         )
         .map(|(length, od, id)| Section { length, od, id })
         .collect();
-    let top = &s.string.section[0];
+    let top = &s.string.sections[0];
+    let m = &top.material;
     Tuning {
-        impedance: pipe_impedance(top.od, top.id, m.shear_modulus, m.density),
-        // validate() has checked the string; a root always exists for a finite string with
+        impedance: pipe_impedance(
+            top.outer_diameter,
+            top.inner_diameter,
+            m.shear_modulus,
+            m.density,
+        ),
+        // The unit has checked the string; a root always exists for a finite string with
         // positive lengths (the quarter wave of its total length bounds it from above).
         stick_slip_frequency: lowest_mode(&sections, m.shear_modulus, m.density, 0.0)
             .unwrap_or(1.0),
@@ -93,33 +98,11 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     c
 }
 
-/// The drill string's part: sections top down, the survey, fluid, friction and agitator.
+/// The drill string's configuration: the scenario's `[string]` with what the rest of the
+/// scenario sets in it (`scenario::STRING_DERIVED`): the well's survey and hole, the mud, and
+/// the BHA's length below it.
 pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
-    use fmu_drillstring::config::{Damping, Material, Section};
-    let m = &s.string.material;
-    let material = Material {
-        youngs_modulus: m.youngs_modulus,
-        shear_modulus: m.shear_modulus,
-        density: m.density,
-    };
-    let mut c = fmu_drillstring::config::Config::default();
-    c.sections = s
-        .string
-        .section
-        .iter()
-        .map(|x| Section {
-            name: x.name.clone(),
-            length: x.length,
-            outer_diameter: x.od,
-            inner_diameter: x.id,
-            material,
-            damping: Damping::PerLength {
-                axial: x.axial_damping,
-                torsional: x.torsional_damping,
-            },
-            segments: x.segments as usize,
-        })
-        .collect();
+    let mut c = s.string.clone();
     c.survey = s
         .well
         .survey
@@ -136,10 +119,6 @@ pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
     );
     // Buoyancy from the mud and steel densities (1 - 1198/7860 = 0.848; Appx C rounds to 0.85).
     c.fluid.buoyancy_factor = None;
-    let f = &s.string.friction;
-    c.friction.mode = f.mode;
-    c.friction.vertical_section_friction = f.in_vertical;
-    c.agitator.enabled = s.string.agitator.enabled;
     c.bha_length = s.bha.components.iter().map(|x| x.length).sum();
     c
 }

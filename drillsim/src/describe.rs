@@ -42,19 +42,21 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
     ));
     let f = &s.string.friction;
     out.push(format!(
-        "string, top down: {} sections, {} segments; wall friction {} (axial {}/{}, rotating {}/{})",
-        s.string.section.len(),
-        s.string.section.iter().map(|x| x.segments).sum::<u32>(),
+        "string, top down: {} sections, {} segments; wall friction {} (axial {}/{}, rotating {}/{}, combined {}/{})",
+        s.string.sections.len(),
+        s.string.segment_count(),
         spelled(&f.mode),
-        f.axial_static,
-        f.axial_kinetic,
-        f.rotating_static,
-        f.rotating_kinetic
+        f.axial.static_coefficient,
+        f.axial.kinetic_coefficient,
+        f.rotating.static_coefficient,
+        f.rotating.kinetic_coefficient,
+        f.combined.static_coefficient,
+        f.combined.kinetic_coefficient
     ));
-    for x in &s.string.section {
+    for x in &s.string.sections {
         out.push(format!(
             "  {:<34} {:>7.1} m  OD {:.3} ID {:.3} m  {:>2} segments",
-            x.name, x.length, x.od, x.id, x.segments
+            x.name, x.length, x.outer_diameter, x.inner_diameter, x.segments
         ));
     }
     let a = &s.string.agitator;

@@ -43,26 +43,15 @@ pub const TOPDRIVE: [Key<Scenario>; 14] = [
     key("rig.pumps.flow_rate_frequency", "mud_flow_pulsation_frequency", |s| s.rig.pumps.flow_rate_frequency),
 ];
 
-/// The combined friction mode takes the rotating pair (one pair for the resultant sliding).
+/// What the scenario sets in the drill string from elsewhere: the hole and the mud. The rest of
+/// its parameters are its section's own (`[string]`, the unit's configuration).
 #[rustfmt::skip]
-pub const DRILLSTRING: [Key<Scenario>; 17] = [
+pub const DRILLSTRING: [Key<Scenario>; 5] = [
     key("well.hole_radius", "wellbore_radius", |s| s.well.hole_radius),
     key("fluid.density", "mud_density", |s| s.fluid.density),
     key("fluid.viscosity", "rotational_viscosity", |s| s.fluid.viscosity),
     key("fluid.pipe_friction_factor", "friction_factor_inner", |s| s.fluid.pipe_friction_factor),
     key("fluid.annulus_friction_factor", "friction_factor_outer", |s| s.fluid.annulus_friction_factor),
-    key("string.friction.axial_static", "axial_static_friction", |s| s.string.friction.axial_static),
-    key("string.friction.axial_kinetic", "axial_kinetic_friction", |s| s.string.friction.axial_kinetic),
-    key("string.friction.rotating_static", "rotating_static_friction", |s| s.string.friction.rotating_static),
-    key("string.friction.rotating_kinetic", "rotating_kinetic_friction", |s| s.string.friction.rotating_kinetic),
-    key("string.friction.rotating_static", "combined_static_friction", |s| s.string.friction.rotating_static),
-    key("string.friction.rotating_kinetic", "combined_kinetic_friction", |s| s.string.friction.rotating_kinetic),
-    key("string.friction.stick_stiffness", "stick_stiffness", |s| s.string.friction.stick_stiffness),
-    key("string.friction.stick_damping", "stick_damping", |s| s.string.friction.stick_damping),
-    key("string.friction.stick_velocity", "stick_velocity", |s| s.string.friction.stick_velocity),
-    key("string.agitator.amplitude", "agitator_amplitude", |s| s.string.agitator.amplitude),
-    key("string.agitator.frequency", "agitator_frequency", |s| s.string.agitator.frequency),
-    key("string.agitator.distance_behind_bit", "agitator_distance_behind_bit", |s| s.string.agitator.distance_behind_bit),
 ];
 
 /// What the scenario sets in the BHA from elsewhere: the hole, the mud, and the axial wall
@@ -71,8 +60,8 @@ pub const DRILLSTRING: [Key<Scenario>; 17] = [
 #[rustfmt::skip]
 pub const BHA: [Key<Scenario>; 4] = [
     key("well.hole_radius", "wellbore_radius", |s| s.well.hole_radius),
-    key("string.friction.axial_static", "axial_static_friction", |s| s.string.friction.axial_static),
-    key("string.friction.axial_kinetic", "axial_kinetic_friction", |s| s.string.friction.axial_kinetic),
+    key("string.friction.axial.static_coefficient", "axial_static_friction", |s| s.string.friction.axial.static_coefficient),
+    key("string.friction.axial.kinetic_coefficient", "axial_kinetic_friction", |s| s.string.friction.axial.kinetic_coefficient),
     key("fluid.density", "fluid_density", |s| s.fluid.density),
 ];
 

@@ -14,6 +14,78 @@ pub fn material(section: &mut Table) {
     }
 }
 
+/// Moves `[string]` of the old layout (`[[string.section]]`, one `[string.material]`, flat
+/// friction pairs) to the drill-string unit's own keys; a section in the unit's layout is left
+/// as it is.
+pub fn string(section: &mut Table) {
+    let Some(Value::Array(sections)) = section.remove("section") else {
+        return;
+    };
+    // One material for the string: each section's, without the BHA's Poisson ratio.
+    let mut material = match section.remove("material") {
+        Some(Value::Table(m)) => m,
+        _ => Table::new(),
+    };
+    material.remove("poisson_ratio");
+    let sections = sections
+        .into_iter()
+        .map(|s| match s {
+            Value::Table(mut s) => {
+                for (old, new) in [("od", "outer_diameter"), ("id", "inner_diameter")] {
+                    if let Some(v) = s.remove(old) {
+                        s.insert(new.into(), v);
+                    }
+                }
+                let damping = take(
+                    &mut s,
+                    &[
+                        ("axial_damping", "axial"),
+                        ("torsional_damping", "torsional"),
+                    ],
+                );
+                if !damping.is_empty() {
+                    s.insert(
+                        "damping".into(),
+                        Value::Table(Table::from_iter([(
+                            "PerLength".to_string(),
+                            Value::Table(damping),
+                        )])),
+                    );
+                }
+                if !material.is_empty() {
+                    s.insert("material".into(), Value::Table(material.clone()));
+                }
+                Value::Table(s)
+            }
+            other => other,
+        })
+        .collect();
+    section.insert("sections".into(), Value::Array(sections));
+    let friction = section
+        .entry("friction")
+        .or_insert_with(|| Value::Table(Table::new()));
+    if let Value::Table(f) = friction {
+        // The old layout's default: rotation relieves the axial drag.
+        f.entry("mode").or_insert(Value::String("combined".into()));
+        let pair = |f: &mut Table, s: &str, k: &str| {
+            take(f, &[(s, "static_coefficient"), (k, "kinetic_coefficient")])
+        };
+        let axial = pair(f, "axial_static", "axial_kinetic");
+        let rotating = pair(f, "rotating_static", "rotating_kinetic");
+        if !axial.is_empty() {
+            f.insert("axial".into(), Value::Table(axial));
+        }
+        if !rotating.is_empty() {
+            // The one pair of the combined mode is the rotating one.
+            f.insert("combined".into(), Value::Table(rotating.clone()));
+            f.insert("rotating".into(), Value::Table(rotating));
+        }
+        if let Some(v) = f.remove("in_vertical") {
+            f.insert("vertical_section_friction".into(), v);
+        }
+    }
+}
+
 /// Moves `[bha]` of the old layout to the BHA unit's own keys; `pumps_mean_flow` is the
 /// scenario's `rig.pumps.flow_rate_mean` (the old positive-displacement motor was given per
 /// mean flow). A section in the unit's layout is left as it is.
@@ -211,10 +283,12 @@ mod tests {
 
     #[test]
     fn the_old_layout_reads_as_the_units_own() {
-        // Stabilisers, a bend in degrees, a rotor table, a sensor, the fatigue curve.
+        // Stabilisers, a bend in degrees, a rotor table, a sensor, the fatigue curve; one
+        // string material, flat friction pairs and per-length damping.
         let old = Scenario::parse(OLD).expect("old layout");
         let new = Scenario::parse(NEW).expect("unit layout");
         assert_eq!(old.bha, new.bha);
+        assert_eq!(old.string, new.string);
         assert_eq!(old.bha.mud_motor.bend_angle, 1.5f64.to_radians());
     }
 

@@ -562,12 +562,7 @@ pub fn bench(
     println!(
         "2. the string alone: {}, {} segments, h = {} s, {} s simulated",
         string.meta.name,
-        string
-            .string
-            .section
-            .iter()
-            .map(|s| s.segments)
-            .sum::<u32>(),
+        string.string.segment_count(),
         string_options.step,
         string_options.stop
     );
@@ -600,7 +595,10 @@ pub fn bench(
         for k in [1u32, 2, 4] {
             let mut s = scenario.clone();
             if unit == "drillstring" {
-                s.string.section.iter_mut().for_each(|x| x.segments *= k);
+                s.string
+                    .sections
+                    .iter_mut()
+                    .for_each(|x| x.segments *= k as usize);
             } else {
                 s.bha
                     .components
@@ -892,9 +890,9 @@ mod tests {
         let base = Scenario::load(&dir.join("septimus-horizontal.toml")).expect("default");
         let agitator = Scenario::load(&dir.join("horizontal-agitator.toml")).expect("agitator");
         assert!((base.bit_depth() - agitator.bit_depth()).abs() < 1e-9);
-        let tail: Vec<(f64, u32)> = agitator
+        let tail: Vec<(f64, usize)> = agitator
             .string
-            .section
+            .sections
             .iter()
             .rev()
             .take(3)
@@ -913,8 +911,9 @@ mod tests {
     fn the_string_alone_rings_at_the_closed_form_period_of_pipe_and_collars() {
         let mut s = Scenario::parse(STRING_SCENARIO).expect("string scenario");
         let f = &mut s.string.friction;
-        (f.axial_static, f.axial_kinetic) = (0.0, 0.0);
-        (f.rotating_static, f.rotating_kinetic) = (0.0, 0.0);
+        for pair in [&mut f.axial, &mut f.rotating, &mut f.combined] {
+            (pair.static_coefficient, pair.kinetic_coefficient) = (0.0, 0.0);
+        }
         let units = crate::monolithic::units(&s, &["drillstring".to_string()]).expect("units");
         let motion = crate::chain::source_motion(&s, "drillstring").expect("motion");
         let mut system = crate::chain::assemble(units, motion).expect("assembled");
@@ -949,11 +948,11 @@ mod tests {
         assert!(ups.len() >= 4, "{} up-crossings of the twist", ups.len());
         let measured = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
 
-        let polar = |sec: &crate::scenario::StringSection| {
-            std::f64::consts::PI / 32.0 * (sec.od.powi(4) - sec.id.powi(4))
+        let polar = |sec: &fmu_drillstring::config::Section| {
+            std::f64::consts::PI / 32.0 * (sec.outer_diameter.powi(4) - sec.inner_diameter.powi(4))
         };
-        let (pipe, collars) = (&s.string.section[0], &s.string.section[1]);
-        let m = &s.string.material;
+        let (pipe, collars) = (&s.string.sections[0], &s.string.sections[1]);
+        let m = &pipe.material;
         let c = (m.shear_modulus / m.density).sqrt();
         let ratio = polar(pipe) / polar(collars);
         let residual =

@@ -11,8 +11,6 @@ use serde::{Deserialize, Serialize};
 use crate::section::Derived;
 
 // The units' own types where the scenario says what the unit says.
-pub use fmu_bha::config::Material;
-pub use fmu_drillstring::friction::FrictionMode;
 pub use fmu_topdrive::hoist::HoistMode;
 pub use fmu_topdrive::supply::DriveMode;
 
@@ -24,7 +22,10 @@ pub struct Scenario {
     pub rig: Rig,
     pub fluid: Fluid,
     pub well: Well,
-    pub string: DrillString,
+    /// `[string]`: the drill-string unit's configuration (`fmu_drillstring::config::Config`),
+    /// read as `[bha]` is.
+    #[serde(skip)]
+    pub string: fmu_drillstring::config::Config,
     /// `[bha]`: the BHA unit's configuration (`fmu_bha::Config`, the schema of its
     /// `resources/bha.json`), read over its defaults (`section.rs`); what the scenario derives
     /// for it is set at export (`configs.rs`).
@@ -141,62 +142,26 @@ pub struct Well {
     pub survey: Vec<SurveyStation>,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StringSection {
-    pub name: String,
-    /// [m].
-    pub length: f64,
-    /// Outer and inner diameter [m].
-    pub od: f64,
-    pub id: f64,
-    pub segments: u32,
-    /// Material damping per unit length, axial [N·s/m²] and torsional [N·m·s/m] (Appx C; the
-    /// thesis multiplies by the segment length).
-    pub axial_damping: f64,
-    pub torsional_damping: f64,
-}
+/// What the exporter sets in the drill string's configuration from the rest of the scenario
+/// (`configs::drillstring_config`), refused in `[string]`.
+#[rustfmt::skip]
+const STRING_DERIVED: [Derived; 6] = [
+    Derived { key: "survey", from: "well.survey" },
+    Derived { key: "wellbore_radius", from: "well.hole_radius" },
+    Derived { key: "fluid", from: "[fluid]" },
+    Derived { key: "bha_length", from: "[bha] (its components)" },
+    Derived { key: "bottom_contact_stiffness", from: "[bit_rock] (the law's rock contact)" },
+    Derived { key: "bottom_contact_damping", from: "[bit_rock] (the law's rock contact)" },
+];
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Friction {
-    /// Omitted: `combined`, where rotation relieves the axial drag, as it does in a real well
-    /// (the thesis's `separate` keeps the axial static friction of a string at rest, so a
-    /// deviated string can hang on the wall while it turns; its scenarios say so).
-    #[serde(default = "combined")]
-    pub mode: FrictionMode,
-    pub axial_static: f64,
-    pub axial_kinetic: f64,
-    pub rotating_static: f64,
-    pub rotating_kinetic: f64,
-    /// Friction in the vertical part of the well (the thesis neglects it).
-    pub in_vertical: bool,
-    /// Stick spring and damper of the friction element [N/m, N·s/m], and the speed below which
-    /// a sliding contact sticks again [m/s] (§4.2).
-    pub stick_stiffness: f64,
-    pub stick_damping: f64,
-    pub stick_velocity: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Agitator {
-    pub enabled: bool,
-    /// Force amplitude [N] and frequency [rad/s].
-    pub amplitude: f64,
-    pub frequency: f64,
-    /// Distance of the tool behind the bit [m].
-    pub distance_behind_bit: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DrillString {
-    pub material: Material,
-    pub friction: Friction,
-    pub agitator: Agitator,
-    /// Sections top down.
-    pub section: Vec<StringSection>,
+/// What `[string]` leaves out: the unit's defaults, but `combined` friction, where rotation
+/// relieves the axial drag as it does in a real well (the thesis's `separate` keeps the axial
+/// static friction of a string at rest, so a deviated string can hang on the wall while it
+/// turns; its scenarios say so).
+fn string_defaults() -> fmu_drillstring::config::Config {
+    let mut c = fmu_drillstring::config::Config::default();
+    c.friction.mode = fmu_drillstring::friction::FrictionMode::Combined;
+    c
 }
 
 /// What the exporter sets in the BHA's configuration from the rest of the scenario
@@ -285,32 +250,6 @@ impl Checker {
             self.0.push(message());
         }
     }
-    /// A string section: a tube that must be real and fit the hole.
-    fn tube(&mut self, at: &str, (length, od, id): (f64, f64, f64), hole_radius: f64) {
-        self.positive(format!("{at}.length"), length);
-        self.positive(format!("{at}.od"), od);
-        self.non_negative(format!("{at}.id"), id);
-        self.that(od > id, || {
-            format!("{at}.od = {od} must be greater than id = {id}")
-        });
-        self.that(od < 2.0 * hole_radius, || {
-            format!(
-                "{at}.od = {od} does not fit the hole (diameter {})",
-                2.0 * hole_radius
-            )
-        });
-    }
-    fn material(&mut self, at: &str, m: &Material) {
-        self.positive(format!("{at}.young_modulus"), m.youngs_modulus);
-        self.positive(format!("{at}.shear_modulus"), m.shear_modulus);
-        self.positive(format!("{at}.density"), m.density);
-        self.that((0.0..0.5).contains(&m.poisson_ratio), || {
-            format!(
-                "{at}.poisson_ratio = {}: must be in [0, 0.5)",
-                m.poisson_ratio
-            )
-        });
-    }
 }
 
 impl Scenario {
@@ -380,22 +319,31 @@ impl Scenario {
                 crate::legacy::material(section);
             }
         }
+        let string = doc.remove("string");
         let bha = doc.remove("bha");
         let mut scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| e.to_string())?;
+        let Some(toml::Value::Table(mut string)) = string else {
+            return Err("missing field `string`: the scenario needs its [string] section".into());
+        };
+        crate::legacy::string(&mut string);
+        scenario.string =
+            crate::section::read("string", string, string_defaults(), &STRING_DERIVED)
+                .map_err(in_one)?;
         let Some(toml::Value::Table(mut bha)) = bha else {
             return Err("missing field `bha`: the scenario needs its [bha] section".into());
         };
         let flow = scenario.rig.pumps.flow_rate_mean;
         crate::legacy::bha(&mut bha, Some(flow)).map_err(in_one)?;
-        scenario.bha = crate::section::read("bha", bha, &BHA_DERIVED).map_err(in_one)?;
+        scenario.bha = crate::section::read("bha", bha, fmu_bha::Config::default(), &BHA_DERIVED)
+            .map_err(in_one)?;
         Ok(scenario)
     }
 
     /// Measured depth of the bit at the start: string plus BHA [m].
     pub fn bit_depth(&self) -> f64 {
-        self.string.section.iter().map(|s| s.length).sum::<f64>()
+        self.string.sections.iter().map(|s| s.length).sum::<f64>()
             + self.bha.components.iter().map(|c| c.length).sum::<f64>()
     }
 
@@ -476,34 +424,6 @@ impl Scenario {
             }
         }
 
-        let s = &self.string;
-        c.material("string.material", &s.material);
-        let f = &s.friction;
-        c.that(f.axial_kinetic <= f.axial_static, || {
-            format!(
-                "string.friction.axial_kinetic = {} exceeds axial_static = {}",
-                f.axial_kinetic, f.axial_static
-            )
-        });
-        c.that(f.rotating_kinetic <= f.rotating_static, || {
-            format!(
-                "string.friction.rotating_kinetic = {} exceeds rotating_static = {}",
-                f.rotating_kinetic, f.rotating_static
-            )
-        });
-        c.that(!s.section.is_empty(), || {
-            "string.section: at least one section is needed".into()
-        });
-        for (i, sec) in s.section.iter().enumerate() {
-            let at = format!("string.section[{i}] ({})", sec.name);
-            c.tube(&at, (sec.length, sec.od, sec.id), w.hole_radius);
-            c.that(sec.segments >= 1, || {
-                format!("{at}.segments = {}: at least 1", sec.segments)
-            });
-            c.non_negative(format!("{at}.axial_damping"), sec.axial_damping);
-            c.non_negative(format!("{at}.torsional_damping"), sec.torsional_damping);
-        }
-
         let off_bottom = self.bit_rock.initial_gap();
 
         if let Some(last) = w.survey.last() {
@@ -536,10 +456,6 @@ pub fn spelled(value: &impl Serialize) -> String {
     out
 }
 
-fn combined() -> FrictionMode {
-    FrictionMode::Combined
-}
-
 /// One message for every problem found, or none.
 pub fn report(problems: Vec<String>) -> Result<(), String> {
     if problems.is_empty() {
@@ -567,32 +483,25 @@ mod tests {
     #[test]
     fn the_default_scenario_is_valid() {
         let s = Scenario::parse(DEFAULT).unwrap();
-        assert_eq!(
-            s.string.section.iter().map(|s| s.segments).sum::<u32>(),
-            45,
-            "Table 5.2"
-        );
+        assert_eq!(s.string.segment_count(), 45, "Table 5.2");
         assert_eq!(s.bha.body_count(), 35, "Table 5.3");
         assert!((s.bha.components.iter().map(|c| c.length).sum::<f64>() - 56.2).abs() < 1e-9);
     }
 
     #[test]
-    fn od_not_above_id_is_refused_by_name() {
-        let e = broken("od = 0.132\nid = 0.060", "od = 0.05\nid = 0.060");
-        assert!(
-            e.contains(
-                "string.section[2] (HWDP vertical).od = 0.05 must be greater than id = 0.06"
-            ),
-            "{e}"
+    fn a_string_without_a_friction_mode_gets_combined_friction() {
+        let line =
+            "mode = \"combined\"                   # \"separate\" (thesis) or \"combined\"\n";
+        assert!(DEFAULT.contains(line));
+        let s = Scenario::parse(&DEFAULT.replacen(line, "", 1)).expect("valid");
+        assert_eq!(
+            s.string.friction.mode,
+            fmu_drillstring::friction::FrictionMode::Combined
         );
-    }
-
-    #[test]
-    fn negative_length_is_refused_by_name() {
-        let e = broken("length = 1300.0", "length = -1300.0");
-        assert!(
-            e.contains("string.section[1] (DP vertical).length = -1300"),
-            "{e}"
+        // The unit's own default is the thesis's.
+        assert_eq!(
+            fmu_drillstring::config::Config::default().friction.mode,
+            fmu_drillstring::friction::FrictionMode::Separate
         );
     }
 
@@ -655,11 +564,5 @@ mod tests {
         assert!(e.contains("no table [rig.topdrive]"), "{e}");
         let e = Scenario::parse_with(VERTICAL, &["rig.top_drive.drive".into()]).unwrap_err();
         assert!(e.contains("expected key.path=value"), "{e}");
-    }
-
-    #[test]
-    fn zero_segments_are_refused() {
-        let e = broken("segments = 6", "segments = 0");
-        assert!(e.contains("(DP vertical).segments = 0"), "{e}");
     }
 }

@@ -13,11 +13,12 @@ pub struct Derived {
     pub from: &'static str,
 }
 
-/// The configuration `C` that the section `at` (e.g. "bha") describes; every problem named by
-/// its key path.
-pub fn read<C: Serialize + DeserializeOwned + Default>(
+/// The configuration `C` that the section `at` (e.g. "bha") describes over `defaults` (the
+/// unit's, or the scenario's where it chooses otherwise); every problem named by its key path.
+pub fn read<C: Serialize + DeserializeOwned>(
     at: &str,
     section: toml::Table,
+    defaults: C,
     derived: &[Derived],
 ) -> Result<C, Vec<String>> {
     let given: Vec<String> = derived
@@ -28,7 +29,7 @@ pub fn read<C: Serialize + DeserializeOwned + Default>(
     if !given.is_empty() {
         return Err(given);
     }
-    let defaults = match toml::Value::try_from(C::default()) {
+    let defaults = match toml::Value::try_from(defaults) {
         Ok(toml::Value::Table(t)) => t,
         // The unit's own default always serialises; a unit whose does not is a bug here.
         other => panic!("{at}: the unit's default configuration is no table: {other:?}"),
@@ -82,7 +83,13 @@ mod tests {
 
     #[test]
     fn a_sub_table_keeps_the_units_other_defaults() {
-        let c: fmu_bha::Config = read("bha", table("[mud_motor]\nspeed = 20.0\n"), &[]).unwrap();
+        let c: fmu_bha::Config = read(
+            "bha",
+            table("[mud_motor]\nspeed = 20.0\n"),
+            fmu_bha::Config::default(),
+            &[],
+        )
+        .unwrap();
         let default = fmu_bha::Config::default();
         assert_eq!(c.mud_motor.speed, 20.0);
         assert_eq!(
@@ -94,7 +101,13 @@ mod tests {
 
     #[test]
     fn an_unknown_or_derived_key_is_named_by_its_path() {
-        let e = read::<fmu_bha::Config>("bha", table("[wall]\nstifness = 1.0\n"), &[]).unwrap_err();
+        let e = read(
+            "bha",
+            table("[wall]\nstifness = 1.0\n"),
+            fmu_bha::Config::default(),
+            &[],
+        )
+        .unwrap_err();
         assert!(
             e[0].starts_with("bha.wall.stifness: unknown field `stifness`"),
             "{e:?}"
@@ -103,8 +116,13 @@ mod tests {
             key: "wall.stiffness",
             from: "the rock",
         }];
-        let e = read::<fmu_bha::Config>("bha", table("[wall]\nstiffness = 1.0\n"), &derived)
-            .unwrap_err();
+        let e = read(
+            "bha",
+            table("[wall]\nstiffness = 1.0\n"),
+            fmu_bha::Config::default(),
+            &derived,
+        )
+        .unwrap_err();
         assert_eq!(e, ["bha.wall.stiffness: set by the rock, not here"]);
     }
 }

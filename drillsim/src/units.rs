@@ -375,11 +375,20 @@ impl Registered for DrillString {
     fn config(s: &Scenario) -> Result<fmu_drillstring::config::Config, String> {
         Ok(configs::drillstring_config(s))
     }
+    /// Named as the scenario's `[string]` holds them, the survey as `[well]` does.
     fn problems(c: &fmu_drillstring::config::Config) -> Vec<String> {
-        c.validate()
-            .err()
-            .map(|e| format!("drill string: {e}"))
+        use fmu_drillstring::config::ConfigError as E;
+        c.problems()
             .into_iter()
+            .map(|e| match e {
+                E::NoSurvey
+                | E::SurveyNotIncreasing { .. }
+                | E::SurveyReversal { .. }
+                | E::SurveyNotFinite { .. }
+                | E::SurveyTooShort { .. } => format!("well.{e}"),
+                E::Parameter(e) => format!("string: {e}"),
+                e => format!("string.{e}"),
+            })
             .collect()
     }
 }
@@ -563,18 +572,37 @@ mod tests {
     }
 
     #[test]
-    fn the_bhas_own_checks_are_named_by_their_bha_keys() {
-        let e =
-            problems_of_default_with("power_section_length = 4.0", "power_section_length = 9.0");
-        assert!(
-            e.contains("bha.mud_motor.power_section_length = 9: must be in [0.5, 8] m"),
-            "{e}"
-        );
-        let e = problems_of_default_with("mode = \"constant_speed\"", "mode = \"none\"");
-        assert!(
-            e.contains("bha.mud_motor.rotor_mass = 70: a nutating rotor needs a motor"),
-            "{e}"
-        );
+    fn the_units_own_checks_are_named_by_their_section_keys() {
+        for (from, to, said) in [
+            (
+                "outer_diameter = 0.132\ninner_diameter = 0.060",
+                "outer_diameter = 0.05\ninner_diameter = 0.060",
+                "string.sections[2] (HWDP vertical).outer_diameter = 0.05: must exceed inner_diameter",
+            ),
+            (
+                "length = 1300.0",
+                "length = -1300.0",
+                "string.sections[1] (DP vertical).length = -1300: must be finite and > 0",
+            ),
+            (
+                "segments = 6",
+                "segments = 0",
+                "string.sections[1] (DP vertical).segments = 0",
+            ),
+            (
+                "power_section_length = 4.0",
+                "power_section_length = 9.0",
+                "bha.mud_motor.power_section_length = 9: must be in [0.5, 8] m",
+            ),
+            (
+                "mode = \"constant_speed\"",
+                "mode = \"none\"",
+                "bha.mud_motor.rotor_mass = 70: a nutating rotor needs a motor",
+            ),
+        ] {
+            let e = problems_of_default_with(from, to);
+            assert!(e.contains(said), "{e}");
+        }
         // Every problem at once, the component by its name.
         let e = problems_of_default_with(
             "inner_diameter = 0.06\nbodies = 20",
