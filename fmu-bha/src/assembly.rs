@@ -1,6 +1,6 @@
 //! What the configuration makes of the BHA before it moves: the bodies from the components bit
 //! upward, where they touch the wall, the joints and the top connection's springs, gravity, and
-//! the stability bound and start positions the build fixes. The step reads it and never changes
+//! and the start positions the build fixes. The step reads it and never changes
 //! it (the settling at the start, the last of the build, ramps the bend in and moves the start).
 
 use serde::{Deserialize, Serialize};
@@ -12,7 +12,6 @@ use crate::fatigue::Section;
 use crate::joint::JointParams;
 use crate::math::Vec3;
 use crate::mud_motor::MotorMode;
-use crate::stability::StabilityBound;
 
 /// Resolved top-connection springs and dampers (inertial frame: the port is on the hole axis).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -52,7 +51,6 @@ pub(crate) struct Assembly {
     pub(crate) spin_damping: Vec<f64>,
     /// Buoyed gravity, inertial [m/s²].
     pub(crate) gravity: Vec3,
-    pub(crate) stability: StabilityBound,
     /// Port point and bit centre at the start, axial [m]: the port's and the bit's motion
     /// are measured from them.
     pub(crate) top_z0: f64,
@@ -60,9 +58,8 @@ pub(crate) struct Assembly {
 }
 
 impl Assembly {
-    /// The configuration's bodies, contact points, joints and springs; the stability bound is
-    /// left to the caller (it needs the loads of the whole BHA) and the bit's start to
-    /// [`Assembly::straight`].
+    /// The configuration's bodies, contact points, joints and springs; the bit's start is left
+    /// to [`Assembly::straight`].
     pub(crate) fn new(config: &Config) -> Self {
         let m = &config.material;
         let mut props = Vec::with_capacity(config.body_count());
@@ -162,7 +159,6 @@ impl Assembly {
             power_section: power_section_bodies(config),
             top,
             gravity,
-            stability: StabilityBound::default(),
             top_z0: 0.0,
             bit_z0: 0.0,
             props,

@@ -36,6 +36,9 @@ pub struct Bha {
     /// Internal step bound [s]: fixed by the build, like the assembly, but public on its own
     /// since drillsim's timing reads it.
     pub internal_step: f64,
+    /// What bounds the internal step: the stiffest modes of the whole BHA, probed once its
+    /// assembly and start are built (so not the assembly's: the probe steps the BHA).
+    pub(crate) stability: crate::stability::StabilityBound,
     pub state: State,
     pub(crate) loads: Loads,
     /// The kicks' implicit dampers factored at the last half step: refactored whenever the
@@ -167,6 +170,7 @@ impl Bha {
             },
             assembly,
             internal_step: 0.0,
+            stability: Default::default(),
             spin_dampers: SpinDampers::default(),
             inputs,
             outputs,
@@ -175,8 +179,8 @@ impl Bha {
         // Bounded work (a fixed number of load evaluations, ~0.15 s at 35 bodies) whatever the
         // parameters; what takes unbounded time at a tiny step is the settling below and every
         // step after, so a step below the floor is refused here, before either.
-        bha.assembly.stability = crate::stability::bound(&mut bha);
-        let bound = bha.assembly.stability.step;
+        bha.stability = crate::stability::bound(&mut bha);
+        let bound = bha.stability.step;
         bha.internal_step = config.max_internal_step.map_or(bound, |cap| cap.min(bound));
         let step = bha.internal_step;
         if step.is_nan() || step < crate::stability::MIN_INTERNAL_STEP {
@@ -273,7 +277,7 @@ impl Bha {
 
     /// What limits the internal step.
     pub fn stability(&self) -> &crate::stability::StabilityBound {
-        &self.assembly.stability
+        &self.stability
     }
 
     /// Advance by `h` seconds with the inputs held (port motion extrapolated with its velocity).

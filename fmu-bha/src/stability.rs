@@ -189,7 +189,7 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             0.0,
             2.0 * cfg.joint_rotational_damping / ix_min,
         ));
-        let joint_omega = bha.assembly.stability.joint_omega;
+        let joint_omega = bha.stability.joint_omega;
         let joint_omega2 = joint_omega * joint_omega;
         rates.push((
             "material.youngs_modulus",

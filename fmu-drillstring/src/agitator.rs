@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{non_negative, ConfigError};
+use crate::error::{non_negative, ConfigError};
 
 /// The agitator tool.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{non_negative, ConfigError};
+use crate::error::{non_negative, ConfigError};
 
 /// How axial and rotational friction are coupled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 
 /// Mud properties and flow-loss coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

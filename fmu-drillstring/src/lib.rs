@@ -64,6 +64,7 @@
 
 pub mod agitator;
 pub mod config;
+pub mod error;
 pub mod fmu;
 pub mod friction;
 pub mod hydro;

@@ -3,7 +3,9 @@
 //! the docs come from this table; the defaults are `Config::default()`. The sections, survey
 //! and segment counts are the configuration's structure, not parameters.
 
-use crate::config::{Config, MIN_INTERNAL_STEP};
+use fmi2::model::MIN_INTERNAL_STEP;
+
+use crate::config::Config;
 
 type Parameter = fmi2::Parameter<Config>;
 
