@@ -31,8 +31,11 @@ pub fn read<C: Serialize + DeserializeOwned>(
     }
     let defaults = match toml::Value::try_from(defaults) {
         Ok(toml::Value::Table(t)) => t,
-        // The unit's own default always serialises; a unit whose does not is a bug here.
-        other => panic!("{at}: the unit's default configuration is no table: {other:?}"),
+        other => {
+            return Err(vec![format!(
+                "{at}: the unit's defaults are no table ({other:?})"
+            )])
+        }
     };
     let merged = toml::Value::Table(over(defaults, section));
     serde_path_to_error::deserialize(merged).map_err(|e| {
