@@ -72,7 +72,9 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
         s,
         &mut c.params,
     );
-    c.params.motor.pole_pairs = td.pole_pairs;
+    // The unit's field is the i32 of its FMI Integer parameter; a count past i32::MAX is out of
+    // the table's range (1..=64) all the same, and refused there by name.
+    c.params.motor.pole_pairs = i32::try_from(td.pole_pairs).unwrap_or(i32::MAX);
     c.params.drive_mode = td.drive;
     c.params.gearbox.ratio = GearboxParams::ratio_for(td.speed_setpoint);
     c.params.control = ControlParams {

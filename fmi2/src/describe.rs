@@ -61,6 +61,13 @@ pub fn describe_with_experiment<M: Model>(
             Value::Boolean { access } => Kind::Boolean {
                 start: *access(model),
             },
+            Value::Enumeration { access } => {
+                let value = access(model);
+                Kind::Enumeration {
+                    declared_type: value.enumeration_type(),
+                    start: value.value(),
+                }
+            }
         };
         scalars.push(ScalarVariable {
             name: v.name.clone(),

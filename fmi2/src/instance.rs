@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::describe::{describe_with_experiment, set_input_starts};
 use crate::logger::Logger;
 use crate::model::{
-    Accessor, Model, StepError, Value, Variable, MAX_INTERNAL_STEPS_PER_CALL, MIN_INTERNAL_STEP,
+    Model, StepError, Value, Variable, MAX_INTERNAL_STEPS_PER_CALL, MIN_INTERNAL_STEP,
 };
 use crate::resources::{config_bytes, Experiment};
 use crate::status::{CallResult, Fail};
@@ -147,7 +147,7 @@ impl<M: Model> Instance<M> {
         let real_outputs = (0..variables.len())
             .filter(|&i| {
                 variables[i].causality == Causality::Output
-                    && f64::accessor(&variables[i].value).is_some()
+                    && <f64 as Scalar<M>>::is(&variables[i].value)
             })
             .collect();
         Instance {
@@ -304,7 +304,7 @@ impl<M: Model> Instance<M> {
                 self.variables.len()
             )));
         };
-        if T::accessor(&v.value).is_none() {
+        if !T::is(&v.value) {
             return Err(Fail::error(format!(
                 "{call}: value reference {vr} ('{}') is not {}",
                 v.name,
@@ -329,8 +329,8 @@ impl<M: Model> Instance<M> {
         self.refresh_outputs();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let i = self.variable::<T>(*vr, call)?;
-            let access = T::accessor(&self.variables[i].value).expect("checked by variable()");
-            let value = *access(&mut self.model);
+            let value =
+                T::read(&self.variables[i].value, &mut self.model).expect("checked by variable()");
             T::check_get(&self.variables[i], value, call)?;
             *out = value;
         }
@@ -377,11 +377,11 @@ impl<M: Model> Instance<M> {
         for (vr, value) in vrs.iter().zip(values) {
             let i = self.variable::<T>(*vr, call)?;
             self.settable(i, call)?;
-            T::check_set(&self.variables[i], *value, call)?;
+            T::check_set(&self.variables[i], &mut self.model, *value, call)?;
         }
         for (vr, value) in vrs.iter().zip(values) {
-            let access = T::accessor(&self.variables[*vr as usize].value).expect("checked above");
-            *access(&mut self.model) = *value;
+            let written = T::write(&self.variables[*vr as usize].value, &mut self.model, *value);
+            debug_assert!(written, "checked above");
         }
         self.outputs_stale = true;
         Ok(())
@@ -390,8 +390,7 @@ impl<M: Model> Instance<M> {
     fn check_outputs_finite(&mut self, call: &str) -> CallResult {
         for &i in &self.real_outputs {
             let v = &self.variables[i];
-            let access = f64::accessor(&v.value).expect("a Real output by construction");
-            let value = *access(&mut self.model);
+            let value = f64::read(&v.value, &mut self.model).expect("a Real output by construction");
             if !value.is_finite() {
                 return Err(Fail::error(format!(
                     "{call}: output '{}' became {value}; the model state is not finite",
@@ -665,19 +664,26 @@ const STATE_MAGIC: &[u8; 4] = b"DSFM";
 /// 2: the phase ExperimentSetUp.
 const STATE_FORMAT: u16 = 2;
 
-/// The FMI scalar types, so one get and one set serve Real, Integer and Boolean.
+/// The FMI scalar types, so one get and one set serve Real, Integer (and the enumerations,
+/// which FMI 2.0 reads and writes as Integer) and Boolean.
 pub trait Scalar<M>: Copy + std::fmt::Display {
     const KIND: &'static str;
     /// The call names, for messages (no formatting on the hot path).
     const GET: &'static str;
     const SET: &'static str;
-    fn accessor(value: &Value<M>) -> Option<&Accessor<M, Self>>;
+    /// Whether a variable of `value` is read and set as this type.
+    fn is(value: &Value<M>) -> bool;
+    /// The variable's value in `model`; `None` if it is not of this type.
+    fn read(value: &Value<M>, model: &mut M) -> Option<Self>;
+    /// Write `v` into `model`; `false` if the variable is not of this type or takes no such
+    /// value (an enumeration's value no item has). [`Scalar::check_set`] first.
+    fn write(value: &Value<M>, model: &mut M, v: Self) -> bool;
     /// Refuse handing out a value (non-finite reals).
     fn check_get(_variable: &Variable<M>, _value: Self, _call: &str) -> CallResult {
         Ok(())
     }
-    /// Refuse setting a value (non-finite or out of the declared range).
-    fn check_set(_variable: &Variable<M>, _value: Self, _call: &str) -> CallResult {
+    /// Refuse setting a value (non-finite, out of the declared range, no item's value).
+    fn check_set(_variable: &Variable<M>, _model: &mut M, _value: Self, _call: &str) -> CallResult {
         Ok(())
     }
 }
@@ -686,10 +692,22 @@ impl<M> Scalar<M> for f64 {
     const KIND: &'static str = "Real";
     const GET: &'static str = "fmi2GetReal";
     const SET: &'static str = "fmi2SetReal";
-    fn accessor(value: &Value<M>) -> Option<&Accessor<M, f64>> {
+    fn is(value: &Value<M>) -> bool {
+        matches!(value, Value::Real { .. })
+    }
+    fn read(value: &Value<M>, model: &mut M) -> Option<f64> {
         match value {
-            Value::Real { access, .. } => Some(access),
+            Value::Real { access, .. } => Some(*access(model)),
             _ => None,
+        }
+    }
+    fn write(value: &Value<M>, model: &mut M, v: f64) -> bool {
+        match value {
+            Value::Real { access, .. } => {
+                *access(model) = v;
+                true
+            }
+            _ => false,
         }
     }
     fn check_get(variable: &Variable<M>, value: f64, call: &str) -> CallResult {
@@ -701,7 +719,7 @@ impl<M> Scalar<M> for f64 {
             variable.name
         )))
     }
-    fn check_set(variable: &Variable<M>, value: f64, call: &str) -> CallResult {
+    fn check_set(variable: &Variable<M>, _model: &mut M, value: f64, call: &str) -> CallResult {
         let Value::Real { unit, min, max, .. } = &variable.value else {
             return Ok(());
         };
@@ -730,13 +748,38 @@ impl<M> Scalar<M> for i32 {
     const KIND: &'static str = "Integer";
     const GET: &'static str = "fmi2GetInteger";
     const SET: &'static str = "fmi2SetInteger";
-    fn accessor(value: &Value<M>) -> Option<&Accessor<M, i32>> {
+    fn is(value: &Value<M>) -> bool {
+        matches!(value, Value::Integer { .. } | Value::Enumeration { .. })
+    }
+    fn read(value: &Value<M>, model: &mut M) -> Option<i32> {
         match value {
-            Value::Integer { access, .. } => Some(access),
+            Value::Integer { access, .. } => Some(*access(model)),
+            Value::Enumeration { access } => Some(access(model).value()),
             _ => None,
         }
     }
-    fn check_set(variable: &Variable<M>, value: i32, call: &str) -> CallResult {
+    fn write(value: &Value<M>, model: &mut M, v: i32) -> bool {
+        match value {
+            Value::Integer { access, .. } => {
+                *access(model) = v;
+                true
+            }
+            Value::Enumeration { access } => access(model).set_value(v),
+            _ => false,
+        }
+    }
+    fn check_set(variable: &Variable<M>, model: &mut M, value: i32, call: &str) -> CallResult {
+        if let Value::Enumeration { access } = &variable.value {
+            let field = access(model);
+            let ty = field.enumeration_type();
+            if ty.item(value).is_some() {
+                return Ok(());
+            }
+            return Err(Fail::error(format!(
+                "{call}: {}; value not applied",
+                crate::enumeration::refusal(&variable.name, value, &ty)
+            )));
+        }
         let Value::Integer { min, max, .. } = &variable.value else {
             return Ok(());
         };
@@ -754,10 +797,22 @@ impl<M> Scalar<M> for bool {
     const KIND: &'static str = "Boolean";
     const GET: &'static str = "fmi2GetBoolean";
     const SET: &'static str = "fmi2SetBoolean";
-    fn accessor(value: &Value<M>) -> Option<&Accessor<M, bool>> {
+    fn is(value: &Value<M>) -> bool {
+        matches!(value, Value::Boolean { .. })
+    }
+    fn read(value: &Value<M>, model: &mut M) -> Option<bool> {
         match value {
-            Value::Boolean { access } => Some(access),
+            Value::Boolean { access } => Some(*access(model)),
             _ => None,
+        }
+    }
+    fn write(value: &Value<M>, model: &mut M, v: bool) -> bool {
+        match value {
+            Value::Boolean { access } => {
+                *access(model) = v;
+                true
+            }
+            _ => false,
         }
     }
 }

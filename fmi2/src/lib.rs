@@ -14,6 +14,7 @@
 
 pub mod api;
 pub mod describe;
+pub mod enumeration;
 mod export;
 pub mod instance;
 pub mod logger;
@@ -33,6 +34,7 @@ pub use describe::{
 pub use model::{Implausible, Model, Plausible, StepError, UnitInfo, Value, Variable};
 /// Reals in messages: the shortest text that reads back to the same f64.
 pub use model_description::Shortest;
+pub use enumeration::{EnumValue, Enumeration};
 pub use parameter::Parameter;
 
 #[allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]

@@ -5,6 +5,8 @@
 
 use serde::{de::DeserializeOwned, Serialize};
 
+use crate::enumeration::EnumValue;
+
 pub use model_description::{Causality, Variability};
 
 /// Static facts about a unit, used for `modelDescription.xml` and the FMU file name.
@@ -168,6 +170,11 @@ pub fn check_lengths(lengths: &[(&str, usize, usize)]) -> Result<(), String> {
 /// so one accessor serves both get and set.
 pub type Accessor<M, T> = Box<dyn for<'a> Fn(&'a mut M) -> &'a mut T + Send + Sync>;
 
+/// Access to an enumeration-valued field of the model (a Rust enum, seen through
+/// [`EnumValue`]): its value, its type and the set that refuses a value no item has.
+pub type EnumAccessor<M> =
+    Box<dyn for<'a> Fn(&'a mut M) -> &'a mut (dyn EnumValue + 'a) + Send + Sync>;
+
 /// The typed part of a variable.
 pub enum Value<M> {
     Real {
@@ -183,6 +190,11 @@ pub enum Value<M> {
     },
     Boolean {
         access: Accessor<M, bool>,
+    },
+    /// An FMI 2.0 enumeration, read and set by item value through fmi2GetInteger and
+    /// fmi2SetInteger.
+    Enumeration {
+        access: EnumAccessor<M>,
     },
 }
 
@@ -306,6 +318,41 @@ impl<M> Variable<M> {
         )
     }
 
+    /// An enumeration parameter (fixed; `.tunable()` to allow changes between steps): a Rust
+    /// enum implementing [`crate::enumeration::Enumeration`], reached through `access`.
+    pub fn enumeration_parameter(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut (dyn EnumValue + 'a) + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            Value::Enumeration {
+                access: Box::new(access),
+            },
+        )
+    }
+
+    /// An enumeration output (discrete), e.g. a controller state.
+    pub fn enumeration_output(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        access: impl for<'a> Fn(&'a mut M) -> &'a mut (dyn EnumValue + 'a) + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Output,
+            Variability::Discrete,
+            Value::Enumeration {
+                access: Box::new(access),
+            },
+        )
+    }
+
     /// A boolean parameter (fixed).
     pub fn boolean_parameter(
         name: impl Into<String>,
@@ -405,7 +452,7 @@ impl<M> Variable<M> {
                 *min = Some(lo as i32);
                 *max = Some(hi as i32);
             }
-            Value::Boolean { .. } => {}
+            Value::Boolean { .. } | Value::Enumeration { .. } => {}
         }
         self
     }

@@ -6,6 +6,9 @@
 //! default is the configuration's `Default`, read through the same field, so it is written
 //! once too.
 
+use model_description::EnumerationType;
+
+use crate::enumeration::{EnumValue, Enumeration};
 use crate::model::Variable;
 use crate::Shortest;
 
@@ -13,6 +16,12 @@ use crate::Shortest;
 pub enum Field<P> {
     Real(fn(&mut P) -> &mut f64),
     Integer(fn(&mut P) -> &mut i32),
+    /// A Rust enum that is an FMI enumeration: the field, and its type (the enum's items).
+    Enumeration {
+        field: fn(&mut P) -> &mut dyn EnumValue,
+        ty: fn() -> EnumerationType,
+        type_name: &'static str,
+    },
 }
 
 impl<P> Clone for Field<P> {
@@ -74,6 +83,32 @@ impl<P> Parameter<P> {
         }
     }
 
+    /// An enumeration parameter, fixed after initialization: the field is a Rust enum `E`
+    /// ([`Enumeration`]), whose items are the values it takes and what the description's
+    /// `TypeDefinitions` lists. (`E` is named as well as the field because a table row is a
+    /// constant, and a constant cannot wrap the field in a function of `E`;
+    /// [`problems`] checks that the field is an `E`.)
+    pub const fn enumeration<E: Enumeration>(
+        name: &'static str,
+        description: &'static str,
+        field: fn(&mut P) -> &mut dyn EnumValue,
+    ) -> Self {
+        Parameter {
+            name,
+            unit: "",
+            description,
+            // The items are the range; min and max stay unbounded and unused.
+            min: f64::NEG_INFINITY,
+            max: f64::INFINITY,
+            tunable: false,
+            field: Field::Enumeration {
+                field,
+                ty: E::declared_type,
+                type_name: E::NAME,
+            },
+        }
+    }
+
     /// The same parameter, settable between steps.
     pub const fn tunable(self) -> Self {
         Parameter {
@@ -87,20 +122,50 @@ impl<P> Parameter<P> {
         match self.field {
             Field::Real(f) => *f(p),
             Field::Integer(f) => f64::from(*f(p)),
+            Field::Enumeration { field, .. } => f64::from(field(p).value()),
         }
     }
 
-    /// Set it in `p` (an integer parameter takes `value` rounded; [`Parameter::check`] first).
+    /// Set it in `p` (an integer parameter takes `value` rounded, an enumeration the item of
+    /// that value; [`Parameter::check`] first: an enumeration keeps its variant if no item has
+    /// the value).
     pub fn set(&self, p: &mut P, value: f64) {
         match self.field {
             Field::Real(f) => *f(p) = value,
             Field::Integer(f) => *f(p) = value.round() as i32,
+            Field::Enumeration { field, .. } => {
+                field(p).set_value(value.round() as i32);
+            }
         }
     }
 
-    /// `value` is finite, inside the range and, for an integer parameter, whole. The message
-    /// names the parameter, the value with its unit and the range.
+    /// An enumeration parameter's type with its items; `None` for a number.
+    pub fn enumeration_type(&self) -> Option<EnumerationType> {
+        match self.field {
+            Field::Enumeration { ty, .. } => Some(ty()),
+            _ => None,
+        }
+    }
+
+    /// `value` is finite, inside the range and, for an integer parameter, whole; for an
+    /// enumeration, an item's value. The message names the parameter, the value with its unit
+    /// and the range (the items).
     pub fn check(&self, value: f64) -> Result<(), String> {
+        if let Some(ty) = self.enumeration_type() {
+            let item = (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX))
+                .then(|| ty.item(value as i32))
+                .flatten();
+            return match item {
+                Some(_) => Ok(()),
+                None => Err(format!(
+                    "parameter {} = {} is not an item of the enumeration {}; the items are {}",
+                    self.name,
+                    Shortest(value),
+                    ty.name,
+                    ty.allowed()
+                )),
+            };
+        }
         let whole = matches!(self.field, Field::Real(_)) || value.fract() == 0.0;
         if value.is_finite() && whole && value >= self.min && value <= self.max {
             return Ok(());
@@ -127,12 +192,26 @@ pub fn check<P: Clone>(table: &[Parameter<P>], p: &P) -> Result<(), String> {
     problems(table, p).into_iter().next().map_or(Ok(()), Err)
 }
 
-/// Every parameter of `table` in `p` that is outside its range, one message each.
+/// Every parameter of `table` in `p` that is outside its range, one message each. (An
+/// enumeration's value is always one of its items; here it is checked that the field is of
+/// the type the row names.)
 pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<String> {
     let mut p = p.clone();
     table
         .iter()
         .filter_map(|spec| {
+            if let Field::Enumeration {
+                field, type_name, ..
+            } = spec.field
+            {
+                let actual = field(&mut p).enumeration_type().name;
+                return (actual != type_name).then(|| {
+                    format!(
+                        "parameter {}: the table names the enumeration {type_name}, the field is a {actual}",
+                        spec.name
+                    )
+                });
+            }
             let value = spec.get(&mut p);
             spec.check(value).err()
         })
@@ -161,6 +240,11 @@ pub fn variables<M: 'static, P: 'static>(
                     spec.max as i32,
                     move |m: &mut M| f(config(m)),
                 ),
+                Field::Enumeration { field, .. } => {
+                    Variable::enumeration_parameter(spec.name, spec.description, move |m: &mut M| {
+                        field(config(m))
+                    })
+                }
             };
             if spec.tunable {
                 variable.tunable()
@@ -193,13 +277,31 @@ pub fn markdown<P: Default>(table: &[Parameter<P>]) -> String {
         } else {
             spec.unit
         };
+        let value = spec.get(&mut defaults);
+        // An enumeration: the default as value and item name, the items as its range.
+        let (default, range) = match spec.enumeration_type() {
+            Some(ty) => {
+                let name = ty.item(value as i32).map_or("?", |i| i.name.as_str());
+                (
+                    format!("{} (`{name}`)", Shortest(value)),
+                    ty.items
+                        .iter()
+                        .map(|i| format!("{} `{}`", i.value, i.name))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                )
+            }
+            None => (
+                Shortest(value).to_string(),
+                format!("[{}, {}]", bound(spec.min), bound(spec.max)),
+            ),
+        };
         out.push_str(&format!(
-            "| `{}` | {} | {} | [{}, {}] | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} |\n",
             spec.name,
             unit,
-            Shortest(spec.get(&mut defaults)),
-            bound(spec.min),
-            bound(spec.max),
+            default,
+            range,
             if spec.tunable { "yes" } else { "no" },
             spec.description.replace('|', "\\|"),
         ));

@@ -98,13 +98,13 @@ pub fn restore_and_step_both<M: Model>(
     }
 }
 
-/// Every variable read, as an importer reads them after a step (Reals, Integers, Booleans).
+/// Every variable read, as an importer reads them after a step (Reals, Integers and enumerations, Booleans).
 fn read_every_variable<M: Model>(instance: &mut Instance<M>) {
     use crate::model::Value;
     for vr in 0..instance.variables.len() as u32 {
         let _ = match instance.variables[vr as usize].value {
             Value::Real { .. } => instance.get(&[vr], &mut [0.0]),
-            Value::Integer { .. } => instance.get(&[vr], &mut [0]),
+            Value::Integer { .. } | Value::Enumeration { .. } => instance.get(&[vr], &mut [0]),
             Value::Boolean { .. } => instance.get(&[vr], &mut [false]),
         };
     }

@@ -3,22 +3,15 @@
 use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
-use crate::control::ControlMode;
-use crate::hoist::HoistMode;
 use crate::parameters::PARAMETERS;
-use crate::supply::DriveMode;
 use crate::{Inputs, Params, TopDrive};
 
-/// The model value the FMU holds: the physics plus integer mirrors of its enum-valued
-/// parameters and outputs (FMI integers need an `i32` to point at).
+/// The model value the FMU holds: the physics and what the adapter keeps between calls. The
+/// enum-valued parameters and the auto-driller's state are FMI enumerations read and set in
+/// [`TopDrive`]'s own fields (their items are the enums', `fmi2::Enumeration`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TopDriveFmu {
     pub unit: TopDrive,
-    drive_mode: i32,
-    control_mode: i32,
-    hoist_mode: i32,
-    pole_pairs: i32,
-    autodriller_state: i32,
     /// The string's load the hoist was balanced against at `fmi2ExitInitializationMode`, until
     /// the first step (see `do_step`).
     balanced_under: Option<(f64, f64)>,
@@ -47,59 +40,6 @@ const PLAUSIBLE: [Plausible<TopDriveFmu>; 3] = [
     Plausible { variable: "hook_load", unit: "N", min: -2e7, max: 2e7, value: |m| m.unit.outputs().hook_load },
 ];
 
-fn drive_mode_from(code: i32) -> Result<DriveMode, String> {
-    match code {
-        0 => Ok(DriveMode::DirectOnLine),
-        1 => Ok(DriveMode::VariableFrequency),
-        _ => Err(format!(
-            "parameter drive_mode = {code}: must be 0 (direct-on-line) or 1 (V/f drive)"
-        )),
-    }
-}
-
-fn control_mode_from(code: i32) -> Result<ControlMode, String> {
-    match code {
-        0 => Ok(ControlMode::Stiff),
-        1 => Ok(ControlMode::SoftTorque),
-        2 => Ok(ControlMode::ZTorque),
-        _ => Err(format!(
-            "parameter control_mode = {code}: must be 0 (stiff), 1 (soft_torque) or 2 (z_torque)"
-        )),
-    }
-}
-
-fn hoist_mode_from(code: i32) -> Result<HoistMode, String> {
-    match code {
-        0 => Ok(HoistMode::PrescribedVelocity),
-        1 => Ok(HoistMode::Wob),
-        2 => Ok(HoistMode::Rop),
-        _ => Err(format!(
-            "parameter hoist_mode = {code}: must be 0 (prescribed velocity), 1 (WOB) or 2 (ROP)"
-        )),
-    }
-}
-
-impl TopDriveFmu {
-    /// Copy the integer mirrors into the physics parameters.
-    fn apply_integer_parameters(&mut self) -> Result<(), String> {
-        let p = &mut self.unit.params;
-        p.drive_mode = drive_mode_from(self.drive_mode)?;
-        p.control.mode = control_mode_from(self.control_mode)?;
-        p.hoist_mode = hoist_mode_from(self.hoist_mode)?;
-        p.motor.pole_pairs = u32::try_from(self.pole_pairs).map_err(|_| {
-            format!(
-                "parameter motor_pole_pairs = {}: must be >= 1",
-                self.pole_pairs
-            )
-        })?;
-        Ok(())
-    }
-
-    fn mirror_outputs(&mut self) {
-        self.autodriller_state = self.unit.outputs().autodriller_state as i32;
-    }
-}
-
 impl Model for TopDriveFmu {
     type Config = TopDriveConfig;
 
@@ -116,28 +56,10 @@ impl Model for TopDriveFmu {
         let mut unit = TopDrive::new(config.params).map_err(|e| e.to_string())?;
         unit.inputs = config.inputs;
         unit.initialize(0.0).map_err(|e| e.to_string())?;
-        let config = &config.params;
-        let drive_mode = match config.drive_mode {
-            DriveMode::DirectOnLine => 0,
-            DriveMode::VariableFrequency => 1,
-        };
-        let hoist_mode = match config.hoist_mode {
-            HoistMode::PrescribedVelocity => 0,
-            HoistMode::Wob => 1,
-            HoistMode::Rop => 2,
-        };
-        let pole_pairs = i32::try_from(config.motor.pole_pairs).map_err(|e| e.to_string())?;
-        let mut m = TopDriveFmu {
+        Ok(TopDriveFmu {
             unit,
-            drive_mode,
-            control_mode: config.control.mode as i32,
-            hoist_mode,
-            pole_pairs,
-            autodriller_state: 0,
             balanced_under: None,
-        };
-        m.mirror_outputs();
-        Ok(m)
+        })
     }
 
     #[rustfmt::skip]
@@ -173,23 +95,17 @@ impl Model for TopDriveFmu {
             Variable::output("block_position", "m", "Travelling block displacement from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().block_position),
             Variable::output("block_velocity", "m/s", "Travelling block velocity, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().block_velocity),
             Variable::output("drawworks_velocity", "m/s", "Drawworks line speed, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().drawworks_velocity).depends_on(&DRAWWORKS),
-            Variable::integer_output("autodriller_state", "Auto-driller: 0 manual, 1 WOB control, 2 ROP control, 3 ROP limited by WOB", |m: &mut M| &mut m.autodriller_state).depends_on(&DRAWWORKS),
+            Variable::enumeration_output("autodriller_state", "What the auto-driller is doing: manual, WOB control, ROP control, or ROP limited by WOB", |m: &mut M| &mut m.unit.outputs_mut().autodriller_state).depends_on(&DRAWWORKS),
             Variable::output("wob_estimate", "N", "WOB the auto-driller sees: off-bottom hook load - filtered hook load (0 while its WOB loop is off)", |m: &mut M| &mut m.unit.outputs_mut().wob_estimate),
             Variable::output("mud_flow_rate", "m3/s", "Mud flow rate into the string, Q_m + Q_a sin(q t) while the pumps run", |m: &mut M| &mut m.unit.outputs_mut().mud_flow_rate).depends_on(&["pumps_on"]),
-            Variable::integer_parameter("drive_mode", "Motor supply: 0 direct-on-line at the rated grid, 1 V/f drive with PI speed control", 0, 1, |m: &mut M| &mut m.drive_mode),
-            Variable::integer_parameter("control_mode", "Torsional-vibration control through the V/f drive (drive_mode 1): 0 stiff speed loop, 1 soft_torque (speed loop tuned to the string impedance, SPE 119958), 2 z_torque (speed corrected by torque fluctuation / Z, SPE/IADC 173037)", 0, 2, |m: &mut M| &mut m.control_mode),
-            Variable::integer_parameter("hoist_mode", "Drawworks: 0 prescribed block velocity, 1 auto-driller WOB, 2 auto-driller ROP (WOB-limited)", 0, 2, |m: &mut M| &mut m.hoist_mode).tunable(),
-            Variable::integer_parameter("motor_pole_pairs", "Motor pole pairs (4 poles: 2)", 1, 64, |m: &mut M| &mut m.pole_pairs),
         ];
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut M| &mut m.unit.params));
         v
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        self.apply_integer_parameters()?;
         let time = self.unit.time();
         self.unit.initialize(time).map_err(|e| e.to_string())?;
-        self.mirror_outputs();
         let inputs = self.unit.inputs;
         self.balanced_under = Some((inputs.quill_force, inputs.quill_torque));
         Ok(())
@@ -200,14 +116,10 @@ impl Model for TopDriveFmu {
     }
 
     fn calculate_outputs(&mut self) {
-        // Ranges are checked on set, so the mirrors are valid; keep the last good modes if not.
-        let _ = self.apply_integer_parameters();
         self.unit.update_outputs();
-        self.mirror_outputs();
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), StepError> {
-        self.apply_integer_parameters().map_err(StepError::Error)?;
         // A master that sets the string's load only after initialization (a container FMU that
         // cuts the loop there hands the top drive 0 for the 700 kN string) would drop the
         // block at 100 m/s²: the hoist is balanced again under the load of the first step.
@@ -226,7 +138,6 @@ impl Model for TopDriveFmu {
             }
             crate::StepError::NonFiniteState { .. } => StepError::Error(e.to_string()),
         })?;
-        self.mirror_outputs();
         Ok(())
     }
 
@@ -238,6 +149,9 @@ impl Model for TopDriveFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::ControlMode;
+    use crate::hoist::HoistMode;
+    use crate::supply::DriveMode;
 
     #[test]
     fn description_is_valid_and_has_the_ports() {
@@ -259,9 +173,9 @@ mod tests {
     }
 
     #[test]
-    fn steps_through_the_trait_and_rejects_bad_modes() {
+    fn steps_through_the_trait() {
         let mut m = TopDriveFmu::new(&TopDriveConfig::default()).expect("valid");
-        m.drive_mode = 1;
+        m.unit.params.drive_mode = DriveMode::VariableFrequency;
         m.unit.inputs.quill_force = -300e3;
         m.exit_initialization().expect("valid");
         for k in 0..20_000 {
@@ -274,12 +188,75 @@ mod tests {
             o.quill_speed
         );
         assert!((o.hook_load - 300e3).abs() < 1.0);
-        m.hoist_mode = 7;
-        let err = m.do_step(2.0, 1e-4).unwrap_err();
-        assert!(
-            matches!(err, StepError::Error(ref s) if s.contains("hoist_mode = 7")),
-            "{err:?}"
+    }
+
+    /// The modes through fmi2SetInteger/fmi2GetInteger by item value, as an importer sets them;
+    /// a value no item has is refused naming the variable, the value and the items.
+    #[test]
+    fn the_modes_are_enumerations_set_by_item_value() {
+        let config = TopDriveConfig::default();
+        let variables = TopDriveFmu::variables(&config);
+        let vr = |name: &str| variables.iter().position(|v| v.name == name).unwrap() as u32;
+        let (hoist, state) = (vr("hoist_mode"), vr("autodriller_state"));
+        let mut instance = fmi2::testing::started::<TopDriveFmu>(&config, |i| {
+            i.set(&[vr("drive_mode")], &[1]).expect("variable_frequency");
+        })
+        .expect("valid");
+        let mut got = [0; 2];
+        instance.get(&[vr("drive_mode"), hoist], &mut got).expect("reads");
+        assert_eq!(got, [1, 0]);
+        instance.set(&[hoist], &[1]).expect("auto_driller_wob, tunable");
+        instance.do_step(0.0, 1e-4).expect("steps");
+        instance.get(&[hoist, state], &mut got).expect("reads");
+        assert_eq!(got, [1, 0], "the WOB loop waits for a WOB setpoint");
+        let fail = instance.set(&[hoist], &[7]).unwrap_err();
+        assert_eq!(fail.status, fmi2::status::Status::Error);
+        assert_eq!(
+            fail.message,
+            "fmi2SetInteger: 'hoist_mode' = 7 is not an item of the enumeration HoistMode; the \
+             items are 0 (prescribed_velocity), 1 (auto_driller_wob), 2 (auto_driller_rop); value \
+             not applied"
         );
+        let fail = instance.set(&[state], &[1]).unwrap_err();
+        assert!(fail.message.contains("cannot be set"), "{}", fail.message);
+    }
+
+    /// Each enum's item names are the words a scenario and the FMU's configuration use for
+    /// it, and every variant is an item (a new variant fails to compile here until listed).
+    #[test]
+    fn the_items_are_the_scenario_words_and_every_variant() {
+        use crate::hoist::AutoDrillerState;
+        use fmi2::Enumeration;
+        fn words<E: Enumeration + Serialize + serde::de::DeserializeOwned + std::fmt::Debug>(
+            every: &[E],
+        ) {
+            assert_eq!(E::ITEMS.len(), every.len(), "{}", E::NAME);
+            for (item, variant) in E::ITEMS.iter().zip(every) {
+                assert_eq!(item.variant, *variant, "{} in declaration order", E::NAME);
+                let word = serde_json::to_string(variant).unwrap();
+                assert_eq!(word, format!("\"{}\"", item.name));
+                let back: E = serde_json::from_str(&word).unwrap();
+                assert_eq!(E::from_value(back.value()), Some(*variant));
+            }
+        }
+        let drive = |d| match d {
+            DriveMode::DirectOnLine | DriveMode::VariableFrequency => d,
+        };
+        words(&[DriveMode::DirectOnLine, DriveMode::VariableFrequency].map(drive));
+        let control = |c| match c {
+            ControlMode::Stiff | ControlMode::SoftTorque | ControlMode::ZTorque => c,
+        };
+        words(&[ControlMode::Stiff, ControlMode::SoftTorque, ControlMode::ZTorque].map(control));
+        let hoist = |h| match h {
+            HoistMode::PrescribedVelocity | HoistMode::Wob | HoistMode::Rop => h,
+        };
+        words(&[HoistMode::PrescribedVelocity, HoistMode::Wob, HoistMode::Rop].map(hoist));
+        use AutoDrillerState as S;
+        let state = |s| match s {
+            S::Manual | S::WobControl | S::RopControl | S::WobLimited => s,
+        };
+        words(&[S::Manual, S::WobControl, S::RopControl, S::WobLimited].map(state));
+        assert_eq!(fmi2::parameter::problems(&PARAMETERS, &Params::default()), Vec::<String>::new());
     }
 
     #[test]
@@ -293,7 +270,6 @@ mod tests {
         assert_eq!(c.params.motor, crate::motor::MotorParams::default());
         assert_eq!(c.inputs.wob_setpoint, 1e5);
         assert_eq!(c.inputs.speed_setpoint, 5.2);
-        let m = TopDriveFmu::new(&c).expect("valid");
-        assert_eq!((m.drive_mode, m.hoist_mode), (1, 1));
+        TopDriveFmu::new(&c).expect("valid");
     }
 }

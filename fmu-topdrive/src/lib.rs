@@ -98,13 +98,6 @@ impl Params {
                 reason: reason.to_string(),
             })
         };
-        if self.motor.pole_pairs == 0 || self.motor.pole_pairs > 64 {
-            return inconsistent(
-                "motor_pole_pairs",
-                f64::from(self.motor.pole_pairs),
-                "must be 1..=64",
-            );
-        }
         if self.vfd.boost_voltage >= self.motor.rated_voltage {
             return inconsistent(
                 "vfd_boost_voltage",

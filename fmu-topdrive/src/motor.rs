@@ -33,8 +33,9 @@ pub struct MotorParams {
     pub inertia: f64,
     /// Rotor viscous damping R_m [N·m·s/rad] (Table B.1 prints the unit as Ω).
     pub damping: f64,
-    /// Pole pairs p (4 poles → 2).
-    pub pole_pairs: u32,
+    /// Pole pairs p (4 poles → 2); an `i32`, the FMI Integer parameter `motor_pole_pairs` of the
+    /// parameter table (range 1..=64 there).
+    pub pole_pairs: i32,
 }
 
 impl Default for MotorParams {

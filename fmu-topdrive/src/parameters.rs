@@ -1,9 +1,14 @@
-//! The top drive's real parameters, each declared once (name, unit, range, meaning, field of
+//! The top drive's parameters, each declared once (name, unit, range, meaning, field of
 //! [`Params`]): [`Params::validate`](crate::Params::validate), the FMU's parameters and the
 //! parameter reference in the docs all come from this table; the defaults are `Params::default()`.
+//! The modes are the Rust enums themselves, FMI enumerations whose items each enum declares
+//! ([`fmi2::Enumeration`]).
 
 use fmi2::model::MIN_INTERNAL_STEP;
 
+use crate::control::ControlMode;
+use crate::hoist::HoistMode;
+use crate::supply::DriveMode;
 use crate::Params;
 
 type Parameter = fmi2::Parameter<Params>;
@@ -23,7 +28,11 @@ const HENRY: f64 = 1e-6;
 const TIME: f64 = MIN_INTERNAL_STEP;
 
 #[rustfmt::skip]
-pub const PARAMETERS: [Parameter; 40] = [
+pub const PARAMETERS: [Parameter; 44] = [
+    Parameter::enumeration::<DriveMode>("drive_mode", "Motor supply: direct-on-line at the rated grid, or a V/f drive with PI speed control", |p| &mut p.drive_mode),
+    Parameter::enumeration::<ControlMode>("control_mode", "Torsional-vibration control through the V/f drive (drive_mode variable_frequency): the stiff speed loop, soft_torque (speed loop tuned to the string impedance, SPE 119958) or z_torque (speed corrected by torque fluctuation / Z, SPE/IADC 173037)", |p| &mut p.control.mode),
+    Parameter::enumeration::<HoistMode>("hoist_mode", "Drawworks: prescribed block velocity, auto-driller WOB, or auto-driller ROP (WOB-limited)", |p| &mut p.hoist_mode).tunable(),
+    Parameter::integer("motor_pole_pairs", "Motor pole pairs (4 poles: 2)", (1, 64), |p| &mut p.motor.pole_pairs),
     Parameter::real("motor_rated_voltage", "V", "Rated supply voltage, line-to-line RMS (Table B.1: 2300 V)", (1.0, INF), |p| &mut p.motor.rated_voltage),
     Parameter::real("motor_rated_frequency", "rad/s", "Rated supply angular frequency; the direct-on-line frequency (377 rad/s = 60 Hz)", (1.0, INF), |p| &mut p.motor.rated_frequency),
     Parameter::real("motor_stator_resistance", "Ohm", "Stator resistance R_s", (OHM, INF), |p| &mut p.motor.stator_resistance),

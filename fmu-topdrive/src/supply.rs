@@ -16,10 +16,32 @@ use crate::motor::MotorParams;
 pub enum DriveMode {
     /// Fixed rated voltage and frequency from t = 0 (the thesis's run-up, Figs 3.15–3.20).
     #[default]
-    DirectOnLine,
+    DirectOnLine = 0,
     /// V/f drive; the PI speed controller tracks the quill speed setpoint.
     #[serde(alias = "vfd")]
-    VariableFrequency,
+    VariableFrequency = 1,
+}
+
+/// The FMU's `drive_mode` (an FMI enumeration): the discriminants are the item values, the
+/// names the scenario's words.
+impl fmi2::Enumeration for DriveMode {
+    const NAME: &'static str = "DriveMode";
+    const DESCRIPTION: &'static str = "How the motor is fed";
+    const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
+        fmi2::enumeration::Item {
+            variant: DriveMode::DirectOnLine,
+            name: "direct_on_line",
+            description: "Direct-on-line at the rated grid voltage and frequency (the thesis)",
+        },
+        fmi2::enumeration::Item {
+            variant: DriveMode::VariableFrequency,
+            name: "variable_frequency",
+            description: "V/f drive whose PI speed controller tracks speed_setpoint",
+        },
+    ];
+    fn value(self) -> i32 {
+        self as i32
+    }
 }
 
 /// Data of the variable-frequency drive and its speed controller (docs/MODEL.md §2.2; the thesis

@@ -184,9 +184,21 @@ fn platforms_in(binaries: &Path) -> String {
 
 /// The `unit` of every `<ScalarVariable name=..><Real unit=../>` (fmi-schema 0.8 does not keep it).
 pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>, String> {
+    Ok(scan(xml)?.0)
+}
+
+/// What fmi-schema 0.8 does not keep, read with quick-xml: the `unit` of every `<Real>` and the
+/// `start` of every `<Enumeration>` of the variables, by variable name.
+type Scanned = (
+    std::collections::HashMap<String, String>,
+    std::collections::HashMap<String, i32>,
+);
+
+fn scan(xml: &str) -> Result<Scanned, String> {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut units = std::collections::HashMap::new();
+    let mut starts = std::collections::HashMap::new();
     let mut current: Option<String> = None;
     loop {
         match reader
@@ -208,6 +220,18 @@ pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>
                             units.insert(name.clone(), unit);
                         }
                     }
+                    // Inside TypeDefinitions an Enumeration has no start (and `current` is
+                    // still None there: ModelVariables come after).
+                    b"Enumeration" => {
+                        if let (Some(name), Some(start)) = (current.as_ref(), attr(b"start")) {
+                            let start = start.trim().parse::<i32>().map_err(|_| {
+                                format!(
+                                    "modelDescription.xml: {name}: Enumeration start=\"{start}\" is not an integer"
+                                )
+                            })?;
+                            starts.insert(name.clone(), start);
+                        }
+                    }
                     _ => {}
                 }
             }
@@ -215,7 +239,7 @@ pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>
             _ => {}
         }
     }
-    Ok(units)
+    Ok((units, starts))
 }
 
 /// Description plus the variables with their Real units, read from the archive (bounded:
@@ -230,11 +254,14 @@ pub fn read_description_with_units(
 /// [`read_description_with_units`] of the text itself.
 pub fn description_with_units(xml: &str) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
     let md = parse_description(xml)?;
-    let units = real_units(xml)?;
+    let (units, enumeration_starts) = scan(xml)?;
     let mut vars = variables(&md);
     for v in &mut vars {
         if let Some(u) = units.get(&v.name) {
             v.unit = u.clone();
+        }
+        if let Some(start) = enumeration_starts.get(&v.name) {
+            v.start = Some(f64::from(*start));
         }
     }
     Ok((md, vars))
@@ -292,6 +319,9 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
                 ScalarVariableElement::Integer(i) => {
                     (Kind::Integer, String::new(), i.start.map(f64::from))
                 }
+                // FMI 2.0 sets and reads an enumeration as an Integer, by item value; its
+                // start (which fmi-schema 0.8 drops) is read by [`description_with_units`].
+                ScalarVariableElement::Enumeration => (Kind::Integer, String::new(), None),
                 ScalarVariableElement::Boolean(b) => (
                     Kind::Boolean,
                     String::new(),

@@ -83,6 +83,12 @@ impl<M: Model> InProcess<M> {
                         String::new(),
                         Some(if *access(&mut model) { 1.0 } else { 0.0 }),
                     ),
+                    // Set and read as an Integer, by item value (FMI 2.0).
+                    Value::Enumeration { access } => (
+                        Kind::Integer,
+                        String::new(),
+                        Some(f64::from(access(&mut model).value())),
+                    ),
                 };
                 VarInfo {
                     name: v.name.clone(),
@@ -154,6 +160,17 @@ impl<M: Model> Slave for InProcess<M> {
             })?;
             match &v.value {
                 Value::Integer { access, .. } => *access(&mut self.model) = *value,
+                Value::Enumeration { access } => {
+                    let field = access(&mut self.model);
+                    if !field.set_value(*value) {
+                        let ty = field.enumeration_type();
+                        return Err(format!(
+                            "{}: set integer: {}",
+                            self.name,
+                            fmi2::enumeration::refusal(&v.name, *value, &ty)
+                        ));
+                    }
+                }
                 _ => {
                     return Err(format!(
                         "{}: set integer: '{}' is not an Integer",

@@ -56,6 +56,44 @@ pub enum Kind {
     Boolean {
         start: bool,
     },
+    /// An FMI 2.0 enumeration: its type (written once into `TypeDefinitions`) and the item
+    /// value it starts at. FMI 2.0 reads and writes it through fmi2GetInteger/fmi2SetInteger.
+    Enumeration {
+        declared_type: EnumerationType,
+        start: i32,
+    },
+}
+
+/// A `SimpleType` of `TypeDefinitions` with an `Enumeration`: the items a variable of this type
+/// may take.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumerationType {
+    pub name: String,
+    pub description: String,
+    pub items: Vec<EnumerationItem>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumerationItem {
+    pub name: String,
+    pub value: i32,
+    pub description: String,
+}
+
+impl EnumerationType {
+    /// The item of value `value`.
+    pub fn item(&self, value: i32) -> Option<&EnumerationItem> {
+        self.items.iter().find(|i| i.value == value)
+    }
+
+    /// The items as `0 (direct_on_line), 1 (variable_frequency)`, for messages.
+    pub fn allowed(&self) -> String {
+        self.items
+            .iter()
+            .map(|i| format!("{} ({})", i.value, i.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -153,6 +191,15 @@ pub enum DescriptionError {
     },
     #[error("output '{output}' depends on '{input}', which is not an input")]
     BadDependency { output: String, input: String },
+    #[error("enumeration type '{name}': {problem}")]
+    BadEnumeration { name: String, problem: String },
+    #[error("variable '{name}': start value {start} is not an item of {declared_type} ({allowed})")]
+    BadItem {
+        name: String,
+        start: i32,
+        declared_type: String,
+        allowed: String,
+    },
 }
 
 impl ModelDescription {
@@ -209,6 +256,7 @@ impl ModelDescription {
                 }
             }
         }
+        self.validate_enumerations()?;
         for (output, inputs) in &self.output_dependencies {
             for i in inputs {
                 if self.variables.get(*i).map(|v| v.causality) != Some(Causality::Input) {
@@ -223,6 +271,68 @@ impl ModelDescription {
             }
         }
         Ok(())
+    }
+
+    /// FMI 2.0 §2.2.3: item names and values unique within a type, a type name unique and no
+    /// variable's name; here also one definition per name (the types are collected from the
+    /// variables) and every start value an item.
+    fn validate_enumerations(&self) -> Result<(), DescriptionError> {
+        let bad = |ty: &EnumerationType, problem: String| DescriptionError::BadEnumeration {
+            name: ty.name.clone(),
+            problem,
+        };
+        let mut types: Vec<&EnumerationType> = Vec::new();
+        for v in &self.variables {
+            let Kind::Enumeration {
+                declared_type: ty,
+                start,
+            } = &v.kind
+            else {
+                continue;
+            };
+            if ty.items.is_empty() {
+                return Err(bad(ty, "has no items".into()));
+            }
+            for (k, item) in ty.items.iter().enumerate() {
+                let before = &ty.items[..k];
+                if before.iter().any(|i| i.name == item.name) {
+                    return Err(bad(ty, format!("item name '{}' is given twice", item.name)));
+                }
+                if before.iter().any(|i| i.value == item.value) {
+                    return Err(bad(ty, format!("item value {} is given twice", item.value)));
+                }
+            }
+            if self.variables.iter().any(|w| w.name == ty.name) {
+                return Err(bad(ty, "is also a variable's name".into()));
+            }
+            match types.iter().find(|t| t.name == ty.name) {
+                Some(known) if *known != ty => {
+                    return Err(bad(ty, "is defined twice, differently".into()));
+                }
+                Some(_) => {}
+                None => types.push(ty),
+            }
+            if v.has_start() && ty.item(*start).is_none() {
+                return Err(DescriptionError::BadItem {
+                    name: v.name.clone(),
+                    start: *start,
+                    declared_type: ty.name.clone(),
+                    allowed: ty.allowed(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The enumeration types of the variables, each once, by name.
+    pub fn enumeration_types(&self) -> Vec<&EnumerationType> {
+        let mut types: std::collections::BTreeMap<&str, &EnumerationType> = Default::default();
+        for v in &self.variables {
+            if let Kind::Enumeration { declared_type, .. } = &v.kind {
+                types.entry(declared_type.name.as_str()).or_insert(declared_type);
+            }
+        }
+        types.into_values().collect()
     }
 
     /// The GUID: a name-based (v5) UUID of the XML written with an empty GUID followed by the

@@ -84,6 +84,7 @@ fn write_document(w: &mut W, md: &ModelDescription, guid: &str) -> io::Result<()
                 ))
                 .write_empty()?;
             write_units(w, md)?;
+            write_types(w, md)?;
             if !md.log_categories.is_empty() {
                 w.create_element("LogCategories").write_inner_content(|w| {
                     for (name, description) in &md.log_categories {
@@ -163,6 +164,44 @@ fn write_units(w: &mut W, md: &ModelDescription) -> io::Result<()> {
     Ok(())
 }
 
+/// `TypeDefinitions`: one `SimpleType` per enumeration type the variables declare (XSD order:
+/// after `UnitDefinitions`, before `LogCategories`).
+fn write_types(w: &mut W, md: &ModelDescription) -> io::Result<()> {
+    let types = md.enumeration_types();
+    if types.is_empty() {
+        return Ok(());
+    }
+    w.create_element("TypeDefinitions")
+        .write_inner_content(|w| {
+            for ty in types {
+                let mut e = w
+                    .create_element("SimpleType")
+                    .with_attribute(("name", ty.name.as_str()));
+                if !ty.description.is_empty() {
+                    e = e.with_attribute(("description", ty.description.as_str()));
+                }
+                e.write_inner_content(|w| {
+                    w.create_element("Enumeration").write_inner_content(|w| {
+                        for item in &ty.items {
+                            let mut e = w
+                                .create_element("Item")
+                                .with_attribute(("name", item.name.as_str()))
+                                .with_attribute(("value", item.value.to_string().as_str()));
+                            if !item.description.is_empty() {
+                                e = e.with_attribute(("description", item.description.as_str()));
+                            }
+                            e.write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                    Ok(())
+                })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
 fn write_variable(w: &mut W, md: &ModelDescription, i: usize) -> io::Result<()> {
     let v = &md.variables[i];
     let mut e = w
@@ -222,6 +261,19 @@ fn write_variable(w: &mut W, md: &ModelDescription, i: usize) -> io::Result<()> 
                 let mut t = w.create_element("Boolean");
                 if v.has_start() {
                     t = t.with_attribute(("start", flag(*start)));
+                }
+                t.write_empty()?;
+            }
+            Kind::Enumeration {
+                declared_type,
+                start,
+            } => {
+                // No min/max: the items are the range.
+                let mut t = w
+                    .create_element("Enumeration")
+                    .with_attribute(("declaredType", declared_type.name.as_str()));
+                if v.has_start() {
+                    t = t.with_attribute(("start", start.to_string().as_str()));
                 }
                 t.write_empty()?;
             }
@@ -291,6 +343,17 @@ pub(crate) fn documentation(md: &ModelDescription) -> String {
             }
             Kind::Integer { start, .. } => ("Integer", String::new(), start.to_string()),
             Kind::Boolean { start } => ("Boolean", String::new(), flag(*start).to_string()),
+            Kind::Enumeration {
+                declared_type,
+                start,
+            } => (
+                "Enumeration",
+                String::new(),
+                match declared_type.item(*start) {
+                    Some(item) => format!("{start} ({})", item.name),
+                    None => start.to_string(),
+                },
+            ),
         };
         let start = if v.has_start() { start } else { String::new() };
         rows.push_str(&format!(

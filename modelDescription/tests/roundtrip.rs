@@ -220,3 +220,85 @@ fn documentation_lists_every_variable_with_unit() {
     }
     assert!(html.contains("<td>N/m</td>"));
 }
+
+fn with_enumeration() -> ModelDescription {
+    let mut md = sample();
+    let gear = EnumerationType {
+        name: "Gear".into(),
+        description: "Gearbox range".into(),
+        items: vec![
+            EnumerationItem {
+                name: "low".into(),
+                value: 1,
+                description: "for torque".into(),
+            },
+            EnumerationItem {
+                name: "high".into(),
+                value: 4,
+                description: "for speed".into(),
+            },
+        ],
+    };
+    for (name, causality, variability) in [
+        ("gear", Causality::Parameter, Variability::Fixed),
+        ("engaged", Causality::Output, Variability::Discrete),
+    ] {
+        md.variables.push(ScalarVariable {
+            name: name.into(),
+            description: format!("the {name}"),
+            causality,
+            variability,
+            kind: Kind::Enumeration {
+                declared_type: gear.clone(),
+                start: 4,
+            },
+        });
+    }
+    md
+}
+
+#[test]
+fn fmi_schema_reads_the_enumeration_types() {
+    let md = with_enumeration();
+    md.validate().unwrap();
+    let xml = md.to_xml();
+    let parsed = Fmi2ModelDescription::from_str(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
+    let types = parsed.type_definitions.as_ref().expect("TypeDefinitions");
+    assert_eq!(types.types.len(), 1, "one SimpleType for two variables");
+    assert_eq!(types.types[0].name, "Gear");
+    let gear = parsed.model_variable_by_name("gear").unwrap();
+    assert!(matches!(
+        gear.elem,
+        fmi_schema::fmi2::ScalarVariableElement::Enumeration
+    ));
+    assert!(xml.contains(r#"<Enumeration declaredType="Gear" start="4"/>"#), "{xml}");
+    assert!(xml.contains(r#"<Item name="high" value="4" description="for speed"/>"#), "{xml}");
+}
+
+#[test]
+fn bad_enumerations_are_refused_by_name() {
+    let mut md = with_enumeration();
+    md.variables[5].kind = Kind::Enumeration {
+        declared_type: match &md.variables[5].kind {
+            Kind::Enumeration { declared_type, .. } => declared_type.clone(),
+            _ => unreachable!(),
+        },
+        start: 2,
+    };
+    assert_eq!(
+        md.validate().unwrap_err().to_string(),
+        "variable 'gear': start value 2 is not an item of Gear (1 (low), 4 (high))"
+    );
+    let mut md = with_enumeration();
+    if let Kind::Enumeration { declared_type, .. } = &mut md.variables[6].kind {
+        declared_type.items[1].value = 1;
+    }
+    let e = md.validate().unwrap_err().to_string();
+    assert!(e.contains("Gear") && e.contains("value 1 is given twice"), "{e}");
+    let mut md = with_enumeration();
+    if let Kind::Enumeration { declared_type, .. } = &mut md.variables[6].kind {
+        declared_type.description = "other".into();
+    }
+    let e = md.validate().unwrap_err().to_string();
+    assert!(e.contains("defined twice"), "{e}");
+}
