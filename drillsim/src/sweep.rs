@@ -13,6 +13,8 @@ use std::process::Command;
 
 use serde_json::{json, Value};
 
+use fmi2::enumeration::{Enumeration, Item};
+use fmu_topdrive::control::ControlMode;
 use master::overrides::apply_override;
 use master::slave::Slave;
 
@@ -22,13 +24,16 @@ use crate::scenario::Scenario;
 /// The grid axis named by words: the top drive's control mode, set as its `control_mode`.
 const CONTROL: &str = "topdrive.control";
 const CONTROL_VARIABLE: &str = "control_mode";
-/// The words and the `control_mode` values (fmu-topdrive/src/fmu.rs).
-const CONTROL_MODES: [&str; 3] = ["stiff", "soft_torque", "z_torque"];
+/// The words and the `control_mode` values: the items of the FMU's enumeration `ControlMode`.
+const CONTROL_MODES: &[Item<ControlMode>] = ControlMode::ITEMS;
 
-/// `unit.variable=value` for one axis value (the control mode's word as its code).
+/// `unit.variable=value` for one axis value (the control mode's word as its item value).
 fn set_text(name: &str, value: &str) -> String {
-    match CONTROL_MODES.iter().position(|m| *m == value) {
-        Some(code) if name == CONTROL => format!("topdrive.{CONTROL_VARIABLE}={code}"),
+    match CONTROL_MODES.iter().find(|m| m.name == value) {
+        Some(item) if name == CONTROL => format!(
+            "topdrive.{CONTROL_VARIABLE}={}",
+            item.variant.value()
+        ),
         _ => format!("{name}={value}"),
     }
 }
@@ -101,10 +106,14 @@ pub fn parse_axis(text: &str) -> Result<Axis, String> {
         }
         if control {
             for v in &items {
-                if !CONTROL_MODES.contains(v) {
+                if !CONTROL_MODES.iter().any(|m| m.name == *v) {
                     return Err(format!(
                         "--grid {text}: control mode '{v}' is not one of {}",
-                        CONTROL_MODES.join(", ")
+                        CONTROL_MODES
+                            .iter()
+                            .map(|m| m.name)
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ));
                 }
             }

@@ -527,9 +527,11 @@ pub fn parameter_reference() -> String {
          writes this file; a test keeps it current). Defaults are the thesis's values the unit \
          starts from; an exported FMU's start values are the scenario's. A value outside the \
          range is refused when set and when the unit is configured. Tunable parameters may be \
-         changed between communication steps. The modes and switches (integer and boolean \
-         parameters such as `drive_mode` or `friction_mode`) are declared with each unit's \
-         variables and listed in its `modelDescription.xml`.\n",
+         changed between communication steps. An enumeration (the top drive's `drive_mode`, \
+         `control_mode`, `hoist_mode`) is an FMI Enumeration: its range is its items, each \
+         `value name`, set by value through fmi2SetInteger. The other modes and switches \
+         (integer and boolean parameters such as `friction_mode`) are declared with each \
+         unit's variables and listed in its `modelDescription.xml`.\n",
     );
     for u in all() {
         out.push_str(&format!(

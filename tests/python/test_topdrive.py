@@ -295,3 +295,39 @@ def test_a_mean_flow_below_the_pulsation_is_refused_naming_both_and_the_rule(top
         for _, _, m in log.messages
     ), log.text()
     fmu.freeInstance()
+
+
+def test_hoist_mode_is_an_enumeration_set_by_item_value_and_a_value_no_item_has_is_refused(topdrive):
+    """The modes are FMI 2.0 Enumerations whose items the Rust enums declare: the description
+    types them, fmi2SetInteger takes an item's value (hoist_mode is tunable: between steps too),
+    and a value no item has is refused with fmi2Error, the log naming the variable, the value
+    and the items, the mode unchanged."""
+    from fmpy.fmi1 import FMICallException
+
+    md = topdrive.md
+    types = {t.name: t for t in md.typeDefinitions}
+    hoist = topdrive.var["hoist_mode"]
+    assert hoist.type == "Enumeration" and hoist.declaredType.name == "HoistMode"
+    items = {i.name: int(i.value) for i in types["HoistMode"].items}
+    assert items == {"prescribed_velocity": 0, "auto_driller_wob": 1, "auto_driller_rop": 2}
+    for name, type_name in [("drive_mode", "DriveMode"), ("control_mode", "ControlMode"), ("autodriller_state", "AutoDrillerState")]:
+        assert topdrive.var[name].declaredType.name == type_name, name
+    assert topdrive.var["motor_pole_pairs"].type == "Integer"
+
+    fmu, log = topdrive.started("enumeration")
+    vr = topdrive.vr["hoist_mode"]
+    fmu.setInteger([vr], [items["auto_driller_rop"]])
+    assert fmu.getInteger([vr]) == [2]
+    fmu.doStep(0.0, 1e-4)
+    fmu.setInteger([vr], [items["prescribed_velocity"]])
+    assert fmu.getInteger([vr]) == [0]
+    with pytest.raises(FMICallException) as e:
+        fmu.setInteger([vr], [3])
+    assert e.value.status == 3  # fmi2Error
+    said = log.messages[-1][2]
+    assert "'hoist_mode' = 3 is not an item of the enumeration HoistMode" in said, log.text()
+    assert "0 (prescribed_velocity), 1 (auto_driller_wob), 2 (auto_driller_rop)" in said, said
+    assert fmu.getInteger([vr]) == [0], "the refused value changed nothing"
+    fmu.doStep(1e-4, 1e-4)
+    fmu.terminate()
+    fmu.freeInstance()
