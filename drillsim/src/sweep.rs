@@ -30,10 +30,9 @@ const CONTROL_MODES: &[Item<ControlMode>] = ControlMode::ITEMS;
 /// `unit.variable=value` for one axis value (the control mode's word as its item value).
 fn set_text(name: &str, value: &str) -> String {
     match CONTROL_MODES.iter().find(|m| m.name == value) {
-        Some(item) if name == CONTROL => format!(
-            "topdrive.{CONTROL_VARIABLE}={}",
-            item.variant.value()
-        ),
+        Some(item) if name == CONTROL => {
+            format!("topdrive.{CONTROL_VARIABLE}={}", item.variant.value())
+        }
         _ => format!("{name}={value}"),
     }
 }

@@ -390,7 +390,8 @@ impl<M: Model> Instance<M> {
     fn check_outputs_finite(&mut self, call: &str) -> CallResult {
         for &i in &self.real_outputs {
             let v = &self.variables[i];
-            let value = f64::read(&v.value, &mut self.model).expect("a Real output by construction");
+            let value =
+                f64::read(&v.value, &mut self.model).expect("a Real output by construction");
             if !value.is_finite() {
                 return Err(Fail::error(format!(
                     "{call}: output '{}' became {value}; the model state is not finite",

@@ -31,10 +31,10 @@ pub use describe::{
     describe, describe_config, describe_config_with_experiment, describe_with_experiment,
     set_input_starts,
 };
+pub use enumeration::{EnumValue, Enumeration};
 pub use model::{Implausible, Model, Plausible, StepError, UnitInfo, Value, Variable};
 /// Reals in messages: the shortest text that reads back to the same f64.
 pub use model_description::Shortest;
-pub use enumeration::{EnumValue, Enumeration};
 pub use parameter::Parameter;
 
 #[allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]

@@ -240,11 +240,11 @@ pub fn variables<M: 'static, P: 'static>(
                     spec.max as i32,
                     move |m: &mut M| f(config(m)),
                 ),
-                Field::Enumeration { field, .. } => {
-                    Variable::enumeration_parameter(spec.name, spec.description, move |m: &mut M| {
-                        field(config(m))
-                    })
-                }
+                Field::Enumeration { field, .. } => Variable::enumeration_parameter(
+                    spec.name,
+                    spec.description,
+                    move |m: &mut M| field(config(m)),
+                ),
             };
             if spec.tunable {
                 variable.tunable()

@@ -83,9 +83,10 @@ impl Model for Gearbox {
             "Gear engaged at the last step",
             |m: &mut Gearbox| &mut m.engaged,
         )];
-        v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut Gearbox| {
-            &mut m.params
-        }));
+        v.extend(fmi2::parameter::variables(
+            &PARAMETERS,
+            |m: &mut Gearbox| &mut m.params,
+        ));
         v
     }
 
@@ -127,7 +128,10 @@ fn the_declaration_becomes_the_type_definition_and_an_enumeration_variable() {
                  </TypeDefinitions>\n";
     assert!(xml.contains(types), "{xml}");
     // XSD order: after UnitDefinitions, before LogCategories.
-    let at = |tag: &str| xml.find(tag).unwrap_or_else(|| panic!("{tag} missing: {xml}"));
+    let at = |tag: &str| {
+        xml.find(tag)
+            .unwrap_or_else(|| panic!("{tag} missing: {xml}"))
+    };
     assert!(at("<UnitDefinitions") < at("<TypeDefinitions"));
     assert!(at("<TypeDefinitions") < at("<LogCategories"));
     // One type for the two variables of that type.
@@ -163,7 +167,9 @@ fn an_item_value_is_taken_through_set_integer_and_any_other_refused() {
     instance.get(&[gear], &mut got).expect("reads");
     assert_eq!(got, [4]);
     instance.do_step(0.0, 1e-3).expect("steps");
-    instance.get(&[engaged], &mut got).expect("reads the output");
+    instance
+        .get(&[engaged], &mut got)
+        .expect("reads the output");
     assert_eq!(got, [4], "the output is the variant's value");
     let fail = instance.set(&[gear], &[2]).unwrap_err();
     assert_eq!(fail.status, Status::Error);

@@ -45,7 +45,8 @@ pub enum ControlMode {
 /// names the scenario's words.
 impl fmi2::Enumeration for ControlMode {
     const NAME: &'static str = "ControlMode";
-    const DESCRIPTION: &'static str = "Torsional-vibration control through the V/f drive's speed loop";
+    const DESCRIPTION: &'static str =
+        "Torsional-vibration control through the V/f drive's speed loop";
     const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
         fmi2::enumeration::Item {
             variant: ControlMode::Stiff,

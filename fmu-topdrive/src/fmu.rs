@@ -199,13 +199,18 @@ mod tests {
         let vr = |name: &str| variables.iter().position(|v| v.name == name).unwrap() as u32;
         let (hoist, state) = (vr("hoist_mode"), vr("autodriller_state"));
         let mut instance = fmi2::testing::started::<TopDriveFmu>(&config, |i| {
-            i.set(&[vr("drive_mode")], &[1]).expect("variable_frequency");
+            i.set(&[vr("drive_mode")], &[1])
+                .expect("variable_frequency");
         })
         .expect("valid");
         let mut got = [0; 2];
-        instance.get(&[vr("drive_mode"), hoist], &mut got).expect("reads");
+        instance
+            .get(&[vr("drive_mode"), hoist], &mut got)
+            .expect("reads");
         assert_eq!(got, [1, 0]);
-        instance.set(&[hoist], &[1]).expect("auto_driller_wob, tunable");
+        instance
+            .set(&[hoist], &[1])
+            .expect("auto_driller_wob, tunable");
         instance.do_step(0.0, 1e-4).expect("steps");
         instance.get(&[hoist, state], &mut got).expect("reads");
         assert_eq!(got, [1, 0], "the WOB loop waits for a WOB setpoint");
@@ -246,17 +251,34 @@ mod tests {
         let control = |c| match c {
             ControlMode::Stiff | ControlMode::SoftTorque | ControlMode::ZTorque => c,
         };
-        words(&[ControlMode::Stiff, ControlMode::SoftTorque, ControlMode::ZTorque].map(control));
+        words(
+            &[
+                ControlMode::Stiff,
+                ControlMode::SoftTorque,
+                ControlMode::ZTorque,
+            ]
+            .map(control),
+        );
         let hoist = |h| match h {
             HoistMode::PrescribedVelocity | HoistMode::Wob | HoistMode::Rop => h,
         };
-        words(&[HoistMode::PrescribedVelocity, HoistMode::Wob, HoistMode::Rop].map(hoist));
+        words(
+            &[
+                HoistMode::PrescribedVelocity,
+                HoistMode::Wob,
+                HoistMode::Rop,
+            ]
+            .map(hoist),
+        );
         use AutoDrillerState as S;
         let state = |s| match s {
             S::Manual | S::WobControl | S::RopControl | S::WobLimited => s,
         };
         words(&[S::Manual, S::WobControl, S::RopControl, S::WobLimited].map(state));
-        assert_eq!(fmi2::parameter::problems(&PARAMETERS, &Params::default()), Vec::<String>::new());
+        assert_eq!(
+            fmi2::parameter::problems(&PARAMETERS, &Params::default()),
+            Vec::<String>::new()
+        );
     }
 
     #[test]

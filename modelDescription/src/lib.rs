@@ -193,7 +193,9 @@ pub enum DescriptionError {
     BadDependency { output: String, input: String },
     #[error("enumeration type '{name}': {problem}")]
     BadEnumeration { name: String, problem: String },
-    #[error("variable '{name}': start value {start} is not an item of {declared_type} ({allowed})")]
+    #[error(
+        "variable '{name}': start value {start} is not an item of {declared_type} ({allowed})"
+    )]
     BadItem {
         name: String,
         start: i32,
@@ -329,7 +331,9 @@ impl ModelDescription {
         let mut types: std::collections::BTreeMap<&str, &EnumerationType> = Default::default();
         for v in &self.variables {
             if let Kind::Enumeration { declared_type, .. } = &v.kind {
-                types.entry(declared_type.name.as_str()).or_insert(declared_type);
+                types
+                    .entry(declared_type.name.as_str())
+                    .or_insert(declared_type);
             }
         }
         types.into_values().collect()

@@ -271,8 +271,14 @@ fn fmi_schema_reads_the_enumeration_types() {
         gear.elem,
         fmi_schema::fmi2::ScalarVariableElement::Enumeration
     ));
-    assert!(xml.contains(r#"<Enumeration declaredType="Gear" start="4"/>"#), "{xml}");
-    assert!(xml.contains(r#"<Item name="high" value="4" description="for speed"/>"#), "{xml}");
+    assert!(
+        xml.contains(r#"<Enumeration declaredType="Gear" start="4"/>"#),
+        "{xml}"
+    );
+    assert!(
+        xml.contains(r#"<Item name="high" value="4" description="for speed"/>"#),
+        "{xml}"
+    );
 }
 
 #[test]
@@ -294,7 +300,10 @@ fn bad_enumerations_are_refused_by_name() {
         declared_type.items[1].value = 1;
     }
     let e = md.validate().unwrap_err().to_string();
-    assert!(e.contains("Gear") && e.contains("value 1 is given twice"), "{e}");
+    assert!(
+        e.contains("Gear") && e.contains("value 1 is given twice"),
+        "{e}"
+    );
     let mut md = with_enumeration();
     if let Kind::Enumeration { declared_type, .. } = &mut md.variables[6].kind {
         declared_type.description = "other".into();
