@@ -14,6 +14,7 @@
 
 pub mod api;
 pub mod describe;
+pub mod enumeration;
 mod export;
 pub mod instance;
 pub mod logger;
@@ -30,6 +31,7 @@ pub use describe::{
     describe, describe_config, describe_config_with_experiment, describe_with_experiment,
     set_input_starts,
 };
+pub use enumeration::{EnumValue, Enumeration};
 pub use model::{Implausible, Model, Plausible, StepError, UnitInfo, Value, Variable};
 /// Reals in messages: the shortest text that reads back to the same f64.
 pub use model_description::Shortest;
