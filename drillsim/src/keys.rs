@@ -104,14 +104,12 @@ pub fn check<S, P>(
 
 /// The unit parameters the keys set.
 pub fn parameters() -> Vec<&'static str> {
-    let names = TOPDRIVE
+    TOPDRIVE
         .iter()
         .chain(&DRILLSTRING)
         .chain(&BHA)
-        .map(|k| k.parameter);
-    let mut names: Vec<&str> = names.collect();
-    names.dedup();
-    names
+        .map(|k| k.parameter)
+        .collect()
 }
 
 /// Every key of the scenario, for every unit, against the unit's declaration.

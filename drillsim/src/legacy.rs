@@ -89,7 +89,7 @@ pub fn string(section: &mut Table) {
 /// Moves `[bha]` of the old layout to the BHA unit's own keys; `pumps_mean_flow` is the
 /// scenario's `rig.pumps.flow_rate_mean` (the old positive-displacement motor was given per
 /// mean flow). A section in the unit's layout is left as it is.
-pub fn bha(section: &mut Table, pumps_mean_flow: Option<f64>) -> Result<(), Vec<String>> {
+pub fn bha(section: &mut Table, pumps_mean_flow: f64) -> Result<(), Vec<String>> {
     let Some(components) = section.remove("component") else {
         return Ok(());
     };
@@ -217,7 +217,7 @@ fn take(c: &mut Table, keys: &[(&str, &str)]) -> Table {
 
 /// `[bha.mud_motor]`: angles in degrees, the rotor as a sub-table, the motor's speed per
 /// torque; the unit has radians, `rotor_*` keys and its torque and speed per flow.
-fn mud_motor(m: &mut Table, pumps_mean_flow: Option<f64>) -> Result<(), String> {
+fn mud_motor(m: &mut Table, pumps_mean_flow: f64) -> Result<(), String> {
     for key in ["bend_angle", "toolface"] {
         if let Some(deg) = m.get(key).and_then(number) {
             m.insert(key.into(), Value::Float(deg.to_radians()));
@@ -242,7 +242,7 @@ fn mud_motor(m: &mut Table, pumps_mean_flow: Option<f64>) -> Result<(), String> 
     );
     if pdm {
         let drop = drop.as_ref().and_then(number).unwrap_or(0.0);
-        let flow = pumps_mean_flow.unwrap_or(0.0);
+        let flow = pumps_mean_flow;
         let speed = m.get("speed").and_then(number).unwrap_or(0.0);
         if !(flow > 0.0 && drop > 0.0) {
             return Err(format!(

@@ -335,7 +335,7 @@ impl Scenario {
             return Err("missing field `bha`: the scenario needs its [bha] section".into());
         };
         let flow = scenario.rig.pumps.flow_rate_mean;
-        crate::legacy::bha(&mut bha, Some(flow)).map_err(in_one)?;
+        crate::legacy::bha(&mut bha, flow).map_err(in_one)?;
         scenario.bha = crate::section::read("bha", bha, fmu_bha::Config::default(), &BHA_DERIVED)
             .map_err(in_one)?;
         Ok(scenario)
