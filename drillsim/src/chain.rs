@@ -92,22 +92,22 @@ pub fn source_motion(s: &Scenario, first_unit: &str) -> Result<Motion, String> {
     } else {
         s.bha.mud_motor.speed
     };
-    let bit_speed = s.rig.top_drive.speed_setpoint + motor;
+    let bit_speed = s.operation.speed_setpoint + motor;
     let speed = if first_unit == "bitrock" {
         bit_speed
     } else {
-        s.rig.top_drive.speed_setpoint
+        s.operation.speed_setpoint
     };
     let law = crate::units::bit_rock_law(s)?;
-    let velocity = (law.steady_rop)(s, s.rig.hoist.wob_setpoint, bit_speed)?;
-    let p = &s.rig.pumps;
-    let on = if p.on { 1.0 } else { 0.0 };
+    let velocity = (law.steady_rop)(s, s.operation.wob_setpoint, bit_speed)?;
+    let p = &s.top_drive.pumps;
+    let on = if s.operation.pumps_on { 1.0 } else { 0.0 };
     Ok(Motion {
         velocity,
         speed,
-        flow_mean: on * p.flow_rate_mean,
-        flow_amplitude: on * p.flow_rate_amplitude,
-        flow_frequency: p.flow_rate_frequency,
+        flow_mean: on * p.mean_flow_rate,
+        flow_amplitude: on * p.pulsation_amplitude,
+        flow_frequency: p.pulsation_frequency,
     })
 }
 
@@ -250,6 +250,7 @@ mod tests {
             record_interval: 1e-2,
             progress: false,
             overrides: Vec::new(),
+            schedule: Vec::new(),
             scheme: Scheme::GaussSeidel,
             ports_only: false,
             recording: Recording::default(),

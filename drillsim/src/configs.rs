@@ -6,7 +6,7 @@
 #![allow(clippy::field_reassign_with_default)]
 
 use crate::keys;
-use crate::scenario::{HoistMode, Scenario};
+use crate::scenario::Scenario;
 
 /// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
 /// design stiffness (WOB per metre of block travel once on bottom).
@@ -65,38 +65,31 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
     }
 }
 
-/// The top drive's part: motor, drive, gearbox, hoist and pumps, and the setpoints as the
-/// start values of its (normally unconnected) command inputs.
+/// The top drive's configuration: the scenario's `[top_drive]` with what the rest of the
+/// scenario sets in it (`scenario::TOPDRIVE_DERIVED`: the gear ratio from the speed setpoint,
+/// the control gains and the auto-driller's design stiffness from the string), and
+/// `[operation]` as the start values of its (normally unconnected) command inputs.
 pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
-    use fmu_topdrive::{control::ControlParams, gearbox::GearboxParams};
-    let (td, h, p) = (&s.rig.top_drive, &s.rig.hoist, &s.rig.pumps);
-    let mut c = fmu_topdrive::fmu::TopDriveConfig::default();
-    keys::apply(
-        &keys::TOPDRIVE,
-        &fmu_topdrive::parameters::PARAMETERS,
-        s,
-        &mut c.params,
-    );
-    // The unit's field is the i32 of its FMI Integer parameter; a count past i32::MAX is out of
-    // the table's range (1..=64) all the same, and refused there by name.
-    c.params.motor.pole_pairs = i32::try_from(td.pole_pairs).unwrap_or(i32::MAX);
-    c.params.drive_mode = td.drive;
-    c.params.gearbox.ratio = GearboxParams::ratio_for(td.speed_setpoint);
-    c.params.control = ControlParams {
-        mode: td.control,
-        ..control_tuning(s).gains()
+    use fmu_topdrive::gearbox::GearboxParams;
+    let mut c = fmu_topdrive::fmu::TopDriveConfig {
+        params: s.top_drive,
+        inputs: s.operation,
     };
-    c.params.hoist_mode = h.mode;
-    c.params.autodriller.design_string_stiffness = string_axial_stiffness(s);
-    c.inputs.speed_setpoint = td.speed_setpoint;
-    c.inputs.block_velocity_setpoint = h.block_velocity;
-    c.inputs.wob_setpoint = if h.mode == HoistMode::PrescribedVelocity {
-        0.0
-    } else {
-        h.wob_setpoint
+    let p = &mut c.params;
+    // The motor at its synchronous speed turns the quill at the highest speed set-point of
+    // the run (a schedule may ramp it up), as Appx C sizes the gear for the one set-point.
+    let top_speed = crate::schedule::largest(s, "topdrive", "speed_setpoint")
+        .map_or(s.operation.speed_setpoint, |v| {
+            v.max(s.operation.speed_setpoint)
+        });
+    p.gearbox.ratio = GearboxParams::ratio_for(top_speed);
+    let tuned = control_tuning(s).gains();
+    p.control = fmu_topdrive::control::ControlParams {
+        mode: p.control.mode,
+        z_torque_correction_limit: p.control.z_torque_correction_limit,
+        ..tuned
     };
-    c.inputs.rop_setpoint = h.rop_setpoint;
-    c.inputs.pumps_on = p.on;
+    p.autodriller.design_string_stiffness = string_axial_stiffness(s);
     c
 }
 

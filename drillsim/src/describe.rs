@@ -24,18 +24,18 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
         s.bit_depth(),
         bha.inclination.to_degrees()
     ));
-    let rig = &s.rig;
+    let (td, op) = (&s.top_drive, &s.operation);
     out.push(format!(
-        "rig: top drive {} rad/s ({}, control {}), hoist {} (WOB {:.0} kN, ROP {} m/s, block {} m/s), pumps {}",
-        rig.top_drive.speed_setpoint,
-        spelled(&rig.top_drive.drive),
-        spelled(&rig.top_drive.control),
-        spelled(&rig.hoist.mode),
-        rig.hoist.wob_setpoint * 1e-3,
-        rig.hoist.rop_setpoint,
-        rig.hoist.block_velocity,
-        if rig.pumps.on {
-            format!("{} m³/s", rig.pumps.flow_rate_mean)
+        "top drive: {} rad/s ({}, control {}), hoist {} (WOB {:.0} kN, ROP {} m/s, block {} m/s), pumps {}",
+        op.speed_setpoint,
+        spelled(&td.drive_mode),
+        spelled(&td.control.mode),
+        spelled(&td.hoist_mode),
+        op.wob_setpoint * 1e-3,
+        op.rop_setpoint,
+        op.block_velocity_setpoint,
+        if op.pumps_on {
+            format!("{} m³/s", td.pumps.mean_flow_rate)
         } else {
             "off".into()
         }
@@ -87,7 +87,7 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
     let mut motor = format!("  mud motor {} at {} rad/s", spelled(&m.mode), m.speed);
     if m.rotor_mass > 0.0 {
         // With the string at its set speed and the motor at its own (what the BHA computes).
-        let spin = rig.top_drive.speed_setpoint;
+        let spin = s.operation.speed_setpoint;
         let orbit = mud_motor::orbit_rate(&bha.mud_motor, m.speed, spin);
         let force = mud_motor::nutation_force(&bha.mud_motor, (0.0, m.speed), spin, 1);
         motor += &format!(
@@ -122,8 +122,8 @@ fn bit_rock_line(s: &Scenario) -> Result<String, String> {
         fmu_bha::mud_motor::MotorMode::None => 0.0,
         _ => s.bha.mud_motor.speed,
     };
-    let speed = s.rig.top_drive.speed_setpoint + motor;
-    let wob = s.rig.hoist.wob_setpoint;
+    let speed = s.operation.speed_setpoint + motor;
+    let wob = s.operation.wob_setpoint;
     let rop = (law.steady_rop)(s, wob, speed)?;
     Ok(format!(
         "bit-rock law {}; steady ROP at {:.0} kN and {speed} rad/s: {:.1} m/h",

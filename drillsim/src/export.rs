@@ -25,6 +25,7 @@ fn settled_ports(scenario: &Scenario) -> Result<Vec<Settled>, String> {
         record_interval: scenario.simulation.step,
         progress: false,
         overrides: Vec::new(),
+        schedule: Vec::new(),
         scheme: master::Scheme::default(),
         ports_only: false,
         recording: master::Recording::default(),

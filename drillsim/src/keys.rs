@@ -1,10 +1,11 @@
-//! The scenario keys that are unit parameters as they stand: which unit parameter each one sets.
-//! The parameter itself (unit, range, meaning) is declared once, in the unit's table
-//! (`fmi2::Parameter`); this file only says where in the scenario its value is written. The
-//! exporter sets the unit's configuration through these entries and the scenario's validation
-//! checks them against the unit's declared range, naming the scenario key. Keys the exporter
-//! derives (gear ratio from the speed setpoint, bit radius from the bit's OD, buoyancy from the
-//! densities, the link springs) are built in `configs.rs` and checked by the unit itself.
+//! What one section of the scenario sets in another unit as it stands: which unit parameter
+//! each such key sets (the hole and the mud in the string and the BHA, the string's axial wall
+//! friction in the BHA). A unit's own section is its configuration (`section.rs`) and needs no
+//! entry here. The parameter itself (unit, range, meaning) is declared once, in the unit's
+//! table (`fmi2::Parameter`); the exporter sets it through these entries and the scenario's
+//! validation checks it against the unit's declared range, naming the scenario key. What the
+//! exporter computes (gear ratio, buoyancy, the link springs) is built in `configs.rs` and
+//! checked by the unit itself.
 
 use fmi2::Parameter;
 
@@ -24,24 +25,6 @@ const fn key<S>(scenario: &'static str, parameter: &'static str, value: fn(&S) -
         value,
     }
 }
-
-#[rustfmt::skip]
-pub const TOPDRIVE: [Key<Scenario>; 14] = [
-    key("rig.top_drive.line_voltage", "motor_rated_voltage", |s| s.rig.top_drive.line_voltage),
-    key("rig.top_drive.supply_frequency", "motor_rated_frequency", |s| s.rig.top_drive.supply_frequency),
-    key("rig.top_drive.stator_resistance", "motor_stator_resistance", |s| s.rig.top_drive.stator_resistance),
-    key("rig.top_drive.rotor_resistance", "motor_rotor_resistance", |s| s.rig.top_drive.rotor_resistance),
-    key("rig.top_drive.stator_leakage_inductance", "motor_stator_leakage_inductance", |s| s.rig.top_drive.stator_leakage_inductance),
-    key("rig.top_drive.rotor_leakage_inductance", "motor_rotor_leakage_inductance", |s| s.rig.top_drive.rotor_leakage_inductance),
-    key("rig.top_drive.magnetizing_inductance", "motor_magnetizing_inductance", |s| s.rig.top_drive.magnetizing_inductance),
-    key("rig.top_drive.rotor_inertia", "motor_inertia", |s| s.rig.top_drive.rotor_inertia),
-    key("rig.top_drive.rotor_damping", "motor_damping", |s| s.rig.top_drive.rotor_damping),
-    key("rig.hoist.cable_stiffness", "cable_stiffness", |s| s.rig.hoist.cable_stiffness),
-    key("rig.hoist.block_mass", "block_mass", |s| s.rig.hoist.block_mass),
-    key("rig.pumps.flow_rate_mean", "mud_flow_mean", |s| s.rig.pumps.flow_rate_mean),
-    key("rig.pumps.flow_rate_amplitude", "mud_flow_pulsation_amplitude", |s| s.rig.pumps.flow_rate_amplitude),
-    key("rig.pumps.flow_rate_frequency", "mud_flow_pulsation_frequency", |s| s.rig.pumps.flow_rate_frequency),
-];
 
 /// What the scenario sets in the drill string from elsewhere: the hole and the mud. The rest of
 /// its parameters are its section's own (`[string]`, the unit's configuration).
@@ -104,9 +87,8 @@ pub fn check<S, P>(
 
 /// The unit parameters the keys set.
 pub fn parameters() -> Vec<&'static str> {
-    TOPDRIVE
+    DRILLSTRING
         .iter()
-        .chain(&DRILLSTRING)
         .chain(&BHA)
         .map(|k| k.parameter)
         .collect()
@@ -115,17 +97,11 @@ pub fn parameters() -> Vec<&'static str> {
 /// Every key of the scenario, for every unit, against the unit's declaration.
 pub fn check_all(s: &Scenario) -> Vec<String> {
     let mut problems = check(
-        "topdrive",
-        &TOPDRIVE,
-        &fmu_topdrive::parameters::PARAMETERS,
-        s,
-    );
-    problems.extend(check(
         "drillstring",
         &DRILLSTRING,
         &fmu_drillstring::parameters::PARAMETERS,
         s,
-    ));
+    );
     problems.extend(check("bha", &BHA, &fmu_bha::parameters::PARAMETERS, s));
     // A key that sets two parameters (the hole radius: string and BHA) is said once.
     let mut said = std::collections::BTreeSet::new();
@@ -141,10 +117,6 @@ mod tests {
     fn every_key_names_a_parameter_its_unit_declares() {
         let names = |t: &[&str]| t.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         for (keys, table) in [
-            (
-                names(&TOPDRIVE.map(|k| k.parameter)),
-                names(&fmu_topdrive::parameters::PARAMETERS.map(|p| p.name)),
-            ),
             (
                 names(&DRILLSTRING.map(|k| k.parameter)),
                 names(&fmu_drillstring::parameters::PARAMETERS.map(|p| p.name)),
@@ -165,12 +137,10 @@ mod tests {
         let mut s = Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml"))
             .expect("default");
         assert!(check_all(&s).is_empty(), "{:?}", check_all(&s));
-        s.rig.top_drive.line_voltage = -1.0;
         s.fluid.density = -1.0;
         assert_eq!(
             check_all(&s),
             [
-                "rig.top_drive.line_voltage = -1 V is outside its physical range [1, inf] (topdrive parameter motor_rated_voltage)",
                 "fluid.density = -1 kg/m3 is outside its physical range [0, inf] (drillstring parameter mud_density)",
             ]
         );

@@ -1,6 +1,7 @@
 //! The scenario layout from before the sections were the units' configurations, still read:
 //! its keys are moved to where the unit has them, each converted as the exporter used to, so
-//! an old file builds the same FMUs. A `[bha]` with `[[bha.component]]` is the old layout.
+//! an old file builds the same FMUs. A `[bha]` with `[[bha.component]]`, a `[string]` with
+//! `[[string.section]]` and a `[rig]` are the old layout.
 
 use toml::{Table, Value};
 
@@ -10,6 +11,117 @@ pub fn material(section: &mut Table) {
     if let Some(Value::Table(m)) = section.get_mut("material") {
         if let Some(e) = m.remove("young_modulus") {
             m.insert("youngs_modulus".into(), e);
+        }
+    }
+}
+
+/// Moves the old layout's `[rig]` (`[rig.top_drive]`, `[rig.hoist]`, `[rig.pumps]`) to the top
+/// drive's parameters (`[top_drive]`) and its command inputs (`[operation]`), merged into
+/// whatever of those the document already has; a key given in both is refused, naming it
+/// (a `--with rig.…` on a file of the new layout, or the other way round). Without `[rig]`,
+/// nothing.
+pub fn rig(doc: &mut Table) -> Result<(), Vec<String>> {
+    let Some(Value::Table(mut rig)) = doc.remove("rig") else {
+        return Ok(());
+    };
+    let mut part = |name: &str| match rig.remove(name) {
+        Some(Value::Table(t)) => t,
+        _ => Table::new(),
+    };
+    let (mut td, mut hoist, mut pumps) = (part("top_drive"), part("hoist"), part("pumps"));
+    let mut top_drive = Table::new();
+    let mut operation = Table::new();
+    for (old, new) in [
+        ("drive", "drive_mode"),
+        ("control", "control.mode"),
+        (
+            "stator_leakage_inductance",
+            "motor.stator_leakage_inductance",
+        ),
+        ("rotor_leakage_inductance", "motor.rotor_leakage_inductance"),
+        ("magnetizing_inductance", "motor.magnetizing_inductance"),
+        ("stator_resistance", "motor.stator_resistance"),
+        ("rotor_resistance", "motor.rotor_resistance"),
+        ("rotor_inertia", "motor.inertia"),
+        ("rotor_damping", "motor.damping"),
+        ("pole_pairs", "motor.pole_pairs"),
+        ("supply_frequency", "motor.rated_frequency"),
+        ("line_voltage", "motor.rated_voltage"),
+    ] {
+        if let Some(v) = td.remove(old) {
+            put(&mut top_drive, new, v);
+        }
+    }
+    for (old, new) in [
+        ("mode", "hoist_mode"),
+        ("block_mass", "hoist.block_mass"),
+        ("cable_stiffness", "hoist.cable_stiffness"),
+    ] {
+        if let Some(v) = hoist.remove(old) {
+            put(&mut top_drive, new, v);
+        }
+    }
+    for (old, new) in [
+        ("flow_rate_mean", "pumps.mean_flow_rate"),
+        ("flow_rate_amplitude", "pumps.pulsation_amplitude"),
+        ("flow_rate_frequency", "pumps.pulsation_frequency"),
+    ] {
+        if let Some(v) = pumps.remove(old) {
+            put(&mut top_drive, new, v);
+        }
+    }
+    if let Some(v) = td.remove("speed_setpoint") {
+        operation.insert("speed_setpoint".into(), v);
+    }
+    for (old, new) in [
+        ("block_velocity", "block_velocity_setpoint"),
+        ("wob_setpoint", "wob_setpoint"),
+        ("rop_setpoint", "rop_setpoint"),
+    ] {
+        if let Some(v) = hoist.remove(old) {
+            operation.insert(new.into(), v);
+        }
+    }
+    if let Some(v) = pumps.remove("on") {
+        operation.insert("pumps_on".into(), v);
+    }
+    // What is left is no key of the old layout either: kept where it was, so the reader
+    // refuses it by its old path.
+    for (name, left) in [("top_drive", td), ("hoist", hoist), ("pumps", pumps)] {
+        if !left.is_empty() {
+            rig.insert(name.into(), Value::Table(left));
+        }
+    }
+    if !rig.is_empty() {
+        doc.insert("rig".into(), Value::Table(rig));
+    }
+    let mut twice = Vec::new();
+    for (name, moved) in [("top_drive", top_drive), ("operation", operation)] {
+        let into = doc
+            .entry(name)
+            .or_insert_with(|| Value::Table(Table::new()));
+        if let Value::Table(into) = into {
+            merge(name, into, moved, &mut twice);
+        }
+    }
+    match twice.is_empty() {
+        true => Ok(()),
+        false => Err(twice),
+    }
+}
+
+/// `moved` into `into`, table by table; a key both give is named in `twice` (at `path`).
+fn merge(path: &str, into: &mut Table, moved: Table, twice: &mut Vec<String>) {
+    for (key, value) in moved {
+        let at = format!("{path}.{key}");
+        match (into.get_mut(&key), value) {
+            (Some(Value::Table(inner)), Value::Table(value)) => merge(&at, inner, value, twice),
+            (Some(_), _) => twice.push(format!(
+                "{at} is given twice: in [{path}] and, in the old layout, in [rig]"
+            )),
+            (None, value) => {
+                into.insert(key, value);
+            }
         }
     }
 }
@@ -284,11 +396,14 @@ mod tests {
     #[test]
     fn the_old_layout_reads_as_the_units_own() {
         // Stabilisers, a bend in degrees, a rotor table, a sensor, the fatigue curve; one
-        // string material, flat friction pairs and per-length damping.
+        // string material, flat friction pairs and per-length damping; the rig's three tables.
         let old = Scenario::parse(OLD).expect("old layout");
         let new = Scenario::parse(NEW).expect("unit layout");
         assert_eq!(old.bha, new.bha);
         assert_eq!(old.string, new.string);
+        // `[rig]`: the top drive's parameters and its command inputs.
+        assert_eq!(old.top_drive, new.top_drive);
+        assert_eq!(old.operation, new.operation);
         assert_eq!(old.bha.mud_motor.bend_angle, 1.5f64.to_radians());
     }
 

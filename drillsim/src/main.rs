@@ -19,6 +19,7 @@ mod plots;
 mod results;
 mod run;
 mod scenario;
+mod schedule;
 mod section;
 mod ssp;
 mod sweep;
@@ -225,7 +226,7 @@ struct RunFlags {
     #[arg(long)]
     set: Vec<String>,
     /// Change a value of the scenario file before it is read, `key.path=value` (repeatable),
-    /// e.g. --with rig.top_drive.drive=vfd --with rig.top_drive.control=z_torque.
+    /// e.g. --with top_drive.drive_mode=variable_frequency --with top_drive.control.mode=z_torque.
     #[arg(long)]
     with: Vec<String>,
     /// Coupling scheme: Gauss-Seidel bottom-up (the default), top-down, or Jacobi (every

@@ -140,6 +140,7 @@ pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
         record_interval: args.record.max(step),
         progress: args.progress,
         overrides,
+        schedule: crate::schedule::changes(scenario)?,
         scheme: args.scheme,
         ports_only: args.ports_only,
         recording: Recording::default(),
@@ -222,8 +223,8 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     )?;
     let bit_length = scenario.bha.components.first().map_or(0.0, |c| c.length);
     let intent = results::Intent {
-        wob_setpoint: (scenario.rig.hoist.mode == crate::scenario::HoistMode::Wob)
-            .then_some(scenario.rig.hoist.wob_setpoint),
+        wob_setpoint: (scenario.top_drive.hoist_mode == crate::scenario::HoistMode::Wob)
+            .then_some(scenario.operation.wob_setpoint),
     };
     let intent = with_overrides(intent, "topdrive", &options.overrides);
     let summary = write_outputs(
@@ -315,6 +316,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         record_interval: args.record.max(step),
         progress: args.progress,
         overrides,
+        schedule: loaded.schedule.clone(),
         scheme: args.scheme,
         ports_only: args.ports_only,
         recording: Recording::default(),
@@ -557,6 +559,7 @@ pub fn bench(
         step: string.simulation.step,
         record_interval: args.record.max(string.simulation.step),
         overrides: Vec::new(),
+        schedule: Vec::new(),
         ..options.clone()
     };
     println!(
@@ -925,6 +928,7 @@ mod tests {
             record_interval: step,
             progress: false,
             overrides: Vec::new(),
+            schedule: Vec::new(),
             scheme: master::Scheme::GaussSeidel,
             ports_only: false,
             recording: Recording::default(),

@@ -10,16 +10,24 @@ use serde::{Deserialize, Serialize};
 
 use crate::section::Derived;
 
-// The units' own types where the scenario says what the unit says.
 pub use fmu_topdrive::hoist::HoistMode;
-pub use fmu_topdrive::supply::DriveMode;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     pub meta: Meta,
     pub simulation: Simulation,
-    pub rig: Rig,
+    /// `[top_drive]`: the top-drive unit's parameters (`fmu_topdrive::Params`, the `params` of
+    /// its `resources/topdrive.json`), read over its defaults as `[bha]` is; what the scenario
+    /// derives for it (the gear ratio, the control gains, the auto-driller's design stiffness)
+    /// is set at export. Left out: the unit's defaults, the thesis's rig.
+    #[serde(skip)]
+    pub top_drive: fmu_topdrive::Params,
+    /// `[operation]`: the top drive's command inputs at the start of the run
+    /// (`fmu_topdrive::Inputs` but the quill's port: `speed_setpoint`, `wob_setpoint`,
+    /// `rop_setpoint`, `block_velocity_setpoint`, `pumps_on`), by the FMU's input names.
+    #[serde(skip)]
+    pub operation: fmu_topdrive::Inputs,
     pub fluid: Fluid,
     pub well: Well,
     /// `[string]`: the drill-string unit's configuration (`fmu_drillstring::config::Config`),
@@ -32,6 +40,9 @@ pub struct Scenario {
     #[serde(skip)]
     pub bha: fmu_bha::Config,
     pub bit_rock: BitRockSection,
+    /// `[[schedule]]`: the operation sequence, values the run sets at times (`schedule.rs`).
+    #[serde(default)]
+    pub schedule: Vec<ScheduleEntry>,
     /// The folder of the scenario file: files the scenario names are read from there.
     #[serde(skip)]
     pub dir: Option<std::path::PathBuf>,
@@ -51,64 +62,6 @@ pub struct Simulation {
     pub stop_time: f64,
     /// Communication step of the co-simulation [s].
     pub step: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Rig {
-    pub top_drive: TopDrive,
-    pub hoist: Hoist,
-    pub pumps: Pumps,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TopDrive {
-    pub drive: DriveMode,
-    /// Torsional-vibration control through the V/f drive's speed loop: `stiff` (the default),
-    /// `soft_torque` or `z_torque` (docs/MODEL.md §2.7); the gains are tuned from the string.
-    #[serde(default)]
-    pub control: fmu_topdrive::control::ControlMode,
-    /// Desired string (quill) speed [rad/s]; also sets the gear ratio n = 188.4 / speed (Appx C).
-    pub speed_setpoint: f64,
-    /// Motor: stator/rotor leakage and magnetizing inductance [H], resistances [Ω], inertia
-    /// [kg·m²], rotor damping [N·m·s], pole pairs, supply frequency [rad/s] and line voltage [V].
-    pub stator_leakage_inductance: f64,
-    pub rotor_leakage_inductance: f64,
-    pub magnetizing_inductance: f64,
-    pub stator_resistance: f64,
-    pub rotor_resistance: f64,
-    pub rotor_inertia: f64,
-    pub rotor_damping: f64,
-    pub pole_pairs: u32,
-    pub supply_frequency: f64,
-    pub line_voltage: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Hoist {
-    pub mode: HoistMode,
-    /// [m/s], downhole positive.
-    pub block_velocity: f64,
-    /// [N].
-    pub wob_setpoint: f64,
-    /// [m/s].
-    pub rop_setpoint: f64,
-    /// Travelling block and swivel [kg] (Table B.1).
-    pub block_mass: f64,
-    /// Cable and derrick [N/m] (Table B.1).
-    pub cable_stiffness: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Pumps {
-    pub on: bool,
-    /// Q(t) = mean + amplitude · sin(frequency · t) [m³/s, m³/s, rad/s] (Appx C).
-    pub flow_rate_mean: f64,
-    pub flow_rate_amplitude: f64,
-    pub flow_rate_frequency: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -141,6 +94,27 @@ pub struct Well {
     pub hole_radius: f64,
     pub survey: Vec<SurveyStation>,
 }
+
+/// What the exporter sets in the top drive's parameters from the rest of the scenario
+/// (`configs::topdrive_config`), refused in `[top_drive]`.
+#[rustfmt::skip]
+const TOPDRIVE_DERIVED: [Derived; 8] = [
+    Derived { key: "gearbox.ratio", from: "the highest speed set-point, operation's or schedule's (n = 188.4 / speed, Appx C)" },
+    Derived { key: "control.soft_torque_gain", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "control.soft_torque_integral_gain", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "control.soft_torque_inertia", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "control.z_torque_impedance", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "control.torque_filter_time", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "control.z_torque_lowpass_time", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
+    Derived { key: "autodriller.design_string_stiffness", from: "the string's and BHA's axial stiffness" },
+];
+
+/// The quill's port among the top drive's inputs, refused in `[operation]`.
+#[rustfmt::skip]
+const OPERATION_DERIVED: [Derived; 2] = [
+    Derived { key: "quill_force", from: "the drill string (the quill's port, docs/PORTS.md)" },
+    Derived { key: "quill_torque", from: "the drill string (the quill's port, docs/PORTS.md)" },
+];
 
 /// What the exporter sets in the drill string's configuration from the rest of the scenario
 /// (`configs::drillstring_config`), refused in `[string]`.
@@ -181,6 +155,19 @@ const BHA_DERIVED: [Derived; 12] = [
     Derived { key: "bit_contact_stiffness", from: "[bit_rock] (the law's rock contact)" },
     Derived { key: "bit_contact_damping", from: "[bit_rock] (the law's rock contact)" },
 ];
+
+/// One `[[schedule]]` entry: at `at` seconds, set each `unit.variable = value` it lists (an
+/// input or a tunable parameter, by the FMU's names), over `ramp` seconds (linearly, from the
+/// value then; a Real only) or at once.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ScheduleEntry {
+    pub at: f64,
+    #[serde(default)]
+    pub ramp: f64,
+    /// `unit = { variable = value, ... }` (a dotted key `unit.variable = value`).
+    #[serde(flatten)]
+    pub set: toml::Table,
+}
 
 /// `[bit_rock]`: `law` names the bit–rock unit that drives the bit (omitted: the first law
 /// the registry lists, the thesis's); every other key is one of that unit's parameters by its
@@ -282,7 +269,7 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Parse with `key.path=value` overrides (`--with`, e.g. `rig.top_drive.drive=vfd`) put
+    /// Parse with `key.path=value` overrides (`--with`, e.g. `top_drive.control.mode=z_torque`) put
     /// into the TOML before it is read, so an override is checked like the file's own value.
     /// The value is read as TOML (a number, a boolean) and otherwise taken as a string.
     pub fn read(text: &str, overrides: &[String]) -> Result<Scenario, String> {
@@ -300,14 +287,17 @@ impl Scenario {
             let (last, tables) = keys
                 .split_last()
                 .ok_or_else(|| format!("--with {o}: no key"))?;
+            // A table the file leaves out is made: its section keeps the unit's defaults, and
+            // a key no section has is refused when the scenario is read, by its path.
             let mut table = &mut doc;
             for (i, k) in tables.iter().enumerate() {
                 table = table
-                    .get_mut(*k)
-                    .and_then(toml::Value::as_table_mut)
+                    .entry(k.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                    .as_table_mut()
                     .ok_or_else(|| {
                         format!(
-                            "--with {o}: the scenario has no table [{}]",
+                            "--with {o}: {} is a value in the scenario, not a table",
                             keys[..=i].join(".")
                         )
                     })?;
@@ -319,11 +309,38 @@ impl Scenario {
                 crate::legacy::material(section);
             }
         }
+        crate::legacy::rig(&mut doc).map_err(in_one)?;
+        let top_drive = match doc.remove("top_drive") {
+            None => toml::Table::new(),
+            Some(toml::Value::Table(t)) => t,
+            Some(other) => return Err(format!("top_drive: a table, not {other}")),
+        };
+        let operation = doc.remove("operation");
         let string = doc.remove("string");
         let bha = doc.remove("bha");
         let mut scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| e.to_string())?;
+        scenario.top_drive = crate::section::read(
+            "top_drive",
+            top_drive,
+            fmu_topdrive::Params::default(),
+            &TOPDRIVE_DERIVED,
+        )
+        .map_err(in_one)?;
+        let Some(toml::Value::Table(operation)) = operation else {
+            return Err(
+                "missing field `operation`: the scenario needs its [operation] section (the set-points)"
+                    .into(),
+            );
+        };
+        scenario.operation = crate::section::read(
+            "operation",
+            operation,
+            fmu_topdrive::Inputs::default(),
+            &OPERATION_DERIVED,
+        )
+        .map_err(in_one)?;
         let Some(toml::Value::Table(mut string)) = string else {
             return Err("missing field `string`: the scenario needs its [string] section".into());
         };
@@ -334,7 +351,7 @@ impl Scenario {
         let Some(toml::Value::Table(mut bha)) = bha else {
             return Err("missing field `bha`: the scenario needs its [bha] section".into());
         };
-        let flow = scenario.rig.pumps.flow_rate_mean;
+        let flow = scenario.top_drive.pumps.mean_flow_rate;
         crate::legacy::bha(&mut bha, flow).map_err(in_one)?;
         scenario.bha = crate::section::read("bha", bha, fmu_bha::Config::default(), &BHA_DERIVED)
             .map_err(in_one)?;
@@ -369,33 +386,16 @@ impl Scenario {
             });
         }
 
-        let td = &self.rig.top_drive;
-        c.positive("rig.top_drive.speed_setpoint", td.speed_setpoint);
-        c.that(
-            td.control == fmu_topdrive::control::ControlMode::Stiff || td.drive == DriveMode::VariableFrequency,
-            || {
-                format!(
-                    "rig.top_drive.control = \"{}\" acts through the V/f drive's speed loop: needs drive = \"vfd\"",
-                    spelled(&td.control)
-                )
-            },
+        // The gear ratio is made from the speed setpoint (n = 188.4 / speed), so it must be
+        // one a gearbox can have; the unit's input ranges say the rest.
+        let o = &self.operation;
+        c.positive("operation.speed_setpoint", o.speed_setpoint);
+        c.finite(
+            "operation.block_velocity_setpoint",
+            o.block_velocity_setpoint,
         );
-        c.that(td.pole_pairs >= 1, || {
-            format!(
-                "rig.top_drive.pole_pairs = {}: must be at least 1",
-                td.pole_pairs
-            )
-        });
-
-        let h = &self.rig.hoist;
-        c.finite("rig.hoist.block_velocity", h.block_velocity);
-        c.non_negative("rig.hoist.wob_setpoint", h.wob_setpoint);
-        c.non_negative("rig.hoist.rop_setpoint", h.rop_setpoint);
-
-        let p = &self.rig.pumps;
-        c.that(p.flow_rate_amplitude <= p.flow_rate_mean, || {
-            format!("rig.pumps.flow_rate_amplitude = {} exceeds flow_rate_mean = {}: the pumps would run backwards", p.flow_rate_amplitude, p.flow_rate_mean)
-        });
+        c.non_negative("operation.wob_setpoint", o.wob_setpoint);
+        c.non_negative("operation.rop_setpoint", o.rop_setpoint);
 
         let w = &self.well;
         c.that(w.survey.len() >= 2, || {
@@ -507,7 +507,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused_by_name() {
-        let e = broken("[rig.pumps]\n", "[rig.pumps]\nflow_rat = 1.0\n");
+        let e = broken("[top_drive.pumps]\n", "[top_drive.pumps]\nflow_rat = 1.0\n");
         assert!(e.contains("unknown field `flow_rat`"), "{e}");
     }
 
@@ -537,32 +537,63 @@ mod tests {
     #[test]
     fn with_overrides_are_read_and_checked_like_the_files_own_values() {
         use fmu_topdrive::control::ControlMode;
+        use fmu_topdrive::supply::DriveMode;
         const VERTICAL: &str = include_str!("../../scenarios/vertical-stick-slip.toml");
-        let s = Scenario::parse_with(
-            VERTICAL,
-            &[
-                "rig.top_drive.drive=vfd".into(),
-                "rig.top_drive.control=z_torque".into(),
-                "simulation.stop_time=7".into(),
-            ],
-        )
+        let checked = |withs: &[&str]| {
+            let withs: Vec<String> = withs.iter().map(|w| w.to_string()).collect();
+            Scenario::read(VERTICAL, &withs).and_then(crate::units::checked)
+        };
+        // `control` is a table the file leaves out: --with makes it.
+        let s = checked(&[
+            "top_drive.drive_mode=variable_frequency",
+            "top_drive.control.mode=z_torque",
+            "simulation.stop_time=7",
+        ])
         .expect("valid");
-        assert_eq!(s.rig.top_drive.drive, DriveMode::VariableFrequency);
-        assert_eq!(s.rig.top_drive.control, ControlMode::ZTorque);
+        assert_eq!(s.top_drive.drive_mode, DriveMode::VariableFrequency);
+        assert_eq!(s.top_drive.control.mode, ControlMode::ZTorque);
         assert_eq!(s.simulation.stop_time, 7.0);
-        // The file's own drive is direct-on-line: a mitigating mode is refused, naming both.
-        let e = Scenario::parse_with(VERTICAL, &["rig.top_drive.control=soft_torque".into()])
-            .unwrap_err();
+        // The file's own drive is direct-on-line: a mitigating mode is refused by the unit,
+        // named by the scenario's key and the FMU parameter.
+        let e = checked(&["top_drive.control.mode=soft_torque"]).unwrap_err();
         assert!(
-            e.contains("rig.top_drive.control = \"soft_torque\"") && e.contains("drive = \"vfd\""),
+            e.contains("top_drive.control.mode = 1: soft_torque (1) and z_torque (2) act through the V/f drive: needs drive_mode = variable_frequency (1) (topdrive parameter control_mode)"),
             "{e}"
         );
-        let e =
-            Scenario::parse_with(VERTICAL, &["rig.top_drive.control=gentle".into()]).unwrap_err();
-        assert!(e.contains("gentle"), "{e}");
-        let e = Scenario::parse_with(VERTICAL, &["rig.topdrive.drive=vfd".into()]).unwrap_err();
-        assert!(e.contains("no table [rig.topdrive]"), "{e}");
-        let e = Scenario::parse_with(VERTICAL, &["rig.top_drive.drive".into()]).unwrap_err();
+        let e = checked(&["top_drive.control.mode=gentle"]).unwrap_err();
+        assert!(
+            e.contains("top_drive.control.mode: unknown variant `gentle`"),
+            "{e}"
+        );
+        let e = checked(&["top_drive.motr.inertia=1"]).unwrap_err();
+        assert!(e.contains("top_drive.motr: unknown field `motr`"), "{e}");
+        let e = checked(&["meta.name.x=1"]).unwrap_err();
+        assert!(
+            e.contains("meta.name is a value in the scenario, not a table"),
+            "{e}"
+        );
+        let e = checked(&["top_drive.drive_mode"]).unwrap_err();
         assert!(e.contains("expected key.path=value"), "{e}");
+        // A unit range, named by the section's key.
+        let e = checked(&["top_drive.motor.rated_voltage=-1"]).unwrap_err();
+        assert!(
+            e.contains("top_drive.motor.rated_voltage = -1 V is outside its physical range [1, inf] (topdrive parameter motor_rated_voltage)"),
+            "{e}"
+        );
+        // The old layout's spelling on a file of the new one that says the same: refused, not
+        // silently one or the other.
+        let e = checked(&["rig.top_drive.drive=vfd"]).unwrap_err();
+        assert!(e.contains("top_drive.drive_mode is given twice"), "{e}");
+        // What the exporter makes is refused where it would be ignored.
+        let e = checked(&["top_drive.gearbox.ratio=30"]).unwrap_err();
+        assert!(
+            e.contains("top_drive.gearbox.ratio: set by the highest speed set-point"),
+            "{e}"
+        );
+        let e = checked(&["operation.quill_force=1"]).unwrap_err();
+        assert!(
+            e.contains("operation.quill_force: set by the drill string"),
+            "{e}"
+        );
     }
 }

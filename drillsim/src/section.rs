@@ -61,6 +61,63 @@ fn over(mut defaults: toml::Table, section: toml::Table) -> toml::Table {
     defaults
 }
 
+/// Where the parameter `name` of the unit's `table` lives in its configuration `config`
+/// (`motor.stator_resistance` for the top drive's `motor_stator_resistance`): the one key whose
+/// value changes when the parameter is changed. The table declares each parameter once, by
+/// its FMU name and its field; this finds the field's key without a second list of names.
+pub fn key_of<C: Serialize + Clone>(
+    table: &[fmi2::Parameter<C>],
+    name: &str,
+    config: &C,
+) -> Option<String> {
+    let spec = table.iter().find(|p| p.name == name)?;
+    let mut changed = config.clone();
+    let value = spec.get(&mut changed);
+    let other = match spec.enumeration_type() {
+        // Any other item: the field is an enum, written as the item's name.
+        Some(ty) => ty
+            .items
+            .iter()
+            .map(|i| f64::from(i.value))
+            .find(|v| *v != value)?,
+        None if value.is_finite() => value + 1.0 + value.abs(),
+        None => 1.0,
+    };
+    spec.set(&mut changed, other);
+    let before = toml::Value::try_from(config).ok()?;
+    let after = toml::Value::try_from(&changed).ok()?;
+    differs(&before, &after)
+}
+
+/// The path of the first leaf where `a` and `b` differ (`a.b`, `list[2].c`); none if equal.
+fn differs(a: &toml::Value, b: &toml::Value) -> Option<String> {
+    match (a, b) {
+        (toml::Value::Table(a), toml::Value::Table(b)) => a.iter().find_map(|(k, x)| {
+            let y = b.get(k)?;
+            differs(x, y).map(|inner| {
+                if inner.is_empty() {
+                    k.clone()
+                } else if inner.starts_with('[') {
+                    format!("{k}{inner}")
+                } else {
+                    format!("{k}.{inner}")
+                }
+            })
+        }),
+        (toml::Value::Array(a), toml::Value::Array(b)) => {
+            a.iter().zip(b).enumerate().find_map(|(i, (x, y))| {
+                differs(x, y).map(|inner| match inner.as_str() {
+                    "" => format!("[{i}]"),
+                    _ if inner.starts_with('[') => format!("[{i}]{inner}"),
+                    _ => format!("[{i}].{inner}"),
+                })
+            })
+        }
+        (a, b) if a != b => Some(String::new()),
+        _ => None,
+    }
+}
+
 /// The section holds `path` (`a.b`).
 fn has(section: &toml::Table, path: &str) -> bool {
     let mut table = section;
@@ -127,5 +184,31 @@ mod tests {
         )
         .unwrap_err();
         assert_eq!(e, ["bha.wall.stiffness: set by the rock, not here"]);
+    }
+
+    #[test]
+    fn a_parameter_is_found_by_its_field() {
+        let td = fmu_topdrive::Params::default();
+        let table = &fmu_topdrive::parameters::PARAMETERS;
+        let key = |name| key_of(table, name, &td);
+        assert_eq!(
+            key("motor_stator_resistance").as_deref(),
+            Some("motor.stator_resistance")
+        );
+        assert_eq!(key("motor_pole_pairs").as_deref(), Some("motor.pole_pairs"));
+        assert_eq!(key("drive_mode").as_deref(), Some("drive_mode"));
+        assert_eq!(key("control_mode").as_deref(), Some("control.mode"));
+        assert_eq!(
+            key("mud_flow_mean").as_deref(),
+            Some("pumps.mean_flow_rate")
+        );
+        assert_eq!(key("no_such_parameter"), None);
+        // Every row of every table this reads is found, each at its own key.
+        let keys: Vec<String> = table.iter().filter_map(|p| key(p.name)).collect();
+        assert_eq!(keys.len(), table.len());
+        let mut unique = keys.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), keys.len());
     }
 }

@@ -17,6 +17,7 @@
 //!   the `DefaultExperiment` (libcosim's SSP parser takes its algorithm from it, so no
 //!   separate `OspSystemStructure.xml` is needed).
 
+use master::schedule::Change;
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -179,16 +180,20 @@ pub struct Case<'a> {
     pub description: &'a str,
     pub stop_time: f64,
     pub step: f64,
+    /// The operation sequence, written as a `drillsim.schedule` annotation of the
+    /// DefaultExperiment (none: no annotation).
+    pub schedule: Vec<Change>,
 }
 
 impl<'a> Case<'a> {
-    pub fn of(scenario: &'a Scenario) -> Self {
-        Case {
+    pub fn of(scenario: &'a Scenario) -> Result<Self, String> {
+        Ok(Case {
             name: &scenario.meta.name,
             description: &scenario.meta.description,
             stop_time: scenario.simulation.stop_time,
             step: scenario.simulation.step,
-        }
+            schedule: crate::schedule::changes(scenario)?,
+        })
     }
 }
 
@@ -391,8 +396,38 @@ fn write_ssd(w: &mut W, case: &Case, system: &System, members: &[Member]) -> io:
                                     })?;
                                     Ok(())
                                 })?;
+                            if !case.schedule.is_empty() {
+                                write_schedule(w, &case.schedule)?;
+                            }
                             Ok(())
                         })?;
+                    Ok(())
+                })?;
+            Ok(())
+        })?;
+    Ok(())
+}
+
+/// The operation sequence as an annotation of the experiment (SSP 1.0 has no element for
+/// values that change during a run; a tool that does not know the type skips it):
+/// `<ds:Change at ramp component variable value/>` per change, in the semantics of
+/// `master::schedule` (docs/PORTS.md §8).
+fn write_schedule(w: &mut W, schedule: &[Change]) -> io::Result<()> {
+    w.create_element("ssc:Annotation")
+        .with_attribute(("type", master::ssp_system::SCHEDULE_ANNOTATION))
+        .write_inner_content(|w| {
+            w.create_element("ds:Schedule")
+                .with_attribute(("xmlns:ds", master::ssp_system::SCHEDULE_NAMESPACE))
+                .write_inner_content(|w| {
+                    for c in schedule {
+                        w.create_element("ds:Change")
+                            .with_attribute(("at", Shortest(c.at).to_string().as_str()))
+                            .with_attribute(("ramp", Shortest(c.ramp).to_string().as_str()))
+                            .with_attribute(("component", c.unit.as_str()))
+                            .with_attribute(("variable", c.variable.as_str()))
+                            .with_attribute(("value", Shortest(c.value).to_string().as_str()))
+                            .write_empty()?;
+                    }
                     Ok(())
                 })?;
             Ok(())
@@ -1012,7 +1047,7 @@ pub fn write_with(scenario: &Scenario, dir: &Path, request: &Request) -> Result<
         println!("{line}");
     }
     let target = request.out.clone().unwrap_or_else(|| dir.join(FILE_NAME));
-    write_members(&Case::of(scenario), &members, &target)?;
+    write_members(&Case::of(scenario)?, &members, &target)?;
     println!("wrote {}", target.display());
     Ok(target)
 }
@@ -1069,6 +1104,12 @@ mod tests {
             name: name.into(),
             value_reference: 0,
             causality: causality.into(),
+            variability: if causality == "parameter" {
+                "fixed"
+            } else {
+                "continuous"
+            }
+            .into(),
             kind: Kind::Real,
             unit: unit.into(),
             start: Some(0.0),
@@ -1099,7 +1140,7 @@ mod tests {
         let s = scenario();
         let units = our_units(&s);
         let members = members(&units);
-        let xml = system_description(&Case::of(&s), &members).expect("writes");
+        let xml = system_description(&Case::of(&s).expect("case"), &members).expect("writes");
         let system_head = &xml[xml.find("<ssd:System ").expect("a system")
             ..xml.find("<ssd:Elements>").expect("elements")];
         assert!(
@@ -1135,7 +1176,7 @@ mod tests {
     fn the_step_is_in_the_osp_and_omsimulator_annotations() {
         let s = scenario();
         let members = members(&our_units(&s));
-        let xml = system_description(&Case::of(&s), &members).expect("writes");
+        let xml = system_description(&Case::of(&s).expect("case"), &members).expect("writes");
         let d = parse(&xml).expect("reads back");
         assert_eq!(d.step, Some(s.simulation.step));
         assert_eq!(d.stop_time, Some(s.simulation.stop_time));
@@ -1226,7 +1267,7 @@ mod tests {
             6,
             "{notes:#?}"
         );
-        let xml = system_description(&Case::of(&s), &members).expect("writes");
+        let xml = system_description(&Case::of(&s).expect("case"), &members).expect("writes");
         assert!(
             !xml.contains("bit_force_d_position") && !xml.contains("bit_motion_time"),
             "{xml}"

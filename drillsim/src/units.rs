@@ -77,6 +77,9 @@ pub struct Unit {
     pub check: fn(&Scenario) -> Vec<String>,
     pub parameters: fn() -> String,
     pub parameter_names: fn() -> Vec<&'static str>,
+    /// The value of item `item` of its enumeration parameter `parameter` (an error lists the
+    /// items); `None`: it has no enumeration parameter of that name.
+    pub item_value: fn(parameter: &str, item: &str) -> Option<Result<i32, String>>,
     /// A bit–rock law's part of the entry.
     pub law: Option<LawEntry>,
 }
@@ -115,6 +118,25 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
+        item_value: |parameter, item| {
+            let ty = R::PARAMETERS
+                .iter()
+                .find(|p| p.name == parameter)?
+                .enumeration_type()?;
+            Some(
+                ty.items
+                    .iter()
+                    .find(|i| i.name == item)
+                    .map(|i| i.value)
+                    .ok_or_else(|| {
+                        format!(
+                            "\"{item}\" is no item of {}: the items are {}",
+                            ty.name,
+                            ty.allowed()
+                        )
+                    }),
+            )
+        },
         law: None,
     }
 }
@@ -354,12 +376,37 @@ impl Registered for TopDrive {
     fn config(s: &Scenario) -> Result<fmu_topdrive::fmu::TopDriveConfig, String> {
         Ok(configs::topdrive_config(s))
     }
+    /// Named as the scenario's `[top_drive]` holds them (its section is the unit's parameters),
+    /// with the FMU parameter's name.
     fn problems(c: &fmu_topdrive::fmu::TopDriveConfig) -> Vec<String> {
+        use fmu_topdrive::ParamError as E;
+        let key = |name: &str| {
+            crate::section::key_of(&fmu_topdrive::parameters::PARAMETERS, name, &c.params)
+                .map_or_else(
+                    || format!("top_drive: parameter {name}"),
+                    |k| format!("top_drive.{k}"),
+                )
+        };
         c.params
-            .validate()
-            .err()
-            .map(|e| format!("top drive: {e}"))
+            .problems()
             .into_iter()
+            .map(|e| match e {
+                E::Range { name, message } => {
+                    let said = message
+                        .trim_start_matches("parameter ")
+                        .trim_start_matches(name);
+                    format!("{}{said} (topdrive parameter {name})", key(name))
+                }
+                E::Inconsistent {
+                    name,
+                    value,
+                    reason,
+                } => format!(
+                    "{} = {}: {reason} (topdrive parameter {name})",
+                    key(name),
+                    fmi2::Shortest(value)
+                ),
+            })
             .collect()
     }
 }

@@ -196,6 +196,14 @@ pub fn check<P: Clone>(table: &[Parameter<P>], p: &P) -> Result<(), String> {
 /// enumeration's value is always one of its items; here it is checked that the field is of
 /// the type the row names.)
 pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<String> {
+    named_problems(table, p)
+        .into_iter()
+        .map(|(_, m)| m)
+        .collect()
+}
+
+/// [`problems`], each with the name of the parameter it is about.
+pub fn named_problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<(&'static str, String)> {
     let mut p = p.clone();
     table
         .iter()
@@ -206,14 +214,14 @@ pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<String> {
             {
                 let actual = field(&mut p).enumeration_type().name;
                 return (actual != type_name).then(|| {
-                    format!(
+                    (spec.name, format!(
                         "parameter {}: the table names the enumeration {type_name}, the field is a {actual}",
                         spec.name
-                    )
+                    ))
                 });
             }
             let value = spec.get(&mut p);
-            spec.check(value).err()
+            spec.check(value).err().map(|m| (spec.name, m))
         })
         .collect()
 }

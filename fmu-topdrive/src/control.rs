@@ -28,7 +28,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which control the top drive runs (`[rig.top_drive] control`).
+/// Which control the top drive runs (`[top_drive] control.mode`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ControlMode {
@@ -74,7 +74,7 @@ impl fmi2::Enumeration for ControlMode {
 /// stick-slip frequency of 1.8 rad/s; a scenario's export retunes them for its string
 /// ([`Tuning::gains`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ControlParams {
     pub mode: ControlMode,
     /// soft_torque: proportional gain of the speed loop [N·m·s/rad], the damper (3Z tuned).

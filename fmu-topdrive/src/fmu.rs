@@ -21,7 +21,7 @@ pub struct TopDriveFmu {
 /// and the start values of the inputs (an unconnected input keeps its start value, so the
 /// scenario's setpoints go here).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TopDriveConfig {
     pub params: Params,
     pub inputs: Inputs,

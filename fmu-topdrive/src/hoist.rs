@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct HoistParams {
     /// Cable-and-derrick spring constant [N/m] (Table B.1).
     pub cable_stiffness: f64,
@@ -144,7 +144,7 @@ impl fmi2::Enumeration for AutoDrillerState {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AutoDrillerParams {
     /// Axial stiffness of the string the WOB loop is tuned for [N/m]: 4 km of 4" drill pipe,
     /// E A / L ≈ 1.5e5 N/m. Between the block and the rock the string is what gives.

@@ -53,7 +53,7 @@ use supply::{DriveFeedback, DriveMode, DriveOutput, VfdParams};
 
 /// All parameters. `Default` is the thesis's case (Table B.1, Appx C).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Params {
     pub motor: MotorParams,
     pub drive_mode: DriveMode,
@@ -87,22 +87,32 @@ impl Default for Params {
 }
 
 impl Params {
-    /// Check every parameter; the error names the first bad one and its value. The ranges
-    /// are the table's (`parameters::PARAMETERS`); what one value alone cannot say is here.
+    /// The first of [`Params::problems`], if any.
     pub fn validate(&self) -> Result<(), ParamError> {
-        fmi2::parameter::check(&parameters::PARAMETERS, self).map_err(ParamError::Range)?;
-        let inconsistent = |name, value, reason: &str| {
-            Err(ParamError::Inconsistent {
+        self.problems().into_iter().next().map_or(Ok(()), Err)
+    }
+
+    /// Every parameter the top drive cannot run with, each naming the parameter and its value.
+    /// The ranges are the table's (`parameters::PARAMETERS`); what one value alone cannot say
+    /// is here.
+    pub fn problems(&self) -> Vec<ParamError> {
+        let mut problems: Vec<ParamError> =
+            fmi2::parameter::named_problems(&parameters::PARAMETERS, self)
+                .into_iter()
+                .map(|(name, message)| ParamError::Range { name, message })
+                .collect();
+        let mut inconsistent = |name, value, reason: String| {
+            problems.push(ParamError::Inconsistent {
                 name,
                 value,
-                reason: reason.to_string(),
+                reason,
             })
         };
         if self.vfd.boost_voltage >= self.motor.rated_voltage {
-            return inconsistent(
+            inconsistent(
                 "vfd_boost_voltage",
                 self.vfd.boost_voltage,
-                "must be below motor_rated_voltage",
+                "must be below motor_rated_voltage".into(),
             );
         }
         // The mitigating modes act through the drive's speed loop; on the fixed supply there
@@ -110,37 +120,37 @@ impl Params {
         if self.control.mode != ControlMode::Stiff
             && self.drive_mode != DriveMode::VariableFrequency
         {
-            return inconsistent(
+            inconsistent(
                 "control_mode",
                 self.control.mode as u8 as f64,
-                "soft_torque (1) and z_torque (2) act through the V/f drive: needs drive_mode = 1",
+                "soft_torque (1) and z_torque (2) act through the V/f drive: needs drive_mode = variable_frequency (1)".into(),
             );
         }
         if self.control.mode == ControlMode::SoftTorque && self.control.soft_torque_gain == 0.0 {
-            return inconsistent(
+            inconsistent(
                 "soft_torque_gain",
                 0.0,
-                "must be > 0 with control_mode = 1 (soft_torque): the drive would not hold the speed",
+                "must be > 0 with control_mode = 1 (soft_torque): the drive would not hold the speed".into(),
             );
         }
         let pumps = &self.pumps;
         if pumps.pulsation_amplitude > pumps.mean_flow_rate {
-            return inconsistent(
+            inconsistent(
                 "mud_flow_pulsation_amplitude",
                 pumps.pulsation_amplitude,
-                &format!(
+                format!(
                     "exceeds mud_flow_mean = {} m3/s; the rule is mud_flow_pulsation_amplitude <= mud_flow_mean, for the flow Q_m + Q_a sin(q t) would run the pumps backwards (with mud_flow_mean = 0, set mud_flow_pulsation_amplitude = 0 too)",
                     fmi2::Shortest(pumps.mean_flow_rate)
                 ),
             );
         }
-        Ok(())
+        problems
     }
 }
 
 /// Inputs, held over a step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Inputs {
     /// Axial force from the string at the quill [N], positive in compression.
     pub quill_force: f64,

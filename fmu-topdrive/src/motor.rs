@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Electrical and mechanical data of the motor. Defaults: the thesis's 500 hp, 2300 V, 4-pole,
 /// 60 Hz machine (Table B.1, Appx C "Induction motor constant").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct MotorParams {
     /// Rated (line-to-line RMS) supply voltage [V].
     pub rated_voltage: f64,

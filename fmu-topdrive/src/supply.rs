@@ -47,7 +47,7 @@ impl fmi2::Enumeration for DriveMode {
 /// Data of the variable-frequency drive and its speed controller (docs/MODEL.md §2.2; the thesis
 /// has none, values are what a drive of this 500 hp motor would be set to, see each field).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct VfdParams {
     /// Stator frequency at which the rated voltage is reached [rad/s]; above it the voltage is
     /// held (field weakening).

@@ -1,7 +1,8 @@
 //! The co-simulation algorithm, its one job: advance a connected [`System`] from start to stop
 //! — initialization (the ports iterated to rest), the coupling schemes, the grid of
 //! communication points and the stepping loop. What is recorded is the observer's
-//! ([`crate::observer`]), the start values set by name the overrides' ([`crate::overrides`]).
+//! ([`crate::observer`]), the start values set by name the overrides' ([`crate::overrides`]),
+//! the values set during the run the schedule's ([`crate::schedule`]).
 //!
 //! Gauss–Seidel bottom-up (the default), per step t → t + h: the units from the bottom of the
 //! chain up (the last of `System::slaves` first, a source at the top last), each taking its
@@ -28,6 +29,7 @@ use std::time::Instant;
 
 use crate::observer::{Recorder, Recording, Results};
 use crate::overrides;
+use crate::schedule::Schedule;
 use crate::slave::Slave;
 use crate::system::{self, System};
 
@@ -73,6 +75,8 @@ pub struct Options {
     /// Start values set in initialization mode, before the ports are settled:
     /// (unit, variable, value) for inputs and parameters (Real; Integer whole; Boolean 0/1).
     pub overrides: Vec<(String, String, f64)>,
+    /// Values set while the run steps (an operation sequence: [`crate::schedule`]).
+    pub schedule: Vec<crate::schedule::Change>,
     pub scheme: Scheme,
     /// Connect only the six variables of each port, not the optional interface linearisation
     /// and motion time: what a vendor unit that does not offer them gets.
@@ -215,10 +219,11 @@ pub fn check_run_length(step: f64, span: f64) -> Result<(), String> {
 /// so far and the reason in `Results::stopped`; an error before the first step is an `Err`.
 pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
     options.check()?;
+    let schedule = Schedule::resolve(system, &options.schedule, options.start, options.stop)?;
     let (mut plans, n_signals) = plan(system);
     let mut signals = vec![0.0; n_signals];
     initialize(system, &mut plans, &mut signals, options)?;
-    step_to_stop(system, plans, signals, options)
+    step_to_stop(system, plans, signals, schedule, options)
 }
 
 /// The value every connected input has once the system is initialized (iterated to rest):
@@ -292,6 +297,7 @@ fn step_to_stop(
     system: &mut System,
     mut plans: Vec<Plan>,
     mut signals: Vec<f64>,
+    mut schedule: Schedule,
     options: &Options,
 ) -> Result<Results, String> {
     let grid = StepGrid::new(options.start, options.stop, options.step);
@@ -322,6 +328,10 @@ fn step_to_stop(
             break;
         }
         let (time, h) = grid.step(n);
+        if let Err(e) = schedule.apply(system, time, h) {
+            stopped = Some(e);
+            break;
+        }
         let held = match options.scheme {
             Scheme::Jacobi => {
                 held.copy_from_slice(&signals);

@@ -334,6 +334,7 @@ pub fn variables(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
                 name: v.name.clone(),
                 value_reference: v.value_reference,
                 causality: causality.into(),
+                variability: format!("{:?}", v.variability.unwrap_or_default()).to_lowercase(),
                 kind,
                 unit,
                 start,

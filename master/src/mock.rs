@@ -108,8 +108,10 @@ pub struct Spring {
     stiffness: f64,
     /// An Integer parameter (at least 1) with no effect on the motion: for the overrides.
     coils: i32,
-    /// A Boolean parameter: the lower mass held where it starts.
+    /// A Boolean parameter, tunable: the lower mass held where it is.
     clamped: bool,
+    /// An input no connection drives, shown as `push_seen` (for the schedule).
+    push: f64,
     /// A step from this time on fails [s].
     fail_at: f64,
     position: f64,
@@ -158,6 +160,7 @@ impl Model for Spring {
             stiffness: c.stiffness,
             coils: 1,
             clamped: false,
+            push: 0.0,
             fail_at: c.fail_at,
             position: c.position,
             velocity: 0.0,
@@ -176,7 +179,8 @@ impl Model for Spring {
             Variable::integer_parameter("coils", "coils", 0, 1000, |s: &mut Spring| &mut s.coils),
             Variable::boolean_parameter("clamped", "the lower mass held", |s: &mut Spring| {
                 &mut s.clamped
-            }),
+            })
+            .tunable(),
             Variable::input("bit_position", "m", "x₁", |s: &mut Spring| {
                 &mut s.upper_position
             }),
@@ -200,6 +204,18 @@ impl Model for Spring {
             Variable::output("coil_stretch[1]", "m", "per coil", |s: &mut Spring| {
                 &mut s.coil_stretch
             }),
+            Variable::input(
+                "push",
+                "N",
+                "unconnected, shown as push_seen",
+                |s: &mut Spring| &mut s.push,
+            ),
+            Variable::output(
+                "push_seen",
+                "N",
+                "push at the last step",
+                |s: &mut Spring| &mut s.push,
+            ),
         ]
     }
 
@@ -353,6 +369,7 @@ pub fn options(step: f64, stop: f64, record: f64, scheme: crate::Scheme) -> crat
         record_interval: record,
         progress: false,
         overrides: Vec::new(),
+        schedule: Vec::new(),
         scheme,
         ports_only: false,
         recording: crate::Recording::default(),

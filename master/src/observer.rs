@@ -400,6 +400,7 @@ mod tests {
                 "spring.position",
                 "spring.velocity",
                 "spring.probe[1]",
+                "spring.push_seen",
             ]
         );
         assert_eq!(r.units[..4], ["s", "N", "N/m", "m"]);

@@ -21,6 +21,9 @@ pub struct VarInfo {
     pub value_reference: u32,
     /// `input`, `output`, `parameter`, `local`, ...
     pub causality: String,
+    /// `fixed`, `tunable`, `discrete`, `continuous`, `constant`: a parameter is set while the
+    /// run steps only when `tunable`.
+    pub variability: String,
     pub kind: Kind,
     pub unit: String,
     pub start: Option<f64>,
@@ -94,6 +97,7 @@ impl<M: Model> InProcess<M> {
                     name: v.name.clone(),
                     value_reference: i as u32,
                     causality: format!("{:?}", v.causality).to_lowercase(),
+                    variability: format!("{:?}", v.variability).to_lowercase(),
                     kind,
                     unit,
                     start,

@@ -13,6 +13,7 @@ use quick_xml::Reader;
 
 use super::archive;
 use super::isolated::{self, Isolation};
+use super::schedule::Change;
 use super::slave::{Kind, Slave};
 use super::system::{Connection, System, MOTION};
 
@@ -31,13 +32,40 @@ pub struct Description {
     /// baseStepSize` on the DefaultExperiment, else OMSimulator's `oms:FixedStepMaster
     /// stepSize` on the system (SSP 1.0 itself has none).
     pub step: Option<f64>,
+    /// The operation sequence of a [`SCHEDULE_ANNOTATION`] annotation, in the file's order.
+    pub schedule: Vec<Change>,
 }
+
+/// The annotation type that carries an operation sequence (values set during the run,
+/// [`crate::schedule`]): `<ds:Schedule>` of `<ds:Change at ramp component variable value/>`.
+pub const SCHEDULE_ANNOTATION: &str = "drillsim.schedule";
+pub const SCHEDULE_NAMESPACE: &str = "urn:drillsim:schedule";
 
 fn attribute(e: &BytesStart, name: &str) -> Option<String> {
     e.attributes()
         .flatten()
         .find(|a| a.key.local_name().as_ref() == name.as_bytes())
         .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
+}
+
+/// One `<ds:Change>` of a schedule annotation; every attribute is needed (`ramp` 0: at once).
+fn change(e: &BytesStart) -> Result<Change, String> {
+    let text = |name: &str| {
+        attribute(e, name).ok_or_else(|| format!("a schedule's Change without {name}"))
+    };
+    let number = |name: &str| -> Result<f64, String> {
+        let t = text(name)?;
+        t.trim()
+            .parse()
+            .map_err(|_| format!("a schedule's Change: {name}=\"{t}\" is not a number"))
+    };
+    Ok(Change {
+        at: number("at")?,
+        ramp: number("ramp")?,
+        unit: text("component")?,
+        variable: text("variable")?,
+        value: number("value")?,
+    })
 }
 
 /// Read `SystemStructure.ssd`. Parameter names of a set bound at the system are
@@ -64,6 +92,7 @@ pub fn parse(xml: &str) -> Result<Description, String> {
     // the parameter being read.
     let (mut component, mut prefix, mut parameter): (Option<String>, String, Option<String>) =
         (None, String::new(), None);
+    let mut in_schedule = false;
     loop {
         let event = reader
             .read_event()
@@ -76,6 +105,7 @@ pub fn parse(xml: &str) -> Result<Description, String> {
                     b"Component" => component = None,
                     b"ParameterBinding" => prefix.clear(),
                     b"Parameter" => parameter = None,
+                    b"Annotation" => in_schedule = false,
                     _ => {}
                 }
                 continue;
@@ -133,6 +163,11 @@ pub fn parse(xml: &str) -> Result<Description, String> {
             b"DefaultExperiment" => {
                 d.stop_time = attribute(e, "stopTime").and_then(|t| t.parse().ok());
             }
+            b"Annotation" => {
+                in_schedule =
+                    attribute(e, "type").as_deref() == Some(SCHEDULE_ANNOTATION) && !empty;
+            }
+            b"Change" if in_schedule => d.schedule.push(change(e)?),
             b"FixedStepAlgorithm" => osp_step = osp_step.or(step(e, "baseStepSize")?),
             b"FixedStepMaster" => oms_step = oms_step.or(step(e, "stepSize")?),
             _ => {}
@@ -277,6 +312,8 @@ pub struct Loaded {
     pub stop_time: Option<f64>,
     /// The step the file says it was made for ([`Description::step`]).
     pub step: Option<f64>,
+    /// Values set during the run ([`Description::schedule`]).
+    pub schedule: Vec<Change>,
 }
 
 /// Load an SSP: unpack it ([`archive::unpack`]), check its structure ([`validate`]), load
@@ -349,6 +386,7 @@ pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
         parameters: d.parameters,
         stop_time: d.stop_time,
         step: d.step,
+        schedule: d.schedule,
     })
 }
 

@@ -44,7 +44,7 @@ def test_equilibrium_start_stays_at_rest(full_set, tmp_path):
         "at-rest",
         [
             ('mode = "auto_driller_wob"', 'mode = "prescribed_velocity"'),
-            ("[rig.pumps]\non = true", "[rig.pumps]\non = false"),
+            ("pumps_on = true", "pumps_on = false"),
             ('mode = "constant_speed"', 'mode = "none"'),
             ("off_bottom = 0.0", "off_bottom = 0.05"),
             ("rotor_mass = 70.0", "rotor_mass = 0.0"),  # no motor, no power section
@@ -238,7 +238,7 @@ def test_control_modes_mitigate_v7_stick_slip(fmu_dir, tmp_path):
     for mode, number in (("stiff", 0), ("soft_torque", 1), ("z_torque", 2)):
         fmus = None if not runs else tmp_path / "stiff" / "fmus"
         runs[mode] = drillsim(fmus, tmp_path / mode, scenario="vertical-stick-slip", stop=seconds(V7_STOP),
-                              window=V7_WINDOW, skip=("bha",), withs=("rig.top_drive.drive=vfd",),
+                              window=V7_WINDOW, skip=("bha",), withs=("top_drive.drive_mode=variable_frequency",),
                               sets=(f"topdrive.control_mode={number}",))
     for mode, run in runs.items():
         print(mode, run.summary["stick_slip"], f"WOB {run.summary['mean_wob'] / 1e3:.1f} kN")

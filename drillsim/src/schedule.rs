@@ -1,0 +1,134 @@
+//! The scenario's `[[schedule]]` as the master's changes: each `unit.variable = value` of an
+//! entry becomes one [`Change`] at the entry's time and ramp. A value is a number, a boolean
+//! (0 or 1) or, for an enumeration parameter of one of drillsim's units, the item's name
+//! (`topdrive.hoist_mode = "prescribed_velocity"`). Whether the variable can be scheduled (an
+//! unconnected input, a tunable parameter) is the master's to check against the units that
+//! run (`master::schedule`), before the first step.
+
+use master::schedule::Change;
+
+use crate::scenario::Scenario;
+
+/// Every change the scenario's schedule makes; every problem named, at once.
+pub fn changes(s: &Scenario) -> Result<Vec<Change>, String> {
+    let mut changes = Vec::new();
+    let mut problems = Vec::new();
+    for (i, entry) in s.schedule.iter().enumerate() {
+        if entry.set.is_empty() {
+            problems.push(format!(
+                "schedule[{i}]: sets nothing (give unit.variable = value)"
+            ));
+        }
+        for (unit, variables) in &entry.set {
+            let toml::Value::Table(variables) = variables else {
+                problems.push(format!(
+                    "schedule[{i}].{unit}: expected unit.variable = value (a unit's table)"
+                ));
+                continue;
+            };
+            for (variable, value) in variables {
+                match number(unit, variable, value) {
+                    Ok(value) => changes.push(Change {
+                        at: entry.at,
+                        ramp: entry.ramp,
+                        unit: unit.clone(),
+                        variable: variable.clone(),
+                        value,
+                    }),
+                    Err(e) => problems.push(format!("schedule[{i}].{unit}.{variable}: {e}")),
+                }
+            }
+        }
+    }
+    match problems.is_empty() {
+        true => Ok(changes),
+        false => Err(problems.join("\n")),
+    }
+}
+
+/// The largest value the schedule sets `unit.variable` to, if it sets it (a schedule that
+/// does not read is refused elsewhere: [`changes`]).
+pub fn largest(s: &Scenario, unit: &str, variable: &str) -> Option<f64> {
+    changes(s)
+        .ok()?
+        .iter()
+        .filter(|c| c.unit == unit && c.variable == variable)
+        .map(|c| c.value)
+        .reduce(f64::max)
+}
+
+/// A scheduled value as the number the master sets.
+fn number(unit: &str, variable: &str, value: &toml::Value) -> Result<f64, String> {
+    match value {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        toml::Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
+        toml::Value::String(item) => crate::units::all()
+            .iter()
+            .filter(|u| u.part == unit || u.id == unit)
+            .find_map(|u| (u.item_value)(variable, item))
+            .unwrap_or_else(|| {
+                Err(format!(
+                    "\"{item}\": a name is an enumeration item, and {unit} has no enumeration parameter {variable}"
+                ))
+            })
+            .map(f64::from),
+        other => Err(format!("{other}: give a number, true/false or an item's name")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(schedule: &str) -> Result<Scenario, String> {
+        let text = include_str!("../../scenarios/vertical-stick-slip.toml").to_string() + schedule;
+        Scenario::parse(&text)
+    }
+
+    #[test]
+    fn entries_become_changes_names_and_booleans_as_numbers() {
+        let s = scenario(
+            "[[schedule]]\nat = 5.0\nramp = 10.0\ntopdrive.speed_setpoint = 16.76\n\n\
+             [[schedule]]\nat = 20.0\ntopdrive.hoist_mode = \"prescribed_velocity\"\n\
+             topdrive.block_velocity_setpoint = -0.1\ntopdrive.pumps_on = false\n",
+        )
+        .expect("scenario");
+        let c = changes(&s).expect("changes");
+        let seen: Vec<(f64, f64, &str, f64)> = c
+            .iter()
+            .map(|c| (c.at, c.ramp, c.variable.as_str(), c.value))
+            .collect();
+        assert_eq!(
+            seen,
+            [
+                (5.0, 10.0, "speed_setpoint", 16.76),
+                (20.0, 0.0, "block_velocity_setpoint", -0.1),
+                (20.0, 0.0, "hoist_mode", 0.0),
+                (20.0, 0.0, "pumps_on", 0.0),
+            ]
+        );
+        assert!(c.iter().all(|c| c.unit == "topdrive"));
+    }
+
+    #[test]
+    fn a_wrong_item_or_shape_is_named() {
+        let s = scenario(
+            "[[schedule]]\nat = 1.0\ntopdrive.hoist_mode = \"hover\"\ntopdrive.speed_setpoint = [1]\n\
+             [[schedule]]\nat = 2.0\n",
+        )
+        .expect("scenario");
+        let e = changes(&s).unwrap_err();
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(lines.len(), 3, "{e}");
+        assert!(lines[0].starts_with("schedule[0].topdrive.hoist_mode: \"hover\" is no item of HoistMode: the items are 0 (prescribed_velocity)"), "{e}");
+        assert_eq!(
+            lines[1],
+            "schedule[0].topdrive.speed_setpoint: [1]: give a number, true/false or an item's name"
+        );
+        assert_eq!(
+            lines[2],
+            "schedule[1]: sets nothing (give unit.variable = value)"
+        );
+    }
+}
