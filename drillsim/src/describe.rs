@@ -40,6 +40,16 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
             "off".into()
         }
     ));
+    for c in crate::schedule::changes(s)? {
+        let how = match c.ramp {
+            r if r > 0.0 => format!("ramped over {r} s"),
+            _ => "at once".into(),
+        };
+        out.push(format!(
+            "  schedule: at {} s, {}.{} to {} ({how})",
+            c.at, c.unit, c.variable, c.value
+        ));
+    }
     let f = &s.string.friction;
     out.push(format!(
         "string, top down: {} sections, {} segments; wall friction {} (axial {}/{}, rotating {}/{}, combined {}/{})",

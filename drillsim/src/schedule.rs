@@ -46,6 +46,24 @@ pub fn changes(s: &Scenario) -> Result<Vec<Change>, String> {
     }
 }
 
+/// The schedule against the scenario's own chain, its units in this process: every change
+/// names an input no connection drives, or a tunable parameter, of one of its units, inside
+/// the scenario's run (a run checks again against the units it runs: another `--stop`, a
+/// `--skip`, a vendor's unit).
+pub fn check(s: &Scenario) -> Result<(), String> {
+    if s.schedule.is_empty() {
+        return Ok(());
+    }
+    let changes = changes(s)?;
+    let parts: Vec<String> = crate::chain::CHAIN
+        .iter()
+        .map(|c| c.unit.to_string())
+        .collect();
+    let units = crate::monolithic::units(s, &parts)?;
+    let system = crate::chain::assemble(units, crate::chain::source_motion(s, &parts[0])?)?;
+    master::schedule::check(&system, &changes, 0.0, s.simulation.stop_time)
+}
+
 /// The largest value the schedule sets `unit.variable` to, if it sets it (a schedule that
 /// does not read is refused elsewhere: [`changes`]).
 pub fn largest(s: &Scenario, unit: &str, variable: &str) -> Option<f64> {
@@ -109,6 +127,27 @@ mod tests {
             ]
         );
         assert!(c.iter().all(|c| c.unit == "topdrive"));
+    }
+
+    #[test]
+    fn what_no_unit_of_the_chain_can_take_is_refused_when_the_scenario_is_read() {
+        let checked = |schedule: &str| scenario(schedule).and_then(crate::units::checked);
+        assert!(checked("[[schedule]]\nat = 1.0\ntopdrive.wob_setpoint = 5e4\n").is_ok());
+        let e = checked(
+            "[[schedule]]\nat = 1.0\ntopdrive.gear_ratio = 20.0\nbha.top_speed = 1.0\n\
+             [[schedule]]\nat = 99.0\ntopdrive.wob_setpoint = 5e4\n",
+        )
+        .unwrap_err();
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(
+            lines,
+            [
+                "schedule: bha.top_speed at 1 s: an input a connection drives: the connection would overwrite it",
+                "schedule: topdrive.gear_ratio at 1 s: a fixed parameter: it can only be set before the run (--set)",
+                "schedule: topdrive.wob_setpoint at 99 s: the time is outside the run [0, 30] s",
+            ],
+            "{e}"
+        );
     }
 
     #[test]

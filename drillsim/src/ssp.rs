@@ -1173,6 +1173,37 @@ mod tests {
     }
 
     #[test]
+    fn the_schedule_is_an_annotation_read_back_as_written() {
+        let mut s = scenario();
+        let members = members(&our_units(&s));
+        let none = system_description(&Case::of(&s).expect("case"), &members).expect("writes");
+        assert!(
+            !none.contains("drillsim.schedule"),
+            "no schedule, no annotation"
+        );
+        assert!(parse(&none).expect("reads").schedule.is_empty());
+        s.schedule = toml::from_str::<toml::Table>(
+            "[[schedule]]\nat = 5.0\nramp = 2.5\ntopdrive.speed_setpoint = 8.5\n\
+             [[schedule]]\nat = 9.0\ntopdrive.hoist_mode = \"prescribed_velocity\"\n",
+        )
+        .expect("toml")["schedule"]
+            .clone()
+            .try_into()
+            .expect("entries");
+        let case = Case::of(&s).expect("case");
+        let xml = system_description(&case, &members).expect("writes");
+        assert!(
+            xml.contains(r#"<ssc:Annotation type="drillsim.schedule">"#),
+            "{xml}"
+        );
+        assert_eq!(parse(&xml).expect("reads back").schedule, case.schedule);
+        assert_eq!(case.schedule.len(), 2);
+        // Another tool's annotation with a Change element is not ours.
+        let foreign = xml.replace(r#"type="drillsim.schedule""#, r#"type="org.other""#);
+        assert!(parse(&foreign).expect("reads").schedule.is_empty());
+    }
+
+    #[test]
     fn the_step_is_in_the_osp_and_omsimulator_annotations() {
         let s = scenario();
         let members = members(&our_units(&s));

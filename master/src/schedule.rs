@@ -21,6 +21,12 @@ pub struct Change {
     pub value: f64,
 }
 
+/// Whether `changes` can run on `system` from `start` to `stop` ([`Schedule::resolve`]'s
+/// checks, for a caller that checks before it runs).
+pub fn check(system: &System, changes: &[Change], start: f64, stop: f64) -> Result<(), String> {
+    Schedule::resolve(system, changes, start, stop).map(|_| ())
+}
+
 /// A change checked against the system it runs on.
 struct Resolved {
     change: Change,

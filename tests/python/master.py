@@ -9,7 +9,10 @@ fmpy.fmi2.FMU2Slave with the same scheme as the Rust master (master/src/):
 - fixed step, Gauss-Seidel bottom-up: each unit takes its inputs from the latest outputs, steps,
   and publishes its outputs; the time is t0 + n * h. Also Gauss-Seidel top-down and Jacobi
   (every unit takes the outputs of the previous communication point), as other masters step;
-- the optional interface linearisation outputs are connected where both sides offer them.
+- the optional interface linearisation outputs are connected where both sides offer them;
+- a schedule (the SSP's `drillsim.schedule` annotation, `read_schedule`) sets inputs and
+  tunable parameters at communication points before the step from there, at once or along a
+  ramp from the value when the ramp starts (master/src/schedule.rs).
 
 Usable as a module (`simulate(...)`) and as a script that writes a CSV and prints
 `real_time_factor X`.
@@ -141,21 +144,39 @@ def recorded_columns(slaves, connections):
 INITS = ("iterate", "once-bottom-up", "once-top-down")
 
 
-def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, scheme="gauss-seidel", init="iterate", linearisation=True, parameters=None):
+def read_schedule(ssp):
+    """The changes of an SSP's `drillsim.schedule` annotation: [{at, ramp, component,
+    variable, value}] in the file's order."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    changes = []
+    for annotation in root.iter("{http://ssp-standard.org/SSP1/SystemStructureCommon}Annotation"):
+        if annotation.get("type") != "drillsim.schedule":
+            continue
+        for c in annotation.iter("{urn:drillsim:schedule}Change"):
+            changes.append({"at": float(c.get("at")), "ramp": float(c.get("ramp")), "component": c.get("component"),
+                            "variable": c.get("variable"), "value": float(c.get("value"))})
+    return changes
+
+
+def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, scheme="gauss-seidel", init="iterate", linearisation=True, parameters=None, schedule=()):
     """Run and return (columns, rows as a 2-D array, wall seconds of the stepping loop).
     `scheme`: Gauss-Seidel bottom-up (the default), Gauss-Seidel top-down, or Jacobi (every
     unit from the same point with the previous step's outputs). `init`: iterate the ports in
     initialization mode (the default), or enter and leave it once per unit, bottom-up or
     top-down, exchanging nothing (what a container FMU does). `linearisation`: connect the
     optional interface linearisation where both sides offer it. `parameters`: {"unit.name":
-    value} of Real parameters, set before initialization."""
+    value} of Real parameters, set before initialization. `schedule`: `read_schedule`'s changes
+    of Real and Boolean inputs and tunable parameters."""
     if scheme not in SCHEMES:
         raise ValueError(f"scheme {scheme!r} is not one of {SCHEMES}")
     if init not in INITS:
         raise ValueError(f"init {init!r} is not one of {INITS}")
     slaves, connections, tmp = assemble(fmu_dir, motion, skip, linearisation=linearisation)
     try:
-        return _run(slaves, connections, stop, step, record, start, scheme, init, parameters or {})
+        return _run(slaves, connections, stop, step, record, start, scheme, init, parameters or {}, schedule)
     finally:
         for s in slaves:
             if isinstance(s, Unit):
@@ -167,8 +188,32 @@ def simulate(fmu_dir, stop, step, motion, record=1e-3, skip=(), start=0.0, schem
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _run(slaves, connections, stop, step, record, start, scheme, init, parameters):
+def _run(slaves, connections, stop, step, record, start, scheme, init, parameters, schedule=()):
     signals = {}
+    # In time order; each change: its slave, its value reference and type, the ramp's start value.
+    pending = []
+    for c in sorted(schedule, key=lambda c: c["at"]):
+        unit = next(s for s in slaves if s.name == c["component"])
+        var = unit.var[c["variable"]]
+        pending.append(dict(c, unit=unit, vr=var.valueReference, type=var.type, start=None))
+
+    def apply_schedule(t, h):
+        for c in [c for c in pending if t >= c["at"] - 1e-6 * h]:
+            fmu, vr = c["unit"].fmu, [c["vr"]]
+            share = 1.0
+            if c["ramp"] > 0:
+                if c["start"] is None:
+                    c["start"] = fmu.getReal(vr)[0]
+                share = min(max((t - c["at"]) / c["ramp"], 0.0), 1.0)
+            value = c["value"] if share >= 1.0 else c["start"] + (c["value"] - c["start"]) * share
+            if c["type"] == "Real":
+                fmu.setReal(vr, [value])
+            elif c["type"] == "Boolean":
+                fmu.setBoolean(vr, [value == 1.0])
+            else:
+                fmu.setInteger(vr, [int(value)])
+            if share >= 1.0:
+                pending.remove(c)
     # Which outputs each unit publishes and which inputs it takes, with their value
     # references, worked out once: the step loop below only moves numbers.
     publishes, takes = [], []
@@ -268,6 +313,7 @@ def _run(slaves, connections, stop, step, record, start, scheme, init, parameter
         t = point(n)
         h = step if n + 1 < steps else stop - t
         held = dict(signals) if scheme == "jacobi" else signals
+        apply_schedule(t, h)
         for i in order:
             take(i, held)
             s = slaves[i]

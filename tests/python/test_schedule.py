@@ -1,0 +1,48 @@
+"""The operation sequence (`[[schedule]]`): scenarios/vertical-rpm-ramp.toml ramps the rotary
+speed from 60 to 160 rpm at 100 kN, the string on the bit. Stick-slip at the start, none at the
+end, under the Rust master and under the fmpy master alike; the fmpy master reads the schedule
+from the exported SSP's `drillsim.schedule` annotation, so the file carries it."""
+
+import numpy as np
+
+import master
+from drillsim_run import drillsim, require
+
+STOP = 50.0
+STEP = 1e-3
+START_WINDOW = (15.0, 25.0)  # 60 rpm, stick-slip developed (the ramp starts at 25 s)
+END_WINDOW = (45.0, 50.0)  # 160 rpm, 10 s after the ramp
+
+
+def severity(time, speed, window):
+    """(max - min) / (2 mean) of the bit speed over the window, and the stuck fraction."""
+    w = speed[(time >= window[0]) & (time <= window[1])]
+    return (w.max() - w.min()) / (2 * w.mean()), float(np.mean(np.abs(w) < 0.1))
+
+
+def test_rpm_ramp_cures_stick_slip_in_both_masters(fmu_dir, tmp_path):
+    require(fmu_dir, "topdrive", "drillstring", "bitrock")
+    rust = drillsim(None, tmp_path / "rust", scenario="vertical-rpm-ramp", step=STEP, skip=("bha",), record=0.01)
+    t = rust["time"]
+    quill = rust["topdrive.quill_speed"]
+    # The set-point the schedule gives: 6.28 rad/s, then linear to 16.76 rad/s over 25-35 s.
+    for at, want in ((20.0, 6.28), (30.0, 6.28 + 0.5 * (16.76 - 6.28)), (40.0, 16.76)):
+        k = np.argmin(np.abs(t - at))
+        assert abs(quill[k] - want) < 0.03 * want, f"quill {quill[k]:.3f} rad/s at {at} s, set-point {want:.3f}"
+    start, stuck = severity(t, rust["bitrock.bit_speed"], START_WINDOW)
+    end, _ = severity(t, rust["bitrock.bit_speed"], END_WINDOW)
+    print(f"Rust master: severity {start:.3f} (stuck {100 * stuck:.0f} %) at 60 rpm, {end:.3f} at 160 rpm")
+    assert start > 1.0 and stuck > 0.2, (start, stuck)
+    assert end < 0.2, end
+
+    fmus = tmp_path / "rust" / "fmus"
+    schedule = master.read_schedule(fmus / "drilling.ssp")
+    assert schedule == [{"at": 25.0, "ramp": 10.0, "component": "topdrive", "variable": "speed_setpoint", "value": 16.76}]
+    still = {"velocity": 0.0, "speed": 0.0, "flow_mean": 0.0, "flow_amplitude": 0.0, "flow_frequency": 0.0}
+    names, rows, _ = master.simulate(fmus, STOP, STEP, still, record=0.01, skip=("bha",), schedule=schedule)
+    assert names == rust.names
+    # The same FMUs, scheme and points: the same numbers, the schedule's included.
+    for k, name in enumerate(names):
+        scale = max(np.max(np.abs(rust[name])), 1e-12)
+        assert np.max(np.abs(rows[:, k] - rust[name])) / scale < 1e-9, name
+    assert severity(rows[:, 0], rows[:, names.index("bitrock.bit_speed")], END_WINDOW)[0] < 0.2
