@@ -222,11 +222,12 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args.isolation,
     )?;
     let bit_length = scenario.bha.components.first().map_or(0.0, |c| c.length);
-    let intent = results::Intent {
-        wob_setpoint: (scenario.top_drive.hoist_mode == crate::scenario::HoistMode::Wob)
-            .then_some(scenario.operation.wob_setpoint),
-    };
-    let intent = with_overrides(intent, "topdrive", &options.overrides);
+    let mode = fmi2::Enumeration::value(scenario.top_drive.hoist_mode);
+    let intent = in_force(
+        (Some(f64::from(mode)), Some(scenario.operation.wob_setpoint)),
+        "topdrive",
+        &options,
+    );
     let summary = write_outputs(
         &scenario.meta.name,
         bit_length,
@@ -349,7 +350,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
             eprintln!("drillsim: {component} plays the {role} role (found by its ports)");
         }
     }
-    let intent = ssp_intent(&loaded.system, &options.overrides);
+    let intent = ssp_intent(&loaded.system, &options);
     let results = master::run(&mut loaded.system, &options)?;
     let summary = write_outputs(
         &loaded.name,
@@ -365,7 +366,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
 /// values its FMU declares, then the SSP's parameter values and `--set` (`overrides`).
-fn ssp_intent(system: &master::System, overrides: &[(String, String, f64)]) -> results::Intent {
+fn ssp_intent(system: &master::System, options: &Options) -> results::Intent {
     let Some((_, component)) = system
         .roles()
         .into_iter()
@@ -377,30 +378,45 @@ fn ssp_intent(system: &master::System, overrides: &[(String, String, f64)]) -> r
         return results::Intent::default();
     };
     let start = |name: &str| slave.var(name).and_then(|v| v.start);
-    let (mode, setpoint) = (start("hoist_mode"), start("wob_setpoint"));
-    let intent = results::Intent {
-        wob_setpoint: (mode == Some(1.0)).then_some(setpoint).flatten(),
-    };
-    with_overrides(intent, &component, overrides)
+    in_force(
+        (start("hoist_mode"), start("wob_setpoint")),
+        &component,
+        options,
+    )
 }
 
-/// `intent` with the top drive's hoist mode and WOB set-point as `overrides` set them.
-fn with_overrides(
-    mut intent: results::Intent,
+/// What the top drive's auto-driller is asked for at the end of the run: from its hoist mode
+/// and WOB set-point at the start (`start`), as the run's `--set` values and then its schedule
+/// (the changes up to the stop time, in time order) leave them.
+fn in_force(
+    start: (Option<f64>, Option<f64>),
     component: &str,
-    overrides: &[(String, String, f64)],
+    options: &Options,
 ) -> results::Intent {
-    let mut mode = intent.wob_setpoint.map(|_| 1.0);
-    let mut setpoint = intent.wob_setpoint;
-    for (_, variable, value) in overrides.iter().filter(|(c, ..)| c == component) {
-        match variable.as_str() {
-            "hoist_mode" => mode = Some(*value),
-            "wob_setpoint" => setpoint = Some(*value),
+    let (mut mode, mut setpoint) = start;
+    let overrides = options
+        .overrides
+        .iter()
+        .filter(|(c, ..)| c == component)
+        .map(|(_, v, x)| (v.as_str(), *x));
+    let mut changes: Vec<_> = options
+        .schedule
+        .iter()
+        .filter(|c| c.unit == component && c.at <= options.stop)
+        .collect();
+    changes.sort_by(|a, b| a.at.total_cmp(&b.at));
+    for (variable, value) in overrides.chain(changes.iter().map(|c| (c.variable.as_str(), c.value)))
+    {
+        match variable {
+            "hoist_mode" => mode = Some(value),
+            "wob_setpoint" => setpoint = Some(value),
             _ => {}
         }
     }
-    intent.wob_setpoint = if mode == Some(1.0) { setpoint } else { None };
-    intent
+    let holds_wob = fmi2::Enumeration::value(crate::scenario::HoistMode::Wob);
+    results::Intent {
+        wob_setpoint: setpoint.filter(|_| mode == Some(f64::from(holds_wob))),
+    }
 }
 
 fn finish(results: &Results, summary: &Value, args: &RunArgs) -> Result<(), String> {
@@ -852,6 +868,49 @@ pub fn source_json(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_wob_asked_for_is_the_one_in_force_at_the_stop() {
+        use master::schedule::Change;
+        let change = |at: f64, variable: &str, value: f64| Change {
+            at,
+            ramp: 0.0,
+            unit: "topdrive".into(),
+            variable: variable.into(),
+            value,
+        };
+        let options = |overrides: Vec<(String, String, f64)>, schedule: Vec<Change>| Options {
+            start: 0.0,
+            stop: 60.0,
+            step: 1e-3,
+            record_interval: 1e-2,
+            progress: false,
+            overrides,
+            schedule,
+            scheme: master::Scheme::GaussSeidel,
+            ports_only: false,
+            recording: Recording::default(),
+        };
+        let asked = |o: &Options| in_force((Some(1.0), Some(100e3)), "topdrive", o).wob_setpoint;
+        assert_eq!(asked(&options(vec![], vec![])), Some(100e3));
+        let set = vec![("topdrive".to_string(), "wob_setpoint".to_string(), 80e3)];
+        assert_eq!(asked(&options(set.clone(), vec![])), Some(80e3));
+        // Picked up at 20 s and never back: nothing asked at the end.
+        let up = vec![change(20.0, "hoist_mode", 0.0)];
+        assert_eq!(asked(&options(set.clone(), up.clone())), None);
+        // Back to the auto-driller at 40 s at a new set-point; a change after the stop is not.
+        let back = [
+            up,
+            vec![
+                change(40.0, "hoist_mode", 1.0),
+                change(40.0, "wob_setpoint", 60e3),
+            ],
+        ]
+        .concat();
+        assert_eq!(asked(&options(set.clone(), back.clone())), Some(60e3));
+        let late = [back, vec![change(70.0, "hoist_mode", 0.0)]].concat();
+        assert_eq!(asked(&options(set, late)), Some(60e3));
+    }
 
     #[test]
     fn every_scenario_file_parses_and_validates() {

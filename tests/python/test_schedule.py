@@ -46,3 +46,31 @@ def test_rpm_ramp_cures_stick_slip_in_both_masters(fmu_dir, tmp_path):
         scale = max(np.max(np.abs(rust[name])), 1e-12)
         assert np.max(np.abs(rows[:, k] - rust[name])) / scale < 1e-9, name
     assert severity(rows[:, 0], rows[:, names.index("bitrock.bit_speed")], END_WINDOW)[0] < 0.2
+
+
+def test_pick_up_rotate_off_bottom_and_tag_bottom(fmu_dir, tmp_path):
+    """scenarios/vertical-pickup-tag.toml: drill, pick up 1 m at 20-25 s, rotate off bottom to
+    40 s, give the brake back to the auto-driller, which tags bottom and drills again."""
+    require(fmu_dir, "topdrive", "drillstring", "bitrock")
+    run = drillsim(None, tmp_path / "run", scenario="vertical-pickup-tag", step=STEP, skip=("bha",), record=0.01)
+    t, wob, hook = run["time"], run["bitrock.bit_force"], run["topdrive.hook_load"]
+
+    def over(name, a, b):
+        return run[name][(t >= a) & (t <= b)]
+
+    on_bottom = over("bitrock.bit_force", 19.0, 20.0).mean()
+    assert on_bottom > 80e3, f"drilling before the pick-up: WOB {on_bottom / 1e3:.1f} kN"
+    # Off bottom: no weight on the bit anywhere from 26 s to 40 s, the bit half a metre up at least.
+    assert over("bitrock.bit_force", 26.0, 40.0).max() == 0.0
+    lifted = over("bitrock.bit_position", 19.9, 20.0).mean() - over("bitrock.bit_position", 30.0, 40.0).max()
+    assert lifted > 0.5, f"lifted {lifted:.3f} m"
+    # The bit turns freely, with the quill, no stick-slip.
+    sev, stuck = severity(t, run["bitrock.bit_speed"], (30.0, 40.0))
+    assert sev < 0.05 and stuck == 0.0, (sev, stuck)
+    # The weight indicator: the hook load off bottom less the hook load drilling is the WOB.
+    off = over("topdrive.hook_load", 30.0, 40.0).mean()
+    drilling = over("topdrive.hook_load", 19.0, 20.0).mean()
+    assert abs((off - drilling) - on_bottom) < 0.03 * on_bottom, (off, drilling, on_bottom)
+    # Back on bottom: the WOB rebuilt and the bit sticking and slipping again.
+    assert over("bitrock.bit_force", 65.0, 70.0).mean() > 70e3
+    assert severity(t, run["bitrock.bit_speed"], (60.0, 70.0))[0] > 0.8
