@@ -9,10 +9,25 @@
 //!   the exporter says why and leaves it out.
 //!
 //! Every unit goes through the same code; nothing here knows a unit.
+//!
+//! `drillsim run` exports for itself: it asks for this machine's binary only ([`host_only`]),
+//! built with plain cargo, which shares its artifacts with `cargo build --release` and `cargo
+//! test --release` (a first run compiles each unit once, not three times). `drillsim build`
+//! makes the portable set.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
+
+/// Set by [`host_only`]: exports build this machine's linux64 binary with plain cargo only.
+static HOST_ONLY: AtomicBool = AtomicBool::new(false);
+
+/// From now on in this process, export only this machine's binary (linux64, plain cargo): the
+/// FMUs are for a run here, not for other machines.
+pub fn host_only() {
+    HOST_ONLY.store(true, Ordering::Relaxed);
+}
 
 /// An FMI 2.0 platform the exporter ships a binary for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -174,7 +189,12 @@ fn toolchain(workspace: &Path, cargo: &str, platform: Platform) -> Toolchain {
 pub fn build_cdylib(workspace: &Path, package: &str, platform: Platform) -> Result<Build, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut command = Command::new(&cargo);
-    match toolchain(workspace, &cargo, platform) {
+    let chosen = if HOST_ONLY.load(Ordering::Relaxed) && platform == Platform::Linux64 {
+        Toolchain::Cargo(None)
+    } else {
+        toolchain(workspace, &cargo, platform)
+    };
+    match chosen {
         Toolchain::Missing(why) => return Ok(Build::Unavailable(why)),
         Toolchain::Zigbuild(env) => command
             .args([
@@ -236,7 +256,11 @@ fn cdylib_path(messages: &str, extension: &str) -> Option<PathBuf> {
 /// toolchain is missing is left out (the reason is on stderr).
 pub fn binaries(workspace: &Path, package: &str) -> Result<Vec<fmi2::pack::Binary>, String> {
     let mut binaries = Vec::new();
-    for platform in Platform::ALL {
+    let host_only = HOST_ONLY.load(Ordering::Relaxed);
+    for platform in Platform::ALL
+        .into_iter()
+        .filter(|p| !host_only || *p == Platform::Linux64)
+    {
         match build_cdylib(workspace, package, platform)? {
             Build::Built(path) => binaries.push(fmi2::pack::Binary {
                 platform: platform.folder(),

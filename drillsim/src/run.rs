@@ -175,6 +175,15 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     master::stop_on_ctrl_c();
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    if args.fmus.is_none() {
+        // For this run on this machine: its binary only (`drillsim build` makes the set for
+        // every platform).
+        crate::platforms::host_only();
+        eprintln!(
+            "drillsim run: exporting the FMUs for this machine (linux64) into {}; `drillsim build` makes them for every platform",
+            args.out.join("fmus").display()
+        );
+    }
     let dir = fmu_dir(scenario, args.fmus.as_deref(), &args.out)?;
     if !args.monolithic && args.skip.is_empty() && args.fmus.is_none() {
         let source = args.out.join("source.json");
