@@ -31,13 +31,11 @@ pub fn rig(doc: &mut Table) -> Result<(), Vec<String>> {
     let (mut td, mut hoist, mut pumps) = (part("top_drive"), part("hoist"), part("pumps"));
     let mut top_drive = Table::new();
     let mut operation = Table::new();
-    for (old, new) in [
+    #[rustfmt::skip]
+    moved(&mut td, &mut top_drive, &[
         ("drive", "drive_mode"),
         ("control", "control.mode"),
-        (
-            "stator_leakage_inductance",
-            "motor.stator_leakage_inductance",
-        ),
+        ("stator_leakage_inductance", "motor.stator_leakage_inductance"),
         ("rotor_leakage_inductance", "motor.rotor_leakage_inductance"),
         ("magnetizing_inductance", "motor.magnetizing_inductance"),
         ("stator_resistance", "motor.stator_resistance"),
@@ -47,44 +45,31 @@ pub fn rig(doc: &mut Table) -> Result<(), Vec<String>> {
         ("pole_pairs", "motor.pole_pairs"),
         ("supply_frequency", "motor.rated_frequency"),
         ("line_voltage", "motor.rated_voltage"),
-    ] {
-        if let Some(v) = td.remove(old) {
-            put(&mut top_drive, new, v);
-        }
-    }
-    for (old, new) in [
+    ]);
+    #[rustfmt::skip]
+    moved(&mut hoist, &mut top_drive, &[
         ("mode", "hoist_mode"),
         ("block_mass", "hoist.block_mass"),
         ("cable_stiffness", "hoist.cable_stiffness"),
-    ] {
-        if let Some(v) = hoist.remove(old) {
-            put(&mut top_drive, new, v);
-        }
-    }
-    for (old, new) in [
+    ]);
+    #[rustfmt::skip]
+    moved(&mut pumps, &mut top_drive, &[
         ("flow_rate_mean", "pumps.mean_flow_rate"),
         ("flow_rate_amplitude", "pumps.pulsation_amplitude"),
         ("flow_rate_frequency", "pumps.pulsation_frequency"),
-    ] {
-        if let Some(v) = pumps.remove(old) {
-            put(&mut top_drive, new, v);
-        }
-    }
-    if let Some(v) = td.remove("speed_setpoint") {
-        operation.insert("speed_setpoint".into(), v);
-    }
-    for (old, new) in [
+    ]);
+    moved(
+        &mut td,
+        &mut operation,
+        &[("speed_setpoint", "speed_setpoint")],
+    );
+    #[rustfmt::skip]
+    moved(&mut hoist, &mut operation, &[
         ("block_velocity", "block_velocity_setpoint"),
         ("wob_setpoint", "wob_setpoint"),
         ("rop_setpoint", "rop_setpoint"),
-    ] {
-        if let Some(v) = hoist.remove(old) {
-            operation.insert(new.into(), v);
-        }
-    }
-    if let Some(v) = pumps.remove("on") {
-        operation.insert("pumps_on".into(), v);
-    }
+    ]);
+    moved(&mut pumps, &mut operation, &[("on", "pumps_on")]);
     // What is left is no key of the old layout either: kept where it was, so the reader
     // refuses it by its old path.
     for (name, left) in [("top_drive", td), ("hoist", hoist), ("pumps", pumps)] {
@@ -107,6 +92,15 @@ pub fn rig(doc: &mut Table) -> Result<(), Vec<String>> {
     match twice.is_empty() {
         true => Ok(()),
         false => Err(twice),
+    }
+}
+
+/// Each `(old, new)` key of `from` moved to its path `new` (`a.b`) in `to`.
+fn moved(from: &mut Table, to: &mut Table, moves: &[(&str, &str)]) {
+    for (old, new) in moves {
+        if let Some(v) = from.remove(*old) {
+            put(to, new, v);
+        }
     }
 }
 
