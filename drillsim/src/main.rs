@@ -47,6 +47,8 @@ enum Command {
     /// Print the parameter reference of every unit (docs/PARAMETERS.md), made from the
     /// units' own parameter declarations.
     Parameters,
+    /// Print the port tables of docs/PORTS.md §2, made from the port declaration (fmi2::port).
+    Ports,
     /// Build the FMU binaries (release) and write one .fmu per unit.
     Build {
         /// Scenario file (default: scenarios/septimus-horizontal.toml).
@@ -415,6 +417,10 @@ fn main() -> ExitCode {
         } => return master::isolated::host(&dir, &binary, &guid, &name),
         Command::Parameters => {
             print!("{}", units::parameter_reference());
+            Ok(())
+        }
+        Command::Ports => {
+            print!("{}", fmi2::port::markdown());
             Ok(())
         }
         Command::Check { scenario } => load(scenario)

@@ -31,71 +31,98 @@ impl BitMotion {
     }
 }
 
-/// The motion inputs the bit–rock unit's loads depend on within a step (their feedthrough).
+mod contract;
+mod markdown;
+
+pub use contract::*;
+pub use markdown::{markdown, BEGIN as MARKDOWN_BEGIN, END as MARKDOWN_END};
+
+/// The motion inputs the bit–rock unit's loads depend on within a step (their feedthrough):
+/// [`BITROCK_BIT`]'s motion, as the `depends_on` of the unit's other outputs takes them.
 pub const BIT_MOTION: [&str; 4] = ["bit_position", "bit_velocity", "bit_angle", "bit_speed"];
 
-/// A bit–rock unit's motion inputs: the four of [`BIT_MOTION`] at `motion`, and the optional
-/// `bit_motion_time` (§6.2) at `motion_time`.
+/// A bit–rock unit's motion inputs at [`BITROCK_BIT`]: the four of [`MOTION`] at `motion`,
+/// and, with `motion_time`, the optional `bit_motion_time` (§6.2) there.
 pub fn bit_motion_inputs<M: 'static>(
     motion: fn(&mut M) -> &mut BitMotion,
-    motion_time: fn(&mut M) -> &mut f64,
+    motion_time: Option<fn(&mut M) -> &mut f64>,
 ) -> Vec<Variable<M>> {
     let advanced =
         " Held over a step, the position/angle advanced by velocity/speed x step until set again.";
-    vec![
-        Variable::input(
-            "bit_position",
-            "m",
+    let bit = BITROCK_BIT;
+    let mut rows = vec![
+        bit.row(
+            &POSITION,
             format!("Axial displacement of the bit from its start, downhole positive.{advanced}"),
             move |m: &mut M| &mut motion(m).position,
         ),
-        Variable::input(
-            "bit_velocity",
-            "m/s",
+        bit.row(
+            &VELOCITY,
             "Axial velocity of the bit, downhole positive",
             move |m: &mut M| &mut motion(m).velocity,
         ),
-        Variable::input(
-            "bit_angle",
-            "rad",
+        bit.row(
+            &ANGLE,
             format!("Rotation of the bit, clockwise from above positive, unbounded.{advanced}"),
             move |m: &mut M| &mut motion(m).angle,
         ),
-        Variable::input(
-            "bit_speed",
-            "rad/s",
+        bit.row(
+            &SPEED,
             "Angular speed of the bit, clockwise from above positive",
             move |m: &mut M| &mut motion(m).speed,
         ),
-        Variable::input(
-            "bit_motion_time",
-            "s",
+    ];
+    rows.extend(motion_time.map(|access| {
+        bit.row(
+            &MOTION_TIME,
             "Optional: the time bit_position, bit_velocity, bit_angle and bit_speed belong to (the BHA's bit_motion_time); before the step's start or unconnected, they belong to the start of the step",
-            motion_time,
-        ),
-    ]
+            access,
+        )
+    }));
+    rows
 }
 
-/// A bit–rock unit's [`LoadExpansion`] at `expansion` as its nine outputs (§6.1), each but the
-/// reference time depending on the bit's motion.
+/// A bit–rock unit's [`LoadExpansion`] at `expansion` as its nine outputs at [`BITROCK_BIT`]
+/// (§6.1).
 #[rustfmt::skip]
 pub fn expansion_outputs<M: 'static>(expansion: fn(&mut M) -> &mut LoadExpansion) -> Vec<Variable<M>> {
+    expansion_rows(BITROCK_BIT, expansion, [
+        "Interface linearisation: dWOB/d bit_position",
+        "Interface linearisation: dWOB/d bit_velocity",
+        "Interface linearisation: dWOB/dt with the bit's axial motion held (the hole drilled on, the bit turning on)",
+        "Interface linearisation: dTOB/dWOB at fixed bit speed",
+        "Interface linearisation: dTOB/d bit_speed at fixed WOB",
+        "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to",
+        "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0",
+        "Interface linearisation: the bit velocity they belong to",
+        "Interface linearisation: the bit speed they belong to",
+    ])
+}
+
+/// The [`LoadExpansion`] at `expansion` as the nine [`LINEARISATION`] rows at `end` (outputs
+/// of the unit below the port, inputs of the one above), with the unit's `descriptions`.
+pub fn expansion_rows<M: 'static>(
+    end: End,
+    expansion: fn(&mut M) -> &mut LoadExpansion,
+    descriptions: [&str; 9],
+) -> Vec<Variable<M>> {
     type Field = fn(&mut LoadExpansion) -> &mut f64;
-    let rows: [(&str, &'static str, &str, Field); 9] = [
-        ("bit_force_d_position", "N/m", "Interface linearisation: dWOB/d bit_position", |e| &mut e.force_d_position),
-        ("bit_force_d_velocity", "N.s/m", "Interface linearisation: dWOB/d bit_velocity", |e| &mut e.force_d_velocity),
-        ("bit_force_d_time", "N/s", "Interface linearisation: dWOB/dt with the bit's axial motion held (the hole drilled on, the bit turning on)", |e| &mut e.force_d_time),
-        ("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |e| &mut e.torque_d_force),
-        ("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |e| &mut e.torque_d_speed),
-        ("bit_reference_time", "s", "Interface linearisation: the time bit_force, bit_torque and their derivatives belong to", |e| &mut e.reference_time),
-        ("bit_reference_position", "m", "Interface linearisation: the bit position they belong to (bit_position advanced to bit_reference_time); off bottom, where the contact force would reach 0", |e| &mut e.reference_position),
-        ("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |e| &mut e.reference_velocity),
-        ("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |e| &mut e.reference_speed),
+    let fields: [Field; 9] = [
+        |e| &mut e.force_d_position,
+        |e| &mut e.force_d_velocity,
+        |e| &mut e.force_d_time,
+        |e| &mut e.torque_d_force,
+        |e| &mut e.torque_d_speed,
+        |e| &mut e.reference_time,
+        |e| &mut e.reference_position,
+        |e| &mut e.reference_velocity,
+        |e| &mut e.reference_speed,
     ];
-    rows.into_iter()
-        .map(|(name, unit, description, field)| {
-            let output = Variable::output(name, unit, description, move |m: &mut M| field(expansion(m)));
-            if name == "bit_reference_time" { output } else { output.depends_on(&BIT_MOTION) }
+    LINEARISATION
+        .iter()
+        .zip(fields.into_iter().zip(descriptions))
+        .map(|(q, (field, description))| {
+            end.row(q, description, move |m: &mut M| field(expansion(m)))
         })
         .collect()
 }
@@ -331,6 +358,11 @@ impl Alternation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bit_motion_is_the_bit_ports_motion() {
+        assert_eq!(BIT_MOTION.to_vec(), BITROCK_BIT.feedthrough(&FORCE));
+    }
 
     /// A contact of stiffness k: F = k (x − s) with the rock s drilled away at a steady rate,
     /// the force made by a Jacobi master from the motion sent a step earlier; the motion sent

@@ -113,38 +113,49 @@ impl Model for Bha {
     }
 
     fn variables(config: &Config) -> Vec<Variable<Self>> {
-        const TOP: [&str; 4] = ["top_position", "top_velocity", "top_angle", "top_speed"];
+        use fmi2::port::{
+            expansion_rows, mud_flow_row, BHA as ROLE, BHA_BIT as BIT, BHA_TOP as TOP,
+        };
+        use fmi2::port::{ANGLE, FORCE, MOTION_TIME, POSITION, SPEED, TORQUE, VELOCITY};
         let advanced =
             " Advanced by its rate (velocity/speed) from the time it is set until it is set again.";
         let mut v = vec![
-            Variable::input("top_position", "m", format!("Axial displacement of the drill string's bottom from its start, downhole positive.{advanced}"), |m: &mut Bha| &mut m.inputs.top_position),
-            Variable::input("top_velocity", "m/s", "Axial velocity of the drill string's bottom, downhole positive", |m: &mut Bha| &mut m.inputs.top_velocity),
-            Variable::input("top_angle", "rad", format!("Rotation of the drill string's bottom, clockwise from above positive, unbounded.{advanced}"), |m: &mut Bha| &mut m.inputs.top_angle),
-            Variable::input("top_speed", "rad/s", "Angular speed of the drill string's bottom", |m: &mut Bha| &mut m.inputs.top_speed),
-            Variable::input("bit_force", "N", "Weight on bit from the bit-rock unit, positive pushing the bit uphole", |m: &mut Bha| &mut m.inputs.bit_force),
-            Variable::input("bit_torque", "N.m", "Torque on bit from the bit-rock unit, positive resisting clockwise rotation", |m: &mut Bha| &mut m.inputs.bit_torque),
-            Variable::input("mud_flow_rate", "m3/s", "Mud flow through the motor (drives the PDM)", |m: &mut Bha| &mut m.inputs.mud_flow_rate),
-            Variable::input("bit_force_d_position", "N/m", "Interface linearisation from the bit-rock unit: dWOB/d bit_position (0: WOB held over the step)", |m: &mut Bha| &mut m.inputs.bit_linearisation.force_d_position),
-            Variable::input("bit_force_d_velocity", "N.s/m", "Interface linearisation: dWOB/d bit_velocity", |m: &mut Bha| &mut m.inputs.bit_linearisation.force_d_velocity),
-            Variable::input("bit_force_d_time", "N/s", "Interface linearisation: dWOB/dt with the bit's axial motion held", |m: &mut Bha| &mut m.inputs.bit_linearisation.force_d_time),
-            Variable::input("bit_torque_d_force", "m", "Interface linearisation: dTOB/dWOB at fixed bit speed", |m: &mut Bha| &mut m.inputs.bit_linearisation.torque_d_force),
-            Variable::input("bit_torque_d_speed", "N.m.s/rad", "Interface linearisation: dTOB/d bit_speed at fixed WOB", |m: &mut Bha| &mut m.inputs.bit_linearisation.torque_d_speed),
-            Variable::input("bit_reference_time", "s", "Interface linearisation: the time bit_force and bit_torque belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_time),
-            Variable::input("bit_reference_position", "m", "Interface linearisation: the bit position bit_force and bit_torque belong to (off bottom: where the contact force would reach 0)", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_position),
-            Variable::input("bit_reference_velocity", "m/s", "Interface linearisation: the bit velocity they belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_velocity),
-            Variable::input("bit_reference_speed", "rad/s", "Interface linearisation: the bit speed they belong to", |m: &mut Bha| &mut m.inputs.bit_linearisation.reference_speed),
-            Variable::output("top_force", "N", "Axial force in the top connection, positive in compression", |m: &mut Bha| &mut m.outputs.top_force).depends_on(&TOP),
-            Variable::output("top_torque", "N.m", "Torque the BHA exerts on the drill string, positive resisting clockwise rotation", |m: &mut Bha| &mut m.outputs.top_torque).depends_on(&TOP),
-            Variable::output("bit_position", "m", "Axial displacement of the bit from its start, downhole positive", |m: &mut Bha| &mut m.outputs.bit_position),
-            Variable::output("bit_velocity", "m/s", "Axial velocity of the bit", |m: &mut Bha| &mut m.outputs.bit_velocity),
-            Variable::output("bit_angle", "rad", "Rotation of the bit, clockwise from above positive, unbounded", |m: &mut Bha| &mut m.outputs.bit_angle),
-            Variable::output("bit_speed", "rad/s", "Angular speed of the bit", |m: &mut Bha| &mut m.outputs.bit_speed),
-            Variable::output("bit_motion_time", "s", "The time bit_position, bit_velocity, bit_angle and bit_speed belong to (optional port extension for the bit-rock unit)", |m: &mut Bha| &mut m.outputs.bit_motion_time),
+            TOP.row(&POSITION, format!("Axial displacement of the drill string's bottom from its start, downhole positive.{advanced}"), |m: &mut Bha| &mut m.inputs.top_position),
+            TOP.row(&VELOCITY, "Axial velocity of the drill string's bottom, downhole positive", |m: &mut Bha| &mut m.inputs.top_velocity),
+            TOP.row(&ANGLE, format!("Rotation of the drill string's bottom, clockwise from above positive, unbounded.{advanced}"), |m: &mut Bha| &mut m.inputs.top_angle),
+            TOP.row(&SPEED, "Angular speed of the drill string's bottom", |m: &mut Bha| &mut m.inputs.top_speed),
+            BIT.row(&FORCE, "Weight on bit from the bit-rock unit, positive pushing the bit uphole", |m: &mut Bha| &mut m.inputs.bit_force),
+            BIT.row(&TORQUE, "Torque on bit from the bit-rock unit, positive resisting clockwise rotation", |m: &mut Bha| &mut m.inputs.bit_torque),
+        ];
+        v.extend(mud_flow_row(
+            &ROLE,
+            "Mud flow through the motor (drives the PDM)",
+            |m: &mut Bha| &mut m.inputs.mud_flow_rate,
+        ));
+        v.extend(expansion_rows(BIT, |m: &mut Bha| &mut m.inputs.bit_linearisation, [
+            "Interface linearisation from the bit-rock unit: dWOB/d bit_position (0: WOB held over the step)",
+            "Interface linearisation: dWOB/d bit_velocity",
+            "Interface linearisation: dWOB/dt with the bit's axial motion held",
+            "Interface linearisation: dTOB/dWOB at fixed bit speed",
+            "Interface linearisation: dTOB/d bit_speed at fixed WOB",
+            "Interface linearisation: the time bit_force and bit_torque belong to",
+            "Interface linearisation: the bit position bit_force and bit_torque belong to (off bottom: where the contact force would reach 0)",
+            "Interface linearisation: the bit velocity they belong to",
+            "Interface linearisation: the bit speed they belong to",
+        ]));
+        v.extend([
+            TOP.row(&FORCE, "Axial force in the top connection, positive in compression", |m: &mut Bha| &mut m.outputs.top_force),
+            TOP.row(&TORQUE, "Torque the BHA exerts on the drill string, positive resisting clockwise rotation", |m: &mut Bha| &mut m.outputs.top_torque),
+            BIT.row(&POSITION, "Axial displacement of the bit from its start, downhole positive", |m: &mut Bha| &mut m.outputs.bit_position),
+            BIT.row(&VELOCITY, "Axial velocity of the bit", |m: &mut Bha| &mut m.outputs.bit_velocity),
+            BIT.row(&ANGLE, "Rotation of the bit, clockwise from above positive, unbounded", |m: &mut Bha| &mut m.outputs.bit_angle),
+            BIT.row(&SPEED, "Angular speed of the bit", |m: &mut Bha| &mut m.outputs.bit_speed),
+            BIT.row(&MOTION_TIME, "The time bit_position, bit_velocity, bit_angle and bit_speed belong to (optional port extension for the bit-rock unit)", |m: &mut Bha| &mut m.outputs.bit_motion_time),
             Variable::output("motor_torque", "N.m", "Torque the mud motor gives the bit (reaction on the housing)", |m: &mut Bha| &mut m.outputs.motor_torque),
             Variable::output("motor_speed", "rad/s", "Speed of the bit relative to the motor housing", |m: &mut Bha| &mut m.outputs.motor_speed),
             Variable::output("fatigue_damage_max", "1", "Largest Miner's sum of any joint so far (joint[j].fatigue_damage)", |m: &mut Bha| &mut m.outputs.fatigue_damage_max),
             Variable::output("fatigue_worst_joint", "1", "Index j of the joint with the largest fatigue damage", |m: &mut Bha| &mut m.outputs.fatigue_worst_joint),
-        ];
+        ]);
         let n = config.body_count();
         for i in 0..n {
             for (field, unit, description, access) in BODY_REALS {

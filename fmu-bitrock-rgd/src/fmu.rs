@@ -5,8 +5,9 @@ use fmi2::{Model, StepError, UnitInfo, Variable};
 
 use crate::rgd::{BitRockRgd, RgdParams, PARAMETERS};
 
+/// The inputs the WOB depends on at once: fewer than the contract allows (the law's WOB does
+/// not see the bit's rotation).
 const POSITION: [&str; 2] = ["bit_position", "bit_velocity"];
-const MOTION: [&str; 4] = ["bit_position", "bit_velocity", "bit_angle", "bit_speed"];
 
 impl Model for BitRockRgd {
     type Config = RgdParams;
@@ -27,14 +28,11 @@ impl Model for BitRockRgd {
     #[rustfmt::skip]
     fn variables(_config: &RgdParams) -> Vec<Variable<Self>> {
         type M = BitRockRgd;
-        let advanced = " Held over a step, the position/angle advanced by velocity/speed x step until set again.";
-        let mut v = vec![
-            Variable::input("bit_position", "m", format!("Axial displacement of the bit from its start, downhole positive.{advanced}"), |m: &mut M| &mut m.motion.position),
-            Variable::input("bit_velocity", "m/s", "Axial velocity of the bit, downhole positive", |m: &mut M| &mut m.motion.velocity),
-            Variable::input("bit_angle", "rad", format!("Rotation of the bit, clockwise from above positive, unbounded.{advanced}"), |m: &mut M| &mut m.motion.angle),
-            Variable::input("bit_speed", "rad/s", "Angular speed of the bit, clockwise from above positive", |m: &mut M| &mut m.motion.speed),
-            Variable::output("bit_force", "N", "Weight on bit (WOB) W = W_c + W_f: axial force of the rock on the bit, positive in compression", |m: &mut M| &mut m.forces.wob).depends_on(&POSITION),
-            Variable::output("bit_torque", "N.m", "Torque on bit (TOB), positive when it resists clockwise rotation: T_c + T_f while the bit turns forward", |m: &mut M| &mut m.forces.tob).depends_on(&MOTION),
+        use fmi2::port::{bit_motion_inputs, BITROCK_BIT as BIT, BIT_MOTION as MOTION, FORCE, TORQUE};
+        let mut v = bit_motion_inputs(|m: &mut M| &mut m.motion, None);
+        v.extend([
+            BIT.row(&FORCE, "Weight on bit (WOB) W = W_c + W_f: axial force of the rock on the bit, positive in compression", |m: &mut M| &mut m.forces.wob).depends_on(&POSITION),
+            BIT.row(&TORQUE, "Torque on bit (TOB), positive when it resists clockwise rotation: T_c + T_f while the bit turns forward", |m: &mut M| &mut m.forces.tob),
             Variable::output("rop", "m/s", "Rate of penetration d speed / (2 pi), >= 0", |m: &mut M| &mut m.forces.rop).depends_on(&["bit_speed"]),
             Variable::output("depth_of_cut", "m", "Depth of cut per revolution d = n d_n, d_n = u(t) - u(t - t_n) (regenerative)", |m: &mut M| &mut m.forces.depth_of_cut).depends_on(&[]),
             Variable::output("hole_depth", "m", "Measured depth of the hole bottom (its mean over the circumference)", |m: &mut M| &mut m.hole_depth).depends_on(&[]),
@@ -45,7 +43,7 @@ impl Model for BitRockRgd {
             Variable::output("torque_cutting", "N.m", "Cutting torque T_c = epsilon a^2 d / 2, what the cutters resist turning forward", |m: &mut M| &mut m.forces.torque_cutting).depends_on(&[]),
             Variable::output("torque_friction", "N.m", "Wear-flat friction torque T_f = mu gamma a W_f / 2", |m: &mut M| &mut m.forces.torque_friction).depends_on(&POSITION),
             Variable::output("cut_delay", "s", "t_n: how long ago the surface ahead of the blades was cut (grows while the bit stops)", |m: &mut M| &mut m.forces.cut_delay).depends_on(&[]),
-        ];
+        ]);
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut M| &mut m.params));
         v
     }

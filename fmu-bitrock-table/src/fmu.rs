@@ -39,11 +39,11 @@ impl Model for BitRockTable {
         // bitrock.fmu's dependencies, kept although no output here depends on the angle (the
         // table law has no bottom-hole profile): a unit that replaces another declares what
         // the master already plans for.
-        use fmi2::port::{bit_motion_inputs, expansion_outputs, BIT_MOTION as MOTION};
-        let mut v = bit_motion_inputs(|m: &mut M| &mut m.motion, |m| &mut m.motion_time);
+        use fmi2::port::{bit_motion_inputs, expansion_outputs, BITROCK_BIT as BIT, BIT_MOTION as MOTION, FORCE, TORQUE};
+        let mut v = bit_motion_inputs(|m: &mut M| &mut m.motion, Some(|m: &mut M| &mut m.motion_time));
         v.extend([
-            Variable::output("bit_force", "N", "Weight on bit (WOB): axial force of the rock on the bit, positive in compression; rock_stiffness penetration + rock_damping penetration rate", |m: &mut M| &mut m.forces.wob).depends_on(&MOTION),
-            Variable::output("bit_torque", "N.m", "Torque on bit (TOB), positive when it resists clockwise rotation: the table's TOB at (WOB, |speed|) with the sign of the speed, to 0 below regularisation_speed", |m: &mut M| &mut m.forces.tob).depends_on(&MOTION),
+            BIT.row(&FORCE, "Weight on bit (WOB): axial force of the rock on the bit, positive in compression; rock_stiffness penetration + rock_damping penetration rate", |m: &mut M| &mut m.forces.wob),
+            BIT.row(&TORQUE, "Torque on bit (TOB), positive when it resists clockwise rotation: the table's TOB at (WOB, |speed|) with the sign of the speed, to 0 below regularisation_speed", |m: &mut M| &mut m.forces.tob),
             Variable::output("rop", "m/s", "Rate of penetration: the table's ROP at (WOB, speed) while turning forward, >= 0", |m: &mut M| &mut m.forces.rop).depends_on(&MOTION),
             Variable::output("depth_of_cut", "m", "Depth of cut per revolution, 2 pi ROP / bit speed", |m: &mut M| &mut m.forces.depth_of_cut).depends_on(&MOTION),
             Variable::output("hole_depth", "m", "Measured depth of the hole bottom", |m: &mut M| &mut m.hole_depth),

@@ -32,23 +32,25 @@ impl Model for BitRock {
     }
 
     fn variables(_config: &BitRockParams) -> Vec<Variable<Self>> {
-        use fmi2::port::{bit_motion_inputs, expansion_outputs, BIT_MOTION as MOTION};
-        let mut v = bit_motion_inputs(|m: &mut BitRock| &mut m.motion, |m| &mut m.motion_time);
+        use fmi2::port::{
+            bit_motion_inputs, expansion_outputs, BITROCK_BIT as BIT, BIT_MOTION as MOTION, FORCE,
+            TORQUE,
+        };
+        let mut v = bit_motion_inputs(
+            |m: &mut BitRock| &mut m.motion,
+            Some(|m: &mut BitRock| &mut m.motion_time),
+        );
         v.extend([
-            Variable::output(
-                "bit_force",
-                "N",
+            BIT.row(
+                &FORCE,
                 "Weight on bit (WOB): axial force of the rock on the bit, positive in compression",
                 |m: &mut BitRock| &mut m.forces.wob,
-            )
-            .depends_on(&MOTION),
-            Variable::output(
-                "bit_torque",
-                "N.m",
+            ),
+            BIT.row(
+                &TORQUE,
                 "Torque on bit (TOB), positive when it resists clockwise rotation",
                 |m: &mut BitRock| &mut m.forces.tob,
-            )
-            .depends_on(&MOTION),
+            ),
             Variable::output(
                 "rop",
                 "m/s",

@@ -86,34 +86,47 @@ impl Model for DrillStringUnit {
     fn variables(config: &Config) -> Vec<Variable<Self>> {
         type U = DrillStringUnit;
         let advanced = " Held over a step, advanced by the velocity/speed x step until set again.";
+        use fmi2::port::{
+            expansion_rows, mud_flow_row, DRILLSTRING as ROLE, STRING_BOTTOM as BOTTOM_END,
+            STRING_TOP as TOP_END,
+        };
+        use fmi2::port::{ANGLE, FORCE, MOTION_TIME, POSITION, SPEED, TORQUE, VELOCITY};
         let mut v = vec![
-            Variable::input("top_position", "m", format!("Quill displacement from its initial position, downhole positive.{advanced}"), |m: &mut U| &mut m.string.inputs.top_position),
-            Variable::input("top_velocity", "m/s", "Quill velocity, downhole positive", |m: &mut U| &mut m.string.inputs.top_velocity),
-            Variable::input("top_angle", "rad", format!("Quill rotation, clockwise from above positive, unbounded.{advanced}"), |m: &mut U| &mut m.string.inputs.top_angle),
-            Variable::input("top_speed", "rad/s", "Quill angular speed, clockwise from above positive", |m: &mut U| &mut m.string.inputs.top_speed),
-            Variable::input("bottom_force", "N", "Axial force in the BHA's top link, positive in compression (hanging BHA: negative)", |m: &mut U| &mut m.string.inputs.bottom_force),
-            Variable::input("bottom_torque", "N.m", "Torque of the BHA on the string, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.inputs.bottom_torque),
-            Variable::input("mud_flow_rate", "m3/s", "Mud flow rate, down the pipe and up the annulus", |m: &mut U| &mut m.string.inputs.mud_flow_rate),
-            Variable::input("bottom_force_d_position", "N/m", "Interface linearisation from a bit-rock unit below (docs/PORTS.md 6.1): d bottom_force/d bottom_position (all 0: the loads held over the step, or followed through bottom_contact_stiffness)", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_position),
-            Variable::input("bottom_force_d_velocity", "N.s/m", "Interface linearisation: d bottom_force/d bottom_velocity", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_velocity),
-            Variable::input("bottom_force_d_time", "N/s", "Interface linearisation: d bottom_force/dt with the bottom's axial motion held", |m: &mut U| &mut m.string.inputs.bottom_linearisation.force_d_time),
-            Variable::input("bottom_torque_d_force", "m", "Interface linearisation: d bottom_torque/d bottom_force at fixed speed", |m: &mut U| &mut m.string.inputs.bottom_linearisation.torque_d_force),
-            Variable::input("bottom_torque_d_speed", "N.m.s/rad", "Interface linearisation: d bottom_torque/d bottom_speed at fixed force", |m: &mut U| &mut m.string.inputs.bottom_linearisation.torque_d_speed),
-            Variable::input("bottom_reference_time", "s", "Interface linearisation: the time bottom_force and bottom_torque belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_time),
-            Variable::input("bottom_reference_position", "m", "Interface linearisation: the bottom position they belong to (off bottom: where the contact force would reach 0)", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_position),
-            Variable::input("bottom_reference_velocity", "m/s", "Interface linearisation: the bottom velocity they belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_velocity),
-            Variable::input("bottom_reference_speed", "rad/s", "Interface linearisation: the bottom speed they belong to", |m: &mut U| &mut m.string.inputs.bottom_linearisation.reference_speed),
-            Variable::output("top_force", "N", "Axial force in the top link (quill to first segment), positive in compression; a hanging string gives a negative value", |m: &mut U| &mut m.string.outputs.top_force).depends_on(&TOP),
-            Variable::output("top_torque", "N.m", "Torque of the string on the quill, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.outputs.top_torque).depends_on(&TOP),
-            Variable::output("bottom_position", "m", "Axial displacement of the last segment from its initial position, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_position),
-            Variable::output("bottom_velocity", "m/s", "Axial velocity of the last segment, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_velocity),
-            Variable::output("bottom_angle", "rad", "Rotation of the last segment from its initial angle, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_angle),
-            Variable::output("bottom_speed", "rad/s", "Angular speed of the last segment, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_speed),
-            Variable::output("bottom_motion_time", "s", "The time the bottom motion outputs belong to (docs/PORTS.md 6.2)", |m: &mut U| &mut m.string.outputs.bottom_motion_time),
+            TOP_END.row(&POSITION, format!("Quill displacement from its initial position, downhole positive.{advanced}"), |m: &mut U| &mut m.string.inputs.top_position),
+            TOP_END.row(&VELOCITY, "Quill velocity, downhole positive", |m: &mut U| &mut m.string.inputs.top_velocity),
+            TOP_END.row(&ANGLE, format!("Quill rotation, clockwise from above positive, unbounded.{advanced}"), |m: &mut U| &mut m.string.inputs.top_angle),
+            TOP_END.row(&SPEED, "Quill angular speed, clockwise from above positive", |m: &mut U| &mut m.string.inputs.top_speed),
+            BOTTOM_END.row(&FORCE, "Axial force in the BHA's top link, positive in compression (hanging BHA: negative)", |m: &mut U| &mut m.string.inputs.bottom_force),
+            BOTTOM_END.row(&TORQUE, "Torque of the BHA on the string, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.inputs.bottom_torque),
+        ];
+        v.extend(mud_flow_row(
+            &ROLE,
+            "Mud flow rate, down the pipe and up the annulus",
+            |m: &mut U| &mut m.string.inputs.mud_flow_rate,
+        ));
+        v.extend(expansion_rows(BOTTOM_END, |m: &mut U| &mut m.string.inputs.bottom_linearisation, [
+            "Interface linearisation from a bit-rock unit below (docs/PORTS.md 6.1): d bottom_force/d bottom_position (all 0: the loads held over the step, or followed through bottom_contact_stiffness)",
+            "Interface linearisation: d bottom_force/d bottom_velocity",
+            "Interface linearisation: d bottom_force/dt with the bottom's axial motion held",
+            "Interface linearisation: d bottom_torque/d bottom_force at fixed speed",
+            "Interface linearisation: d bottom_torque/d bottom_speed at fixed force",
+            "Interface linearisation: the time bottom_force and bottom_torque belong to",
+            "Interface linearisation: the bottom position they belong to (off bottom: where the contact force would reach 0)",
+            "Interface linearisation: the bottom velocity they belong to",
+            "Interface linearisation: the bottom speed they belong to",
+        ]));
+        v.extend([
+            TOP_END.row(&FORCE, "Axial force in the top link (quill to first segment), positive in compression; a hanging string gives a negative value", |m: &mut U| &mut m.string.outputs.top_force),
+            TOP_END.row(&TORQUE, "Torque of the string on the quill, positive when it resists clockwise rotation", |m: &mut U| &mut m.string.outputs.top_torque),
+            BOTTOM_END.row(&POSITION, "Axial displacement of the last segment from its initial position, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_position),
+            BOTTOM_END.row(&VELOCITY, "Axial velocity of the last segment, downhole positive", |m: &mut U| &mut m.string.outputs.bottom_velocity),
+            BOTTOM_END.row(&ANGLE, "Rotation of the last segment from its initial angle, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_angle),
+            BOTTOM_END.row(&SPEED, "Angular speed of the last segment, clockwise from above positive", |m: &mut U| &mut m.string.outputs.bottom_speed),
+            BOTTOM_END.row(&MOTION_TIME, "The time the bottom motion outputs belong to (docs/PORTS.md 6.2)", |m: &mut U| &mut m.string.outputs.bottom_motion_time),
             Variable::output("hook_load", "N", "Tension at the top of the string (-top_force), without the travelling block", |m: &mut U| &mut m.string.outputs.hook_load).depends_on(&TOP),
             Variable::output("surface_torque", "N.m", "Torque at the top of the string", |m: &mut U| &mut m.string.outputs.surface_torque).depends_on(&TOP),
             Variable::output("agitator_force", "N", "Axial force of the agitator on its segment, downhole positive", |m: &mut U| &mut m.string.outputs.agitator_force),
-        ];
+        ]);
         let n = config.segment_count();
         for i in 0..n {
             // the first and last segments' centre values include the top link and the BHA's

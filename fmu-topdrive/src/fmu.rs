@@ -65,23 +65,25 @@ impl Model for TopDriveFmu {
     #[rustfmt::skip]
     fn variables(_config: &TopDriveConfig) -> Vec<Variable<Self>> {
         type M = TopDriveFmu;
+        use fmi2::port::{mud_flow_row, TOPDRIVE, TOPDRIVE_QUILL as QUILL};
+        use fmi2::port::{ANGLE, FORCE, POSITION, SPEED, TORQUE, VELOCITY};
         const DRAWWORKS: [&str; 3] = ["block_velocity_setpoint", "wob_setpoint", "rop_setpoint"];
         // The setpoints' ranges are the scenario's (drillsim/src/scenario.rs refuses a negative
         // one; a speed of 0, which stops the quill, is the FMU's to accept), so fmi2SetReal
         // refuses what a scenario does: a sweep axis through one is refused before any case
         // runs, where a negative WOB setpoint ran and was recorded as a coupling failure.
         let mut v = vec![
-            Variable::input("quill_force", "N", "Axial force from the drill string on the quill, positive in compression (a hanging string gives a negative value)", |m: &mut M| &mut m.unit.inputs.quill_force),
-            Variable::input("quill_torque", "N.m", "Torque from the drill string on the quill, positive when it resists clockwise rotation", |m: &mut M| &mut m.unit.inputs.quill_torque),
+            QUILL.row(&FORCE, "Axial force from the drill string on the quill, positive in compression (a hanging string gives a negative value)", |m: &mut M| &mut m.unit.inputs.quill_force),
+            QUILL.row(&TORQUE, "Torque from the drill string on the quill, positive when it resists clockwise rotation", |m: &mut M| &mut m.unit.inputs.quill_torque),
             Variable::input("speed_setpoint", "rad/s", "Quill speed setpoint of the V/f drive (ignored direct-on-line); 0 stops the quill", |m: &mut M| &mut m.unit.inputs.speed_setpoint).range(0.0, f64::INFINITY),
             Variable::input("block_velocity_setpoint", "m/s", "Drawworks line speed in manual hoisting, downhole positive (lowering)", |m: &mut M| &mut m.unit.inputs.block_velocity_setpoint),
             Variable::input("wob_setpoint", "N", "Auto-driller WOB setpoint; switching it above 0 tares the off-bottom hook load and starts the WOB loop (hoist_mode 1, and as a limit in hoist_mode 2)", |m: &mut M| &mut m.unit.inputs.wob_setpoint).range(0.0, f64::INFINITY),
             Variable::input("rop_setpoint", "m/s", "Auto-driller feed rate in hoist_mode 2", |m: &mut M| &mut m.unit.inputs.rop_setpoint).range(0.0, f64::INFINITY),
             Variable::boolean_input("pumps_on", "Mud pumps running", |m: &mut M| &mut m.unit.inputs.pumps_on),
-            Variable::output("quill_position", "m", "Axial displacement of the quill (block) from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_position),
-            Variable::output("quill_velocity", "m/s", "Axial velocity of the quill, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_velocity),
-            Variable::output("quill_angle", "rad", "Rotation of the quill, clockwise from above positive, unbounded", |m: &mut M| &mut m.unit.outputs_mut().quill_angle),
-            Variable::output("quill_speed", "rad/s", "Angular speed of the quill, clockwise from above positive", |m: &mut M| &mut m.unit.outputs_mut().quill_speed),
+            QUILL.row(&POSITION, "Axial displacement of the quill (block) from its start, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_position),
+            QUILL.row(&VELOCITY, "Axial velocity of the quill, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().quill_velocity),
+            QUILL.row(&ANGLE, "Rotation of the quill, clockwise from above positive, unbounded", |m: &mut M| &mut m.unit.outputs_mut().quill_angle),
+            QUILL.row(&SPEED, "Angular speed of the quill, clockwise from above positive", |m: &mut M| &mut m.unit.outputs_mut().quill_speed),
             Variable::output("hook_load", "N", "Hook load: cable tension less the block weight (weight indicator zeroed with the empty block)", |m: &mut M| &mut m.unit.outputs_mut().hook_load).depends_on(&DRAWWORKS),
             Variable::output("surface_torque", "N.m", "Torque in the string at the quill", |m: &mut M| &mut m.unit.outputs_mut().surface_torque).depends_on(&["quill_torque"]),
             Variable::output("motor_speed_rpm", "rpm", "Motor speed", |m: &mut M| &mut m.unit.outputs_mut().motor_speed_rpm),
@@ -97,8 +99,8 @@ impl Model for TopDriveFmu {
             Variable::output("drawworks_velocity", "m/s", "Drawworks line speed, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().drawworks_velocity).depends_on(&DRAWWORKS),
             Variable::enumeration_output("autodriller_state", "What the auto-driller is doing: manual, WOB control, ROP control, or ROP limited by WOB", |m: &mut M| &mut m.unit.outputs_mut().autodriller_state).depends_on(&DRAWWORKS),
             Variable::output("wob_estimate", "N", "WOB the auto-driller sees: off-bottom hook load - filtered hook load (0 while its WOB loop is off)", |m: &mut M| &mut m.unit.outputs_mut().wob_estimate),
-            Variable::output("mud_flow_rate", "m3/s", "Mud flow rate into the string, Q_m + Q_a sin(q t) while the pumps run", |m: &mut M| &mut m.unit.outputs_mut().mud_flow_rate).depends_on(&["pumps_on"]),
         ];
+        v.extend(mud_flow_row(&TOPDRIVE, "Mud flow rate into the string, Q_m + Q_a sin(q t) while the pumps run", |m: &mut M| &mut m.unit.outputs_mut().mud_flow_rate).map(|row| row.depends_on(&["pumps_on"])));
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut M| &mut m.unit.params));
         v
     }
