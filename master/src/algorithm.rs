@@ -659,11 +659,15 @@ mod tests {
             settled,
             [
                 ("spring".to_string(), "bit_position".to_string(), 0.0),
+                ("spring".to_string(), "bit_velocity".to_string(), 0.0),
+                ("spring".to_string(), "bit_angle".to_string(), 0.0),
+                ("spring".to_string(), "bit_speed".to_string(), 0.0),
                 (
                     "mass".to_string(),
                     "bit_force".to_string(),
                     spring.stiffness * spring.position
                 ),
+                ("mass".to_string(), "bit_torque".to_string(), 0.0),
             ]
         );
     }

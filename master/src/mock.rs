@@ -2,10 +2,11 @@
 //! `fmi2::Model`s stepped through [`InProcess`] (the master's in-process slave), and a clock
 //! that logs the steps it is asked for. No unit crate: the closed form of the pair is here.
 //!
-//! The upper unit is a free mass m₁ (`bit_position`, `bit_velocity` out, `bit_force` in, +x
-//! down); the lower one a mass m₂ with a spring k from it to the upper mass (`bit_position` in,
-//! `bit_force` = k (x₂ − x₁) out: the port variables of docs/PORTS.md's `bitrock` role, so it
-//! plays that role). Each unit integrates its own mass exactly with its input held over the
+//! The upper unit is a free mass m₁ at the upper end of the bit port (`bit_position`,
+//! `bit_velocity` out, `bit_force` in, +x down; it does not turn); the lower one a mass m₂ with
+//! a spring k from it to the upper mass (`bit_position` in, `bit_force` = k (x₂ − x₁) out: the
+//! port variables of docs/PORTS.md's `bitrock` role, so it plays that role). Both declare their
+//! port rows from `fmi2::port`, and [`pair`] connects them by the declaration. Each unit integrates its own mass exactly with its input held over the
 //! step (the force constant: a parabola; the upper mass's position constant: a harmonic
 //! oscillation about it), so every error of a run is the coupling's.
 
@@ -16,7 +17,11 @@ use fmi2::{Model, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
 use crate::slave::{InProcess, Slave, VarInfo};
-use crate::system::{Connection, System};
+use fmi2::port::{
+    self, ANGLE, BHA_BIT, BITROCK_BIT, FORCE, LINEARISATION, POSITION, SPEED, TORQUE, VELOCITY,
+};
+
+use crate::system::System;
 
 const INFO: UnitInfo = UnitInfo {
     model_name: "mock",
@@ -34,6 +39,10 @@ pub struct Mass {
     position: f64,
     velocity: f64,
     force: f64,
+    /// It does not turn: angle and speed stay 0, the torque taken is ignored.
+    angle: f64,
+    speed: f64,
+    torque: f64,
     /// An optional port extension (docs/PORTS.md §6), taken and ignored.
     force_d_position: f64,
 }
@@ -59,23 +68,27 @@ impl Model for Mass {
             position: 0.0,
             velocity: 0.0,
             force: 0.0,
+            angle: 0.0,
+            speed: 0.0,
+            torque: 0.0,
             force_d_position: 0.0,
         })
     }
 
     fn variables(_: &MassConfig) -> Vec<Variable<Self>> {
+        type M = Mass;
+        let bit = BHA_BIT;
         vec![
-            Variable::parameter("mass", "kg", "m₁", |m: &mut Mass| &mut m.mass),
-            Variable::input("bit_force", "N", "the spring's pull, +x", |m: &mut Mass| {
-                &mut m.force
-            }),
-            Variable::input("bit_force_d_position", "N/m", "optional", |m: &mut Mass| {
+            Variable::parameter("mass", "kg", "m₁", |m: &mut M| &mut m.mass),
+            bit.row(&FORCE, "the spring's pull, +x", |m: &mut M| &mut m.force),
+            bit.row(&TORQUE, "ignored", |m: &mut M| &mut m.torque),
+            bit.row(&LINEARISATION[0], "optional", |m: &mut M| {
                 &mut m.force_d_position
             }),
-            Variable::output("bit_position", "m", "x₁", |m: &mut Mass| &mut m.position),
-            Variable::output("bit_velocity", "m/s", "v₁", |m: &mut Mass| {
-                &mut m.velocity
-            }),
+            bit.row(&POSITION, "x₁", |m: &mut M| &mut m.position),
+            bit.row(&VELOCITY, "v₁", |m: &mut M| &mut m.velocity),
+            bit.row(&ANGLE, "0", |m: &mut M| &mut m.angle),
+            bit.row(&SPEED, "0", |m: &mut M| &mut m.speed),
         ]
     }
 
@@ -115,7 +128,13 @@ pub struct Spring {
     position: f64,
     velocity: f64,
     upper_position: f64,
+    /// The rest of the upper mass's motion, taken and ignored.
+    upper_velocity: f64,
+    upper_angle: f64,
+    upper_speed: f64,
     force: f64,
+    /// No torque: 0.
+    torque: f64,
     force_d_position: f64,
     /// `probe[1]`, recorded (a probe array), and `coil_stretch[1]`, not (another array).
     probe: f64,
@@ -162,7 +181,11 @@ impl Model for Spring {
             position: c.position,
             velocity: 0.0,
             upper_position: 0.0,
+            upper_velocity: 0.0,
+            upper_angle: 0.0,
+            upper_speed: 0.0,
             force: 0.0,
+            torque: 0.0,
             force_d_position: 0.0,
             probe: 0.0,
             coil_stretch: 0.0,
@@ -177,21 +200,19 @@ impl Model for Spring {
             Variable::boolean_parameter("clamped", "the lower mass held", |s: &mut Spring| {
                 &mut s.clamped
             }),
-            Variable::input("bit_position", "m", "x₁", |s: &mut Spring| {
-                &mut s.upper_position
-            }),
-            Variable::output(
-                "bit_force",
-                "N",
+            BITROCK_BIT.row(&POSITION, "x₁", |s: &mut Spring| &mut s.upper_position),
+            BITROCK_BIT.row(&VELOCITY, "v₁", |s: &mut Spring| &mut s.upper_velocity),
+            BITROCK_BIT.row(&ANGLE, "ignored", |s: &mut Spring| &mut s.upper_angle),
+            BITROCK_BIT.row(&SPEED, "ignored", |s: &mut Spring| &mut s.upper_speed),
+            BITROCK_BIT.row(
+                &FORCE,
                 "k (x₂ − x₁), on the upper mass",
                 |s: &mut Spring| &mut s.force,
             ),
-            Variable::output(
-                "bit_force_d_position",
-                "N/m",
-                "optional",
-                |s: &mut Spring| &mut s.force_d_position,
-            ),
+            BITROCK_BIT.row(&TORQUE, "0", |s: &mut Spring| &mut s.torque),
+            BITROCK_BIT.row(&LINEARISATION[0], "optional", |s: &mut Spring| {
+                &mut s.force_d_position
+            }),
             Variable::output("position", "m", "x₂", |s: &mut Spring| &mut s.position),
             Variable::output("velocity", "m/s", "v₂", |s: &mut Spring| &mut s.velocity),
             Variable::output("probe[1]", "m", "x₂ − x₁", |s: &mut Spring| {
@@ -256,26 +277,8 @@ pub fn exact(m1: f64, c: &SpringConfig, t: f64) -> (f64, f64) {
     (centre - m2 / total * y, centre + m1 / total * y)
 }
 
-/// Connect output `from.from_var` to input `to.to_var` of `system`'s slaves.
-pub fn connect(system: &mut System, from: usize, from_var: &str, to: usize, to_var: &str) {
-    let vr = |i: usize, var: &str| {
-        system.slaves[i]
-            .var(var)
-            .unwrap_or_else(|| panic!("{} has no {var}", system.slaves[i].name()))
-            .value_reference
-    };
-    let c = Connection {
-        from,
-        from_var: from_var.into(),
-        from_vr: vr(from, from_var),
-        to,
-        to_var: to_var.into(),
-        to_vr: vr(to, to_var),
-    };
-    system.connections.push(c);
-}
-
-/// The pair, `mass` (m₁ = 1 kg) above `spring`, connected both ways, the optional
+/// The pair, `mass` (m₁ = 1 kg) above `spring`, connected by the declaration (the mass at
+/// the BHA's place, the spring at the bit–rock unit's): the bit port both ways, the optional
 /// `bit_force_d_position` too.
 pub fn pair(spring: &SpringConfig) -> System {
     pair_of(&MassConfig::default(), spring)
@@ -285,20 +288,11 @@ pub fn pair(spring: &SpringConfig) -> System {
 pub fn pair_of(mass: &MassConfig, spring: &SpringConfig) -> System {
     let upper = InProcess::<Mass>::new("mass", mass).expect("mass");
     let lower = InProcess::<Spring>::new("spring", spring).expect("spring");
-    let mut system = System {
-        slaves: vec![Box::new(upper), Box::new(lower)],
-        connections: Vec::new(),
-    };
-    connect(&mut system, 0, "bit_position", 1, "bit_position");
-    connect(&mut system, 1, "bit_force", 0, "bit_force");
-    connect(
-        &mut system,
-        1,
-        "bit_force_d_position",
-        0,
-        "bit_force_d_position",
-    );
-    system
+    crate::system::connect(
+        vec![Box::new(upper), Box::new(lower)],
+        &[Some(port::BHA), Some(port::BITROCK)],
+    )
+    .expect("the pair connects")
 }
 
 /// The steps a [`Clock`] was asked to take: (time, step), in order.

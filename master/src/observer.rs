@@ -391,18 +391,25 @@ mod tests {
             [
                 "time",
                 "mass.bit_force",
+                "mass.bit_torque",
                 "mass.bit_force_d_position",
                 "mass.bit_position",
                 "mass.bit_velocity",
+                "mass.bit_angle",
+                "mass.bit_speed",
                 "spring.bit_position",
+                "spring.bit_velocity",
+                "spring.bit_angle",
+                "spring.bit_speed",
                 "spring.bit_force",
+                "spring.bit_torque",
                 "spring.bit_force_d_position",
                 "spring.position",
                 "spring.velocity",
                 "spring.probe[1]",
             ]
         );
-        assert_eq!(r.units[..4], ["s", "N", "N/m", "m"]);
+        assert_eq!(r.units[..5], ["s", "N", "N.m", "N/m", "m"]);
         assert_eq!(r.descriptions.len(), r.columns.len());
         // every 3rd step (n·h) and the last
         let h = 1e-3;

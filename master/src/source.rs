@@ -3,6 +3,8 @@
 //! fmpy master (tests/python/master.py) reproduces them bit for bit:
 //! `position = velocity * t`, `angle = speed * t`, `mud_flow_rate = mean + amplitude * sin(frequency * t)`.
 
+use fmi2::port::{MOTION, MUD_FLOW, MUD_FLOW_UNIT};
+
 use super::slave::{Kind, Slave, VarInfo};
 
 /// What the source prescribes at the port it drives.
@@ -24,36 +26,29 @@ pub struct Prescribed {
     time: f64,
 }
 
-/// Output value references, in this order.
-const FIELDS: [(&str, &str); 4] = [
-    ("position", "m"),
-    ("velocity", "m/s"),
-    ("angle", "rad"),
-    ("speed", "rad/s"),
-];
-
 impl Prescribed {
     /// A source whose outputs are `<port>_{position,velocity,angle,speed}` and `mud_flow_rate`.
     pub fn new(port: &str, motion: Motion) -> Self {
-        let mut vars: Vec<VarInfo> = FIELDS
+        // value references 0..3: the port's motion in the declaration's order
+        let mut vars: Vec<VarInfo> = MOTION
             .iter()
             .enumerate()
-            .map(|(i, (f, unit))| VarInfo {
-                name: format!("{port}_{f}"),
+            .map(|(i, q)| VarInfo {
+                name: format!("{port}_{}", q.suffix),
                 value_reference: i as u32,
                 causality: "output".into(),
                 kind: Kind::Real,
-                unit: unit.to_string(),
+                unit: q.unit.to_string(),
                 start: None,
-                description: format!("prescribed {f} of the port {port}"),
+                description: format!("prescribed {} of the port {port}", q.suffix),
             })
             .collect();
         vars.push(VarInfo {
-            name: "mud_flow_rate".into(),
+            name: MUD_FLOW.into(),
             value_reference: 4,
             causality: "output".into(),
             kind: Kind::Real,
-            unit: "m3/s".into(),
+            unit: MUD_FLOW_UNIT.into(),
             start: None,
             description: "prescribed mud flow rate".into(),
         });

@@ -8,13 +8,14 @@
 
 use std::path::Path;
 
+use fmi2::port::MOTION;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
 use super::archive;
 use super::isolated::{self, Isolation};
 use super::slave::{Kind, Slave};
-use super::system::{Connection, System, MOTION};
+use super::system::{Connection, System};
 
 /// What `SystemStructure.ssd` says, before anything is loaded.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -150,7 +151,7 @@ pub fn parse(xml: &str) -> Result<Description, String> {
 fn is_motion(connector: &str) -> bool {
     connector
         .split_once('_')
-        .is_some_and(|(_, what)| MOTION.contains(&what))
+        .is_some_and(|(_, what)| MOTION.iter().any(|q| q.suffix == what))
 }
 
 /// The (upper, lower) component indices of every motion connection ([`is_motion`]).

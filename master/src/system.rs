@@ -3,30 +3,13 @@
 
 use super::slave::{Kind, Slave};
 
-/// Motion flows down, force flows up.
-pub const MOTION: [&str; 4] = ["position", "velocity", "angle", "speed"];
-pub const EFFORT: [&str; 2] = ["force", "torque"];
-/// The optional interface linearisation of a port's force and torque (docs/PORTS.md),
-/// connected wherever the lower unit offers it and the upper unit takes it.
-pub const LINEARISATION: [&str; 9] = [
-    "force_d_position",
-    "force_d_velocity",
-    "force_d_time",
-    "torque_d_force",
-    "torque_d_speed",
-    "reference_time",
-    "reference_position",
-    "reference_velocity",
-    "reference_speed",
-];
+use fmi2::port::{self, End, MudFlow, Role, Side, MUD_FLOW, POSITION};
 
 /// An optional port extension (docs/PORTS.md §6): the interface linearisation or a motion's
-/// time. Left unconnected, such an input keeps its start value 0, which means "not offered".
+/// time, as the declaration (`fmi2::port`) names them. Left unconnected, such an input keeps
+/// its start value 0, which means "not offered".
 pub fn is_optional_extension(var: &str) -> bool {
-    var.ends_with("_motion_time")
-        || LINEARISATION
-            .iter()
-            .any(|f| var.strip_suffix(f).is_some_and(|head| head.ends_with('_')))
+    port::is_optional_extension(var)
 }
 
 /// output `from.from_var` → input `to.to_var`.
@@ -71,26 +54,105 @@ pub fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, St
     Ok(v.value_reference)
 }
 
-/// The roles of docs/PORTS.md §3, top of the chain first.
-pub const ROLES: [&str; 4] = ["topdrive", "drillstring", "bha", "bitrock"];
+/// The roles of docs/PORTS.md §3, top of the chain first (`fmi2::port::ROLES`' names).
+pub const ROLES: [&str; 4] = [
+    port::ROLES[0].name,
+    port::ROLES[1].name,
+    port::ROLES[2].name,
+    port::ROLES[3].name,
+];
 
-/// Whether `slave` plays `role`, by its port variables (docs/PORTS.md §2), not by its name: a
-/// vendor's bit–rock unit is the one that takes `bit_position` and gives `bit_force`, whatever
-/// it is called. `source` is the master's prescribed-motion source.
+/// Whether `slave` plays `role`, by its port variables (docs/PORTS.md §2), not by its name: it
+/// offers the position of each of the role's ports the way the declaration has it (a vendor's
+/// bit–rock unit is the one that takes `bit_position`, whatever it is called; a BHA gives it).
+/// What else the role requires, [`connect`] and `drillsim check-fmu` name when it is missing.
+/// `source` is the master's prescribed-motion source.
 pub fn plays(slave: &dyn Slave, role: &str) -> bool {
-    match role {
-        "bitrock" => {
-            offered(slave, "bit_position", "input") && offered(slave, "bit_force", "output")
-        }
-        "bha" => {
-            offered(slave, "top_position", "input") && offered(slave, "bit_position", "output")
-        }
-        "drillstring" => {
-            offered(slave, "top_position", "input") && offered(slave, "bottom_position", "output")
-        }
-        "topdrive" => offered(slave, "quill_position", "output"),
-        _ => slave.name() == "source",
+    match port::role(role) {
+        Some(r) => r.ends().all(|end| {
+            offered(
+                slave,
+                &end.name(&POSITION),
+                end.direction(&POSITION).as_str(),
+            )
+        }),
+        None => slave.name() == "source",
     }
+}
+
+/// Connect `slaves`, top of the chain first, each at its place: the declared role it plays,
+/// or `None` for the master's prescribed-motion source, which drives the upper port of the
+/// unit below it and takes nothing back. Each unit's lower port is joined to the upper port of
+/// the next (a unit left out: its neighbours are joined directly), variable by variable as
+/// [`fmi2::port::wires`] declares them — motion down, effort up, the optional extensions where
+/// both units offer them — and the mud flow runs from the top of the chain to every unit that
+/// takes it. A required variable missing or of another type or causality is an error naming it.
+pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<System, String> {
+    if slaves.len() != places.len() {
+        return Err(format!(
+            "{} slaves for {} places",
+            slaves.len(),
+            places.len()
+        ));
+    }
+    let mut connections = Vec::new();
+    let mut wire = |from: usize, a: &str, to: usize, b: &str, optional: bool| {
+        if optional && !(offered(&*slaves[from], a, "output") && offered(&*slaves[to], b, "input"))
+        {
+            return Ok(());
+        }
+        connections.push(Connection {
+            from,
+            from_vr: real_vr(&*slaves[from], a, "output")?,
+            from_var: a.to_string(),
+            to,
+            to_vr: real_vr(&*slaves[to], b, "input")?,
+            to_var: b.to_string(),
+        });
+        Ok::<(), String>(())
+    };
+    for upper in 0..slaves.len().saturating_sub(1) {
+        let lower = upper + 1;
+        let Some(below) = places[lower].and_then(|r| r.upper) else {
+            continue;
+        };
+        let source = places[upper].is_none();
+        let above = match places[upper] {
+            Some(r) => match r.lower {
+                Some(end) => end,
+                None => continue,
+            },
+            // the source drives the port below under its name
+            None => End {
+                port: below.port,
+                side: Side::Upper,
+                extensions: &[],
+                point: "the source",
+            },
+        };
+        for w in port::wires(&above, &below) {
+            if source && !w.from_upper {
+                continue;
+            }
+            let (from, to) = if w.from_upper {
+                (upper, lower)
+            } else {
+                (lower, upper)
+            };
+            wire(from, &w.from, to, &w.to, w.quantity.extension.is_some())?;
+        }
+    }
+    // The mud flow: from the top of the chain (the top drive or the source) to every taker.
+    for to in 1..slaves.len() {
+        let takes = places[to].is_some_and(|r| r.mud_flow == MudFlow::Takes);
+        if takes && offered(&*slaves[to], MUD_FLOW, "input") {
+            wire(0, MUD_FLOW, to, MUD_FLOW, false)?;
+        }
+    }
+    Ok(System {
+        slaves,
+        connections,
+    })
 }
 
 impl System {
@@ -113,5 +175,99 @@ impl System {
     pub fn keep_ports_only(&mut self) {
         self.connections
             .retain(|c| !is_optional_extension(&c.to_var));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mock::{self, MassConfig, SpringConfig};
+    use crate::slave::InProcess;
+    use crate::source::{Motion, Prescribed};
+
+    fn wires(system: &System) -> Vec<(usize, &str, usize, &str)> {
+        let c = &system.connections;
+        c.iter()
+            .map(|c| (c.from, c.from_var.as_str(), c.to, c.to_var.as_str()))
+            .collect()
+    }
+
+    /// The mock pair at the BHA's and the bit–rock unit's places: the bit port's motion down,
+    /// its effort up, and of the optional ones only what both offer (the mass takes
+    /// `bit_force_d_position`, the spring gives it; neither has `bit_motion_time`).
+    #[test]
+    fn mock_units_are_connected_port_to_port_by_the_declaration() {
+        let system = mock::pair(&SpringConfig::default());
+        assert_eq!(
+            wires(&system),
+            [
+                (0, "bit_position", 1, "bit_position"),
+                (0, "bit_velocity", 1, "bit_velocity"),
+                (0, "bit_angle", 1, "bit_angle"),
+                (0, "bit_speed", 1, "bit_speed"),
+                (1, "bit_force", 0, "bit_force"),
+                (1, "bit_torque", 0, "bit_torque"),
+                (1, "bit_force_d_position", 0, "bit_force_d_position"),
+            ]
+        );
+        for c in &system.connections {
+            let from = system.slaves[c.from].var(&c.from_var).expect("from");
+            assert_eq!(
+                (from.value_reference, from.causality.as_str()),
+                (c.from_vr, "output")
+            );
+            let to = system.slaves[c.to].var(&c.to_var).expect("to");
+            assert_eq!(
+                (to.value_reference, to.causality.as_str()),
+                (c.to_vr, "input")
+            );
+        }
+        assert_eq!(
+            system.roles(),
+            [("bitrock".to_string(), "spring".to_string())]
+        );
+        let mut ports_only = mock::pair(&SpringConfig::default());
+        ports_only.keep_ports_only();
+        assert_eq!(ports_only.connections.len(), 6);
+    }
+
+    /// A source above the spring drives the declared upper port's motion and takes nothing
+    /// back; a unit at a place whose port it lacks is refused, naming the variable.
+    #[test]
+    fn a_source_drives_the_upper_port_and_a_missing_port_variable_is_named() {
+        let motion = Motion {
+            velocity: 1.0,
+            speed: 2.0,
+            flow_mean: 0.0,
+            flow_amplitude: 0.0,
+            flow_frequency: 0.0,
+        };
+        let spring =
+            InProcess::<mock::Spring>::new("spring", &SpringConfig::default()).expect("spring");
+        let system = connect(
+            vec![Box::new(Prescribed::new("bit", motion)), Box::new(spring)],
+            &[None, Some(port::BITROCK)],
+        )
+        .expect("connects");
+        assert_eq!(
+            wires(&system),
+            [
+                (0, "bit_position", 1, "bit_position"),
+                (0, "bit_velocity", 1, "bit_velocity"),
+                (0, "bit_angle", 1, "bit_angle"),
+                (0, "bit_speed", 1, "bit_speed"),
+            ]
+        );
+        // the mass as if it were a drill string: it has no bottom_* port
+        let mass = InProcess::<mock::Mass>::new("mass", &MassConfig::default()).expect("mass");
+        let spring =
+            InProcess::<mock::Spring>::new("spring", &SpringConfig::default()).expect("spring");
+        let e = connect(
+            vec![Box::new(mass), Box::new(spring)],
+            &[Some(port::DRILLSTRING), Some(port::BITROCK)],
+        )
+        .err()
+        .expect("refused");
+        assert!(e.contains("mass has no variable 'bottom_position'"), "{e}");
     }
 }
