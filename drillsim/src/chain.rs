@@ -7,46 +7,15 @@
 
 use std::path::{Path, PathBuf};
 
+use fmi2::port;
 use master::slave::Slave;
 use master::source::{Motion, Prescribed};
-use master::system::{offered, real_vr, Connection, System, EFFORT, LINEARISATION, MOTION};
+use master::system::{System, ROLES};
 
 use crate::scenario::Scenario;
 
-/// One unit of the chain: name, the port it offers upwards (driven by the unit above), the
-/// port it offers downwards (drives the unit below).
-pub struct ChainLink {
-    pub unit: &'static str,
-    pub upper_port: Option<&'static str>,
-    pub lower_port: Option<&'static str>,
-}
-
-/// docs/PORTS.md §3, top down.
-pub const CHAIN: [ChainLink; 4] = [
-    ChainLink {
-        unit: "topdrive",
-        upper_port: None,
-        lower_port: Some("quill"),
-    },
-    ChainLink {
-        unit: "drillstring",
-        upper_port: Some("top"),
-        lower_port: Some("bottom"),
-    },
-    ChainLink {
-        unit: "bha",
-        upper_port: Some("top"),
-        lower_port: Some("bit"),
-    },
-    ChainLink {
-        unit: "bitrock",
-        upper_port: Some("bit"),
-        lower_port: None,
-    },
-];
-
 fn position(unit: &str) -> Option<usize> {
-    CHAIN.iter().position(|c| c.unit == unit)
+    ROLES.iter().position(|r| *r == unit)
 }
 
 /// The `.fmu` in `dir` that plays `part` in the chain: the first of the units that may play it
@@ -66,11 +35,9 @@ pub fn load_fmus(
     isolation: master::isolated::Isolation,
 ) -> Result<Vec<Box<dyn Slave>>, String> {
     let mut units: Vec<Box<dyn Slave>> = Vec::new();
-    for link in &CHAIN {
-        if let Some(path) =
-            unit_fmu(dir, link.unit).filter(|_| !skip.iter().any(|s| s == link.unit))
-        {
-            units.push(master::isolated::load(&path, link.unit, isolation)?);
+    for role in ROLES {
+        if let Some(path) = unit_fmu(dir, role).filter(|_| !skip.iter().any(|s| s == role)) {
+            units.push(master::isolated::load(&path, role, isolation)?);
         }
     }
     if units.is_empty() {
@@ -111,14 +78,16 @@ pub fn source_motion(s: &Scenario, first_unit: &str) -> Result<Motion, String> {
     })
 }
 
-/// Order `units` along the chain, add a source if the top drive is missing, and connect.
-/// `motion` is what the source prescribes.
+/// Order `units` along the chain, add a source if the top drive is missing, and connect them
+/// by the port declaration (`master::system::connect`). `motion` is what the source
+/// prescribes.
 pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System, String> {
     for u in &units {
         if position(u.name()).is_none() {
             return Err(format!(
-                "unknown unit '{}': the chain is topdrive, drillstring, bha, bitrock",
-                u.name()
+                "unknown unit '{}': the chain is {}",
+                u.name(),
+                ROLES.join(", ")
             ));
         }
     }
@@ -126,97 +95,21 @@ pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System
     if units.windows(2).any(|w| w[0].name() == w[1].name()) {
         return Err("a unit appears twice".into());
     }
-    let Some(first) = units.first() else {
+    let mut places: Vec<Option<port::Role>> = units
+        .iter()
+        .filter_map(|u| port::role(u.name()).copied())
+        .map(Some)
+        .collect();
+    let Some(Some(first)) = places.first().copied() else {
         return Err("no units to simulate".into());
     };
     let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
-    let mut links: Vec<(Option<&str>, Option<&str>)> = Vec::new();
-    if first.name() != "topdrive" {
-        let port = position(first.name())
-            .and_then(|i| CHAIN[i].upper_port)
-            .unwrap_or("top");
-        slaves.push(Box::new(Prescribed::new(port, motion)));
-        links.push((None, Some(port)));
+    if let Some(upper) = first.upper {
+        slaves.push(Box::new(Prescribed::new(upper.port, motion)));
+        places.insert(0, None);
     }
-    for u in units {
-        let link = &CHAIN[position(u.name()).unwrap_or(0)];
-        links.push((link.upper_port, link.lower_port));
-        slaves.push(u);
-    }
-    let mut connections = Vec::new();
-    // output `from.a` → input `to.b`; an optional one only where both sides declare it.
-    let mut connect = |from: usize, a: String, to: usize, b: String, optional: bool| {
-        if optional
-            && !(offered(&*slaves[from], &a, "output") && offered(&*slaves[to], &b, "input"))
-        {
-            return Ok(());
-        }
-        connections.push(Connection {
-            from,
-            from_vr: real_vr(&*slaves[from], &a, "output")?,
-            from_var: a,
-            to,
-            to_vr: real_vr(&*slaves[to], &b, "input")?,
-            to_var: b,
-        });
-        Ok::<(), String>(())
-    };
-    for upper in 0..slaves.len().saturating_sub(1) {
-        let lower = upper + 1;
-        let (Some(down), Some(up)) = (links[upper].1, links[lower].0) else {
-            continue;
-        };
-        for f in MOTION {
-            connect(
-                upper,
-                format!("{down}_{f}"),
-                lower,
-                format!("{up}_{f}"),
-                false,
-            )?;
-        }
-        // The time the motion belongs to (docs/PORTS.md §6.2).
-        connect(
-            upper,
-            format!("{down}_motion_time"),
-            lower,
-            format!("{up}_motion_time"),
-            true,
-        )?;
-        // The source takes no force back.
-        if slaves[upper].name() == "source" {
-            continue;
-        }
-        for f in EFFORT {
-            connect(
-                lower,
-                format!("{up}_{f}"),
-                upper,
-                format!("{down}_{f}"),
-                false,
-            )?;
-        }
-        for f in LINEARISATION {
-            connect(
-                lower,
-                format!("{up}_{f}"),
-                upper,
-                format!("{down}_{f}"),
-                true,
-            )?;
-        }
-    }
-    // mud_flow_rate: from the top drive (or the source) to every unit that takes it.
-    let takers: Vec<usize> = (1..slaves.len())
-        .filter(|&i| offered(&*slaves[i], "mud_flow_rate", "input"))
-        .collect();
-    for to in takers {
-        connect(0, "mud_flow_rate".into(), to, "mud_flow_rate".into(), false)?;
-    }
-    Ok(System {
-        slaves,
-        connections,
-    })
+    slaves.extend(units);
+    master::system::connect(slaves, &places)
 }
 
 #[cfg(test)]

@@ -37,8 +37,6 @@ use master::fmu::{fmi_version, host_platform, parse_description, real_units};
 use master::isolated::{self, Isolation, Mode};
 use master::slave::Slave;
 
-use crate::chain::CHAIN;
-
 /// The unit an FMU is checked as: its place in the chain of docs/PORTS.md §3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Role {
@@ -67,34 +65,6 @@ impl Role {
     }
 }
 
-/// The motion variables of a port and their units (docs/PORTS.md §2); the names are the
-/// master's `system::MOTION` (a test keeps them in step).
-const MOTION_UNITS: [(&str, &str); 4] = [
-    ("position", "m"),
-    ("velocity", "m/s"),
-    ("angle", "rad"),
-    ("speed", "rad/s"),
-];
-/// The effort variables of a port and their units (§2), the master's `system::EFFORT`.
-const EFFORT_UNITS: [(&str, &str); 2] = [("force", "N"), ("torque", "N.m")];
-/// The optional interface linearisation of the bit loads and its units (§6.1), the master's
-/// `system::LINEARISATION`.
-const LINEARISATION_UNITS: [(&str, &str); 9] = [
-    ("force_d_position", "N/m"),
-    ("force_d_velocity", "N.s/m"),
-    ("force_d_time", "N/s"),
-    ("torque_d_force", "m"),
-    ("torque_d_speed", "N.m.s/rad"),
-    ("reference_time", "s"),
-    ("reference_position", "m"),
-    ("reference_velocity", "m/s"),
-    ("reference_speed", "rad/s"),
-];
-/// The port the optional §6 variables belong to.
-const BIT_PORT: &str = "bit";
-const MUD_FLOW: &str = "mud_flow_rate";
-const MUD_FLOW_UNIT: &str = "m3/s";
-
 /// A variable docs/PORTS.md asks of the role.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expected {
@@ -104,52 +74,23 @@ pub struct Expected {
     pub unit: &'static str,
 }
 
-fn expected(name: String, causality: &'static str, unit: &'static str) -> Expected {
-    Expected {
-        name,
-        causality,
-        unit,
-    }
-}
-
-/// The role's port variables (§2, required) and the optional ones it may offer.
+/// The role's port variables (§2, required) and the optional ones it may offer, as the
+/// declaration (`fmi2::port::ROLES`) has them: each port's six, the top drive's mud flow; the
+/// ports' extensions (§6) and the mud flow a string or BHA takes.
 pub fn contract(role: Role) -> (Vec<Expected>, Vec<Expected>) {
-    let mut required = Vec::new();
-    let mut optional = Vec::new();
-    let Some(link) = CHAIN.iter().find(|l| l.unit == role.unit()) else {
-        return (required, optional);
+    let expected = |rows: Vec<(String, fmi2::port::Direction, &'static str)>| {
+        rows.into_iter()
+            .map(|(name, direction, unit)| Expected {
+                name,
+                causality: direction.as_str(),
+                unit,
+            })
+            .collect()
     };
-    // Motion flows down, force flows up: the upper port takes motion and gives effort, the
-    // lower port the other way round.
-    for (port, motion, effort) in [
-        (link.upper_port, "input", "output"),
-        (link.lower_port, "output", "input"),
-    ] {
-        let Some(port) = port else { continue };
-        for (suffix, unit) in MOTION_UNITS {
-            required.push(expected(format!("{port}_{suffix}"), motion, unit));
-        }
-        for (suffix, unit) in EFFORT_UNITS {
-            required.push(expected(format!("{port}_{suffix}"), effort, unit));
-        }
-        if port == BIT_PORT {
-            // §6: the motion time goes with the motion, the linearisation with the effort.
-            optional.push(expected(format!("{port}_motion_time"), motion, "s"));
-            for (suffix, unit) in LINEARISATION_UNITS {
-                optional.push(expected(format!("{port}_{suffix}"), effort, unit));
-            }
-        }
+    match fmi2::port::role(role.unit()) {
+        Some(r) => (expected(r.required()), expected(r.optional())),
+        None => (Vec::new(), Vec::new()),
     }
-    // The master reads the top drive's mud flow whenever a unit below takes it (ours do), and
-    // connects a string's or BHA's mud flow input only where it is declared.
-    match role {
-        Role::Topdrive => required.push(expected(MUD_FLOW.into(), "output", MUD_FLOW_UNIT)),
-        Role::Drillstring | Role::Bha => {
-            optional.push(expected(MUD_FLOW.into(), "input", MUD_FLOW_UNIT))
-        }
-        Role::Bitrock => {}
-    }
-    (required, optional)
 }
 
 /// A variable as the FMU's modelDescription.xml declares it.
@@ -743,16 +684,14 @@ fn topdrive_sign_test(fmu: &Path, has_setpoint: bool, isolation: Isolation) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
-    use master::system::{EFFORT, LINEARISATION, MOTION};
+    use fmi2::port::{MUD_FLOW, MUD_FLOW_UNIT};
 
-    #[test]
-    fn the_unit_tables_name_the_masters_port_variables() {
-        fn names(table: &[(&'static str, &str)]) -> Vec<&'static str> {
-            table.iter().map(|(n, _)| *n).collect()
+    fn expected(name: String, causality: &'static str, unit: &'static str) -> Expected {
+        Expected {
+            name,
+            causality,
+            unit,
         }
-        assert_eq!(names(&MOTION_UNITS), MOTION);
-        assert_eq!(names(&EFFORT_UNITS), EFFORT);
-        assert_eq!(names(&LINEARISATION_UNITS), LINEARISATION);
     }
 
     #[test]
@@ -796,6 +735,17 @@ mod tests {
         assert!(optional.contains(&expected("bit_motion_time".into(), "output", "s")));
         assert!(optional.contains(&expected("bit_force_d_position".into(), "input", "N/m")));
         assert!(optional.contains(&expected(MUD_FLOW.into(), "input", MUD_FLOW_UNIT)));
+    }
+
+    /// The string may sit on the bit (no BHA): its bottom port offers the bit port's
+    /// extensions.
+    #[test]
+    fn the_string_may_offer_the_bit_ports_extensions_at_its_bottom() {
+        let (required, optional) = contract(Role::Drillstring);
+        assert_eq!(required.len(), 12);
+        assert!(optional.contains(&expected("bottom_motion_time".into(), "output", "s")));
+        assert!(optional.contains(&expected("bottom_reference_speed".into(), "input", "rad/s")));
+        assert_eq!(optional.len(), 11);
     }
 
     #[test]

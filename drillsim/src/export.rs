@@ -11,10 +11,7 @@ use crate::units::{self, Settled};
 /// crates. Each unit's connected inputs start there, so a master that initializes every FMU
 /// once, in any order, without iterating the ports, starts without a transient.
 fn settled_ports(scenario: &Scenario) -> Result<Vec<Settled>, String> {
-    let names: Vec<String> = crate::chain::CHAIN
-        .iter()
-        .map(|c| c.unit.to_string())
-        .collect();
+    let names: Vec<String> = master::system::ROLES.map(str::to_string).to_vec();
     let units = crate::monolithic::units(scenario, &names)?;
     let mut system =
         crate::chain::assemble(units, crate::chain::source_motion(scenario, &names[0])?)?;

@@ -67,9 +67,9 @@ pub fn fmu_dir(scenario: &Scenario, given: Option<&Path>, out: &Path) -> Result<
 
 /// The units that have an FMU in `dir`, in chain order, less `skip`.
 pub fn available(dir: &Path, skip: &[String]) -> Vec<String> {
-    crate::chain::CHAIN
+    master::system::ROLES
         .iter()
-        .map(|c| c.unit.to_string())
+        .map(|r| r.to_string())
         .filter(|u| crate::chain::unit_fmu(dir, u).is_some() && !skip.contains(u))
         .collect()
 }
@@ -113,7 +113,7 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
             args.record
         ));
     }
-    let units: Vec<&str> = crate::chain::CHAIN.iter().map(|c| c.unit).collect();
+    let units = master::system::ROLES;
     for s in &args.skip {
         if !units.contains(&s.as_str()) {
             return Err(format!(

@@ -830,11 +830,12 @@ fn state_rock_contact(
     let Some(bit) = members.iter().position(|m| m.role == "bitrock") else {
         return Ok(());
     };
+    let expansion = fmi2::port::BITROCK_BIT.name(&fmi2::port::LINEARISATION[0]);
     if members[bit]
         .fmu
         .vars
         .iter()
-        .any(|v| v.name == "bit_force_d_position" && v.causality == "output")
+        .any(|v| v.name == expansion && v.causality == "output")
     {
         return Ok(());
     }

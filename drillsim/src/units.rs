@@ -77,6 +77,10 @@ pub struct Unit {
     pub check: fn(&Scenario) -> Vec<String>,
     pub parameters: fn() -> String,
     pub parameter_names: fn() -> Vec<&'static str>,
+    /// What its variable table's port rows (default configuration) differ in from the port
+    /// declaration of its part (`fmi2::port::problems`); for the test that keeps them so.
+    #[cfg(test)]
+    pub port_problems: fn() -> Vec<String>,
     /// A bit–rock law's part of the entry.
     pub law: Option<LawEntry>,
 }
@@ -115,6 +119,11 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
+        #[cfg(test)]
+        port_problems: || match fmi2::port::role(R::PART) {
+            Some(role) => fmi2::port::problems(role, &R::M::variables(&Default::default())),
+            None => vec![format!("{}: no such part in the port declaration", R::PART)],
+        },
         law: None,
     }
 }
@@ -128,7 +137,8 @@ fn law<R: Law + 'static>() -> Unit {
             rock_contact: |s| Ok(R::rock_contact(&R::config(s)?)),
             publishes_expansion: |s| {
                 let variables = R::M::variables(&R::config(s)?);
-                Ok(variables.iter().any(|v| v.name == "bit_force_d_position"))
+                let first = fmi2::port::BITROCK_BIT.name(&fmi2::port::LINEARISATION[0]);
+                Ok(variables.iter().any(|v| v.name == first))
             },
             summary: |s| {
                 let mut c = R::config(s)?;
@@ -555,6 +565,14 @@ pub fn parameter_reference() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every unit's port rows are the declaration's: names, units, causalities, at most the
+    /// declared feedthrough.
+    #[test]
+    fn every_units_port_rows_are_the_declarations() {
+        let problems: Vec<String> = all().iter().flat_map(|u| (u.port_problems)()).collect();
+        assert_eq!(problems, Vec::<String>::new());
+    }
 
     #[test]
     fn the_parameter_reference_in_docs_is_current() {
