@@ -159,4 +159,53 @@ mod tests {
         assert_eq!(r.rows.len(), 301);
         assert!(r.stopped.is_none());
     }
+
+    /// Without a BHA the string sits on the bit: below the source's motion at its top, the
+    /// chain connects it to the bit–rock unit as the declared link does, optional extensions
+    /// included (both units offer them), and the mud flow to the string.
+    #[test]
+    fn without_a_bha_the_string_sits_on_the_bit_as_the_declared_link() {
+        let string =
+            InProcess::<fmu_drillstring::DrillStringUnit>::new("drillstring", &Default::default())
+                .expect("string");
+        let bit =
+            InProcess::<fmu_bitrock::BitRock>::new("bitrock", &Default::default()).expect("bit");
+        let motion = Motion {
+            velocity: 0.0,
+            speed: 5.0,
+            flow_mean: 0.0,
+            flow_amplitude: 0.0,
+            flow_frequency: 0.0,
+        };
+        let system = assemble(vec![Box::new(bit), Box::new(string)], motion).expect("assembled");
+        let names: Vec<&str> = system.slaves.iter().map(|s| s.name()).collect();
+        assert_eq!(names, ["source", "drillstring", "bitrock"]);
+        let got: Vec<(usize, &str, usize, &str)> = system
+            .connections
+            .iter()
+            .map(|c| (c.from, c.from_var.as_str(), c.to, c.to_var.as_str()))
+            .collect();
+        let mut want: Vec<(usize, String, usize, String)> = fmi2::port::MOTION
+            .iter()
+            .map(|q| {
+                let name = format!("top_{}", q.suffix);
+                (0, name.clone(), 1, name)
+            })
+            .collect();
+        let link = fmi2::port::LINKS
+            .iter()
+            .find(|l| l.upper.name == "drillstring" && l.lower.name == "bitrock")
+            .expect("declared");
+        for w in link.wires() {
+            let (from, to) = if w.from_upper { (1, 2) } else { (2, 1) };
+            want.push((from, w.from, to, w.to));
+        }
+        want.push((0, "mud_flow_rate".into(), 1, "mud_flow_rate".into()));
+        let want: Vec<(usize, &str, usize, &str)> = want
+            .iter()
+            .map(|(a, b, c, d)| (*a, b.as_str(), *c, d.as_str()))
+            .collect();
+        assert_eq!(got, want);
+        assert_eq!(got.len(), 4 + 16 + 1);
+    }
 }

@@ -47,7 +47,8 @@ enum Command {
     /// Print the parameter reference of every unit (docs/PARAMETERS.md), made from the
     /// units' own parameter declarations.
     Parameters,
-    /// Print the port tables of docs/PORTS.md §2, made from the port declaration (fmi2::port).
+    /// Print the tables of docs/PORTS.md §2 (the port variables) and §3 (the connections),
+    /// made from the port declaration (fmi2::port).
     Ports,
     /// Build the FMU binaries (release) and write one .fmu per unit.
     Build {
@@ -420,7 +421,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Ports => {
-            print!("{}", fmi2::port::markdown());
+            print!("{}", fmi2::port::markdown_blocks().join("\n"));
             Ok(())
         }
         Command::Check { scenario } => load(scenario)

@@ -35,7 +35,7 @@ mod contract;
 mod markdown;
 
 pub use contract::*;
-pub use markdown::{markdown, BEGIN as MARKDOWN_BEGIN, END as MARKDOWN_END};
+pub use markdown::{blocks as markdown_blocks, connections_markdown, markdown};
 
 /// The motion inputs the bit–rock unit's loads depend on within a step (their feedthrough):
 /// [`BITROCK_BIT`]'s motion, as the `depends_on` of the unit's other outputs takes them.

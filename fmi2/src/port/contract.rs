@@ -441,6 +441,49 @@ pub fn wires(upper: &End, lower: &End) -> Vec<Wire> {
         .collect()
 }
 
+/// A pair of ends the contract joins (docs/PORTS.md §3): the upper role's lower port to the
+/// lower role's upper port.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Link {
+    pub name: &'static str,
+    pub upper: Role,
+    pub lower: Role,
+}
+
+impl Link {
+    /// Its connections ([`wires`]).
+    pub fn wires(&self) -> Vec<Wire> {
+        match (self.upper.lower, self.lower.upper) {
+            (Some(above), Some(below)) => wires(&above, &below),
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// The links, top down; the last joins the string straight to the bit when there is no BHA.
+pub const LINKS: [Link; 4] = [
+    Link {
+        name: "quill",
+        upper: TOPDRIVE,
+        lower: DRILLSTRING,
+    },
+    Link {
+        name: "string to BHA",
+        upper: DRILLSTRING,
+        lower: BHA,
+    },
+    Link {
+        name: "bit",
+        upper: BHA,
+        lower: BITROCK,
+    },
+    Link {
+        name: "string on the bit (no BHA)",
+        upper: DRILLSTRING,
+        lower: BITROCK,
+    },
+];
+
 /// What is wrong with the port rows of a unit's variable table `rows` for `role`: a required
 /// variable missing, and any port variable (required or optional, where declared) that is
 /// not a continuous Real of the declared causality and unit, or whose output depends at once

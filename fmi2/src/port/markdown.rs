@@ -2,8 +2,8 @@
 //! `drillsim ports` prints them, and a test keeps the file's copy current.
 
 use super::contract::{
-    End, Extension, Flow, MudFlow, Quantity, Role, Side, LINEARISATION, MOTION_TIME, MUD_FLOW,
-    MUD_FLOW_UNIT, ROLES,
+    End, Extension, Flow, MudFlow, Quantity, Role, Side, Wire, LINEARISATION, LINKS, MOTION_TIME,
+    MUD_FLOW, MUD_FLOW_UNIT, ROLES,
 };
 
 /// The marks docs/PORTS.md puts around the tables.
@@ -126,6 +126,85 @@ pub fn markdown() -> String {
     out
 }
 
+/// `role.port_{a,b,…}` for the wires' variables `names` (from or to), a long list by its first
+/// and last.
+fn braced(role: &str, names: &[&String]) -> String {
+    let Some(first) = names.first() else {
+        return String::new();
+    };
+    let (port, _) = first.split_once('_').unwrap_or((first, ""));
+    let suffixes: Vec<&str> = names
+        .iter()
+        .map(|n| n.split_once('_').map_or(n.as_str(), |(_, s)| s))
+        .collect();
+    match suffixes.as_slice() {
+        [one] => format!("`{role}.{port}_{one}`"),
+        [first, .., last] if suffixes.len() > 4 => {
+            format!("`{role}.{port}_{first}` … `{port}_{last}`")
+        }
+        many => format!("`{role}.{port}_{{{}}}`", many.join(",")),
+    }
+}
+
+/// The table of docs/PORTS.md §3 between [`BEGIN`] and [`END`]: every link's connections,
+/// motion down and effort up, the optional extensions apart, and the mud flow.
+pub fn connections_markdown() -> String {
+    let mut out = String::from(BEGIN);
+    out += "\n| link | from (output) | to (input) | note |\n|---|---|---|---|\n";
+    for link in &LINKS {
+        let wires = link.wires();
+        let mut name = link.name;
+        for (motion, optional) in [(true, false), (false, false), (true, true), (false, true)] {
+            let group: Vec<&Wire> = wires
+                .iter()
+                .filter(|w| w.from_upper == motion && w.quantity.extension.is_some() == optional)
+                .collect();
+            if group.is_empty() {
+                continue;
+            }
+            let (from_role, to_role) = if motion {
+                (link.upper.name, link.lower.name)
+            } else {
+                (link.lower.name, link.upper.name)
+            };
+            let from: Vec<&String> = group.iter().map(|w| &w.from).collect();
+            let to: Vec<&String> = group.iter().map(|w| &w.to).collect();
+            let note = if optional {
+                "optional: where both declare it"
+            } else {
+                ""
+            };
+            out += &format!(
+                "| {name} | {} | {} | {note} |\n",
+                braced(from_role, &from),
+                braced(to_role, &to)
+            );
+            name = "";
+        }
+    }
+    let takers: Vec<String> = ROLES
+        .iter()
+        .filter(|r| r.mud_flow == MudFlow::Takes)
+        .map(|r| format!("`{}.{MUD_FLOW}`", r.name))
+        .collect();
+    for giver in ROLES.iter().filter(|r| r.mud_flow == MudFlow::Gives) {
+        out += &format!(
+            "| mud flow | `{}.{MUD_FLOW}` | {} | where declared |\n",
+            giver.name,
+            takers.join(", ")
+        );
+    }
+    out += "\n";
+    out += END;
+    out
+}
+
+/// What docs/PORTS.md holds between its [`BEGIN`] and [`END`] marks, in order: §2's port
+/// tables ([`markdown`]) and §3's connections ([`connections_markdown`]).
+pub fn blocks() -> [String; 2] {
+    [markdown(), connections_markdown()]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -133,13 +212,15 @@ mod tests {
     #[test]
     fn the_port_tables_in_docs_are_current() {
         let written = include_str!("../../../docs/PORTS.md");
-        let tables = written
-            .split_once(BEGIN)
-            .and_then(|(_, rest)| rest.split_once(END))
-            .map(|(tables, _)| format!("{BEGIN}{tables}{END}"));
+        let found: Vec<String> = written
+            .split(BEGIN)
+            .skip(1)
+            .filter_map(|rest| rest.split_once(END))
+            .map(|(block, _)| format!("{BEGIN}{block}{END}"))
+            .collect();
         assert!(
-            tables.as_deref() == Some(markdown().as_str()),
-            "docs/PORTS.md §2 is stale: put the output of `cargo run --release -p drillsim -- ports` in place of its tables"
+            found == blocks(),
+            "docs/PORTS.md's tables of §2 and §3 are stale: put the two blocks `cargo run --release -p drillsim -- ports` prints in place of them"
         );
     }
 }
