@@ -2,7 +2,7 @@
 //! direction, in which unit and with which sign, which variables are optional extensions, and
 //! which outputs depend on inputs at once. The adapters' port rows ([`End::row`]), the master's
 //! role detection and connections, `drillsim check-fmu`'s expectations and the tables of
-//! docs/PORTS.md §2 ([`markdown`]) are all made from this one declaration.
+//! docs/PORTS.md §2 and §3 (`super::markdown`) are all made from this one declaration.
 
 use crate::model::Variable;
 
@@ -70,31 +70,17 @@ const fn linearisation(
     }
 }
 
-pub const POSITION: Quantity = port(
-    "position",
-    "m",
-    Flow::Motion,
-    "axial displacement of {point} from its start, downhole positive",
-);
-pub const VELOCITY: Quantity = port(
-    "velocity",
-    "m/s",
-    Flow::Motion,
-    "axial velocity of {point}, downhole positive",
-);
-pub const ANGLE: Quantity = port(
-    "angle",
-    "rad",
-    Flow::Motion,
-    "rotation of {point} from its start, clockwise from above positive, unbounded",
-);
-pub const SPEED: Quantity = port(
-    "speed",
-    "rad/s",
-    Flow::Motion,
-    "angular speed of {point}, clockwise from above positive",
-);
+#[rustfmt::skip]
+pub const POSITION: Quantity = port("position", "m", Flow::Motion, "axial displacement of {point} from its start, downhole positive");
+#[rustfmt::skip]
+pub const VELOCITY: Quantity = port("velocity", "m/s", Flow::Motion, "axial velocity of {point}, downhole positive");
+#[rustfmt::skip]
+pub const ANGLE: Quantity = port("angle", "rad", Flow::Motion, "rotation of {point} from its start, clockwise from above positive, unbounded");
+#[rustfmt::skip]
+pub const SPEED: Quantity = port("speed", "rad/s", Flow::Motion, "angular speed of {point}, clockwise from above positive");
+#[rustfmt::skip]
 pub const FORCE: Quantity = port("force", "N", Flow::Effort, "axial force in the connection at {point}, positive in compression (the lower side pushing the upper side uphole)");
+#[rustfmt::skip]
 pub const TORQUE: Quantity = port("torque", "N.m", Flow::Effort, "torque of the lower side on the upper side at {point}, positive when it resists clockwise rotation");
 
 /// The motion of a port, in the order of every table.
@@ -164,47 +150,23 @@ pub struct End {
 const BOTH: &[Extension] = &[Extension::MotionTime, Extension::Linearisation];
 
 /// The top drive's lower port.
-pub const TOPDRIVE_QUILL: End = End {
-    port: "quill",
-    side: Side::Upper,
-    extensions: &[],
-    point: "the quill (rigid with the block)",
-};
+#[rustfmt::skip]
+pub const TOPDRIVE_QUILL: End = End { port: "quill", side: Side::Upper, extensions: &[], point: "the quill (rigid with the block)" };
 /// The drill string's upper port, driven by the quill.
-pub const STRING_TOP: End = End {
-    port: "top",
-    side: Side::Lower,
-    extensions: &[],
-    point: "the quill",
-};
+#[rustfmt::skip]
+pub const STRING_TOP: End = End { port: "top", side: Side::Lower, extensions: &[], point: "the quill" };
 /// The drill string's lower port: the BHA's top, or the bit when there is no BHA.
-pub const STRING_BOTTOM: End = End {
-    port: "bottom",
-    side: Side::Upper,
-    extensions: BOTH,
-    point: "the last string segment",
-};
+#[rustfmt::skip]
+pub const STRING_BOTTOM: End = End { port: "bottom", side: Side::Upper, extensions: BOTH, point: "the last string segment" };
 /// The BHA's upper port, driven by the string's bottom.
-pub const BHA_TOP: End = End {
-    port: "top",
-    side: Side::Lower,
-    extensions: &[],
-    point: "the drill string's bottom",
-};
+#[rustfmt::skip]
+pub const BHA_TOP: End = End { port: "top", side: Side::Lower, extensions: &[], point: "the drill string's bottom" };
 /// The BHA's lower port.
-pub const BHA_BIT: End = End {
-    port: "bit",
-    side: Side::Upper,
-    extensions: BOTH,
-    point: "the bit",
-};
+#[rustfmt::skip]
+pub const BHA_BIT: End = End { port: "bit", side: Side::Upper, extensions: BOTH, point: "the bit" };
 /// The bit–rock unit's port.
-pub const BITROCK_BIT: End = End {
-    port: "bit",
-    side: Side::Lower,
-    extensions: BOTH,
-    point: "the bit",
-};
+#[rustfmt::skip]
+pub const BITROCK_BIT: End = End { port: "bit", side: Side::Lower, extensions: BOTH, point: "the bit" };
 
 impl End {
     /// The variable of `q` at this end, `<port>_<suffix>`.
@@ -312,35 +274,14 @@ pub fn mud_flow_row<M>(
     }
 }
 
-pub const TOPDRIVE: Role = Role {
-    name: "topdrive",
-    upper: None,
-    lower: Some(TOPDRIVE_QUILL),
-    mud_flow: MudFlow::Gives,
-    mud_flow_meaning: "mud flow into the string, while the pumps run",
-};
-pub const DRILLSTRING: Role = Role {
-    name: "drillstring",
-    upper: Some(STRING_TOP),
-    lower: Some(STRING_BOTTOM),
-    mud_flow: MudFlow::Takes,
-    mud_flow_meaning: "optional: mud flow, down the pipe and up the annulus",
-};
-pub const BHA: Role = Role {
-    name: "bha",
-    upper: Some(BHA_TOP),
-    lower: Some(BHA_BIT),
-    mud_flow: MudFlow::Takes,
-    mud_flow_meaning:
-        "optional: mud flow through the mud motor (drives a positive-displacement motor)",
-};
-pub const BITROCK: Role = Role {
-    name: "bitrock",
-    upper: Some(BITROCK_BIT),
-    lower: None,
-    mud_flow: MudFlow::None,
-    mud_flow_meaning: "",
-};
+#[rustfmt::skip]
+pub const TOPDRIVE: Role = Role { name: "topdrive", upper: None, lower: Some(TOPDRIVE_QUILL), mud_flow: MudFlow::Gives, mud_flow_meaning: "mud flow into the string, while the pumps run" };
+#[rustfmt::skip]
+pub const DRILLSTRING: Role = Role { name: "drillstring", upper: Some(STRING_TOP), lower: Some(STRING_BOTTOM), mud_flow: MudFlow::Takes, mud_flow_meaning: "optional: mud flow, down the pipe and up the annulus" };
+#[rustfmt::skip]
+pub const BHA: Role = Role { name: "bha", upper: Some(BHA_TOP), lower: Some(BHA_BIT), mud_flow: MudFlow::Takes, mud_flow_meaning: "optional: mud flow through the mud motor (drives a positive-displacement motor)" };
+#[rustfmt::skip]
+pub const BITROCK: Role = Role { name: "bitrock", upper: Some(BITROCK_BIT), lower: None, mud_flow: MudFlow::None, mud_flow_meaning: "" };
 
 /// The roles, top of the chain first.
 pub const ROLES: [Role; 4] = [TOPDRIVE, DRILLSTRING, BHA, BITROCK];
@@ -461,27 +402,12 @@ impl Link {
 }
 
 /// The links, top down; the last joins the string straight to the bit when there is no BHA.
+#[rustfmt::skip]
 pub const LINKS: [Link; 4] = [
-    Link {
-        name: "quill",
-        upper: TOPDRIVE,
-        lower: DRILLSTRING,
-    },
-    Link {
-        name: "string to BHA",
-        upper: DRILLSTRING,
-        lower: BHA,
-    },
-    Link {
-        name: "bit",
-        upper: BHA,
-        lower: BITROCK,
-    },
-    Link {
-        name: "string on the bit (no BHA)",
-        upper: DRILLSTRING,
-        lower: BITROCK,
-    },
+    Link { name: "quill", upper: TOPDRIVE, lower: DRILLSTRING },
+    Link { name: "string to BHA", upper: DRILLSTRING, lower: BHA },
+    Link { name: "bit", upper: BHA, lower: BITROCK },
+    Link { name: "string on the bit (no BHA)", upper: DRILLSTRING, lower: BITROCK },
 ];
 
 /// What is wrong with the port rows of a unit's variable table `rows` for `role`: a required
