@@ -55,9 +55,9 @@ pub fn check(s: &Scenario) -> Result<(), String> {
         return Ok(());
     }
     let changes = changes(s)?;
-    let parts: Vec<String> = crate::chain::CHAIN
+    let parts: Vec<String> = master::system::ROLES
         .iter()
-        .map(|c| c.unit.to_string())
+        .map(|r| r.to_string())
         .collect();
     let units = crate::monolithic::units(s, &parts)?;
     let system = crate::chain::assemble(units, crate::chain::source_motion(s, &parts[0])?)?;
