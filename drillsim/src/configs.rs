@@ -78,7 +78,8 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     let p = &mut c.params;
     // The motor at its synchronous speed turns the quill at the highest speed set-point of
     // the run (a schedule may ramp it up), as Appx C sizes the gear for the one set-point.
-    let top_speed = crate::schedule::largest(s, "topdrive", "speed_setpoint")
+    let top_speed = s
+        .largest_scheduled("topdrive", "speed_setpoint")
         .map_or(s.operation.speed_setpoint, |v| {
             v.max(s.operation.speed_setpoint)
         });

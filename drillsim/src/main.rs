@@ -281,6 +281,14 @@ impl RunFlags {
     }
 }
 
+/// Everything a scenario is checked for before it is used: what it and each unit refuse
+/// (`units::checked`), then its schedule against its chain's units (`schedule::check`).
+fn checked(s: Scenario) -> Result<Scenario, String> {
+    let s = units::checked(s)?;
+    schedule::check(&s)?;
+    Ok(s)
+}
+
 fn load(path: Option<PathBuf>) -> Result<Scenario, String> {
     load_with(path, &[])
 }
@@ -288,7 +296,7 @@ fn load(path: Option<PathBuf>) -> Result<Scenario, String> {
 fn load_with(path: Option<PathBuf>, with: &[String]) -> Result<Scenario, String> {
     match path {
         Some(path) => Scenario::read_file(&path, with)
-            .and_then(units::checked)
+            .and_then(checked)
             .map_err(|e| {
                 // read_file names the file already.
                 if e.starts_with("scenario ") || e.starts_with("cannot read") {
@@ -298,7 +306,7 @@ fn load_with(path: Option<PathBuf>, with: &[String]) -> Result<Scenario, String>
                 }
             }),
         None => Scenario::read(DEFAULT_SCENARIO, with)
-            .and_then(units::checked)
+            .and_then(checked)
             .map_err(|e| format!("scenario {DEFAULT_SCENARIO_FILE} (built in): {e}")),
     }
 }

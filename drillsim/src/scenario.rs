@@ -358,6 +358,16 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// The largest number the schedule sets `unit.variable` to, if it sets it to a number (what
+    /// else an entry holds is `schedule.rs`'s to read and refuse).
+    pub fn largest_scheduled(&self, unit: &str, variable: &str) -> Option<f64> {
+        self.schedule
+            .iter()
+            .filter_map(|e| e.set.get(unit)?.get(variable))
+            .filter_map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .reduce(f64::max)
+    }
+
     /// Measured depth of the bit at the start: string plus BHA [m].
     pub fn bit_depth(&self) -> f64 {
         self.string.sections.iter().map(|s| s.length).sum::<f64>()

@@ -64,17 +64,6 @@ pub fn check(s: &Scenario) -> Result<(), String> {
     master::schedule::check(&system, &changes, 0.0, s.simulation.stop_time)
 }
 
-/// The largest value the schedule sets `unit.variable` to, if it sets it (a schedule that
-/// does not read is refused elsewhere: [`changes`]).
-pub fn largest(s: &Scenario, unit: &str, variable: &str) -> Option<f64> {
-    changes(s)
-        .ok()?
-        .iter()
-        .filter(|c| c.unit == unit && c.variable == variable)
-        .map(|c| c.value)
-        .reduce(f64::max)
-}
-
 /// A scheduled value as the number the master sets.
 fn number(unit: &str, variable: &str, value: &toml::Value) -> Result<f64, String> {
     match value {
@@ -127,11 +116,20 @@ mod tests {
             ]
         );
         assert!(c.iter().all(|c| c.unit == "topdrive"));
+        // The gear is sized for the highest speed set-point of the run, the scheduled one.
+        let ratio = crate::configs::topdrive_config(&s).params.gearbox.ratio;
+        assert_eq!(
+            ratio,
+            fmu_topdrive::gearbox::GearboxParams::ratio_for(16.76)
+        );
     }
 
     #[test]
     fn what_no_unit_of_the_chain_can_take_is_refused_when_the_scenario_is_read() {
-        let checked = |schedule: &str| scenario(schedule).and_then(crate::units::checked);
+        let checked = |schedule: &str| {
+            let s = scenario(schedule).and_then(crate::units::checked)?;
+            check(&s)
+        };
         assert!(checked("[[schedule]]\nat = 1.0\ntopdrive.wob_setpoint = 5e4\n").is_ok());
         let e = checked(
             "[[schedule]]\nat = 1.0\ntopdrive.gear_ratio = 20.0\nbha.top_speed = 1.0\n\

@@ -277,7 +277,6 @@ pub fn checked(s: Scenario) -> Result<Scenario, String> {
     let mut all = s.problems();
     all.extend(problems(&s));
     crate::scenario::report(all)?;
-    crate::schedule::check(&s)?;
     Ok(s)
 }
 
