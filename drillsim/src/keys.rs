@@ -74,13 +74,10 @@ pub fn check<S, P>(
     keys.iter()
         .filter_map(|k| {
             let value = (k.value)(scenario);
-            parameter(table, k.parameter).check(value).err().map(|e| {
-                // "parameter <name> = <v> ..." → "<scenario key> = <v> ... (<unit> parameter <name>)"
-                let said = e
-                    .trim_start_matches("parameter ")
-                    .trim_start_matches(k.parameter);
-                format!("{}{said} ({unit} parameter {})", k.scenario, k.parameter)
-            })
+            parameter(table, k.parameter)
+                .check(value)
+                .err()
+                .map(|e| crate::section::keyed(&e, k.parameter, k.scenario, unit))
         })
         .collect()
 }

@@ -325,7 +325,7 @@ fn take(c: &mut Table, keys: &[(&str, &str)]) -> Table {
 /// torque; the unit has radians, `rotor_*` keys and its torque and speed per flow.
 fn mud_motor(m: &mut Table, pumps_mean_flow: f64) -> Result<(), String> {
     for key in ["bend_angle", "toolface"] {
-        if let Some(deg) = m.get(key).and_then(number) {
+        if let Some(deg) = m.get(key).and_then(crate::section::number) {
             m.insert(key.into(), Value::Float(deg.to_radians()));
         }
     }
@@ -347,9 +347,15 @@ fn mud_motor(m: &mut Table, pumps_mean_flow: f64) -> Result<(), String> {
         Some("positive_displacement" | "Pdm")
     );
     if pdm {
-        let drop = drop.as_ref().and_then(number).unwrap_or(0.0);
+        let drop = drop
+            .as_ref()
+            .and_then(crate::section::number)
+            .unwrap_or(0.0);
         let flow = pumps_mean_flow;
-        let speed = m.get("speed").and_then(number).unwrap_or(0.0);
+        let speed = m
+            .get("speed")
+            .and_then(crate::section::number)
+            .unwrap_or(0.0);
         if !(flow > 0.0 && drop > 0.0) {
             return Err(format!(
                 "bha.mud_motor: a positive-displacement motor needs rig.pumps.flow_rate_mean > 0 (is {flow}) and speed_drop_per_torque > 0 (is {drop})"
@@ -359,10 +365,6 @@ fn mud_motor(m: &mut Table, pumps_mean_flow: f64) -> Result<(), String> {
         m.insert("torque_per_speed".into(), Value::Float(1.0 / drop));
     }
     Ok(())
-}
-
-fn number(v: &Value) -> Option<f64> {
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
 /// Put `v` at `path` (`a.b`) in `t`, making the tables on the way.

@@ -199,7 +199,7 @@ impl BitRockSection {
         self.keys
             .iter()
             .find(|(k, _)| Self::parameter(k) == "initial_gap")
-            .and_then(|(_, v)| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .and_then(|(_, v)| crate::section::number(v))
             .unwrap_or(0.0)
     }
 }
@@ -364,7 +364,7 @@ impl Scenario {
         self.schedule
             .iter()
             .filter_map(|e| e.set.get(unit)?.get(variable))
-            .filter_map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .filter_map(crate::section::number)
             .reduce(f64::max)
     }
 

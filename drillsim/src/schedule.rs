@@ -66,9 +66,10 @@ pub fn check(s: &Scenario) -> Result<(), String> {
 
 /// A scheduled value as the number the master sets.
 fn number(unit: &str, variable: &str, value: &toml::Value) -> Result<f64, String> {
+    if let Some(x) = crate::section::number(value) {
+        return Ok(x);
+    }
     match value {
-        toml::Value::Float(x) => Ok(*x),
-        toml::Value::Integer(i) => Ok(*i as f64),
         toml::Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
         toml::Value::String(item) => crate::units::all()
             .iter()

@@ -61,6 +61,20 @@ fn over(mut defaults: toml::Table, section: toml::Table) -> toml::Table {
     defaults
 }
 
+/// A unit parameter's range message (`parameter <name> = <v> …`, `fmi2::Parameter::check`)
+/// said of the scenario key that sets it: `<key> = <v> … (<unit> parameter <name>)`.
+pub fn keyed(message: &str, name: &str, key: &str, unit: &str) -> String {
+    let said = message
+        .trim_start_matches("parameter ")
+        .trim_start_matches(name);
+    format!("{key}{said} ({unit} parameter {name})")
+}
+
+/// A TOML number as an f64 (an integer too); `None` for anything else.
+pub fn number(v: &toml::Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
 /// Where the parameter `name` of the unit's `table` lives in its configuration `config`
 /// (`motor.stator_resistance` for the top drive's `motor_stator_resistance`): the one key whose
 /// value changes when the parameter is changed. The table declares each parameter once, by

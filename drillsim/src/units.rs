@@ -316,14 +316,12 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
         match number {
             Ok(v) => match spec.check(v) {
                 Ok(()) => spec.set(&mut c, v),
-                Err(e) => {
-                    // "parameter <name> = <v> ..." → "bit_rock.<key> = <v> ... (<id> parameter <name>)"
-                    let said = e.trim_start_matches("parameter ").trim_start_matches(name);
-                    problems.push(format!(
-                        "bit_rock.{key}{said} ({} parameter {name})",
-                        R::M::INFO.model_identifier
-                    ));
-                }
+                Err(e) => problems.push(crate::section::keyed(
+                    &e,
+                    name,
+                    &format!("bit_rock.{key}"),
+                    R::M::INFO.model_identifier,
+                )),
             },
             Err(kind) => problems.push(format!("bit_rock.{key} = {value}: must be {kind}")),
         }
@@ -402,10 +400,7 @@ impl Registered for TopDrive {
             .into_iter()
             .map(|e| match e {
                 E::Range { name, message } => {
-                    let said = message
-                        .trim_start_matches("parameter ")
-                        .trim_start_matches(name);
-                    format!("{}{said} (topdrive parameter {name})", key(name))
+                    crate::section::keyed(&message, name, &key(name), "topdrive")
                 }
                 E::Inconsistent {
                     name,

@@ -5,12 +5,8 @@ use super::slave::{Kind, Slave};
 
 use fmi2::port::{self, End, MudFlow, Role, Side, MUD_FLOW, POSITION};
 
-/// An optional port extension (docs/PORTS.md §6): the interface linearisation or a motion's
-/// time, as the declaration (`fmi2::port`) names them. Left unconnected, such an input keeps
-/// its start value 0, which means "not offered".
-pub fn is_optional_extension(var: &str) -> bool {
-    port::is_optional_extension(var)
-}
+/// An optional port extension (docs/PORTS.md §6), as the declaration names them.
+pub use fmi2::port::is_optional_extension;
 
 /// output `from.from_var` → input `to.to_var`.
 #[derive(Debug, Clone)]
