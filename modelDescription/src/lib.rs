@@ -6,11 +6,9 @@
 //! exactly when the description changes.
 
 mod number;
-mod units;
 mod xml;
 
 pub use number::Shortest;
-pub use units::{base_unit, BaseUnit};
 
 /// FMI 2.0 `causality`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -240,7 +238,7 @@ impl ModelDescription {
             } = &v.kind
             {
                 if let Some(u) = unit {
-                    if base_unit(u).is_none() {
+                    if quantity::unit(u).is_none() {
                         return Err(DescriptionError::UnknownUnit {
                             name: v.name.clone(),
                             unit: u.clone(),

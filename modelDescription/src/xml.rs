@@ -7,7 +7,9 @@ use quick_xml::escape::escape;
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use crate::{base_unit, Causality, Initial, Kind, ModelDescription, Variability};
+use quantity::{unit, Unit};
+
+use crate::{Causality, Initial, Kind, ModelDescription, Variability};
 
 type W = Writer<Vec<u8>>;
 
@@ -131,7 +133,7 @@ fn write_units(w: &mut W, md: &ModelDescription) -> io::Result<()> {
         .write_inner_content(|w| {
             for name in used {
                 // validate() refuses unknown units; an unknown one here is written without BaseUnit.
-                let Some(b) = base_unit(name) else {
+                let Some(b) = unit(name) else {
                     w.create_element("Unit")
                         .with_attribute(("name", name))
                         .write_empty()?;
@@ -140,13 +142,14 @@ fn write_units(w: &mut W, md: &ModelDescription) -> io::Result<()> {
                 w.create_element("Unit")
                     .with_attribute(("name", name))
                     .write_inner_content(|w| {
+                        let d = b.dimension;
                         let mut e = w.create_element("BaseUnit");
                         for (key, exp) in [
-                            ("kg", b.kg),
-                            ("m", b.m),
-                            ("s", b.s),
-                            ("A", b.a),
-                            ("rad", b.rad),
+                            ("kg", d.kg),
+                            ("m", d.m),
+                            ("s", d.s),
+                            ("A", d.a),
+                            ("rad", d.rad),
                         ] {
                             if exp != 0 {
                                 e = e.with_attribute((key, exp.to_string().as_str()));
@@ -156,12 +159,28 @@ fn write_units(w: &mut W, md: &ModelDescription) -> io::Result<()> {
                             e = e.with_attribute(("factor", real(b.factor).as_str()));
                         }
                         e.write_empty()?;
+                        // What an importer may show instead (FMI 2.0 §2.2.2: display value =
+                        // factor · value): the field and metric units of this dimension.
+                        for shown in display_units(b) {
+                            w.create_element("DisplayUnit")
+                                .with_attribute(("name", shown.name))
+                                .with_attribute(("factor", real(b.factor / shown.factor).as_str()))
+                                .write_empty()?;
+                        }
                         Ok(())
                     })?;
             }
             Ok(())
         })?;
     Ok(())
+}
+
+/// The units of `of`'s dimension but its coherent SI ones (`J` is no display unit of `N.m`)
+/// and itself.
+fn display_units(of: &Unit) -> impl Iterator<Item = &'static Unit> + '_ {
+    quantity::units()
+        .iter()
+        .filter(move |u| u.dimension == of.dimension && u.factor != 1.0 && u.name != of.name)
 }
 
 /// `TypeDefinitions`: one `SimpleType` per enumeration type the variables declare (XSD order:

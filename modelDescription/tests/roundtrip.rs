@@ -103,6 +103,21 @@ fn fmi_schema_reads_what_we_write() {
     let units = parsed.unit_definitions.unwrap();
     let names: Vec<_> = units.units.iter().map(|u| u.name.as_str()).collect();
     assert_eq!(names, ["N", "N/m", "m"]);
+    // Field units an importer can show: 1 klbf = 4448.2216152605 N, 1 ft = 0.3048 m (exact).
+    let display = |unit: &str, shown: &str| {
+        let u = units.units.iter().find(|u| u.name == unit).unwrap();
+        u.display_unit
+            .iter()
+            .find(|d| d.name == shown)
+            .and_then(|d| d.factor)
+    };
+    let klbf = display("N", "klbf").unwrap();
+    assert!((klbf * 4_448.221_615_260_5 - 1.0).abs() < 1e-14, "{klbf}");
+    assert!((display("m", "ft").unwrap() * 0.3048 - 1.0).abs() < 1e-15);
+    assert!(
+        display("m", "klbf").is_none(),
+        "only units of the variable's dimension"
+    );
     assert_eq!(parsed.default_experiment.unwrap().step_size, Some(1e-4));
 }
 

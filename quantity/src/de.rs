@@ -1,0 +1,113 @@
+//! serde readers for configuration fields that hold a quantity: a field declares its
+//! dimension once, `#[serde(deserialize_with = "quantity::de::length")]`, and then takes a
+//! bare number (SI, as the unit's `resources/<id>.json` writes it) or text with a unit
+//! (`"8.5 in"`). Writing is unchanged: an SI number.
+
+use std::fmt;
+
+use serde::de::{self, Deserializer, Visitor};
+
+/// Reads a number or a quantity into the SI unit `.0`.
+struct Quantity(&'static str);
+
+impl Visitor<'_> for Quantity {
+    type Value = f64;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "a number in {} or a quantity with its unit (\"8.5 in\")",
+            self.0
+        )
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<f64, E> {
+        Ok(v)
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<f64, E> {
+        Ok(v as f64)
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<f64, E> {
+        Ok(v as f64)
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<f64, E> {
+        crate::parse(v, self.0).map_err(E::custom)
+    }
+}
+
+/// A quantity in the SI unit `si` (`"m"`), for a unit this module has no reader of.
+pub fn quantity<'de, D: Deserializer<'de>>(d: D, si: &'static str) -> Result<f64, D::Error> {
+    d.deserialize_any(Quantity(si))
+}
+
+macro_rules! readers {
+    ($($(#[$doc:meta])* $name:ident => $si:literal,)*) => {$(
+        $(#[$doc])*
+        pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+            quantity(d, $si)
+        }
+    )*};
+}
+
+readers! {
+    /// [m]
+    length => "m",
+    /// [N]
+    force => "N",
+    /// [N.m]
+    torque => "N.m",
+    /// [rad/s]
+    angular_speed => "rad/s",
+    /// [m/s]
+    speed => "m/s",
+    /// [Pa]
+    pressure => "Pa",
+    /// [kg/m3]
+    density => "kg/m3",
+    /// [m3/s]
+    flow_rate => "m3/s",
+    /// [rad]
+    angle => "rad",
+    /// [s]
+    time => "s",
+    /// [kg]
+    mass => "kg",
+    /// [m/s2]
+    acceleration => "m/s2",
+    /// [deg]: an angle whose bare number is in degrees, as survey sheets write them.
+    degrees => "deg",
+}
+
+#[cfg(test)]
+mod tests {
+    #[derive(serde::Deserialize, Debug)]
+    struct Hole {
+        #[serde(deserialize_with = "super::length")]
+        diameter: f64,
+        #[serde(deserialize_with = "super::degrees")]
+        inclination: f64,
+    }
+
+    #[test]
+    fn a_field_takes_a_bare_number_or_a_quantity() {
+        let h: Hole = toml::from_str("diameter = \"8.5 in\"\ninclination = \"0.5 rad\"").unwrap();
+        assert!((h.diameter - 0.2159).abs() < 1e-15);
+        assert!((h.inclination - 0.5f64.to_degrees()).abs() < 1e-12);
+        let h: Hole = serde_json::from_str(r#"{"diameter": 0.2159, "inclination": 30}"#).unwrap();
+        assert_eq!((h.diameter, h.inclination), (0.2159, 30.0));
+    }
+
+    #[test]
+    fn a_wrong_dimension_is_refused_at_its_key() {
+        let e = toml::from_str::<Hole>("diameter = \"25 klbf\"\ninclination = 0").unwrap_err();
+        let e = e.to_string();
+        assert!(e.contains("diameter") || e.contains("line 1"), "{e}");
+        assert!(
+            e.contains("is a force (klbf), but a length (m) is expected"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,98 @@
+//! The unit system results are shown in: SI inside and on request, or what the rig floor reads.
+
+use crate::{unit, Unit};
+
+/// How quantities are shown (printed indicators, plot axes, an exported table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum System {
+    /// The coherent SI units the FMUs declare (rad/s, N, N.m, m/s, Pa).
+    #[default]
+    Si,
+    /// Metric drilling units: rpm, kN, kN.m, m/h, bar, degrees.
+    Metric,
+    /// US oilfield units: ft, rpm, klbf, kft.lbf, ft/h, psi, ppg, gpm, degrees.
+    Field,
+}
+
+/// For each SI unit shown otherwise, its metric and its field unit.
+#[rustfmt::skip]
+const SHOWN: &[(&str, &str, &str)] = &[
+    ("m", "m", "ft"),
+    ("N", "kN", "klbf"),
+    ("N.m", "kN.m", "kft.lbf"),
+    ("rad/s", "rpm", "rpm"),
+    ("m/s", "m/h", "ft/h"),
+    ("Pa", "bar", "psi"),
+    ("kg/m3", "kg/m3", "ppg"),
+    ("m3/s", "L/min", "gpm"),
+    ("rad", "deg", "deg"),
+    ("kg", "t", "lbm"),
+    ("m/s2", "gn", "gn"),
+    ("W", "kW", "hp"),
+];
+
+impl System {
+    pub const NAMES: [&'static str; 3] = ["si", "metric", "field"];
+
+    pub fn from_name(name: &str) -> Option<System> {
+        match name {
+            "si" => Some(System::Si),
+            "metric" => Some(System::Metric),
+            "field" => Some(System::Field),
+            _ => None,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            System::Si => "si",
+            System::Metric => "metric",
+            System::Field => "field",
+        }
+    }
+
+    /// The unit an SI quantity of unit `si` is shown in; `None` when `si` is no known unit.
+    pub fn unit_for(&self, si: &str) -> Option<&'static Unit> {
+        let own = unit(si)?;
+        let shown = SHOWN.iter().find(|(s, _, _)| unit(s) == Some(own));
+        let name = match (self, shown) {
+            (System::Metric, Some((_, metric, _))) => metric,
+            (System::Field, Some((_, _, field))) => field,
+            _ => return Some(own),
+        };
+        unit(name)
+    }
+
+    /// A small length (a diameter, a lateral displacement, an orbit): mm or in.
+    pub fn small_length(&self) -> &'static Unit {
+        unit(if *self == System::Field { "in" } else { "mm" }).expect("defined")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_system_shows_its_units_of_the_same_dimension() {
+        for system in [System::Si, System::Metric, System::Field] {
+            for (si, _, _) in SHOWN {
+                let own = unit(si).unwrap();
+                let shown = system.unit_for(si).unwrap();
+                assert_eq!(shown.dimension, own.dimension, "{si} in {system:?}");
+            }
+        }
+        assert_eq!(System::Field.unit_for("N").unwrap().name, "klbf");
+        assert_eq!(System::Metric.unit_for("rad/s").unwrap().name, "rpm");
+        assert_eq!(System::Si.unit_for("rad/s").unwrap().name, "rad/s");
+        // What has no field unit is shown in SI.
+        assert_eq!(
+            System::Field.unit_for("N.m.s/rad").unwrap().name,
+            "N.m.s/rad"
+        );
+        assert!(System::Field.unit_for("furlong").is_none());
+        for name in System::NAMES {
+            assert_eq!(System::from_name(name).unwrap().name(), name);
+        }
+    }
+}
