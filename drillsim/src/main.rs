@@ -22,6 +22,7 @@ mod scenario;
 mod schedule;
 mod section;
 mod ssp;
+mod survey_file;
 mod sweep;
 mod units;
 

@@ -59,8 +59,10 @@ pub struct Meta {
 #[serde(deny_unknown_fields)]
 pub struct Simulation {
     /// Simulated time [s].
+    #[serde(deserialize_with = "quantity::de::time")]
     pub stop_time: f64,
     /// Communication step of the co-simulation [s].
+    #[serde(deserialize_with = "quantity::de::time")]
     pub step: f64,
 }
 
@@ -68,6 +70,7 @@ pub struct Simulation {
 #[serde(deny_unknown_fields)]
 pub struct Fluid {
     /// Mud density [kg/m³].
+    #[serde(deserialize_with = "quantity::de::density")]
     pub density: f64,
     /// Effective viscosity μ_e for the torsional viscous damping [Pa·s].
     pub viscosity: f64,
@@ -80,19 +83,84 @@ pub struct Fluid {
 #[serde(deny_unknown_fields)]
 pub struct SurveyStation {
     /// Measured depth [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub md: f64,
     /// Inclination from vertical [deg].
+    #[serde(deserialize_with = "quantity::de::degrees")]
     pub inclination: f64,
     /// Azimuth from north [deg].
+    #[serde(deserialize_with = "quantity::de::degrees")]
     pub azimuth: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "WellSection")]
 pub struct Well {
     /// Hole (wellbore) radius [m].
     pub hole_radius: f64,
+    /// The stations, the section's own or read from `survey_file`.
     pub survey: Vec<SurveyStation>,
+    /// The survey file the stations were read from (CSV or WITSML, `survey_file.rs`), as
+    /// written: relative to the scenario's folder.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub survey_file: Option<String>,
+    /// The file's measured-depth unit when it does not say.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub survey_md_unit: Option<String>,
+}
+
+/// `[well]` as written: the hole by its radius or, as a bit size is quoted, its diameter; the
+/// survey as stations or a file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WellSection {
+    #[serde(default, deserialize_with = "quantity::de::optional::length")]
+    hole_radius: Option<f64>,
+    #[serde(default, deserialize_with = "quantity::de::optional::length")]
+    hole_diameter: Option<f64>,
+    survey: Option<Vec<SurveyStation>>,
+    survey_file: Option<String>,
+    survey_md_unit: Option<String>,
+}
+
+impl TryFrom<WellSection> for Well {
+    type Error = String;
+
+    fn try_from(w: WellSection) -> Result<Well, String> {
+        let hole_radius = match (w.hole_radius, w.hole_diameter) {
+            (Some(r), None) => r,
+            (None, Some(d)) => d / 2.0,
+            (Some(_), Some(_)) => {
+                return Err("well: give hole_radius or hole_diameter, not both".into())
+            }
+            (None, None) => return Err("well: give hole_diameter (or hole_radius)".into()),
+        };
+        let survey = match (w.survey, &w.survey_file) {
+            (Some(s), None) => s,
+            // Read when the scenario's folder is known (`Scenario::read_in`).
+            (None, Some(_)) => Vec::new(),
+            (Some(_), Some(_)) => {
+                return Err("well: give [[well.survey]] stations or survey_file, not both".into())
+            }
+            (None, None) => {
+                return Err(
+                    "well: give survey_file (CSV or WITSML) or [[well.survey]] stations".into(),
+                )
+            }
+        };
+        if w.survey_md_unit.is_some() && w.survey_file.is_none() {
+            return Err(
+                "well.survey_md_unit: the unit of a survey_file's MD; no survey_file is given"
+                    .into(),
+            );
+        }
+        Ok(Well {
+            hole_radius,
+            survey,
+            survey_file: w.survey_file,
+            survey_md_unit: w.survey_md_unit,
+        })
+    }
 }
 
 /// What the exporter sets in the top drive's parameters from the rest of the scenario
@@ -161,8 +229,9 @@ const BHA_DERIVED: [Derived; 12] = [
 /// value then; a Real only) or at once.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ScheduleEntry {
+    #[serde(deserialize_with = "quantity::de::time")]
     pub at: f64,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "quantity::de::time")]
     pub ramp: f64,
     /// `unit = { variable = value, ... }` (a dotted key `unit.variable = value`).
     #[serde(flatten)]
@@ -253,7 +322,7 @@ impl Scenario {
     pub fn read_file(path: &Path, overrides: &[String]) -> Result<Scenario, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
-        let mut s = Self::read(&text, overrides)
+        let mut s = Self::read_in(&text, overrides, path.parent())
             .map_err(|e| format!("scenario {}: {e}", path.display()))?;
         s.dir = path.parent().map(Path::to_path_buf);
         Ok(s)
@@ -273,6 +342,12 @@ impl Scenario {
     /// into the TOML before it is read, so an override is checked like the file's own value.
     /// The value is read as TOML (a number, a boolean) and otherwise taken as a string.
     pub fn read(text: &str, overrides: &[String]) -> Result<Scenario, String> {
+        Self::read_in(text, overrides, None)
+    }
+
+    /// [`Scenario::read`], the files it names (the survey) read from `dir` (`None`: the
+    /// working folder).
+    fn read_in(text: &str, overrides: &[String], dir: Option<&Path>) -> Result<Scenario, String> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
         for o in overrides {
             let (path, value) = o
@@ -355,6 +430,12 @@ impl Scenario {
         crate::legacy::bha(&mut bha, flow).map_err(in_one)?;
         scenario.bha = crate::section::read("bha", bha, fmu_bha::Config::default(), &BHA_DERIVED)
             .map_err(in_one)?;
+        if let Some(file) = &scenario.well.survey_file {
+            let path = dir.map_or_else(|| Path::new(file).to_path_buf(), |d| d.join(file));
+            scenario.well.survey =
+                crate::survey_file::read(&path, scenario.well.survey_md_unit.as_deref())
+                    .map_err(|e| format!("well.survey_file: {e}"))?;
+        }
         Ok(scenario)
     }
 

@@ -1,7 +1,8 @@
 //! The scenario's `[[schedule]]` as the master's changes: each `unit.variable = value` of an
-//! entry becomes one [`Change`] at the entry's time and ramp. A value is a number, a boolean
-//! (0 or 1) or, for an enumeration parameter of one of drillsim's units, the item's name
-//! (`topdrive.hoist_mode = "prescribed_velocity"`). Whether the variable can be scheduled (an
+//! entry becomes one [`Change`] at the entry's time and ramp. A value is a number (SI), a
+//! quantity with its unit (`topdrive.speed_setpoint = "120 rpm"`, read against the unit the
+//! FMU declares), a boolean (0 or 1) or, for an enumeration parameter of one of drillsim's
+//! units, the item's name (`topdrive.hoist_mode = "prescribed_velocity"`). Whether the variable can be scheduled (an
 //! unconnected input, a tunable parameter) is the master's to check against the units that
 //! run (`master::schedule`), before the first step.
 
@@ -71,17 +72,18 @@ fn number(unit: &str, variable: &str, value: &toml::Value) -> Result<f64, String
     }
     match value {
         toml::Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
-        toml::Value::String(item) => crate::units::all()
+        toml::Value::String(text) => crate::units::all()
             .iter()
             .filter(|u| u.part == unit || u.id == unit)
-            .find_map(|u| (u.item_value)(variable, item))
+            .find_map(|u| (u.value_of_text)(variable, text))
             .unwrap_or_else(|| {
                 Err(format!(
-                    "\"{item}\": a name is an enumeration item, and {unit} has no enumeration parameter {variable}"
+                    "\"{text}\": text is a quantity with its unit or an enumeration item, and {unit} has no real variable or enumeration parameter {variable}"
                 ))
-            })
-            .map(f64::from),
-        other => Err(format!("{other}: give a number, true/false or an item's name")),
+            }),
+        other => Err(format!(
+            "{other}: give a number, a quantity (\"120 rpm\"), true/false or an item's name"
+        )),
     }
 }
 
@@ -99,7 +101,9 @@ mod tests {
         let s = scenario(
             "[[schedule]]\nat = 5.0\nramp = 10.0\ntopdrive.speed_setpoint = 16.76\n\n\
              [[schedule]]\nat = 20.0\ntopdrive.hoist_mode = \"prescribed_velocity\"\n\
-             topdrive.block_velocity_setpoint = -0.1\ntopdrive.pumps_on = false\n",
+             topdrive.block_velocity_setpoint = -0.1\ntopdrive.pumps_on = false\n\
+             [[schedule]]\nat = \"0.5 min\"\nramp = \"5 s\"\ntopdrive.speed_setpoint = \"120 rpm\"\n\
+             topdrive.wob_setpoint = \"25 klbf\"\n",
         )
         .expect("scenario");
         let c = changes(&s).expect("changes");
@@ -114,6 +118,14 @@ mod tests {
                 (20.0, 0.0, "block_velocity_setpoint", -0.1),
                 (20.0, 0.0, "hoist_mode", 0.0),
                 (20.0, 0.0, "pumps_on", 0.0),
+                // Quantities with units, read against the FMU's declared rad/s and N.
+                (30.0, 5.0, "speed_setpoint", 4.0 * std::f64::consts::PI),
+                (
+                    30.0,
+                    5.0,
+                    "wob_setpoint",
+                    25.0 * (1e3 * (0.453_592_37 * 9.806_65))
+                ),
             ]
         );
         assert!(c.iter().all(|c| c.unit == "topdrive"));
@@ -122,6 +134,14 @@ mod tests {
         assert_eq!(
             ratio,
             fmu_topdrive::gearbox::GearboxParams::ratio_for(16.76)
+        );
+        let e = changes(
+            &scenario("[[schedule]]\nat = 1.0\ntopdrive.wob_setpoint = \"25 ft\"\n").unwrap(),
+        )
+        .unwrap_err();
+        assert_eq!(
+            e,
+            "schedule[0].topdrive.wob_setpoint: \"25 ft\" is a length (ft), but a force (N) is expected here"
         );
     }
 
@@ -162,7 +182,7 @@ mod tests {
         assert!(lines[0].starts_with("schedule[0].topdrive.hoist_mode: \"hover\" is no item of HoistMode: the items are 0 (prescribed_velocity)"), "{e}");
         assert_eq!(
             lines[1],
-            "schedule[0].topdrive.speed_setpoint: [1]: give a number, true/false or an item's name"
+            "schedule[0].topdrive.speed_setpoint: [1]: give a number, a quantity (\"120 rpm\"), true/false or an item's name"
         );
         assert_eq!(
             lines[2],

@@ -225,4 +225,75 @@ mod tests {
         unique.dedup();
         assert_eq!(unique.len(), keys.len());
     }
+
+    /// Every real parameter of `table` whose unit has others of its dimension (ft for m, rpm
+    /// for rad/s) takes a quantity in one of them at its scenario key; the problems.
+    fn quantities_read<C: Serialize + serde::de::DeserializeOwned + Clone>(
+        at: &str,
+        table: &[fmi2::Parameter<C>],
+        defaults: &C,
+    ) -> Vec<String> {
+        let mut problems = Vec::new();
+        for spec in table
+            .iter()
+            .filter(|p| matches!(p.field, fmi2::parameter::Field::Real(_)))
+        {
+            let Some(own) = quantity::unit(spec.unit) else {
+                continue;
+            };
+            let Some(other) = quantity::units()
+                .iter()
+                .find(|u| u.dimension == own.dimension && u.factor != own.factor)
+            else {
+                continue;
+            };
+            let key = key_of(table, spec.name, defaults).expect("found");
+            let mut section = toml::Table::new();
+            let mut inner = &mut section;
+            let keys: Vec<&str> = key.split('.').collect();
+            for k in &keys[..keys.len() - 1] {
+                inner = inner
+                    .entry(k.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                    .as_table_mut()
+                    .unwrap();
+            }
+            let text = format!("2 {}", other.name);
+            inner.insert(
+                keys[keys.len() - 1].to_string(),
+                toml::Value::String(text.clone()),
+            );
+            match read(at, section, defaults.clone(), &[]) {
+                Ok(mut c) => {
+                    let got = spec.get(&mut c);
+                    let want = own.from_si(other.to_si(2.0));
+                    if (got - want).abs() > 1e-12 * want.abs() {
+                        problems.push(format!("{at}.{key} = \"{text}\" read as {got}, not {want}"));
+                    }
+                }
+                Err(e) => problems.push(format!("{at}.{key} = \"{text}\": {e:?}")),
+            }
+        }
+        problems
+    }
+
+    #[test]
+    fn every_parameter_with_a_dimension_takes_a_quantity_in_another_unit() {
+        let mut problems = quantities_read(
+            "top_drive",
+            &fmu_topdrive::parameters::PARAMETERS,
+            &fmu_topdrive::Params::default(),
+        );
+        problems.extend(quantities_read(
+            "string",
+            &fmu_drillstring::parameters::PARAMETERS,
+            &fmu_drillstring::config::Config::default(),
+        ));
+        problems.extend(quantities_read(
+            "bha",
+            &fmu_bha::parameters::PARAMETERS,
+            &fmu_bha::Config::default(),
+        ));
+        assert!(problems.is_empty(), "{}", problems.join("\n"));
+    }
 }

@@ -79,7 +79,7 @@ pub struct Unit {
     pub parameter_names: fn() -> Vec<&'static str>,
     /// The value of item `item` of its enumeration parameter `parameter` (an error lists the
     /// items); `None`: it has no enumeration parameter of that name.
-    pub item_value: fn(parameter: &str, item: &str) -> Option<Result<i32, String>>,
+    pub value_of_text: fn(variable: &str, text: &str) -> Option<Result<f64, String>>,
     /// What its variable table's port rows (default configuration) differ in from the port
     /// declaration of its part (`fmi2::port::problems`); for the test that keeps them so.
     #[cfg(test)]
@@ -122,24 +122,34 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
-        item_value: |parameter, item| {
-            let ty = R::PARAMETERS
+        value_of_text: |variable, text| {
+            if let Some(ty) = R::PARAMETERS
                 .iter()
-                .find(|p| p.name == parameter)?
-                .enumeration_type()?;
-            Some(
-                ty.items
-                    .iter()
-                    .find(|i| i.name == item)
-                    .map(|i| i.value)
-                    .ok_or_else(|| {
-                        format!(
-                            "\"{item}\" is no item of {}: the items are {}",
-                            ty.name,
-                            ty.allowed()
-                        )
-                    }),
-            )
+                .find(|p| p.name == variable)
+                .and_then(|p| p.enumeration_type())
+            {
+                return Some(
+                    ty.items
+                        .iter()
+                        .find(|i| i.name == text)
+                        .map(|i| f64::from(i.value))
+                        .ok_or_else(|| {
+                            format!(
+                                "\"{text}\" is no item of {}: the items are {}",
+                                ty.name,
+                                ty.allowed()
+                            )
+                        }),
+                );
+            }
+            let variables = R::M::variables(&Default::default());
+            match &variables.iter().find(|v| v.name == variable)?.value {
+                fmi2::model::Value::Real { unit, .. } => {
+                    let unit = if unit.is_empty() { "1" } else { unit };
+                    Some(quantity::parse(text, unit).map_err(|e| e.to_string()))
+                }
+                _ => None,
+            }
         },
         #[cfg(test)]
         port_problems: || match fmi2::port::role(R::PART) {
@@ -310,8 +320,13 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
         let number = match (value, spec.field) {
             (toml::Value::Integer(i), _) => Ok(*i as f64),
             (toml::Value::Float(x), Field::Real(_)) => Ok(*x),
-            (_, Field::Integer(_)) => Err("an integer"),
-            _ => Err("a number"),
+            // A quantity with its unit, read against the parameter's declared unit.
+            (toml::Value::String(text), Field::Real(_)) => {
+                let unit = if spec.unit.is_empty() { "1" } else { spec.unit };
+                quantity::parse(text, unit).map_err(|e| e.to_string())
+            }
+            (_, Field::Integer(_)) => Err("must be an integer".to_string()),
+            _ => Err("must be a number".to_string()),
         };
         match number {
             Ok(v) => match spec.check(v) {
@@ -323,7 +338,7 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
                     R::M::INFO.model_identifier,
                 )),
             },
-            Err(kind) => problems.push(format!("bit_rock.{key} = {value}: must be {kind}")),
+            Err(e) => problems.push(format!("bit_rock.{key} = {value}: {e}")),
         }
     }
     let given = |name: &str| {
@@ -834,7 +849,7 @@ mod tests {
         );
         let e = broken(DEFAULT, "rop_c1 = 1.35e-8", "rop_c1 = \"fast\"");
         assert!(
-            e.contains("bit_rock.rop_c1 = \"fast\": must be a number"),
+            e.contains("bit_rock.rop_c1 = \"fast\": \"fast\" is no quantity"),
             "{e}"
         );
         // Every problem of the file at once, the scenario's own and the units'.

@@ -18,12 +18,15 @@ pub struct Component {
     /// e.g. "bit", "motor housing", "collars".
     pub name: String,
     /// [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub length: f64,
     /// Number of rigid bodies it is split into.
     pub bodies: usize,
     /// [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub outer_diameter: f64,
     /// [m], 0 for solid.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub inner_diameter: f64,
     /// Total mass when not ρ·A·L (the bit) [kg].
     pub mass: Option<f64>,
@@ -52,7 +55,9 @@ pub enum ComponentKind {
 #[serde(deny_unknown_fields)]
 pub struct Sleeve {
     /// Outer diameter and length [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub diameter: f64,
+    #[serde(deserialize_with = "quantity::de::length")]
     pub length: f64,
     /// Friction coefficient of the bearing between sleeve and mandrel [-].
     pub bearing_friction: f64,
@@ -63,8 +68,10 @@ pub struct Sleeve {
 #[serde(deny_unknown_fields)]
 pub struct Blades {
     /// Diameter over the blades [m] (in gauge: the hole's; under gauge: less).
+    #[serde(deserialize_with = "quantity::de::length")]
     pub diameter: f64,
     /// Length of the blades along the component [m], ≤ its length.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub length: f64,
     /// Contact stiffness and damping of each blade end; `None`: the wall's.
     pub stiffness: Option<f64>,
@@ -113,10 +120,13 @@ impl Component {
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// E [Pa]
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub youngs_modulus: f64,
     /// G [Pa]
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub shear_modulus: f64,
     /// ρ [kg/m³]
+    #[serde(deserialize_with = "quantity::de::density")]
     pub density: f64,
     /// ν [-] (only in the shear coefficient)
     pub poisson_ratio: f64,
@@ -188,6 +198,7 @@ impl Default for TopConnection {
 pub struct ProbeSpec {
     pub name: String,
     /// [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub distance_behind_bit: f64,
 }
 
@@ -199,16 +210,20 @@ pub struct Config {
     pub components: Vec<Component>,
     pub material: Material,
     /// [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub wellbore_radius: f64,
     /// Hole inclination at the bit [rad]: 0 vertical, π/2 horizontal.
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub inclination: f64,
     /// [m/s²]
+    #[serde(deserialize_with = "quantity::de::acceleration")]
     pub gravity: f64,
     /// Weight in mud / weight in air [-] (Appx C uses 0.85 for the string).
     pub buoyancy_factor: f64,
     /// Mud density [kg/m³]: the fluid's added mass (the default, 1179, is the 0.85 buoyancy
     /// factor's mud in 7860 kg/m³ steel).
     #[serde(default = "default_fluid_density")]
+    #[serde(deserialize_with = "quantity::de::density")]
     pub fluid_density: f64,
     /// The mud inside and around each body moves with it laterally (confined-annulus added
     /// mass, [`crate::body::BodyProps::with_fluid`]). Off in the thesis.
@@ -250,6 +265,7 @@ pub struct Config {
     pub bit_imbalance: f64,
     pub top: TopConnection,
     /// Spin of every body at start [rad/s].
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub initial_spin: f64,
     /// Start at rest under gravity and the start inputs (resting on the low side of a
     /// deviated hole) instead of straight on the hole axis.

@@ -20,6 +20,7 @@ use crate::rainflow::{Cycle, Rainflow};
 #[serde(deny_unknown_fields)]
 pub struct SnCurve {
     /// S_e: amplitude below which a cycle does no damage [Pa].
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub endurance_limit: f64,
     /// N_e: cycles to failure at the endurance limit [-].
     pub cycles_at_endurance: f64,

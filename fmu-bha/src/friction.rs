@@ -27,6 +27,7 @@ pub struct FrictionParams {
     /// Stick damper C [N·s/m] (thesis 1e5).
     pub stick_damping: f64,
     /// Stick band half-width v_threshold [m/s] (thesis 5e-4).
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub stick_velocity: f64,
 }
 

@@ -37,6 +37,7 @@ pub enum MotorMode {
 pub struct MudMotorConfig {
     pub mode: MotorMode,
     /// Constant relative speed bit − housing [rad/s] (thesis 13.7).
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub speed: f64,
     /// PDM no-load speed per unit flow [rad/s per m³/s]. Default 13.7 / 0.022: the thesis's
     /// speed at the Appx C mean flow.
@@ -45,20 +46,26 @@ pub struct MudMotorConfig {
     /// speed (730 → 10 kN·m at 13.7 rad/s, a 4¾–6¾" motor).
     pub torque_per_speed: f64,
     /// Power-section rotor mass [kg]; 0 (the default, the thesis) leaves out the nutation.
+    #[serde(deserialize_with = "quantity::de::mass")]
     pub rotor_mass: f64,
     /// Offset of the rotor axis from the stator axis [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub rotor_eccentricity: f64,
     /// Rotor lobes n (the stator has n + 1).
     pub rotor_lobes: u32,
     /// Length of the housing, from its top, that holds the power section [m]: the housing
     /// bodies whose centres lie in it share the nutation force.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub power_section_length: f64,
     /// Bent housing: the bend [rad] (0: straight, the thesis), its distance above the bit
     /// face [m] (the joint nearest it, inside the housing), and the toolface [rad]: the side
     /// the bit points to, clockwise looking downhole from the high side, at the start. The
     /// bend turns with the housing; sliding (no string rotation) it stays at the toolface.
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub bend_angle: f64,
+    #[serde(deserialize_with = "quantity::de::length")]
     pub bend_position: f64,
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub toolface: f64,
 }
 

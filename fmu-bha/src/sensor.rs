@@ -17,6 +17,7 @@ pub struct SensorSpec {
     /// An identifier (it becomes part of the FMU's variable descriptions).
     pub name: String,
     /// From the bit face along the BHA [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub distance_from_bit: f64,
 }
 

@@ -61,14 +61,18 @@ use crate::surface::{Surface, MAX_ANGLE};
 #[serde(deny_unknown_fields, default)]
 pub struct RgdParams {
     /// a [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub bit_radius: f64,
     /// ε [Pa]: energy to cut a unit volume of rock.
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub intrinsic_specific_energy: f64,
     /// ζ [1]: ratio of the axial to the tangential cutting force on a cutter face.
     pub cutter_inclination: f64,
     /// σ [Pa]: contact stress on the wear flats.
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub contact_strength: f64,
     /// ℓ [m]: total wear-flat length.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub wear_flat_length: f64,
     /// μ [1]: friction coefficient on the wear flats.
     pub contact_friction: f64,
@@ -81,8 +85,10 @@ pub struct RgdParams {
     /// c [N·s/m] of the regularising contact damper.
     pub contact_damping: f64,
     /// Distance from the bit to the hole bottom at bit_position = 0 [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_gap: f64,
     /// Measured depth of the hole bottom at the start [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_hole_depth: f64,
 }
 

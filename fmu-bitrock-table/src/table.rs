@@ -66,16 +66,20 @@ pub struct TableParams {
     /// The bit's measured response (SI).
     pub performance: BitPerformance,
     /// Bit radius r_b [m] (the mechanical specific energy's area).
+    #[serde(deserialize_with = "quantity::de::length")]
     pub bit_radius: f64,
     /// Rock contact stiffness k [N/m].
     pub rock_stiffness: f64,
     /// Rock contact damping c [N·s/m].
     pub rock_damping: f64,
     /// ω_s [rad/s]: below this |bit speed| TOB and ROP are scaled by |ω|/ω_s (module docs).
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub regularisation_speed: f64,
     /// Distance between the bit and the hole bottom at bit_position = 0 [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_gap: f64,
     /// Measured depth of the hole bottom at the start [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_hole_depth: f64,
 }
 

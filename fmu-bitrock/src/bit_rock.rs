@@ -15,10 +15,12 @@ pub struct BitRockParams {
     /// Rock contact damping c_r [N·s/m].
     pub rock_damping: f64,
     /// Bottom-hole profile amplitude s_0 [m] (eq 3.26; Appx C 1e-4, Table B.1 lists 1e-3).
+    #[serde(deserialize_with = "quantity::de::length")]
     pub profile_amplitude: f64,
     /// Bottom-hole profile lobes b per revolution [1] (eq 3.26, b = 1).
     pub profile_lobes: f64,
     /// Bit radius r_b [m].
+    #[serde(deserialize_with = "quantity::de::length")]
     pub bit_radius: f64,
     /// Friction law μ(φ̇) = μ0 (tanh φ̇ + α φ̇/(1 + β |φ̇|^{2γ}) + ν φ̇) (eq 3.32).
     pub friction_mu0: f64,
@@ -31,13 +33,17 @@ pub struct BitRockParams {
     /// ROP = C1 · WOB · √φ̇ + C2 (eq 3.34): C1 [m/(s·N·√(rad/s))].
     pub rop_c1: f64,
     /// C2 [m/s]; negative: a threshold WOB below which the bit does not penetrate.
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub rop_c2: f64,
     /// W_fs [N]: below this WOB the bit only rubs (no cutting torque, eq 3.27).
+    #[serde(deserialize_with = "quantity::de::force")]
     pub cutting_threshold_wob: f64,
     /// Distance between the bit and the hole bottom at bit_position = 0 [m]: the bit starts
     /// off bottom by this much.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_gap: f64,
     /// Measured depth of the hole bottom at the start [m]; `hole_depth` grows from it.
+    #[serde(deserialize_with = "quantity::de::length")]
     pub initial_hole_depth: f64,
 }
 

@@ -13,13 +13,16 @@ use crate::error::{non_negative, ConfigError};
 pub struct AgitatorConfig {
     pub enabled: bool,
     /// force amplitude A [N] (§4.8: 200 kN)
+    #[serde(deserialize_with = "quantity::de::force")]
     pub amplitude: f64,
     /// angular frequency [rad/s] (§4.8: 125 rad/s), used when `frequency_from_flow` is empty
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub frequency: f64,
     /// piecewise-linear table of (flow rate [m³/s], angular frequency [rad/s]), flow rates
     /// increasing, held constant outside; when not empty it sets the frequency (Fig 4.42)
     pub frequency_from_flow: Vec<(f64, f64)>,
     /// distance from the bit up to the tool [m] (§4.8: 650 m)
+    #[serde(deserialize_with = "quantity::de::length")]
     pub distance_behind_bit: f64,
 }
 

@@ -17,10 +17,13 @@ pub use fmi2::model::MIN_INTERNAL_STEP;
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Young's modulus [Pa]
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub youngs_modulus: f64,
     /// shear modulus [Pa]
+    #[serde(deserialize_with = "quantity::de::pressure")]
     pub shear_modulus: f64,
     /// density [kg/m³]
+    #[serde(deserialize_with = "quantity::de::density")]
     pub density: f64,
 }
 
@@ -59,10 +62,13 @@ pub struct Section {
     /// e.g. "kelly", "DP", "HWDP", "agitator"
     pub name: String,
     /// length [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub length: f64,
     /// outer diameter [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub outer_diameter: f64,
     /// inner diameter [m] (0 for solid)
+    #[serde(deserialize_with = "quantity::de::length")]
     pub inner_diameter: f64,
     /// Steel (Appx C) when absent.
     #[serde(default)]
@@ -106,18 +112,22 @@ pub struct Config {
     /// survey stations, MD increasing; the string's top is at MD 0
     pub survey: Vec<SurveyStation>,
     /// wellbore radius [m] (Appx C 0.10)
+    #[serde(deserialize_with = "quantity::de::length")]
     pub wellbore_radius: f64,
     /// gravitational acceleration [m/s²]
+    #[serde(deserialize_with = "quantity::de::acceleration")]
     pub gravity: f64,
     pub fluid: FluidConfig,
     pub friction: FrictionConfig,
     pub agitator: AgitatorConfig,
     /// length from the string's bottom port down to the bit [m] (the BHA), used to place
     /// the agitator by its distance behind the bit
+    #[serde(deserialize_with = "quantity::de::length")]
     pub bha_length: f64,
     /// internal integration step limit [s]; the step used is the smaller of this and the
     /// stability limit of the stick-slip elements (the links are implicit). 5e-3 s: longer
     /// than a 10 m segment's stick limit, so the communication step (accuracy) sets it
+    #[serde(deserialize_with = "quantity::de::time")]
     pub max_internal_step: f64,
     /// stiffness [N/m] and damping [N·s/m] of the contact below the bottom port, for a unit
     /// there that publishes no interface linearisation (docs/PORTS.md §6.3: a vendor's

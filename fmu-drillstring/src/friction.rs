@@ -61,10 +61,12 @@ pub struct FrictionConfig {
     /// stick damper C [N·s/m] (Appx C 1e5)
     pub stick_damping: f64,
     /// stick band v_threshold [m/s] (Appx C 5e-4)
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub stick_velocity: f64,
     /// apply friction in vertical segments too (the thesis neglects it there)
     pub vertical_section_friction: bool,
     /// a segment counts as vertical when the inclination at both its ends is below this [rad]
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub vertical_inclination_limit: f64,
 }
 

@@ -10,6 +10,7 @@ use crate::error::ConfigError;
 #[serde(default, deny_unknown_fields)]
 pub struct FluidConfig {
     /// mud density [kg/m³] (docs/MODEL.md §3.4: 1198; Appx C 1200)
+    #[serde(deserialize_with = "quantity::de::density")]
     pub mud_density: f64,
     /// Weisbach friction factor inside the pipe [-] (Appx C 0.017)
     pub friction_factor_inner: f64,

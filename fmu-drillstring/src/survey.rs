@@ -29,10 +29,13 @@ pub(crate) fn norm(a: Vec3) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SurveyStation {
     /// measured depth along the hole [m]
+    #[serde(deserialize_with = "quantity::de::length")]
     pub md: f64,
     /// inclination from vertical [rad]
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub inclination: f64,
     /// azimuth from north, clockwise seen from above [rad]
+    #[serde(deserialize_with = "quantity::de::angle")]
     pub azimuth: f64,
 }
 

@@ -90,9 +90,11 @@ pub struct ControlParams {
     /// soft_torque and z_torque: time constant τ of the first-order low-pass that gives the
     /// mean torque T̄ [s] (3.5/ω_s tuned). First order keeps both top drives dampers at every
     /// frequency in the band.
+    #[serde(deserialize_with = "quantity::de::time")]
     pub torque_filter_time: f64,
     /// z_torque: time constant of the first-order low-pass on the torque fluctuation T − T̄ [s],
     /// the band-pass's upper corner; 0: none.
+    #[serde(deserialize_with = "quantity::de::time")]
     pub z_torque_lowpass_time: f64,
     /// z_torque: largest speed correction as a fraction of the speed set-point [-], so a torque
     /// ramp (the auto-driller bringing WOB on) cannot stop or reverse the top drive.

@@ -23,10 +23,13 @@ pub struct HoistParams {
     /// mass (2·0.05·√(k M) ≈ 2.6e4), wire rope's internal friction.
     pub cable_damping: f64,
     /// Swivel and travelling block mass [kg] (Table B.1).
+    #[serde(deserialize_with = "quantity::de::mass")]
     pub block_mass: f64,
     /// Gravitational acceleration [m/s²].
+    #[serde(deserialize_with = "quantity::de::acceleration")]
     pub gravity: f64,
     /// Time constant of the hook-load (weight indicator) filter [s].
+    #[serde(deserialize_with = "quantity::de::time")]
     pub hook_load_filter_time: f64,
 }
 
@@ -152,14 +155,18 @@ pub struct AutoDrillerParams {
     /// WOB response time the loop is tuned for [s]: the proportional gain is
     /// 1 / (design_string_stiffness · wob_response_time) [(m/s)/N], so on the design string a
     /// WOB error decays with this time constant (≈ 7 s, a typical auto-driller response).
+    #[serde(deserialize_with = "quantity::de::time")]
     pub wob_response_time: f64,
     /// Integral time of the WOB loop [s]; the integral removes the offset that drilling
     /// (the bit moving away at ROP) would otherwise leave.
+    #[serde(deserialize_with = "quantity::de::time")]
     pub wob_integral_time: f64,
     /// Largest feed (lowering or raising) speed the auto-driller commands [m/s].
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub max_feed_velocity: f64,
     /// Time the WOB setpoint must have been on before the hook load is tared and the WOB loop
     /// starts [s]. 0: tare at once. Give the string time to settle when it starts unloaded.
+    #[serde(deserialize_with = "quantity::de::time")]
     pub tare_delay: f64,
 }
 

@@ -66,6 +66,7 @@ pub struct Params {
     pub autodriller: AutoDrillerParams,
     pub pumps: PumpParams,
     /// Longest internal RK4 step [s]; see the crate docs for why 1e-4 s.
+    #[serde(deserialize_with = "quantity::de::time")]
     pub max_internal_step: f64,
 }
 
@@ -153,16 +154,22 @@ impl Params {
 #[serde(default, deny_unknown_fields)]
 pub struct Inputs {
     /// Axial force from the string at the quill [N], positive in compression.
+    #[serde(deserialize_with = "quantity::de::force")]
     pub quill_force: f64,
     /// Torque from the string on the quill [N·m], positive resisting clockwise rotation.
+    #[serde(deserialize_with = "quantity::de::torque")]
     pub quill_torque: f64,
     /// Quill speed setpoint for the V/f drive [rad/s].
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub speed_setpoint: f64,
     /// Drawworks line speed in manual mode [m/s], downhole +.
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub block_velocity_setpoint: f64,
     /// Auto-driller WOB setpoint [N]; > 0 switches the WOB loop on (and tares the hook load).
+    #[serde(deserialize_with = "quantity::de::force")]
     pub wob_setpoint: f64,
     /// Auto-driller feed rate in ROP mode [m/s].
+    #[serde(deserialize_with = "quantity::de::speed")]
     pub rop_setpoint: f64,
     /// Mud pumps running.
     pub pumps_on: bool,

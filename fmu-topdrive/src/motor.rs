@@ -18,6 +18,7 @@ pub struct MotorParams {
     /// Rated (line-to-line RMS) supply voltage [V].
     pub rated_voltage: f64,
     /// Rated supply angular frequency [rad/s] (377 = 60 Hz, as the thesis rounds it).
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub rated_frequency: f64,
     /// Stator resistance R_s [Ω].
     pub stator_resistance: f64,

@@ -7,10 +7,13 @@ use serde::{Deserialize, Serialize};
 #[serde(default, deny_unknown_fields)]
 pub struct PumpParams {
     /// Mean flow rate Q_m [m³/s].
+    #[serde(deserialize_with = "quantity::de::flow_rate")]
     pub mean_flow_rate: f64,
     /// Pulsation amplitude Q_a [m³/s].
+    #[serde(deserialize_with = "quantity::de::flow_rate")]
     pub pulsation_amplitude: f64,
     /// Pulsation frequency q [rad/s].
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub pulsation_frequency: f64,
 }
 

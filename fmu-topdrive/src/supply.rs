@@ -51,6 +51,7 @@ impl fmi2::Enumeration for DriveMode {
 pub struct VfdParams {
     /// Stator frequency at which the rated voltage is reached [rad/s]; above it the voltage is
     /// held (field weakening).
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub base_frequency: f64,
     /// Low-frequency voltage boost [V line-to-line RMS], covering the stator resistance drop.
     /// Default 2 % of 2300 V ≈ R_s × rated current.
@@ -58,15 +59,19 @@ pub struct VfdParams {
     /// Proportional gain of the speed controller, motor side [N·m·s/rad]. Default J_m × 20 rad/s.
     pub speed_gain: f64,
     /// Integral time of the speed controller [s].
+    #[serde(deserialize_with = "quantity::de::time")]
     pub speed_integral_time: f64,
     /// Motor torque limit [N·m]; default 1.5 × rated torque of the 500 hp motor (≈ 2000 N·m).
+    #[serde(deserialize_with = "quantity::de::torque")]
     pub torque_limit: f64,
     /// Stator current limit, phase RMS [A]; default ≈ 1.5 × rated current (116 A).
     pub current_limit: f64,
     /// Time constant of the current measurement filter used by the current limit [s].
+    #[serde(deserialize_with = "quantity::de::time")]
     pub current_filter_time: f64,
     /// Largest commanded slip frequency, electrical [rad/s]; kept below breakdown
     /// (≈ 29 rad/s for the default motor) so the drive never stalls the motor.
+    #[serde(deserialize_with = "quantity::de::angular_speed")]
     pub slip_limit: f64,
 }
 

@@ -38,18 +38,44 @@ impl Visitor<'_> for Quantity {
     }
 }
 
-/// A quantity in the SI unit `si` (`"m"`), for a unit this module has no reader of.
+/// A quantity in the SI unit `si` (`"m"`), for a unit this module has no reader of. Only a
+/// human-readable format (TOML, JSON) may hold text; a binary one (the FMU state's postcard)
+/// holds the number alone and cannot be asked what it holds.
 pub fn quantity<'de, D: Deserializer<'de>>(d: D, si: &'static str) -> Result<f64, D::Error> {
-    d.deserialize_any(Quantity(si))
+    if d.is_human_readable() {
+        d.deserialize_any(Quantity(si))
+    } else {
+        <f64 as serde::Deserialize>::deserialize(d)
+    }
+}
+
+/// An optional quantity (`#[serde(default, deserialize_with = "quantity::de::optional::length")]`).
+pub fn optional_quantity<'de, D: Deserializer<'de>>(
+    d: D,
+    si: &'static str,
+) -> Result<Option<f64>, D::Error> {
+    quantity(d, si).map(Some)
 }
 
 macro_rules! readers {
-    ($($(#[$doc:meta])* $name:ident => $si:literal,)*) => {$(
-        $(#[$doc])*
-        pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-            quantity(d, $si)
+    ($($(#[$doc:meta])* $name:ident => $si:literal,)*) => {
+        $(
+            $(#[$doc])*
+            pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+                quantity(d, $si)
+            }
+        )*
+        /// The same readers for an `Option<f64>` field that is left out when absent
+        /// (`#[serde(default, ...)]`).
+        pub mod optional {
+            use serde::de::Deserializer;
+            $(
+                pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+                    super::optional_quantity(d, $si)
+                }
+            )*
         }
-    )*};
+    };
 }
 
 readers! {
