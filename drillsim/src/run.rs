@@ -1049,6 +1049,72 @@ mod tests {
         );
     }
 
+    /// The 3220 m vertical string (scenarios/vertical-3200m.toml, the V7 string with 2800 m of
+    /// DP) drilled from rest at 80 kN under `mode`, monolithic with the string on the bit at
+    /// the scenario's 1e-3 s: (severity, stuck fraction) of the bit speed over the last 10 s
+    /// of 40 s, as the run prints them.
+    fn long_string_at_80_kn(mode: &str) -> (f64, f64) {
+        let text = include_str!("../../scenarios/vertical-3200m.toml");
+        let s = crate::units::checked(
+            Scenario::parse_with(text, &[format!("top_drive.control.mode={mode}")])
+                .expect("scenario"),
+        )
+        .expect("checked");
+        let names: Vec<String> = ["topdrive", "drillstring", "bitrock"]
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        let units = crate::monolithic::units(&s, &names).expect("units");
+        let motion = crate::chain::source_motion(&s, "topdrive").expect("motion");
+        let mut system = crate::chain::assemble(units, motion).expect("assembled");
+        let options = Options {
+            start: 0.0,
+            stop: 40.0,
+            step: s.simulation.step,
+            record_interval: 0.01,
+            progress: false,
+            overrides: Vec::new(),
+            schedule: Vec::new(),
+            scheme: master::Scheme::GaussSeidel,
+            ports_only: false,
+            recording: Recording::default(),
+        };
+        let r = master::run(&mut system, &options).expect("ran");
+        let (t, speed) = (
+            r.series("time").expect("time"),
+            r.series("bitrock.bit_speed").expect("bit speed"),
+        );
+        let window: Vec<f64> = t
+            .iter()
+            .zip(&speed)
+            .filter(|(t, _)| **t >= 30.0 - 1e-9)
+            .map(|(_, w)| *w)
+            .collect();
+        crate::results::stick_slip(&window)
+    }
+
+    /// Issue 24: the mitigating mode tuned at export from this string keeps the bit turning
+    /// through the start from rest and the auto-driller's WOB ramp on a string it was not first
+    /// tuned on. Measured: soft_torque severity 0.15, never stuck (the stiff drive: 2.22, stuck
+    /// 63 %; tools/length_sweep.py). ≈ 1 s of CPU.
+    #[test]
+    fn soft_torque_holds_on_the_3200m_string_at_80_kn() {
+        let (severity, stuck) = long_string_at_80_kn("soft_torque");
+        assert!(severity < 0.2, "soft_torque: severity {severity:.3}");
+        assert_eq!(stuck, 0.0, "soft_torque: stuck {:.0} %", 100.0 * stuck);
+    }
+
+    /// What issue 24 asks of z_torque too, and what it does not do yet: the bit first sticks at
+    /// 5.9 s while the WOB comes on (54 kN), severity 1.77, stuck 54 % of the last 10 s
+    /// (docs/MODEL.md §2.7). Run with `--ignored`.
+    #[test]
+    #[ignore = "issue 24: z_torque sticks at start-up on the 3220 m string (docs/MODEL.md §2.7)"]
+    fn z_torque_holds_on_the_3200m_string_at_80_kn() {
+        let (severity, stuck) = long_string_at_80_kn("z_torque");
+        assert!(severity < 0.2, "z_torque: severity {severity:.3}");
+        assert_eq!(stuck, 0.0, "z_torque: stuck {:.0} %", 100.0 * stuck);
+    }
+
     #[test]
     fn set_parses_unit_variable_value() {
         assert_eq!(
