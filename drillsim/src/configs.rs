@@ -94,19 +94,23 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     c
 }
 
-/// The drill string's configuration: the scenario's `[string]` with what the rest of the
-/// scenario sets in it (`scenario::STRING_DERIVED`): the well's survey and hole, the mud, and
-/// the BHA's length below it.
-pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
-    let mut c = s.string.clone();
-    c.survey = s
-        .well
+/// The well's survey as the drill string takes it (m, rad).
+pub fn survey_stations(s: &Scenario) -> Vec<fmu_drillstring::survey::SurveyStation> {
+    s.well
         .survey
         .iter()
         .map(|x| {
             fmu_drillstring::survey::SurveyStation::from_degrees(x.md, x.inclination, x.azimuth)
         })
-        .collect();
+        .collect()
+}
+
+/// The drill string's configuration: the scenario's `[string]` with what the rest of the
+/// scenario sets in it (`scenario::STRING_DERIVED`): the well's survey and hole, the mud, and
+/// the BHA's length below it.
+pub fn drillstring_config(s: &Scenario) -> fmu_drillstring::config::Config {
+    let mut c = s.string.clone();
+    c.survey = survey_stations(s);
     keys::apply(
         &keys::DRILLSTRING,
         &fmu_drillstring::parameters::PARAMETERS,

@@ -5,37 +5,74 @@ use fmu_bha::mud_motor;
 
 use crate::configs;
 use crate::scenario::{spelled, Scenario};
+use crate::shown::Shown;
 
 /// Build and validate each unit's configuration as the exporter would (so `check` refuses what
 /// an export would), then describe the case.
-pub fn check(s: &Scenario) -> Result<String, String> {
+pub fn check(s: &Scenario, shown: Shown) -> Result<String, String> {
     crate::scenario::report(crate::units::problems(s))?;
     let bha = configs::bha_config(s, crate::units::bit_contact(s)?)?;
-    describe(s, &bha)
+    describe(s, &bha, shown)
 }
 
-fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
+/// The well path as a plan gives it: TVD and departure at the last station, and the
+/// steepest dogleg severity with the interval it is in (minimum curvature, as the string's
+/// unit builds the path).
+pub fn trajectory(s: &Scenario, shown: Shown) -> String {
+    let stations = crate::configs::survey_stations(s);
+    let path = fmu_drillstring::survey::WellPath::new(&stations);
+    let end = path.at(path.end_md()).position;
+    // The first of the steepest intervals (a constant build has many).
+    let steepest =
+        path.dogleg_severities()
+            .into_iter()
+            .fold(None, |best: Option<(f64, f64, f64)>, x| match best {
+                Some(b) if b.2 >= x.2 * (1.0 - 1e-9) => Some(b),
+                _ => Some(x),
+            });
+    let dls = match steepest {
+        Some((top, bottom, dls)) if dls > 0.0 => format!(
+            "maximum dogleg severity {} at {} MD",
+            shown.dogleg_severity(dls),
+            shown.range(top, bottom, "m", 0)
+        ),
+        _ => "straight".into(),
+    };
+    format!(
+        "{} survey stations to {} MD: TVD {}, departure {}, {dls}",
+        stations.len(),
+        shown.q(path.end_md(), "m", 1),
+        shown.q(end[2], "m", 1),
+        shown.q(end[0].hypot(end[1]), "m", 1),
+    )
+}
+
+fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String, String> {
+    let q = |v: f64, si: &str, d: usize| shown.q(v, si, d);
     let mut out = vec![format!("{}: {}", s.meta.name, s.meta.description)];
-    let last = s.well.survey.last().map_or(0.0, |x| x.md);
+    let source = match &s.well.survey_file {
+        Some(f) => format!(" (from {f})"),
+        None => String::new(),
+    };
+    out.push(format!("well: {}{source}", trajectory(s, shown)));
     out.push(format!(
-        "well: {} survey stations to {last} m MD, hole radius {} m; bit at {:.1} m MD, inclination there {:.1}°",
-        s.well.survey.len(),
-        s.well.hole_radius,
-        s.bit_depth(),
+        "  hole {} diameter; bit at {} MD, inclination there {:.1}°",
+        shown.small(2.0 * s.well.hole_radius),
+        q(s.bit_depth(), "m", 1),
         bha.inclination.to_degrees()
     ));
     let (td, op) = (&s.top_drive, &s.operation);
     out.push(format!(
-        "top drive: {} rad/s ({}, control {}), hoist {} (WOB {:.0} kN, ROP {} m/s, block {} m/s), pumps {}",
-        op.speed_setpoint,
+        "top drive: {} ({}, control {}), hoist {} (WOB {}, ROP {}, block {}), pumps {}",
+        shown.qs(op.speed_setpoint, "rad/s", 4),
         spelled(&td.drive_mode),
         spelled(&td.control.mode),
         spelled(&td.hoist_mode),
-        op.wob_setpoint * 1e-3,
-        op.rop_setpoint,
-        op.block_velocity_setpoint,
+        shown.qs(op.wob_setpoint, "N", 4),
+        shown.qs(op.rop_setpoint, "m/s", 3),
+        shown.qs(op.block_velocity_setpoint, "m/s", 3),
         if op.pumps_on {
-            format!("{} m³/s", td.pumps.mean_flow_rate)
+            shown.qs(td.pumps.mean_flow_rate, "m3/s", 4)
         } else {
             "off".into()
         }
@@ -65,8 +102,12 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
     ));
     for x in &s.string.sections {
         out.push(format!(
-            "  {:<34} {:>7.1} m  OD {:.3} ID {:.3} m  {:>2} segments",
-            x.name, x.length, x.outer_diameter, x.inner_diameter, x.segments
+            "  {:<34} {:>10}  OD {} ID {}  {:>2} segments",
+            x.name,
+            q(x.length, "m", 1),
+            shown.small(x.outer_diameter),
+            shown.small(x.inner_diameter),
+            x.segments
         ));
     }
     let a = &s.string.agitator;
@@ -87,14 +128,27 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
         b.tangential_friction.kinetic_coefficient
     ));
     for x in &b.components {
-        let mass = x.mass.map_or(String::new(), |m| format!(", {m} kg"));
+        let mass = x
+            .mass
+            .map_or(String::new(), |m| format!(", {}", q(m, "kg", 0)));
         out.push(format!(
-            "  {:<34} {:>7.1} m  OD {:.3} ID {:.3} m  {:>2} bodies{mass}",
-            x.name, x.length, x.outer_diameter, x.inner_diameter, x.bodies
+            "  {:<34} {:>10}  OD {} ID {}  {:>2} bodies{mass}",
+            x.name,
+            q(x.length, "m", 1),
+            shown.small(x.outer_diameter),
+            shown.small(x.inner_diameter),
+            x.bodies
         ));
     }
     let m = &b.mud_motor;
-    let mut motor = format!("  mud motor {} at {} rad/s", spelled(&m.mode), m.speed);
+    let mut motor = match m.mode {
+        mud_motor::MotorMode::None => "  no mud motor".to_string(),
+        _ => format!(
+            "  mud motor {} at {}",
+            spelled(&m.mode),
+            shown.qs(m.speed, "rad/s", 4)
+        ),
+    };
     if m.rotor_mass > 0.0 {
         // With the string at its set speed and the motor at its own (what the BHA computes).
         let spin = s.operation.speed_setpoint;
@@ -116,7 +170,7 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
             100.0 * b.bit_imbalance
         ));
     }
-    out.push(bit_rock_line(s)?);
+    out.push(bit_rock_line(s, shown)?);
     out.push(format!(
         "simulation: {} s at a {} s communication step",
         s.simulation.stop_time, s.simulation.step
@@ -126,7 +180,7 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
 
 /// The bit–rock law, its unit and the steady drilling it gives at the WOB setpoint and the
 /// bit's speed (top drive plus motor).
-fn bit_rock_line(s: &Scenario) -> Result<String, String> {
+fn bit_rock_line(s: &Scenario, shown: Shown) -> Result<String, String> {
     let law = crate::units::bit_rock_law(s)?;
     let motor = match s.bha.mud_motor.mode {
         fmu_bha::mud_motor::MotorMode::None => 0.0,
@@ -136,10 +190,11 @@ fn bit_rock_line(s: &Scenario) -> Result<String, String> {
     let wob = s.operation.wob_setpoint;
     let rop = (law.steady_rop)(s, wob, speed)?;
     Ok(format!(
-        "bit-rock law {}; steady ROP at {:.0} kN and {speed} rad/s: {:.1} m/h",
+        "bit-rock law {}; steady ROP at {} and {}: {}",
         (law.summary)(s)?,
-        wob * 1e-3,
-        rop * 3600.0
+        shown.qs(wob, "N", 4),
+        shown.qs(speed, "rad/s", 4),
+        shown.qs(rop, "m/s", 3)
     ))
 }
 
@@ -150,10 +205,10 @@ mod tests {
     #[test]
     fn the_default_scenario_reads_as_the_thesis_well() {
         let s = Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml")).unwrap();
-        let text = check(&s).unwrap();
+        let text = check(&s, Shown::default()).unwrap();
         for line in [
             "bit at 4345.2 m MD, inclination there 90.0°",
-            "hoist auto_driller_wob (WOB 100 kN",
+            "hoist auto_driller_wob (WOB 100.0 kN",
             "6 sections, 45 segments; wall friction combined",
             "6 components, 35 bodies",
             "rotor 70 kg, 4 mm off axis, 4 lobes in the top 4 m (at full speed: 689 N at -49.6 rad/s)",
@@ -162,6 +217,43 @@ mod tests {
         ] {
             assert!(text.contains(line), "{line}\n{text}");
         }
+    }
+
+    /// A build-and-hold well read from its survey sheet (ft) gives the minimum-curvature
+    /// closed form: TVD = KOP + R sin I + L cos I, departure = R (1 − cos I) + L sin I,
+    /// R the build radius, I the hold angle, L the hold length; and the build rate back.
+    #[test]
+    fn a_build_and_hold_survey_gives_the_closed_form_tvd_and_departure() {
+        let s = Scenario::read_file(
+            std::path::Path::new(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../scenarios/field-units-j-well.toml"
+            )),
+            &[],
+        )
+        .expect("reads");
+        let (kop, bur, hold, td) = (2000.0, 3.0, 30.0, 9100.0); // ft, °/100 ft, °, ft
+        let r = 100.0 / f64::to_radians(bur);
+        let i = f64::to_radians(hold);
+        let l = td - (kop + hold / bur * 100.0);
+        let tvd = kop + r * i.sin() + l * i.cos();
+        let departure = r * (1.0 - i.cos()) + l * i.sin();
+        let text = trajectory(&s, Shown(quantity::System::Field));
+        let want = format!(
+            "22 survey stations to {td:.1} ft MD: TVD {tvd:.1} ft, departure {departure:.1} ft, \
+             maximum dogleg severity 3.00°/100 ft at 2000–2250 ft MD"
+        );
+        assert_eq!(text, want);
+        // The same well from its WITSML 1.4.1 trajectory: the same stations.
+        let witsml =
+            crate::survey_file::read(&s.dir.as_ref().unwrap().join("j-well-trajectory.xml"), None)
+                .expect("witsml");
+        assert_eq!(format!("{witsml:?}"), format!("{:?}", s.well.survey));
+        // And the printed numbers are the path's own to a millimetre.
+        let path = fmu_drillstring::survey::WellPath::new(&crate::configs::survey_stations(&s));
+        let end = path.at(td * 0.3048).position;
+        assert!((end[2] - tvd * 0.3048).abs() < 1e-3, "{}", end[2] / 0.3048);
+        assert!((end[0].hypot(end[1]) - departure * 0.3048).abs() < 1e-3);
     }
 
     #[test]

@@ -21,6 +21,7 @@ mod run;
 mod scenario;
 mod schedule;
 mod section;
+mod shown;
 mod ssp;
 mod survey_file;
 mod sweep;
@@ -64,7 +65,13 @@ enum Command {
         with: Vec<String>,
     },
     /// Read and check a scenario file; print what it describes.
-    Check { scenario: Option<PathBuf> },
+    Check {
+        scenario: Option<PathBuf>,
+        /// Unit system of what is printed: si, metric or field (default: the scenario's
+        /// `[simulation] units`, else si).
+        #[arg(long)]
+        units: Option<String>,
+    },
     /// Export the FMUs and co-simulate them: results.csv, summary.json and plots in --out.
     Run {
         scenario: Option<PathBuf>,
@@ -434,8 +441,8 @@ fn main() -> ExitCode {
             print!("{}", fmi2::port::markdown_blocks().join("\n"));
             Ok(())
         }
-        Command::Check { scenario } => load(scenario)
-            .and_then(|s| describe::check(&s))
+        Command::Check { scenario, units } => load(scenario)
+            .and_then(|s| describe::check(&s, s.shown(units.as_deref())?))
             .map(|text| print!("{text}")),
     };
     match result {

@@ -1115,6 +1115,112 @@ mod tests {
         assert_eq!(stuck, 0.0, "z_torque: stuck {:.0} %", 100.0 * stuck);
     }
 
+    /// Every number of two JSON values, paired in order (same shape required).
+    fn numbers(
+        a: &serde_json::Value,
+        b: &serde_json::Value,
+        path: &str,
+        out: &mut Vec<(String, f64, f64)>,
+    ) {
+        use serde_json::Value::*;
+        match (a, b) {
+            (Number(x), Number(y)) => {
+                out.push((path.into(), x.as_f64().unwrap(), y.as_f64().unwrap()))
+            }
+            (Array(x), Array(y)) if x.len() == y.len() => {
+                for (k, (x, y)) in x.iter().zip(y).enumerate() {
+                    numbers(x, y, &format!("{path}[{k}]"), out);
+                }
+            }
+            (Object(x), Object(y)) if x.len() == y.len() => {
+                for (k, v) in x {
+                    numbers(v, &y[k], &format!("{path}.{k}"), out);
+                }
+            }
+            (x, y) => assert_eq!(x, y, "{path}"),
+        }
+    }
+
+    /// Issue 24: the J-well in oilfield units (survey CSV in ft, 8 1/2 in hole, 5 in DP, rpm,
+    /// klbf, ppg, gpm) and the same case written in SI by hand read to the same units'
+    /// configurations and run the same: every configured number within 1e-12 (five differ in
+    /// their last bit: the same exact products taken in another order, e.g. 25 × (1000 lbf)
+    /// against 25000 lb × g), the string on the bit (no BHA: the test's cost, ≈ 1 s) the same
+    /// time series within 1e-6 of each signal's range over 10 s (those last bits grow to
+    /// 8e-9 there; a wrong factor anywhere is 1e-4 or more).
+    #[test]
+    fn a_field_unit_scenario_runs_as_its_si_twin() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let read = |path: std::path::PathBuf| {
+            crate::units::checked(Scenario::read_file(&path, &[]).expect("reads")).expect("checked")
+        };
+        let field = read(root.join("../scenarios/field-units-j-well.toml"));
+        let si = read(root.join("tests/data/j-well-si.toml"));
+        let configs = |s: &Scenario| {
+            serde_json::json!({
+                "topdrive": crate::configs::topdrive_config(s),
+                "drillstring": crate::configs::drillstring_config(s),
+                "bha": crate::configs::bha_config(s, crate::units::bit_contact(s).unwrap()).unwrap(),
+            })
+        };
+        let mut pairs = Vec::new();
+        numbers(&configs(&field), &configs(&si), "", &mut pairs);
+        assert!(pairs.len() > 100, "{} numbers compared", pairs.len());
+        for (path, a, b) in &pairs {
+            assert!(
+                (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
+                "{path}: field {a}, SI {b}"
+            );
+        }
+        let run = |s: &Scenario| {
+            let names: Vec<String> = ["topdrive", "drillstring", "bitrock"]
+                .iter()
+                .map(|x| x.to_string())
+                .collect();
+            let units = crate::monolithic::units(s, &names).expect("units");
+            let motion = crate::chain::source_motion(s, "topdrive").expect("motion");
+            let mut system = crate::chain::assemble(units, motion).expect("assembled");
+            let options = Options {
+                start: 0.0,
+                stop: 10.0,
+                step: s.simulation.step,
+                record_interval: 0.01,
+                progress: false,
+                overrides: Vec::new(),
+                schedule: Vec::new(),
+                scheme: master::Scheme::GaussSeidel,
+                ports_only: false,
+                recording: Recording::default(),
+            };
+            master::run(&mut system, &options).expect("ran")
+        };
+        let (a, b) = (run(&field), run(&si));
+        assert_eq!(a.columns, b.columns);
+        for (k, name) in a.columns.iter().enumerate() {
+            let (x, y) = (a.series(name).unwrap(), b.series(name).unwrap());
+            let range = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+            let worst = x
+                .iter()
+                .zip(&y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= 1e-6 * range,
+                "column {k} {name}: differs by {worst:e} of {range:e}"
+            );
+        }
+        // It drills: the WOB comes on towards 25 klbf and the bit turns.
+        let wob = a.series("bitrock.bit_force").unwrap();
+        let speed = a.series("bitrock.bit_speed").unwrap();
+        let last = wob.last().unwrap().abs();
+        assert!(last > 50e3, "WOB {last} N at 10 s");
+        let turning = speed[speed.len() - 100..].iter().sum::<f64>() / 100.0;
+        assert!(
+            turning > 6.0,
+            "bit speed {turning} rad/s over the last second"
+        );
+    }
+
     #[test]
     fn set_parses_unit_variable_value() {
         assert_eq!(

@@ -64,6 +64,10 @@ pub struct Simulation {
     /// Communication step of the co-simulation [s].
     #[serde(deserialize_with = "quantity::de::time")]
     pub step: f64,
+    /// The unit system of what the run prints and exports: "si" (the default), "metric" or
+    /// "field" (`--units` overrides it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<String>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -73,6 +77,7 @@ pub struct Fluid {
     #[serde(deserialize_with = "quantity::de::density")]
     pub density: f64,
     /// Effective viscosity μ_e for the torsional viscous damping [Pa·s].
+    #[serde(deserialize_with = "quantity::de::viscosity")]
     pub viscosity: f64,
     /// Darcy–Weisbach friction factors for the pipe and annular flow [1] (α_p, α_a).
     pub pipe_friction_factor: f64,
@@ -345,6 +350,19 @@ impl Scenario {
         Self::read_in(text, overrides, None)
     }
 
+    /// How to show quantities: `cli` (`--units`) over `[simulation] units`, SI if neither.
+    pub fn shown(&self, cli: Option<&str>) -> Result<crate::shown::Shown, String> {
+        let name = cli.or(self.simulation.units.as_deref()).unwrap_or("si");
+        quantity::System::from_name(name)
+            .map(crate::shown::Shown)
+            .ok_or_else(|| {
+                format!(
+                    "units = \"{name}\": one of {}",
+                    quantity::System::NAMES.join(", ")
+                )
+            })
+    }
+
     /// [`Scenario::read`], the files it names (the survey) read from `dir` (`None`: the
     /// working folder).
     fn read_in(text: &str, overrides: &[String], dir: Option<&Path>) -> Result<Scenario, String> {
@@ -459,6 +477,9 @@ impl Scenario {
     /// their parts are the registry's: `units::problems`).
     pub fn problems(&self) -> Vec<String> {
         let mut c = Checker(Vec::new());
+        if let Err(e) = self.shown(None) {
+            c.0.push(format!("simulation.{e}"));
+        }
         c.positive("simulation.stop_time", self.simulation.stop_time);
         c.positive("simulation.step", self.simulation.step);
         c.that(self.simulation.step <= self.simulation.stop_time, || {

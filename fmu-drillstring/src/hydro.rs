@@ -17,6 +17,7 @@ pub struct FluidConfig {
     /// Weisbach friction factor in the annulus [-] (Appx C 0.017)
     pub friction_factor_outer: f64,
     /// equivalent viscosity for the fluid resistance to rotation [Pa·s] (Appx C 0.03)
+    #[serde(deserialize_with = "quantity::de::viscosity")]
     pub rotational_viscosity: f64,
     /// buoyancy factor [-]; `None` computes 1 − ρ_mud/ρ_steel per section. Appx C fixes 0.85.
     pub buoyancy_factor: Option<f64>,

@@ -114,6 +114,18 @@ impl WellPath {
         }
     }
 
+    /// Each interval between stations: its top and bottom MD [m] and its dogleg severity,
+    /// the dogleg over the interval's length [rad/m].
+    pub fn dogleg_severities(&self) -> Vec<(f64, f64, f64)> {
+        self.stations
+            .windows(2)
+            .map(|w| {
+                let beta = dogleg(w[0].tangent(), w[1].tangent());
+                (w[0].md, w[1].md, beta / (w[1].md - w[0].md))
+            })
+            .collect()
+    }
+
     /// Measured depth of the last station [m].
     pub fn end_md(&self) -> f64 {
         self.stations.last().map_or(0.0, |s| s.md)

@@ -103,6 +103,8 @@ readers! {
     mass => "kg",
     /// [m/s2]
     acceleration => "m/s2",
+    /// [Pa.s]
+    viscosity => "Pa.s",
     /// [deg]: an angle whose bare number is in degrees, as survey sheets write them.
     degrees => "deg",
 }

@@ -5,30 +5,33 @@ use crate::{unit, Unit};
 /// How quantities are shown (printed indicators, plot axes, an exported table).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum System {
-    /// The coherent SI units the FMUs declare (rad/s, N, N.m, m/s, Pa).
+    /// SI: the FMUs' own units (rad/s, m, m³/s), forces and torques in kN and kN·m, the rate
+    /// of penetration in m/h; an exported table in the FMUs' units unchanged.
     #[default]
     Si,
-    /// Metric drilling units: rpm, kN, kN.m, m/h, bar, degrees.
+    /// Metric drilling units: rpm, kN, kN.m, m/h, bar, L/min, degrees.
     Metric,
     /// US oilfield units: ft, rpm, klbf, kft.lbf, ft/h, psi, ppg, gpm, degrees.
     Field,
 }
 
-/// For each SI unit shown otherwise, its metric and its field unit.
+/// For each SI unit shown otherwise: how SI, metric and field show it. SI shows forces in kN,
+/// the rate of penetration in m/h and angles in degrees, as drilling reports do.
 #[rustfmt::skip]
-const SHOWN: &[(&str, &str, &str)] = &[
-    ("m", "m", "ft"),
-    ("N", "kN", "klbf"),
-    ("N.m", "kN.m", "kft.lbf"),
-    ("rad/s", "rpm", "rpm"),
-    ("m/s", "m/h", "ft/h"),
-    ("Pa", "bar", "psi"),
-    ("kg/m3", "kg/m3", "ppg"),
-    ("m3/s", "L/min", "gpm"),
-    ("rad", "deg", "deg"),
-    ("kg", "t", "lbm"),
-    ("m/s2", "gn", "gn"),
-    ("W", "kW", "hp"),
+const SHOWN: &[(&str, &str, &str, &str)] = &[
+    ("m", "m", "m", "ft"),
+    ("N", "kN", "kN", "klbf"),
+    ("N.m", "kN.m", "kN.m", "kft.lbf"),
+    ("rad/s", "rad/s", "rpm", "rpm"),
+    ("m/s", "m/h", "m/h", "ft/h"),
+    ("Pa", "MPa", "bar", "psi"),
+    ("kg/m3", "kg/m3", "kg/m3", "ppg"),
+    ("m3/s", "m3/s", "L/min", "gpm"),
+    ("rad", "deg", "deg", "deg"),
+    ("kg", "kg", "t", "lbm"),
+    ("m/s2", "m/s2", "gn", "gn"),
+    ("W", "kW", "kW", "hp"),
+    ("Pa.s", "Pa.s", "cP", "cP"),
 ];
 
 impl System {
@@ -54,10 +57,11 @@ impl System {
     /// The unit an SI quantity of unit `si` is shown in; `None` when `si` is no known unit.
     pub fn unit_for(&self, si: &str) -> Option<&'static Unit> {
         let own = unit(si)?;
-        let shown = SHOWN.iter().find(|(s, _, _)| unit(s) == Some(own));
+        let shown = SHOWN.iter().find(|(s, ..)| unit(s) == Some(own));
         let name = match (self, shown) {
-            (System::Metric, Some((_, metric, _))) => metric,
-            (System::Field, Some((_, _, field))) => field,
+            (System::Si, Some((_, si, _, _))) => si,
+            (System::Metric, Some((_, _, metric, _))) => metric,
+            (System::Field, Some((_, _, _, field))) => field,
             _ => return Some(own),
         };
         unit(name)
@@ -76,7 +80,7 @@ mod tests {
     #[test]
     fn each_system_shows_its_units_of_the_same_dimension() {
         for system in [System::Si, System::Metric, System::Field] {
-            for (si, _, _) in SHOWN {
+            for (si, ..) in SHOWN {
                 let own = unit(si).unwrap();
                 let shown = system.unit_for(si).unwrap();
                 assert_eq!(shown.dimension, own.dimension, "{si} in {system:?}");
@@ -85,6 +89,7 @@ mod tests {
         assert_eq!(System::Field.unit_for("N").unwrap().name, "klbf");
         assert_eq!(System::Metric.unit_for("rad/s").unwrap().name, "rpm");
         assert_eq!(System::Si.unit_for("rad/s").unwrap().name, "rad/s");
+        assert_eq!(System::Si.unit_for("N").unwrap().name, "kN");
         // What has no field unit is shown in SI.
         assert_eq!(
             System::Field.unit_for("N.m.s/rad").unwrap().name,

@@ -179,6 +179,8 @@ static UNITS: &[Unit] = &[
     u("m3/h", FLOW, 1.0 / HOUR),
     alias("gpm", FLOW, GAL / MIN, &["galUS/min", "gal/min"]),
     u("bbl/min", FLOW, BBL / MIN),
+    // Viscosity: the centipoise of mud reports.
+    alias("cP", dim(1, -1, -1, 0, 0), 1e-3, &["cp", "mPa.s"]),
     // Time.
     u("ms", TIME, 1e-3),
     u("min", TIME, MIN),
