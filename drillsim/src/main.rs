@@ -258,6 +258,10 @@ struct RunFlags {
     /// build; `always`; `never`.
     #[arg(long, value_enum, default_value = "foreign")]
     isolate: master::isolated::Mode,
+    /// Unit system of the printed indicators: si, metric or field (default: the scenario's
+    /// `[simulation] units`, else si); other than si, results-<system>.csv is written too.
+    #[arg(long)]
+    units: Option<String>,
     /// Seconds one FMI call of an isolated unit may take before it is stopped as hanging.
     #[arg(long, default_value_t = master::isolated::DEFAULT_CALL_TIMEOUT)]
     unit_timeout: f64,
@@ -285,6 +289,7 @@ impl RunFlags {
                 mode: self.isolate,
                 call_timeout: self.unit_timeout,
             },
+            units: self.units,
         }
     }
 }

@@ -331,29 +331,33 @@ pub fn overlay(
     let mut time = Vec::new();
     let mut panel_list: Vec<Panel> = signals
         .iter()
-        .map(|(name, scale)| {
-            let label = if *scale == 1.0 {
-                name.clone()
-            } else {
-                format!("{name} × {scale}")
-            };
-            (label, Vec::new())
-        })
+        .map(|(name, _)| (name.clone(), Vec::new()))
         .collect();
-    for (label, csv) in runs {
+    for (k, (label, csv)) in runs.iter().enumerate() {
         let table = read_csv(csv)?;
-        let column = |name: &str| -> Result<Vec<f64>, String> {
-            let i = table
-                .0
+        let find = |name: &str| {
+            table
+                .columns
                 .iter()
-                .position(|c| c == name)
-                .ok_or_else(|| format!("{}: no column '{name}'", csv.display()))?;
-            Ok(table
-                .1
-                .iter()
-                .map(|r| r[i].parse().unwrap_or(f64::NAN))
-                .collect())
+                .position(|(c, _)| c == name)
+                .ok_or_else(|| format!("{}: no column '{name}'", csv.display()))
         };
+        let column = |name: &str| -> Result<Vec<f64>, String> {
+            let i = find(name)?;
+            Ok(table.rows.iter().map(|r| r[i]).collect())
+        };
+        if k == 0 {
+            // Each panel titled by its signal, its unit (the first run's) and its scale.
+            for ((name, scale), panel) in signals.iter().zip(panel_list.iter_mut()) {
+                let unit = table.columns[find(name)?].1.map(crate::shown::label);
+                panel.0 = match (unit, *scale == 1.0) {
+                    (Some(u), true) => format!("{name} [{u}]"),
+                    (Some(u), false) => format!("{name} [{u}] × {scale}"),
+                    (None, true) => name.clone(),
+                    (None, false) => format!("{name} × {scale}"),
+                };
+            }
+        }
         let t = column("time")?;
         if time.is_empty() || t.len() < time.len() {
             time = t;
@@ -371,38 +375,72 @@ pub fn overlay(
     panels(path, title, &time, &panel_list)
 }
 
-/// A CSV file as (header, rows of fields); fields may be quoted ("a, b" and "" inside).
-fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+/// A results table: each column's name, its values in SI, and the SI unit they are in (from
+/// the header's `name [unit]`; a column in another unit, an export in field units, is read
+/// back into SI).
+struct Table {
+    columns: Vec<(String, Option<&'static str>)>,
+    rows: Vec<Vec<f64>>,
+}
+
+fn read_csv(path: &Path) -> Result<Table, String> {
+    let failed = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(path)
+        .map_err(failed)?;
+    let mut factors = Vec::new();
+    let mut columns = Vec::new();
+    for h in reader.headers().map_err(failed)? {
+        let (name, unit) = master::observer::csv_column(h);
+        let unit = match unit {
+            None => None,
+            Some(u) => Some(quantity::unit(u).ok_or_else(|| {
+                format!("{}: column {name}: unknown unit [{u}]", path.display())
+            })?),
+        };
+        factors.push(unit.map_or(1.0, |u| u.factor));
+        let si = unit.and_then(|u| quantity::units().iter().find(|s| s.dimension == u.dimension && s.factor == 1.0));
+        columns.push((name.to_string(), si.map(|s| s.name)));
+    }
     let mut rows = Vec::new();
-    let (mut row, mut field, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = text.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => row.push(std::mem::take(&mut field)),
-            ('\n', false) => {
-                row.push(std::mem::take(&mut field));
-                rows.push(std::mem::take(&mut row));
-            }
-            ('\r', false) => {}
-            _ => field.push(c),
+    for record in reader.records() {
+        let record = record.map_err(failed)?;
+        if record.len() != columns.len() {
+            continue; // a row cut short by a run that was stopped
         }
+        rows.push(
+            record
+                .iter()
+                .zip(&factors)
+                .map(|(v, f)| v.parse::<f64>().map_or(f64::NAN, |v| v * f))
+                .collect(),
+        );
     }
-    if !field.is_empty() || !row.is_empty() {
-        row.push(field);
-        rows.push(row);
-    }
-    if rows.is_empty() {
+    if columns.is_empty() {
         return Err(format!("{}: empty", path.display()));
     }
-    let header = rows.remove(0);
-    rows.retain(|r| r.len() == header.len());
+    Ok(Table { columns, rows })
+}
+
+/// A CSV file of text fields (a sweep's table) as (header, rows); fields may be quoted.
+fn read_fields(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
+    let failed = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(path)
+        .map_err(failed)?;
+    let header: Vec<String> = reader.headers().map_err(failed)?.iter().map(str::to_string).collect();
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(failed)?;
+        if record.len() == header.len() {
+            rows.push(record.iter().map(str::to_string).collect());
+        }
+    }
+    if header.is_empty() {
+        return Err(format!("{}: empty", path.display()));
+    }
     Ok((header, rows))
 }
 
@@ -427,7 +465,7 @@ fn severity_color(s: f64) -> RGBColor {
 /// nothing) when the grid has fewer than two numeric axes.
 pub fn stability_map(csv: &Path, control: &str, path: &Path) -> Result<bool, String> {
     register_font();
-    let (header, rows) = read_csv(csv)?;
+    let (header, rows) = read_fields(csv)?;
     let col = |name: &str| header.iter().position(|c| c == name);
     let (Some(status), Some(severity)) = (col("status"), col("severity")) else {
         return Err(format!("{}: no status/severity columns", csv.display()));

@@ -1,9 +1,13 @@
 //! What `drillsim run` writes besides the plots: `results.csv` (every recorded variable, exact
 //! round-trip decimals) and `summary.json` (the indicators of issue 6).
 
+use std::path::Path;
+
 use serde_json::{json, Map, Value};
 
 use master::Results;
+
+use crate::shown::Shown;
 
 /// Bit speed below this counts as stuck [rad/s].
 pub const STUCK_SPEED: f64 = 0.1;
@@ -438,9 +442,47 @@ pub fn summary(
     Value::Object(out)
 }
 
+/// results.csv (`from`, SI) in the unit system `system`, written to `to`: each column in the
+/// system's unit of its SI unit, the header saying which (`bitrock.bit_speed [rpm]`).
+pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), String> {
+    use std::io::{BufRead, Write};
+    let failed = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    let input = std::io::BufReader::new(std::fs::File::open(from).map_err(|e| failed(from, e))?);
+    let mut output = std::io::BufWriter::new(std::fs::File::create(to).map_err(|e| failed(to, e))?);
+    let mut lines = input.lines();
+    let header = lines.next().ok_or_else(|| format!("{}: empty", from.display()))?;
+    let header = header.map_err(|e| failed(from, e))?;
+    let mut factors = Vec::new();
+    let mut names = Vec::new();
+    for h in header.split(',') {
+        let (name, unit) = master::observer::csv_column(h);
+        match unit.and_then(|u| Some((quantity::unit(u)?, system.unit_for(u)?))) {
+            Some((own, shown)) => {
+                factors.push(own.factor / shown.factor);
+                names.push(format!("{name} [{}]", shown.name));
+            }
+            None => {
+                factors.push(1.0);
+                names.push(h.to_string());
+            }
+        }
+    }
+    writeln!(output, "{}", names.join(",")).map_err(|e| failed(to, e))?;
+    let mut row = Vec::with_capacity(factors.len());
+    for line in lines {
+        let line = line.map_err(|e| failed(from, e))?;
+        row.clear();
+        for (v, f) in line.split(',').zip(&factors) {
+            row.push(v.parse::<f64>().map_or(f64::NAN, |v| v * f));
+        }
+        master::observer::write_row(&mut output, &row).map_err(|e| failed(to, e))?;
+    }
+    output.flush().map_err(|e| failed(to, e))
+}
+
 /// The indicators of `summary.json` as a few lines for the terminal: what the engineer reads
 /// first after a run.
-pub fn digest(summary: &Value) -> String {
+pub fn digest(summary: &Value, shown: Shown) -> String {
     let num = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
     let mut out = format!("over the last {} s:\n", num(&summary["window_s"]));
     if summary["coupling"]["holds"] == json!(false) {
@@ -456,26 +498,26 @@ pub fn digest(summary: &Value) -> String {
         out += &format!("  WARNING: {}\n", w.as_str().unwrap_or("?"));
     }
     if summary["bit_speed"].is_object() {
+        let speed = &summary["bit_speed"];
         out += &format!(
-            "  bit speed {:.2} rad/s ({:.2} to {:.2}), stick-slip severity {:.3}, stuck {:.0} % of the time\n",
-            num(&summary["bit_speed"]["mean"]),
-            num(&summary["bit_speed"]["min"]),
-            num(&summary["bit_speed"]["max"]),
+            "  bit speed {} ({}), stick-slip severity {:.3}, stuck {:.0} % of the time\n",
+            shown.q(num(&speed["mean"]), "rad/s", 2),
+            shown.range(num(&speed["min"]), num(&speed["max"]), "rad/s", 2),
             num(&summary["stick_slip"]["severity"]),
             100.0 * num(&summary["stick_slip"]["stuck_fraction"]),
         );
     }
     let means: Vec<String> = [
-        ("WOB", "mean_wob", 1e-3, "kN"),
-        ("TOB", "mean_tob", 1e-3, "kN·m"),
-        ("ROP", "mean_rop", 3600.0, "m/h"),
-        ("surface torque", "mean_surface_torque", 1e-3, "kN·m"),
-        ("hook load", "mean_hook_load", 1e-3, "kN"),
+        ("WOB", "mean_wob", "N"),
+        ("TOB", "mean_tob", "N.m"),
+        ("ROP", "mean_rop", "m/s"),
+        ("surface torque", "mean_surface_torque", "N.m"),
+        ("hook load", "mean_hook_load", "N"),
     ]
     .into_iter()
-    .filter_map(|(label, key, scale, unit)| {
+    .filter_map(|(label, key, si)| {
         let v = summary.get(key)?.as_f64()?;
-        Some(format!("{label} {:.1} {unit}", v * scale))
+        Some(format!("{label} {}", shown.q(v, si, 1)))
     })
     .collect();
     if !means.is_empty() {
@@ -486,22 +528,22 @@ pub fn digest(summary: &Value) -> String {
         let at = if distance == 0.0 {
             "at the bit".to_string()
         } else {
-            format!("{distance} m behind the bit")
+            format!("{} behind the bit", shown.q(distance, "m", 1))
         };
         out += &format!(
-            "  {at}: whirl {}, {} wall impacts, in contact {:.0} % of the time, contact force peak {:.1} kN, RMS {:.1} kN\n",
+            "  {at}: whirl {}, {} wall impacts, in contact {:.0} % of the time, contact force peak {}, RMS {}\n",
             p["whirl"].as_str().unwrap_or("?"),
             p["wall_impacts"].as_u64().unwrap_or(0),
             100.0 * num(&p["contact_fraction"]),
-            1e-3 * num(&p["peak_contact_force"]),
-            1e-3 * num(&p["rms_contact_force"]),
+            shown.q(num(&p["peak_contact_force"]), "N", 1),
+            shown.q(num(&p["rms_contact_force"]), "N", 1),
         );
     }
     for p in summary["sensors"].as_array().into_iter().flatten() {
         out += &format!(
-            "  sensor {} ({} m from the bit): lateral acceleration peak {:.2} g, RMS {:.2} g; axial peak {:.2} g\n",
+            "  sensor {} ({} from the bit): lateral acceleration peak {:.2} g, RMS {:.2} g; axial peak {:.2} g\n",
             p["name"].as_str().unwrap_or("?"),
-            num(&p["distance_from_bit"]),
+            shown.q(num(&p["distance_from_bit"]), "m", 1),
             num(&p["peak_lateral_g"]),
             num(&p["rms_lateral_g"]),
             num(&p["peak_axial_g"]),
@@ -536,13 +578,18 @@ mod tests {
                         "contact_fraction": 0.017, "peak_contact_force": 32.25e3,
                         "rms_contact_force": 1.02e3}],
         });
-        let text = digest(&summary);
+        let text = digest(&summary, Shown::default());
         assert!(
-            text.contains("bit speed 18.89 rad/s (18.50 to 19.20), stick-slip severity 0.040"),
+            text.contains("bit speed 18.89 rad/s (18.50–19.20 rad/s), stick-slip severity 0.040"),
             "{text}"
         );
         assert!(text.contains("WOB 103.2 kN, ROP 21.1 m/h"), "{text}");
-        assert!(text.contains("4 m behind the bit: whirl none, 25 wall impacts, in contact 2 % of the time, contact force peak 32.2 kN"), "{text}");
+        assert!(text.contains("4.0 m behind the bit: whirl none, 25 wall impacts, in contact 2 % of the time, contact force peak 32.2 kN"), "{text}");
+        // The same indicators in oilfield units: 18.89 rad/s = 180.39 rpm, 103.2 kN = 23.2 klbf.
+        let text = digest(&summary, Shown(quantity::System::Field));
+        assert!(text.contains("bit speed 180.39 rpm (176.66–183.35 rpm)"), "{text}");
+        assert!(text.contains("WOB 23.2 klbf, ROP 69.2 ft/h"), "{text}");
+        assert!(text.contains("13.1 ft behind the bit"), "{text}");
     }
 
     #[test]
@@ -573,6 +620,7 @@ mod tests {
         assert_eq!(step_alternation(&[]), 0.0);
         let warned = digest(
             &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 2.46, "holds": false}}),
+            Shown::default(),
         );
         assert!(
             warned.contains("WARNING: bitrock.bit_force reverses") && warned.contains("§6.4"),
@@ -580,6 +628,7 @@ mod tests {
         );
         let fine = digest(
             &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 1e-6, "holds": true}}),
+            Shown::default(),
         );
         assert!(!fine.contains("WARNING"), "{fine}");
     }

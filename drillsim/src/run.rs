@@ -37,6 +37,9 @@ pub struct RunArgs {
     pub ssp: Option<PathBuf>,
     /// Which units run in a process of their own, and their watchdog.
     pub isolation: master::isolated::Isolation,
+    /// `--units`: the unit system of the printed indicators and of a results export besides
+    /// results.csv (over the scenario's `[simulation] units`).
+    pub units: Option<String>,
 }
 
 /// Parse `unit.variable=value`.
@@ -246,7 +249,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         kind,
         &units,
     )?;
-    finish(&results, &summary, args)
+    finish(&results, &summary, args, scenario.shown(args.units.as_deref())?)
 }
 
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
@@ -370,7 +373,11 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         kind,
         &units,
     )?;
-    finish(&results, &summary, args)
+    let system = args.units.as_deref().unwrap_or("si");
+    let shown = quantity::System::from_name(system)
+        .map(crate::shown::Shown)
+        .ok_or_else(|| format!("--units {system}: one of {}", quantity::System::NAMES.join(", ")))?;
+    finish(&results, &summary, args, shown)
 }
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
@@ -428,7 +435,17 @@ fn in_force(
     }
 }
 
-fn finish(results: &Results, summary: &Value, args: &RunArgs) -> Result<(), String> {
+fn finish(
+    results: &Results,
+    summary: &Value,
+    args: &RunArgs,
+    shown: crate::shown::Shown,
+) -> Result<(), String> {
+    if shown.0 != quantity::System::Si && results.stopped.is_none() {
+        let name = format!("results-{}.csv", shown.0.name());
+        results::export(&args.out.join("results.csv"), &args.out.join(&name), shown.0)?;
+        eprintln!("drillsim: results in {} units in {}", shown.0.name(), args.out.join(name).display());
+    }
     eprintln!(
         "drillsim: {} steps, {:.3} s simulated in {:.2} s wall (real-time factor {:.2}); results in {}",
         results.steps,
@@ -437,7 +454,7 @@ fn finish(results: &Results, summary: &Value, args: &RunArgs) -> Result<(), Stri
         results.real_time_factor(),
         args.out.display()
     );
-    print!("{}", results::digest(summary));
+    print!("{}", results::digest(summary, shown));
     match &results.stopped {
         Some(reason) => Err(format!(
             "run stopped early: {reason} (results so far written)"

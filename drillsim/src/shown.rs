@@ -54,7 +54,7 @@ impl Shown {
 }
 
 /// A unit's name as printed: `kN·m`, `kg/m³`.
-fn label(name: &str) -> String {
+pub fn label(name: &str) -> String {
     name.replace('.', "·")
         .replace("m3", "m³")
         .replace("m2", "m²")

@@ -19,7 +19,8 @@ use crate::system::System;
 /// not grow with the length of the run.
 #[derive(Debug, Clone, Default)]
 pub struct Recording {
-    /// Write each record to this CSV file as it is taken (header: the column names).
+    /// Write each record to this CSV file as it is taken (header: each column's name and its
+    /// unit as the FMU declares it, `bitrock.bit_speed [rad/s]`; see [`csv_header`]).
     pub csv: Option<PathBuf>,
     /// Keep only the records of the last this many seconds in `Results::rows` (None: all).
     pub keep_last: Option<f64>,
@@ -279,7 +280,7 @@ impl Recorder {
                 let file = std::fs::File::create(path)
                     .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
                 let mut w = std::io::BufWriter::new(file);
-                writeln!(w, "{}", columns.join(","))
+                writeln!(w, "{}", csv_header(&columns, &units))
                     .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
                 Some((path.clone(), w))
             }
@@ -352,6 +353,29 @@ impl Recorder {
             roles: self.roles,
             ..Results::default()
         }
+    }
+}
+
+/// The CSV header: `name [unit]` per column, the unit as the FMU declares it (`[1]` a pure
+/// number; a compound unit the FMU leaves unnamed, `""`, gives the name alone).
+pub fn csv_header(columns: &[String], units: &[String]) -> String {
+    columns
+        .iter()
+        .zip(units)
+        .map(|(c, u)| match u.as_str() {
+            "" => c.clone(),
+            u => format!("{c} [{u}]"),
+        })
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// A CSV header's column (`name [unit]`) as its name and unit.
+pub fn csv_column(header: &str) -> (&str, Option<&str>) {
+    let header = header.trim();
+    match header.strip_suffix(']').and_then(|h| h.rsplit_once(" [")) {
+        Some((name, unit)) => (name, Some(unit)),
+        None => (header, None),
     }
 }
 
@@ -451,7 +475,10 @@ mod tests {
         assert_eq!(all.rows.len(), 80_001);
         let text = std::fs::read_to_string(&csv).expect("streamed file");
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], all.columns.join(","));
+        assert_eq!(lines[0], csv_header(&all.columns, &all.units));
+        assert!(lines[0].starts_with("time [s],"), "{}", lines[0]);
+        let names: Vec<&str> = lines[0].split(',').map(|h| csv_column(h).0).collect();
+        assert_eq!(names, all.columns);
         assert_eq!(lines.len(), 1 + all.rows.len(), "every record in the file");
         let mut last = Vec::new();
         write_row(&mut last, &all.rows[all.rows.len() - 1]).expect("format");

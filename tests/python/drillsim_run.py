@@ -23,7 +23,11 @@ class Run:
     def __init__(self, out):
         self.out = pathlib.Path(out)
         self.summary = json.loads((self.out / "summary.json").read_text())
-        data = np.genfromtxt(self.out / "results.csv", delimiter=",", names=True, deletechars="")
+        # The header is `name [unit]` per column (SI, the FMUs' units): names without units.
+        path = self.out / "results.csv"
+        with open(path) as f:
+            header = [h.split(" [")[0] for h in f.readline().strip().split(",")]
+        data = np.genfromtxt(path, delimiter=",", skip_header=1, names=header, deletechars="")
         self.data = data
         self.names = list(data.dtype.names)
 
