@@ -50,6 +50,9 @@ enum Command {
     /// Print the parameter reference of every unit (docs/PARAMETERS.md), made from the
     /// units' own parameter declarations.
     Parameters,
+    /// Print docs/UNITS.md: every unit a scenario or survey file may use, and what each unit
+    /// system shows.
+    Units,
     /// Print the tables of docs/PORTS.md §2 (the port variables) and §3 (the connections),
     /// made from the port declaration (fmi2::port).
     Ports,
@@ -440,6 +443,10 @@ fn main() -> ExitCode {
         } => return master::isolated::host(&dir, &binary, &guid, &name),
         Command::Parameters => {
             print!("{}", units::parameter_reference());
+            Ok(())
+        }
+        Command::Units => {
+            print!("{}", quantity::markdown());
             Ok(())
         }
         Command::Ports => {

@@ -393,14 +393,19 @@ fn read_csv(path: &Path) -> Result<Table, String> {
     let mut columns = Vec::new();
     for h in reader.headers().map_err(failed)? {
         let (name, unit) = master::observer::csv_column(h);
-        let unit = match unit {
-            None => None,
-            Some(u) => Some(quantity::unit(u).ok_or_else(|| {
-                format!("{}: column {name}: unknown unit [{u}]", path.display())
-            })?),
-        };
+        let unit =
+            match unit {
+                None => None,
+                Some(u) => Some(quantity::unit(u).ok_or_else(|| {
+                    format!("{}: column {name}: unknown unit [{u}]", path.display())
+                })?),
+            };
         factors.push(unit.map_or(1.0, |u| u.factor));
-        let si = unit.and_then(|u| quantity::units().iter().find(|s| s.dimension == u.dimension && s.factor == 1.0));
+        let si = unit.and_then(|u| {
+            quantity::units()
+                .iter()
+                .find(|s| s.dimension == u.dimension && s.factor == 1.0)
+        });
         columns.push((name.to_string(), si.map(|s| s.name)));
     }
     let mut rows = Vec::new();
@@ -430,7 +435,12 @@ fn read_fields(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
         .flexible(true)
         .from_path(path)
         .map_err(failed)?;
-    let header: Vec<String> = reader.headers().map_err(failed)?.iter().map(str::to_string).collect();
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(failed)?
+        .iter()
+        .map(str::to_string)
+        .collect();
     let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(failed)?;

@@ -450,7 +450,9 @@ pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), St
     let input = std::io::BufReader::new(std::fs::File::open(from).map_err(|e| failed(from, e))?);
     let mut output = std::io::BufWriter::new(std::fs::File::create(to).map_err(|e| failed(to, e))?);
     let mut lines = input.lines();
-    let header = lines.next().ok_or_else(|| format!("{}: empty", from.display()))?;
+    let header = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty", from.display()))?;
     let header = header.map_err(|e| failed(from, e))?;
     let mut factors = Vec::new();
     let mut names = Vec::new();
@@ -587,7 +589,10 @@ mod tests {
         assert!(text.contains("4.0 m behind the bit: whirl none, 25 wall impacts, in contact 2 % of the time, contact force peak 32.2 kN"), "{text}");
         // The same indicators in oilfield units: 18.89 rad/s = 180.39 rpm, 103.2 kN = 23.2 klbf.
         let text = digest(&summary, Shown(quantity::System::Field));
-        assert!(text.contains("bit speed 180.39 rpm (176.66–183.35 rpm)"), "{text}");
+        assert!(
+            text.contains("bit speed 180.39 rpm (176.66–183.35 rpm)"),
+            "{text}"
+        );
         assert!(text.contains("WOB 23.2 klbf, ROP 69.2 ft/h"), "{text}");
         assert!(text.contains("13.1 ft behind the bit"), "{text}");
     }

@@ -249,7 +249,12 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         kind,
         &units,
     )?;
-    finish(&results, &summary, args, scenario.shown(args.units.as_deref())?)
+    finish(
+        &results,
+        &summary,
+        args,
+        scenario.shown(args.units.as_deref())?,
+    )
 }
 
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
@@ -376,7 +381,12 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
     let system = args.units.as_deref().unwrap_or("si");
     let shown = quantity::System::from_name(system)
         .map(crate::shown::Shown)
-        .ok_or_else(|| format!("--units {system}: one of {}", quantity::System::NAMES.join(", ")))?;
+        .ok_or_else(|| {
+            format!(
+                "--units {system}: one of {}",
+                quantity::System::NAMES.join(", ")
+            )
+        })?;
     finish(&results, &summary, args, shown)
 }
 
@@ -443,8 +453,16 @@ fn finish(
 ) -> Result<(), String> {
     if shown.0 != quantity::System::Si && results.stopped.is_none() {
         let name = format!("results-{}.csv", shown.0.name());
-        results::export(&args.out.join("results.csv"), &args.out.join(&name), shown.0)?;
-        eprintln!("drillsim: results in {} units in {}", shown.0.name(), args.out.join(name).display());
+        results::export(
+            &args.out.join("results.csv"),
+            &args.out.join(&name),
+            shown.0,
+        )?;
+        eprintln!(
+            "drillsim: results in {} units in {}",
+            shown.0.name(),
+            args.out.join(name).display()
+        );
     }
     eprintln!(
         "drillsim: {} steps, {:.3} s simulated in {:.2} s wall (real-time factor {:.2}); results in {}",

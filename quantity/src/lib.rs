@@ -16,11 +16,13 @@
 
 pub mod de;
 mod dimension;
+mod markdown;
 mod parse;
 mod system;
 mod table;
 
 pub use dimension::Dimension;
+pub use markdown::markdown;
 pub use parse::{parse, ParseError};
 pub use system::System;
 pub use table::{unit, units, Unit};

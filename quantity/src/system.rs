@@ -18,7 +18,7 @@ pub enum System {
 /// For each SI unit shown otherwise: how SI, metric and field show it. SI shows forces in kN,
 /// the rate of penetration in m/h and angles in degrees, as drilling reports do.
 #[rustfmt::skip]
-const SHOWN: &[(&str, &str, &str, &str)] = &[
+pub(crate) const SHOWN: &[(&str, &str, &str, &str)] = &[
     ("m", "m", "m", "ft"),
     ("N", "kN", "kN", "klbf"),
     ("N.m", "kN.m", "kN.m", "kft.lbf"),
@@ -76,6 +76,15 @@ impl System {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn docs_units_md_is_current() {
+        let written = include_str!("../../docs/UNITS.md");
+        assert!(
+            written == crate::markdown(),
+            "docs/UNITS.md is stale: run `cargo run --release -p drillsim -- units > docs/UNITS.md`"
+        );
+    }
 
     #[test]
     fn each_system_shows_its_units_of_the_same_dimension() {
