@@ -13,6 +13,7 @@ use master::Results;
 use crate::results::{
     pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB,
 };
+use crate::shown::Shown;
 
 /// The probe and sensor fields the plots draw.
 const PROBE_FIELDS: [&str; 4] = ["x", "y", "contact_force", "whirl_speed"];
@@ -216,7 +217,7 @@ fn orbits(path: &Path, results: &Results, probe_ids: &[usize]) -> Result<bool, S
 }
 
 /// Draw what the run provides into `dir`; returns the files written.
-pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn draw(results: &Results, dir: &Path, shown: Shown) -> Result<Vec<PathBuf>, String> {
     register_font();
     let time = results.full_series("time").unwrap_or_default();
     let mut written = Vec::new();
@@ -224,15 +225,16 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
         return Ok(written);
     }
     let mut main = Vec::new();
-    for (label, names, scale, unit) in [
-        ("bit speed", &BIT_SPEED[..], 1.0, "rad/s"),
-        ("surface torque", &SURFACE_TORQUE[..], 1e-3, "kN·m"),
-        ("WOB", &WOB[..], 1e-3, "kN"),
-        ("torque on bit", &TOB[..], 1e-3, "kN·m"),
-        ("ROP", &ROP[..], 3600.0, "m/h"),
-        ("hook load", &HOOK_LOAD[..], 1e-3, "kN"),
+    for (label, names, si) in [
+        ("bit speed", &BIT_SPEED[..], "rad/s"),
+        ("surface torque", &SURFACE_TORQUE[..], "N.m"),
+        ("WOB", &WOB[..], "N"),
+        ("torque on bit", &TOB[..], "N.m"),
+        ("ROP", &ROP[..], "m/s"),
+        ("hook load", &HOOK_LOAD[..], "N"),
     ] {
         if let Some((name, s)) = pick_full(results, names) {
+            let (unit, scale) = shown.axis(si);
             main.push((
                 format!("{label} [{unit}]"),
                 vec![(name.to_string(), s.iter().map(|v| v * scale).collect())],
@@ -249,11 +251,12 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
     if orbits(&path, results, &ids)? {
         written.push(path);
     }
-    for (file, field, label) in [
-        ("contact_force.png", "contact_force", "contact force [kN]"),
-        ("whirl_speed.png", "whirl_speed", "whirl speed [rad/s]"),
+    for (file, field, label, si) in [
+        ("contact_force.png", "contact_force", "contact force", "N"),
+        ("whirl_speed.png", "whirl_speed", "whirl speed", "rad/s"),
     ] {
-        let scale = if field == "contact_force" { 1e-3 } else { 1.0 };
+        let (unit, scale) = shown.axis(si);
+        let label = format!("{label} [{unit}]");
         let curves: Vec<(String, Vec<f64>)> = ids
             .iter()
             .filter_map(|k| {
@@ -269,7 +272,7 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
             .collect();
         if !curves.is_empty() {
             let path = dir.join(file);
-            panels(&path, "BHA", &time, &[(label.to_string(), curves)])?;
+            panels(&path, "BHA", &time, &[(label, curves)])?;
             written.push(path);
         }
     }
@@ -311,7 +314,13 @@ pub fn draw(results: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
                     "axial acceleration [g]".into(),
                     vec![("axial".into(), ax.iter().map(|v| v / G).collect())],
                 ),
-                ("collar speed [rad/s]".into(), vec![("speed".into(), speed)]),
+                {
+                    let (unit, scale) = shown.axis("rad/s");
+                    (
+                        format!("collar speed [{unit}]"),
+                        vec![("speed".into(), speed.iter().map(|v| v * scale).collect())],
+                    )
+                },
             ],
         )?;
         written.push(path);

@@ -175,6 +175,7 @@ fn streamed(args: &RunArgs, stop: f64) -> Recording {
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     // The numbers first: exporting takes a while, a typo should not wait for it.
     options(scenario, args)?;
+    let shown = scenario.shown(args.units.as_deref())?;
     master::stop_on_ctrl_c();
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
@@ -200,6 +201,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
             stop: scenario.simulation.stop_time,
             bit_length: scenario.bha.components.first().map_or(0.0, |c| c.length),
             name: Some(scenario.meta.name.clone()),
+            shown,
         };
         return run_ssp_with(&dir.join(ssp::FILE_NAME), args, &defaults);
     }
@@ -248,6 +250,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args,
         kind,
         &units,
+        shown,
     )?;
     finish(
         &results,
@@ -260,6 +263,15 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
 /// file, any components that honour docs/PORTS.md, the same loop and outputs.
 pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
+    let system = args.units.as_deref().unwrap_or("si");
+    let shown = quantity::System::from_name(system)
+        .map(crate::shown::Shown)
+        .ok_or_else(|| {
+            format!(
+                "--units {system}: one of {}",
+                quantity::System::NAMES.join(", ")
+            )
+        })?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     // Only the probe at the bit spins with the bit: the BHA's bit length is not in the SSP.
@@ -268,6 +280,7 @@ pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
         stop: 10.0,
         bit_length: 1e-9,
         name: None,
+        shown,
     };
     run_ssp_with(path, args, &defaults)
 }
@@ -281,6 +294,8 @@ struct SspDefaults {
     bit_length: f64,
     /// The case's name for the summary (default: the SSP system's).
     name: Option<String>,
+    /// The unit system of what is printed.
+    shown: crate::shown::Shown,
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
@@ -377,17 +392,9 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         args,
         kind,
         &units,
+        defaults.shown,
     )?;
-    let system = args.units.as_deref().unwrap_or("si");
-    let shown = quantity::System::from_name(system)
-        .map(crate::shown::Shown)
-        .ok_or_else(|| {
-            format!(
-                "--units {system}: one of {}",
-                quantity::System::NAMES.join(", ")
-            )
-        })?;
-    finish(&results, &summary, args, shown)
+    finish(&results, &summary, args, defaults.shown)
 }
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
@@ -489,6 +496,7 @@ fn write_outputs(
     args: &RunArgs,
     kind: &str,
     units: &[String],
+    shown: crate::shown::Shown,
 ) -> Result<Value, String> {
     let window = args.window.unwrap_or((0.5 * r.simulated).min(5.0));
     let mut extra = Map::new();
@@ -505,7 +513,7 @@ fn write_outputs(
     let path = args.out.join("summary.json");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     if args.plots {
-        for file in plots::draw(r, &args.out)? {
+        for file in plots::draw(r, &args.out, shown)? {
             eprintln!("drillsim: wrote {}", file.display());
         }
     }

@@ -37,6 +37,14 @@ impl Shown {
         format!("{top:.decimals$}–{bottom}")
     }
 
+    /// A plot axis of SI unit `si`: the label of the unit shown and the factor from SI to it.
+    pub fn axis(&self, si: &str) -> (String, f64) {
+        match self.0.unit_for(si) {
+            Some(u) => (label(u.name), 1.0 / u.factor),
+            None => (si.to_string(), 1.0),
+        }
+    }
+
     /// A small length (a diameter, an offset): mm to 0.1 mm or in to 0.001 in.
     pub fn small(&self, metres: f64) -> String {
         let u = self.0.small_length();
