@@ -82,8 +82,12 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
             r if r > 0.0 => format!("ramped over {r} s"),
             _ => "at once".into(),
         };
+        let when = match &c.when {
+            Some(w) => format!(" once {w}"),
+            None => String::new(),
+        };
         out.push(format!(
-            "  schedule: at {} s, {}.{} to {} ({how})",
+            "  schedule: at {} s{when}, {}.{} to {} ({how})",
             c.at, c.unit, c.variable, c.value
         ));
     }

@@ -238,6 +238,11 @@ pub struct ScheduleEntry {
     pub at: f64,
     #[serde(default, deserialize_with = "quantity::de::time")]
     pub ramp: f64,
+    /// What the entry waits for from `at` on: `"on bottom"`, `"off bottom"` (the bit–rock
+    /// unit's bit force above or below 1 kN) or `"unit.variable > value"` (or `<`, the value
+    /// a number or a quantity in the variable's unit).
+    #[serde(default)]
+    pub when: Option<String>,
     /// `unit = { variable = value, ... }` (a dotted key `unit.variable = value`).
     #[serde(flatten)]
     pub set: toml::Table,

@@ -6,7 +6,7 @@
 //! unconnected input, a tunable parameter) is the master's to check against the units that
 //! run (`master::schedule`), before the first step.
 
-use master::schedule::Change;
+use master::schedule::{Change, Condition};
 
 use crate::scenario::Scenario;
 
@@ -15,6 +15,13 @@ pub fn changes(s: &Scenario) -> Result<Vec<Change>, String> {
     let mut changes = Vec::new();
     let mut problems = Vec::new();
     for (i, entry) in s.schedule.iter().enumerate() {
+        let when = match entry.when.as_deref().map(condition).transpose() {
+            Ok(w) => w,
+            Err(e) => {
+                problems.push(format!("schedule[{i}].when: {e}"));
+                None
+            }
+        };
         if entry.set.is_empty() {
             problems.push(format!(
                 "schedule[{i}]: sets nothing (give unit.variable = value)"
@@ -35,6 +42,7 @@ pub fn changes(s: &Scenario) -> Result<Vec<Change>, String> {
                         unit: unit.clone(),
                         variable: variable.clone(),
                         value,
+                        when: when.clone(),
                     }),
                     Err(e) => problems.push(format!("schedule[{i}].{unit}.{variable}: {e}")),
                 }
@@ -63,6 +71,64 @@ pub fn check(s: &Scenario) -> Result<(), String> {
     let units = crate::monolithic::units(s, &parts)?;
     let system = crate::chain::assemble(units, crate::chain::source_motion(s, &parts[0])?)?;
     master::schedule::check(&system, &changes, 0.0, s.simulation.stop_time)
+}
+
+/// The bit force that counts as on bottom [N]: well above what an off-bottom bit–rock unit
+/// reports (0) and far below a drilling WOB.
+pub const ON_BOTTOM_FORCE: f64 = 1e3;
+
+/// An entry's `when`: `on bottom`, `off bottom`, or `unit.variable > value` (`<`).
+fn condition(text: &str) -> Result<Condition, String> {
+    let bit = || {
+        let force = fmi2::port::BITROCK_BIT.name(&fmi2::port::FORCE);
+        ("bitrock".to_string(), force)
+    };
+    let (unit, variable, above, threshold) = match text.trim() {
+        "on bottom" => {
+            let (u, v) = bit();
+            (u, v, true, ON_BOTTOM_FORCE)
+        }
+        "off bottom" => {
+            let (u, v) = bit();
+            (u, v, false, ON_BOTTOM_FORCE)
+        }
+        other => {
+            let (lhs, rhs, above) = match (other.split_once('>'), other.split_once('<')) {
+                (Some((l, r)), None) => (l, r, true),
+                (None, Some((l, r))) => (l, r, false),
+                _ => {
+                    return Err(format!(
+                        "\"{other}\": give \"on bottom\", \"off bottom\" or \"unit.variable > value\" (or <)"
+                    ))
+                }
+            };
+            let (unit, variable) = lhs
+                .trim()
+                .split_once('.')
+                .ok_or_else(|| format!("\"{other}\": the left side is unit.variable"))?;
+            let rhs = rhs.trim();
+            let threshold = match rhs.parse::<f64>() {
+                Ok(x) => x,
+                Err(_) => crate::units::all()
+                    .iter()
+                    .filter(|u| u.part == unit || u.id == unit)
+                    .find_map(|u| (u.value_of_text)(variable, rhs))
+                    .unwrap_or_else(|| Err(format!("{unit} has no real variable {variable}")))?,
+            };
+            (
+                unit.to_string(),
+                variable.trim().to_string(),
+                above,
+                threshold,
+            )
+        }
+    };
+    Ok(Condition {
+        unit,
+        variable,
+        above,
+        threshold,
+    })
 }
 
 /// A scheduled value as the number the master sets.

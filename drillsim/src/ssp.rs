@@ -410,8 +410,9 @@ fn write_ssd(w: &mut W, case: &Case, system: &System, members: &[Member]) -> io:
 
 /// The operation sequence as an annotation of the experiment (SSP 1.0 has no element for
 /// values that change during a run; a tool that does not know the type skips it):
-/// `<ds:Change at ramp component variable value/>` per change, in the semantics of
-/// `master::schedule` (docs/PORTS.md §8).
+/// `<ds:Change at ramp component variable value/>` per change (with `whenComponent`,
+/// `whenVariable` and `whenAbove` or `whenBelow` if it waits for a condition), in the semantics
+/// of `master::schedule` (docs/PORTS.md §8).
 fn write_schedule(w: &mut W, schedule: &[Change]) -> io::Result<()> {
     w.create_element("ssc:Annotation")
         .with_attribute(("type", master::ssp_system::SCHEDULE_ANNOTATION))
@@ -420,13 +421,24 @@ fn write_schedule(w: &mut W, schedule: &[Change]) -> io::Result<()> {
                 .with_attribute(("xmlns:ds", master::ssp_system::SCHEDULE_NAMESPACE))
                 .write_inner_content(|w| {
                     for c in schedule {
-                        w.create_element("ds:Change")
+                        let mut e = w
+                            .create_element("ds:Change")
                             .with_attribute(("at", Shortest(c.at).to_string().as_str()))
                             .with_attribute(("ramp", Shortest(c.ramp).to_string().as_str()))
                             .with_attribute(("component", c.unit.as_str()))
                             .with_attribute(("variable", c.variable.as_str()))
-                            .with_attribute(("value", Shortest(c.value).to_string().as_str()))
-                            .write_empty()?;
+                            .with_attribute(("value", Shortest(c.value).to_string().as_str()));
+                        if let Some(when) = &c.when {
+                            let bound = if when.above { "whenAbove" } else { "whenBelow" };
+                            e = e
+                                .with_attribute(("whenComponent", when.unit.as_str()))
+                                .with_attribute(("whenVariable", when.variable.as_str()))
+                                .with_attribute((
+                                    bound,
+                                    Shortest(when.threshold).to_string().as_str(),
+                                ));
+                        }
+                        e.write_empty()?;
                     }
                     Ok(())
                 })?;

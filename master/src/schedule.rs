@@ -4,7 +4,9 @@
 //! ramp from the value it has when the ramp starts; between changes the value stays. A change
 //! is applied at the first communication point at or after its time, before the step from
 //! there, so every coupling scheme sees it at the same point (as `--set` values are, once, in
-//! initialization: [`crate::overrides`]).
+//! initialization: [`crate::overrides`]). A change may also wait, from its time on, for a
+//! [`Condition`] on a unit's variable (the bit on bottom: the bit–rock unit's force above a
+//! threshold): it starts at the first communication point where the condition holds.
 
 use crate::slave::Kind;
 use crate::system::System;
@@ -19,6 +21,29 @@ pub struct Change {
     pub unit: String,
     pub variable: String,
     pub value: f64,
+    /// What the change waits for from `at` on (None: it starts at `at`).
+    pub when: Option<Condition>,
+}
+
+/// A condition on a Real variable of a unit (an output, mostly), read at communication points:
+/// `unit.variable > threshold` (`above`) or `<`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    pub unit: String,
+    pub variable: String,
+    pub above: bool,
+    pub threshold: f64,
+}
+
+impl std::fmt::Display for Condition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let sign = if self.above { ">" } else { "<" };
+        write!(
+            f,
+            "{}.{} {sign} {}",
+            self.unit, self.variable, self.threshold
+        )
+    }
 }
 
 /// Whether `changes` can run on `system` from `start` to `stop` ([`Schedule::resolve`]'s
@@ -35,6 +60,10 @@ struct Resolved {
     kind: Kind,
     /// The value when the ramp started (read then).
     from: Option<f64>,
+    /// The condition's variable (unit index, value reference), if the change waits for one.
+    when: Option<(usize, u32)>,
+    /// When the change started: its time, or the point where its condition first held.
+    started: Option<f64>,
     done: bool,
 }
 
@@ -110,14 +139,34 @@ impl Schedule {
                     (c.ramp > 0.0 && v.kind != Kind::Real)
                         .then(|| "only a Real ramps; an Integer or Boolean changes at once".into())
                 });
-            match problem {
-                Some(p) => problems.push(format!("{name}: {p}")),
-                None => resolved.push(Resolved {
+            let when = match &c.when {
+                None => Ok(None),
+                Some(w) => match system.slaves.iter().position(|s| s.name() == w.unit) {
+                    None => Err(format!("condition {w}: no unit '{}' in this run", w.unit)),
+                    Some(i) => match system.slaves[i].var(&w.variable) {
+                        Some(v) if v.kind == Kind::Real && w.threshold.is_finite() => {
+                            Ok(Some((i, v.value_reference)))
+                        }
+                        Some(_) => Err(format!(
+                            "condition {w}: a condition compares a Real variable with a finite number"
+                        )),
+                        None => Err(format!(
+                            "condition {w}: {} has no variable '{}'",
+                            w.unit, w.variable
+                        )),
+                    },
+                },
+            };
+            match (problem, when) {
+                (Some(p), _) | (None, Err(p)) => problems.push(format!("{name}: {p}")),
+                (None, Ok(when)) => resolved.push(Resolved {
                     change: c.clone(),
                     slave,
                     vr: v.value_reference,
                     kind: v.kind,
                     from: None,
+                    when,
+                    started: None,
                     done: false,
                 }),
             }
@@ -141,6 +190,23 @@ impl Schedule {
             .filter(|r| !r.done && reached(r.change.at))
         {
             let c = &r.change;
+            let start = match (r.started, r.when, &c.when) {
+                (Some(t), ..) => t,
+                (None, Some((unit, vr)), Some(w)) => {
+                    let mut now = [0.0];
+                    system.slaves[unit].get_real(&[vr], &mut now)?;
+                    let holds = if w.above {
+                        now[0] > w.threshold
+                    } else {
+                        now[0] < w.threshold
+                    };
+                    if !holds {
+                        continue;
+                    }
+                    *r.started.insert(time)
+                }
+                _ => *r.started.insert(c.at),
+            };
             let slave = &mut *system.slaves[r.slave];
             let value = if c.ramp > 0.0 {
                 let from = match r.from {
@@ -151,7 +217,7 @@ impl Schedule {
                         *r.from.insert(now[0])
                     }
                 };
-                let share = ((time - c.at) / c.ramp).clamp(0.0, 1.0);
+                let share = ((time - start) / c.ramp).clamp(0.0, 1.0);
                 r.done = share >= 1.0;
                 from + (c.value - from) * share
             } else {
@@ -183,6 +249,7 @@ mod tests {
             unit: "spring".into(),
             variable: variable.into(),
             value,
+            when: None,
         }
     }
 
@@ -240,6 +307,67 @@ mod tests {
             assert!(x2[at..].iter().all(|&x| x == x2[at]), "{scheme:?}");
             assert_ne!(x2[at - 2], x2[at], "{scheme:?}: it moved before");
         }
+    }
+
+    #[test]
+    fn a_change_on_a_condition_starts_where_the_condition_first_holds() {
+        let when = |variable: &str, above: bool, threshold: f64| {
+            Some(super::Condition {
+                unit: "spring".into(),
+                variable: variable.into(),
+                above,
+                threshold,
+            })
+        };
+        let r = with(
+            vec![
+                change(0.1, 0.0, "push", 2.0),
+                // From 0.05 s on, waits until the push is seen (the record at 0.11 s): a ramp
+                // of the push from there, 2 → 4 N over 0.1 s.
+                Change {
+                    when: when("push_seen", true, 1.5),
+                    ..change(0.05, 0.1, "push", 4.0)
+                },
+                // Never holds: never applied.
+                Change {
+                    when: when("push_seen", false, -1.0),
+                    ..change(0.0, 0.0, "clamped", 1.0)
+                },
+            ],
+            Scheme::GaussSeidel,
+        )
+        .expect("ran");
+        let time = r.series("time").expect("time");
+        let seen = r.series("spring.push_seen").expect("recorded");
+        for (k, &t) in time.iter().enumerate().skip(1) {
+            let set_at = time[k - 1];
+            let want = if set_at < 0.1 - 1e-9 {
+                0.0
+            } else if set_at < 0.11 - 1e-9 {
+                2.0
+            } else {
+                2.0 + 2.0 * ((set_at - 0.11) / 0.1).min(1.0)
+            };
+            assert!(
+                (seen[k] - want).abs() < 1e-9,
+                "t = {t}: {} not {want}",
+                seen[k]
+            );
+        }
+        let x2 = r.series("spring.position").expect("recorded");
+        assert_ne!(x2[x2.len() - 2], x2[x2.len() - 1], "never clamped");
+        let e = with(
+            vec![Change {
+                when: when("colour", true, 0.0),
+                ..change(0.1, 0.0, "push", 1.0)
+            }],
+            Scheme::GaussSeidel,
+        )
+        .unwrap_err();
+        assert_eq!(
+            e,
+            "schedule: spring.push at 0.1 s: condition spring.colour > 0: spring has no variable 'colour'"
+        );
     }
 
     #[test]

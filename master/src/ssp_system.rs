@@ -49,7 +49,8 @@ fn attribute(e: &BytesStart, name: &str) -> Option<String> {
         .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
 }
 
-/// One `<ds:Change>` of a schedule annotation; every attribute is needed (`ramp` 0: at once).
+/// One `<ds:Change>` of a schedule annotation; every attribute is needed (`ramp` 0: at once)
+/// but the condition's, `whenComponent`, `whenVariable` and one of `whenAbove`, `whenBelow`.
 fn change(e: &BytesStart) -> Result<Change, String> {
     let text = |name: &str| {
         attribute(e, name).ok_or_else(|| format!("a schedule's Change without {name}"))
@@ -60,12 +61,33 @@ fn change(e: &BytesStart) -> Result<Change, String> {
             .parse()
             .map_err(|_| format!("a schedule's Change: {name}=\"{t}\" is not a number"))
     };
+    let when = match attribute(e, "whenComponent") {
+        None => None,
+        Some(unit) => {
+            let (above, threshold) =
+                match (attribute(e, "whenAbove"), attribute(e, "whenBelow")) {
+                    (Some(_), None) => (true, number("whenAbove")?),
+                    (None, Some(_)) => (false, number("whenBelow")?),
+                    _ => return Err(
+                        "a schedule's Change with whenComponent needs one of whenAbove, whenBelow"
+                            .into(),
+                    ),
+                };
+            Some(crate::schedule::Condition {
+                unit,
+                variable: text("whenVariable")?,
+                above,
+                threshold,
+            })
+        }
+    };
     Ok(Change {
         at: number("at")?,
         ramp: number("ramp")?,
         unit: text("component")?,
         variable: text("variable")?,
         value: number("value")?,
+        when,
     })
 }
 

@@ -146,7 +146,8 @@ INITS = ("iterate", "once-bottom-up", "once-top-down")
 
 def read_schedule(ssp):
     """The changes of an SSP's `drillsim.schedule` annotation: [{at, ramp, component,
-    variable, value}] in the file's order."""
+    variable, value, when}] in the file's order; `when` is None or the condition the change
+    waits for from `at` on, {component, variable, above, threshold}."""
     import xml.etree.ElementTree as ET
     import zipfile
     with zipfile.ZipFile(ssp) as z:
@@ -156,8 +157,13 @@ def read_schedule(ssp):
         if annotation.get("type") != "drillsim.schedule":
             continue
         for c in annotation.iter("{urn:drillsim:schedule}Change"):
+            when = None
+            if c.get("whenComponent") is not None:
+                above = c.get("whenAbove") is not None
+                when = {"component": c.get("whenComponent"), "variable": c.get("whenVariable"), "above": above,
+                        "threshold": float(c.get("whenAbove") if above else c.get("whenBelow"))}
             changes.append({"at": float(c.get("at")), "ramp": float(c.get("ramp")), "component": c.get("component"),
-                            "variable": c.get("variable"), "value": float(c.get("value"))})
+                            "variable": c.get("variable"), "value": float(c.get("value")), "when": when})
     return changes
 
 
@@ -195,16 +201,27 @@ def _run(slaves, connections, stop, step, record, start, scheme, init, parameter
     for c in sorted(schedule, key=lambda c: c["at"]):
         unit = next(s for s in slaves if s.name == c["component"])
         var = unit.var[c["variable"]]
-        pending.append(dict(c, unit=unit, vr=var.valueReference, type=var.type, start=None))
+        when = c.get("when")
+        if when is not None:
+            watched = next(s for s in slaves if s.name == when["component"])
+            when = dict(when, fmu=watched.fmu, vr=watched.var[when["variable"]].valueReference)
+        pending.append(dict(c, unit=unit, vr=var.valueReference, type=var.type, start=None, when=when, started=None))
 
     def apply_schedule(t, h):
         for c in [c for c in pending if t >= c["at"] - 1e-6 * h]:
             fmu, vr = c["unit"].fmu, [c["vr"]]
+            if c["started"] is None:
+                w = c["when"]
+                if w is not None:
+                    now = w["fmu"].getReal([w["vr"]])[0]
+                    if not (now > w["threshold"] if w["above"] else now < w["threshold"]):
+                        continue
+                c["started"] = t if w is not None else c["at"]
             share = 1.0
             if c["ramp"] > 0:
                 if c["start"] is None:
                     c["start"] = fmu.getReal(vr)[0]
-                share = min(max((t - c["at"]) / c["ramp"], 0.0), 1.0)
+                share = min(max((t - c["started"]) / c["ramp"], 0.0), 1.0)
             value = c["value"] if share >= 1.0 else c["start"] + (c["value"] - c["start"]) * share
             if c["type"] == "Real":
                 fmu.setReal(vr, [value])

@@ -37,7 +37,7 @@ def test_rpm_ramp_cures_stick_slip_in_both_masters(fmu_dir, tmp_path):
 
     fmus = tmp_path / "rust" / "fmus"
     schedule = master.read_schedule(fmus / "drilling.ssp")
-    assert schedule == [{"at": 25.0, "ramp": 10.0, "component": "topdrive", "variable": "speed_setpoint", "value": 16.76}]
+    assert schedule == [{"at": 25.0, "ramp": 10.0, "component": "topdrive", "variable": "speed_setpoint", "value": 16.76, "when": None}]
     still = {"velocity": 0.0, "speed": 0.0, "flow_mean": 0.0, "flow_amplitude": 0.0, "flow_frequency": 0.0}
     names, rows, _ = master.simulate(fmus, STOP, STEP, still, record=0.01, skip=("bha",), schedule=schedule)
     assert names == rust.names
