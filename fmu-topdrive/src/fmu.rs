@@ -99,6 +99,7 @@ impl Model for TopDriveFmu {
             Variable::output("drawworks_velocity", "m/s", "Drawworks line speed, downhole positive", |m: &mut M| &mut m.unit.outputs_mut().drawworks_velocity).depends_on(&DRAWWORKS),
             Variable::enumeration_output("autodriller_state", "What the auto-driller is doing: manual, WOB control, ROP control, or ROP limited by WOB", |m: &mut M| &mut m.unit.outputs_mut().autodriller_state).depends_on(&DRAWWORKS),
             Variable::output("wob_estimate", "N", "WOB the auto-driller sees: off-bottom hook load - filtered hook load (0 while its WOB loop is off)", |m: &mut M| &mut m.unit.outputs_mut().wob_estimate),
+            Variable::output("wob_target", "N", "WOB set-point the auto-driller's loop tracks: wob_setpoint through autodriller_wob_ramp_rate (0 while its WOB loop is off)", |m: &mut M| &mut m.unit.outputs_mut().wob_target).depends_on(&["wob_setpoint"]),
         ];
         v.extend(mud_flow_row(&TOPDRIVE, "Mud flow rate into the string, Q_m + Q_a sin(q t) while the pumps run", |m: &mut M| &mut m.unit.outputs_mut().mud_flow_rate).map(|row| row.depends_on(&["pumps_on"])));
         v.extend(fmi2::parameter::variables(&PARAMETERS, |m: &mut M| &mut m.unit.params));

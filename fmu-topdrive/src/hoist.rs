@@ -168,6 +168,14 @@ pub struct AutoDrillerParams {
     /// starts [s]. 0: tare at once. Give the string time to settle when it starts unloaded.
     #[serde(deserialize_with = "quantity::de::time")]
     pub tare_delay: f64,
+    /// Largest rate [N/s] at which the WOB set-point the loop tracks follows `wob_setpoint`
+    /// (a driller's "WOB rate of application"), up and down, from 0 at the tare. 0: no limit,
+    /// the loop tracks `wob_setpoint` itself. On a long string the torque the WOB brings on
+    /// winds the string up, and the bit lags the quill by the torque's rate over the string's
+    /// torsional stiffness; a scenario's `wob_ramp_rate = "tuned"` has the export set it from
+    /// that (docs/MODEL.md §2.4, §2.7).
+    #[serde(deserialize_with = "quantity::de::force_rate")]
+    pub wob_ramp_rate: f64,
 }
 
 impl Default for AutoDrillerParams {
@@ -178,6 +186,7 @@ impl Default for AutoDrillerParams {
             wob_integral_time: 10.0,
             max_feed_velocity: 0.05,
             tare_delay: 0.0,
+            wob_ramp_rate: 0.0,
         }
     }
 }
@@ -187,13 +196,26 @@ impl AutoDrillerParams {
     pub fn wob_gain(&self) -> f64 {
         1.0 / (self.design_string_stiffness * self.wob_response_time)
     }
+
+    /// Rate [N/s] of the tracked WOB set-point `target` toward `setpoint`: the ramp rate
+    /// toward it, 0 once there (and 0 without a limit, where the target is the set-point).
+    pub fn wob_target_rate(&self, setpoint: f64, target: f64) -> f64 {
+        if self.wob_ramp_rate > 0.0 && target != setpoint {
+            self.wob_ramp_rate.copysign(setpoint - target)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Setpoints and measurements the drawworks command depends on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FeedDemand {
     pub block_velocity_setpoint: f64,
-    pub wob_setpoint: f64,
+    /// The WOB set-point the loop tracks [N]: `wob_setpoint` through the ramp-rate limit.
+    pub wob_target: f64,
+    /// Its rate [N/s] (what the feed adds to raise the WOB with it on the design string).
+    pub wob_target_rate: f64,
     pub rop_setpoint: f64,
     /// WOB estimate from the hook-load drop [N] (meaningful only when `wob_loop_on`).
     pub wob_estimate: f64,
@@ -210,8 +232,11 @@ pub fn drawworks_command(
     d: &FeedDemand,
 ) -> (f64, f64, AutoDrillerState) {
     let vmax = ad.max_feed_velocity;
-    let error = d.wob_setpoint - d.wob_estimate;
-    let unlimited = ad.wob_gain() * error + d.integrator;
+    let error = d.wob_target - d.wob_estimate;
+    // The ramp's own feed fed forward (its rate on the design string): the integrator need
+    // not wind up to follow the ramp, so the WOB does not overshoot when the ramp ends.
+    let feedforward = d.wob_target_rate / ad.design_string_stiffness;
+    let unlimited = ad.wob_gain() * error + d.integrator + feedforward;
     // max/min, not clamp: no panic on a degenerate bound (a forged state's, issue 22).
     let wob_feed = unlimited.max(-vmax).min(vmax);
     let saturated = (unlimited > vmax && error > 0.0) || (unlimited < -vmax && error < 0.0);
@@ -252,7 +277,8 @@ mod tests {
         let ad = AutoDrillerParams::default();
         let d = FeedDemand {
             block_velocity_setpoint: 0.0,
-            wob_setpoint: 100e3,
+            wob_target: 100e3,
+            wob_target_rate: 0.0,
             rop_setpoint: 0.01,
             wob_estimate: 200e3,
             integrator: 0.0,

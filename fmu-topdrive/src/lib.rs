@@ -217,6 +217,9 @@ pub struct Outputs {
     pub autodriller_state: AutoDrillerState,
     /// WOB the auto-driller sees (off-bottom hook load − filtered hook load) [N]; 0 when off.
     pub wob_estimate: f64,
+    /// The WOB set-point its loop tracks [N]: `wob_setpoint` through the ramp-rate limit; 0
+    /// when off.
+    pub wob_target: f64,
     pub mud_flow_rate: f64,
 }
 
@@ -238,7 +241,10 @@ const HOOK_LOAD_FILTERED: usize = 13;
 const TORQUE_FILTERED: usize = 14;
 /// z_torque's band-passed torque: the fluctuation T − T̄ low-pass filtered.
 const TORQUE_FLUCTUATION_FILTERED: usize = 15;
-const NX: usize = 16;
+/// The WOB set-point the auto-driller's loop tracks: `wob_setpoint` through the ramp-rate
+/// limit (`AutoDrillerParams::wob_ramp_rate`).
+const WOB_TARGET: usize = 16;
+const NX: usize = 17;
 const STATE_NAMES: [&str; NX] = [
     "stator_flux_alpha",
     "stator_flux_beta",
@@ -256,6 +262,7 @@ const STATE_NAMES: [&str; NX] = [
     "hook_load_filtered",
     "string_torque_filtered",
     "string_torque_fluctuation_filtered",
+    "autodriller_wob_target",
 ];
 
 /// Algebraic quantities of one model evaluation.
@@ -382,6 +389,11 @@ impl TopDrive {
             } else {
                 0.0
             },
+            wob_target: if self.wob_loop_on {
+                self.wob_target(x)
+            } else {
+                0.0
+            },
             mud_flow_rate: p.pumps.flow_rate(self.inputs.pumps_on, self.time),
         };
     }
@@ -400,8 +412,20 @@ impl TopDrive {
         let dt = h / substeps;
         let t0 = self.time;
         let mut x = self.state;
+        let setpoint = self.inputs.wob_setpoint;
+        if self.params.autodriller.wob_ramp_rate <= 0.0 {
+            // No limit: the target is the set-point, kept in the state so that a limit set
+            // later ramps from where the loop stands, not from 0.
+            x[WOB_TARGET] = if self.wob_loop_on { setpoint } else { 0.0 };
+        }
         for k in 0..substeps as u64 {
+            let before = setpoint - x[WOB_TARGET];
             integrator::rk4_step(&mut x, t0 + k as f64 * dt, dt, |_, s| self.evaluate(s).0);
+            // The ramp moves at its rate until it meets the set-point and stops there: the
+            // sub-step that would carry it past ends on it.
+            if before != 0.0 && (setpoint - x[WOB_TARGET]) * before <= 0.0 {
+                x[WOB_TARGET] = setpoint;
+            }
         }
         x[SUPPLY_ANGLE] = x[SUPPLY_ANGLE].rem_euclid(2.0 * std::f64::consts::PI);
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -444,6 +468,7 @@ impl TopDrive {
         if !wants {
             self.wob_requested_at = None;
             self.wob_loop_on = false;
+            self.state[WOB_TARGET] = 0.0;
             return;
         }
         let since = *self.wob_requested_at.get_or_insert(self.time);
@@ -451,6 +476,8 @@ impl TopDrive {
         if !self.wob_loop_on && self.time - since >= delay - 1e-9 * delay.max(1.0) {
             self.off_bottom_hook_load = self.state[HOOK_LOAD_FILTERED];
             self.state[FEED_INTEGRATOR] = 0.0;
+            // The ramp starts from the WOB the loop sees at the tare, 0 by its definition.
+            self.state[WOB_TARGET] = 0.0;
             self.wob_loop_on = true;
         }
     }
@@ -459,6 +486,16 @@ impl TopDrive {
     pub fn quill_inertia(&self) -> f64 {
         let g = &self.params.gearbox;
         g.inertia_at_motor(self.params.motor.inertia) * g.ratio * g.ratio
+    }
+
+    /// The WOB set-point the auto-driller's loop tracks [N] at state `x`: the ramp's state
+    /// under a rate limit, `wob_setpoint` itself without one.
+    fn wob_target(&self, x: &[f64; NX]) -> f64 {
+        if self.params.autodriller.wob_ramp_rate > 0.0 {
+            x[WOB_TARGET]
+        } else {
+            self.inputs.wob_setpoint
+        }
     }
 
     /// z_torque's band-passed torque: T − T̄ through the low-pass of `z_torque_lowpass_time`
@@ -527,9 +564,15 @@ impl TopDrive {
         let rotor_accel = (torque - p.motor.damping * x[ROTOR_SPEED] - load) / inertia;
 
         let wob_estimate = self.off_bottom_hook_load - x[HOOK_LOAD_FILTERED];
+        let wob_target_rate = if self.wob_loop_on {
+            p.autodriller.wob_target_rate(u.wob_setpoint, x[WOB_TARGET])
+        } else {
+            0.0
+        };
         let demand = FeedDemand {
             block_velocity_setpoint: u.block_velocity_setpoint,
-            wob_setpoint: u.wob_setpoint,
+            wob_target: self.wob_target(x),
+            wob_target_rate,
             rop_setpoint: u.rop_setpoint,
             wob_estimate,
             integrator: x[FEED_INTEGRATOR],
@@ -556,6 +599,7 @@ impl TopDrive {
         dx[BLOCK_POSITION] = x[BLOCK_VELOCITY];
         dx[BLOCK_VELOCITY] = h.block_acceleration(cable_tension, u.quill_force);
         dx[FEED_INTEGRATOR] = feed_rate;
+        dx[WOB_TARGET] = wob_target_rate;
         dx[HOOK_LOAD_FILTERED] = (hook_load - x[HOOK_LOAD_FILTERED]) / h.hook_load_filter_time;
         dx[TORQUE_FILTERED] = (u.quill_torque - x[TORQUE_FILTERED]) / p.control.torque_filter_time;
         if p.control.z_torque_lowpass_time > 0.0 {

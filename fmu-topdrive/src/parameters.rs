@@ -28,7 +28,7 @@ const HENRY: f64 = 1e-6;
 const TIME: f64 = MIN_INTERNAL_STEP;
 
 #[rustfmt::skip]
-pub const PARAMETERS: [Parameter; 44] = [
+pub const PARAMETERS: [Parameter; 45] = [
     Parameter::enumeration::<DriveMode>("drive_mode", "Motor supply: direct-on-line at the rated grid, or a V/f drive with PI speed control", |p| &mut p.drive_mode),
     Parameter::enumeration::<ControlMode>("control_mode", "Torsional-vibration control through the V/f drive (drive_mode variable_frequency): the stiff speed loop, soft_torque (speed loop tuned to the string impedance, SPE 119958) or z_torque (speed corrected by torque fluctuation / Z, SPE/IADC 173037)", |p| &mut p.control.mode),
     Parameter::enumeration::<HoistMode>("hoist_mode", "Drawworks: prescribed block velocity, auto-driller WOB, or auto-driller ROP (WOB-limited)", |p| &mut p.hoist_mode).tunable(),
@@ -69,6 +69,7 @@ pub const PARAMETERS: [Parameter; 44] = [
     Parameter::real("autodriller_wob_integral_time", "s", "Auto-driller: integral time of the WOB loop", (TIME, INF), |p| &mut p.autodriller.wob_integral_time).tunable(),
     Parameter::real("autodriller_max_feed_velocity", "m/s", "Auto-driller: largest line speed it commands, lowering or raising", (1e-6, INF), |p| &mut p.autodriller.max_feed_velocity).tunable(),
     Parameter::real("autodriller_tare_delay", "s", "Auto-driller: time the WOB setpoint must be on before the hook load is tared and the WOB loop starts", (0.0, INF), |p| &mut p.autodriller.tare_delay).tunable(),
+    Parameter::real("autodriller_wob_ramp_rate", "N/s", "Auto-driller: largest rate at which the WOB set-point its loop tracks follows wob_setpoint, up or down, from 0 at the tare (the WOB rate of application); 0: no limit (a scenario's wob_ramp_rate = \"tuned\": the string's torsional stiffness x 0.15 of the speed set-point / the bit's dTOB/dWOB)", (0.0, INF), |p| &mut p.autodriller.wob_ramp_rate).tunable(),
     Parameter::real("mud_flow_mean", "m3/s", "Mud pumps: mean flow rate Q_m (Appx C: 0.022); at least mud_flow_pulsation_amplitude, or the pumps would run backwards (checked at initialization: with 0 here, set the amplitude to 0 too)", (0.0, INF), |p| &mut p.pumps.mean_flow_rate).tunable(),
     Parameter::real("mud_flow_pulsation_amplitude", "m3/s", "Mud pumps: flow pulsation amplitude Q_a (Appx C: 0.002); at most mud_flow_mean", (0.0, INF), |p| &mut p.pumps.pulsation_amplitude).tunable(),
     Parameter::real("mud_flow_pulsation_frequency", "rad/s", "Mud pumps: flow pulsation frequency q (Appx C: 25.13)", (0.0, INF), |p| &mut p.pumps.pulsation_frequency).tunable(),

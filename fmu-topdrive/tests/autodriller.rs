@@ -244,3 +244,92 @@ fn rop_mode_feeds_at_the_setpoint_below_the_wob_limit_and_is_limited_above_it() 
     assert_eq!(state, AutoDrillerState::WobLimited);
     assert!((wob - 100e3).abs() < 0.05 * 100e3, "WOB {wob}");
 }
+
+/// The WOB ramp (`autodriller_wob_ramp_rate`): the set-point the loop tracks rises from 0 at
+/// the tare at the ramp's rate and stops on the set-point; a step of the set-point (as a
+/// schedule sets it) is followed at the same rate, down as up. The true WOB follows the
+/// ramp (its feed fed forward) and does not overshoot it, where the plain loop, taking the
+/// whole set-point as a step, overshoots.
+#[test]
+fn the_wob_ramp_brings_the_setpoint_on_at_its_rate_and_follows_a_step_at_it() {
+    let run = |rate: f64| {
+        let mut params = Params {
+            hoist_mode: HoistMode::Wob,
+            ..Default::default()
+        };
+        params.autodriller.wob_ramp_rate = rate;
+        let mut td = TopDrive::new(params).expect("valid");
+        let mut string = StandInString::hanging(1.5e5, 1e-3);
+        td.inputs.quill_force = string.top_force(0.0, 0.0);
+        td.initialize(0.0).expect("valid");
+        let h = 1e-3;
+        let mut series = Vec::new();
+        for k in 0..(100.0 / h) as usize {
+            let t = k as f64 * h;
+            td.inputs.wob_setpoint = if t < 60.0 { 100e3 } else { 60e3 };
+            let (xq, vq) = (td.outputs().quill_position, td.outputs().quill_velocity);
+            td.inputs.quill_force = string.top_force(xq, vq);
+            td.step(h).expect("finite");
+            string.advance(xq, vq, h, 10);
+            series.push((t + h, td.outputs().wob_target, string.wob()));
+        }
+        series
+    };
+    let rate = 5e3;
+    let ramped = run(rate);
+    // The target: 5 kN/s from the tare at t = 0 to 100 kN at 20 s, held, then 5 kN/s down from
+    // 60 s to 60 kN at 68 s.
+    let expected = |t: f64| {
+        if t < 60.0 {
+            (rate * t).min(100e3)
+        } else {
+            (100e3 - rate * (t - 60.0)).max(60e3)
+        }
+    };
+    for &(t, target, _) in &ramped {
+        assert!(
+            (target - expected(t)).abs() < rate * 1e-3 + 1e-6,
+            "t = {t}: target {target}, expected {}",
+            expected(t)
+        );
+    }
+    let peak = |s: &[(f64, f64, f64)], from: f64, to: f64| {
+        s.iter()
+            .filter(|x| x.0 >= from && x.0 < to)
+            .map(|x| x.2)
+            .fold(f64::MIN, f64::max)
+    };
+    let low = |s: &[(f64, f64, f64)], from: f64, to: f64| {
+        s.iter()
+            .filter(|x| x.0 >= from && x.0 < to)
+            .map(|x| x.2)
+            .fold(f64::MAX, f64::min)
+    };
+    // Through the ramp the WOB stays within 5 kN of the target (a second's ramp).
+    let lag = ramped
+        .iter()
+        .filter(|x| x.0 > 2.0 && x.0 < 20.0)
+        .map(|x| (x.1 - x.2).abs())
+        .fold(0.0, f64::max);
+    let (over, under) = (peak(&ramped, 20.0, 60.0), low(&ramped, 68.0, 100.0));
+    let plain = run(0.0);
+    let plain_over = peak(&plain, 0.0, 60.0);
+    println!(
+        "WOB ramp 5 kN/s: WOB within {:.2} kN of the target through the ramp, peak {:.1} kN after it, \
+         lowest {:.1} kN after the step down; without the ramp peak {:.1} kN",
+        lag / 1e3,
+        over / 1e3,
+        under / 1e3,
+        plain_over / 1e3
+    );
+    assert!(lag < 5e3, "WOB {lag} N off the ramp");
+    assert!(over < 102e3, "ramped WOB overshoots to {over}");
+    assert!(
+        under > 57e3,
+        "ramped WOB undershoots the step down to {under}"
+    );
+    assert!(
+        plain_over > over + 2e3,
+        "plain loop peak {plain_over}, ramped {over}"
+    );
+}

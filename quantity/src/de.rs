@@ -83,6 +83,8 @@ readers! {
     length => "m",
     /// [N]
     force => "N",
+    /// [N/s]: a load's rate of application
+    force_rate => "N/s",
     /// [N.m]
     torque => "N.m",
     /// [rad/s]

@@ -146,6 +146,9 @@ static UNITS: &[Unit] = &[
     u("kgf", FORCE, GN),
     // Metric tonne-force, the "tonnes on bit" of many rigs.
     u("tf", FORCE, 1e3 * GN),
+    // Force rate: a driller's WOB rate of application.
+    u("kN/s", dim(1, 1, -3, 0, 0), 1e3),
+    u("klbf/s", dim(1, 1, -3, 0, 0), 1e3 * LBF),
     // Torque.
     u("kN.m", TORQUE, 1e3),
     alias("ft.lbf", TORQUE, FT * LBF, &["lbf.ft"]),
