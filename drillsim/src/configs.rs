@@ -29,6 +29,73 @@ fn string_axial_stiffness(s: &Scenario) -> f64 {
     1.0 / compliance
 }
 
+/// Torsional stiffness of the string and BHA in series, Σ(L/GJ_p)⁻¹ [N·m/rad]: how far the
+/// string winds up per newton-metre the bit carries more.
+fn string_torsional_stiffness(s: &Scenario) -> f64 {
+    let polar = |od: f64, id: f64| std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4));
+    let compliance: f64 = s
+        .string
+        .sections
+        .iter()
+        .map(|x| x.length / (x.material.shear_modulus * polar(x.outer_diameter, x.inner_diameter)))
+        .sum::<f64>()
+        + s.bha
+            .components
+            .iter()
+            .map(|x| {
+                x.length
+                    / (s.bha.material.shear_modulus * polar(x.outer_diameter, x.inner_diameter))
+            })
+            .sum::<f64>();
+    1.0 / compliance
+}
+
+/// The bit's lag behind the quill the auto-driller's WOB ramp may cause, as a fraction of the
+/// speed set-point (docs/MODEL.md §2.7: measured on 1-5 km strings).
+pub const WOB_RAMP_SPEED_LAG: f64 = 0.15;
+
+/// The auto-driller's WOB rate of application tuned to the string [N/s]
+/// (docs/MODEL.md §2.7): while the WOB rises at Ẇ the torque on bit rises at
+/// Ṫ = (∂TOB/∂WOB) Ẇ, and the string, winding up by Ṫ/K, lets the bit lag the quill by
+/// Ṫ/K (K the string's torsional stiffness). The rate that keeps that lag at
+/// `WOB_RAMP_SPEED_LAG` of the speed set-point Ω*: Ẇ = f Ω* K/(∂TOB/∂WOB), the slope the law's
+/// steady torque's at the run's largest WOB set-point (the steepest and least stable part of
+/// the ramp) and its lowest speed set-point. 0 (no limit) without a WOB set-point or where the
+/// law gives no slope.
+pub fn wob_ramp_rate(s: &Scenario) -> f64 {
+    let wob = s
+        .largest_scheduled("topdrive", "wob_setpoint")
+        .map_or(s.operation.wob_setpoint, |w| {
+            w.max(s.operation.wob_setpoint)
+        });
+    let speed = s
+        .schedule
+        .iter()
+        .filter_map(|e| e.set.get("topdrive")?.get("speed_setpoint"))
+        .filter_map(crate::section::number)
+        .chain([s.operation.speed_setpoint])
+        .filter(|v| *v > 0.0)
+        .reduce(f64::min);
+    let (Some(speed), true) = (speed, wob > 0.0) else {
+        return 0.0;
+    };
+    let Ok(law) = crate::units::bit_rock_law(s) else {
+        return 0.0; // an unknown law is refused where the scenario is checked
+    };
+    let h = 0.01 * wob;
+    let slope = match (
+        (law.steady_torque)(s, wob + h, speed),
+        (law.steady_torque)(s, wob - h, speed),
+    ) {
+        (Ok(up), Ok(down)) => (up - down) / (2.0 * h),
+        _ => return 0.0,
+    };
+    if !(slope.is_finite() && slope > 0.0) {
+        return 0.0;
+    }
+    WOB_RAMP_SPEED_LAG * speed * string_torsional_stiffness(s) / slope
+}
+
 /// What the top drive's soft_torque and z_torque are tuned to (docs/MODEL.md §2.7): the
 /// impedance Z = J_p √(Gρ) of the top pipe section and the lowest torsional mode of the whole
 /// string, BHA included, clamped at the top (the stick-slip mode).
@@ -67,7 +134,8 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
 
 /// The top drive's configuration: the scenario's `[top_drive]` with what the rest of the
 /// scenario sets in it (`scenario::TOPDRIVE_DERIVED`: the gear ratio from the speed setpoint,
-/// the control gains and the auto-driller's design stiffness from the string), and
+/// the control gains and the auto-driller's design stiffness from the string; its WOB ramp
+/// from the string and the bit when the scenario asks for it tuned), and
 /// `[operation]` as the start values of its (normally unconnected) command inputs.
 pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     use fmu_topdrive::gearbox::GearboxParams;
@@ -91,6 +159,9 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
         ..tuned
     };
     p.autodriller.design_string_stiffness = string_axial_stiffness(s);
+    if s.wob_ramp_rate_tuned {
+        p.autodriller.wob_ramp_rate = wob_ramp_rate(s);
+    }
     c
 }
 

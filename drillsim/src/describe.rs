@@ -40,6 +40,19 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config) -> Result<String, String> {
             "off".into()
         }
     ));
+    // The rate of application the export gives the auto-driller (`configs::wob_ramp_rate`).
+    let ramp = configs::topdrive_config(s).params.autodriller.wob_ramp_rate;
+    if ramp > 0.0 {
+        out.push(format!(
+            "  auto-driller WOB ramp {:.2} kN/s{}",
+            ramp * 1e-3,
+            if s.wob_ramp_rate_tuned {
+                " (tuned to the string)"
+            } else {
+                ""
+            }
+        ));
+    }
     for c in crate::schedule::changes(s)? {
         let how = match c.ramp {
             r if r > 0.0 => format!("ramped over {r} s"),

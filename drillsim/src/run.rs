@@ -1050,16 +1050,20 @@ mod tests {
     }
 
     /// The 3220 m vertical string (scenarios/vertical-3200m.toml, the V7 string with 2800 m of
-    /// DP) drilled from rest at 80 kN under `mode`, monolithic with the string on the bit at
-    /// the scenario's 1e-3 s: (severity, stuck fraction) of the bit speed over the last 10 s
-    /// of 40 s, as the run prints them.
-    fn long_string_at_80_kn(mode: &str) -> (f64, f64) {
-        let text = include_str!("../../scenarios/vertical-3200m.toml");
-        let s = crate::units::checked(
-            Scenario::parse_with(text, &[format!("top_drive.control.mode={mode}")])
-                .expect("scenario"),
-        )
-        .expect("checked");
+    /// DP, the auto-driller's WOB ramp tuned to it) drilled from rest under `mode` with the
+    /// scenario's text changed by `with` (`--with`) and `schedule` appended, monolithic with
+    /// the string on the bit at the scenario's 1e-3 s for its 60 s: (severity, stuck fraction)
+    /// of the bit speed over the last 10 s, as the run prints them, and the first time after
+    /// 1 s (the start from rest) that the bit stuck.
+    fn long_string(mode: &str, with: &[&str], schedule: &str) -> (f64, f64, Option<f64>) {
+        let text = format!(
+            "{}\n{schedule}",
+            include_str!("../../scenarios/vertical-3200m.toml")
+        );
+        let mut overrides = vec![format!("top_drive.control.mode={mode}")];
+        overrides.extend(with.iter().map(|w| w.to_string()));
+        let s = crate::units::checked(Scenario::parse_with(&text, &overrides).expect("scenario"))
+            .expect("checked");
         let names: Vec<String> = ["topdrive", "drillstring", "bitrock"]
             .iter()
             .map(|x| x.to_string())
@@ -1067,14 +1071,15 @@ mod tests {
         let units = crate::monolithic::units(&s, &names).expect("units");
         let motion = crate::chain::source_motion(&s, "topdrive").expect("motion");
         let mut system = crate::chain::assemble(units, motion).expect("assembled");
+        let stop = s.simulation.stop_time;
         let options = Options {
             start: 0.0,
-            stop: 40.0,
+            stop,
             step: s.simulation.step,
             record_interval: 0.01,
             progress: false,
             overrides: Vec::new(),
-            schedule: Vec::new(),
+            schedule: crate::schedule::changes(&s).expect("schedule"),
             scheme: master::Scheme::GaussSeidel,
             ports_only: false,
             recording: Recording::default(),
@@ -1087,32 +1092,54 @@ mod tests {
         let window: Vec<f64> = t
             .iter()
             .zip(&speed)
-            .filter(|(t, _)| **t >= 30.0 - 1e-9)
+            .filter(|(t, _)| **t >= stop - 10.0 - 1e-9)
             .map(|(_, w)| *w)
             .collect();
-        crate::results::stick_slip(&window)
+        let (severity, stuck) = crate::results::stick_slip(&window);
+        let first = t
+            .iter()
+            .zip(&speed)
+            .find(|(t, w)| **t > 1.0 && **w < 0.1)
+            .map(|(t, _)| *t);
+        (severity, stuck, first)
     }
 
-    /// Issue 24: the mitigating mode tuned at export from this string keeps the bit turning
-    /// through the start from rest and the auto-driller's WOB ramp on a string it was not first
-    /// tuned on. Measured: soft_torque severity 0.15, never stuck (the stiff drive: 2.22, stuck
-    /// 63 %; tools/length_sweep.py). ≈ 1 s of CPU.
+    /// Issue 24: the mitigating modes tuned at export from this string, with the WOB brought
+    /// on at the rate tuned to it (3.4 kN/s: 80 kN at 23.6 s), keep the bit turning through
+    /// the start from rest and the WOB ramp and hold 80 kN. Measured: soft_torque severity
+    /// 0.05, z_torque 0.10, never stuck (without the ramp z_torque sticks at 5.7 s, 1.77 and
+    /// 54 %; the stiff drive sticks either way; tools/length_sweep.py). ≈ 1.5 s of CPU each.
     #[test]
     fn soft_torque_holds_on_the_3200m_string_at_80_kn() {
-        let (severity, stuck) = long_string_at_80_kn("soft_torque");
+        let (severity, stuck, first) = long_string("soft_torque", &[], "");
         assert!(severity < 0.2, "soft_torque: severity {severity:.3}");
         assert_eq!(stuck, 0.0, "soft_torque: stuck {:.0} %", 100.0 * stuck);
+        assert_eq!(first, None, "soft_torque: the bit stuck");
     }
 
-    /// What issue 24 asks of z_torque too, and what it does not do yet: the bit first sticks at
-    /// 5.9 s while the WOB comes on (54 kN), severity 1.77, stuck 54 % of the last 10 s
-    /// (docs/MODEL.md §2.7). Run with `--ignored`.
     #[test]
-    #[ignore = "issue 24: z_torque sticks at start-up on the 3220 m string (docs/MODEL.md §2.7)"]
     fn z_torque_holds_on_the_3200m_string_at_80_kn() {
-        let (severity, stuck) = long_string_at_80_kn("z_torque");
+        let (severity, stuck, first) = long_string("z_torque", &[], "");
         assert!(severity < 0.2, "z_torque: severity {severity:.3}");
         assert_eq!(stuck, 0.0, "z_torque: stuck {:.0} %", 100.0 * stuck);
+        assert_eq!(first, None, "z_torque: the bit stuck");
+    }
+
+    /// A WOB set-point step by the schedule (40 to 80 kN at 25 s, drilling steadily at 40 kN)
+    /// is followed at the ramp's rate (80 kN at 36.8 s), and the mitigating modes keep the
+    /// bit turning through it. Measured: soft_torque severity 0.08, z_torque 0.12 over the
+    /// last 10 s, never stuck; the plain auto-driller, taking the step at once, sticks both
+    /// (soft_torque at 29.5 s, 3.15 and 72 %; z_torque at 34.4 s, 2.08 and 61 %).
+    #[test]
+    fn the_mitigating_modes_keep_turning_through_a_wob_step_on_the_3200m_string() {
+        let step = "[[schedule]]\nat = 25.0\ntopdrive.wob_setpoint = 80e3\n";
+        for mode in ["soft_torque", "z_torque"] {
+            let (severity, stuck, first) =
+                long_string(mode, &["operation.wob_setpoint=40e3"], step);
+            assert!(severity < 0.2, "{mode}: severity {severity:.3}");
+            assert_eq!(stuck, 0.0, "{mode}: stuck {:.0} %", 100.0 * stuck);
+            assert_eq!(first, None, "{mode}: the bit stuck");
+        }
     }
 
     #[test]

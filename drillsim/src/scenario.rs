@@ -23,6 +23,11 @@ pub struct Scenario {
     /// is set at export. Left out: the unit's defaults, the thesis's rig.
     #[serde(skip)]
     pub top_drive: fmu_topdrive::Params,
+    /// `[top_drive] autodriller.wob_ramp_rate = "tuned"`: the export sets the auto-driller's
+    /// WOB rate of application from the string (`configs::wob_ramp_rate`). A number is the
+    /// driller's own setting; left out, the unit's 0: no limit.
+    #[serde(skip)]
+    pub wob_ramp_rate_tuned: bool,
     /// `[operation]`: the top drive's command inputs at the start of the run
     /// (`fmu_topdrive::Inputs` but the quill's port: `speed_setpoint`, `wob_setpoint`,
     /// `rop_setpoint`, `block_velocity_setpoint`, `pumps_on`), by the FMU's input names.
@@ -176,6 +181,25 @@ const TOPDRIVE_DERIVED: [Derived; 8] = [
     Derived { key: "control.z_torque_lowpass_time", from: "the string (tuned at export, docs/MODEL.md §2.7)" },
     Derived { key: "autodriller.design_string_stiffness", from: "the string's and BHA's axial stiffness" },
 ];
+
+/// `[top_drive] autodriller.wob_ramp_rate = "tuned"` taken out of the section (the rest of
+/// it is the unit's parameters): the auto-driller's WOB rate of application is a rig setting,
+/// a number the file may give, or the export's tuning to the string (`configs::wob_ramp_rate`).
+/// Not tuned unless asked: the thesis's cases load the bit as the plain auto-driller does, and
+/// their documented results (the stiff drive's stick-slip on V7) rest on that (docs/MODEL.md
+/// §2.7).
+fn take_tuned(top_drive: &mut toml::Table) -> bool {
+    let Some(toml::Value::Table(autodriller)) = top_drive.get_mut("autodriller") else {
+        return false;
+    };
+    match autodriller.get("wob_ramp_rate") {
+        Some(toml::Value::String(word)) if word == "tuned" => {
+            autodriller.remove("wob_ramp_rate");
+            true
+        }
+        _ => false,
+    }
+}
 
 /// The quill's port among the top drive's inputs, refused in `[operation]`.
 #[rustfmt::skip]
@@ -396,6 +420,8 @@ impl Scenario {
         let mut scenario: Scenario = toml::Value::Table(doc)
             .try_into()
             .map_err(|e: toml::de::Error| e.to_string())?;
+        let mut top_drive = top_drive;
+        scenario.wob_ramp_rate_tuned = take_tuned(&mut top_drive);
         scenario.top_drive = crate::section::read(
             "top_drive",
             top_drive,

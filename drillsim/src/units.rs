@@ -48,6 +48,10 @@ pub trait Law: Registered<Parameters = Config<Self>> {
     /// The ROP [m/s] at which it carries `wob` [N] with the bit turning at `speed` [rad/s]
     /// (what a prescribed-motion source feeds a bit–rock unit alone).
     fn steady_rop(c: &Config<Self>, wob: f64, speed: f64) -> f64;
+    /// The torque on bit [N·m] while it carries `wob` [N] turning steadily at `speed` [rad/s]
+    /// and drilling at [`Law::steady_rop`] (the profile flat): what the auto-driller's WOB
+    /// ramp is tuned by (`configs::wob_ramp_rate`).
+    fn steady_torque(c: &Config<Self>, wob: f64, speed: f64) -> f64;
     /// Its rock contact's stiffness [N/m] and damping [N·s/m]: what the unit above follows
     /// its held loads by when it publishes no expansion of them (docs/PORTS.md §6.3).
     fn rock_contact(c: &Config<Self>) -> (f64, f64);
@@ -93,6 +97,7 @@ pub struct Unit {
 pub struct LawEntry {
     pub name: &'static str,
     pub steady_rop: fn(&Scenario, f64, f64) -> Result<f64, String>,
+    pub steady_torque: fn(&Scenario, f64, f64) -> Result<f64, String>,
     pub rock_contact: fn(&Scenario) -> Result<(f64, f64), String>,
     /// It publishes the expansion of its loads in the bit's motion (docs/PORTS.md §6.3).
     pub publishes_expansion: fn(&Scenario) -> Result<bool, String>,
@@ -166,6 +171,7 @@ fn law<R: Law + 'static>() -> Unit {
         law: Some(LawEntry {
             name: R::NAME,
             steady_rop: |s, wob, speed| Ok(R::steady_rop(&R::config(s)?, wob, speed)),
+            steady_torque: |s, wob, speed| Ok(R::steady_torque(&R::config(s)?, wob, speed)),
             rock_contact: |s| Ok(R::rock_contact(&R::config(s)?)),
             publishes_expansion: |s| {
                 let variables = R::M::variables(&R::config(s)?);
@@ -510,6 +516,21 @@ impl Law for BitRock {
     fn steady_rop(c: &fmu_bitrock::BitRockParams, wob: f64, speed: f64) -> f64 {
         fmu_bitrock::bit_rock::steady_rop(c, wob, speed)
     }
+    /// The law itself (`evaluate`) with the bit advancing as fast as it drills, so the rock
+    /// spring carries `wob`: δ = WOB/k, dδ/dt = 0.
+    fn steady_torque(c: &fmu_bitrock::BitRockParams, wob: f64, speed: f64) -> f64 {
+        let flat = fmu_bitrock::BitRockParams {
+            profile_amplitude: 0.0,
+            ..c.clone()
+        };
+        let motion = fmu_bitrock::bit_rock::BitMotion {
+            position: c.initial_gap + wob / c.rock_stiffness,
+            velocity: Self::steady_rop(c, wob, speed),
+            angle: 0.0,
+            speed,
+        };
+        fmu_bitrock::bit_rock::evaluate(&flat, &motion, 0.0).tob
+    }
     fn rock_contact(c: &fmu_bitrock::BitRockParams) -> (f64, f64) {
         (c.rock_stiffness, c.rock_damping)
     }
@@ -545,6 +566,17 @@ impl Law for BitRockRgd {
     fn steady_rop(c: &fmu_bitrock_rgd::RgdParams, wob: f64, speed: f64) -> f64 {
         fmu_bitrock_rgd::rgd::steady_rop(c, wob, speed)
     }
+    /// The rigid law's steady state at that ROP (below the wear-flat force, where the bit
+    /// only rubs, the wear-flat torque of the whole force).
+    fn steady_torque(c: &fmu_bitrock_rgd::RgdParams, wob: f64, speed: f64) -> f64 {
+        let (_, carried, torque) =
+            fmu_bitrock_rgd::rgd::steady_state(c, Self::steady_rop(c, wob, speed), speed);
+        if carried > wob && carried > 0.0 {
+            torque * wob / carried
+        } else {
+            torque
+        }
+    }
     fn rock_contact(c: &fmu_bitrock_rgd::RgdParams) -> (f64, f64) {
         (c.contact_stiffness, c.contact_damping)
     }
@@ -571,6 +603,16 @@ impl Law for BitRockTable {
     const REQUIRED: &'static [&'static str] = &["performance"];
     fn steady_rop(c: &fmu_bitrock_table::TableParams, wob: f64, speed: f64) -> f64 {
         fmu_bitrock_table::table::steady_rop(c, wob, speed)
+    }
+    /// The law itself (`evaluate`) with the bit advancing as fast as it drills.
+    fn steady_torque(c: &fmu_bitrock_table::TableParams, wob: f64, speed: f64) -> f64 {
+        let motion = fmu_bitrock_table::table::BitMotion {
+            position: c.initial_gap + wob / c.rock_stiffness,
+            velocity: Self::steady_rop(c, wob, speed),
+            angle: 0.0,
+            speed,
+        };
+        fmu_bitrock_table::table::evaluate(c, &motion, 0.0).tob
     }
     fn rock_contact(c: &fmu_bitrock_table::TableParams) -> (f64, f64) {
         (c.rock_stiffness, c.rock_damping)
