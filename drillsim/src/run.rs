@@ -930,6 +930,7 @@ mod tests {
             unit: "topdrive".into(),
             variable: variable.into(),
             value,
+            when: None,
         };
         let options = |overrides: Vec<(String, String, f64)>, schedule: Vec<Change>| Options {
             start: 0.0,
