@@ -50,7 +50,10 @@ def test_rpm_ramp_cures_stick_slip_in_both_masters(fmu_dir, tmp_path):
 
 def test_pick_up_rotate_off_bottom_and_tag_bottom(fmu_dir, tmp_path):
     """scenarios/vertical-pickup-tag.toml: drill, pick up 1 m at 20-25 s, rotate off bottom to
-    40 s, give the brake back to the auto-driller, which tags bottom and drills again."""
+    40 s, give the brake back to the auto-driller at 50 kN, which tags bottom; once on bottom
+    (a schedule entry on a condition) the set-point ramps to 100 kN over 5 s and it drills
+    again. The fmpy master, reading the schedule and its condition from the SSP, gives the same
+    series."""
     require(fmu_dir, "topdrive", "drillstring", "bitrock")
     run = drillsim(None, tmp_path / "run", scenario="vertical-pickup-tag", step=STEP, skip=("bha",), record=0.01)
     t, wob, hook = run["time"], run["bitrock.bit_force"], run["topdrive.hook_load"]
@@ -71,6 +74,25 @@ def test_pick_up_rotate_off_bottom_and_tag_bottom(fmu_dir, tmp_path):
     off = over("topdrive.hook_load", 30.0, 40.0).mean()
     drilling = over("topdrive.hook_load", 19.0, 20.0).mean()
     assert abs((off - drilling) - on_bottom) < 0.03 * on_bottom, (off, drilling, on_bottom)
+    # Tagging: the set-point 50 kN from 40 s; the first record after 40 s with the bit on
+    # bottom (> 1 kN) starts the ramp to 100 kN, 5 s long.
+    target = run["topdrive.wob_target"]
+    tag = t[np.argmax((t > 40.0) & (wob > 1e3))]
+    print(f"tagged bottom at {tag:.2f} s")
+    assert 42.0 < tag < 66.0, tag
+    for at, want in ((tag - 1.0, 50e3), (tag + 2.5, 75e3), (tag + 6.0, 100e3)):
+        k = np.argmin(np.abs(t - at))
+        assert abs(target[k] - want) < 0.02 * want, f"WOB target {target[k] / 1e3:.1f} kN at {at:.2f} s, not {want / 1e3:.0f}"
     # Back on bottom: the WOB rebuilt and the bit sticking and slipping again.
     assert over("bitrock.bit_force", 65.0, 70.0).mean() > 70e3
     assert severity(t, run["bitrock.bit_speed"], (60.0, 70.0))[0] > 0.8
+
+    fmus = tmp_path / "run" / "fmus"
+    schedule = master.read_schedule(fmus / "drilling.ssp")
+    assert schedule[-1]["when"] == {"component": "bitrock", "variable": "bit_force", "above": True, "threshold": 1e3}
+    still = {"velocity": 0.0, "speed": 0.0, "flow_mean": 0.0, "flow_amplitude": 0.0, "flow_frequency": 0.0}
+    names, rows, _ = master.simulate(fmus, 70.0, STEP, still, record=0.01, skip=("bha",), schedule=schedule)
+    assert names == run.names
+    for k, name in enumerate(names):
+        scale = max(np.max(np.abs(run[name])), 1e-12)
+        assert np.max(np.abs(rows[:, k] - run[name])) / scale < 1e-9, name
