@@ -8,46 +8,46 @@
 use crate::keys;
 use crate::scenario::Scenario;
 
-/// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
-/// design stiffness (WOB per metre of block travel once on bottom).
-fn string_axial_stiffness(s: &Scenario) -> f64 {
-    let area = |od: f64, id: f64| std::f64::consts::FRAC_PI_4 * (od * od - id * id);
-    let compliance: f64 = s
+/// The stiffness of the string and BHA in series, Σ(L / (M·S))⁻¹, M the modulus `modulus`
+/// takes from a material's (E, G) and S the section constant `section` of (OD, ID).
+fn in_series(s: &Scenario, modulus: fn(f64, f64) -> f64, section: fn(f64, f64) -> f64) -> f64 {
+    let string: f64 = s
         .string
         .sections
         .iter()
-        .map(|x| x.length / (x.material.youngs_modulus * area(x.outer_diameter, x.inner_diameter)))
-        .sum::<f64>()
-        + s.bha
-            .components
-            .iter()
-            .map(|x| {
-                x.length
-                    / (s.bha.material.youngs_modulus * area(x.outer_diameter, x.inner_diameter))
-            })
-            .sum::<f64>();
-    1.0 / compliance
+        .map(|x| {
+            let m = modulus(x.material.youngs_modulus, x.material.shear_modulus);
+            x.length / (m * section(x.outer_diameter, x.inner_diameter))
+        })
+        .sum();
+    let m = modulus(s.bha.material.youngs_modulus, s.bha.material.shear_modulus);
+    let bha: f64 = s
+        .bha
+        .components
+        .iter()
+        .map(|x| x.length / (m * section(x.outer_diameter, x.inner_diameter)))
+        .sum();
+    1.0 / (string + bha)
+}
+
+/// Axial stiffness of the string and BHA in series, Σ(L/EA)⁻¹ [N/m]: the auto-driller's
+/// design stiffness (WOB per metre of block travel once on bottom).
+fn string_axial_stiffness(s: &Scenario) -> f64 {
+    in_series(
+        s,
+        |e, _| e,
+        |od, id| std::f64::consts::FRAC_PI_4 * (od * od - id * id),
+    )
 }
 
 /// Torsional stiffness of the string and BHA in series, Σ(L/GJ_p)⁻¹ [N·m/rad]: how far the
 /// string winds up per newton-metre the bit carries more.
 fn string_torsional_stiffness(s: &Scenario) -> f64 {
-    let polar = |od: f64, id: f64| std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4));
-    let compliance: f64 = s
-        .string
-        .sections
-        .iter()
-        .map(|x| x.length / (x.material.shear_modulus * polar(x.outer_diameter, x.inner_diameter)))
-        .sum::<f64>()
-        + s.bha
-            .components
-            .iter()
-            .map(|x| {
-                x.length
-                    / (s.bha.material.shear_modulus * polar(x.outer_diameter, x.inner_diameter))
-            })
-            .sum::<f64>();
-    1.0 / compliance
+    in_series(
+        s,
+        |_, g| g,
+        |od, id| std::f64::consts::PI / 32.0 * (od.powi(4) - id.powi(4)),
+    )
 }
 
 /// The bit's lag behind the quill the auto-driller's WOB ramp may cause, as a fraction of the
