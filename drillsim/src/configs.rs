@@ -54,6 +54,10 @@ fn string_torsional_stiffness(s: &Scenario) -> f64 {
 /// speed set-point (docs/MODEL.md §2.7: measured on 1-5 km strings).
 pub const WOB_RAMP_SPEED_LAG: f64 = 0.15;
 
+/// The bit–rock law's steady torque on bit at (WOB, bit speed) [N·m] (the registry's
+/// `LawEntry::steady_torque`).
+pub type SteadyTorque = fn(&Scenario, f64, f64) -> Result<f64, String>;
+
 /// The auto-driller's WOB rate of application tuned to the string [N/s]
 /// (docs/MODEL.md §2.7): while the WOB rises at Ẇ the torque on bit rises at
 /// Ṫ = (∂TOB/∂WOB) Ẇ, and the string, winding up by Ṫ/K, lets the bit lag the quill by
@@ -62,7 +66,7 @@ pub const WOB_RAMP_SPEED_LAG: f64 = 0.15;
 /// steady torque's at the run's largest WOB set-point (the steepest and least stable part of
 /// the ramp) and its lowest speed set-point. 0 (no limit) without a WOB set-point or where the
 /// law gives no slope.
-pub fn wob_ramp_rate(s: &Scenario) -> f64 {
+pub fn wob_ramp_rate(s: &Scenario, steady_torque: Option<SteadyTorque>) -> f64 {
     let wob = s
         .largest_scheduled("topdrive", "wob_setpoint")
         .map_or(s.operation.wob_setpoint, |w| {
@@ -79,13 +83,13 @@ pub fn wob_ramp_rate(s: &Scenario) -> f64 {
     let (Some(speed), true) = (speed, wob > 0.0) else {
         return 0.0;
     };
-    let Ok(law) = crate::units::bit_rock_law(s) else {
+    let Some(steady_torque) = steady_torque else {
         return 0.0; // an unknown law is refused where the scenario is checked
     };
     let h = 0.01 * wob;
     let slope = match (
-        (law.steady_torque)(s, wob + h, speed),
-        (law.steady_torque)(s, wob - h, speed),
+        steady_torque(s, wob + h, speed),
+        steady_torque(s, wob - h, speed),
     ) {
         (Ok(up), Ok(down)) => (up - down) / (2.0 * h),
         _ => return 0.0,
@@ -137,7 +141,11 @@ pub fn control_tuning(s: &Scenario) -> fmu_topdrive::control::Tuning {
 /// the control gains and the auto-driller's design stiffness from the string; its WOB ramp
 /// from the string and the bit when the scenario asks for it tuned), and
 /// `[operation]` as the start values of its (normally unconnected) command inputs.
-pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
+/// `steady_torque`: the law's (`units::steady_torque`), for a ramp tuned to the bit.
+pub fn topdrive_config(
+    s: &Scenario,
+    steady_torque: Option<SteadyTorque>,
+) -> fmu_topdrive::fmu::TopDriveConfig {
     use fmu_topdrive::gearbox::GearboxParams;
     let mut c = fmu_topdrive::fmu::TopDriveConfig {
         params: s.top_drive,
@@ -160,7 +168,7 @@ pub fn topdrive_config(s: &Scenario) -> fmu_topdrive::fmu::TopDriveConfig {
     };
     p.autodriller.design_string_stiffness = string_axial_stiffness(s);
     if s.wob_ramp_rate_tuned {
-        p.autodriller.wob_ramp_rate = wob_ramp_rate(s);
+        p.autodriller.wob_ramp_rate = wob_ramp_rate(s, steady_torque);
     }
     c
 }
@@ -268,7 +276,7 @@ mod tests {
     #[test]
     fn unit_configs_of_the_default_scenario_are_valid() {
         let s = default_scenario();
-        let td = topdrive_config(&s);
+        let td = topdrive_config(&s, crate::units::steady_torque(&s));
         td.params.validate().unwrap();
         // Appx C: n = 188.4 / desired string speed.
         assert!((td.params.gearbox.ratio - 188.4 / 5.2).abs() < 1e-9);

@@ -78,7 +78,10 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
         }
     ));
     // The rate of application the export gives the auto-driller (`configs::wob_ramp_rate`).
-    let ramp = configs::topdrive_config(s).params.autodriller.wob_ramp_rate;
+    let ramp = configs::topdrive_config(s, crate::units::steady_torque(s))
+        .params
+        .autodriller
+        .wob_ramp_rate;
     if ramp > 0.0 {
         out.push(format!(
             "  auto-driller WOB ramp {:.2} kN/s{}",

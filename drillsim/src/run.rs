@@ -1229,7 +1229,7 @@ mod tests {
         let si = read(root.join("tests/data/j-well-si.toml"));
         let configs = |s: &Scenario| {
             serde_json::json!({
-                "topdrive": crate::configs::topdrive_config(s),
+                "topdrive": crate::configs::topdrive_config(s, crate::units::steady_torque(s)),
                 "drillstring": crate::configs::drillstring_config(s),
                 "bha": crate::configs::bha_config(s, crate::units::bit_contact(s).unwrap()).unwrap(),
             })

@@ -12,6 +12,8 @@ use crate::section::Derived;
 
 pub use fmu_topdrive::hoist::HoistMode;
 
+pub use crate::survey_file::SurveyStation;
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
@@ -87,20 +89,6 @@ pub struct Fluid {
     /// Darcy–Weisbach friction factors for the pipe and annular flow [1] (α_p, α_a).
     pub pipe_friction_factor: f64,
     pub annulus_friction_factor: f64,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SurveyStation {
-    /// Measured depth [m].
-    #[serde(deserialize_with = "quantity::de::length")]
-    pub md: f64,
-    /// Inclination from vertical [deg].
-    #[serde(deserialize_with = "quantity::de::degrees")]
-    pub inclination: f64,
-    /// Azimuth from north [deg].
-    #[serde(deserialize_with = "quantity::de::degrees")]
-    pub azimuth: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

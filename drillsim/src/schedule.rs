@@ -196,7 +196,10 @@ mod tests {
         );
         assert!(c.iter().all(|c| c.unit == "topdrive"));
         // The gear is sized for the highest speed set-point of the run, the scheduled one.
-        let ratio = crate::configs::topdrive_config(&s).params.gearbox.ratio;
+        let ratio = crate::configs::topdrive_config(&s, crate::units::steady_torque(&s))
+            .params
+            .gearbox
+            .ratio;
         assert_eq!(
             ratio,
             fmu_topdrive::gearbox::GearboxParams::ratio_for(16.76)

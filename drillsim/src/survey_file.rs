@@ -7,8 +7,23 @@
 use std::path::Path;
 
 use quick_xml::events::Event;
+use serde::{Deserialize, Serialize};
 
-use crate::scenario::SurveyStation;
+/// One survey station as a survey sheet gives it (a `[[well.survey]]` entry, or a row of a
+/// survey file): m and degrees.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurveyStation {
+    /// Measured depth [m].
+    #[serde(deserialize_with = "quantity::de::length")]
+    pub md: f64,
+    /// Inclination from vertical [deg].
+    #[serde(deserialize_with = "quantity::de::degrees")]
+    pub inclination: f64,
+    /// Azimuth from north [deg].
+    #[serde(deserialize_with = "quantity::de::degrees")]
+    pub azimuth: f64,
+}
 
 /// The stations of the survey file `path`, in m and degrees. `md_unit` is the measured
 /// depth's unit when the file does not say (`None`: m).

@@ -243,6 +243,12 @@ fn law_name(s: &Scenario) -> String {
         .unwrap_or_default()
 }
 
+/// The chosen law's steady torque on bit, for what is tuned to the bit (the auto-driller's WOB
+/// ramp); `None` for a law the registry does not know (refused where the scenario is checked).
+pub fn steady_torque(s: &Scenario) -> Option<crate::configs::SteadyTorque> {
+    bit_rock_law(s).ok().map(|law| law.steady_torque)
+}
+
 /// The scenario's bit–rock law.
 pub fn bit_rock_law(s: &Scenario) -> Result<LawEntry, String> {
     chosen(s, "bitrock").and_then(|u| u.law).ok_or_else(|| {
@@ -403,7 +409,7 @@ impl Registered for TopDrive {
     const PARAMETERS: &'static [Parameter<fmu_topdrive::Params>] =
         &fmu_topdrive::parameters::PARAMETERS;
     fn config(s: &Scenario) -> Result<fmu_topdrive::fmu::TopDriveConfig, String> {
-        Ok(configs::topdrive_config(s))
+        Ok(configs::topdrive_config(s, steady_torque(s)))
     }
     /// Named as the scenario's `[top_drive]` holds them (its section is the unit's parameters),
     /// with the FMU parameter's name.
