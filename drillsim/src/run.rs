@@ -250,7 +250,6 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args,
         kind,
         &units,
-        shown,
     )?;
     finish(
         &results,
@@ -392,7 +391,6 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         args,
         kind,
         &units,
-        defaults.shown,
     )?;
     finish(&results, &summary, args, defaults.shown)
 }
@@ -458,6 +456,11 @@ fn finish(
     args: &RunArgs,
     shown: crate::shown::Shown,
 ) -> Result<(), String> {
+    if args.plots {
+        for file in plots::draw(results, &args.out, shown)? {
+            eprintln!("drillsim: wrote {}", file.display());
+        }
+    }
     if shown.0 != quantity::System::Si && results.stopped.is_none() {
         let name = format!("results-{}.csv", shown.0.name());
         results::export(
@@ -496,7 +499,6 @@ fn write_outputs(
     args: &RunArgs,
     kind: &str,
     units: &[String],
-    shown: crate::shown::Shown,
 ) -> Result<Value, String> {
     let window = args.window.unwrap_or((0.5 * r.simulated).min(5.0));
     let mut extra = Map::new();
@@ -512,11 +514,6 @@ fn write_outputs(
     let text = serde_json::to_string_pretty(&summary).map_err(|e| format!("summary.json: {e}"))?;
     let path = args.out.join("summary.json");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    if args.plots {
-        for file in plots::draw(r, &args.out, shown)? {
-            eprintln!("drillsim: wrote {}", file.display());
-        }
-    }
     Ok(summary)
 }
 
