@@ -84,8 +84,8 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
         .wob_ramp_rate;
     if ramp > 0.0 {
         out.push(format!(
-            "  auto-driller WOB ramp {:.2} kN/s{}",
-            ramp * 1e-3,
+            "  auto-driller WOB ramp {}{}",
+            shown.qs(ramp, "N/s", 3),
             if s.wob_ramp_rate_tuned {
                 " (tuned to the string)"
             } else {

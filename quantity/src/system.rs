@@ -32,6 +32,7 @@ pub(crate) const SHOWN: &[(&str, &str, &str, &str)] = &[
     ("m/s2", "m/s2", "gn", "gn"),
     ("W", "kW", "kW", "hp"),
     ("Pa.s", "Pa.s", "cP", "cP"),
+    ("N/s", "kN/s", "kN/s", "klbf/s"),
 ];
 
 impl System {
