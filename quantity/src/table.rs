@@ -149,7 +149,6 @@ static UNITS: &[Unit] = &[
     // Force rate: a driller's WOB rate of application.
     u("kN/s", dim(1, 1, -3, 0, 0), 1e3),
     u("klbf/s", dim(1, 1, -3, 0, 0), 1e3 * LBF),
-    u("klbf/s", dim(1, 1, -3, 0, 0), 1e3 * LBF),
     // Torque.
     u("kN.m", TORQUE, 1e3),
     alias("ft.lbf", TORQUE, FT * LBF, &["lbf.ft"]),
