@@ -95,16 +95,34 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
     }
     for c in crate::schedule::changes(s)? {
         let how = match c.ramp {
-            r if r > 0.0 => format!("ramped over {r} s"),
+            r if r > 0.0 => format!("ramped over {}", shown.q(r, "s", 1)),
             _ => "at once".into(),
         };
+        // A Real in the unit system, with its unit; an item or a switch as its number.
+        let unit_of = |unit: &str, variable: &str| {
+            crate::units::all()
+                .iter()
+                .filter(|u| u.part == unit || u.id == unit)
+                .find_map(|u| (u.unit_of)(variable))
+        };
+        let value = |unit: &str, variable: &str, v: f64| match unit_of(unit, variable) {
+            Some(si) if !si.is_empty() && si != "1" => shown.qs(v, si, 4),
+            _ => format!("{v}"),
+        };
         let when = match &c.when {
-            Some(w) => format!(" once {w}"),
+            Some(w) => {
+                let sign = if w.above { ">" } else { "<" };
+                let threshold = value(&w.unit, &w.variable, w.threshold);
+                format!(" once {}.{} {sign} {threshold}", w.unit, w.variable)
+            }
             None => String::new(),
         };
         out.push(format!(
-            "  schedule: at {} s{when}, {}.{} to {} ({how})",
-            c.at, c.unit, c.variable, c.value
+            "  schedule: at {}{when}, {}.{} to {} ({how})",
+            shown.q(c.at, "s", 1),
+            c.unit,
+            c.variable,
+            value(&c.unit, &c.variable, c.value)
         ));
     }
     let f = &s.string.friction;

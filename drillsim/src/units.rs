@@ -84,6 +84,8 @@ pub struct Unit {
     /// The value of item `item` of its enumeration parameter `parameter` (an error lists the
     /// items); `None`: it has no enumeration parameter of that name.
     pub value_of_text: fn(variable: &str, text: &str) -> Option<Result<f64, String>>,
+    /// A Real variable's declared unit (`None`: no such Real variable).
+    pub unit_of: fn(variable: &str) -> Option<&'static str>,
     /// What its variable table's port rows (default configuration) differ in from the port
     /// declaration of its part (`fmi2::port::problems`); for the test that keeps them so.
     #[cfg(test)]
@@ -127,6 +129,13 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
+        unit_of: |variable| {
+            let variables = R::M::variables(&Default::default());
+            match &variables.iter().find(|v| v.name == variable)?.value {
+                fmi2::model::Value::Real { unit, .. } => Some(*unit),
+                _ => None,
+            }
+        },
         value_of_text: |variable, text| {
             if let Some(ty) = R::PARAMETERS
                 .iter()
