@@ -29,6 +29,7 @@ pub struct Component {
     #[serde(deserialize_with = "quantity::de::length")]
     pub inner_diameter: f64,
     /// Total mass when not ρ·A·L (the bit) [kg].
+    #[serde(default, deserialize_with = "quantity::de::optional::mass")]
     pub mass: Option<f64>,
     /// A plain tube, or a stabiliser whose blades touch the wall.
     #[serde(default)]

@@ -49,12 +49,37 @@ pub fn quantity<'de, D: Deserializer<'de>>(d: D, si: &'static str) -> Result<f64
     }
 }
 
-/// An optional quantity (`#[serde(default, deserialize_with = "quantity::de::optional::length")]`).
+/// An optional quantity (`#[serde(default, deserialize_with = "quantity::de::optional::length")]`):
+/// absent or null is `None` (a configuration written back by serde has `null` there).
 pub fn optional_quantity<'de, D: Deserializer<'de>>(
     d: D,
     si: &'static str,
 ) -> Result<Option<f64>, D::Error> {
-    quantity(d, si).map(Some)
+    struct Optional(&'static str);
+    impl<'de> Visitor<'de> for Optional {
+        type Value = Option<f64>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(
+                f,
+                "nothing, a number in {} or a quantity with its unit",
+                self.0
+            )
+        }
+        fn visit_none<E: de::Error>(self) -> Result<Option<f64>, E> {
+            Ok(None)
+        }
+        fn visit_unit<E: de::Error>(self) -> Result<Option<f64>, E> {
+            Ok(None)
+        }
+        fn visit_some<D2: Deserializer<'de>>(self, d: D2) -> Result<Option<f64>, D2::Error> {
+            quantity(d, self.0).map(Some)
+        }
+    }
+    if d.is_human_readable() {
+        d.deserialize_option(Optional(si))
+    } else {
+        <Option<f64> as serde::Deserialize>::deserialize(d)
+    }
 }
 
 macro_rules! readers {
@@ -128,6 +153,25 @@ mod tests {
         assert!((h.inclination - 0.5f64.to_degrees()).abs() < 1e-12);
         let h: Hole = serde_json::from_str(r#"{"diameter": 0.2159, "inclination": 30}"#).unwrap();
         assert_eq!((h.diameter, h.inclination), (0.2159, 30.0));
+    }
+
+    #[derive(serde::Deserialize, Debug)]
+    struct Bit {
+        #[serde(default, deserialize_with = "super::optional::mass")]
+        mass: Option<f64>,
+    }
+
+    #[test]
+    fn an_optional_quantity_is_absent_null_a_number_or_a_quantity() {
+        let mass = |json: &str| serde_json::from_str::<Bit>(json).unwrap().mass;
+        assert_eq!(mass("{}"), None);
+        assert_eq!(mass(r#"{"mass": null}"#), None);
+        assert_eq!(mass(r#"{"mass": 68}"#), Some(68.0));
+        let lb = toml::from_str::<Bit>("mass = \"150 lb\"")
+            .unwrap()
+            .mass
+            .unwrap();
+        assert!((lb - 150.0 * 0.453_592_37).abs() < 1e-12);
     }
 
     #[test]
