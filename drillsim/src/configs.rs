@@ -68,16 +68,12 @@ pub type SteadyTorque = fn(&Scenario, f64, f64) -> Result<f64, String>;
 /// law gives no slope.
 pub fn wob_ramp_rate(s: &Scenario, steady_torque: Option<SteadyTorque>) -> f64 {
     let wob = s
-        .largest_scheduled("topdrive", "wob_setpoint")
-        .map_or(s.operation.wob_setpoint, |w| {
-            w.max(s.operation.wob_setpoint)
-        });
+        .set_points("wob_setpoint")
+        .into_iter()
+        .fold(s.operation.wob_setpoint, f64::max);
     let speed = s
-        .schedule
-        .iter()
-        .filter_map(|e| e.set.get("topdrive")?.get("speed_setpoint"))
-        .filter_map(crate::section::number)
-        .chain([s.operation.speed_setpoint])
+        .set_points("speed_setpoint")
+        .into_iter()
         .filter(|v| *v > 0.0)
         .reduce(f64::min);
     let (Some(speed), true) = (speed, wob > 0.0) else {
@@ -155,10 +151,9 @@ pub fn topdrive_config(
     // The motor at its synchronous speed turns the quill at the highest speed set-point of
     // the run (a schedule may ramp it up), as Appx C sizes the gear for the one set-point.
     let top_speed = s
-        .largest_scheduled("topdrive", "speed_setpoint")
-        .map_or(s.operation.speed_setpoint, |v| {
-            v.max(s.operation.speed_setpoint)
-        });
+        .set_points("speed_setpoint")
+        .into_iter()
+        .fold(s.operation.speed_setpoint, f64::max);
     p.gearbox.ratio = GearboxParams::ratio_for(top_speed);
     let tuned = control_tuning(s).gains();
     p.control = fmu_topdrive::control::ControlParams {

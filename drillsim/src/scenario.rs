@@ -476,14 +476,29 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// The largest number the schedule sets `unit.variable` to, if it sets it to a number (what
-    /// else an entry holds is `schedule.rs`'s to read and refuse).
-    pub fn largest_scheduled(&self, unit: &str, variable: &str) -> Option<f64> {
-        self.schedule
+    /// Every value the top drive's command input `variable` (an `[operation]` key, the FMU's
+    /// input name) takes in the run, in SI: `[operation]`'s, then each one the schedule sets,
+    /// read as `[operation]` reads it (a number or a quantity, `"160 rpm"`; one that does not
+    /// read is `schedule.rs`'s to refuse).
+    pub fn set_points(&self, variable: &str) -> Vec<f64> {
+        let value = |inputs: fmu_topdrive::Inputs| {
+            toml::Value::try_from(inputs)
+                .ok()?
+                .get(variable)
+                .and_then(crate::section::number)
+        };
+        let scheduled = self
+            .schedule
             .iter()
-            .filter_map(|e| e.set.get(unit)?.get(variable))
-            .filter_map(crate::section::number)
-            .reduce(f64::max)
+            .filter_map(|e| e.set.get("topdrive")?.get(variable))
+            .filter_map(|v| {
+                let given = toml::Table::from_iter([(variable.to_string(), v.clone())]);
+                crate::section::read("operation", given, self.operation, &[]).ok()
+            });
+        std::iter::once(self.operation)
+            .chain(scheduled)
+            .filter_map(value)
+            .collect()
     }
 
     /// Measured depth of the bit at the start: string plus BHA [m].

@@ -204,6 +204,19 @@ mod tests {
             ratio,
             fmu_topdrive::gearbox::GearboxParams::ratio_for(16.76)
         );
+        // A set-point given as a quantity sizes the gear too (200 rpm = 20.94 rad/s).
+        let s =
+            scenario("[[schedule]]\nat = 1.0\ntopdrive.speed_setpoint = \"200 rpm\"\n").unwrap();
+        let ratio = crate::configs::topdrive_config(&s, crate::units::steady_torque(&s))
+            .params
+            .gearbox
+            .ratio;
+        let fast =
+            fmu_topdrive::gearbox::GearboxParams::ratio_for(200.0 * std::f64::consts::PI / 30.0);
+        assert!(
+            (ratio - fast).abs() < 1e-12 * fast,
+            "gear {ratio}, not {fast}"
+        );
         let e = changes(
             &scenario("[[schedule]]\nat = 1.0\ntopdrive.wob_setpoint = \"25 ft\"\n").unwrap(),
         )
