@@ -99,13 +99,8 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
             _ => "at once".into(),
         };
         // A Real in the unit system, with its unit; an item or a switch as its number.
-        let unit_of = |unit: &str, variable: &str| {
-            crate::units::all()
-                .iter()
-                .filter(|u| u.part == unit || u.id == unit)
-                .find_map(|u| (u.unit_of)(variable))
-        };
-        let value = |unit: &str, variable: &str, v: f64| match unit_of(unit, variable) {
+        let value = |unit: &str, variable: &str, v: f64| match crate::units::unit_of(unit, variable)
+        {
             Some(si) if !si.is_empty() && si != "1" => shown.qs(v, si, 4),
             _ => format!("{v}"),
         };
@@ -138,23 +133,32 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
         f.combined.static_coefficient,
         f.combined.kinetic_coefficient
     ));
+    // A section of the string or a component of the BHA: name, length, OD, ID, and the rest.
+    let tube = |name: &str, length: f64, od: f64, id: f64, rest: String| {
+        format!(
+            "  {name:<34} {:>10}  OD {} ID {}  {rest}",
+            q(length, "m", 1),
+            shown.small(od),
+            shown.small(id)
+        )
+    };
     for x in &s.string.sections {
-        out.push(format!(
-            "  {:<34} {:>10}  OD {} ID {}  {:>2} segments",
-            x.name,
-            q(x.length, "m", 1),
-            shown.small(x.outer_diameter),
-            shown.small(x.inner_diameter),
-            x.segments
+        let rest = format!("{:>2} segments", x.segments);
+        out.push(tube(
+            &x.name,
+            x.length,
+            x.outer_diameter,
+            x.inner_diameter,
+            rest,
         ));
     }
     let a = &s.string.agitator;
     if a.enabled {
         out.push(format!(
-            "  agitator {:.0} kN at {} rad/s, {} m behind the bit",
-            a.amplitude * 1e-3,
-            a.frequency,
-            a.distance_behind_bit
+            "  agitator {} at {}, {} behind the bit",
+            shown.qs(a.amplitude, "N", 3),
+            shown.qs(a.frequency, "rad/s", 4),
+            q(a.distance_behind_bit, "m", 1)
         ));
     }
     let b = &s.bha;
@@ -169,13 +173,13 @@ fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String,
         let mass = x
             .mass
             .map_or(String::new(), |m| format!(", {}", q(m, "kg", 0)));
-        out.push(format!(
-            "  {:<34} {:>10}  OD {} ID {}  {:>2} bodies{mass}",
-            x.name,
-            q(x.length, "m", 1),
-            shown.small(x.outer_diameter),
-            shown.small(x.inner_diameter),
-            x.bodies
+        let rest = format!("{:>2} bodies{mass}", x.bodies);
+        out.push(tube(
+            &x.name,
+            x.length,
+            x.outer_diameter,
+            x.inner_diameter,
+            rest,
         ));
     }
     let m = &b.mud_motor;

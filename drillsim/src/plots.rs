@@ -410,11 +410,7 @@ fn read_csv(path: &Path) -> Result<Table, String> {
                 })?),
             };
         factors.push(unit.map_or(1.0, |u| u.factor));
-        let si = unit.and_then(|u| {
-            quantity::units()
-                .iter()
-                .find(|s| s.dimension == u.dimension && s.factor == 1.0)
-        });
+        let si = unit.and_then(|u| quantity::si_unit(u.dimension));
         columns.push((name.to_string(), si.map(|s| s.name)));
     }
     let mut rows = Vec::new();

@@ -262,15 +262,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
 /// file, any components that honour docs/PORTS.md, the same loop and outputs.
 pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
-    let system = args.units.as_deref().unwrap_or("si");
-    let shown = quantity::System::from_name(system)
-        .map(crate::shown::Shown)
-        .ok_or_else(|| {
-            format!(
-                "--units {system}: one of {}",
-                quantity::System::NAMES.join(", ")
-            )
-        })?;
+    let shown = crate::shown::Shown::named(args.units.as_deref())?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     // Only the probe at the bit spins with the bit: the BHA's bit length is not in the SSP.

@@ -369,15 +369,7 @@ impl Scenario {
 
     /// How to show quantities: `cli` (`--units`) over `[simulation] units`, SI if neither.
     pub fn shown(&self, cli: Option<&str>) -> Result<crate::shown::Shown, String> {
-        let name = cli.or(self.simulation.units.as_deref()).unwrap_or("si");
-        quantity::System::from_name(name)
-            .map(crate::shown::Shown)
-            .ok_or_else(|| {
-                format!(
-                    "units = \"{name}\": one of {}",
-                    quantity::System::NAMES.join(", ")
-                )
-            })
+        crate::shown::Shown::named(cli.or(self.simulation.units.as_deref()))
     }
 
     /// [`Scenario::read`], the files it names (the survey) read from `dir` (`None`: the

@@ -109,10 +109,7 @@ fn condition(text: &str) -> Result<Condition, String> {
             let rhs = rhs.trim();
             let threshold = match rhs.parse::<f64>() {
                 Ok(x) => x,
-                Err(_) => crate::units::all()
-                    .iter()
-                    .filter(|u| u.part == unit || u.id == unit)
-                    .find_map(|u| (u.value_of_text)(variable, rhs))
+                Err(_) => crate::units::value_of_text(unit, variable, rhs)
                     .unwrap_or_else(|| Err(format!("{unit} has no real variable {variable}")))?,
             };
             (
@@ -138,10 +135,7 @@ fn number(unit: &str, variable: &str, value: &toml::Value) -> Result<f64, String
     }
     match value {
         toml::Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
-        toml::Value::String(text) => crate::units::all()
-            .iter()
-            .filter(|u| u.part == unit || u.id == unit)
-            .find_map(|u| (u.value_of_text)(variable, text))
+        toml::Value::String(text) => crate::units::value_of_text(unit, variable, text)
             .unwrap_or_else(|| {
                 Err(format!(
                     "\"{text}\": text is a quantity with its unit or an enumeration item, and {unit} has no real variable or enumeration parameter {variable}"

@@ -8,6 +8,14 @@ use quantity::System;
 pub struct Shown(pub System);
 
 impl Shown {
+    /// The system named `name` (`si`, `metric`, `field`; `None`: si).
+    pub fn named(name: Option<&str>) -> Result<Shown, String> {
+        let name = name.unwrap_or("si");
+        System::from_name(name)
+            .map(Shown)
+            .ok_or_else(|| format!("units = \"{name}\": one of {}", System::NAMES.join(", ")))
+    }
+
     /// `value` (in the SI unit `si`) in the system's unit, with `decimals` decimals:
     /// `"120.0 rpm"`, `"25.0 klbf"`. A unit the table does not know is shown as given.
     pub fn q(&self, value: f64, si: &str, decimals: usize) -> String {

@@ -62,11 +62,36 @@ impl Column {
         }
     }
 
+    const ALL: [Column; 3] = [Column::Md, Column::Inclination, Column::Azimuth];
+
     fn si(&self) -> &'static str {
         match self {
             Column::Md => "m",
             Column::Inclination | Column::Azimuth => "deg",
         }
+    }
+
+    /// `text` of this column in `unit` (the file's; for MD the key's `md_unit` when the file
+    /// gives none; none: m or degrees) as m or degrees.
+    fn reading(
+        self,
+        text: &str,
+        unit: Option<&str>,
+        md_unit: Option<&str>,
+    ) -> Result<f64, quantity::ParseError> {
+        match unit.or(if self == Column::Md { md_unit } else { None }) {
+            Some(u) => quantity::parse(&format!("{text} {u}"), self.si()),
+            None => quantity::parse(text, self.si()),
+        }
+    }
+}
+
+/// The station of one value per column.
+fn station([md, inclination, azimuth]: [f64; 3]) -> SurveyStation {
+    SurveyStation {
+        md,
+        inclination,
+        azimuth,
     }
 }
 
@@ -110,74 +135,49 @@ fn csv_table(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, St
         .next()
         .ok_or("no header (MD, Inc, Azi)")?
         .map_err(|e| e.to_string())?;
-    let mut columns: Vec<(Column, usize, Option<String>)> = Vec::new();
+    // Per column (indexed by `Column as usize`): its field in a row, and its unit.
+    let mut index: [Option<usize>; 3] = [None; 3];
+    let mut units: [Option<String>; 3] = Default::default();
     for (i, field) in header.iter().enumerate() {
         let (name, unit) = name_and_unit(field);
         if let Some(c) = Column::of(name) {
-            if columns.iter().all(|(k, _, _)| *k != c) {
-                columns.push((c, i, unit.map(str::to_string)));
+            if index[c as usize].is_none() {
+                index[c as usize] = Some(i);
+                units[c as usize] = unit.map(str::to_string);
             }
         }
     }
-    for needed in [Column::Md, Column::Inclination, Column::Azimuth] {
-        if columns.iter().all(|(c, _, _)| *c != needed) {
-            return Err(format!(
-                "line 1: no {needed:?} column among {:?} (name them MD, Inc, Azi; units as \"MD (ft)\")",
+    let mut fields = [0; 3];
+    for c in Column::ALL {
+        fields[c as usize] = index[c as usize].ok_or_else(|| {
+            format!(
+                "line 1: no {c:?} column among {:?} (name them MD, Inc, Azi; units as \"MD (ft)\")",
                 header.iter().collect::<Vec<_>>()
-            ));
-        }
+            )
+        })?;
     }
     let mut stations = Vec::new();
     let mut units_row_allowed = true;
     for record in records {
         let record = record.map_err(|e| e.to_string())?;
         let line = record.position().map_or(0, |p| p.line());
-        let field = |c: Column| {
-            let (_, i, _) = columns.iter().find(|(k, _, _)| *k == c).expect("checked");
-            record.get(*i).unwrap_or("")
-        };
+        let texts = fields.map(|i| record.get(i).unwrap_or(""));
         // A row of units under the names, as many exports write it: `ft, deg, deg`.
-        if units_row_allowed && field(Column::Md).parse::<f64>().is_err() {
-            let units: Vec<Option<&'static quantity::Unit>> =
-                [Column::Md, Column::Inclination, Column::Azimuth]
-                    .iter()
-                    .map(|c| {
-                        quantity::unit(
-                            field(*c)
-                                .trim_matches(|x| x == '(' || x == ')' || x == '[' || x == ']'),
-                        )
-                    })
-                    .collect();
-            if units.iter().all(Option::is_some) {
-                for (c, _, unit) in columns.iter_mut() {
-                    let i = [Column::Md, Column::Inclination, Column::Azimuth]
-                        .iter()
-                        .position(|k| k == c)
-                        .expect("one of three");
-                    *unit = units[i].map(|u| u.name.to_string());
-                }
-                units_row_allowed = false;
+        if std::mem::take(&mut units_row_allowed) && texts[0].parse::<f64>().is_err() {
+            let row = texts.map(|t| quantity::unit(t.trim_matches(['(', ')', '[', ']'])));
+            if row.iter().all(Option::is_some) {
+                units = row.map(|u| u.map(|u| u.name.to_string()));
                 continue;
             }
         }
-        units_row_allowed = false;
-        let value = |c: Column| -> Result<f64, String> {
-            let (_, _, unit) = columns.iter().find(|(k, _, _)| *k == c).expect("checked");
-            let unit = unit
-                .as_deref()
-                .or(if c == Column::Md { md_unit } else { None });
-            let text = field(c);
-            let quantity = match unit {
-                Some(u) => format!("{text} {u}"),
-                None => text.to_string(),
-            };
-            quantity::parse(&quantity, c.si()).map_err(|e| format!("line {line}: {c:?} {e}"))
-        };
-        stations.push(SurveyStation {
-            md: value(Column::Md)?,
-            inclination: value(Column::Inclination)?,
-            azimuth: value(Column::Azimuth)?,
-        });
+        let mut values = [0.0; 3];
+        for c in Column::ALL {
+            let k = c as usize;
+            values[k] = c
+                .reading(texts[k], units[k].as_deref(), md_unit)
+                .map_err(|e| format!("line {line}: {c:?} {e}"))?;
+        }
+        stations.push(station(values));
     }
     Ok(stations)
 }
@@ -188,7 +188,7 @@ fn witsml(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, Strin
     let mut reader = quick_xml::Reader::from_str(text);
     let mut stations = Vec::new();
     // The station being read: its three values as found.
-    let mut station: Option<[Option<f64>; 3]> = None;
+    let mut current: Option<[Option<f64>; 3]> = None;
     // The station's field being read, and the unit its element gives.
     let mut field: Option<(Column, Option<String>)> = None;
     loop {
@@ -199,8 +199,8 @@ fn witsml(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, Strin
             Event::Start(e) => {
                 let name = String::from_utf8_lossy(e.local_name().as_ref()).to_ascii_lowercase();
                 if name == "trajectorystation" {
-                    station = Some([None; 3]);
-                } else if station.is_some() {
+                    current = Some([None; 3]);
+                } else if current.is_some() {
                     let column = match name.as_str() {
                         "md" => Some(Column::Md),
                         "incl" => Some(Column::Inclination),
@@ -221,20 +221,15 @@ fn witsml(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, Strin
                 }
             }
             Event::Text(t) => {
-                if let (Some((column, unit)), Some(values)) = (&field, &mut station) {
+                if let (Some((column, unit)), Some(values)) = (&field, &mut current) {
                     let text = t.decode().map_err(|e| e.to_string())?;
                     let text = text.trim();
                     if !text.is_empty() {
-                        let unit =
-                            unit.as_deref()
-                                .or(if *column == Column::Md { md_unit } else { None });
-                        let quantity = match unit {
-                            Some(u) => format!("{text} {u}"),
-                            None => text.to_string(),
-                        };
-                        let v = quantity::parse(&quantity, column.si()).map_err(|e| {
-                            format!("station {}: {column:?} {e}", stations.len() + 1)
-                        })?;
+                        let v = column
+                            .reading(text, unit.as_deref(), md_unit)
+                            .map_err(|e| {
+                                format!("station {}: {column:?} {e}", stations.len() + 1)
+                            })?;
                         values[*column as usize] = Some(v);
                     }
                 }
@@ -244,16 +239,14 @@ fn witsml(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, Strin
                 if matches!(name.as_str(), "md" | "incl" | "azi") {
                     field = None;
                 } else if name == "trajectorystation" {
-                    let values = station.take().expect("started");
+                    let found = current.take().expect("started");
                     let n = stations.len() + 1;
-                    let get = |c: Column| {
-                        values[c as usize].ok_or_else(|| format!("station {n}: no {c:?}"))
-                    };
-                    stations.push(SurveyStation {
-                        md: get(Column::Md)?,
-                        inclination: get(Column::Inclination)?,
-                        azimuth: get(Column::Azimuth)?,
-                    });
+                    let mut values = [0.0; 3];
+                    for c in Column::ALL {
+                        values[c as usize] =
+                            found[c as usize].ok_or_else(|| format!("station {n}: no {c:?}"))?;
+                    }
+                    stations.push(station(values));
                 }
             }
             Event::Eof => break,

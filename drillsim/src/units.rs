@@ -129,13 +129,7 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
-        unit_of: |variable| {
-            let variables = R::M::variables(&Default::default());
-            match &variables.iter().find(|v| v.name == variable)?.value {
-                fmi2::model::Value::Real { unit, .. } => Some(*unit),
-                _ => None,
-            }
-        },
+        unit_of: real_unit::<R>,
         value_of_text: |variable, text| {
             if let Some(ty) = R::PARAMETERS
                 .iter()
@@ -156,14 +150,7 @@ fn entry<R: Registered + 'static>() -> Unit {
                         }),
                 );
             }
-            let variables = R::M::variables(&Default::default());
-            match &variables.iter().find(|v| v.name == variable)?.value {
-                fmi2::model::Value::Real { unit, .. } => {
-                    let unit = if unit.is_empty() { "1" } else { unit };
-                    Some(quantity::parse(text, unit).map_err(|e| e.to_string()))
-                }
-                _ => None,
-            }
+            real_unit::<R>(variable).map(|unit| in_declared_unit(text, unit))
         },
         #[cfg(test)]
         port_problems: || match fmi2::port::role(R::PART) {
@@ -172,6 +159,40 @@ fn entry<R: Registered + 'static>() -> Unit {
         },
         law: None,
     }
+}
+
+/// The declared unit of the unit's Real variable `variable` (`None`: no such Real).
+fn real_unit<R: Registered>(variable: &str) -> Option<&'static str> {
+    let variables = R::M::variables(&Default::default());
+    match &variables.iter().find(|v| v.name == variable)?.value {
+        fmi2::model::Value::Real { unit, .. } => Some(*unit),
+        _ => None,
+    }
+}
+
+/// `text` (a number, or a quantity with its unit) in the declared unit `unit` of a parameter
+/// or variable; `""`, a compound unit the FMU leaves unnamed, takes a bare number only.
+fn in_declared_unit(text: &str, unit: &str) -> Result<f64, String> {
+    let unit = if unit.is_empty() { "1" } else { unit };
+    quantity::parse(text, unit).map_err(|e| e.to_string())
+}
+
+/// The units registered under the part or identifier `unit` (`topdrive`; a law's `bitrock`).
+fn named(unit: &str) -> impl Iterator<Item = Unit> + '_ {
+    all()
+        .into_iter()
+        .filter(move |u| u.part == unit || u.id == unit)
+}
+
+/// `unit.variable`'s value written as `text`: an enumeration item's value, or a quantity read
+/// against the variable's declared unit; `None` when no unit of that name has such a variable.
+pub fn value_of_text(unit: &str, variable: &str, text: &str) -> Option<Result<f64, String>> {
+    named(unit).find_map(|u| (u.value_of_text)(variable, text))
+}
+
+/// The declared unit of `unit.variable`, a Real.
+pub fn unit_of(unit: &str, variable: &str) -> Option<&'static str> {
+    named(unit).find_map(|u| (u.unit_of)(variable))
 }
 
 fn law<R: Law + 'static>() -> Unit {
@@ -342,10 +363,7 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
             (toml::Value::Integer(i), _) => Ok(*i as f64),
             (toml::Value::Float(x), Field::Real(_)) => Ok(*x),
             // A quantity with its unit, read against the parameter's declared unit.
-            (toml::Value::String(text), Field::Real(_)) => {
-                let unit = if spec.unit.is_empty() { "1" } else { spec.unit };
-                quantity::parse(text, unit).map_err(|e| e.to_string())
-            }
+            (toml::Value::String(text), Field::Real(_)) => in_declared_unit(text, spec.unit),
             (_, Field::Integer(_)) => Err("must be an integer".to_string()),
             _ => Err("must be a number".to_string()),
         };

@@ -25,4 +25,4 @@ pub use dimension::Dimension;
 pub use markdown::markdown;
 pub use parse::{parse, ParseError};
 pub use system::System;
-pub use table::{unit, units, Unit};
+pub use table::{si_unit, unit, units, Unit};

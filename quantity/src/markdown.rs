@@ -22,10 +22,7 @@ pub fn markdown() -> String {
          | unit | also written | dimension | one of it in SI |\n|---|---|---|---|\n",
     );
     for u in table::units() {
-        let si = table::units()
-            .iter()
-            .find(|s| s.dimension == u.dimension && s.factor == 1.0)
-            .map_or("", |s| s.name);
+        let si = table::si_unit(u.dimension).map_or("", |s| s.name);
         let aliases: Vec<String> = u.aliases.iter().map(|a| format!("`{a}`")).collect();
         let dimension = match u.dimension.noun() {
             "a quantity" => format!("[{si}]"),

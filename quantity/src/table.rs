@@ -199,6 +199,13 @@ static UNITS: &[Unit] = &[
     u("hp", POWER, 550.0 * FT * LBF),
 ];
 
+/// The coherent SI unit of `dimension` (factor 1: `m`, `N`, `rad/s`), if the table has one.
+pub fn si_unit(dimension: Dimension) -> Option<&'static Unit> {
+    UNITS
+        .iter()
+        .find(|u| u.dimension == dimension && u.factor == 1.0)
+}
+
 /// Every unit known.
 pub fn units() -> &'static [Unit] {
     UNITS
