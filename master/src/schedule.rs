@@ -263,6 +263,21 @@ mod tests {
         run(&mut system, &options)
     }
 
+    /// Every record of the pushed spring holds `want` of the point before it: what was set
+    /// there, before the step from it.
+    fn push_seen_is(r: &Results, case: &str, want: impl Fn(f64) -> f64) {
+        let time = r.series("time").expect("time");
+        let seen = r.series("spring.push_seen").expect("recorded");
+        for (k, &t) in time.iter().enumerate().skip(1) {
+            let want = want(time[k - 1]);
+            assert!(
+                (seen[k] - want).abs() < 1e-9,
+                "{case} t = {t}: {} not {want}",
+                seen[k]
+            );
+        }
+    }
+
     #[test]
     fn a_ramp_and_a_switch_arrive_when_and_as_said_in_every_scheme() {
         for scheme in [
@@ -281,23 +296,15 @@ mod tests {
             )
             .expect("ran");
             let time = r.series("time").expect("time");
-            let seen = r.series("spring.push_seen").expect("recorded");
-            // The record at t holds what was set at the point before (the step from there).
-            for (k, &t) in time.iter().enumerate().skip(1) {
-                let set_at = time[k - 1];
-                let want = if set_at < 0.1 - 1e-9 {
+            push_seen_is(&r, &format!("{scheme:?}"), |set_at| {
+                if set_at < 0.1 - 1e-9 {
                     0.0
                 } else if set_at < 0.2 - 1e-9 {
                     2.0
                 } else {
                     2.0 + 10.0 * ((set_at - 0.2) / 0.2).min(1.0)
-                };
-                assert!(
-                    (seen[k] - want).abs() < 1e-9,
-                    "{scheme:?} t = {t}: {} not {want}",
-                    seen[k]
-                );
-            }
+                }
+            });
             // Clamped from 0.5 s: the lower mass stops where it is.
             let x2 = r.series("spring.position").expect("recorded");
             let at = time
@@ -337,23 +344,15 @@ mod tests {
             Scheme::GaussSeidel,
         )
         .expect("ran");
-        let time = r.series("time").expect("time");
-        let seen = r.series("spring.push_seen").expect("recorded");
-        for (k, &t) in time.iter().enumerate().skip(1) {
-            let set_at = time[k - 1];
-            let want = if set_at < 0.1 - 1e-9 {
+        push_seen_is(&r, "conditional", |set_at| {
+            if set_at < 0.1 - 1e-9 {
                 0.0
             } else if set_at < 0.11 - 1e-9 {
                 2.0
             } else {
                 2.0 + 2.0 * ((set_at - 0.11) / 0.1).min(1.0)
-            };
-            assert!(
-                (seen[k] - want).abs() < 1e-9,
-                "t = {t}: {} not {want}",
-                seen[k]
-            );
-        }
+            }
+        });
         let x2 = r.series("spring.position").expect("recorded");
         assert_ne!(x2[x2.len() - 2], x2[x2.len() - 1], "never clamped");
         let e = with(
