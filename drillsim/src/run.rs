@@ -1206,8 +1206,10 @@ mod tests {
     /// configurations and run the same: every configured number within 1e-12 (five differ in
     /// their last bit: the same exact products taken in another order, e.g. 25 × (1000 lbf)
     /// against 25000 lb × g), the string on the bit (no BHA: the test's cost, ≈ 1 s) the same
-    /// time series within 1e-6 of each signal's range over 10 s (those last bits grow to
-    /// 8e-9 there; a wrong factor anywhere is 1e-4 or more).
+    /// time series within 1e-6 of each signal's range over 10 s. Measured by scaling the SI
+    /// twin's WOB set-point: as written the series differ by 8.3e-9 of their range (the last
+    /// bits grown); by uom's rounding of the pound-force (× 1 + 3.6e-8) 8.6e-8, which only
+    /// the configuration check catches; by 1e-4, 1.3e-4.
     #[test]
     fn a_field_unit_scenario_runs_as_its_si_twin() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
