@@ -158,10 +158,10 @@ fn panels(path: &Path, title: &str, time: &[f64], panels: &[Panel]) -> Result<()
     root.present().map_err(|x| e(x.to_string()))
 }
 
-fn probe_label(results: &Results, k: usize) -> String {
+fn probe_label(results: &Results, k: usize, shown: Shown) -> String {
     match probe_distance(results, k) {
         Some(0.0) => "at the bit".into(),
-        Some(d) => format!("{d} m behind the bit"),
+        Some(d) => format!("{} behind the bit", shown.q(d, "m", 1)),
         None => format!("probe {k}"),
     }
 }
@@ -193,7 +193,8 @@ fn orbits(path: &Path, results: &Results, probe_ids: &[usize]) -> Result<bool, S
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .caption(
-                format!("orbit [m], {}", probe_label(results, *k)),
+                // The orbit is drawn in metres whatever the unit system (issue 25 redraws it).
+                format!("orbit [m], {}", probe_label(results, *k, Shown::default())),
                 (FONT, 17),
             )
             .x_label_area_size(28)
@@ -264,7 +265,7 @@ pub fn draw(results: &Results, dir: &Path, shown: Shown) -> Result<Vec<PathBuf>,
                     .full_series(&results.by_role(&format!("bha.probe[{k}].{field}")))
                     .map(|s| {
                         (
-                            probe_label(results, *k),
+                            probe_label(results, *k, shown),
                             s.iter().map(|v| v * scale).collect(),
                         )
                     })
@@ -297,9 +298,9 @@ pub fn draw(results: &Results, dir: &Path, shown: Shown) -> Result<Vec<PathBuf>,
         });
         let (name, distance) = crate::results::sensor_label(results, k);
         let title = format!(
-            "sensor {} ({} m from the bit)",
+            "sensor {} ({} from the bit)",
             name.unwrap_or_else(|| k.to_string()),
-            distance.map_or("?".into(), |d| d.to_string())
+            distance.map_or("?".into(), |d| shown.q(d, "m", 1))
         );
         panels(
             &path,
