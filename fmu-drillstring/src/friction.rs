@@ -131,6 +131,26 @@ pub struct ElementLaw {
     pub stick_velocity: f64,
 }
 
+impl ElementLaw {
+    /// The force of the element sliding at `v` [m/s] under `normal` [N]: μ_k·F_n along v (it is
+    /// subtracted in Newton's law); 0 without contact or inside the stick band, where the
+    /// element holds whatever its spring carries ([`StickSlip::force`]).
+    pub fn sliding_force(&self, normal: f64, v: [f64; 2]) -> [f64; 2] {
+        let speed = length(v);
+        if normal <= 0.0 || speed < self.stick_velocity {
+            return [0.0; 2];
+        }
+        slide(v, speed, self.coefficients.kinetic_coefficient * normal)
+    }
+}
+
+/// μ_k·F_n along `v`, of length `speed` (> 0); the unit direction first, as the element's
+/// slip direction is kept.
+#[inline]
+fn slide(v: [f64; 2], speed: f64, kinetic: f64) -> [f64; 2] {
+    scaled(scaled(v, 1.0 / speed), kinetic)
+}
+
 fn length(a: [f64; 2]) -> f64 {
     // sqrt(x² + y²), not hypot: no overflow risk at these magnitudes and several times faster
     (a[0] * a[0] + a[1] * a[1]).sqrt()
@@ -164,7 +184,7 @@ impl StickSlip {
         if !self.stuck {
             if speed >= law.stick_velocity {
                 self.slip_direction = scaled(v, 1.0 / speed);
-                return scaled(self.slip_direction, kinetic);
+                return slide(v, speed, kinetic);
             }
             // back into the stick band: start the spring from the sliding force
             self.stuck = true;
@@ -183,7 +203,7 @@ impl StickSlip {
             if speed >= law.stick_velocity {
                 self.stuck = false;
                 self.slip_direction = scaled(v, 1.0 / speed);
-                return scaled(self.slip_direction, kinetic);
+                return slide(v, speed, kinetic);
             }
             // saturated: hold the deflection so the force stays at μ_s·F_n
             f = if magnitude > 0.0 {

@@ -26,6 +26,7 @@ use crate::config::{Config, ConfigError, MIN_INTERNAL_STEP};
 use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
 use crate::ports::{Inputs, Outputs};
 use crate::section::Segments;
+use crate::steady::Motion;
 use crate::tridiagonal::Tridiagonal;
 
 /// A value went non-finite: which and where.
@@ -307,16 +308,16 @@ impl DrillString {
     /// measured from here on.
     pub fn settle_static(&mut self) {
         let n = self.len();
-        let q = self.inputs.mud_flow_rate;
-        self.tension[n] = -self.inputs.bottom_force;
-        self.torque[n] = self.inputs.bottom_torque;
-        for i in (0..n).rev() {
-            let s = &self.layout.segments[i];
-            // node balance at rest: T_i = T_{i+1} + W cos θ̄ + F_p − F_A
-            self.tension[i] =
-                self.tension[i + 1] + s.axial_weight + s.hydraulics.axial_force(q, 0.0);
-            self.torque[i] = self.torque[i + 1];
-        }
+        // the steady balance with no motion: T_i = T_{i+1} + W cos θ̄ + F_p − F_A, the torque
+        // passed up unchanged (no contact slides)
+        let friction = self.friction;
+        self.layout.steady_balance(
+            &|_| friction,
+            Motion::at_rest(self.inputs.mud_flow_rate),
+            (self.inputs.bottom_force, self.inputs.bottom_torque),
+            &mut self.tension,
+            &mut self.torque,
+        );
         let st = &mut self.state;
         let (mut x, mut th) = (self.inputs.top_position, self.inputs.top_angle);
         for i in 0..n {

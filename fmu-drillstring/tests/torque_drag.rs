@@ -91,6 +91,20 @@ fn model(length: f64, velocity: f64, speed: f64, seconds: f64) -> (f64, f64) {
     (hook, torque)
 }
 
+/// The string's steady balance (`Segments::steady_loads`) at the quill's motion: hook load and
+/// surface torque.
+fn steady(length: f64, velocity: f64, speed: f64) -> (f64, f64) {
+    let c = config(length);
+    let segments = fmu_drillstring::section::Segments::new(&c);
+    let motion = fmu_drillstring::Motion {
+        velocity,
+        speed,
+        flow_rate: 0.0,
+    };
+    let loads = segments.steady_loads(&|_| c.friction, motion, (0.0, 0.0));
+    (loads.hook_load(), loads.surface_torque())
+}
+
 /// (pick-up, slack-off, rotating hook load, rotating torque) from the model and the reference.
 fn compare(length: f64) -> ([f64; 4], [f64; 4]) {
     let bf = config(length)
@@ -129,6 +143,26 @@ fn compare(length: f64) -> ([f64; 4], [f64; 4]) {
         ref_up - ref_rot,
         ref_rot - ref_down
     );
+    // the steady balance is the dynamic string's once it slides steadily: the same segments,
+    // elements and mud forces, without the time stepping
+    let (steady_up, _) = steady(length, -0.3, 0.0);
+    let (steady_down, _) = steady(length, 0.3, 0.0);
+    let (steady_rot, steady_torque) = steady(length, 0.0, 5.2);
+    for (name, a, b) in [
+        ("pull-out", steady_up, up),
+        ("run-in", steady_down, down),
+        ("rotating", steady_rot, rot),
+        ("torque", steady_torque, torque),
+    ] {
+        println!(
+            "  steady {name} {a:.1} vs dynamic {b:.1} ({:+.4}%)",
+            100.0 * rel(a, b)
+        );
+        assert!(
+            rel(a, b).abs() < 2e-4,
+            "{length} m, steady {name}: {a} vs {b}"
+        ); // measured ≤ 6.3e-5
+    }
     for (name, a, b) in [
         ("pull-out", up, ref_up),
         ("run-in", down, ref_down),
