@@ -5,11 +5,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod broomstick;
 mod chain;
 mod check_fmu;
 mod configs;
 mod describe;
 mod export;
+mod friction_fit;
 mod keys;
 mod legacy;
 mod monolithic;
@@ -25,6 +27,8 @@ mod shown;
 mod ssp;
 mod survey_file;
 mod sweep;
+mod td;
+mod torque_drag;
 mod units;
 
 use scenario::Scenario;
@@ -193,6 +197,60 @@ enum Command {
         title: String,
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Steady torque and drag over bit depth: pick-up, slack-off and rotating hook loads and
+    /// surface torque, off bottom and drilling at the WOB set-point, for several open-hole
+    /// friction factors: torque_drag.csv and broomstick.png in --out.
+    ///
+    /// Computed by the drill-string unit's own steady balance, the BHA below it as soft
+    /// string; the string at a bit depth is the scenario's string less what a trip took off
+    /// at the top. Friction is the combined element with static = kinetic = the factor.
+    /// Lengths and speeds take units (`--shoe 1524m`, `--every "100 ft"`, `--trip-speed
+    /// "60 ft/min"`); a bare number is SI. With --measured FILE.csv (bit depth and any of
+    /// pick-up, slack-off, rotating, torque, units in the headers: `Bit depth (ft)`,
+    /// `Pick-up (klbf)`), the open-hole factor (and with --shoe the cased-hole one) is
+    /// fitted to the readings in least squares, printed with its standard error and misfit,
+    /// and the readings are drawn over the chart.
+    Td {
+        scenario: Option<PathBuf>,
+        /// Open-hole friction factors, one line each (comma separated).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.1, 0.2, 0.3, 0.4])]
+        friction: Vec<f64>,
+        /// Measured depth of the casing shoe; above it the cased-hole factor applies.
+        #[arg(long)]
+        shoe: Option<String>,
+        /// Friction factor in the cased hole (with --shoe; fitted when --measured is given).
+        #[arg(long)]
+        cased_friction: Option<f64>,
+        /// Shallowest bit depth (default: --every).
+        #[arg(long)]
+        from: Option<String>,
+        /// Bit depth interval.
+        #[arg(long, default_value = "30 m")]
+        every: String,
+        /// Soft-string segment length.
+        #[arg(long, default_value = "10 m")]
+        segment_length: String,
+        /// Tripping speed of the pick-up and slack-off cases.
+        #[arg(long, default_value = "0.3 m/s")]
+        trip_speed: String,
+        /// Mud flow while rotating and drilling (tripping is with the pumps off).
+        #[arg(long, default_value = "0")]
+        flow: String,
+        /// Rig readings to fit the friction factors to (CSV by bit depth).
+        #[arg(long)]
+        measured: Option<PathBuf>,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Unit system of the CSV, the chart and what is printed: si, metric or field.
+        #[arg(long)]
+        units: Option<String>,
+        /// Change a value of the scenario file before it is read (repeatable).
+        #[arg(long)]
+        with: Vec<String>,
+        /// No PNG.
+        #[arg(long)]
+        no_plots: bool,
     },
     /// Real-time factors, medians of interleaved runs: the scenario under the Rust master, the
     /// monolithic loop and the fmpy master (with each unit's share of the time), the string
@@ -430,6 +488,38 @@ fn main() -> ExitCode {
             largest_step,
         } => load_with(scenario, &run.with.clone())
             .and_then(|s| run::bench(&s, &run.args(false, false), repeat, largest_step)),
+        Command::Td {
+            scenario,
+            friction,
+            shoe,
+            cased_friction,
+            from,
+            every,
+            segment_length,
+            trip_speed,
+            flow,
+            measured,
+            out,
+            units,
+            with,
+            no_plots,
+        } => {
+            let args = td::TdArgs {
+                out,
+                friction,
+                shoe,
+                cased_friction,
+                from,
+                every,
+                segment_length,
+                trip_speed,
+                flow,
+                measured,
+                units,
+                plots: !no_plots,
+            };
+            load_with(scenario, &with).and_then(|s| td::run(&s, &args))
+        }
         Command::CheckFmu {
             fmu,
             role,

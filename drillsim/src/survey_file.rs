@@ -96,7 +96,7 @@ fn station([md, inclination, azimuth]: [f64; 3]) -> SurveyStation {
 }
 
 /// `MD (ft)`, `MD [ft]`, `MD ft` as the name and the unit.
-fn name_and_unit(header: &str) -> (&str, Option<&str>) {
+pub(crate) fn name_and_unit(header: &str) -> (&str, Option<&str>) {
     let header = header.trim();
     for (open, close) in [('(', ')'), ('[', ']')] {
         if let (Some(a), true) = (header.find(open), header.ends_with(close)) {
