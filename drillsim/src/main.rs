@@ -10,6 +10,7 @@ mod check_fmu;
 mod configs;
 mod describe;
 mod export;
+mod hole;
 mod keys;
 mod legacy;
 mod monolithic;

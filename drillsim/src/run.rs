@@ -202,6 +202,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
             bit_length: scenario.bha.components.first().map_or(0.0, |c| c.length),
             name: Some(scenario.meta.name.clone()),
             shown,
+            case: Some(plot_case(scenario)?),
         };
         return run_ssp_with(&dir.join(ssp::FILE_NAME), args, &defaults);
     }
@@ -256,7 +257,89 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         &summary,
         args,
         scenario.shown(args.units.as_deref())?,
+        plot_case(scenario)?,
     )
+}
+
+/// What the pictures say of a scenario beside its results: its name, the top drive's speed
+/// set-points and (when the auto-driller holds WOB from the start) its WOB set-points, the
+/// bit–rock law, the hole and the BHA in it.
+fn plot_case(scenario: &Scenario) -> Result<plots::Case, String> {
+    let holds_wob = fmi2::Enumeration::value(scenario.top_drive.hoist_mode)
+        == fmi2::Enumeration::value(crate::scenario::HoistMode::Wob);
+    Ok(plots::Case {
+        name: scenario.meta.name.clone(),
+        speed_setpoints: scenario.set_points("speed_setpoint"),
+        wob_setpoints: if holds_wob {
+            scenario.set_points("wob_setpoint")
+        } else {
+            Vec::new()
+        },
+        law: Some(crate::units::bit_rock_law(scenario)?.name.to_string()),
+        hole: Some(crate::hole::Hole::of(
+            scenario.well.hole_radius,
+            &scenario.bha.components,
+        )),
+        window: 0.0,
+    })
+}
+
+/// What the pictures say of an SSP's system: its name and the top drive's set-points as it
+/// starts them (its FMU's start values, the SSP's parameter values and `--set`, then the
+/// schedule), the hole from the BHA's `wellbore_radius` (the BHA's components are not in the
+/// SSP: no clearance circles).
+fn ssp_case(system: &master::System, name: &str, options: &Options) -> plots::Case {
+    let component_of = |role: &str| {
+        system
+            .roles()
+            .into_iter()
+            .find(|(r, _)| r == role)
+            .map(|(_, c)| c)
+    };
+    let start = |role: &str, variable: &str| -> Option<f64> {
+        let component = component_of(role)?;
+        let slave = system.slaves.iter().find(|s| s.name() == component)?;
+        let overridden = options
+            .overrides
+            .iter()
+            .rev()
+            .find(|(c, v, _)| *c == component && v == variable)
+            .map(|(.., x)| *x);
+        overridden.or(slave.var(variable)?.start)
+    };
+    let top_drive = component_of("topdrive");
+    let scheduled = |variable: &str| {
+        let mut changes: Vec<_> = options
+            .schedule
+            .iter()
+            .filter(|c| Some(&c.unit) == top_drive.as_ref())
+            .filter(|c| c.variable == variable && c.at <= options.stop)
+            .collect();
+        changes.sort_by(|a, b| a.at.total_cmp(&b.at));
+        changes.into_iter().map(|c| c.value).collect::<Vec<_>>()
+    };
+    let sequence = |variable: &str| -> Vec<f64> {
+        start("topdrive", variable)
+            .into_iter()
+            .chain(scheduled(variable))
+            .collect()
+    };
+    let intent = ssp_intent(system, options);
+    plots::Case {
+        name: name.to_string(),
+        speed_setpoints: sequence("speed_setpoint"),
+        wob_setpoints: if intent.wob_setpoint.is_some() {
+            sequence("wob_setpoint")
+        } else {
+            Vec::new()
+        },
+        law: None,
+        hole: start("bha", "wellbore_radius").map(|radius| crate::hole::Hole {
+            radius,
+            tool: Vec::new(),
+        }),
+        window: 0.0,
+    }
 }
 
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
@@ -272,6 +355,7 @@ pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
         bit_length: 1e-9,
         name: None,
         shown,
+        case: None,
     };
     run_ssp_with(path, args, &defaults)
 }
@@ -287,6 +371,8 @@ struct SspDefaults {
     name: Option<String>,
     /// The unit system of what is printed.
     shown: crate::shown::Shown,
+    /// What the pictures say of the case (default: what the SSP's system says of itself).
+    case: Option<plots::Case>,
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
@@ -374,6 +460,10 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         }
     }
     let intent = ssp_intent(&loaded.system, &options);
+    let case = match &defaults.case {
+        Some(case) => case.clone(),
+        None => ssp_case(&loaded.system, &loaded.name, &options),
+    };
     let results = master::run(&mut loaded.system, &options)?;
     let summary = write_outputs(
         &loaded.name,
@@ -384,7 +474,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         kind,
         &units,
     )?;
-    finish(&results, &summary, args, defaults.shown)
+    finish(&results, &summary, args, defaults.shown, case)
 }
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
@@ -447,9 +537,14 @@ fn finish(
     summary: &Value,
     args: &RunArgs,
     shown: crate::shown::Shown,
+    case: plots::Case,
 ) -> Result<(), String> {
     if args.plots {
-        for file in plots::draw(results, &args.out, shown)? {
+        let case = plots::Case {
+            window: summary_window(args, results.simulated),
+            ..case
+        };
+        for file in plots::draw(results, &args.out, &case, shown)? {
             eprintln!("drillsim: wrote {}", file.display());
         }
     }
@@ -483,6 +578,11 @@ fn finish(
     }
 }
 
+/// The summary's window: `--window`, by default half the run, at most 5 s [s].
+fn summary_window(args: &RunArgs, simulated: f64) -> f64 {
+    args.window.unwrap_or((0.5 * simulated).min(5.0))
+}
+
 fn write_outputs(
     name: &str,
     bit_length: f64,
@@ -492,7 +592,7 @@ fn write_outputs(
     kind: &str,
     units: &[String],
 ) -> Result<Value, String> {
-    let window = args.window.unwrap_or((0.5 * r.simulated).min(5.0));
+    let window = summary_window(args, r.simulated);
     let mut extra = Map::new();
     extra.insert("scenario".into(), json!(name));
     extra.insert("master".into(), json!(kind));

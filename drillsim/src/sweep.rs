@@ -164,8 +164,8 @@ pub struct SweepArgs {
 /// Check the axes against the units and the FMUs: every variable an input or parameter of a
 /// unit that runs (Real, Integer or Boolean), every value accepted by that unit (set and
 /// initialized on its own, with the run's `--set` values of that unit). Nothing runs before
-/// this passes.
-fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<(), String> {
+/// this passes. Returns each axis' name and unit as its FMU declares it, for the map's axes.
+fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<Vec<(String, String)>, String> {
     let units = run::available(dir, &run.skip);
     let fixed: Vec<(String, String, f64)> = run
         .set
@@ -173,6 +173,7 @@ fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<(), String> {
         .map(|s| run::parse_set(s))
         .collect::<Result<_, _>>()?;
     let mut names = Vec::new();
+    let mut axis_units = Vec::new();
     for axis in axes {
         let name = axis.name();
         if names.contains(&name) {
@@ -204,11 +205,14 @@ fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<(), String> {
         for value in &axis.values {
             let (_, _, v) = run::parse_set(&set_text(&name, value))?;
             let mut unit = master::fmu::FmuSlave::load(&fmu, &axis.unit)?;
-            if unit.var(variable).is_none() {
+            let Some(declared) = unit.var(variable).map(|v| v.unit.clone()) else {
                 return Err(format!(
                     "--grid {name}: unit '{}' has no variable '{variable}'",
                     axis.unit
                 ));
+            };
+            if !axis_units.iter().any(|(n, _)| *n == name) {
+                axis_units.push((name.clone(), declared));
             }
             let refused = |e: String| format!("--grid {name}={value}: the unit refuses it: {e}");
             unit.enter_initialization(0.0, 1.0).map_err(refused)?;
@@ -219,7 +223,7 @@ fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<(), String> {
             unit.exit_initialization().map_err(refused)?;
         }
     }
-    Ok(())
+    Ok(axis_units)
 }
 
 /// Every combination of the axes' values, the first axis slowest.
@@ -268,7 +272,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     // One FMU set for every case: the control modes' gains are all in it (tuned at export),
     // the mode is a parameter.
     let dir = run::fmu_dir(scenario, run.fmus.as_deref(), &run.out)?;
-    check_axes(&axes, &dir, run)?;
+    let axis_units = check_axes(&axes, &dir, run)?;
 
     let cases: Vec<Value> = cases(&axes)
         .into_iter()
@@ -353,7 +357,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     }
     let csv = run.out.join("sweep.csv");
     let map = run.out.join("stability_map.png");
-    if crate::plots::stability_map(&csv, CONTROL, &map)? {
+    if crate::plots::stability_map(&csv, CONTROL, &axis_units, &map)? {
         eprintln!("drillsim: wrote {}", map.display());
     }
     Ok(())
