@@ -103,7 +103,13 @@ impl TimeFigure {
             }
         }
         let n = self.panels.len().max(1) as u32;
-        let root = BitMapBackend::new(path, (1200, TITLE_HEIGHT + PANEL_HEIGHT * n + 16))
+        // A lone panel gets the height of one and a half.
+        let panel_height = if n == 1 {
+            3 * PANEL_HEIGHT / 2
+        } else {
+            PANEL_HEIGHT
+        };
+        let root = BitMapBackend::new(path, (1200, TITLE_HEIGHT + panel_height * n + 16))
             .into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (title, body) = root.split_vertically(TITLE_HEIGHT);
@@ -142,7 +148,10 @@ impl TimeFigure {
                 .build_cartesian_2d(t0..t1, lo..hi)
                 .map_err(|x| e(x.to_string()))?;
             let mut mesh = chart.configure_mesh();
+            let decimals = tick_decimals(lo, hi);
+            let tick = |v: &f64| tick_label(*v, decimals);
             mesh.y_desc(format!("[{}]", panel.unit))
+                .y_label_formatter(&tick)
                 .label_style((FONT, 13))
                 .axis_desc_style((FONT, 14));
             if last {
@@ -179,6 +188,26 @@ impl TimeFigure {
             draw_legend(&legend, &entries).map_err(|x| e(x.to_string()))?;
         }
         root.present().map_err(|x| e(x.to_string()))
+    }
+}
+
+/// Decimals of the tick labels of an axis from `lo` to `hi`: enough for its about ten ticks'
+/// spacing.
+fn tick_decimals(lo: f64, hi: f64) -> usize {
+    let spacing = (hi - lo).abs() / 10.0;
+    if spacing > 0.0 && spacing.is_finite() {
+        (-spacing.log10().floor()).max(0.0) as usize
+    } else {
+        1
+    }
+}
+
+/// A tick's label; a value that rounds to zero reads 0, not −0.0.
+fn tick_label(v: f64, decimals: usize) -> String {
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
     }
 }
 
