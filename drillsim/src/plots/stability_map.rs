@@ -104,9 +104,19 @@ pub fn stability_map(
     };
     modes.sort_by_key(|m| (order(m), m.clone()));
     modes.dedup();
-    // Per panel and cell: the worst severity, or None where every case failed.
-    let cell = |mode: &str, x: f64, y: f64| -> (Option<f64>, bool) {
-        let mut worst: Option<f64> = None;
+    let stuck_column = col("stuck_fraction");
+    // Per panel and cell: the worst case's (severity, stuck fraction), or None where every
+    // case failed. A bit stuck most of the time is worse than any severity: its mean speed is
+    // near 0 and the severity no measure (a bit that never turns reads 0.1, "smooth").
+    let cell = |mode: &str, x: f64, y: f64| -> (Option<(f64, f64)>, bool) {
+        let mut worst: Option<(f64, f64)> = None;
+        let rank = |(s, stuck): (f64, f64)| {
+            if stuck >= crate::results::MOSTLY_STUCK {
+                f64::INFINITY
+            } else {
+                s
+            }
+        };
         let mut any = false;
         for r in &rows {
             let same_mode = control.is_none_or(|c| r[c] == mode);
@@ -114,7 +124,13 @@ pub fn stability_map(
                 any = true;
                 if r[status] == "ok" {
                     if let Ok(s) = r[severity].parse::<f64>() {
-                        worst = Some(worst.map_or(s, |w| w.max(s)));
+                        let stuck = stuck_column
+                            .and_then(|c| r[c].parse::<f64>().ok())
+                            .unwrap_or(0.0);
+                        let case = (s, stuck);
+                        if worst.is_none_or(|w| rank(case) > rank(w)) {
+                            worst = Some(case);
+                        }
                     }
                 }
             }
@@ -179,11 +195,17 @@ pub fn stability_map(
             for (j, &y) in ys.iter().enumerate() {
                 let (s, any) = cell(mode, x, y);
                 let (fill, text) = match (s, any) {
-                    (Some(s), _) => (severity_color(s), format!("{s:.2}")),
+                    (Some((_, stuck)), _) if stuck >= crate::results::MOSTLY_STUCK => (
+                        severity_color(f64::INFINITY),
+                        format!("stuck {:.0}%", 100.0 * stuck),
+                    ),
+                    (Some((s, _)), _) => (severity_color(s), format!("{s:.2}")),
                     (None, true) => (RGBColor(170, 170, 170), "failed".into()),
                     (None, false) => (WHITE, String::new()),
                 };
-                stuck[i][j] = s.map(|s| s >= STICK_SLIP_SEVERITY);
+                stuck[i][j] = s.map(|(s, stuck)| {
+                    s >= STICK_SLIP_SEVERITY || stuck >= crate::results::MOSTLY_STUCK
+                });
                 let (x0, y0) = (i as f64 - 0.5, j as f64 - 0.5);
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
@@ -194,7 +216,7 @@ pub fn stability_map(
                 chart
                     .draw_series(std::iter::once(Text::new(
                         text,
-                        (i as f64 - 0.25, j as f64 + 0.1),
+                        (i as f64 - 0.4, j as f64 + 0.1),
                         (FONT, 13),
                     )))
                     .map_err(|x| e(x.to_string()))?;
@@ -296,6 +318,12 @@ fn draw_colour_bar<DB: DrawingBackend>(
         "stops / turns",
         (x0 + w + 8, y + 30),
         (FONT, 12),
+    ))?;
+    area.draw(&Text::new("stuck N%: stuck", (x0 - 14, y + 52), (FONT, 11)))?;
+    area.draw(&Text::new(
+        "over half the time",
+        (x0 - 14, y + 66),
+        (FONT, 11),
     ))?;
     Ok(())
 }
