@@ -5,13 +5,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod broomstick;
 mod chain;
 mod check_fmu;
 mod configs;
 mod describe;
 mod export;
 mod friction_fit;
+mod hole;
 mod keys;
 mod legacy;
 mod monolithic;

@@ -108,7 +108,7 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
     eprintln!("drillsim: wrote {}", csv.display());
     if args.plots {
         let png = args.out.join("broomstick.png");
-        let chart = crate::broomstick::Chart {
+        let chart = crate::plots::broomstick::Chart {
             title: title(s, &setup, shown),
             rows: &rows,
             factors: &factors,
@@ -116,7 +116,7 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
             shoe: setup.casing.map(|c| c.shoe),
             shown,
         };
-        crate::broomstick::draw(&png, &chart)?;
+        crate::plots::broomstick::draw(&png, &chart)?;
         eprintln!("drillsim: wrote {}", png.display());
     }
     Ok(())

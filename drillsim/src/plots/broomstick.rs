@@ -7,8 +7,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::{register_font, COLORS, FONT};
 use crate::friction_fit::{Channel, Reading};
-use crate::plots::{register_font, COLORS, FONT};
 use crate::shown::Shown;
 use crate::torque_drag::Row;
 
