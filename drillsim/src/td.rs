@@ -1,7 +1,7 @@
 //! The `drillsim td` command: the steady torque and drag of `torque_drag` over bit depths and
 //! friction factors, written as torque_drag.csv and broomstick.png, printed at the deepest
 //! depth; with `--measured`, the friction factors fitted to the rig's readings
-//! (`friction_fit`), the readings drawn over the chart.
+//! (`friction_fit`, friction_fit.json), the readings drawn over the chart.
 
 use std::path::PathBuf;
 
@@ -72,6 +72,11 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
     if !readings.is_empty() {
         let fit = friction_fit::fit(&setup, &readings, shoe)?;
         out += &fit_text(&fit, shoe, shown);
+        std::fs::create_dir_all(&args.out)
+            .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+        let json = args.out.join("friction_fit.json");
+        std::fs::write(&json, fit_json(&fit, shoe))
+            .map_err(|e| format!("cannot write {}: {e}", json.display()))?;
         if let (Some(shoe), Some((cased, _))) = (shoe, fit.cased_hole) {
             setup.casing = Some(Casing {
                 shoe,
@@ -227,4 +232,25 @@ fn fit_text(fit: &friction_fit::Fit, shoe: Option<f64>, shown: Shown) -> String 
         );
     }
     t
+}
+
+/// The fit as friction_fit.json (SI).
+fn fit_json(fit: &friction_fit::Fit, shoe: Option<f64>) -> String {
+    let residuals: Vec<serde_json::Value> = fit
+        .residuals
+        .iter()
+        .map(|(c, rms, n)| {
+            serde_json::json!({"channel": c.name(), "unit": c.si(), "rms_misfit": rms, "readings": n})
+        })
+        .collect();
+    let value = serde_json::json!({
+        "open_hole_friction": fit.open_hole,
+        "open_hole_standard_error": fit.open_hole_error,
+        "casing_shoe_md": shoe,
+        "cased_hole_friction": fit.cased_hole.map(|c| c.0),
+        "cased_hole_standard_error": fit.cased_hole.map(|c| c.1),
+        "iterations": fit.iterations,
+        "residuals": residuals,
+    });
+    serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
 }

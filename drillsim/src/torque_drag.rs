@@ -347,3 +347,120 @@ pub fn write_csv(path: &Path, rows: &[Row], shown: Shown) -> Result<(), String> 
     }
     w.flush().map_err(|e| format!("{}: {e}", path.display()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> Setup {
+        let s = Scenario::parse(include_str!("../../scenarios/septimus-horizontal.toml")).unwrap();
+        Setup::new(&s, 10.0, 0.3, 0.0).unwrap()
+    }
+
+    #[test]
+    fn the_string_at_a_shallower_bit_depth_is_the_scenario_less_its_top() {
+        let t = setup();
+        // 4288.8 m of string and the 56.2 m BHA (Table 5.3)
+        assert!(
+            (t.total_depth() - 4345.2).abs() < 1e-9,
+            "{}",
+            t.total_depth()
+        );
+        let full = t.segments_at(t.total_depth()).unwrap();
+        let part = t.segments_at(2000.0).unwrap();
+        let length = |s: &Segments| s.segments.last().unwrap().md_bottom;
+        assert!((length(&full) - 4345.2).abs() < 1e-9);
+        assert!((length(&part) - 2000.0).abs() < 1e-9);
+        // the bottom is the same tubes: the bit's 0.2 m at the end, the collars above it
+        let radius = |s: &Segments, from_bit: f64| {
+            let md = length(s) - from_bit;
+            s.segments
+                .iter()
+                .find(|g| g.md_top <= md && md <= g.md_bottom)
+                .unwrap()
+                .outer_radius
+        };
+        for from_bit in [0.1, 5.0, 30.0, 100.0, 1500.0] {
+            assert_eq!(
+                radius(&full, from_bit),
+                radius(&part, from_bit),
+                "{from_bit} m"
+            );
+        }
+        assert!(part
+            .segments
+            .iter()
+            .all(|g| g.md_bottom - g.md_top <= 10.0 + 1e-9));
+        let e = t.segments_at(5000.0).unwrap_err();
+        assert!(
+            e.contains("outside the string, which reaches 4345.2 m"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn depths_run_to_the_bottom_inclusive() {
+        assert_eq!(
+            depths(30.0, 100.0, 30.0).unwrap(),
+            vec![30.0, 60.0, 90.0, 100.0]
+        );
+        assert_eq!(depths(30.0, 90.0, 30.0).unwrap(), vec![30.0, 60.0, 90.0]);
+        assert!(depths(0.0, 90.0, 30.0).is_err());
+        assert!(depths(30.0, 90.0, 0.0).is_err());
+    }
+
+    #[test]
+    fn friction_raises_pick_up_and_lowers_slack_off_about_the_rotating_weight() {
+        let t = setup();
+        let s = t.segments_at(t.total_depth()).unwrap();
+        let low = t.row(&s, t.total_depth(), 0.1);
+        let high = t.row(&s, t.total_depth(), 0.3);
+        assert!(
+            low.slack_off < low.rotating && low.rotating < low.pick_up,
+            "{low:?}"
+        );
+        assert!(high.pick_up > low.pick_up && high.slack_off < low.slack_off);
+        assert_eq!(
+            high.rotating, low.rotating,
+            "no axial friction while rotating"
+        );
+        assert!(high.off_bottom_torque > 2.5 * low.off_bottom_torque);
+        // drilling takes the WOB off the hook: the rotating weight less the WOB, axial friction 0
+        assert!(
+            (low.rotating - low.drilling - 100e3).abs() < 1e-6 * low.rotating,
+            "{low:?}"
+        );
+    }
+
+    #[test]
+    fn the_fit_recovers_the_factors_its_own_model_made() {
+        use crate::friction_fit::{fit, Channel, Reading};
+        let mut t = setup();
+        let casing = Casing {
+            shoe: 2000.0,
+            friction: 0.17,
+        };
+        let readings: Vec<Reading> = [2300.0, 3000.0, 3700.0, 4300.0]
+            .iter()
+            .map(|&d| {
+                let s = t.segments_at(d).unwrap();
+                let r = t.row_in(&s, d, 0.31, Some(casing));
+                Reading {
+                    bit_depth: d,
+                    values: Channel::ALL.iter().map(|c| (*c, c.of(&r))).collect(),
+                }
+            })
+            .collect();
+        t.casing = None;
+        let f = fit(&t, &readings, Some(2000.0)).unwrap();
+        assert!((f.open_hole - 0.31).abs() < 1e-6, "{f:?}");
+        assert!((f.cased_hole.unwrap().0 - 0.17).abs() < 1e-6, "{f:?}");
+        assert!(f.residuals.iter().all(|(_, rms, _)| *rms < 1e-3), "{f:?}");
+        let above = [Reading {
+            bit_depth: 1900.0,
+            values: vec![(Channel::PickUp, 300e3)],
+        }];
+        let e = fit(&t, &above, Some(2000.0)).unwrap_err();
+        assert!(e.contains("no reading with the bit below the shoe"), "{e}");
+    }
+}
