@@ -125,6 +125,7 @@ pub fn draw(path: &Path, chart: &Chart) -> Result<(), String> {
         };
         let mut c = ChartBuilder::on(&area)
             .margin(12)
+            .margin_right(28) // room for the last tick's label
             .caption(format!("{name} [{unit}]: {key}"), (FONT, 17))
             .x_label_area_size(40)
             .y_label_area_size(70)
