@@ -19,6 +19,7 @@ mod pack;
 mod platforms;
 mod plots;
 mod results;
+mod risk;
 mod run;
 mod scenario;
 mod schedule;

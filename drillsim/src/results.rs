@@ -62,6 +62,40 @@ fn finite_or_null(x: f64) -> Value {
     }
 }
 
+/// The bit speed the spectrum is taken of, its sampling interval [s] and its first time [s]:
+/// the whole run's record (decimated where a streamed run kept a history) over its last half,
+/// or the summary's window where that is longer (a 5 s window resolves 0.2 Hz only; the
+/// stick-slip cycle of a 3 km string is 0.1–0.3 Hz).
+pub fn spectrum_input(results: &Results, window: f64) -> Option<(Vec<f64>, f64, f64)> {
+    let time = results.full_series("time")?;
+    let (_, speed) = pick_full(results, &BIT_SPEED)?;
+    let (t0, t_end) = (*time.first()?, *time.last()?);
+    let span = window.max(0.5 * (t_end - t0));
+    let first = time.iter().position(|t| *t >= t_end - span)?;
+    let mut d: Vec<f64> = time[first..]
+        .windows(2)
+        .take(101)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    d.sort_by(f64::total_cmp);
+    let interval = *d.get(d.len() / 2)?;
+    Some((speed[first..].to_vec(), interval, time[first]))
+}
+
+/// The interval between records [s] (the median of the first ones; 1 ms when too few).
+pub fn record_interval(results: &Results) -> f64 {
+    let mut d: Vec<f64> = results
+        .rows
+        .windows(2)
+        .take(101)
+        .map(|w| w[1][0] - w[0][0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d.get(d.len() / 2).copied().unwrap_or(1e-3)
+}
+
 /// Stick-slip severity (max − min)/(2·mean) of the bit speed and the fraction of samples with
 /// |speed| < [`STUCK_SPEED`].
 pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
@@ -167,6 +201,7 @@ fn sensor_summary(results: &Results, k: usize, first: usize) -> Value {
     let peak = |x: &[f64]| x.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let (name, distance) = sensor_label(results, k);
     json!({
+        "lateral_shock": crate::risk::shock_reading(&lateral, record_interval(results)),
         "sensor": k,
         "name": name,
         "distance_from_bit": distance,
@@ -318,6 +353,13 @@ pub fn summary(
         let (severity, stuck) = stick_slip(&speed);
         out.insert("bit_speed".into(), json!({ "signal": name, "mean": finite_or_null(mean(&speed)), "min": finite_or_null(speed.iter().cloned().fold(f64::INFINITY, f64::min)), "max": finite_or_null(speed.iter().cloned().fold(f64::NEG_INFINITY, f64::max)) }));
         out.insert("stick_slip".into(), json!({ "severity": finite_or_null(severity), "stuck_fraction": stuck, "stuck_below_rad_s": STUCK_SPEED }));
+        let mut risk = crate::risk::stick_slip_reading(&speed);
+        if let Some((speed, interval, from)) = spectrum_input(results, window) {
+            let spectrum = crate::risk::spectrum(&speed, interval);
+            risk["dominant_frequency_hz"] = json!(crate::risk::dominant_frequency(&spectrum));
+            risk["spectrum_from_s"] = json!(from);
+        }
+        out.insert("stick_slip_risk".into(), risk);
     }
     for (key, names) in [
         ("wob", &WOB[..]),
@@ -509,6 +551,23 @@ pub fn digest(summary: &Value, shown: Shown) -> String {
             100.0 * num(&summary["stick_slip"]["stuck_fraction"]),
         );
     }
+    if summary["stick_slip_risk"].is_object() {
+        let r = &summary["stick_slip_risk"];
+        let frequency = match r["dominant_frequency_hz"].as_f64() {
+            Some(f) => format!(
+                ", strongest at {f:.3} Hz ({:.1} s period; from {:.1} s on)",
+                1.0 / f,
+                num(&r["spectrum_from_s"])
+            ),
+            None => String::new(),
+        };
+        out += &format!(
+            "  stick-slip risk level {} of 3: bit speed {:.0} rpm peak to peak, {:.0} % of its mean{frequency}\n",
+            r["level"].as_u64().unwrap_or(0),
+            num(&r["peak_to_peak_rpm"]),
+            100.0 * num(&r["peak_to_peak_over_mean"]),
+        );
+    }
     let means: Vec<String> = [
         ("WOB", "mean_wob", "N"),
         ("TOB", "mean_tob", "N.m"),
@@ -550,6 +609,22 @@ pub fn digest(summary: &Value, shown: Shown) -> String {
             num(&p["rms_lateral_g"]),
             num(&p["peak_axial_g"]),
         );
+        let shock = &p["lateral_shock"];
+        if shock.is_object() {
+            let rates: Vec<String> = shock["thresholds_g"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .zip(shock["shocks_per_second"].as_array().into_iter().flatten())
+                .map(|(t, r)| format!("{:.2}/s above {} g", num(r), num(t)))
+                .collect();
+            out += &format!(
+                "    lateral shock risk level {} of 3: {} (sampled at {:.0} Hz)\n",
+                shock["level"].as_u64().unwrap_or(0),
+                rates.join(", "),
+                num(&shock["sample_rate_hz"]),
+            );
+        }
     }
     if summary["fatigue"].is_object() {
         let f = &summary["fatigue"];

@@ -7,6 +7,7 @@
 pub mod broomstick;
 mod orbits;
 mod overlay;
+mod spectrum;
 mod stability_map;
 mod time_panels;
 
@@ -262,6 +263,9 @@ pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
             shaded: None,
         }));
     }
+    if let Some(f) = stick_slip_trend(results, case, &time) {
+        figures.push(f);
+    }
     let ids = probes(results);
     let labelled: Vec<(usize, String)> = ids
         .iter()
@@ -304,6 +308,53 @@ pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
             .filter_map(|k| sensor_figure(results, case, shown, k, &time, &title)),
     );
     figures
+}
+
+/// The stick-slip over the run: severity and stuck fraction over a moving window as long as
+/// the summary's, every tenth of it, with the risk levels' bands (peak-to-peak over mean 0.5,
+/// 1.0, 1.5 are severity 0.25, 0.5, 0.75); the rpm spectrum is `spectrum.png`.
+fn stick_slip_trend(results: &Results, case: &Case, time: &[f64]) -> Option<Figure> {
+    let (_, speed) = pick_full(results, &BIT_SPEED)?;
+    let window = case.window.min(time[time.len() - 1] - time[0]);
+    if window <= 0.0 {
+        return None;
+    }
+    let trend = crate::risk::stick_slip_trend(time, &speed, window, 0.1 * window);
+    if trend.len() < 2 {
+        return None;
+    }
+    let ends: Vec<f64> = trend.iter().map(|r| r[0]).collect();
+    let severity: Vec<f64> = trend.iter().map(|r| r[1]).collect();
+    let stuck: Vec<f64> = trend.iter().map(|r| 100.0 * r[2]).collect();
+    let mut curves = vec![Curve::solid("severity (max − min)/(2 mean)", severity)];
+    for (level, band) in crate::risk::STICK_SLIP_BANDS.iter().enumerate() {
+        curves.push(Curve {
+            name: format!("risk level {} above {}", level + 1, 0.5 * band),
+            values: vec![0.5 * band; ends.len()],
+            dashed: true,
+        });
+    }
+    Some(Figure::Time(TimeFigure {
+        file: "stick_slip_trend.png".into(),
+        title: format!(
+            "{}: stick-slip over a moving {window:.1} s window (at its end), {}",
+            case.name,
+            orbits::span(time[0], time[time.len() - 1])
+        ),
+        time: ends,
+        panels: vec![
+            Panel::new("stick-slip severity", "-", curves),
+            Panel::new(
+                "time stuck",
+                "%",
+                vec![Curve::solid(
+                    format!("|bit speed| < {} rad/s", crate::results::STUCK_SPEED),
+                    stuck,
+                )],
+            ),
+        ],
+        shaded: None,
+    }))
 }
 
 /// What a downhole gauge records: lateral (|radial, tangential|) and axial acceleration in g,
@@ -412,6 +463,19 @@ pub fn draw(
         let path = dir.join(figure.file());
         figure.draw(&path)?;
         written.push(path);
+    }
+    // the bit speed's spectrum over the run's last half (or the summary's window if longer)
+    if let Some((speed, interval, from)) = crate::results::spectrum_input(results, case.window) {
+        let t_end = results.rows.last().map_or(from, |r| r[0]);
+        let path = dir.join("spectrum.png");
+        let title = format!(
+            "{}: bit speed spectrum over {}",
+            case.title(shown),
+            orbits::span(from, t_end)
+        );
+        if spectrum::draw(&path, &title, &speed, interval, shown)? {
+            written.push(path);
+        }
     }
     Ok(written)
 }
@@ -554,6 +618,7 @@ mod tests {
                 files,
                 [
                     "time_series.png",
+                    "stick_slip_trend.png",
                     "orbits.png",
                     "contact_force.png",
                     "whirl_speed.png",

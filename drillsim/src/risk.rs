@@ -1,0 +1,212 @@
+//! The readings service companies report a run by (docs/MODEL.md §8): stick-slip as the bit's
+//! peak-to-peak rpm over its mean with a 0–3 level, lateral shocks at a downhole gauge as
+//! counts above g thresholds per second with a 0–3 level, and the time-resolved stick-slip
+//! (severity and stuck fraction over a moving window) and the bit speed's spectrum.
+
+use serde_json::{json, Value};
+
+use crate::results::stick_slip;
+
+/// Peak-to-peak bit speed over its mean at which the stick-slip level steps up to 1, 2, 3.
+pub const STICK_SLIP_BANDS: [f64; 3] = [0.5, 1.0, 1.5];
+
+/// Lateral acceleration thresholds of the shock counts [g].
+pub const SHOCK_THRESHOLDS_G: [f64; 3] = [15.0, 25.0, 50.0];
+
+/// A shock rate at or above this [1/s] counts a threshold as reached (one per 10 s).
+pub const SHOCK_RATE_LEVEL: f64 = 0.1;
+
+/// The stick-slip level of a peak-to-peak over mean ratio: the bands passed.
+pub fn stick_slip_level(ratio: f64) -> u8 {
+    if !ratio.is_finite() {
+        return 3; // a bit that does not turn on average
+    }
+    STICK_SLIP_BANDS.iter().filter(|b| ratio >= **b).count() as u8
+}
+
+/// Stick-slip reading of the bit speed [rad/s] over the window.
+pub fn stick_slip_reading(speed: &[f64]) -> Value {
+    let (lo, hi) = speed
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let mean = speed.iter().sum::<f64>() / speed.len().max(1) as f64;
+    let rpm = 60.0 / (2.0 * std::f64::consts::PI);
+    let ratio = (hi - lo) / mean.abs();
+    json!({
+        "peak_to_peak_rpm": (hi - lo) * rpm,
+        "mean_rpm": mean * rpm,
+        "peak_to_peak_over_mean": if ratio.is_finite() { json!(ratio) } else { Value::Null },
+        "level": stick_slip_level(ratio),
+        "bands": STICK_SLIP_BANDS,
+    })
+}
+
+/// Separate excursions of `magnitude` above `threshold` (an excursion counts once).
+fn excursions(magnitude: &[f64], threshold: f64) -> usize {
+    let mut above = false;
+    let mut count = 0;
+    for &m in magnitude {
+        if m > threshold && !above {
+            count += 1;
+        }
+        above = m > threshold;
+    }
+    count
+}
+
+/// Lateral shock reading of a gauge's lateral acceleration magnitude [m/s²] sampled every
+/// `interval` seconds: per threshold the shocks per second, and the level (thresholds reached
+/// at [`SHOCK_RATE_LEVEL`] or more).
+pub fn shock_reading(lateral: &[f64], interval: f64) -> Value {
+    let g = 9.80665;
+    let seconds = lateral.len() as f64 * interval;
+    let rates: Vec<f64> = SHOCK_THRESHOLDS_G
+        .iter()
+        .map(|t| excursions(lateral, t * g) as f64 / seconds.max(f64::MIN_POSITIVE))
+        .collect();
+    let level = rates.iter().filter(|r| **r >= SHOCK_RATE_LEVEL).count();
+    json!({
+        "thresholds_g": SHOCK_THRESHOLDS_G,
+        "shocks_per_second": rates,
+        "level": level,
+        "sample_rate_hz": 1.0 / interval,
+    })
+}
+
+/// Severity and stuck fraction of the bit speed over a moving window of `window` seconds,
+/// every `every` seconds: (window end time, severity, stuck fraction).
+pub fn stick_slip_trend(time: &[f64], speed: &[f64], window: f64, every: f64) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    let (Some(&t0), Some(&t1)) = (time.first(), time.last()) else {
+        return out;
+    };
+    let mut end = t0 + window;
+    let mut start_index = 0;
+    while end <= t1 + 1e-9 {
+        while start_index < time.len() && time[start_index] < end - window {
+            start_index += 1;
+        }
+        let end_index = time.partition_point(|t| *t <= end + 1e-12);
+        if end_index > start_index + 1 {
+            let (severity, stuck) = stick_slip(&speed[start_index..end_index]);
+            out.push([end, severity, stuck]);
+        }
+        end += every;
+    }
+    out
+}
+
+/// One-sided amplitude spectrum of `x` sampled every `interval` seconds, its mean removed and
+/// a Hann window applied: (frequency [Hz], amplitude in x's unit).
+pub fn spectrum(x: &[f64], interval: f64) -> Vec<(f64, f64)> {
+    use rustfft::{num_complex::Complex, FftPlanner};
+    let n = x.len();
+    if n < 4 {
+        return Vec::new();
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let hann = |k: usize| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos();
+    let mut buffer: Vec<Complex<f64>> = x
+        .iter()
+        .enumerate()
+        .map(|(k, v)| Complex::new((v - mean) * hann(k), 0.0))
+        .collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    // the Hann window's coherent gain is ½: a sine of amplitude A reads A
+    let scale = 2.0 / (0.5 * n as f64);
+    (1..n / 2)
+        .map(|k| (k as f64 / (n as f64 * interval), buffer[k].norm() * scale))
+        .collect()
+}
+
+/// The frequency of the spectrum's highest peak [Hz] (None: an empty or flat spectrum).
+pub fn dominant_frequency(spectrum: &[(f64, f64)]) -> Option<f64> {
+    spectrum
+        .iter()
+        .filter(|(_, a)| *a > 0.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(f, _)| *f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn stick_slip_levels_follow_the_bands() {
+        assert_eq!(stick_slip_level(0.2), 0);
+        assert_eq!(stick_slip_level(0.5), 1);
+        assert_eq!(stick_slip_level(1.2), 2);
+        assert_eq!(stick_slip_level(2.0), 3);
+        assert_eq!(stick_slip_level(f64::INFINITY), 3);
+        // 120 rpm ± 72 rpm: 144 rpm peak to peak over a 120 rpm mean, level 2
+        let speed: Vec<f64> = (0..1000)
+            .map(|k| 4.0 * PI * (1.0 + 0.6 * (2.0 * PI * k as f64 / 100.0).sin()))
+            .collect();
+        let r = stick_slip_reading(&speed);
+        assert!(
+            (r["peak_to_peak_rpm"].as_f64().unwrap() - 144.0).abs() < 0.1,
+            "{r}"
+        );
+        assert_eq!(r["level"], 2);
+    }
+
+    #[test]
+    fn shocks_count_separate_excursions_per_second() {
+        let g = 9.80665;
+        // 10 s at 1 kHz: 3 g, with five 20 g spikes of 3 samples and one 60 g
+        let mut a = vec![3.0 * g; 10_000];
+        for s in [1000, 3000, 5000, 7000, 9000] {
+            a[s..s + 3].fill(20.0 * g);
+        }
+        a[4000] = 60.0 * g;
+        let r = shock_reading(&a, 1e-3);
+        let rates: Vec<f64> = serde_json::from_value(r["shocks_per_second"].clone()).unwrap();
+        assert_eq!(rates, vec![0.6, 0.1, 0.1]);
+        assert_eq!(r["level"], 3);
+        assert_eq!(shock_reading(&vec![3.0 * g; 10_000], 1e-3)["level"], 0);
+    }
+
+    #[test]
+    fn the_spectrum_finds_a_sine_at_its_frequency_and_amplitude() {
+        // 0.25 Hz stick-slip-like oscillation of 3 rad/s over 40 s at 100 Hz
+        let x: Vec<f64> = (0..4000)
+            .map(|k| 10.0 + 3.0 * (2.0 * PI * 0.25 * k as f64 * 0.01).sin())
+            .collect();
+        let s = spectrum(&x, 0.01);
+        let f = dominant_frequency(&s).unwrap();
+        assert!((f - 0.25).abs() < 1e-9, "{f}");
+        let peak = s.iter().map(|p| p.1).fold(0.0, f64::max);
+        assert!((peak - 3.0).abs() < 0.05, "{peak}");
+    }
+
+    #[test]
+    fn the_trend_windows_move_over_the_run() {
+        let time: Vec<f64> = (0..=2000).map(|k| k as f64 * 0.01).collect();
+        // smooth for 10 s, then stopping half the time
+        let speed: Vec<f64> = time
+            .iter()
+            .map(|t| {
+                if *t < 10.0 {
+                    5.0
+                } else if (t * 2.0).floor() as i64 % 2 == 0 {
+                    0.0
+                } else {
+                    10.0
+                }
+            })
+            .collect();
+        let trend = stick_slip_trend(&time, &speed, 5.0, 1.0);
+        assert_eq!(trend.len(), 16);
+        assert_eq!(trend[0][0], 5.0);
+        assert!(trend[0][1].abs() < 1e-12 && trend[0][2] == 0.0);
+        let last = trend.last().unwrap();
+        assert!(
+            (last[1] - 1.0).abs() < 0.02 && (last[2] - 0.5).abs() < 0.02,
+            "{last:?}"
+        );
+    }
+}
