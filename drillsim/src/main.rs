@@ -18,6 +18,7 @@ mod monolithic;
 mod pack;
 mod platforms;
 mod plots;
+mod report;
 mod results;
 mod risk;
 mod run;

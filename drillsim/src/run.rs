@@ -252,13 +252,19 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         kind,
         &units,
     )?;
-    finish(
-        &results,
-        &summary,
-        args,
-        scenario.shown(args.units.as_deref())?,
-        plot_case(scenario)?,
-    )
+    let shown = scenario.shown(args.units.as_deref())?;
+    let sheet = crate::describe::check(scenario, shown).ok();
+    let about = About {
+        description: &scenario.meta.description,
+        case_sheet: sheet.as_deref(),
+    };
+    finish(&results, &summary, args, shown, plot_case(scenario)?, about)
+}
+
+/// What the report says of the case beside its results.
+struct About<'a> {
+    description: &'a str,
+    case_sheet: Option<&'a str>,
 }
 
 /// What the pictures say of a scenario beside its results: its name, the top drive's speed
@@ -474,7 +480,11 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         kind,
         &units,
     )?;
-    finish(&results, &summary, args, defaults.shown, case)
+    let about = About {
+        description: "",
+        case_sheet: None,
+    };
+    finish(&results, &summary, args, defaults.shown, case, about)
 }
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
@@ -538,7 +548,10 @@ fn finish(
     args: &RunArgs,
     shown: crate::shown::Shown,
     case: plots::Case,
+    about: About,
 ) -> Result<(), String> {
+    let mut pictures = Vec::new();
+    let title = case.name.clone();
     if args.plots {
         let case = plots::Case {
             window: summary_window(args, results.simulated),
@@ -546,6 +559,7 @@ fn finish(
         };
         for file in plots::draw(results, &args.out, &case, shown)? {
             eprintln!("drillsim: wrote {}", file.display());
+            pictures.push(file);
         }
     }
     if shown.0 != quantity::System::Si && results.stopped.is_none() {
@@ -569,7 +583,25 @@ fn finish(
         results.real_time_factor(),
         args.out.display()
     );
-    print!("{}", results::digest(summary, shown));
+    let digest = results::digest(summary, shown);
+    print!("{digest}");
+    let page = crate::report::Page {
+        title: &title,
+        description: about.description,
+        case_sheet: about.case_sheet,
+        warnings: summary["warnings"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|w| w.as_str().map(str::to_string))
+            .collect(),
+        indicators: &digest,
+        pictures: &pictures,
+        files: crate::report::files_in(&args.out),
+        table: None,
+    };
+    let report = crate::report::write(&args.out, &page)?;
+    eprintln!("drillsim: wrote {}", report.display());
     match &results.stopped {
         Some(reason) => Err(format!(
             "run stopped early: {reason} (results so far written)"

@@ -357,10 +357,44 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
     }
     let csv = run.out.join("sweep.csv");
     let map = run.out.join("stability_map.png");
+    let mut pictures = Vec::new();
     if crate::plots::stability_map(&csv, CONTROL, &axis_units, &map)? {
         eprintln!("drillsim: wrote {}", map.display());
+        pictures.push(map);
     }
+    let table = read_table(&csv)?;
+    let title = format!("{}: sweep of {} cases", scenario.meta.name, table.1.len());
+    let page = crate::report::Page {
+        title: &title,
+        description: &scenario.meta.description,
+        case_sheet: None,
+        warnings: Vec::new(),
+        indicators: "",
+        pictures: &pictures,
+        files: crate::report::files_in(&run.out),
+        table: Some(table),
+    };
+    let report = crate::report::write(&run.out, &page)?;
+    eprintln!("drillsim: wrote {}", report.display());
     Ok(())
+}
+
+/// sweep.csv as a header and rows of text.
+fn read_table(csv: &std::path::Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
+    let mut reader =
+        csv::Reader::from_path(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
+    let header = reader
+        .headers()
+        .map_err(|e| format!("{}: {e}", csv.display()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| r.map(|r| r.iter().map(str::to_string).collect()))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    Ok((header, rows))
 }
 
 #[cfg(test)]
