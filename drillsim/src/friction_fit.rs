@@ -97,12 +97,7 @@ pub fn read(path: &Path) -> Result<Vec<Reading>, String> {
 
 /// The readings of a CSV table's text.
 pub fn parse(text: &str) -> Result<Vec<Reading>, String> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .comment(Some(b'#'))
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+    let mut reader = crate::survey_file::table_reader(text);
     let mut records = reader.records();
     let header = records
         .next()

@@ -215,44 +215,11 @@ enum Command {
     /// and the readings are drawn over the chart.
     Td {
         scenario: Option<PathBuf>,
-        /// Open-hole friction factors, one line each (comma separated).
-        #[arg(long, value_delimiter = ',', default_values_t = [0.1, 0.2, 0.3, 0.4])]
-        friction: Vec<f64>,
-        /// Measured depth of the casing shoe; above it the cased-hole factor applies.
-        #[arg(long)]
-        shoe: Option<String>,
-        /// Friction factor in the cased hole (with --shoe; fitted when --measured is given).
-        #[arg(long)]
-        cased_friction: Option<f64>,
-        /// Shallowest bit depth (default: --every).
-        #[arg(long)]
-        from: Option<String>,
-        /// Bit depth interval.
-        #[arg(long, default_value = "30 m")]
-        every: String,
-        /// Soft-string segment length.
-        #[arg(long, default_value = "10 m")]
-        segment_length: String,
-        /// Tripping speed of the pick-up and slack-off cases.
-        #[arg(long, default_value = "0.3 m/s")]
-        trip_speed: String,
-        /// Mud flow while rotating and drilling (tripping is with the pumps off).
-        #[arg(long, default_value = "0")]
-        flow: String,
-        /// Rig readings to fit the friction factors to (CSV by bit depth).
-        #[arg(long)]
-        measured: Option<PathBuf>,
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
-        /// Unit system of the CSV, the chart and what is printed: si, metric or field.
-        #[arg(long)]
-        units: Option<String>,
+        #[command(flatten)]
+        td: td::TdArgs,
         /// Change a value of the scenario file before it is read (repeatable).
         #[arg(long)]
         with: Vec<String>,
-        /// No PNG.
-        #[arg(long)]
-        no_plots: bool,
     },
     /// Real-time factors, medians of interleaved runs: the scenario under the Rust master, the
     /// monolithic loop and the fmpy master (with each unit's share of the time), the string
@@ -490,37 +457,8 @@ fn main() -> ExitCode {
             largest_step,
         } => load_with(scenario, &run.with.clone())
             .and_then(|s| run::bench(&s, &run.args(false, false), repeat, largest_step)),
-        Command::Td {
-            scenario,
-            friction,
-            shoe,
-            cased_friction,
-            from,
-            every,
-            segment_length,
-            trip_speed,
-            flow,
-            measured,
-            out,
-            units,
-            with,
-            no_plots,
-        } => {
-            let args = td::TdArgs {
-                out,
-                friction,
-                shoe,
-                cased_friction,
-                from,
-                every,
-                segment_length,
-                trip_speed,
-                flow,
-                measured,
-                units,
-                plots: !no_plots,
-            };
-            load_with(scenario, &with).and_then(|s| td::run(&s, &args))
+        Command::Td { scenario, td, with } => {
+            load_with(scenario, &with).and_then(|s| td::run(&s, &td))
         }
         Command::CheckFmu {
             fmu,

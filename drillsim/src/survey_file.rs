@@ -111,7 +111,10 @@ pub(crate) fn name_and_unit(header: &str) -> (&str, Option<&str>) {
     }
 }
 
-fn csv_table(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, String> {
+/// A CSV reader of a table as rig and directional software export it: comma, semicolon or tab
+/// separated (by its first line), `#` comments, fields trimmed, rows of any length, the header
+/// read as a row.
+pub(crate) fn table_reader(text: &str) -> csv::Reader<&[u8]> {
     let first = text
         .lines()
         .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
@@ -123,13 +126,17 @@ fn csv_table(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, St
     } else {
         b'\t'
     };
-    let mut reader = csv::ReaderBuilder::new()
+    csv::ReaderBuilder::new()
         .has_headers(false)
         .delimiter(delimiter)
         .comment(Some(b'#'))
         .flexible(true)
         .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+        .from_reader(text.as_bytes())
+}
+
+fn csv_table(text: &str, md_unit: Option<&str>) -> Result<Vec<SurveyStation>, String> {
+    let mut reader = table_reader(text);
     let mut records = reader.records();
     let header = records
         .next()

@@ -10,20 +10,45 @@ use crate::scenario::Scenario;
 use crate::shown::Shown;
 use crate::torque_drag::{self, Casing, Row, Setup};
 
-/// What the command line asks (lengths and speeds as quantities: `30 m`, `100 ft`, `0.3 m/s`).
+/// What the command line asks (lengths and speeds as quantities: `30 m`, `100 ft`, `0.3 m/s`;
+/// a bare number is SI).
+#[derive(clap::Args)]
 pub struct TdArgs {
-    pub out: PathBuf,
+    /// Open-hole friction factors, one line each (comma separated).
+    #[arg(long, value_delimiter = ',', default_values_t = [0.1, 0.2, 0.3, 0.4])]
     pub friction: Vec<f64>,
+    /// Measured depth of the casing shoe; above it the cased-hole factor applies.
+    #[arg(long)]
     pub shoe: Option<String>,
+    /// Friction factor in the cased hole (with --shoe; fitted when --measured is given).
+    #[arg(long)]
     pub cased_friction: Option<f64>,
+    /// Shallowest bit depth (default: --every).
+    #[arg(long)]
     pub from: Option<String>,
+    /// Bit depth interval.
+    #[arg(long, default_value = "30 m")]
     pub every: String,
+    /// Soft-string segment length.
+    #[arg(long, default_value = "10 m")]
     pub segment_length: String,
+    /// Tripping speed of the pick-up and slack-off cases.
+    #[arg(long, default_value = "0.3 m/s")]
     pub trip_speed: String,
+    /// Mud flow while rotating and drilling (tripping is with the pumps off).
+    #[arg(long, default_value = "0")]
     pub flow: String,
+    /// Rig readings to fit the friction factors to (CSV by bit depth).
+    #[arg(long)]
     pub measured: Option<PathBuf>,
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Unit system of the CSV, the chart and what is printed: si, metric or field.
+    #[arg(long)]
     pub units: Option<String>,
-    pub plots: bool,
+    /// No PNG.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 fn quantity_of(flag: &str, text: &str, si: &str) -> Result<f64, String> {
@@ -111,7 +136,7 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
     out += &summary(s, &setup, &rows, &factors, shown);
     print!("{out}");
     eprintln!("drillsim: wrote {}", csv.display());
-    if args.plots {
+    if !args.no_plots {
         let png = args.out.join("broomstick.png");
         let chart = crate::plots::broomstick::Chart {
             title: title(s, &setup, shown),
