@@ -309,7 +309,7 @@ fn step_to_stop(
         options.record_interval,
         steps / every + 2,
     )?;
-    recorder.record(&mut system.slaves, options.start)?;
+    recorder.record(&mut system.slaves, options.start, steps == 0)?;
     let bar = progress_bar(options.progress, steps);
     let started = Instant::now();
     let mut stopped = None;
@@ -355,7 +355,7 @@ fn step_to_stop(
         }
         done = n + 1;
         if done % every == 0 || done == steps {
-            if let Err(e) = recorder.record(&mut system.slaves, grid.time(done)) {
+            if let Err(e) = recorder.record(&mut system.slaves, grid.time(done), done == steps) {
                 stopped = Some(e);
                 break;
             }

@@ -18,6 +18,7 @@ pub mod observer;
 pub mod overrides;
 pub mod schedule;
 pub mod slave;
+pub mod snapshots;
 pub mod source;
 pub mod ssp_system;
 pub mod system;

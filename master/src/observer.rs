@@ -10,6 +10,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::slave::{Kind, Slave};
+use crate::snapshots::SnapshotWriter;
 use crate::system::System;
 
 /// What the run keeps of its records. The default keeps every record in memory
@@ -30,6 +31,9 @@ pub struct Recording {
     /// Time each unit's exchange and doStep (`Results::unit_time`; two clock reads per unit
     /// and step, for `drillsim bench`).
     pub unit_times: bool,
+    /// A table of variables written to a file of its own at a coarser interval (drillsim's
+    /// depth profiles); `None`: nothing is read for it.
+    pub snapshots: Option<crate::snapshots::Snapshots>,
 }
 
 /// Most samples a [`History`] series holds: a 40 s run recorded every 1 ms (40 001 records)
@@ -229,6 +233,7 @@ pub(crate) struct Recorder {
     margin: f64,
     rows: VecDeque<Vec<f64>>,
     history: Option<History>,
+    snapshots: Option<SnapshotWriter>,
 }
 
 impl Recorder {
@@ -290,8 +295,13 @@ impl Recorder {
             Some(seconds) => capacity.min((seconds / interval) as usize + 4),
             None => capacity,
         };
+        let snapshots = match &recording.snapshots {
+            Some(spec) => Some(SnapshotWriter::new(spec, &system.slaves, &roles, interval)?),
+            None => None,
+        };
         Ok(Recorder {
             history: History::new(&columns, &recording.history, &roles),
+            snapshots,
             taps,
             columns,
             units,
@@ -304,11 +314,13 @@ impl Recorder {
         })
     }
 
-    /// Take one record of every unit at `time`.
+    /// Take one record of every unit at `time` (`last`: the run's last, which a snapshot
+    /// takes whatever its interval).
     pub(crate) fn record(
         &mut self,
         slaves: &mut [Box<dyn Slave>],
         time: f64,
+        last: bool,
     ) -> Result<(), String> {
         // Reuse the oldest row's allocation once the kept window is full.
         let mut row = match (self.keep_last, self.rows.front()) {
@@ -329,6 +341,9 @@ impl Recorder {
         if let Some(h) = &mut self.history {
             h.offer(&row);
         }
+        if let Some(snapshots) = &mut self.snapshots {
+            snapshots.offer(slaves, time, last)?;
+        }
         self.rows.push_back(row);
         Ok(())
     }
@@ -343,6 +358,7 @@ impl Recorder {
                 .map(|e| format!("cannot write {}: {e}", path.display())),
             None => None,
         };
+        let failed = failed.or(self.snapshots.take().and_then(SnapshotWriter::finish));
         Results {
             columns: self.columns,
             units: self.units,
@@ -470,6 +486,7 @@ mod tests {
             // by role: the component playing `bitrock` is the spring
             history: vec!["bitrock.bit_force".into()],
             unit_times: true,
+            snapshots: None,
         });
         let all = run_with(Recording::default());
         assert_eq!(all.rows.len(), 80_001);
