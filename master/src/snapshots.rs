@@ -32,6 +32,9 @@ pub struct SnapshotLine {
     pub variables: Vec<Option<String>>,
 }
 
+/// Where a value column's cell comes from: (unit, position in its tap); `None` left empty.
+type Cell = Option<(usize, usize)>;
+
 /// The open snapshot file and where each cell's value comes from.
 pub(crate) struct SnapshotWriter {
     path: PathBuf,
@@ -42,8 +45,8 @@ pub(crate) struct SnapshotWriter {
     seen: usize,
     /// Per unit (in `System::slaves` order): the value references read, and their values.
     taps: Vec<(Vec<u32>, Vec<f64>)>,
-    /// Per line: its labels joined, and per value column the (unit, position in its tap).
-    lines: Vec<(String, Vec<Option<(usize, usize)>>)>,
+    /// Per line: its labels joined, and its value columns' cells.
+    lines: Vec<(String, Vec<Cell>)>,
     /// The time of the last snapshot taken (the last record is taken once).
     last_taken: Option<f64>,
 }
