@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod buckling;
 mod chain;
 mod check_fmu;
 mod configs;
@@ -18,6 +19,7 @@ mod monolithic;
 mod pack;
 mod platforms;
 mod plots;
+mod profiles;
 mod results;
 mod run;
 mod scenario;
@@ -90,6 +92,12 @@ enum Command {
         /// No PNG plots.
         #[arg(long)]
         no_plots: bool,
+        /// Record depth profiles every INTERVAL seconds into profiles.csv (tension, torque,
+        /// side force and speed of every string segment; lateral displacement, contact force
+        /// and bending stress of the BHA) and draw profiles.png (default: the scenario's
+        /// `[simulation] profiles`, else none).
+        #[arg(long, value_name = "INTERVAL")]
+        profiles: Option<f64>,
     },
     /// Write drilling.ssp (SSP 1.0) from the unit FMUs in a directory.
     ///
@@ -351,6 +359,7 @@ impl RunFlags {
                 call_timeout: self.unit_timeout,
             },
             units: self.units,
+            profiles: None,
         }
     }
 }
@@ -423,9 +432,13 @@ fn main() -> ExitCode {
             run,
             monolithic,
             no_plots,
+            profiles,
         } => {
             let with = run.with.clone();
-            let args = run.args(monolithic, !no_plots);
+            let args = run::RunArgs {
+                profiles,
+                ..run.args(monolithic, !no_plots)
+            };
             match (&args.ssp, scenario) {
                 (Some(_), Some(_)) => Err("give a scenario or --ssp FILE, not both".into()),
                 (Some(_), None) if monolithic => {

@@ -40,6 +40,9 @@ pub struct RunArgs {
     /// `--units`: the unit system of the printed indicators and of a results export besides
     /// results.csv (over the scenario's `[simulation] units`).
     pub units: Option<String>,
+    /// `--profiles`: depth profiles every this many seconds into profiles.csv (over the
+    /// scenario's `[simulation] profiles`; neither: none, and nothing read for them).
+    pub profiles: Option<f64>,
 }
 
 /// Parse `unit.variable=value`.
@@ -110,6 +113,13 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
             ));
         }
     }
+    if let Some(interval) = args.profiles {
+        if !(interval > 0.0 && interval.is_finite()) {
+            return Err(format!(
+                "--profiles {interval}: must be a positive number of seconds"
+            ));
+        }
+    }
     if !(args.record > 0.0 && args.record.is_finite()) {
         return Err(format!(
             "--record {}: must be a positive number of seconds",
@@ -152,11 +162,38 @@ pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
     Ok(options)
 }
 
+/// The depth profiles a run records: `--profiles`, else the scenario's `[simulation]
+/// profiles`, laid out by the scenario (what the units that run output: `roles`).
+pub struct ProfileRecording {
+    pub interval: f64,
+    pub layout: crate::profiles::Layout,
+    pub roles: Vec<String>,
+}
+
+impl ProfileRecording {
+    pub fn of(scenario: &Scenario, args: &RunArgs, roles: Vec<String>) -> Option<Self> {
+        let interval = args.profiles.or(scenario.simulation.profiles)?;
+        Some(ProfileRecording {
+            interval,
+            layout: crate::profiles::Layout::of(scenario),
+            roles,
+        })
+    }
+}
+
 /// What `run` keeps: results.csv written as the run goes, in memory only the indicators'
 /// window (the last `--window` seconds, by default half the run, at most 5 s) and the plots'
-/// decimated history, so a run's memory does not grow with its length.
-fn streamed(args: &RunArgs, stop: f64) -> Recording {
+/// decimated history, so a run's memory does not grow with its length; the depth profiles'
+/// snapshots into a file of their own when asked for.
+fn streamed(args: &RunArgs, stop: f64, profiles: Option<&ProfileRecording>) -> Recording {
     Recording {
+        snapshots: profiles.map(|p| {
+            p.layout.snapshots(
+                &args.out.join(crate::profiles::FILE_NAME),
+                p.interval,
+                &p.roles,
+            )
+        }),
         csv: Some(args.out.join("results.csv")),
         keep_last: Some(args.window.unwrap_or((0.5 * stop).min(5.0))),
         history: if args.plots {
@@ -203,11 +240,13 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
             name: Some(scenario.meta.name.clone()),
             shown,
             case: Some(plot_case(scenario)?),
+            profiles: ProfileRecording::of(scenario, args, available(&dir, &args.skip)),
         };
         return run_ssp_with(&dir.join(ssp::FILE_NAME), args, &defaults);
     }
     let mut options = options(scenario, args)?;
-    options.recording = streamed(args, options.stop);
+    let profiles = ProfileRecording::of(scenario, args, available(&dir, &args.skip));
+    options.recording = streamed(args, options.stop, profiles.as_ref());
     master::stop_on_ctrl_c();
     let kind = if args.monolithic {
         "monolithic"
@@ -258,6 +297,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         args,
         scenario.shown(args.units.as_deref())?,
         plot_case(scenario)?,
+        profiles.is_some(),
     )
 }
 
@@ -281,6 +321,7 @@ fn plot_case(scenario: &Scenario) -> Result<plots::Case, String> {
             &scenario.bha.components,
         )),
         window: 0.0,
+        layout: Some(crate::profiles::Layout::of(scenario)),
     })
 }
 
@@ -339,12 +380,19 @@ fn ssp_case(system: &master::System, name: &str, options: &Options) -> plots::Ca
             tool: Vec::new(),
         }),
         window: 0.0,
+        layout: None,
     }
 }
 
 /// `drillsim run --ssp FILE`: the system, its connections and parameter values from the SSP
 /// file, any components that honour docs/PORTS.md, the same loop and outputs.
 pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
+    if args.profiles.is_some() {
+        return Err(format!(
+            "--profiles needs the scenario's layout (each segment's and body's measured depth), which {} does not carry: run the scenario instead",
+            path.display()
+        ));
+    }
     let shown = crate::shown::Shown::named(args.units.as_deref())?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
@@ -356,6 +404,7 @@ pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
         name: None,
         shown,
         case: None,
+        profiles: None,
     };
     run_ssp_with(path, args, &defaults)
 }
@@ -373,6 +422,8 @@ struct SspDefaults {
     shown: crate::shown::Shown,
     /// What the pictures say of the case (default: what the SSP's system says of itself).
     case: Option<plots::Case>,
+    /// The depth profiles to record, when asked for (a scenario's run only).
+    profiles: Option<ProfileRecording>,
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
@@ -435,7 +486,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         .check()
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let options = Options {
-        recording: streamed(args, options.stop),
+        recording: streamed(args, options.stop, defaults.profiles.as_ref()),
         ..options
     };
     master::stop_on_ctrl_c();
@@ -474,7 +525,14 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         kind,
         &units,
     )?;
-    finish(&results, &summary, args, defaults.shown, case)
+    finish(
+        &results,
+        &summary,
+        args,
+        defaults.shown,
+        case,
+        defaults.profiles.is_some(),
+    )
 }
 
 /// The top drive's WOB set-point and hoist mode as the SSP's system starts them: the start
@@ -538,13 +596,41 @@ fn finish(
     args: &RunArgs,
     shown: crate::shown::Shown,
     case: plots::Case,
+    profiles: bool,
 ) -> Result<(), String> {
+    if profiles {
+        eprintln!(
+            "drillsim: depth profiles in {}",
+            args.out.join(crate::profiles::FILE_NAME).display()
+        );
+    } else {
+        // An earlier run's profiles in this folder would read as this run's.
+        for stale in [crate::profiles::FILE_NAME, "profiles.png"] {
+            let path = args.out.join(stale);
+            if path.exists() && std::fs::remove_file(&path).is_ok() {
+                eprintln!(
+                    "drillsim: removed {} of an earlier run (no --profiles this time)",
+                    path.display()
+                );
+            }
+        }
+    }
     if args.plots {
         let case = plots::Case {
             window: summary_window(args, results.simulated),
             ..case
         };
         for file in plots::draw(results, &args.out, &case, shown)? {
+            eprintln!("drillsim: wrote {}", file.display());
+        }
+        if profiles {
+            let file = plots::draw_profiles(
+                &args.out.join(crate::profiles::FILE_NAME),
+                results.simulated,
+                &args.out,
+                &case,
+                shown,
+            )?;
             eprintln!("drillsim: wrote {}", file.display());
         }
     }
@@ -1009,6 +1095,97 @@ pub fn source_json(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `drillsim run`'s arguments for a run into `out` with `--profiles profiles`.
+    fn run_args(out: &Path, profiles: Option<f64>) -> RunArgs {
+        RunArgs {
+            stop: Some(0.2),
+            step: None,
+            out: out.to_path_buf(),
+            monolithic: true,
+            fmus: None,
+            skip: Vec::new(),
+            record: 0.01,
+            window: None,
+            plots: false,
+            progress: false,
+            set: Vec::new(),
+            scheme: master::Scheme::GaussSeidel,
+            ports_only: false,
+            ssp: None,
+            isolation: master::isolated::Isolation::default(),
+            units: None,
+            profiles,
+        }
+    }
+
+    /// The default scenario's four units in process for 0.2 s, recorded as `drillsim run`
+    /// records into `args.out`.
+    fn record_default(args: &RunArgs) -> Results {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+        let s = Scenario::load(&dir.join("septimus-horizontal.toml")).expect("default");
+        let s = crate::units::checked(s).expect("checked");
+        let roles: Vec<String> = master::system::ROLES
+            .iter()
+            .filter(|r| **r != "source")
+            .map(|r| r.to_string())
+            .collect();
+        let units = crate::monolithic::units(&s, &roles).expect("units");
+        let motion = crate::chain::source_motion(&s, "topdrive").expect("motion");
+        let mut system = crate::chain::assemble(units, motion).expect("assembled");
+        std::fs::create_dir_all(&args.out).expect("out");
+        let mut options = options(&s, args).expect("options");
+        let profiles = ProfileRecording::of(&s, args, roles);
+        options.recording = streamed(args, options.stop, profiles.as_ref());
+        master::run(&mut system, &options).expect("ran")
+    }
+
+    /// Profiles off (the default: neither `--profiles` nor `[simulation] profiles`) write no
+    /// profiles.csv and read nothing for it; on, results.csv is the same to the byte, and
+    /// profiles.csv has a snapshot at 0, 0.1 and 0.2 s of every segment, body and joint, the
+    /// string's tension at segment 1 the one results.csv's hook load says.
+    #[test]
+    fn profiles_off_write_no_file_and_on_leave_results_csv_as_it_was() {
+        let root = std::env::temp_dir().join(format!("drillsim-profiles-{}", std::process::id()));
+        let (off, on) = (root.join("off"), root.join("on"));
+        let off_args = run_args(&off, None);
+        assert!(streamed(&off_args, 0.2, None).snapshots.is_none());
+        let r_off = record_default(&off_args);
+        assert!(!off.join(crate::profiles::FILE_NAME).exists());
+        let r_on = record_default(&run_args(&on, Some(0.1)));
+        let read = |d: &Path| std::fs::read(d.join("results.csv")).expect("results.csv");
+        assert_eq!(
+            read(&off),
+            read(&on),
+            "results.csv differs with profiles on"
+        );
+        assert_eq!(r_off.rows.len(), r_on.rows.len());
+        let text = std::fs::read_to_string(on.join(crate::profiles::FILE_NAME)).expect("profiles");
+        std::fs::remove_dir_all(&root).ok();
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+        let s = Scenario::load(&dir.join("septimus-horizontal.toml")).expect("default");
+        let places = crate::profiles::Layout::of(&s).places.len();
+        assert_eq!(text.lines().count(), 1 + 3 * places);
+        let times: Vec<&str> = text
+            .lines()
+            .skip(1)
+            .step_by(places)
+            .map(|l| l.split(',').next().unwrap_or(""))
+            .collect();
+        assert_eq!(times, ["0.0", "0.1", "0.2"]);
+        let last_first = text.lines().nth(1 + 2 * places).expect("the last snapshot");
+        let tension: f64 = last_first.split(',').nth(5).unwrap().parse().unwrap();
+        let hook = *r_on
+            .series("drillstring.hook_load")
+            .expect("hook load")
+            .last()
+            .unwrap();
+        // the hook load is the top link's tension, segment 1's centre half a segment lower
+        assert!(
+            (tension - hook).abs() < 0.05 * hook,
+            "{tension} against {hook}"
+        );
+    }
 
     #[test]
     fn the_wob_asked_for_is_the_one_in_force_at_the_stop() {

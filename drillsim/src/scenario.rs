@@ -75,6 +75,14 @@ pub struct Simulation {
     /// "field" (`--units` overrides it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub units: Option<String>,
+    /// Record depth profiles every this many seconds into profiles.csv and draw profiles.png
+    /// (`--profiles` overrides it; absent: none recorded).
+    #[serde(
+        default,
+        deserialize_with = "quantity::de::optional::time",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub profiles: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

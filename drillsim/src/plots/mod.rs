@@ -7,8 +7,10 @@
 pub mod broomstick;
 mod orbits;
 mod overlay;
+mod profiles;
 mod stability_map;
 mod time_panels;
+mod trajectory;
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -19,8 +21,10 @@ use master::Results;
 
 pub use orbits::OrbitFigure;
 pub use overlay::overlay;
+pub use profiles::ProfileFigure;
 pub use stability_map::stability_map;
 use time_panels::{Curve, Panel, TimeFigure};
+pub use trajectory::TrajectoryFigure;
 
 use crate::hole::Hole;
 use crate::results::{
@@ -122,6 +126,9 @@ pub struct Case {
     pub hole: Option<Hole>,
     /// The summary's window: its indicators are over the last this many seconds [s].
     pub window: f64,
+    /// The string laid out along the well (a scenario's run): the trajectory and the depth
+    /// profiles are drawn from it.
+    pub layout: Option<crate::profiles::Layout>,
 }
 
 impl Case {
@@ -163,6 +170,7 @@ impl Case {
 pub enum Figure {
     Time(TimeFigure),
     Orbits(OrbitFigure),
+    Trajectory(Box<TrajectoryFigure>),
 }
 
 impl Figure {
@@ -170,6 +178,7 @@ impl Figure {
         match self {
             Figure::Time(f) => &f.file,
             Figure::Orbits(_) => "orbits.png",
+            Figure::Trajectory(_) => "trajectory.png",
         }
     }
 
@@ -179,6 +188,7 @@ impl Figure {
         match self {
             Figure::Time(f) => f.axis_labels(),
             Figure::Orbits(f) => f.axis_labels(),
+            Figure::Trajectory(f) => f.axis_labels(),
         }
     }
 
@@ -186,6 +196,7 @@ impl Figure {
         match self {
             Figure::Time(f) => f.draw(path),
             Figure::Orbits(f) => f.draw(path),
+            Figure::Trajectory(f) => f.draw(path),
         }
     }
 }
@@ -303,6 +314,11 @@ pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
             .into_iter()
             .filter_map(|k| sensor_figure(results, case, shown, k, &time, &title)),
     );
+    if let Some(layout) = &case.layout {
+        figures.push(Figure::Trajectory(Box::new(TrajectoryFigure::of(
+            layout, case, shown,
+        ))));
+    }
     figures
 }
 
@@ -416,6 +432,29 @@ pub fn draw(
     Ok(written)
 }
 
+/// profiles.png from the snapshots of `csv` over the summary's window before `simulated`
+/// (the run's end), into `dir`; the file written.
+pub fn draw_profiles(
+    csv: &Path,
+    simulated: f64,
+    dir: &Path,
+    case: &Case,
+    shown: Shown,
+) -> Result<PathBuf, String> {
+    register_font();
+    let layout = case
+        .layout
+        .as_ref()
+        .ok_or("the depth profiles need the scenario's layout")?;
+    let mut lines = crate::profiles::read(csv, simulated - case.window)?;
+    crate::profiles::sign_torques(&mut lines, layout);
+    let figure = ProfileFigure::of(&lines, layout, case, shown)
+        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    let path = dir.join("profiles.png");
+    figure.draw(&path)?;
+    Ok(path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -486,6 +525,7 @@ mod tests {
                 ],
             )),
             window: 1.0,
+            layout: None,
         }
     }
 
@@ -494,7 +534,7 @@ mod tests {
             .into_iter()
             .find_map(|f| match f {
                 Figure::Orbits(o) => Some(o),
-                Figure::Time(_) => None,
+                _ => None,
             })
             .expect("an orbit figure")
     }

@@ -193,7 +193,7 @@ impl TimeFigure {
 
 /// Decimals of the tick labels of an axis from `lo` to `hi`: enough for its about ten ticks'
 /// spacing.
-fn tick_decimals(lo: f64, hi: f64) -> usize {
+pub(super) fn tick_decimals(lo: f64, hi: f64) -> usize {
     let spacing = (hi - lo).abs() / 10.0;
     if spacing > 0.0 && spacing.is_finite() {
         (-spacing.log10().floor()).max(0.0) as usize
@@ -203,7 +203,7 @@ fn tick_decimals(lo: f64, hi: f64) -> usize {
 }
 
 /// A tick's label; a value that rounds to zero reads 0, not −0.0.
-fn tick_label(v: f64, decimals: usize) -> String {
+pub(super) fn tick_label(v: f64, decimals: usize) -> String {
     let text = format!("{v:.decimals$}");
     match text.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
