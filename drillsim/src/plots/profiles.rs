@@ -285,6 +285,21 @@ impl ProfileFigure {
                 depth: bha,
             },
         ];
+        let mut rows = vec![string_row, bha_row];
+        for panel in rows.iter_mut().flatten() {
+            let zero = panel
+                .curves
+                .iter()
+                .filter(|c| matches!(c.style, Style::Last | Style::Least | Style::Most))
+                .all(|c| c.points.iter().all(|p| p.0 == 0.0));
+            if zero {
+                // said, so that an empty-looking panel reads as a measured 0, not a failure
+                panel.note = Some(match panel.note.take() {
+                    Some(note) => format!("0 throughout the window; {note}"),
+                    None => "0 throughout the window".into(),
+                });
+            }
+        }
         let span = super::orbits::span(times.first().copied().unwrap_or(last_time), last_time);
         Ok(ProfileFigure {
             title: format!(
@@ -292,7 +307,7 @@ impl ProfileFigure {
                 case.title(shown)
             ),
             depth_unit,
-            rows: vec![string_row, bha_row],
+            rows,
             legend: vec![
                 (Style::Last, format!("at t = {last_time:.1} s")),
                 (
@@ -369,7 +384,11 @@ impl ProfileFigure {
             .flat_map(|c| c.points.iter().map(|p| p.0))
             .chain(std::iter::once(0.0))
             .collect();
-        let (lo, hi) = range(&values);
+        let (lo, hi) = match range(&values) {
+            // all 0 (no wall contact in a vertical hole): a unit span, not one of rounding
+            (lo, hi) if hi - lo < 1e-9 * lo.abs().max(hi.abs()).max(1.0) => (-1.0, 1.0),
+            span => span,
+        };
         // Depth down the page: the chart's y is −MD.
         let (d0, d1) = panel.depth;
         let pad = 0.01 * (d1 - d0).max(1e-9);

@@ -221,10 +221,10 @@ impl TrajectoryFigure {
         ))?;
         chart.draw_series(LineSeries::new(
             view.bha.iter().map(flip),
-            COLORS[1].stroke_width(6),
+            COLORS[1].stroke_width(7),
         ))?;
         let bit = flip(&view.bit);
-        chart.draw_series(std::iter::once(Circle::new(bit, 6, BLACK.filled())))?;
+        chart.draw_series(std::iter::once(Circle::new(bit, 4, BLACK.filled())))?;
         Ok(())
     }
 }
