@@ -200,6 +200,12 @@ impl ProfileFigure {
             "dashed: buckling limits where in compression".to_string()
         };
         tension_curves.extend(limits);
+        let clipped = clip_limits(&mut tension_curves);
+        let limits_note = if clipped {
+            format!("{limits_note}; beyond 2.5 × the largest compression: at the edge")
+        } else {
+            limits_note
+        };
         let per_length_unit = format!("{force_unit}/{depth_unit}");
         let string_row = vec![
             DepthPanel {
@@ -255,12 +261,14 @@ impl ProfileFigure {
             c.points.retain(|p| p.1 >= bha.0 - 1e-9);
             c
         }));
+        let bha_clipped = clip_limits(&mut bha_tension);
         let bha_row = vec![
             DepthPanel {
                 quantity: "BHA effective tension".into(),
                 unit: force_unit.clone(),
                 curves: bha_tension,
-                note: None,
+                note: bha_clipped
+                    .then(|| "limits beyond 2.5 × the largest compression: at the edge".into()),
                 depth: bha,
             },
             DepthPanel {
@@ -543,6 +551,33 @@ fn buckling_limits(
     )
 }
 
+/// Keeps the tension panel's scale on its data: a buckling limit more than 2.5 times the
+/// largest compression away is drawn at that bound (else the HWDP's or the collars' limits,
+/// hundreds of kN, squeeze the pipe's tension and its limit into a few pixels). Whether any
+/// was.
+fn clip_limits(curves: &mut [DepthCurve]) -> bool {
+    let compression = curves
+        .iter()
+        .filter(|c| matches!(c.style, Style::Last | Style::Least | Style::Most))
+        .flat_map(|c| c.points.iter().map(|p| p.0))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::min);
+    let floor = 2.5 * compression;
+    let mut clipped = false;
+    for c in curves
+        .iter_mut()
+        .filter(|c| matches!(c.style, Style::Sinusoidal | Style::Helical))
+    {
+        for p in &mut c.points {
+            if p.0 < floor {
+                p.0 = floor;
+                clipped = true;
+            }
+        }
+    }
+    clipped
+}
+
 /// `points` (value, md) by increasing MD, linearly between them; `None` outside.
 fn interpolate(points: &[(f64, f64)], md: f64) -> Option<f64> {
     let first = points.first()?;
@@ -780,14 +815,31 @@ mod tests {
             (top - first_compressed).abs() < 1e-9,
             "{top} against {first_compressed}"
         );
+        // The BHA's joints at 50 kN are the largest compression: a limit beyond 2.5 × that is
+        // drawn at −125 kN, the rest at its value, the helical √2 × the sinusoidal.
+        let floor = -125.0;
+        let mut clipped = 0;
         for (s, h) in sinusoidal.points.iter().zip(&helical.points) {
-            if s.0.is_finite() {
-                assert!(
-                    s.0 < 0.0 && (h.0 / s.0 - 2f64.sqrt()).abs() < 1e-9,
-                    "{s:?} {h:?}"
-                );
+            if !s.0.is_finite() {
+                continue;
+            }
+            assert!(s.0 < 0.0 && s.0 >= floor - 1e-9, "{s:?}");
+            if h.0 > floor + 1e-9 {
+                assert!((h.0 / s.0 - 2f64.sqrt()).abs() < 1e-9, "{s:?} {h:?}");
+            } else {
+                assert!((h.0 - floor).abs() < 1e-9, "{h:?}");
+                clipped += 1;
             }
         }
+        assert!(
+            clipped > 0,
+            "the collars' limits (361 kN) are beyond 125 kN"
+        );
+        assert!(tension
+            .note
+            .as_deref()
+            .unwrap_or("")
+            .contains("at the edge"));
         let least = tension.curve(Style::Least).expect("range");
         let most = tension.curve(Style::Most).expect("range");
         let (a, b) = (least.points[3], most.points[3]);
