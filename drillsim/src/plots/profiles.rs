@@ -293,14 +293,21 @@ impl ProfileFigure {
                 depth: bha,
             },
         ];
-        let mut rows = vec![string_row, bha_row];
+        // Without a BHA in the run (`--skip bha`) there is nothing to zoom into.
+        let has_bha = lines.iter().any(|l| l.part != Part::Segment);
+        let mut rows = if has_bha {
+            vec![string_row, bha_row]
+        } else {
+            vec![string_row]
+        };
         for panel in rows.iter_mut().flatten() {
             let zero = panel
                 .curves
                 .iter()
                 .filter(|c| matches!(c.style, Style::Last | Style::Least | Style::Most))
                 .all(|c| c.points.iter().all(|p| p.0 == 0.0));
-            if zero {
+            let any = panel.curves.iter().any(|c| !c.points.is_empty());
+            if zero && any {
                 // said, so that an empty-looking panel reads as a measured 0, not a failure
                 panel.note = Some(match panel.note.take() {
                     Some(note) => format!("0 throughout the window; {note}"),
@@ -331,13 +338,17 @@ impl ProfileFigure {
                     "helical buckling (Chen–Lin–Cheatham)".into(),
                 ),
                 (Style::Clearance, "clearance".into()),
-            ],
+            ]
+            .into_iter()
+            .filter(|(style, _)| has_bha || *style != Style::Clearance)
+            .collect(),
         })
     }
 
     pub fn draw(&self, path: &Path) -> Result<(), String> {
         let e = err(path);
-        let (width, title_h, legend_h, row_h) = (1800u32, 40u32, 34u32, [760u32, 560]);
+        let (width, title_h, legend_h) = (1800u32, 40u32, 34u32);
+        let row_h = [760u32, if self.rows.len() > 1 { 560 } else { 0 }];
         let root = BitMapBackend::new(path, (width, title_h + legend_h + row_h[0] + row_h[1]))
             .into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
@@ -777,6 +788,14 @@ mod tests {
         assert_eq!(field.rows[0][0].unit, "klbf");
         assert_eq!(field.rows[0][2].unit, "klbf/ft");
         assert_eq!(field.rows[1][1].unit, "in");
+        // Without the BHA's lines (`--skip bha`) the string's row alone.
+        let string_only: Vec<Line> = lines(&layout)
+            .into_iter()
+            .filter(|l| l.part == Part::Segment)
+            .collect();
+        let figure = ProfileFigure::of(&string_only, &layout, &case(), Shown(quantity::System::Si))
+            .expect("planned");
+        assert_eq!(figure.rows.len(), 1);
     }
 
     /// The buckling limits are drawn only where the string is in compression (below 4000 m
