@@ -516,6 +516,9 @@ impl Scenario {
         }
         c.positive("simulation.stop_time", self.simulation.stop_time);
         c.positive("simulation.step", self.simulation.step);
+        if let Some(interval) = self.simulation.profiles {
+            c.positive("simulation.profiles", interval);
+        }
         c.that(self.simulation.step <= self.simulation.stop_time, || {
             format!(
                 "simulation.step = {} is longer than simulation.stop_time = {}",
@@ -699,6 +702,15 @@ mod tests {
         assert_eq!(s.top_drive.drive_mode, DriveMode::VariableFrequency);
         assert_eq!(s.top_drive.control.mode, ControlMode::ZTorque);
         assert_eq!(s.simulation.stop_time, 7.0);
+        // The depth profiles' interval: absent by default, a quantity of time, positive.
+        assert_eq!(s.simulation.profiles, None);
+        let s = checked(&["simulation.profiles=\"500 ms\""]).expect("valid");
+        assert_eq!(s.simulation.profiles, Some(0.5));
+        let e = checked(&["simulation.profiles=-1"]).unwrap_err();
+        assert!(
+            e.contains("simulation.profiles = -1: must be a positive number"),
+            "{e}"
+        );
         // The file's own drive is direct-on-line: a mitigating mode is refused by the unit,
         // named by the scenario's key and the FMU parameter.
         let e = checked(&["top_drive.control.mode=soft_torque"]).unwrap_err();
