@@ -9,8 +9,7 @@ use master::Results;
 
 use crate::shown::Shown;
 
-/// Bit speed below this counts as stuck [rad/s].
-pub const STUCK_SPEED: f64 = 0.1;
+pub use crate::risk::{stick_slip, STUCK_SPEED};
 
 /// The first of `candidates` (`role.variable`, the component found by its port role) that was
 /// recorded: (the recorded column's name, its series in the rows kept).
@@ -94,25 +93,6 @@ pub fn record_interval(results: &Results) -> f64 {
         .collect();
     d.sort_by(f64::total_cmp);
     d.get(d.len() / 2).copied().unwrap_or(1e-3)
-}
-
-/// Stick-slip severity (max − min)/(2·mean) of the bit speed and the fraction of samples with
-/// |speed| < [`STUCK_SPEED`].
-pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
-    let (lo, hi) = speed
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    let m = mean(speed);
-    let severity = if m.abs() > 0.0 {
-        (hi - lo) / (2.0 * m.abs())
-    } else {
-        f64::NAN
-    };
-    let stuck =
-        speed.iter().filter(|v| v.abs() < STUCK_SPEED).count() as f64 / speed.len().max(1) as f64;
-    (severity, stuck)
 }
 
 /// Whirl at a probe from its mean whirl speed over `window` seconds against the spin: "none"

@@ -5,7 +5,27 @@
 
 use serde_json::{json, Value};
 
-use crate::results::stick_slip;
+/// Bit speed below this counts as stuck [rad/s].
+pub const STUCK_SPEED: f64 = 0.1;
+
+/// Stick-slip severity (max − min)/(2·mean) of the bit speed and the fraction of samples with
+/// |speed| < [`STUCK_SPEED`].
+pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
+    let (lo, hi) = speed
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let m = speed.iter().sum::<f64>() / speed.len().max(1) as f64;
+    let severity = if m.abs() > 0.0 {
+        (hi - lo) / (2.0 * m.abs())
+    } else {
+        f64::NAN
+    };
+    let stuck =
+        speed.iter().filter(|v| v.abs() < STUCK_SPEED).count() as f64 / speed.len().max(1) as f64;
+    (severity, stuck)
+}
 
 /// Peak-to-peak bit speed over its mean at which the stick-slip level steps up to 1, 2, 3.
 pub const STICK_SLIP_BANDS: [f64; 3] = [0.5, 1.0, 1.5];
