@@ -200,7 +200,8 @@ pub fn fit(setup: &Setup, readings: &[Reading], shoe: Option<f64>) -> Result<Fit
         .collect();
     let channel_scale = |c: Channel| scale[Channel::ALL.iter().position(|k| *k == c).unwrap()];
     // the weighed residuals at factors p = [open] or [open, cased]
-    let residuals = |p: &[f64]| -> Vec<f64> {
+    // model − reading of every reading at factors p = [open] or [open, cased]
+    let misfits = |p: &[f64]| -> Vec<(Channel, f64)> {
         let casing = shoe.map(|shoe| Casing {
             shoe,
             friction: p[1],
@@ -208,11 +209,16 @@ pub fn fit(setup: &Setup, readings: &[Reading], shoe: Option<f64>) -> Result<Fit
         let mut r = Vec::new();
         for (reading, seg) in readings.iter().zip(&segments) {
             let row = setup.row_in(seg, reading.bit_depth, p[0], casing);
-            for (c, v) in &reading.values {
-                r.push((c.of(&row) - v) / channel_scale(*c));
-            }
+            r.extend(reading.values.iter().map(|(c, v)| (*c, c.of(&row) - v)));
         }
         r
+    };
+    // ... weighed by each channel's scale
+    let residuals = |p: &[f64]| -> Vec<f64> {
+        misfits(p)
+            .into_iter()
+            .map(|(c, m)| m / channel_scale(c))
+            .collect()
     };
     let k = if shoe.is_some() { 2 } else { 1 };
     let count = residuals(&vec![0.25; k]).len();
@@ -272,25 +278,17 @@ pub fn fit(setup: &Setup, readings: &[Reading], shoe: Option<f64>) -> Result<Fit
     let s2 = 2.0 * cost(&r) / dof;
     let inverse = invert(&jtj, k);
     let error = |a: usize| (s2 * inverse[a][a]).max(0.0).sqrt();
+    let fitted = misfits(&p);
     let mut rms = Vec::new();
-    let casing = shoe.map(|shoe| Casing {
-        shoe,
-        friction: p[1],
-    });
     for c in Channel::ALL {
-        let mut sum = 0.0;
-        let mut n = 0;
-        for (reading, seg) in readings.iter().zip(&segments) {
-            let row = setup.row_in(seg, reading.bit_depth, p[0], casing);
-            for (kind, v) in &reading.values {
-                if *kind == c {
-                    sum += (c.of(&row) - v).powi(2);
-                    n += 1;
-                }
-            }
-        }
-        if n > 0 {
-            rms.push((c, (sum / n as f64).sqrt(), n));
+        let of_c: Vec<f64> = fitted
+            .iter()
+            .filter(|(k, _)| *k == c)
+            .map(|(_, m)| *m)
+            .collect();
+        if !of_c.is_empty() {
+            let mean_square = of_c.iter().map(|m| m * m).sum::<f64>() / of_c.len() as f64;
+            rms.push((c, mean_square.sqrt(), of_c.len()));
         }
     }
     Ok(Fit {

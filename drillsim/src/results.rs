@@ -71,28 +71,26 @@ pub fn spectrum_input(results: &Results, window: f64) -> Option<(Vec<f64>, f64, 
     let (t0, t_end) = (*time.first()?, *time.last()?);
     let span = window.max(0.5 * (t_end - t0));
     let first = time.iter().position(|t| *t >= t_end - span)?;
-    let mut d: Vec<f64> = time[first..]
+    let interval = median_interval(&time[first..])?;
+    Some((speed[first..].to_vec(), interval, time[first]))
+}
+
+/// The interval between records [s] (the median of the first ones; 1 ms when too few).
+pub fn record_interval(results: &Results) -> f64 {
+    let time: Vec<f64> = results.rows.iter().map(|r| r[0]).collect();
+    median_interval(&time).unwrap_or(1e-3)
+}
+
+/// The median of the first hundred intervals of `time` (None: fewer than two distinct times).
+fn median_interval(time: &[f64]) -> Option<f64> {
+    let mut d: Vec<f64> = time
         .windows(2)
         .take(101)
         .map(|w| w[1] - w[0])
         .filter(|d| *d > 0.0)
         .collect();
     d.sort_by(f64::total_cmp);
-    let interval = *d.get(d.len() / 2)?;
-    Some((speed[first..].to_vec(), interval, time[first]))
-}
-
-/// The interval between records [s] (the median of the first ones; 1 ms when too few).
-pub fn record_interval(results: &Results) -> f64 {
-    let mut d: Vec<f64> = results
-        .rows
-        .windows(2)
-        .take(101)
-        .map(|w| w[1][0] - w[0][0])
-        .filter(|d| *d > 0.0)
-        .collect();
-    d.sort_by(f64::total_cmp);
-    d.get(d.len() / 2).copied().unwrap_or(1e-3)
+    d.get(d.len() / 2).copied()
 }
 
 /// Whirl at a probe from its mean whirl speed over `window` seconds against the spin: "none"

@@ -88,6 +88,8 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
             return Err("--cased-friction needs --shoe (where the casing ends)".into());
         }
     }
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let readings = match &args.measured {
         Some(path) => friction_fit::read(path)?,
         None => Vec::new(),
@@ -97,8 +99,6 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
     if !readings.is_empty() {
         let fit = friction_fit::fit(&setup, &readings, shoe)?;
         out += &fit_text(&fit, shoe, shown);
-        std::fs::create_dir_all(&args.out)
-            .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
         let json = args.out.join("friction_fit.json");
         std::fs::write(&json, fit_json(&fit, shoe))
             .map_err(|e| format!("cannot write {}: {e}", json.display()))?;
@@ -129,8 +129,6 @@ pub fn run(s: &Scenario, args: &TdArgs) -> Result<(), String> {
     };
     let depths = torque_drag::depths(from, total, every)?;
     let rows = setup.rows(&depths, &factors)?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let csv = args.out.join("torque_drag.csv");
     torque_drag::write_csv(&csv, &rows, shown)?;
     out += &summary(s, &setup, &rows, &factors, shown);
