@@ -2,14 +2,17 @@
 //! gravity, fluid damping, mud motor, the top connection and the bit loads, and `step(h)`.
 //!
 //! Integrator: leapfrog (kick–drift–kick, velocity Verlet) with the attitude drifted by the
-//! exact exponential map. It is symplectic, so with damping off the energy error stays bounded
-//! (second order) instead of drifting, and it costs one load evaluation per internal step. The
-//! torsional dampers (the joints' about the body axes and the top connection's) are the
-//! exception: taken implicitly in the kicks (see [`Bha::kick`]), since on the light drill-pipe
-//! bodies their rate alone would set the step. The internal step is fixed at build time just
-//! under the explicit stability limit of the stiffest mode (see [`crate::stability`]) and a
-//! communication step is split into equal sub-steps. Loads are evaluated into vectors sized
-//! once; `step` allocates nothing.
+//! exact exponential map, and the joints' springs implicit: the drift moves the bodies with
+//! A⁻¹ M v, A = M + (h²/4) K ([`crate::stiff_joints`]), the trapezoidal rule on the joints and
+//! the leapfrog on everything else. It stays symplectic, so with damping off the energy error
+//! stays bounded (second order) instead of drifting, and it costs one load evaluation and one
+//! block-tridiagonal solve per internal step. The torsional dampers (the joints' about the
+//! body axes and the top connection's) are taken implicitly in the kicks (see [`Bha::kick`]),
+//! since on the light drill-pipe bodies their rate alone would set the step. The internal
+//! step is fixed at build time just under the stability limit of what stays explicit (the
+//! contacts and the other dampers, see [`crate::stability`]) and a communication step is
+//! split into equal sub-steps. Loads are evaluated into vectors sized once; `step` allocates
+//! nothing.
 
 use serde::{Deserialize, Serialize};
 
@@ -24,9 +27,11 @@ use crate::mud_motor::{motor_torque, nutation_force, MotorMode, MudMotorState};
 use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, SensorOutput};
 use crate::sensor;
 use crate::spin_dampers::SpinDampers;
+use crate::stiff_joints::{Anchors, StiffJoints};
 use crate::wall;
 use crate::BhaError;
 use fmi2::port::{HeldLoads, LoadExpansion};
+use nalgebra::Vector6;
 
 /// The BHA model: what the build made, what the step advances, the loads it advanced by, the
 /// inputs and the outputs, in one plain-data value (the FMU's state is all of it).
@@ -45,6 +50,12 @@ pub struct Bha {
     /// half step changes, so not saved (a restored BHA factors them again, to the same bits).
     #[serde(skip)]
     pub(crate) spin_dampers: SpinDampers,
+    /// The drift's implicit joints factored at the last internal step (so not saved either),
+    /// and the drift velocities it solves for, sized once.
+    #[serde(skip)]
+    pub(crate) stiff_joints: StiffJoints,
+    #[serde(skip)]
+    drift_velocity: Vec<Vector6<f64>>,
     pub inputs: Inputs,
     pub outputs: Outputs,
     pub(crate) adapter: crate::fmu::AdapterState,
@@ -172,6 +183,8 @@ impl Bha {
             internal_step: 0.0,
             stability: Default::default(),
             spin_dampers: SpinDampers::default(),
+            stiff_joints: StiffJoints::default(),
+            drift_velocity: vec![Vector6::zeros(); n],
             inputs,
             outputs,
             adapter: Default::default(),
@@ -209,6 +222,8 @@ impl Bha {
             bha.settle()?;
             bha.assembly.config.mud_motor.mode = mode;
             bha.inputs = inputs;
+            // Factored without the constant-speed motor's spring, which the mode now adds.
+            bha.stiff_joints = StiffJoints::default();
         }
         for s in &mut bha.state.bodies {
             s.angular_velocity[2] = config.initial_spin;
@@ -328,9 +343,7 @@ impl Bha {
         self.evaluate_boundary();
         for k in 0..substeps {
             self.kick(0.5 * dt);
-            for s in &mut self.state.bodies {
-                s.drift(dt);
-            }
+            self.drift(dt);
             self.state.time = t0 + (k + 1) as f64 * dt;
             self.evaluate_internal(dt);
             self.evaluate_boundary();
@@ -409,6 +422,50 @@ impl Bha {
         }
         let spin: fn(&mut BodyState) -> &mut f64 = |s| &mut s.angular_velocity[2];
         self.spin_dampers.solve(&mut self.state.bodies, spin, w_top);
+    }
+
+    /// The drift: the bodies move with the velocities the implicit joints leave of the kicked
+    /// ones ([`StiffJoints`]), their anchors (the port, the constant-speed motor) moving on.
+    fn drift(&mut self, h: f64) {
+        if self.stiff_joints.step() != h {
+            self.stiff_joints.factor(&self.assembly, h);
+        }
+        let bodies = &mut self.state.bodies;
+        self.drift_velocity.resize(bodies.len(), Vector6::zeros());
+        for ((s, r), w) in bodies
+            .iter()
+            .zip(&self.loads.rot)
+            .zip(&mut self.drift_velocity)
+        {
+            let spin = math::mat_vec(r, s.angular_velocity);
+            *w = Vector6::new(
+                s.velocity[0],
+                s.velocity[1],
+                s.velocity[2],
+                spin[0],
+                spin[1],
+                spin[2],
+            );
+        }
+        let motor = &self.assembly.config.mud_motor;
+        let anchors = Anchors {
+            port_velocity: self.inputs.top_velocity,
+            port_speed: self.inputs.top_speed,
+            motor_speed: if motor.mode == MotorMode::ConstantSpeed {
+                motor.speed
+            } else {
+                0.0
+            },
+        };
+        self.stiff_joints.solve(&mut self.drift_velocity, anchors);
+        for ((s, r), w) in bodies
+            .iter_mut()
+            .zip(&self.loads.rot)
+            .zip(&self.drift_velocity)
+        {
+            let spin = math::mat_t_vec(r, [w[3], w[4], w[5]]);
+            s.drift_with(h, [w[0], w[1], w[2]], spin);
+        }
     }
 
     /// The top link's torsional damper and the speed it pulls the top body towards.

@@ -150,10 +150,17 @@ impl BodyState {
     /// of the body-frame rotation over the step (stays unit; renormalised against round-off).
     #[inline(always)]
     pub fn drift(&mut self, h: f64) {
-        math::add_assign(&mut self.position, math::scale(h, self.velocity));
-        let dq = Quat::from_rotation_vector(math::scale(h, self.angular_velocity));
+        self.drift_with(h, self.velocity, self.angular_velocity);
+    }
+
+    /// The drift with other velocities than the body's own (inertial translation, body-frame
+    /// rotation): the ones the implicit joints leave (`crate::stiff_joints`).
+    #[inline(always)]
+    pub fn drift_with(&mut self, h: f64, velocity: Vec3, angular_velocity: Vec3) {
+        math::add_assign(&mut self.position, math::scale(h, velocity));
+        let dq = Quat::from_rotation_vector(math::scale(h, angular_velocity));
         self.attitude = self.attitude.compose(dq).normalized();
-        self.spin_angle += h * self.angular_velocity[2];
+        self.spin_angle += h * angular_velocity[2];
     }
 
     /// Translational plus rotational kinetic energy [J].

@@ -25,6 +25,7 @@ pub mod rainflow;
 pub mod sensor;
 mod spin_dampers;
 pub mod stability;
+mod stiff_joints;
 pub mod wall;
 
 pub use bha::Bha;

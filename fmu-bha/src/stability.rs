@@ -1,29 +1,21 @@
-//! The internal step: just under the explicit stability limit of the stiffest mode.
+//! The internal step: just under the stability limit of what the integrator keeps explicit.
 //!
+//! The joints' springs, the top connection's and the constant-speed motor's are implicit
+//! ([`crate::stiff_joints`]): with A = M + (h²/4) K in the drift the scheme is stable for the
+//! explicit springs K_c exactly when h² K_c < 4 M, whatever K. What stays explicit: the wall
+//! (k_w/m) and stick springs (K (1/m + r_o²/I_z)), and the dampers but the torsional ones.
 //! The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while h ≤ (√(4ω² + γ²) − γ)/ω²
-//! (2/ω undamped). ω_max² is the largest eigenvalue of M⁻¹K of the joints and the top
-//! connection, found by power iteration on finite differences of the loads around the
-//! straight BHA (one load evaluation per iteration, no matrix); the wall (k_w/m) and the stick
-//! springs (K (1/m + r_o²/I_z)) are added as bounds, since λ_max(A + B) ≤ λ_max(A) + λ_max(B).
-//! γ is found the same way from the dampers. The stiffest mode need not be the most damped one,
-//! so the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
-//! (ω of the most damped mode, γ_max) — both maxima together would be 2× too conservative.
-//! That lower bound then brackets a probe: the linearised leapfrog with every body resting on
-//! the wall with its friction stuck (the worst contact state) is run at trial steps and the
-//! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
+//! (2/ω undamped); the dampers' largest rate γ_max is found by power iteration on finite
+//! differences of the loads around the straight BHA (one load evaluation per iteration, no
+//! matrix), and the contacts are added as per-body bounds (λ_max(A + B) ≤ λ_max(A) +
+//! λ_max(B)). That lower bound then brackets a probe: the linearised scheme with every body
+//! resting on the wall with its friction stuck (the worst contact state) is run at trial steps
+//! and the largest step that does not blow up is found by bisection, up to
+//! [`MAX_INTERNAL_STEP`]. The internal step is 0.85 of it.
 //!
 //! The torsional dampers (the joints' about the body axes and the top connection's) are taken
 //! implicitly in the kicks ([`crate::spin_dampers::SpinDampers`]): they are not among the loads
 //! the power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
-//!
-//! In the default scenario (coupled, the Table 5.3 BHA below the string) the stiffest mode is
-//! the shear–rocking mode of the 1 m motor-housing bodies next to the bit (ω ≈ 1.22e4 rad/s:
-//! κGA/Δz shear springs at ±Δz/2 against I_x); with the wall (k_w/m ≈ 1.9e7 s⁻²), its damper and
-//! the stick dampers the probe finds 1.40e-4 s, so the internal step is 1.19e-4 s and a 1e-3 s
-//! communication step takes nine 1.11e-4 s internal steps. Explicit, the joints' torsional
-//! dampers (500 N·m·s/rad on the 0.11 kg·m² drill-pipe bodies, between two joints:
-//! γ ≈ 1.8e4 /s) held the internal step at 8.9e-5 s, and the top link's (the string's
-//! half-segment damping, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub: γ = 5.6e4 /s) at 2.7e-5 s.
 
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
@@ -61,8 +53,8 @@ pub fn describe_culprits(culprits: &[Culprit]) -> String {
     parts.join(", ")
 }
 
-/// The parameters that make the internal step short: each spring or damper of the contacts,
-/// the top connection and the joints on its own, as the per-body rate it adds (k/m or c/m, the
+/// The parameters that make the internal step short: each explicit spring or damper (the
+/// contacts', the top connection's and the joints' dampers; their springs are implicit) on its own, as the per-body rate it adds (k/m or c/m, the
 /// same bounds [`bound`] adds) and the step that alone would allow. Those below
 /// [`MIN_INTERNAL_STEP`] are returned, shortest first; if none is alone, the three shortest
 /// (their combination is). Cheap: no load evaluation.
@@ -143,34 +135,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             0.0,
             t.bending_damping / top.inertia[0],
         ));
-        rates.push((
-            "top.axial_stiffness",
-            t.axial,
-            "N/m",
-            t.axial / top.mass,
-            0.0,
-        ));
-        rates.push((
-            "top.torsional_stiffness",
-            t.torsion,
-            "N.m/rad",
-            t.torsion / top.inertia[2],
-            0.0,
-        ));
-        rates.push((
-            "top.lateral_stiffness",
-            t.lateral,
-            "N/m",
-            t.lateral / top.mass,
-            0.0,
-        ));
-        rates.push((
-            "top.bending_stiffness",
-            t.bending,
-            "N.m/rad",
-            t.bending / top.inertia[0],
-            0.0,
-        ));
     }
     if props.len() > 1 {
         // A body between two joints: Gershgorin's 2c/m.
@@ -188,15 +152,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             "N.m.s/rad",
             0.0,
             2.0 * cfg.joint_rotational_damping / ix_min,
-        ));
-        let joint_omega = bha.stability.joint_omega;
-        let joint_omega2 = joint_omega * joint_omega;
-        rates.push((
-            "material.youngs_modulus",
-            cfg.material.youngs_modulus,
-            "Pa",
-            joint_omega2,
-            0.0,
         ));
     }
     let limit =
@@ -224,19 +179,17 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     all
 }
 
+/// The longest internal step [s]: a communication step of 1e-3 s or less is one internal step.
+pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+
 /// What limits the internal step, and the step chosen.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StabilityBound {
-    /// Largest natural frequency of the joint and top springs [rad/s].
-    pub joint_omega: f64,
-    /// Bound added by the wall and stick springs: √(max k/m) [rad/s].
+    /// Bound of the wall and stick springs: √(max k/m) [rad/s].
     pub contact_omega: f64,
-    /// Largest damping rate γ of the dampers (joints, wall, stick, motor) [1/s].
+    /// Largest damping rate γ of the explicit dampers (joints' lateral and bending, wall,
+    /// stick, motor) [1/s].
     pub damping_rate: f64,
-    /// Body (0 = bit) and DOF (0–2 translation x, y, z; 3–5 rotation) with the largest share
-    /// of the stiffest joint mode.
-    pub limiting_body: usize,
-    pub limiting_dof: usize,
     /// The explicit stability limit and the internal step (0.85 of it) [s].
     pub critical_step: f64,
     pub step: f64,
@@ -332,16 +285,6 @@ pub(crate) fn directional(
         out[k] = -(plus[k] - minus[k]) / (2.0 * eps);
     }
     bha.state.bodies.copy_from_slice(base);
-}
-
-/// Rayleigh quotient yᵀ M^{-1/2} A M^{-1/2} y of a unit `y`.
-fn rayleigh(bha: &mut Bha, y: &[f64], what: Perturb) -> f64 {
-    let base = bha.state.bodies.clone();
-    let m = mass_diagonal(bha);
-    let u: Vec<f64> = y.iter().zip(&m).map(|(y, m)| y / m.sqrt()).collect();
-    let mut au = vec![0.0; u.len()];
-    directional(bha, &base, &u, what, &mut au);
-    u.iter().zip(&au).map(|(u, a)| u * a).sum()
 }
 
 /// Largest eigenvalue of M^{-1/2} A M^{-1/2} (A = K or C) by power iteration; returns it with
@@ -473,6 +416,11 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
             v[6 * i + 5] = *w;
         }
     };
+    // The drift's implicit joints, as `Bha::drift` takes them (the straight start's body
+    // frames are the inertial one; on perturbations the anchors stand still).
+    let mut joints = crate::stiff_joints::StiffJoints::default();
+    joints.factor(&bha.assembly, h);
+    let mut drift = vec![nalgebra::Vector6::zeros(); dim / 6];
     accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
     let mut e500 = 0.0;
     for n in 1..=1500 {
@@ -480,8 +428,14 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
             v[k] += 0.5 * h * a[k];
         }
         damp(&mut v);
-        for k in 0..dim {
-            u[k] += h * v[k];
+        for (i, w) in drift.iter_mut().enumerate() {
+            *w = nalgebra::Vector6::from_column_slice(&v[6 * i..6 * i + 6]);
+        }
+        joints.solve(&mut drift, Default::default());
+        for (i, w) in drift.iter().enumerate() {
+            for k in 0..6 {
+                u[6 * i + k] += h * w[k];
+            }
         }
         accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
         for k in 0..dim {
@@ -503,6 +457,14 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
 fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
     let base = bha.state.bodies.clone();
     let (mut lo, mut hi) = (stable, limit);
+    // A lower bound from sums of bounds, so stable but for what they leave out (the joints'
+    // departure from their linear part): checked, and halved where it is not.
+    for _ in 0..10 {
+        if !unstable(bha, &base, c, lo) {
+            break;
+        }
+        (hi, lo) = (lo, 0.5 * lo);
+    }
     if hi <= lo || !unstable(bha, &base, c, hi) {
         bha.state.bodies.copy_from_slice(&base);
         return hi.max(lo);
@@ -521,13 +483,10 @@ fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
 
 /// The stability bound of `bha` in its current (straight, resting) state.
 pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
-    let (lambda_k, mode) = largest(bha, Perturb::Displacement, 300);
-    let (lambda_c, damped) = largest(bha, Perturb::Velocity, 200);
-    let gamma_of_stiffest = rayleigh(bha, &mode, Perturb::Velocity).max(0.0);
-    let omega2_of_damped = rayleigh(bha, &damped, Perturb::Displacement).max(0.0);
+    let (lambda_c, _) = largest(bha, Perturb::Velocity, 200);
     let cfg = bha.assembly.config.clone();
     // Per-body bounds of the wall (lateral) and of the stick springs (contact point: lateral
-    // and spin), added to the joint operator.
+    // and spin): the explicit springs.
     let (mut k_wall, mut c_wall, mut k_stick, mut c_stick) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     if cfg.wall_contact {
         for (i, p) in bha.assembly.props.iter().enumerate() {
@@ -556,14 +515,11 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let (k_add, c_add) = (k_wall + k_stick, c_wall + c_stick);
     // (√(4ω² + γ²) − γ)/ω² written without the cancellation.
     let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
-    // Candidates: the stiffest mode with everything a contact can add; the most damped joint
-    // mode (torsion, where the wall does not act but the stick spring does, through the spin).
-    let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add)
-        .min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
+    // The joints are implicit (`crate::stiff_joints`): what bounds the step is what is
+    // explicit, the contact springs and every damper but the torsional ones. Their sum bounds
+    // the limit from below; the probe finds the actual limit of the linearised scheme with
+    // every body on the wall and stuck, up to the longest internal step.
     let gamma = lambda_c + c_add;
-    // The two candidates bound the limit from below; the probe finds the actual limit of the
-    // linearised scheme with every body on the wall and stuck, between that and the undamped
-    // joint limit 2/ω_max.
     let contact = Contact {
         tangential: stick(&cfg, &cfg.tangential_friction),
         axial: stick(&cfg, &cfg.axial_friction),
@@ -572,26 +528,13 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let critical = probe(
         bha,
         &contact,
-        critical,
-        1.05 * 2.0 / lambda_k.sqrt().max(1e-12),
+        limit(k_add, gamma).min(MAX_INTERNAL_STEP),
+        MAX_INTERNAL_STEP / 0.85,
     );
-    let (arg, _) = mode
-        .iter()
-        .enumerate()
-        .fold((0, 0.0f64), |(ai, am), (k, x)| {
-            if x.abs() > am {
-                (k, x.abs())
-            } else {
-                (ai, am)
-            }
-        });
     StabilityBound {
-        joint_omega: lambda_k.sqrt(),
         contact_omega: k_add.sqrt(),
         damping_rate: gamma,
-        limiting_body: arg / 6,
-        limiting_dof: arg % 6,
         critical_step: critical,
-        step: (0.85 * critical).min(1e-3),
+        step: (0.85 * critical).min(MAX_INTERNAL_STEP),
     }
 }
