@@ -21,17 +21,15 @@ use crate::body::{BodyProps, BodyState};
 use crate::config::{Config, FrictionMode};
 use crate::fatigue::{self, JointFatigue};
 use crate::friction::{friction_force, FrictionState};
+use crate::implicit::{Anchors, Implicit};
 use crate::joint::{self, Side};
 use crate::math::{self, Mat3, Vec3, ZERO};
 use crate::mud_motor::{motor_torque, nutation_force, MotorMode, MudMotorState};
 use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, SensorOutput};
 use crate::sensor;
-use crate::spin_dampers::SpinDampers;
-use crate::stiff_joints::{Anchors, StiffJoints};
 use crate::wall;
 use crate::BhaError;
 use fmi2::port::{HeldLoads, LoadExpansion};
-use nalgebra::Vector6;
 
 /// The BHA model: what the build made, what the step advances, the loads it advanced by, the
 /// inputs and the outputs, in one plain-data value (the FMU's state is all of it).
@@ -46,16 +44,11 @@ pub struct Bha {
     pub(crate) stability: crate::stability::StabilityBound,
     pub state: State,
     pub(crate) loads: Loads,
-    /// The kicks' implicit dampers factored at the last half step: refactored whenever the
-    /// half step changes, so not saved (a restored BHA factors them again, to the same bits).
+    /// The chain's springs and dampers the integrator takes implicitly, factored at the last
+    /// internal step: made from the assembly, so not saved (a restored BHA makes them again on
+    /// its first step, to the same bits).
     #[serde(skip)]
-    pub(crate) spin_dampers: SpinDampers,
-    /// The drift's implicit joints factored at the last internal step (so not saved either),
-    /// and the drift velocities it solves for, sized once.
-    #[serde(skip)]
-    pub(crate) stiff_joints: StiffJoints,
-    #[serde(skip)]
-    drift_velocity: Vec<Vector6<f64>>,
+    pub(crate) implicit: Implicit,
     pub inputs: Inputs,
     pub outputs: Outputs,
     pub(crate) adapter: crate::fmu::AdapterState,
@@ -182,9 +175,7 @@ impl Bha {
             assembly,
             internal_step: 0.0,
             stability: Default::default(),
-            spin_dampers: SpinDampers::default(),
-            stiff_joints: StiffJoints::default(),
-            drift_velocity: vec![Vector6::zeros(); n],
+            implicit: Implicit::default(),
             inputs,
             outputs,
             adapter: Default::default(),
@@ -222,8 +213,8 @@ impl Bha {
             bha.settle()?;
             bha.assembly.config.mud_motor.mode = mode;
             bha.inputs = inputs;
-            // Factored without the constant-speed motor's spring, which the mode now adds.
-            bha.stiff_joints = StiffJoints::default();
+            // Made without the constant-speed motor's spring and damper, which the mode adds.
+            bha.implicit = Implicit::default();
         }
         for s in &mut bha.state.bodies {
             s.angular_velocity[2] = config.initial_spin;
@@ -303,6 +294,8 @@ impl Bha {
         if let Some((name, value)) = self.inputs.first_non_finite() {
             return Err(BhaError::NonFiniteInput { name, value });
         }
+        // A restored BHA makes its implicit chain here, before the first kick needs it.
+        self.ensure_implicit();
         let substeps = (h / self.internal_step - 1e-9).ceil().max(1.0) as usize;
         let dt = h / substeps as f64;
         let t0 = self.state.time;
@@ -399,11 +392,12 @@ impl Bha {
         (f, t)
     }
 
-    /// Half a kick: the loads explicitly, then the torsional dampers implicitly (backward Euler
-    /// over the half step, [`SpinDampers`]). Explicit, the joints' dampers (500 N·m·s/rad on the
-    /// 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s) held the default
-    /// scenario's internal step at 8.9e-5 s (now 1.19e-4 s) and the top link's (in a coupled run
-    /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s.
+    /// Half a kick: the loads explicitly, then the chain's dampers implicitly (backward Euler
+    /// over the half step, [`Implicit::damp`]). Explicit, the joints' torsional dampers
+    /// (500 N·m·s/rad on the 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s)
+    /// held the default scenario's internal step at 8.9e-5 s, the top link's (in a coupled run
+    /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s,
+    /// and with the springs implicit the joints' lateral dampers still at 1.6e-4 s.
     fn kick(&mut self, h: f64) {
         for i in 0..self.state.bodies.len() {
             let (f, t) = self.total_load(i);
@@ -415,38 +409,14 @@ impl Bha {
                 self.assembly.config.gyroscopic,
             );
         }
-        let (c_top, w_top) = self.top_spin_damper();
-        if self.spin_dampers.step() != h {
-            let a = &self.assembly;
-            self.spin_dampers = SpinDampers::new(&a.props, &a.spin_damping, c_top, h);
-        }
-        let spin: fn(&mut BodyState) -> &mut f64 = |s| &mut s.angular_velocity[2];
-        self.spin_dampers.solve(&mut self.state.bodies, spin, w_top);
+        self.implicit
+            .damp(h, &mut self.state.bodies, &self.loads.rot);
     }
 
-    /// The drift: the bodies move with the velocities the implicit joints leave of the kicked
-    /// ones ([`StiffJoints`]), their anchors (the port, the constant-speed motor) moving on.
+    /// The drift: the bodies move with the velocities the implicit springs leave of the kicked
+    /// ones ([`Implicit::drift_velocities`]), their anchors (the port, the constant-speed
+    /// motor) moving on.
     fn drift(&mut self, h: f64) {
-        if self.stiff_joints.step() != h {
-            self.stiff_joints.factor(&self.assembly, h);
-        }
-        let bodies = &mut self.state.bodies;
-        self.drift_velocity.resize(bodies.len(), Vector6::zeros());
-        for ((s, r), w) in bodies
-            .iter()
-            .zip(&self.loads.rot)
-            .zip(&mut self.drift_velocity)
-        {
-            let spin = math::mat_vec(r, s.angular_velocity);
-            *w = Vector6::new(
-                s.velocity[0],
-                s.velocity[1],
-                s.velocity[2],
-                spin[0],
-                spin[1],
-                spin[2],
-            );
-        }
         let motor = &self.assembly.config.mud_motor;
         let anchors = Anchors {
             port_velocity: self.inputs.top_velocity,
@@ -457,46 +427,27 @@ impl Bha {
                 0.0
             },
         };
-        self.stiff_joints.solve(&mut self.drift_velocity, anchors);
-        for ((s, r), w) in bodies
-            .iter_mut()
-            .zip(&self.loads.rot)
-            .zip(&self.drift_velocity)
-        {
-            let spin = math::mat_t_vec(r, [w[3], w[4], w[5]]);
-            s.drift_with(h, [w[0], w[1], w[2]], spin);
+        let bodies = &mut self.state.bodies;
+        let drift = self
+            .implicit
+            .drift_velocities(h, bodies, &self.loads.rot, anchors);
+        for (s, w) in bodies.iter_mut().zip(drift) {
+            s.drift_with(h, [w[0], w[1], w[2]], [w[3], w[4], w[5]]);
         }
     }
 
-    /// The top link's torsional damper and the speed it pulls the top body towards.
-    pub(crate) fn top_spin_damper(&self) -> (f64, f64) {
-        self.assembly
-            .top
-            .map_or((0.0, 0.0), |k| (k.torsion_damping, self.inputs.top_speed))
-    }
-
-    /// The torque about its axis that the implicit dampers put on body `i` at the current spins
-    /// (what the loads leave out).
-    fn spin_damper_torque(&self, i: usize) -> f64 {
-        let n = self.state.bodies.len();
-        let w = |k: usize| self.state.bodies[k].angular_velocity[2];
-        let mut t = 0.0;
-        if i > 0 {
-            t -= self.assembly.spin_damping[i - 1] * (w(i) - w(i - 1));
+    /// The chain's implicit springs and dampers, made again where they are not this BHA's
+    /// (built, restored, or the motor's mode changed).
+    fn ensure_implicit(&mut self) {
+        if self.implicit.bodies() != self.state.bodies.len() {
+            self.implicit = Implicit::new(&self.assembly);
         }
-        if i + 1 < n {
-            t -= self.assembly.spin_damping[i] * (w(i) - w(i + 1));
-        }
-        if i == n - 1 {
-            let (c, target) = self.top_spin_damper();
-            t += c * (target - w(i));
-        }
-        t
     }
 
     /// Loads that do not depend on the inputs, at the current state. `h` is the time the
     /// friction springs and the motor reference advance over (0: evaluate only).
     pub(crate) fn evaluate_internal(&mut self, h: f64) {
+        self.ensure_implicit();
         let a = &self.assembly;
         let cfg = &a.config;
         let n = self.state.bodies.len();
@@ -645,13 +596,6 @@ impl Bha {
             math::add_assign(&mut self.loads.torque[j], loads.lower_torque);
             math::add_assign(&mut self.loads.force[j + 1], loads.upper_force);
             math::add_assign(&mut self.loads.torque[j + 1], loads.upper_torque);
-            // The torsional damper about the body axes is the kicks' (implicit); the loads keep
-            // what the exact damper, on the relative angular velocity, differs from it by.
-            let slip = a.spin_damping[j]
-                * (self.state.bodies[j].angular_velocity[2]
-                    - self.state.bodies[j + 1].angular_velocity[2]);
-            self.loads.torque[j][2] += slip;
-            self.loads.torque[j + 1][2] -= slip;
             let out = &mut self.outputs.joints[j];
             out.bending_moment = loads.bending_moment;
             out.axial_force = loads.axial_force;
@@ -703,11 +647,20 @@ impl Bha {
                 }
             }
         }
+        // The kicks take the joints' and the motor's dampers implicitly (linear, about the
+        // straight BHA): the loads keep what the exact ones differ from them by.
+        let loads = &mut self.loads;
+        self.implicit
+            .joint_damper_loads(&self.state.bodies, &loads.rot, |i, f, t| {
+                math::sub_assign(&mut loads.force[i], f);
+                math::sub_assign(&mut loads.torque[i], t);
+            });
     }
 
     /// Loads from the inputs: the top connection (port motion extrapolated from the start of
     /// the communication step) and the bit force and torque. Needs `rot` of the current state.
     pub(crate) fn evaluate_boundary(&mut self) {
+        self.ensure_implicit();
         let n = self.state.bodies.len();
         let inp = self.inputs;
         // Bit: WOB pushes the bit face uphole, TOB resists the spin (docs/PORTS.md signs). An
@@ -762,10 +715,12 @@ impl Bha {
         t[0] -= k.bending_damping * s.angular_velocity[0];
         t[1] -= k.bending_damping * s.angular_velocity[1];
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
-        // The spring acts through the loads, the damper in the kicks (implicit).
         let spring = k.torsion * twist;
-        t[2] += spring;
-        self.loads.top = (f, t);
+        t[2] += spring + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
+        // The kicks take the dampers implicitly (linear, the port's motion left to the loads):
+        // the loads keep what the exact ones differ from them by.
+        let (f_lin, t_lin) = self.implicit.top_damper_load(s, r);
+        self.loads.top = (math::sub(f, f_lin), math::sub(t, t_lin));
         // Compression positive: the string pushes the BHA downhole (f_z > 0). The dampers at
         // the rates of the last step (`stepped_port_rates`).
         let (v_step, w_step) = self
@@ -854,8 +809,13 @@ impl Bha {
         let gravity = [0.0, -g * libm::sin(inc), g * libm::cos(inc)];
         for k in 0..self.outputs.sensors.len() {
             let i = self.outputs.sensors[k].placement.body;
-            let (f, mut t) = self.total_load(i);
-            t[2] += self.spin_damper_torque(i);
+            // With the dampers the kicks take implicitly, at the current velocities.
+            let (mut f, mut t) = self.total_load(i);
+            let (f_lin, t_lin) = self
+                .implicit
+                .damper_load(i, &self.state.bodies, &self.loads.rot);
+            math::add_assign(&mut f, f_lin);
+            math::add_assign(&mut t, t_lin);
             let (s, p) = (&self.state.bodies[i], &self.assembly.props[i]);
             let out = &mut self.outputs.sensors[k];
             let w = s.angular_velocity;
@@ -910,7 +870,6 @@ impl Bha {
             ("the body outputs", o.bodies.len(), n),
             ("the joints", a.joints.len(), joints),
             ("the joint moments", l.joint_moment.len(), joints),
-            ("the joint spin dampers", a.spin_damping.len(), joints),
             ("the joint sections", a.joint_sections.len(), joints),
             ("the fatigue counters", self.state.fatigue.len(), joints),
             ("the joint outputs", o.joints.len(), joints),

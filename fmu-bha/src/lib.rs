@@ -15,6 +15,7 @@ mod energy;
 pub mod fatigue;
 pub mod fmu;
 pub mod friction;
+mod implicit;
 pub mod joint;
 pub mod math;
 pub mod modal;
@@ -23,9 +24,7 @@ pub mod outputs;
 pub mod parameters;
 pub mod rainflow;
 pub mod sensor;
-mod spin_dampers;
 pub mod stability;
-mod stiff_joints;
 pub mod wall;
 
 pub use bha::Bha;

@@ -1,21 +1,24 @@
 //! The internal step: just under the stability limit of what the integrator keeps explicit.
 //!
-//! The joints' springs, the top connection's and the constant-speed motor's are implicit
-//! ([`crate::stiff_joints`]): with A = M + (h²/4) K in the drift the scheme is stable for the
-//! explicit springs K_c exactly when h² K_c < 4 M, whatever K. What stays explicit: the wall
-//! (k_w/m) and stick springs (K (1/m + r_o²/I_z)), and the dampers but the torsional ones.
-//! The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while h ≤ (√(4ω² + γ²) − γ)/ω²
-//! (2/ω undamped); the dampers' largest rate γ_max is found by power iteration on finite
-//! differences of the loads around the straight BHA (one load evaluation per iteration, no
-//! matrix), and the contacts are added as per-body bounds (λ_max(A + B) ≤ λ_max(A) +
-//! λ_max(B)). That lower bound then brackets a probe: the linearised scheme with every body
-//! resting on the wall with its friction stuck (the worst contact state) is run at trial steps
-//! and the largest step that does not blow up is found by bisection, up to
-//! [`MAX_INTERNAL_STEP`]. The internal step is 0.85 of it.
+//! The chain's springs and dampers — the joints', the top connection's and the constant-speed
+//! motor's — are implicit ([`crate::implicit`]): with A = M + (h²/4) K in the drift the scheme
+//! is stable for the explicit springs K_c exactly when h² K_c < 4 M, whatever K, and the
+//! kicks' backward Euler on C for any C. What stays explicit: the wall (k_w/m) and stick
+//! springs (K (1/m + r_o²/I_z)) and their dampers, the fluid's, and what the chain's linear
+//! loads differ from the exact ones by (the top connection's turned lever, bounded by
+//! [`top_lever_remainder`]). The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while
+//! h ≤ (√(4ω² + γ²) − γ)/ω² (2/ω undamped); the explicit dampers' largest rate is found by
+//! power iteration on finite differences of the loads around the straight BHA (one load
+//! evaluation per iteration, no matrix), and the contacts are added as per-body bounds
+//! (λ_max(A + B) ≤ λ_max(A) + λ_max(B)). That lower bound then brackets a probe: the
+//! linearised scheme with every body resting on the wall with its friction stuck (the worst
+//! contact state) is run at trial steps and the largest step that does not blow up is found by
+//! bisection, up to [`MAX_INTERNAL_STEP`]. The internal step is 0.85 of it.
 //!
-//! The torsional dampers (the joints' about the body axes and the top connection's) are taken
-//! implicitly in the kicks ([`crate::spin_dampers::SpinDampers`]): they are not among the loads
-//! the power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
+//! In the default scenario (coupled, the Table 5.3 BHA below the string) that is the wall and
+//! stick springs and dampers on the 90 kg housing bodies: 1.94e-4 s, six internal steps per
+//! 1e-3 s communication step (with the joints explicit it was the shear–rocking of those
+//! bodies, 1.2e4 rad/s: 1.19e-4 s, nine).
 
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
@@ -54,7 +57,7 @@ pub fn describe_culprits(culprits: &[Culprit]) -> String {
 }
 
 /// The parameters that make the internal step short: each explicit spring or damper (the
-/// contacts', the top connection's and the joints' dampers; their springs are implicit) on its own, as the per-body rate it adds (k/m or c/m, the
+/// contacts'; the joints' and the top connection's are implicit) on its own, as the per-body rate it adds (k/m or c/m, the
 /// same bounds [`bound`] adds) and the step that alone would allow. Those below
 /// [`MIN_INTERNAL_STEP`] are returned, shortest first; if none is alone, the three shortest
 /// (their combination is). Cheap: no load evaluation.
@@ -64,8 +67,7 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     let min_of = |f: &dyn Fn(&crate::body::BodyProps) -> f64| {
         props.iter().map(f).fold(f64::INFINITY, f64::min)
     };
-    let (m_min, ix_min) = (min_of(&|p| p.mass), min_of(&|p| p.inertia[0]));
-    let top = props.last().expect("at least the bit");
+    let m_min = min_of(&|p| p.mass);
     // (field, value, unit, stiffness rate ω² [1/s²] or damping rate γ [1/s])
     let mut rates: Vec<(&'static str, f64, &'static str, f64, f64)> = Vec::new();
     if cfg.wall_contact {
@@ -112,48 +114,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             }
         }
     }
-    if let Some(t) = &bha.assembly.top {
-        let c = &cfg.top;
-        rates.push((
-            "top_axial_damping",
-            c.axial_damping,
-            "N.s/m",
-            0.0,
-            t.axial_damping / top.mass,
-        ));
-        rates.push((
-            "top.lateral_damping",
-            c.lateral_damping,
-            "N.s/m",
-            0.0,
-            t.lateral_damping / top.mass,
-        ));
-        rates.push((
-            "top.bending_damping",
-            c.bending_damping,
-            "N.m.s/rad",
-            0.0,
-            t.bending_damping / top.inertia[0],
-        ));
-    }
-    if props.len() > 1 {
-        // A body between two joints: Gershgorin's 2c/m.
-        rates.push((
-            "joint_damping",
-            cfg.joint_damping,
-            "N.s/m",
-            0.0,
-            2.0 * cfg.joint_damping / m_min,
-        ));
-        // Bending only: its torsional part is implicit.
-        rates.push((
-            "joint_rotational_damping",
-            cfg.joint_rotational_damping,
-            "N.m.s/rad",
-            0.0,
-            2.0 * cfg.joint_rotational_damping / ix_min,
-        ));
-    }
     let limit =
         |omega2: f64, gamma: f64| 0.85 * 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
     let mut all: Vec<Culprit> = rates
@@ -165,6 +125,29 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             step: limit(omega2, gamma),
         })
         .collect();
+    if let Some(t) = &bha.assembly.top {
+        let (k_rate, c_rate) = top_lever_remainder(bha, t);
+        let c = &cfg.top;
+        for (field, value, unit, omega2, gamma) in [
+            ("top.axial_stiffness", t.axial, "N/m", k_rate, 0.0),
+            ("top.lateral_stiffness", t.lateral, "N/m", k_rate, 0.0),
+            ("top_axial_damping", c.axial_damping, "N.s/m", 0.0, c_rate),
+            (
+                "top.lateral_damping",
+                c.lateral_damping,
+                "N.s/m",
+                0.0,
+                c_rate,
+            ),
+        ] {
+            all.push(Culprit {
+                field,
+                value,
+                unit,
+                step: limit(omega2, gamma),
+            });
+        }
+    }
     if let Some(cap) = cfg.max_internal_step {
         all.push(Culprit {
             field: "max_internal_step",
@@ -179,6 +162,23 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     all
 }
 
+/// What the implicit chain leaves of the top connection's springs and dampers, as rates on the
+/// top body (k/m [1/s²], c/m [1/s]). The chain takes their lever along the hole axis
+/// ([`crate::implicit`]); on a body tilted by α the lever turns by α and couples the axial and
+/// lateral pulls with the tilt by α times each, explicitly. The hole bounds the tilt at
+/// clearance / half length.
+fn top_lever_remainder(bha: &Bha, t: &crate::assembly::TopSprings) -> (f64, f64) {
+    let Some(p) = bha.assembly.props.last() else {
+        return (0.0, 0.0);
+    };
+    let clearance = (bha.assembly.config.wellbore_radius - p.outer_radius).max(0.0);
+    let tilt = (clearance / p.half_length).min(1.0);
+    (
+        (t.axial + t.lateral) * tilt / p.mass,
+        (t.axial_damping + t.lateral_damping) * tilt / p.mass,
+    )
+}
+
 /// The longest internal step [s]: a communication step of 1e-3 s or less is one internal step.
 pub const MAX_INTERNAL_STEP: f64 = 1e-3;
 
@@ -187,8 +187,7 @@ pub const MAX_INTERNAL_STEP: f64 = 1e-3;
 pub struct StabilityBound {
     /// Bound of the wall and stick springs: √(max k/m) [rad/s].
     pub contact_omega: f64,
-    /// Largest damping rate γ of the explicit dampers (joints' lateral and bending, wall,
-    /// stick, motor) [1/s].
+    /// Largest damping rate γ of the explicit dampers (wall, stick, fluid) [1/s].
     pub damping_rate: f64,
     /// The explicit stability limit and the internal step (0.85 of it) [s].
     pub critical_step: f64,
@@ -398,50 +397,41 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
             .map(|k| 0.5 * (m[k] * v[k] * v[k] + u[k] * ku[k]))
             .sum::<f64>()
     };
-    // The kicks' implicit torsional dampers, as `Bha::kick` takes them (on perturbations: the
-    // top damper pulls towards 0).
-    let dampers = crate::spin_dampers::SpinDampers::new(
-        &bha.assembly.props,
-        &bha.assembly.spin_damping,
-        bha.top_spin_damper().0,
-        0.5 * h,
-    );
-    let mut spin = vec![0.0; dim / 6];
-    let mut damp = |v: &mut [f64]| {
-        for (i, w) in spin.iter_mut().enumerate() {
-            *w = v[6 * i + 5];
+    // The chain's implicit dampers and springs, as `Bha::kick` and `Bha::drift` take them (the
+    // straight start's body frames are the inertial one; on perturbations the anchors stand
+    // still).
+    let mut implicit = crate::implicit::Implicit::new(&bha.assembly);
+    let mut chain = vec![[0.0; 6]; dim / 6];
+    let mut through = |v: &mut [f64], drift: bool| {
+        for (c, v) in chain.iter_mut().zip(v.chunks_exact(6)) {
+            c.copy_from_slice(v);
         }
-        dampers.solve(&mut spin, |w| w, 0.0);
-        for (i, w) in spin.iter().enumerate() {
-            v[6 * i + 5] = *w;
+        if drift {
+            implicit.drift_of(h, &mut chain, Default::default());
+        } else {
+            implicit.damp_of(0.5 * h, &mut chain);
+        }
+        for (c, v) in chain.iter().zip(v.chunks_exact_mut(6)) {
+            v.copy_from_slice(c);
         }
     };
-    // The drift's implicit joints, as `Bha::drift` takes them (the straight start's body
-    // frames are the inertial one; on perturbations the anchors stand still).
-    let mut joints = crate::stiff_joints::StiffJoints::default();
-    joints.factor(&bha.assembly, h);
-    let mut drift = vec![nalgebra::Vector6::zeros(); dim / 6];
     accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
     let mut e500 = 0.0;
     for n in 1..=1500 {
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        damp(&mut v);
-        for (i, w) in drift.iter_mut().enumerate() {
-            *w = nalgebra::Vector6::from_column_slice(&v[6 * i..6 * i + 6]);
-        }
-        joints.solve(&mut drift, Default::default());
-        for (i, w) in drift.iter().enumerate() {
-            for k in 0..6 {
-                u[6 * i + k] += h * w[k];
-            }
+        through(&mut v, false);
+        let mut w = v.clone();
+        through(&mut w, true);
+        for k in 0..dim {
+            u[k] += h * w[k];
         }
         accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        damp(&mut v);
+        through(&mut v, false);
         let e = energy(&u, &v, &ku);
         if !e.is_finite() {
             return true;
@@ -525,12 +515,18 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
         axial: stick(&cfg, &cfg.axial_friction),
         on: cfg.wall_contact,
     };
+    // The top connection's turned lever, which the straight probe does not see.
+    let (k_top, c_top) = bha
+        .assembly
+        .top
+        .map_or((0.0, 0.0), |t| top_lever_remainder(bha, &t));
     let critical = probe(
         bha,
         &contact,
-        limit(k_add, gamma).min(MAX_INTERNAL_STEP),
+        limit(k_add + k_top, gamma + c_top).min(MAX_INTERNAL_STEP),
         MAX_INTERNAL_STEP / 0.85,
-    );
+    )
+    .min(limit(k_top, c_top));
     StabilityBound {
         contact_omega: k_add.sqrt(),
         damping_rate: gamma,
