@@ -36,6 +36,12 @@ pub const ROP: [&str; 1] = ["bitrock.rop"];
 pub const MSE: [&str; 1] = ["bitrock.mse"];
 pub const SURFACE_TORQUE: [&str; 2] = ["topdrive.surface_torque", "drillstring.surface_torque"];
 pub const HOOK_LOAD: [&str; 2] = ["topdrive.hook_load", "drillstring.hook_load"];
+/// The surface (quill) speed, drawn beside the bit's.
+pub const SURFACE_SPEED: [&str; 2] = ["topdrive.quill_speed", "drillstring.top_speed"];
+/// The WOB the auto-driller's loop tracks (its set-point through its ramp).
+pub const WOB_TARGET: [&str; 1] = ["topdrive.wob_target"];
+/// Measured depth of the hole bottom [m], what the bit–rock unit has drilled to.
+pub const HOLE_DEPTH: [&str; 1] = ["bitrock.hole_depth"];
 
 fn mean(x: &[f64]) -> f64 {
     if x.is_empty() {
@@ -134,8 +140,7 @@ pub fn probe_distance(results: &Results, k: usize) -> Option<f64> {
     before.rsplit('(').next()?.trim().parse().ok()
 }
 
-/// Standard gravity, the g a downhole gauge reports in [m/s²].
-const G: f64 = 9.80665;
+use crate::risk::G;
 
 /// Sensor indices found among the columns (`bha.sensor[k].field`).
 pub fn sensors(results: &Results) -> Vec<usize> {

@@ -8,27 +8,85 @@ use serde_json::{json, Value};
 /// Bit speed below this counts as stuck [rad/s].
 pub const STUCK_SPEED: f64 = 0.1;
 
+/// A series' least, largest and mean value gathered one sample at a time, and how many
+/// samples were stuck (|value| < [`STUCK_SPEED`], what the stick-slip readings of a bit speed
+/// are made of). The summary's window, the trend's moving window and a depth log's bin read
+/// it alike.
+#[derive(Debug, Clone, Copy)]
+pub struct Stats {
+    pub min: f64,
+    pub max: f64,
+    sum: f64,
+    pub count: usize,
+    stuck: usize,
+}
+
+impl Default for Stats {
+    fn default() -> Self {
+        Stats {
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            sum: 0.0,
+            count: 0,
+            stuck: 0,
+        }
+    }
+}
+
+impl Stats {
+    pub fn of(speed: &[f64]) -> Stats {
+        let mut s = Stats::default();
+        speed.iter().for_each(|v| s.offer(*v));
+        s
+    }
+
+    pub fn offer(&mut self, v: f64) {
+        self.min = self.min.min(v);
+        self.max = self.max.max(v);
+        self.sum += v;
+        self.count += 1;
+        if v.abs() < STUCK_SPEED {
+            self.stuck += 1;
+        }
+    }
+
+    /// The mean (NaN without samples).
+    pub fn mean(&self) -> f64 {
+        if self.count == 0 {
+            f64::NAN
+        } else {
+            self.sum / self.count as f64
+        }
+    }
+
+    /// Stick-slip severity (max − min)/(2·|mean|); NaN for a mean of 0.
+    pub fn severity(&self) -> f64 {
+        let m = self.sum / self.count.max(1) as f64;
+        if m.abs() > 0.0 {
+            (self.max - self.min) / (2.0 * m.abs())
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The fraction of samples stuck (0 without samples).
+    pub fn stuck_fraction(&self) -> f64 {
+        self.stuck as f64 / self.count.max(1) as f64
+    }
+}
+
 /// Stick-slip severity (max − min)/(2·mean) of the bit speed and the fraction of samples with
 /// |speed| < [`STUCK_SPEED`].
 pub fn stick_slip(speed: &[f64]) -> (f64, f64) {
-    let (lo, hi) = speed
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    let m = speed.iter().sum::<f64>() / speed.len().max(1) as f64;
-    let severity = if m.abs() > 0.0 {
-        (hi - lo) / (2.0 * m.abs())
-    } else {
-        f64::NAN
-    };
-    let stuck =
-        speed.iter().filter(|v| v.abs() < STUCK_SPEED).count() as f64 / speed.len().max(1) as f64;
-    (severity, stuck)
+    let s = Stats::of(speed);
+    (s.severity(), s.stuck_fraction())
 }
 
 /// Peak-to-peak bit speed over its mean at which the stick-slip level steps up to 1, 2, 3.
 pub const STICK_SLIP_BANDS: [f64; 3] = [0.5, 1.0, 1.5];
+
+/// Standard gravity, the g a downhole gauge reports in [m/s²].
+pub const G: f64 = 9.80665;
 
 /// Lateral acceleration thresholds of the shock counts [g].
 pub const SHOCK_THRESHOLDS_G: [f64; 3] = [15.0, 25.0, 50.0];
@@ -46,12 +104,8 @@ pub fn stick_slip_level(ratio: f64) -> u8 {
 
 /// Stick-slip reading of the bit speed [rad/s] over the window.
 pub fn stick_slip_reading(speed: &[f64]) -> Value {
-    let (lo, hi) = speed
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-    let mean = speed.iter().sum::<f64>() / speed.len().max(1) as f64;
+    let stats = Stats::of(speed);
+    let (lo, hi, mean) = (stats.min, stats.max, stats.mean());
     let rpm = 60.0 / (2.0 * std::f64::consts::PI);
     let ratio = (hi - lo) / mean.abs();
     json!({
@@ -63,28 +117,45 @@ pub fn stick_slip_reading(speed: &[f64]) -> Value {
     })
 }
 
+/// Separate excursions of a magnitude above a threshold, counted as the samples come: a
+/// shock counts once, at the sample it first exceeds the threshold, however long it lasts
+/// (and across the summary's window or an MWD summary's second alike).
+#[derive(Debug, Clone, Copy)]
+pub struct Excursions {
+    threshold: f64,
+    above: bool,
+}
+
+impl Excursions {
+    pub fn above(threshold: f64) -> Excursions {
+        Excursions {
+            threshold,
+            above: false,
+        }
+    }
+
+    /// Whether `m` starts a new excursion.
+    pub fn offer(&mut self, m: f64) -> bool {
+        let starts = m > self.threshold && !self.above;
+        self.above = m > self.threshold;
+        starts
+    }
+}
+
 /// Separate excursions of `magnitude` above `threshold` (an excursion counts once).
 fn excursions(magnitude: &[f64], threshold: f64) -> usize {
-    let mut above = false;
-    let mut count = 0;
-    for &m in magnitude {
-        if m > threshold && !above {
-            count += 1;
-        }
-        above = m > threshold;
-    }
-    count
+    let mut counter = Excursions::above(threshold);
+    magnitude.iter().filter(|m| counter.offer(**m)).count()
 }
 
 /// Lateral shock reading of a gauge's lateral acceleration magnitude [m/s²] sampled every
 /// `interval` seconds: per threshold the shocks per second, and the level (thresholds reached
 /// at [`SHOCK_RATE_LEVEL`] or more).
 pub fn shock_reading(lateral: &[f64], interval: f64) -> Value {
-    let g = 9.80665;
     let seconds = lateral.len() as f64 * interval;
     let rates: Vec<f64> = SHOCK_THRESHOLDS_G
         .iter()
-        .map(|t| excursions(lateral, t * g) as f64 / seconds.max(f64::MIN_POSITIVE))
+        .map(|t| excursions(lateral, t * G) as f64 / seconds.max(f64::MIN_POSITIVE))
         .collect();
     let level = rates.iter().filter(|r| **r >= SHOCK_RATE_LEVEL).count();
     json!({

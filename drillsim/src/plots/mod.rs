@@ -20,7 +20,7 @@ use plotters::prelude::*;
 
 use master::Results;
 
-pub use orbits::OrbitFigure;
+pub use orbits::{span, OrbitFigure};
 pub use overlay::overlay;
 pub use profiles::ProfileFigure;
 pub use stability_map::stability_map;
@@ -29,7 +29,8 @@ pub use trajectory::TrajectoryFigure;
 
 use crate::hole::Hole;
 use crate::results::{
-    pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB,
+    pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_SPEED,
+    SURFACE_TORQUE, TOB, WOB, WOB_TARGET,
 };
 use crate::shown::Shown;
 
@@ -41,10 +42,6 @@ const SENSOR_FIELDS: [&str; 4] = [
     "acceleration_axial",
     "speed",
 ];
-/// The surface (quill) speed drawn beside the bit's.
-const SURFACE_SPEED: [&str; 2] = ["topdrive.quill_speed", "drillstring.top_speed"];
-/// The WOB the auto-driller's loop tracks (its set-point through its ramp).
-const WOB_TARGET: [&str; 1] = ["topdrive.wob_target"];
 
 /// The columns [`draw`] reads (`role.variable`, `*` any probe): what a streamed run keeps of
 /// the whole run for its plots.
@@ -210,8 +207,7 @@ fn probe_label(results: &Results, k: usize, shown: Shown) -> String {
     }
 }
 
-/// Standard gravity, the g a downhole gauge reports in [m/s²].
-const G: f64 = 9.80665;
+use crate::risk::G;
 
 /// The pictures of a run: what the units that ran recorded allows.
 pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
