@@ -5,6 +5,7 @@
 //! and then drawn, so what the axes say is checked without reading pixels.
 
 pub mod broomstick;
+mod depth_log;
 mod orbits;
 mod overlay;
 mod profiles;
@@ -20,6 +21,7 @@ use plotters::prelude::*;
 
 use master::Results;
 
+pub use depth_log::DepthLogFigure;
 pub use orbits::{span, OrbitFigure};
 pub use overlay::overlay;
 pub use profiles::ProfileFigure;
@@ -490,6 +492,19 @@ pub fn draw(
         }
     }
     Ok(written)
+}
+
+/// depth_log.png of `log` into `dir`; the file written.
+pub fn draw_depth_log(
+    log: &crate::depth_log::DepthLog,
+    dir: &Path,
+    case: &Case,
+    shown: Shown,
+) -> Result<PathBuf, String> {
+    register_font();
+    let path = dir.join("depth_log.png");
+    DepthLogFigure::of(log, case, shown).draw(&path)?;
+    Ok(path)
 }
 
 /// profiles.png from the snapshots of `csv` over the summary's window before `simulated`
