@@ -184,6 +184,8 @@ static UNITS: &[Unit] = &[
     u("bbl/min", FLOW, BBL / MIN),
     // Viscosity: the centipoise of mud reports.
     alias("cP", dim(1, -1, -1, 0, 0), 1e-3, &["cp", "mPa.s"]),
+    // Frequency: a downhole recorder's sampling rate.
+    u("kHz", dim(0, 0, -1, 0, 0), 1e3),
     // Time.
     u("ms", TIME, 1e-3),
     u("min", TIME, MIN),
