@@ -140,7 +140,7 @@ pub fn probe_distance(results: &Results, k: usize) -> Option<f64> {
     before.rsplit('(').next()?.trim().parse().ok()
 }
 
-use crate::risk::G;
+use crate::risk::{Stats, G};
 
 /// Sensor indices found among the columns (`bha.sensor[k].field`).
 pub fn sensors(results: &Results) -> Vec<usize> {
@@ -181,20 +181,20 @@ fn sensor_summary(results: &Results, k: usize, first: usize) -> Value {
         col("acceleration_axial"),
     );
     let lateral: Vec<f64> = lat.iter().zip(&tan).map(|(x, y)| x.hypot(*y)).collect();
-    let peak = |x: &[f64]| x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let (lateral_g, axial_g) = (Stats::of(&lateral), Stats::of(&ax));
     let (name, distance) = sensor_label(results, k);
     json!({
         "lateral_shock": crate::risk::shock_reading(&lateral, record_interval(results)),
         "sensor": k,
         "name": name,
         "distance_from_bit": distance,
-        "peak_lateral_g": peak(&lateral) / G,
-        "rms_lateral_g": finite_or_null(rms(&lateral) / G),
-        "peak_axial_g": peak(&ax) / G,
-        "rms_axial_g": finite_or_null(rms(&ax) / G),
+        "peak_lateral_g": lateral_g.peak() / G,
+        "rms_lateral_g": finite_or_null(lateral_g.rms() / G),
+        "peak_axial_g": axial_g.peak() / G,
+        "rms_axial_g": finite_or_null(axial_g.rms() / G),
         "mean_speed": finite_or_null(mean(&col("speed"))),
         "mean_whirl_speed": finite_or_null(mean(&col("whirl_speed"))),
-        "peak_bending_moment": peak(&col("bending_moment")),
+        "peak_bending_moment": Stats::of(&col("bending_moment")).peak(),
     })
 }
 

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 /// Bit speed below this counts as stuck [rad/s].
 pub const STUCK_SPEED: f64 = 0.1;
 
-/// A series' least, largest and mean value gathered one sample at a time, and how many
+/// A series' least, largest, mean and RMS value gathered one sample at a time, and how many
 /// samples were stuck (|value| < [`STUCK_SPEED`], what the stick-slip readings of a bit speed
 /// are made of). The summary's window, the trend's moving window and a depth log's bin read
 /// it alike.
@@ -17,6 +17,7 @@ pub struct Stats {
     pub min: f64,
     pub max: f64,
     sum: f64,
+    sum_of_squares: f64,
     pub count: usize,
     stuck: usize,
 }
@@ -27,6 +28,7 @@ impl Default for Stats {
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
             sum: 0.0,
+            sum_of_squares: 0.0,
             count: 0,
             stuck: 0,
         }
@@ -44,6 +46,7 @@ impl Stats {
         self.min = self.min.min(v);
         self.max = self.max.max(v);
         self.sum += v;
+        self.sum_of_squares += v * v;
         self.count += 1;
         if v.abs() < STUCK_SPEED {
             self.stuck += 1;
@@ -56,6 +59,24 @@ impl Stats {
             f64::NAN
         } else {
             self.sum / self.count as f64
+        }
+    }
+
+    /// The root mean square (NaN without samples).
+    pub fn rms(&self) -> f64 {
+        if self.count == 0 {
+            f64::NAN
+        } else {
+            (self.sum_of_squares / self.count as f64).sqrt()
+        }
+    }
+
+    /// The largest magnitude, |min| or |max| (0 without samples: nothing exceeded).
+    pub fn peak(&self) -> f64 {
+        if self.count == 0 {
+            0.0
+        } else {
+            self.min.abs().max(self.max.abs())
         }
     }
 
