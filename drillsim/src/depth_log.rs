@@ -199,16 +199,10 @@ pub fn automatic_interval(drilled: f64, shown: Shown) -> f64 {
     let (_, scale) = shown.axis("m");
     let wanted = drilled * scale / AUTOMATIC_BINS;
     let decade = wanted.log10().floor();
-    let candidates = (-1..=1).flat_map(|k| {
-        [1.0, 2.0, 5.0].map(move |m| m * 10f64.powi(decade as i32 + k))
-    });
+    let candidates =
+        (-1..=1).flat_map(|k| [1.0, 2.0, 5.0].map(move |m| m * 10f64.powi(decade as i32 + k)));
     let nice = candidates
-        .min_by(|a, b| {
-            (a / wanted)
-                .ln()
-                .abs()
-                .total_cmp(&(b / wanted).ln().abs())
-        })
+        .min_by(|a, b| (a / wanted).ln().abs().total_cmp(&(b / wanted).ln().abs()))
         .unwrap_or(wanted);
     nice / scale
 }
@@ -242,16 +236,15 @@ pub fn read(
             .map(|c| results.by_role(c))
             .find(|name| results.column(name).is_some())
     };
-    let source = match (recorded(&HOLE_DEPTH), recorded(&ROP)) {
-        (Some(hole), _) => DepthSource::HoleDepth(hole),
-        (None, Some(rop)) => DepthSource::RopIntegrated(rop),
-        (None, None) => {
-            return Ok(Outcome::NoLog(
+    let source =
+        match (recorded(&HOLE_DEPTH), recorded(&ROP)) {
+            (Some(hole), _) => DepthSource::HoleDepth(hole),
+            (None, Some(rop)) => DepthSource::RopIntegrated(rop),
+            (None, None) => return Ok(Outcome::NoLog(
                 "no depth log: the run recorded neither a hole depth nor an ROP (no bit–rock unit)"
                     .into(),
-            ))
-        }
-    };
+            )),
+        };
     let depth_column = match &source {
         DepthSource::HoleDepth(c) | DepthSource::RopIntegrated(c) => c.clone(),
     };
@@ -483,7 +476,14 @@ mod tests {
     }
 
     fn log(dir: &Path, results: &Results, interval: Option<f64>) -> DepthLog {
-        match read(results, &dir.join("results.csv"), interval, Shown::default()).unwrap() {
+        match read(
+            results,
+            &dir.join("results.csv"),
+            interval,
+            Shown::default(),
+        )
+        .unwrap()
+        {
             Outcome::Log(log) => log,
             Outcome::NoLog(why) => panic!("{why}"),
         }
@@ -531,7 +531,10 @@ mod tests {
         assert!((last.entered - 5.0).abs() < 1e-6, "{}", last.entered);
         assert!((last.left - 11.0).abs() < 1e-12, "{}", last.left);
         assert!((last.bottom - 1000.06).abs() < 1e-3, "{}", last.bottom);
-        assert!((rops[2] - (last.bottom - 1000.04) / 6.0).abs() < 1e-12, "{rops:?}");
+        assert!(
+            (rops[2] - (last.bottom - 1000.04) / 6.0).abs() < 1e-12,
+            "{rops:?}"
+        );
         assert!((rops[2] - 0.02 / 6.0).abs() < 2e-5, "{rops:?}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -17,6 +17,7 @@ mod hole;
 mod keys;
 mod legacy;
 mod monolithic;
+mod mwd;
 mod pack;
 mod platforms;
 mod plots;
@@ -102,6 +103,19 @@ enum Command {
         /// `[simulation] profiles`, else none).
         #[arg(long, value_name = "INTERVAL")]
         profiles: Option<f64>,
+        /// The drilling log's depth bin (depth_log.csv, depth_log.png): a length ("0.05 m",
+        /// "0.2 ft"; a bare number in metres). Default: the scenario's `[simulation]
+        /// log_interval`, else 1, 2 or 5 × 10^k in the depth unit shown, about 30 bins over the
+        /// depth the run drills.
+        #[arg(long, value_name = "LENGTH")]
+        log_interval: Option<String>,
+        /// Write MWD-style downhole channels: mwd.csv, every channel of the BHA's sensors at
+        /// RATE ("100 Hz", "1 kHz"; a bare number in Hz), each sample the mean of the records
+        /// over its period (RATE must divide the record's rate), and mwd_summary.csv, per
+        /// second the lateral and axial g (peak, RMS), the collar speed (min, max, mean) and the
+        /// lateral shocks above 15, 25, 50 g.
+        #[arg(long, value_name = "RATE")]
+        mwd: Option<String>,
     },
     /// Write drilling.ssp (SSP 1.0) from the unit FMUs in a directory.
     ///
@@ -331,6 +345,8 @@ impl RunFlags {
             },
             units: self.units,
             profiles: None,
+            log_interval: None,
+            mwd: None,
         }
     }
 }
@@ -404,20 +420,30 @@ fn main() -> ExitCode {
             monolithic,
             no_plots,
             profiles,
+            log_interval,
+            mwd,
         } => {
             let with = run.with.clone();
-            let args = run::RunArgs {
-                profiles,
-                ..run.args(monolithic, !no_plots)
+            let quantity = |flag: &str, text: Option<String>, si: &str| {
+                text.map(|t| quantity::parse(&t, si).map_err(|e| format!("{flag} {t}: {e}")))
+                    .transpose()
             };
-            match (&args.ssp, scenario) {
+            let args = quantity("--log-interval", log_interval, "m").and_then(|log_interval| {
+                Ok(run::RunArgs {
+                    profiles,
+                    log_interval,
+                    mwd: quantity("--mwd", mwd, "Hz")?,
+                    ..run.args(monolithic, !no_plots)
+                })
+            });
+            args.and_then(|args| match (&args.ssp, scenario) {
                 (Some(_), Some(_)) => Err("give a scenario or --ssp FILE, not both".into()),
                 (Some(_), None) if monolithic => {
                     Err("--monolithic steps the physics of a scenario; it cannot run an SSP".into())
                 }
                 (Some(path), None) => run::run_ssp(path, &args),
                 (None, scenario) => load_with(scenario, &with).and_then(|s| run::run(&s, &args)),
-            }
+            })
         }
         Command::Sweep {
             scenario,

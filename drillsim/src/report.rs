@@ -31,6 +31,8 @@ pub struct Page<'a> {
     pub indicators: &'a str,
     /// the pictures, in the report's folder
     pub pictures: &'a [PathBuf],
+    /// what was not drawn and why (a run that drilled nothing has no depth log)
+    pub notes: Vec<String>,
     /// files beside the report to link: (file name, what it is)
     pub files: Vec<(String, &'a str)>,
     /// a table: header and rows (a sweep's cases)
@@ -88,8 +90,11 @@ fn page(p: &Page) -> Result<Vec<u8>, Fail> {
                         Ok(())
                     })?;
                 }
-                if !p.pictures.is_empty() {
+                if !p.pictures.is_empty() || !p.notes.is_empty() {
                     text(w, "h2", "Pictures")?;
+                    for note in &p.notes {
+                        text(w, "p", note)?;
+                    }
                     for picture in p.pictures {
                         let name = file_name(picture);
                         w.create_element("figure").write_inner_content(|w| {
@@ -152,6 +157,15 @@ pub fn files_in(dir: &Path) -> Vec<(String, &'static str)> {
         ("results-metric.csv", "the same in metric units"),
         ("results-field.csv", "the same in field units"),
         ("profiles.csv", "the along-string profiles"),
+        (
+            "depth_log.csv",
+            "the drilling log: ROP, WOB, speeds, torques and stick-slip per depth bin",
+        ),
+        ("mwd.csv", "the BHA sensors' channels at the --mwd rate"),
+        (
+            "mwd_summary.csv",
+            "the sensors' per-second peaks, RMS, speeds and shock counts",
+        ),
         ("sweep.csv", "one row per case"),
         ("source.json", "what the run was made from"),
     ]
@@ -178,6 +192,7 @@ mod tests {
             warnings: vec!["WOB < set-point".into()],
             indicators: "stick-slip risk level 0 of 3",
             pictures: &pictures,
+            notes: vec!["no depth log: the hole did not deepen".into()],
             files: files_in(&dir),
             table: Some((vec!["case".into()], vec![vec!["1".into()]])),
         };
@@ -189,6 +204,10 @@ mod tests {
         );
         assert!(html.contains("WOB &lt; set-point"));
         assert!(html.contains(r#"<img src="time_series.png""#));
+        assert!(
+            html.contains("<p>no depth log: the hole did not deepen</p>"),
+            "{html}"
+        );
         assert!(html.contains(r#"<a href="summary.json">"#));
         assert!(
             !html.contains("results.csv"),

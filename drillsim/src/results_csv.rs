@@ -54,7 +54,8 @@ mod tests {
 
     #[test]
     fn the_columns_asked_for_come_in_the_order_asked_and_a_torn_line_is_left_out() {
-        let path = std::env::temp_dir().join(format!("drillsim-results-{}.csv", std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("drillsim-results-{}.csv", std::process::id()));
         std::fs::write(
             &path,
             "time [s],bitrock.rop [m/s],bitrock.hole_depth [m]\n0,0,4345.2\n0.001,1e-3,4345.200001\n0.002,1e-3",

@@ -43,6 +43,12 @@ pub struct RunArgs {
     /// `--profiles`: depth profiles every this many seconds into profiles.csv (over the
     /// scenario's `[simulation] profiles`; neither: none, and nothing read for them).
     pub profiles: Option<f64>,
+    /// `--log-interval`: the drilling log's depth bin [m] (over the scenario's `[simulation]
+    /// log_interval`; neither: chosen from the depth drilled).
+    pub log_interval: Option<f64>,
+    /// `--mwd`: write the BHA sensors' channels at this rate [Hz] into mwd.csv and their
+    /// per-second summary into mwd_summary.csv (None: neither).
+    pub mwd: Option<f64>,
 }
 
 /// Parse `unit.variable=value`.
@@ -117,6 +123,13 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
         if !(interval > 0.0 && interval.is_finite()) {
             return Err(format!(
                 "--profiles {interval}: must be a positive number of seconds"
+            ));
+        }
+    }
+    if let Some(interval) = args.log_interval {
+        if !(interval > 0.0 && interval.is_finite()) {
+            return Err(format!(
+                "--log-interval {interval} m: must be a positive length"
             ));
         }
     }
@@ -211,7 +224,13 @@ fn streamed(args: &RunArgs, stop: f64, profiles: Option<&ProfileRecording>) -> R
 /// `--fmus` (FMUs exported before, maybe without an SSP) build the system from the chain.
 pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
     // The numbers first: exporting takes a while, a typo should not wait for it.
-    options(scenario, args)?;
+    let checked = options(scenario, args)?;
+    if let Some(rate) = args.mwd {
+        if scenario.bha.sensors.is_empty() || args.skip.iter().any(|s| s == "bha") {
+            return Err(crate::mwd::no_sensor());
+        }
+        crate::mwd::records_per_sample(rate, checked.record_interval)?;
+    }
     let shown = scenario.shown(args.units.as_deref())?;
     master::stop_on_ctrl_c();
     std::fs::create_dir_all(&args.out)
@@ -241,6 +260,7 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
             shown,
             case: Some(plot_case(scenario)?),
             profiles: ProfileRecording::of(scenario, args, available(&dir, &args.skip)),
+            about: about(scenario, args, shown),
         };
         return run_ssp_with(&dir.join(ssp::FILE_NAME), args, &defaults);
     }
@@ -291,22 +311,31 @@ pub fn run(scenario: &Scenario, args: &RunArgs) -> Result<(), String> {
         kind,
         &units,
     )?;
-    let shown = scenario.shown(args.units.as_deref())?;
-    let sheet = crate::describe::check(scenario, shown).ok();
     let about = About {
-        description: &scenario.meta.description,
-        case_sheet: sheet.as_deref(),
         profiles: profiles.is_some(),
+        ..about(scenario, args, shown)
     };
     finish(&results, &summary, args, shown, plot_case(scenario)?, about)
 }
 
-/// What the report says of the case beside its results, and whether depth profiles were
-/// recorded.
-struct About<'a> {
-    description: &'a str,
-    case_sheet: Option<&'a str>,
+/// What the report and the readings after the run take of the case beside its results: its
+/// description and case sheet, whether depth profiles were recorded, the drilling log's bin.
+#[derive(Debug, Clone, Default)]
+struct About {
+    description: String,
+    case_sheet: Option<String>,
     profiles: bool,
+    log_interval: Option<f64>,
+}
+
+/// A scenario's [`About`] (its profiles said by the run that records them).
+fn about(scenario: &Scenario, args: &RunArgs, shown: crate::shown::Shown) -> About {
+    About {
+        description: scenario.meta.description.clone(),
+        case_sheet: crate::describe::check(scenario, shown).ok(),
+        profiles: false,
+        log_interval: args.log_interval.or(scenario.simulation.log_interval),
+    }
 }
 
 /// What the pictures say of a scenario beside its results: its name, the top drive's speed
@@ -413,6 +442,10 @@ pub fn run_ssp(path: &Path, args: &RunArgs) -> Result<(), String> {
         shown,
         case: None,
         profiles: None,
+        about: About {
+            log_interval: args.log_interval,
+            ..About::default()
+        },
     };
     run_ssp_with(path, args, &defaults)
 }
@@ -432,6 +465,9 @@ struct SspDefaults {
     case: Option<plots::Case>,
     /// The depth profiles to record, when asked for (a scenario's run only).
     profiles: Option<ProfileRecording>,
+    /// The case's description, case sheet and drilling log's bin (a scenario's, when it is
+    /// one's SSP).
+    about: About,
 }
 
 fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(), String> {
@@ -493,6 +529,24 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
     options
         .check()
         .map_err(|e| format!("{}: {e}", path.display()))?;
+    if let Some(rate) = args.mwd {
+        crate::mwd::records_per_sample(rate, options.record_interval)?;
+        let gauge = |s: &&Box<dyn master::slave::Slave>| {
+            s.variables().iter().any(|v| v.name.starts_with("sensor["))
+        };
+        let bha = loaded.system.roles().into_iter().find(|(r, _)| r == "bha");
+        let has_gauge = bha.is_some_and(|(_, component)| {
+            loaded
+                .system
+                .slaves
+                .iter()
+                .filter(|s| s.name() == component)
+                .any(|s| gauge(&s))
+        });
+        if !has_gauge {
+            return Err(crate::mwd::no_sensor());
+        }
+    }
     let options = Options {
         recording: streamed(args, options.stop, defaults.profiles.as_ref()),
         ..options
@@ -534,9 +588,8 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         &units,
     )?;
     let about = About {
-        description: "",
-        case_sheet: None,
         profiles: defaults.profiles.is_some(),
+        ..defaults.about.clone()
     };
     finish(&results, &summary, args, defaults.shown, case, about)
 }
@@ -605,6 +658,7 @@ fn finish(
     about: About,
 ) -> Result<(), String> {
     let mut pictures = Vec::new();
+    let mut notes = Vec::new();
     let title = case.name.clone();
     if about.profiles {
         eprintln!(
@@ -612,16 +666,52 @@ fn finish(
             args.out.join(crate::profiles::FILE_NAME).display()
         );
     } else {
-        // An earlier run's profiles in this folder would read as this run's.
-        for stale in [crate::profiles::FILE_NAME, "profiles.png"] {
-            let path = args.out.join(stale);
-            if path.exists() && std::fs::remove_file(&path).is_ok() {
-                eprintln!(
-                    "drillsim: removed {} of an earlier run (no --profiles this time)",
-                    path.display()
-                );
+        remove_stale(
+            &args.out,
+            &[crate::profiles::FILE_NAME, "profiles.png"],
+            "no --profiles",
+        );
+    }
+    let record = args.out.join("results.csv");
+    let log = match crate::depth_log::read(results, &record, about.log_interval, shown)? {
+        crate::depth_log::Outcome::Log(log) => {
+            let path = args.out.join(crate::depth_log::FILE_NAME);
+            crate::depth_log::write_csv(&log, &path, shown)?;
+            eprintln!(
+                "drillsim: drilling log in {} ({} bins of {}{})",
+                path.display(),
+                log.bins.len(),
+                crate::depth_log::interval_label(log.interval, shown),
+                if log.automatic {
+                    ", chosen for the depth drilled; --log-interval sets another"
+                } else {
+                    ""
+                }
+            );
+            Some(log)
+        }
+        crate::depth_log::Outcome::NoLog(why) => {
+            eprintln!("drillsim: {why}");
+            remove_stale(
+                &args.out,
+                &[crate::depth_log::FILE_NAME, "depth_log.png"],
+                "no depth drilled",
+            );
+            notes.push(why);
+            None
+        }
+    };
+    match args.mwd {
+        Some(rate) => {
+            for file in crate::mwd::write(results, &record, &args.out, rate, shown)? {
+                eprintln!("drillsim: wrote {}", file.display());
             }
         }
+        None => remove_stale(
+            &args.out,
+            &[crate::mwd::CHANNELS_FILE, crate::mwd::SUMMARY_FILE],
+            "no --mwd",
+        ),
     }
     if args.plots {
         let case = plots::Case {
@@ -629,6 +719,11 @@ fn finish(
             ..case
         };
         for file in plots::draw(results, &args.out, &case, shown)? {
+            eprintln!("drillsim: wrote {}", file.display());
+            pictures.push(file);
+        }
+        if let Some(log) = &log {
+            let file = plots::draw_depth_log(log, &args.out, &case, shown)?;
             eprintln!("drillsim: wrote {}", file.display());
             pictures.push(file);
         }
@@ -669,8 +764,9 @@ fn finish(
     print!("{digest}");
     let page = crate::report::Page {
         title: &title,
-        description: about.description,
-        case_sheet: about.case_sheet,
+        description: &about.description,
+        case_sheet: about.case_sheet.as_deref(),
+        notes,
         warnings: summary["warnings"]
             .as_array()
             .into_iter()
@@ -689,6 +785,20 @@ fn finish(
             "run stopped early: {reason} (results so far written)"
         )),
         None => Ok(()),
+    }
+}
+
+/// Removes `names` from `dir` where an earlier run left them: they would read as this run's
+/// (`why`: what this run did not do).
+fn remove_stale(dir: &Path, names: &[&str], why: &str) {
+    for name in names {
+        let path = dir.join(name);
+        if path.exists() && std::fs::remove_file(&path).is_ok() {
+            eprintln!(
+                "drillsim: removed {} of an earlier run ({why} this time)",
+                path.display()
+            );
+        }
     }
 }
 
@@ -1144,6 +1254,8 @@ mod tests {
             isolation: master::isolated::Isolation::default(),
             units: None,
             profiles,
+            log_interval: None,
+            mwd: None,
         }
     }
 

@@ -83,6 +83,14 @@ pub struct Simulation {
         skip_serializing_if = "Option::is_none"
     )]
     pub profiles: Option<f64>,
+    /// The drilling log's depth bin [m] (`--log-interval` overrides it; absent: about 30 bins
+    /// over the depth the run drills).
+    #[serde(
+        default,
+        deserialize_with = "quantity::de::optional::length",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub log_interval: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -519,6 +527,9 @@ impl Scenario {
         if let Some(interval) = self.simulation.profiles {
             c.positive("simulation.profiles", interval);
         }
+        if let Some(interval) = self.simulation.log_interval {
+            c.positive("simulation.log_interval", interval);
+        }
         c.that(self.simulation.step <= self.simulation.stop_time, || {
             format!(
                 "simulation.step = {} is longer than simulation.stop_time = {}",
@@ -711,6 +722,17 @@ mod tests {
             e.contains("simulation.profiles = -1: must be a positive number"),
             "{e}"
         );
+        // The drilling log's bin: a length, positive.
+        assert_eq!(s.simulation.log_interval, None);
+        let s = checked(&["simulation.log_interval=\"2 in\""]).expect("valid");
+        assert!((s.simulation.log_interval.unwrap() - 0.0508).abs() < 1e-15);
+        let e = checked(&["simulation.log_interval=0"]).unwrap_err();
+        assert!(
+            e.contains("simulation.log_interval = 0: must be a positive number"),
+            "{e}"
+        );
+        let e = checked(&["simulation.log_interval=\"5 s\""]).unwrap_err();
+        assert!(e.contains("simulation.log_interval"), "{e}");
         // The file's own drive is direct-on-line: a mitigating mode is refused by the unit,
         // named by the scenario's key and the FMU parameter.
         let e = checked(&["top_drive.control.mode=soft_torque"]).unwrap_err();

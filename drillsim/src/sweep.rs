@@ -371,6 +371,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
         warnings: Vec::new(),
         indicators: "",
         pictures: &pictures,
+        notes: Vec::new(),
         files: crate::report::files_in(&run.out),
         table: Some(table),
     };
