@@ -47,6 +47,16 @@ pub fn trajectory(s: &Scenario, shown: Shown) -> String {
     )
 }
 
+/// Where the trajectory picture of the case is: `check` writes no folder, `run` draws it.
+pub fn trajectory_picture() -> String {
+    format!(
+        "trajectory picture: `drillsim run` draws {} (plan view and vertical section of the \
+         survey, the string and the BHA at the bit's depth) into its --out folder, out/{0} by \
+         default\n",
+        crate::plots::TRAJECTORY_FILE
+    )
+}
+
 fn describe(s: &Scenario, bha: &fmu_bha::Config, shown: Shown) -> Result<String, String> {
     let q = |v: f64, si: &str, d: usize| shown.q(v, si, d);
     let mut out = vec![format!("{}: {}", s.meta.name, s.meta.description)];

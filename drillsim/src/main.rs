@@ -526,7 +526,7 @@ fn main() -> ExitCode {
         }
         Command::Check { scenario, units } => load(scenario)
             .and_then(|s| describe::check(&s, s.shown(units.as_deref())?))
-            .map(|text| print!("{text}")),
+            .map(|text| print!("{text}{}", describe::trajectory_picture())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -165,6 +165,9 @@ impl Case {
     }
 }
 
+/// The trajectory picture's file (`drillsim check` names it).
+pub const TRAJECTORY_FILE: &str = "trajectory.png";
+
 /// A picture of a run, planned: what it draws, its titles and axes.
 #[derive(Debug, Clone)]
 pub enum Figure {
@@ -178,7 +181,7 @@ impl Figure {
         match self {
             Figure::Time(f) => &f.file,
             Figure::Orbits(_) => "orbits.png",
-            Figure::Trajectory(_) => "trajectory.png",
+            Figure::Trajectory(_) => TRAJECTORY_FILE,
         }
     }
 
