@@ -23,6 +23,7 @@ impl Dimension {
             (1, 1, -2, 0, 0) => "a force",
             (1, 2, -2, 0, 0) => "a torque (or energy)",
             (0, 0, -1, 0, 1) => "an angular speed",
+            (0, 0, -1, 0, 0) => "a frequency",
             (0, 1, -1, 0, 0) => "a speed",
             (1, -1, -2, 0, 0) => "a pressure (or stress)",
             (1, -3, 0, 0, 0) => "a density",
