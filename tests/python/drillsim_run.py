@@ -19,15 +19,19 @@ def require(fmu_dir, *units):
         pytest.skip(f"needs {', '.join(m + '.fmu' for m in missing)}: not exported by drillsim build yet")
 
 
+def table(path):
+    """A CSV with `name [unit]` headers as a numpy record array named without the units."""
+    with open(path) as f:
+        header = [h.split(" [")[0] for h in f.readline().strip().split(",")]
+    return np.genfromtxt(path, delimiter=",", skip_header=1, names=header, deletechars="")
+
+
 class Run:
     def __init__(self, out):
         self.out = pathlib.Path(out)
         self.summary = json.loads((self.out / "summary.json").read_text())
         # The header is `name [unit]` per column (SI, the FMUs' units): names without units.
-        path = self.out / "results.csv"
-        with open(path) as f:
-            header = [h.split(" [")[0] for h in f.readline().strip().split(",")]
-        data = np.genfromtxt(path, delimiter=",", skip_header=1, names=header, deletechars="")
+        data = table(self.out / "results.csv")
         self.data = data
         self.names = list(data.dtype.names)
 
@@ -39,10 +43,10 @@ class Run:
         return self.data[name][t >= t[-1] - seconds]
 
 
-def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True, withs=()):
+def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True, withs=(), extra=()):
     """`drillsim run` with the FMUs in fmu_dir (None: export them from the scenario into
-    out/fmus); scenario is a name in scenarios/ or a path. Returns a Run (or the
-    CompletedProcess if check=False and it failed)."""
+    out/fmus); scenario is a name in scenarios/ or a path; extra: further arguments. Returns
+    a Run with the run's stderr (or the CompletedProcess if check=False and it failed)."""
     cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run"]
     if scenario:
         path = pathlib.Path(scenario)
@@ -68,9 +72,12 @@ def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False
         cmd += ["--set", s]
     for w in withs:
         cmd += ["--with", w]
+    cmd += list(extra)
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:
         if check:
             raise AssertionError(f"{' '.join(cmd)} failed:\n{done.stderr[-3000:]}")
         return done
-    return Run(out)
+    run = Run(out)
+    run.stderr = done.stderr
+    return run

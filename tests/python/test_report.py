@@ -27,7 +27,8 @@ def report(tmp_path_factory):
 def test_the_report_shows_the_case_its_indicators_and_every_picture(report):
     html = report.read_text()
     for part in ["<h1>vertical-stick-slip</h1>", "Indicators and risk levels", "stick-slip risk level",
-                 "The case (drillsim check)", "time_series.png", "stick_slip_trend.png", "spectrum.png",
+                 "The case (drillsim check)", "time_series.png", "stick_slip_trend.png", "spectrum.png", "depth_log.png",
+                 '<a href="depth_log.csv">',
                  '<a href="summary.json">']:
         assert part in html, part
 
