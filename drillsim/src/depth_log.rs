@@ -268,7 +268,8 @@ pub fn read(
         )));
     };
     let drilled = end - start;
-    if !(drilled >= NOT_DRILLED) {
+    // (NaN, a depth that is no number, counts as not drilled)
+    if drilled.is_nan() || drilled < NOT_DRILLED {
         return Ok(Outcome::NoLog(format!(
             "no depth log: the hole did not deepen from {} in {}: the bit stayed off bottom or \
              did not cut (the summary's warnings say why)",
@@ -279,7 +280,7 @@ pub fn read(
     let automatic = interval.is_none();
     let interval = interval.unwrap_or_else(|| automatic_interval(drilled, shown));
     let count = (drilled / interval).ceil() + 1.0;
-    if !(count <= MOST_BINS as f64) {
+    if count.is_nan() || count > MOST_BINS as f64 {
         return Err(format!(
             "--log-interval {}: {count:.0} bins over the {} drilled; at most {MOST_BINS} (a longer interval)",
             interval_label(interval, shown),

@@ -76,23 +76,12 @@ struct Sensor {
 
 /// One second of the summary: per sensor the lateral and axial accelerations and speed, and
 /// the shocks that started in it per threshold.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 struct Second {
     lateral: Stats,
     axial: Stats,
     speed: Stats,
     shocks: [usize; 3],
-}
-
-impl Default for Second {
-    fn default() -> Self {
-        Second {
-            lateral: Stats::default(),
-            axial: Stats::default(),
-            speed: Stats::default(),
-            shocks: [0; 3],
-        }
-    }
 }
 
 /// Writes mwd.csv and mwd_summary.csv into `dir` from results.csv (`csv`) at `rate` [Hz], in

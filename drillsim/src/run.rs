@@ -531,7 +531,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
         .map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(rate) = args.mwd {
         crate::mwd::records_per_sample(rate, options.record_interval)?;
-        let gauge = |s: &&Box<dyn master::slave::Slave>| {
+        let gauge = |s: &dyn master::slave::Slave| {
             s.variables().iter().any(|v| v.name.starts_with("sensor["))
         };
         let bha = loaded.system.roles().into_iter().find(|(r, _)| r == "bha");
@@ -541,7 +541,7 @@ fn run_ssp_with(path: &Path, args: &RunArgs, defaults: &SspDefaults) -> Result<(
                 .slaves
                 .iter()
                 .filter(|s| s.name() == component)
-                .any(|s| gauge(&s))
+                .any(|s| gauge(s.as_ref()))
         });
         if !has_gauge {
             return Err(crate::mwd::no_sensor());

@@ -228,7 +228,10 @@ impl DepthLogFigure {
                 quantity: "time stuck".into(),
                 unit: "%".into(),
                 curves: vec![LogCurve::line(
-                    format!("|bit speed| < {} rad/s", crate::risk::STUCK_SPEED),
+                    format!(
+                        "|bit speed| < {}",
+                        shown.qs(crate::risk::STUCK_SPEED, "rad/s", 2)
+                    ),
                     0,
                     stuck,
                 )],
@@ -391,7 +394,7 @@ impl DepthLogFigure {
             .curves
             .iter()
             .filter(|c| matches!(c.style, Style::Line(_)))
-            .all(|c| c.values.iter().all(|v| !(v.0.abs() > 0.0)));
+            .all(|c| c.values.iter().all(|v| v.0 == 0.0 || v.0.is_nan()));
         if zero {
             // said, so that an empty-looking track reads as a measured 0, not a failure
             let (w, _) = plot.dim_in_pixel();
