@@ -111,6 +111,8 @@ pub struct Bin {
     pub left: f64,
     /// Per channel of the log (in [`DepthLog::channels`] order), the records in that time.
     pub stats: Vec<Stats>,
+    /// How many records that time holds.
+    pub records: usize,
 }
 
 impl Bin {
@@ -271,8 +273,8 @@ pub fn read(
     // (NaN, a depth that is no number, counts as not drilled)
     if drilled.is_nan() || drilled < NOT_DRILLED {
         return Ok(Outcome::NoLog(format!(
-            "no depth log: the hole did not deepen from {} in {}: the bit stayed off bottom or \
-             did not cut (the summary's warnings say why)",
+            "no depth log: the hole did not deepen from {} in {}: the bit stayed off bottom, or \
+             on bottom it did not cut (a WOB below the bit–rock law's threshold)",
             shown.q(start, "m", 3),
             crate::plots::span(span.0, span.1),
         )));
@@ -314,6 +316,7 @@ pub fn read(
     let bins = edges.len() - 1;
     let mut passed = vec![f64::NAN; edges.len()];
     let mut stats = vec![vec![Stats::default(); channels.len()]; bins];
+    let mut records = vec![0usize; bins];
     let mut depth = Depth::of(&source);
     let mut previous: Option<(f64, f64)> = None;
     let mut next_edge = 0;
@@ -333,11 +336,13 @@ pub fn read(
         // the first bin starts with the last such record.
         if d <= start {
             stats[0].iter_mut().for_each(|s| *s = Stats::default());
+            records[0] = 0;
         }
         let bin = edges[1..bins].partition_point(|e| *e <= d);
         for (s, v) in stats[bin].iter_mut().zip(&r[2..]) {
             s.offer(*v);
         }
+        records[bin] += 1;
     })?;
     passed[bins] = span.1;
     let bins = (0..bins)
@@ -347,6 +352,7 @@ pub fn read(
             entered: passed[k],
             left: passed[k + 1],
             stats: stats[k].clone(),
+            records: records[k],
         })
         .collect();
     Ok(Outcome::Log(DepthLog {
@@ -421,7 +427,6 @@ pub fn write_csv(log: &DepthLog, path: &Path, shown: Shown) -> Result<(), String
                 row.push(value(s.max));
             }
         }
-        let records = bin.stats.first().map_or(0, |s| s.count);
         if let Some(s) = log.stats(bin, "bit_speed") {
             let (severity, stuck) = if s.count == 0 {
                 (f64::NAN, f64::NAN)
@@ -431,7 +436,7 @@ pub fn write_csv(log: &DepthLog, path: &Path, shown: Shown) -> Result<(), String
             row.push(number(severity));
             row.push(number(stuck));
         }
-        row.push(records.to_string());
+        row.push(bin.records.to_string());
         w.write_record(&row).map_err(fail)?;
     }
     w.flush().map_err(|e| format!("{}: {e}", path.display()))
@@ -510,7 +515,8 @@ mod tests {
         let first = &log.bins[0];
         assert!((first.entered - 1.0).abs() < 1e-9, "{}", first.entered);
         let wob = log.stats(first, "wob").unwrap();
-        assert!((99..=101).contains(&wob.count), "{}", wob.count);
+        assert!((99..=101).contains(&first.records), "{}", first.records);
+        assert_eq!(wob.count, first.records);
         assert!((wob.mean() - 1e5).abs() < 1e-6);
         std::fs::remove_dir_all(&dir).unwrap();
     }

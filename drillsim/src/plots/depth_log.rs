@@ -513,6 +513,7 @@ mod tests {
                     entered: t,
                     left: t + time,
                     stats,
+                    records: 2,
                 };
                 t += time;
                 bin
