@@ -5,6 +5,7 @@
 //! and then drawn, so what the axes say is checked without reading pixels.
 
 pub mod broomstick;
+mod depth_log;
 mod orbits;
 mod overlay;
 mod profiles;
@@ -20,7 +21,8 @@ use plotters::prelude::*;
 
 use master::Results;
 
-pub use orbits::OrbitFigure;
+pub use depth_log::DepthLogFigure;
+pub use orbits::{span, OrbitFigure};
 pub use overlay::overlay;
 pub use profiles::ProfileFigure;
 pub use stability_map::stability_map;
@@ -29,7 +31,8 @@ pub use trajectory::TrajectoryFigure;
 
 use crate::hole::Hole;
 use crate::results::{
-    pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_TORQUE, TOB, WOB,
+    pick_full, probe_distance, probes, sensors, BIT_SPEED, HOOK_LOAD, ROP, SURFACE_SPEED,
+    SURFACE_TORQUE, TOB, WOB, WOB_TARGET,
 };
 use crate::shown::Shown;
 
@@ -41,10 +44,6 @@ const SENSOR_FIELDS: [&str; 4] = [
     "acceleration_axial",
     "speed",
 ];
-/// The surface (quill) speed drawn beside the bit's.
-const SURFACE_SPEED: [&str; 2] = ["topdrive.quill_speed", "drillstring.top_speed"];
-/// The WOB the auto-driller's loop tracks (its set-point through its ramp).
-const WOB_TARGET: [&str; 1] = ["topdrive.wob_target"];
 
 /// The columns [`draw`] reads (`role.variable`, `*` any probe): what a streamed run keeps of
 /// the whole run for its plots.
@@ -166,6 +165,9 @@ impl Case {
     }
 }
 
+/// The trajectory picture's file (`drillsim check` names it).
+pub const TRAJECTORY_FILE: &str = "trajectory.png";
+
 /// A picture of a run, planned: what it draws, its titles and axes.
 #[derive(Debug, Clone)]
 pub enum Figure {
@@ -179,7 +181,7 @@ impl Figure {
         match self {
             Figure::Time(f) => &f.file,
             Figure::Orbits(_) => "orbits.png",
-            Figure::Trajectory(_) => "trajectory.png",
+            Figure::Trajectory(_) => TRAJECTORY_FILE,
         }
     }
 
@@ -210,8 +212,7 @@ fn probe_label(results: &Results, k: usize, shown: Shown) -> String {
     }
 }
 
-/// Standard gravity, the g a downhole gauge reports in [m/s²].
-const G: f64 = 9.80665;
+use crate::risk::G;
 
 /// The pictures of a run: what the units that ran recorded allows.
 pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
@@ -494,6 +495,19 @@ pub fn draw(
         }
     }
     Ok(written)
+}
+
+/// depth_log.png of `log` into `dir`; the file written.
+pub fn draw_depth_log(
+    log: &crate::depth_log::DepthLog,
+    dir: &Path,
+    case: &Case,
+    shown: Shown,
+) -> Result<PathBuf, String> {
+    register_font();
+    let path = dir.join("depth_log.png");
+    DepthLogFigure::of(log, case, shown).draw(&path)?;
+    Ok(path)
 }
 
 /// profiles.png from the snapshots of `csv` over the summary's window before `simulated`
