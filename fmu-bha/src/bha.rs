@@ -334,6 +334,8 @@ impl Bha {
         }
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
+        // Kick–drift–kick, the second half kick of one internal step and the first of the next
+        // taken as one (the same loads: the leapfrog's own economy, one damper solve fewer).
         for k in 0..substeps {
             self.kick(0.5 * dt);
             self.drift(dt);
@@ -583,13 +585,11 @@ impl Bha {
                     props: &a.props[j],
                     state: &self.state.bodies[j],
                     rot: &self.loads.rot[j],
-                    omega: self.loads.omega[j],
                 },
                 &Side {
                     props: &a.props[j + 1],
                     state: &self.state.bodies[j + 1],
                     rot: &self.loads.rot[j + 1],
-                    omega: self.loads.omega[j + 1],
                 },
             );
             math::add_assign(&mut self.loads.force[j], loads.lower_force);
@@ -617,7 +617,14 @@ impl Bha {
                 a.motor_spring,
                 h,
             );
-            let t_in = math::scale(torque, axis);
+            // The constant-speed damper on the relative spin is the kicks' (implicit, with the
+            // chain's): the loads keep the rest, its pull towards the set speed included.
+            let damper = if cfg.mud_motor.mode == MotorMode::ConstantSpeed {
+                -a.motor_spring.1 * rel.1
+            } else {
+                0.0
+            };
+            let t_in = math::scale(torque - damper, axis);
             math::add_assign(
                 &mut self.loads.torque[0],
                 math::mat_t_vec(&self.loads.rot[0], t_in),
@@ -647,14 +654,6 @@ impl Bha {
                 }
             }
         }
-        // The kicks take the joints' and the motor's dampers implicitly (linear, about the
-        // straight BHA): the loads keep what the exact ones differ from them by.
-        let loads = &mut self.loads;
-        self.implicit
-            .joint_damper_loads(&self.state.bodies, &loads.rot, |i, f, t| {
-                math::sub_assign(&mut loads.force[i], f);
-                math::sub_assign(&mut loads.torque[i], t);
-            });
     }
 
     /// Loads from the inputs: the top connection (port motion extrapolated from the start of
@@ -692,42 +691,37 @@ impl Bha {
             self.assembly.top_z0 + inp.top_position + inp.top_velocity * dt,
         ];
         let d = math::sub(math::add(s.position, lever), port);
+        // The top point's axial velocity, for the axial damper's share of the output.
         let w_in = math::mat_vec(r, s.angular_velocity);
-        let v = math::sub(
-            math::add(s.velocity, math::cross(w_in, lever)),
-            [0.0, 0.0, inp.top_velocity],
-        );
-        let pull = [
-            k.lateral * d[0] + k.lateral_damping * v[0],
-            k.lateral * d[1] + k.lateral_damping * v[1],
-            k.axial * d[2] + k.axial_damping * v[2],
+        let point_velocity = s.velocity[2] + math::cross(w_in, lever)[2];
+        // The springs here; the dampers (on the point's velocity relative to the port, and
+        // bending and torsion) are linear in the chain's coordinates and the kicks take them
+        // implicitly ([`Implicit::damp`]), all but the port's own motion, which pulls here.
+        let f = [
+            -k.lateral * d[0],
+            -k.lateral * d[1],
+            -k.axial * d[2] + k.axial_damping * inp.top_velocity,
         ];
-        let f = math::scale(-1.0, pull);
         let mut t = math::mat_t_vec(r, math::cross(lever, f));
         // Parasitic bending spring holding the top body's axis on the hole axis (potential
-        // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints), and its damper.
+        // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints).
         let q = s.attitude;
         let kv = [k.bending * q.v[0], k.bending * q.v[1], 0.0];
         math::sub_assign(
             &mut t,
             math::scale(2.0, math::add(math::scale(q.w, kv), math::cross(kv, q.v))),
         );
-        t[0] -= k.bending_damping * s.angular_velocity[0];
-        t[1] -= k.bending_damping * s.angular_velocity[1];
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
         let spring = k.torsion * twist;
-        t[2] += spring + k.torsion_damping * (inp.top_speed - s.angular_velocity[2]);
-        // The kicks take the dampers implicitly (linear, the port's motion left to the loads):
-        // the loads keep what the exact ones differ from them by.
-        let (f_lin, t_lin) = self.implicit.top_damper_load(s, r);
-        self.loads.top = (math::sub(f, f_lin), math::sub(t, t_lin));
+        t[2] += spring + k.torsion_damping * inp.top_speed;
+        self.loads.top = (f, t);
         // Compression positive: the string pushes the BHA downhole (f_z > 0). The dampers at
         // the rates of the last step (`stepped_port_rates`).
         let (v_step, w_step) = self
             .state
             .stepped_port_rates
             .unwrap_or((inp.top_velocity, inp.top_speed));
-        self.outputs.top_force = f[2] + k.axial_damping * (v_step - inp.top_velocity);
+        self.outputs.top_force = -k.axial * d[2] - k.axial_damping * (point_velocity - v_step);
         self.outputs.top_torque = spring + k.torsion_damping * (w_step - s.angular_velocity[2]);
     }
 

@@ -14,19 +14,20 @@
 //! bodies (1.2e4 rad/s) is computed at about half its frequency at h = 3e-4 s, while a mode of
 //! 1e3 rad/s moves by 1 %.
 //!
-//! **Dampers.** Each half kick solves (M + (h/2) C) v' = M v_e for the kicked velocities v_e
-//! (backward Euler over the half kick, as the torsional dampers were before, now for all the
-//! chain's dampers: stable for any h c/m, exact in a steady slip). The loads keep what the
-//! exact dampers differ from C v by at the velocities they are evaluated at, so nothing is
-//! counted twice and the model is the one it was.
+//! **Dampers.** The joints' and the top connection's dampers (Appx C) are linear in the chain's
+//! coordinates, and each half kick takes them by backward Euler, (M + (h/2) C) v' = M v_e for
+//! the explicitly kicked velocities v_e, as the torsional ones were taken before: stable for
+//! any h c/m, exact in a steady slip. They act on the relative velocities of the joints' end
+//! points with the levers along the bodies' axes, and on the relative rotation across and
+//! about them; the loads (`joint::evaluate`) hold the springs only.
 //!
 //! **Why it is cheap.** About the straight BHA every joint is isotropic across its axis
 //! (shear, shear, axial; bending, bending, torsion), so K and C do not turn with the spin, and
 //! the six degrees of freedom of every body fall into four chains that do not couple: lateral
 //! x with tilt θ_y, lateral y with −θ_x (the same matrix), axial z, and spin θ_z. Each is
 //! tridiagonal (2×2 blocks laterally), factored once per step size by the Thomas algorithm; a
-//! solve is two sweeps of a few multiply–adds per body. Coordinates: per body its translation,
-//! its rotation across its axis and its spin about it ([`to_chain`]).
+//! solve is two sweeps of a few multiply–adds per body. Coordinates: per body its velocity and
+//! angular velocity in a frame that follows its tilt but not its spin ([`tilt_frame`]).
 
 use crate::assembly::Assembly;
 use crate::math::{self, Mat3, Vec3};
@@ -78,7 +79,8 @@ impl ChainOperator {
         )
     }
 
-    /// The dampers in parallel with them.
+    /// The dampers in parallel with them (explicit, the constant-speed motor's, 500 N·m·s/rad
+    /// between the bit's 0.2 and the housing body's 0.17 kg·m², held the step at 1.6e-4 s).
     pub(crate) fn damping(a: &Assembly) -> Self {
         let motor = constant_speed(a).then_some(a.motor_spring.1);
         Self::of(a, motor, |j| Coefficients {
@@ -494,8 +496,15 @@ impl Implicit {
         let mut work = std::mem::take(&mut self.work);
         self.drift_of(h, &mut work, anchors);
         for (w, r) in work.iter_mut().zip(rot) {
-            let (_, spin) = from_chain(w, r);
-            w[3..].copy_from_slice(&spin);
+            let (velocity, spin) = from_chain(w, r);
+            *w = [
+                velocity[0],
+                velocity[1],
+                velocity[2],
+                spin[0],
+                spin[1],
+                spin[2],
+            ];
         }
         self.work = work;
         &self.work
@@ -564,38 +573,11 @@ impl Implicit {
         }
         split(y, &rot[i])
     }
-
-    /// The joints' linear dampers' load on every body at the bodies' velocities.
-    pub(crate) fn joint_damper_loads(
-        &mut self,
-        bodies: &[crate::body::BodyState],
-        rot: &[Mat3],
-        mut each: impl FnMut(usize, Vec3, Vec3),
-    ) {
-        self.gather(bodies, rot);
-        for (i, r) in rot.iter().enumerate().take(self.work.len()) {
-            let (f, t) = split(self.damping.joint_load_on(i, &self.work), r);
-            each(i, f, t);
-        }
-    }
-
-    /// The top connection's linear dampers' load on the last body at its velocity.
-    pub(crate) fn top_damper_load(
-        &self,
-        body: &crate::body::BodyState,
-        rot: &Mat3,
-    ) -> (Vec3, Vec3) {
-        split(self.damping.top_load(&to_chain(body, rot)), rot)
-    }
 }
 
 /// A body's velocity in the chain's coordinates: the translation (inertial), the rotation
 /// across its own axis (its inertial x and y; the z follows, the rotation being square to the
-/// axis) and the spin about its own axis. In them the spin of a tilted body does not read as a
-/// shear rate at its ends, neighbours turning relative to each other (the motor's bearing) do
-/// not turn their joint's matrix, the internal forces balance in inertial components (the
-/// lateral momentum is kept), and the kinetic energy is ½ m v² + ½ I_x |ω⊥|² + ½ I_z ω_s²
-/// exactly: K and C are those of the straight BHA up to the bodies' small tilt.
+/// axis) and the spin about its own axis.
 fn to_chain(s: &crate::body::BodyState, rot: &Mat3) -> Dofs {
     let axis = math::column_z(rot);
     let spin = s.angular_velocity[2];
@@ -700,24 +682,88 @@ mod tests {
         );
     }
 
-    /// The loads keep only what the exact dampers differ from the linear ones by: straight,
-    /// nothing (the kicks take C), while C itself is the exact dampers' derivative.
+    /// The loads hold no damper of the chain (the kicks take them), and C is the joints' and
+    /// the top connection's dampers as the thesis writes them (eq 5.8–5.9, Appx C), computed
+    /// here on their own at the straight BHA: c (v_A − v_B) at the end points, c_r (ω_l − ω_u),
+    /// and the top's on its point's velocity and its rotation.
     #[test]
-    fn loads_leave_the_linear_dampers_to_the_kicks() {
+    fn the_kicks_dampers_are_the_joints_and_the_tops() {
         let mut bha = unloaded();
+        bha.assembly.config.mud_motor.mode = MotorMode::None;
+        bha.implicit = Implicit::default();
         let base = bha.state.bodies.clone();
-        let c = ChainOperator::damping(&bha.assembly);
-        let dim = 6 * base.len();
+        let a = bha.assembly.clone();
+        let c = ChainOperator::damping(&a);
+        let n = base.len();
+        let dim = 6 * n;
+        let cross = crate::math::cross;
         for seed in 0..4 {
             let v = perturbation(dim, seed, 1e-2);
+            let at = |i: usize| -> (Vec3, Vec3) {
+                (
+                    [v[6 * i], v[6 * i + 1], v[6 * i + 2]],
+                    [v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]],
+                )
+            };
+            let mut want = vec![0.0; dim];
+            let mut add = |i: usize, f: Vec3, t: Vec3| {
+                for k in 0..3 {
+                    want[6 * i + k] += f[k];
+                    want[6 * i + 3 + k] += t[k];
+                }
+            };
+            for (j, joint) in a.joints.iter().enumerate() {
+                let (r_a, r_b) = (
+                    [0.0, 0.0, -a.props[j].half_length],
+                    [0.0, 0.0, a.props[j + 1].half_length],
+                );
+                let ((vl, wl), (vu, wu)) = (at(j), at(j + 1));
+                let gap_rate =
+                    math::sub(math::add(vl, cross(wl, r_a)), math::add(vu, cross(wu, r_b)));
+                let f = math::scale(joint.translational_damping, gap_rate);
+                let mut w_rel = math::sub(wl, wu);
+                if joint.bearing {
+                    w_rel[2] = 0.0;
+                }
+                let t = math::scale(joint.rotational_damping, w_rel);
+                add(
+                    j,
+                    math::scale(-1.0, f),
+                    math::sub(cross(r_a, math::scale(-1.0, f)), t),
+                );
+                add(j + 1, f, math::add(cross(r_b, f), t));
+            }
+            let top = a.top.expect("the default BHA hangs from the port");
+            let lever = [0.0, 0.0, -a.props[n - 1].half_length];
+            let (vt, wt) = at(n - 1);
+            let point = math::add(vt, cross(wt, lever));
+            let f = [
+                -top.lateral_damping * point[0],
+                -top.lateral_damping * point[1],
+                -top.axial_damping * point[2],
+            ];
+            let t = [
+                -top.bending_damping * wt[0],
+                -top.bending_damping * wt[1],
+                -top.torsion_damping * wt[2],
+            ];
+            add(n - 1, f, math::add(cross(lever, f), t));
+            let got = loads(&c, &v);
+            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let worst = got
+                .iter()
+                .zip(&want)
+                .fold(0.0f64, |m, (g, w)| m.max((g - w).abs()));
+            assert!(
+                worst < 1e-12 * scale,
+                "C v differs by {worst:e} of {scale:e}"
+            );
             let mut left = vec![0.0; dim];
             directional(&mut bha, &base, &v, Perturb::Velocity, &mut left);
-            let cv = loads(&c, &v);
-            let scale = cv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let worst = left.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let kept = left.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             assert!(
-                worst < 1e-6 * scale,
-                "the loads keep {worst:e} of dampers of {scale:e}"
+                kept < 1e-9 * scale,
+                "the loads keep {kept:e} of dampers of {scale:e}"
             );
         }
     }

@@ -402,14 +402,18 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
     // still).
     let mut implicit = crate::implicit::Implicit::new(&bha.assembly);
     let mut chain = vec![[0.0; 6]; dim / 6];
-    let mut through = |v: &mut [f64], drift: bool| {
+    enum Solve {
+        Kick(f64),
+        Drift,
+    }
+    use Solve::{Drift, Kick};
+    let mut through = |v: &mut [f64], solve: Solve| {
         for (c, v) in chain.iter_mut().zip(v.chunks_exact(6)) {
             c.copy_from_slice(v);
         }
-        if drift {
-            implicit.drift_of(h, &mut chain, Default::default());
-        } else {
-            implicit.damp_of(0.5 * h, &mut chain);
+        match solve {
+            Drift => implicit.drift_of(h, &mut chain, Default::default()),
+            Kick(k) => implicit.damp_of(k, &mut chain),
         }
         for (c, v) in chain.iter().zip(v.chunks_exact_mut(6)) {
             v.copy_from_slice(c);
@@ -421,9 +425,9 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        through(&mut v, false);
+        through(&mut v, Kick(0.5 * h));
         let mut w = v.clone();
-        through(&mut w, true);
+        through(&mut w, Drift);
         for k in 0..dim {
             u[k] += h * w[k];
         }
@@ -431,7 +435,7 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        through(&mut v, false);
+        through(&mut v, Kick(0.5 * h));
         let e = energy(&u, &v, &ku);
         if !e.is_finite() {
             return true;
