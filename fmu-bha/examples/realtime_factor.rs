@@ -2,7 +2,7 @@
 //! communication step (default 1e-3 s, the scenarios'), for the Table 5.3 BHA (35 bodies) and the same BHA with
 //! every component but the bit split into 2× and 4× as many bodies (70 / 140 bodies).
 //!
-//! `cargo run --release -p fmu-bha --example realtime_factor [simulated seconds] [communication step]`
+//! `cargo run --release -p fmu-bha --example realtime_factor [simulated seconds] [communication step] [1|2|4]`
 //!
 //! Load case: drilling ahead — top turning at 5.2 rad/s, WOB 100 kN, TOB 2 kN·m, mud motor at
 //! 13.7 rad/s, the BHA lying on the low side of the horizontal hole.
@@ -44,7 +44,9 @@ fn main() {
     println!(
         "bodies  internal step [s]  substeps/comm  contact ω [rad/s]  γ [1/s]  RTF wall  RTF cpu"
     );
-    for factor in [1, 2, 4] {
+    // A third argument picks one refinement (1, 2 or 4) instead of all three.
+    let only: Option<usize> = std::env::args().nth(3).and_then(|s| s.parse().ok());
+    for factor in [1, 2, 4].into_iter().filter(|f| only.is_none_or(|o| o == *f)) {
         let cfg = refined(factor);
         let mut bha = match Bha::new(&cfg) {
             Ok(b) => b,

@@ -326,28 +326,6 @@ impl Thomas<Mat2> {
         }
         t
     }
-
-    fn solve(&self, x: &mut [Dofs], (dof, tilt, sign): (usize, usize, f64)) {
-        let n = x.len();
-        let get = |x: &Dofs| [x[dof], sign * x[tilt]];
-        let set = |x: &mut Dofs, v: [f64; 2]| {
-            x[dof] = v[0];
-            x[tilt] = sign * v[1];
-        };
-        for i in 1..n {
-            let (prev, y) = (get(&x[i - 1]), get(&x[i]));
-            let e = mul2v(&self.forward[i], prev);
-            set(&mut x[i], [y[0] - e[0], y[1] - e[1]]);
-        }
-        let mut next = mul2v(&self.inv_pivot[n - 1], get(&x[n - 1]));
-        set(&mut x[n - 1], next);
-        for i in (0..n - 1).rev() {
-            let a = mul2v(&self.inv_pivot[i], get(&x[i]));
-            let b = mul2v(&self.backward[i], next);
-            next = [a[0] - b[0], a[1] - b[1]];
-            set(&mut x[i], next);
-        }
-    }
 }
 
 impl Thomas<f64> {
@@ -373,49 +351,80 @@ impl Thomas<f64> {
         }
         t
     }
-
-    fn solve(&self, x: &mut [Dofs], dof: usize) {
-        let n = x.len();
-        for i in 1..n {
-            x[i][dof] -= self.forward[i] * x[i - 1][dof];
-        }
-        x[n - 1][dof] *= self.inv_pivot[n - 1];
-        for i in (0..n - 1).rev() {
-            x[i][dof] = self.inv_pivot[i] * x[i][dof] - self.backward[i] * x[i + 1][dof];
-        }
-    }
 }
 
-/// M + q K factored for one q.
+/// M + q K factored for one q: per body the four chains' rows side by side, so a solve reads
+/// each body's factors once.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Factored {
     q: f64,
-    lateral: Thomas<Mat2>,
-    axial: Thomas<f64>,
-    torsion: Thomas<f64>,
+    rows: Vec<Row>,
+}
+
+/// One body's row of the factored chains: the pivot's inverse, the forward elimination's factor
+/// and the back substitution's, laterally (2×2, the same for both planes) and for the axial
+/// and the spin chain.
+#[derive(Debug, Clone, Copy, Default)]
+struct Row {
+    lateral: [Mat2; 3],
+    axial: [f64; 3],
+    torsion: [f64; 3],
 }
 
 impl Factored {
     fn new(op: &ChainOperator, mass: &[Dofs], q: f64) -> Self {
         let m = op.matrices(mass, q);
-        Factored {
-            q,
-            lateral: Thomas::<Mat2>::new(&m.lateral, &m.lateral_lower),
-            axial: Thomas::<f64>::new(&m.axial, &m.axial_lower),
-            torsion: Thomas::<f64>::new(&m.torsion, &m.torsion_lower),
-        }
+        let lateral = Thomas::<Mat2>::new(&m.lateral, &m.lateral_lower);
+        let axial = Thomas::<f64>::new(&m.axial, &m.axial_lower);
+        let torsion = Thomas::<f64>::new(&m.torsion, &m.torsion_lower);
+        let rows = (0..mass.len())
+            .map(|i| Row {
+                lateral: [lateral.inv_pivot[i], lateral.forward[i], lateral.backward[i]],
+                axial: [axial.inv_pivot[i], axial.forward[i], axial.backward[i]],
+                torsion: [torsion.inv_pivot[i], torsion.forward[i], torsion.backward[i]],
+            })
+            .collect();
+        Factored { q, rows }
     }
 
-    /// Solve (M + q K) x = rhs in place.
+    /// Solve (M + q K) x = rhs in place: one forward and one backward sweep over the bodies,
+    /// the four chains together (the y plane's tilt is −θ_x).
     fn solve(&self, x: &mut [Dofs]) {
-        if x.is_empty() {
+        let n = x.len().min(self.rows.len());
+        if n == 0 {
             return;
         }
-        for plane in PLANES {
-            self.lateral.solve(x, plane);
+        for i in 1..n {
+            let (prev, this) = x.split_at_mut(i);
+            let (p, y, r) = (&prev[i - 1], &mut this[0], &self.rows[i]);
+            let f = &r.lateral[1];
+            let (px, py) = ([p[0], p[4]], [p[1], -p[3]]);
+            y[0] -= f[0][0] * px[0] + f[0][1] * px[1];
+            y[4] -= f[1][0] * px[0] + f[1][1] * px[1];
+            y[1] -= f[0][0] * py[0] + f[0][1] * py[1];
+            y[3] += f[1][0] * py[0] + f[1][1] * py[1];
+            y[2] -= r.axial[1] * p[2];
+            y[5] -= r.torsion[1] * p[5];
         }
-        self.axial.solve(x, 2);
-        self.torsion.solve(x, 5);
+        let back = |y: &mut Dofs, r: &Row, next: Option<&Dofs>| {
+            let (s, b) = (&r.lateral[0], &r.lateral[2]);
+            let (yx, yy) = ([y[0], y[4]], [y[1], -y[3]]);
+            let (mut ax, mut ay) = (mul2v(s, yx), mul2v(s, yy));
+            let (mut az, mut at) = (r.axial[0] * y[2], r.torsion[0] * y[5]);
+            if let Some(x) = next {
+                let (bx, by) = (mul2v(b, [x[0], x[4]]), mul2v(b, [x[1], -x[3]]));
+                ax = [ax[0] - bx[0], ax[1] - bx[1]];
+                ay = [ay[0] - by[0], ay[1] - by[1]];
+                az -= r.axial[2] * x[2];
+                at -= r.torsion[2] * x[5];
+            }
+            *y = [ax[0], ay[0], az, -ay[1], ax[1], at];
+        };
+        back(&mut x[n - 1], &self.rows[n - 1], None);
+        for i in (0..n - 1).rev() {
+            let (this, after) = x.split_at_mut(i + 1);
+            back(&mut this[i], &self.rows[i], Some(&after[0]));
+        }
     }
 }
 
