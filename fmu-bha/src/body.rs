@@ -69,6 +69,13 @@ impl BodyProps {
 }
 
 impl BodyProps {
+    /// The mass matrix's diagonal in the coordinates translation (x, y laterally, z axially)
+    /// then rotation (x, y, z): the lateral mass, the mass, the principal moments.
+    pub fn mass_diagonal(&self) -> [f64; 6] {
+        let (m, i) = (self.lateral_mass, self.inertia);
+        [m, m, self.mass, i[0], i[1], i[2]]
+    }
+
     /// The body in a fluid of density `rho` inside a hole of radius `hole`: laterally it drags
     /// the mud inside it along (ρ π r_i² Δz) and the annulus's added mass,
     /// C_m ρ π r_o² Δz with C_m = (r_w² + r_o²)/(r_w² − r_o²), the potential-flow coefficient of

@@ -468,20 +468,7 @@ impl Implicit {
             anchored: stiffness.anchored(a),
             stiffness,
             damping,
-            mass: a
-                .props
-                .iter()
-                .map(|p| {
-                    [
-                        p.lateral_mass,
-                        p.lateral_mass,
-                        p.mass,
-                        p.inertia[0],
-                        p.inertia[1],
-                        p.inertia[2],
-                    ]
-                })
-                .collect(),
+            mass: a.props.iter().map(|p| p.mass_diagonal()).collect(),
             drift: Factored::default(),
             kick: Factored::default(),
             work: vec![[0.0; 6]; a.props.len()],

@@ -232,16 +232,7 @@ pub(crate) fn mass_diagonal(bha: &Bha) -> Vec<f64> {
     bha.assembly
         .props
         .iter()
-        .flat_map(|p| {
-            [
-                p.lateral_mass,
-                p.lateral_mass,
-                p.mass,
-                p.inertia[0],
-                p.inertia[1],
-                p.inertia[2],
-            ]
-        })
+        .flat_map(|p| p.mass_diagonal())
         .collect()
 }
 
