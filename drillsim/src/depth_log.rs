@@ -276,7 +276,7 @@ pub fn read(
             "no depth log: the hole did not deepen from {} in {}: the bit stayed off bottom, or \
              on bottom it did not cut (a WOB below the bit–rock law's threshold)",
             shown.q(start, "m", 3),
-            crate::plots::span(span.0, span.1),
+            crate::shown::span(span.0, span.1),
         )));
     }
     let automatic = interval.is_none();

@@ -76,6 +76,17 @@ pub fn label(name: &str) -> String {
         .replace("m2", "m²")
 }
 
+/// `0–40 s`.
+pub fn span(t0: f64, t1: f64) -> String {
+    format!("{}–{} s", trimmed_time(t0), trimmed_time(t1))
+}
+
+/// A time to 0.1 s, without a trailing `.0`.
+pub fn trimmed_time(t: f64) -> String {
+    let s = format!("{t:.1}");
+    s.strip_suffix(".0").map_or(s.clone(), str::to_string)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -249,7 +249,7 @@ impl DepthLogFigure {
                 case.title(shown),
                 shown.range(log.start(), log.end(), "m", 3),
                 log.bins.len(),
-                super::orbits::span(log.span.0, log.span.1),
+                crate::shown::span(log.span.0, log.span.1),
             ),
             depth_quantity: log.source.quantity().into(),
             depth_unit,

@@ -22,7 +22,7 @@ use plotters::prelude::*;
 use master::Results;
 
 pub use depth_log::DepthLogFigure;
-pub use orbits::{span, OrbitFigure};
+pub use orbits::OrbitFigure;
 pub use overlay::overlay;
 pub use profiles::ProfileFigure;
 pub use stability_map::stability_map;
@@ -221,7 +221,7 @@ pub fn plan(results: &Results, case: &Case, shown: Shown) -> Vec<Figure> {
     if time.len() < 2 {
         return figures;
     }
-    let whole = orbits::span(time[0], time[time.len() - 1]);
+    let whole = crate::shown::span(time[0], time[time.len() - 1]);
     let title = format!("{}, {whole}", case.title(shown));
     let in_unit = |si: &str, values: &[f64]| -> (String, Vec<f64>) {
         let (unit, scale) = shown.axis(si);
@@ -356,7 +356,7 @@ fn stick_slip_trend(results: &Results, case: &Case, time: &[f64]) -> Option<Figu
         title: format!(
             "{}: stick-slip over a moving {window:.1} s window (at its end), {}",
             case.name,
-            orbits::span(time[0], time[time.len() - 1])
+            crate::shown::span(time[0], time[time.len() - 1])
         ),
         time: ends,
         panels: vec![
@@ -417,8 +417,8 @@ fn sensor_figure(
             ) / G
         });
     let window_axial = in_window("acceleration_axial").map(|a| peak(&a) / G);
-    let whole_span = orbits::span(time[0], time[time.len() - 1]);
-    let window_span = orbits::span(t_first, t_end);
+    let whole_span = crate::shown::span(time[0], time[time.len() - 1]);
+    let window_span = crate::shown::span(t_first, t_end);
     let note = |whole: f64, window: Option<f64>| {
         match window {
         Some(w) => format!("peak {whole:.2} g over the run ({whole_span}), {w:.2} g over the summary's window ({window_span}, shaded)"),
@@ -488,7 +488,7 @@ pub fn draw(
         let title = format!(
             "{}: bit speed spectrum over {}",
             case.title(shown),
-            orbits::span(from, t_end)
+            crate::shown::span(from, t_end)
         );
         if spectrum::draw(&path, &title, &speed, interval, shown)? {
             written.push(path);

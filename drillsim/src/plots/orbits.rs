@@ -95,7 +95,7 @@ impl OrbitFigure {
             title: format!(
                 "{}: centre orbits {}, looking downhole, high side up{wall}",
                 case.title(shown),
-                span(t0, t1)
+                crate::shown::span(t0, t1)
             ),
             unit: unit.name.to_string(),
             half_range,
@@ -221,24 +221,13 @@ impl OrbitFigure {
         let (t0, t1) = self.time;
         for (x, t) in [(x0, t0), (x0 + w / 2, 0.5 * (t0 + t1)), (x0 + w, t1)] {
             area.draw(&Text::new(
-                format!("{} s", trimmed(t)),
+                format!("{} s", crate::shown::trimmed_time(t)),
                 (x - 10, y0 + h + 4),
                 (FONT, 12),
             ))?;
         }
         Ok(())
     }
-}
-
-/// `0–40 s`.
-pub fn span(t0: f64, t1: f64) -> String {
-    format!("{}–{} s", trimmed(t0), trimmed(t1))
-}
-
-/// A time to 0.1 s, without a trailing `.0`.
-fn trimmed(t: f64) -> String {
-    let s = format!("{t:.1}");
-    s.strip_suffix(".0").map_or(s.clone(), str::to_string)
 }
 
 /// Light (the start) to dark (the end), through viridis' stops: the last, steady orbit reads

@@ -58,7 +58,7 @@ pub fn overlay(
         format!(
             "{}: {}",
             labels.join(", "),
-            super::orbits::span(
+            crate::shown::span(
                 time.first().copied().unwrap_or(0.0),
                 time.last().copied().unwrap_or(0.0),
             )

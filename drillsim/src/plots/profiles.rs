@@ -315,7 +315,7 @@ impl ProfileFigure {
                 });
             }
         }
-        let span = super::orbits::span(times.first().copied().unwrap_or(last_time), last_time);
+        let span = crate::shown::span(times.first().copied().unwrap_or(last_time), last_time);
         Ok(ProfileFigure {
             title: format!(
                 "{}: depth profiles at t = {last_time:.1} s",
