@@ -3,11 +3,10 @@
 //! The chain's springs and dampers — the joints', the top connection's and the constant-speed
 //! motor's — are implicit ([`crate::implicit`]): with A = M + (h²/4) K in the drift the scheme
 //! is stable for the explicit springs K_c exactly when h² K_c < 4 M, whatever K, and the
-//! kicks' backward Euler on C for any C, and so is the wall's damper (rank one per point
-//! pushing). What stays explicit: the wall (k_w/m) and stick springs (K (1/m + r_o²/I_z)), the
-//! stick springs' dampers, the fluid's, and what the linear loads leave of the exact ones (the
-//! top connection's turned lever, bounded by [`top_lever_remainder`]; the friction on the wall
-//! damper's share of the normal force, μ_s c_w). The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while
+//! kicks' backward Euler on C for any C. What stays explicit: the wall (k_w/m) and stick
+//! springs (K (1/m + r_o²/I_z)) and their dampers, the fluid's, and what the chain's linear
+//! loads differ from the exact ones by (the top connection's turned lever, bounded by
+//! [`top_lever_remainder`]). The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while
 //! h ≤ (√(4ω² + γ²) − γ)/ω² (2/ω undamped); the explicit dampers' largest rate is found by
 //! power iteration on finite differences of the loads around the straight BHA (one load
 //! evaluation per iteration, no matrix), and the contacts are added as per-body bounds
@@ -17,9 +16,9 @@
 //! bisection, up to [`MAX_INTERNAL_STEP`]. The internal step is 0.85 of it.
 //!
 //! In the default scenario (coupled, the Table 5.3 BHA below the string) that is the wall and
-//! stick springs and the stick dampers on the 90 kg housing bodies: 2.45e-4 s, five internal
-//! steps per 1e-3 s communication step (with the joints explicit it was the shear–rocking of
-//! those bodies, 1.2e4 rad/s: 1.19e-4 s, nine).
+//! stick springs and dampers on the 90 kg housing bodies: 1.94e-4 s, six internal steps per
+//! 1e-3 s communication step (with the joints explicit it was the shear–rocking of those
+//! bodies, 1.2e4 rad/s: 1.19e-4 s, nine).
 
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
@@ -78,13 +77,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             "N/m",
             cfg.wall.stiffness / m_min,
             0.0,
-        ));
-        rates.push((
-            "wall_damping",
-            cfg.wall.damping,
-            "N.s/m",
-            0.0,
-            wall_friction(cfg) * cfg.wall.damping / m_min,
         ));
         if cfg.friction_mode != FrictionMode::Off {
             let inv_t = props
@@ -178,17 +170,6 @@ fn top_lever_remainder(bha: &Bha, t: &crate::assembly::TopSprings) -> (f64, f64)
         (t.axial + t.lateral) * tilt / p.mass,
         (t.axial_damping + t.lateral_damping) * tilt / p.mass,
     )
-}
-
-/// The largest static friction coefficient the wall's normal force is multiplied by (0
-/// without friction): what the implicit wall damper leaves explicit, through the friction.
-fn wall_friction(cfg: &crate::Config) -> f64 {
-    if cfg.friction_mode == FrictionMode::Off {
-        return 0.0;
-    }
-    cfg.tangential_friction
-        .static_coefficient
-        .max(cfg.axial_friction.static_coefficient)
 }
 
 /// The longest internal step [s]: a communication step of 1e-3 s or less is one internal step.
@@ -523,9 +504,9 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
             c_stick = c_stick.max(cs);
         }
     }
-    // The wall's damper is implicit (the kicks'), but the friction it adds to the normal force
-    // is not: μ_s c_w acts explicitly along the surface.
-    let (k_add, c_add) = (k_wall + k_stick, wall_friction(&cfg) * c_wall + c_stick);
+    // The wall's damper is implicit (the kicks'): its rate bounds nothing.
+    let _ = c_wall;
+    let (k_add, c_add) = (k_wall + k_stick, c_stick);
     // (√(4ω² + γ²) − γ)/ω² written without the cancellation.
     let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
     // The joints are implicit (`crate::stiff_joints`): what bounds the step is what is
@@ -549,8 +530,7 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
         limit(k_add + k_top, gamma + c_top).min(MAX_INTERNAL_STEP),
         MAX_INTERNAL_STEP / 0.85,
     )
-    .min(limit(k_top, c_top))
-    .min(limit(0.0, wall_friction(&cfg) * c_wall));
+    .min(limit(k_top, c_top));
     StabilityBound {
         contact_omega: k_add.sqrt(),
         damping_rate: gamma,

@@ -24,32 +24,35 @@ fn a_huge_step_is_discarded_at_once_with_the_bound_named() {
 fn stiff_dampers_are_refused_at_exit_initialization_by_name_in_bounded_time() {
     // Before: fmi2ExitInitializationMode did not return within 120 s (the start's settling at
     // a 1e-10 to 4e-13 s internal step).
-    // Both are implicit (issue 26), but what they leave stays explicit: the top connection's
-    // lever turned by a tilted top body, the friction on the wall damper's share of the normal
-    // force.
-    for name in ["top_axial_damping", "wall_damping"] {
+    // The implicit chain takes the top connection's lever along the hole axis (issue 26): what
+    // a tilted top body turns it by stays explicit.
+    for name in ["top_axial_damping"] {
         let begin = std::time::Instant::now();
         let message = started::<Unit>(&fmu_bha::Config::default(), |i| {
             fmi2::testing::set_real(i, name, 1e12).expect("in the declared range");
         })
         .err()
         .expect("refused");
-        assert!(begin.elapsed().as_secs_f64() < 5.0, "{:?}", begin.elapsed());
+        assert!(
+            begin.elapsed().as_secs_f64() < 5.0,
+            "{name}: {:?}",
+            begin.elapsed()
+        );
         assert!(
             message.contains(&format!("{name} = 1e12 N")) && message.contains("below"),
-            "{message}"
+            "{name}: {message}"
         );
     }
     let instance = started::<Unit>(&fmu_bha::Config::default(), |_| {}).expect("default");
     assert!(instance.model.internal_step > 50.0 * fmi2::model::MIN_INTERNAL_STEP);
-    // The top connection's torsional damper is taken implicitly (issues 14 and 26) and about
-    // the top body's own axis, so even 1e12 leaves the step to what stays explicit.
-    let name = "top_torsional_damping";
+    // The top connection's torsional damper is taken implicitly (issues 14 and 26) and acts
+    // about the top body's own axis, so even 1e12 N.m.s/rad leaves the step to the contacts
+    // instead of refusing it.
     let begin = std::time::Instant::now();
     let stiff = started::<Unit>(&fmu_bha::Config::default(), |i| {
-        fmi2::testing::set_real(i, name, 1e12).expect("in the declared range");
+        fmi2::testing::set_real(i, "top_torsional_damping", 1e12).expect("in the declared range");
     })
-    .unwrap_or_else(|e| panic!("{name}: an implicit damper does not limit the step: {e}"));
+    .expect("an implicit damper does not limit the step");
     assert!(begin.elapsed().as_secs_f64() < 5.0, "{:?}", begin.elapsed());
     assert!(
         stiff.model.internal_step >= 0.99 * instance.model.internal_step,
