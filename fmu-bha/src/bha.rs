@@ -99,9 +99,6 @@ pub(crate) struct Loads {
     pub(crate) bit: (Vec3, Vec3),
     /// The joints' spring moments (upper body frame) [N·m].
     pub(crate) joint_moment: Vec<Vec3>,
-    /// Per contact point pushing on the wall: its normal and the wall's damper, which the
-    /// kicks take (0 where it does not push).
-    pub(crate) wall_dampers: Vec<(Vec3, f64)>,
 }
 
 impl Bha {
@@ -174,7 +171,6 @@ impl Bha {
                 top: (ZERO, ZERO),
                 bit: (ZERO, ZERO),
                 joint_moment: vec![ZERO; n.saturating_sub(1)],
-                wall_dampers: vec![(ZERO, 0.0); assembly.contacts.len()],
             },
             assembly,
             internal_step: 0.0,
@@ -415,14 +411,8 @@ impl Bha {
                 self.assembly.config.gyroscopic,
             );
         }
-        let a = &self.assembly;
-        let walls = (
-            &a.contacts[..],
-            &a.contact_first[..],
-            &self.loads.wall_dampers[..],
-        );
         self.implicit
-            .damp(h, &mut self.state.bodies, &self.loads.rot, walls);
+            .damp(h, &mut self.state.bodies, &self.loads.rot);
     }
 
     /// The drift: the bodies move with the velocities the implicit springs leave of the kicked
@@ -505,10 +495,7 @@ impl Bha {
                     Some(c) if c.normal_force > 0.0 => {
                         out.contact_force += c.normal_force;
                         out.in_contact = true;
-                        // The damper's share is the kicks' (implicit, `Implicit::damp`).
-                        let damper = cp.wall.damping * c.normal_velocity;
-                        self.loads.wall_dampers[k] = (c.normal, cp.wall.damping);
-                        let push = math::scale(c.normal_force - damper, c.normal);
+                        let push = math::scale(c.normal_force, c.normal);
                         math::sub_assign(&mut f, push);
                         if cp.offset != 0.0 {
                             math::sub_assign(&mut t, math::mat_t_vec(&r, math::cross(arm, push)));
@@ -582,7 +569,6 @@ impl Bha {
                         }
                     }
                     _ => {
-                        self.loads.wall_dampers[k] = (ZERO, 0.0);
                         if h > 0.0 {
                             self.state.friction[k] = [FrictionState::default(); 2];
                         }
@@ -819,15 +805,9 @@ impl Bha {
             let i = self.outputs.sensors[k].placement.body;
             // With the dampers the kicks take implicitly, at the current velocities.
             let (mut f, mut t) = self.total_load(i);
-            let a = &self.assembly;
-            let walls = (
-                &a.contacts[..],
-                &a.contact_first[..],
-                &self.loads.wall_dampers[..],
-            );
-            let (f_lin, t_lin) =
-                self.implicit
-                    .damper_load(i, &self.state.bodies, &self.loads.rot, walls);
+            let (f_lin, t_lin) = self
+                .implicit
+                .damper_load(i, &self.state.bodies, &self.loads.rot);
             math::add_assign(&mut f, f_lin);
             math::add_assign(&mut t, t_lin);
             let (s, p) = (&self.state.bodies[i], &self.assembly.props[i]);
@@ -893,7 +873,6 @@ impl Bha {
                 self.state.friction.len(),
                 a.contacts.len(),
             ),
-            ("the wall dampers", l.wall_dampers.len(), a.contacts.len()),
         ])?;
         let first = &a.contact_first;
         if first[0] != 0 || first.windows(2).any(|w| w[0] > w[1]) || first[n] != a.contacts.len() {

@@ -379,17 +379,9 @@ impl Factored {
         let torsion = Thomas::<f64>::new(&m.torsion, &m.torsion_lower);
         let rows = (0..mass.len())
             .map(|i| Row {
-                lateral: [
-                    lateral.inv_pivot[i],
-                    lateral.forward[i],
-                    lateral.backward[i],
-                ],
+                lateral: [lateral.inv_pivot[i], lateral.forward[i], lateral.backward[i]],
                 axial: [axial.inv_pivot[i], axial.forward[i], axial.backward[i]],
-                torsion: [
-                    torsion.inv_pivot[i],
-                    torsion.forward[i],
-                    torsion.backward[i],
-                ],
+                torsion: [torsion.inv_pivot[i], torsion.forward[i], torsion.backward[i]],
             })
             .collect();
         Factored { q, rows }
@@ -538,43 +530,14 @@ impl Implicit {
     }
 
     /// The dampers over a half kick of `h`: (M + h C) v' = M v, in place on the bodies.
-    pub(crate) fn damp(
-        &mut self,
-        h: f64,
-        bodies: &mut [crate::body::BodyState],
-        rot: &[Mat3],
-        walls: Walls,
-    ) {
+    pub(crate) fn damp(&mut self, h: f64, bodies: &mut [crate::body::BodyState], rot: &[Mat3]) {
         self.gather(bodies, rot);
         let mut work = std::mem::take(&mut self.work);
         self.damp_of(h, &mut work);
-        self.damp_walls(h, &mut work, walls);
         for ((w, s), r) in work.iter().zip(bodies).zip(rot) {
             (s.velocity, s.angular_velocity) = from_chain(w, r);
         }
         self.work = work;
-    }
-
-    /// The wall's dampers over a half kick of `h`, after the chain's: at each point pushing on
-    /// the wall, backward Euler on its normal rate g·v (g its normal and, at a point s along
-    /// the axis, the tilt that moves it), v' = v − M⁻¹g h c g·v / (1 + h c gᵀM⁻¹g), a rank-one
-    /// solve per point (the points one after the other: each contracts the kinetic energy).
-    pub(crate) fn damp_walls(&self, h: f64, v: &mut [Dofs], (points, first, dampers): Walls) {
-        for (i, v) in v.iter_mut().enumerate().take(first.len().saturating_sub(1)) {
-            for k in first[i]..first[i + 1] {
-                let (n, c) = dampers[k];
-                if c > 0.0 {
-                    let g = wall_direction(n, points[k].offset);
-                    let m = &self.mass[i];
-                    let rate: f64 = (0..6).map(|d| g[d] * v[d]).sum();
-                    let reach: f64 = (0..6).map(|d| g[d] * g[d] / m[d]).sum();
-                    let impulse = h * c * rate / (1.0 + h * c * reach);
-                    for d in 0..6 {
-                        v[d] -= impulse * g[d] / m[d];
-                    }
-                }
-            }
-        }
     }
 
     /// The same in chain coordinates, in place.
@@ -597,7 +560,6 @@ impl Implicit {
         i: usize,
         bodies: &[crate::body::BodyState],
         rot: &[Mat3],
-        (points, first, dampers): Walls,
     ) -> (Vec3, Vec3) {
         self.gather(bodies, rot);
         let mut y = self.damping.joint_load_on(i, &self.work);
@@ -605,30 +567,8 @@ impl Implicit {
             let top = self.damping.top_load(&self.work[i]);
             y.iter_mut().zip(top).for_each(|(y, t)| *y += t);
         }
-        for k in first[i]..first[i + 1] {
-            let (n, c) = dampers[k];
-            let g = wall_direction(n, points[k].offset);
-            let rate: f64 = (0..6).map(|d| g[d] * self.work[i][d]).sum();
-            for d in 0..6 {
-                y[d] -= c * rate * g[d];
-            }
-        }
         split(y, &rot[i])
     }
-}
-
-/// The contact points, each body's range of them, and per point the normal and damper of the
-/// wall where it pushes: what the kicks' wall dampers act on.
-pub(crate) type Walls<'a> = (
-    &'a [crate::contact::ContactPoint],
-    &'a [usize],
-    &'a [(Vec3, f64)],
-);
-
-/// The chain coordinates' direction of a wall point's normal rate: its normal n, and at a point
-/// `offset` along the axis the rotation across the axis that moves it, (ω × s ẑ)·n.
-fn wall_direction(n: Vec3, offset: f64) -> Dofs {
-    [n[0], n[1], 0.0, -offset * n[1], offset * n[0], 0.0]
 }
 
 /// A body's velocity in the chain's coordinates: the translation (inertial), the rotation

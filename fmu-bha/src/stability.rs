@@ -78,6 +78,13 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             cfg.wall.stiffness / m_min,
             0.0,
         ));
+        rates.push((
+            "wall_damping",
+            cfg.wall.damping,
+            "N.s/m",
+            0.0,
+            cfg.wall.damping / m_min,
+        ));
         if cfg.friction_mode != FrictionMode::Off {
             let inv_t = props
                 .iter()
@@ -335,8 +342,7 @@ fn contact_term(bha: &Bha, c: &Contact, x: &[f64], which: usize, out: &mut [f64]
         {
             let (r, s) = (cp.radius, cp.offset);
             // A point s along the axis: lateral y − s θ_x, x + s θ_y.
-            // The wall's damper is the kicks' (implicit, `unstable` applies it there).
-            let wall = pick((cp.wall.stiffness, 0.0)) * (d[1] - s * d[3]);
+            let wall = pick((cp.wall.stiffness, cp.wall.damping)) * (d[1] - s * d[3]);
             o[1] += wall;
             o[3] -= s * wall;
             // Contact point slip on the low side: tangential v_x + s ω_y + r ω_z, axial
@@ -386,16 +392,6 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
     // straight start's body frames are the inertial one; on perturbations the anchors stand
     // still).
     let mut implicit = crate::implicit::Implicit::new(&bha.assembly);
-    // Every point on the low side's wall, pushing.
-    let (points, first) = (
-        bha.assembly.contacts.clone(),
-        bha.assembly.contact_first.clone(),
-    );
-    let pushing: Vec<(crate::math::Vec3, f64)> = points
-        .iter()
-        .map(|cp| ([0.0, -1.0, 0.0], if c.on { cp.wall.damping } else { 0.0 }))
-        .collect();
-    let walls = (&points[..], &first[..], &pushing[..]);
     let mut chain = vec![[0.0; 6]; dim / 6];
     enum Solve {
         Kick(f64),
@@ -408,10 +404,7 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
         }
         match solve {
             Drift => implicit.drift_of(h, &mut chain, Default::default()),
-            Kick(k) => {
-                implicit.damp_of(k, &mut chain);
-                implicit.damp_walls(k, &mut chain, walls);
-            }
+            Kick(k) => implicit.damp_of(k, &mut chain),
         }
         for (c, v) in chain.iter().zip(v.chunks_exact_mut(6)) {
             v.copy_from_slice(c);
@@ -504,9 +497,7 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
             c_stick = c_stick.max(cs);
         }
     }
-    // The wall's damper is implicit (the kicks'): its rate bounds nothing.
-    let _ = c_wall;
-    let (k_add, c_add) = (k_wall + k_stick, c_stick);
+    let (k_add, c_add) = (k_wall + k_stick, c_wall + c_stick);
     // (√(4ω² + γ²) − γ)/ω² written without the cancellation.
     let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
     // The joints are implicit (`crate::stiff_joints`): what bounds the step is what is

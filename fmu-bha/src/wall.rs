@@ -26,8 +26,6 @@ pub struct WallContact {
     pub penetration: f64,
     /// Normal force the wall exerts, ≥ 0, along −normal [N].
     pub normal_force: f64,
-    /// δ̇, the rate the damper acts on [m/s].
-    pub normal_velocity: f64,
 }
 
 /// Contact of a centre at lateral `position` moving with `velocity` (inertial), clearance
@@ -56,7 +54,6 @@ pub fn contact(
         radial_offset: delta,
         penetration,
         normal_force,
-        normal_velocity: delta_dot,
     })
 }
 

@@ -26,7 +26,7 @@ fn stiff_dampers_are_refused_at_exit_initialization_by_name_in_bounded_time() {
     // a 1e-10 to 4e-13 s internal step).
     // The implicit chain takes the top connection's lever along the hole axis (issue 26): what
     // a tilted top body turns it by stays explicit.
-    for name in ["top_axial_damping"] {
+    for name in ["wall_damping", "top_axial_damping"] {
         let begin = std::time::Instant::now();
         let message = started::<Unit>(&fmu_bha::Config::default(), |i| {
             fmi2::testing::set_real(i, name, 1e12).expect("in the declared range");
