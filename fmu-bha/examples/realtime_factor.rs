@@ -46,7 +46,10 @@ fn main() {
     );
     // A third argument picks one refinement (1, 2 or 4) instead of all three.
     let only: Option<usize> = std::env::args().nth(3).and_then(|s| s.parse().ok());
-    for factor in [1, 2, 4].into_iter().filter(|f| only.is_none_or(|o| o == *f)) {
+    for factor in [1, 2, 4]
+        .into_iter()
+        .filter(|f| only.is_none_or(|o| o == *f))
+    {
         let cfg = refined(factor);
         let mut bha = match Bha::new(&cfg) {
             Ok(b) => b,

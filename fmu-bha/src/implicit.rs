@@ -379,9 +379,17 @@ impl Factored {
         let torsion = Thomas::<f64>::new(&m.torsion, &m.torsion_lower);
         let rows = (0..mass.len())
             .map(|i| Row {
-                lateral: [lateral.inv_pivot[i], lateral.forward[i], lateral.backward[i]],
+                lateral: [
+                    lateral.inv_pivot[i],
+                    lateral.forward[i],
+                    lateral.backward[i],
+                ],
                 axial: [axial.inv_pivot[i], axial.forward[i], axial.backward[i]],
-                torsion: [torsion.inv_pivot[i], torsion.forward[i], torsion.backward[i]],
+                torsion: [
+                    torsion.inv_pivot[i],
+                    torsion.forward[i],
+                    torsion.backward[i],
+                ],
             })
             .collect();
         Factored { q, rows }
