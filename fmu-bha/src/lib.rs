@@ -15,7 +15,6 @@ mod energy;
 pub mod fatigue;
 pub mod fmu;
 pub mod friction;
-mod implicit;
 pub mod joint;
 pub mod math;
 pub mod modal;
@@ -24,6 +23,7 @@ pub mod outputs;
 pub mod parameters;
 pub mod rainflow;
 pub mod sensor;
+mod spin_dampers;
 pub mod stability;
 pub mod wall;
 
