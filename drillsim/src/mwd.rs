@@ -134,15 +134,15 @@ pub fn write(
     // unit of it as results-<system>.csv (`results::export`).
     let in_system = |u: &str| match shown.0 {
         quantity::System::Si => None,
-        system => system.unit_for(u),
+        system => crate::results::in_system(u, system),
     };
     let factors: Vec<f64> = channels
         .iter()
-        .map(|(_, u)| in_system(u).map_or(1.0, |shown| 1.0 / shown.factor))
+        .map(|(_, u)| in_system(u).map_or(1.0, |(_, factor)| factor))
         .collect();
     let mut header = vec!["time [s]".to_string()];
     header.extend(channels.iter().map(|(c, u)| {
-        let unit = in_system(u).map_or(u.clone(), |s| s.name.to_string());
+        let unit = in_system(u).map_or(u.as_str(), |(name, _)| name);
         format!("{c} [{unit}]")
     }));
     writeln!(samples, "{}", header.join(",")).map_err(|e| fail(&channels_path, e))?;

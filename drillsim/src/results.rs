@@ -467,6 +467,13 @@ pub fn summary(
     Value::Object(out)
 }
 
+/// A recorded column's unit `unit` in the unit system `system`: the unit's name there and the
+/// factor from the recorded value to it (None: a unit the system keeps, or one not known).
+pub fn in_system(unit: &str, system: quantity::System) -> Option<(&'static str, f64)> {
+    let (own, shown) = (quantity::unit(unit)?, system.unit_for(unit)?);
+    Some((shown.name, own.factor / shown.factor))
+}
+
 /// results.csv (`from`, SI) in the unit system `system`, written to `to`: each column in the
 /// system's unit of its SI unit, the header saying which (`bitrock.bit_speed [rpm]`).
 pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), String> {
@@ -483,10 +490,10 @@ pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), St
     let mut names = Vec::new();
     for h in header.split(',') {
         let (name, unit) = master::observer::csv_column(h);
-        match unit.and_then(|u| Some((quantity::unit(u)?, system.unit_for(u)?))) {
-            Some((own, shown)) => {
-                factors.push(own.factor / shown.factor);
-                names.push(format!("{name} [{}]", shown.name));
+        match unit.and_then(|u| in_system(u, system)) {
+            Some((shown, factor)) => {
+                factors.push(factor);
+                names.push(format!("{name} [{shown}]"));
             }
             None => {
                 factors.push(1.0);

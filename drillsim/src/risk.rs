@@ -82,9 +82,9 @@ impl Stats {
 
     /// Stick-slip severity (max − min)/(2·|mean|); NaN for a mean of 0.
     pub fn severity(&self) -> f64 {
-        let m = self.sum / self.count.max(1) as f64;
-        if m.abs() > 0.0 {
-            (self.max - self.min) / (2.0 * m.abs())
+        let m = self.mean().abs();
+        if m > 0.0 {
+            (self.max - self.min) / (2.0 * m)
         } else {
             f64::NAN
         }
@@ -268,7 +268,7 @@ mod tests {
 
     #[test]
     fn shocks_count_separate_excursions_per_second() {
-        let g = 9.80665;
+        let g = G;
         // 10 s at 1 kHz: 3 g, with five 20 g spikes of 3 samples and one 60 g
         let mut a = vec![3.0 * g; 10_000];
         for s in [1000, 3000, 5000, 7000, 9000] {
