@@ -1,8 +1,8 @@
 //! Real-time factor (simulated seconds per wall-clock second) of the BHA on one core at the
-//! default communication step 1e-4 s, for the Table 5.3 BHA (35 bodies) and the same BHA with
+//! communication step (default 1e-3 s, the scenarios'), for the Table 5.3 BHA (35 bodies) and the same BHA with
 //! every component but the bit split into 2× and 4× as many bodies (70 / 140 bodies).
 //!
-//! `cargo run --release -p fmu-bha --example realtime_factor [simulated seconds]`
+//! `cargo run --release -p fmu-bha --example realtime_factor [simulated seconds] [communication step] [1|2|4]`
 //!
 //! Load case: drilling ahead — top turning at 5.2 rad/s, WOB 100 kN, TOB 2 kN·m, mud motor at
 //! 13.7 rad/s, the BHA lying on the low side of the horizontal hole.
@@ -37,9 +37,19 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(2.0);
-    let h = 1e-4;
-    println!("bodies  internal step [s]  substeps/comm  joint ω_max [rad/s]  contact ω [rad/s]  γ [1/s]  limiting (body, dof)  RTF wall  RTF cpu");
-    for factor in [1, 2, 4] {
+    let h: f64 = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1e-3);
+    println!(
+        "bodies  internal step [s]  substeps/comm  contact ω [rad/s]  γ [1/s]  RTF wall  RTF cpu"
+    );
+    // A third argument picks one refinement (1, 2 or 4) instead of all three.
+    let only: Option<usize> = std::env::args().nth(3).and_then(|s| s.parse().ok());
+    for factor in [1, 2, 4]
+        .into_iter()
+        .filter(|f| only.is_none_or(|o| o == *f))
+    {
         let cfg = refined(factor);
         let mut bha = match Bha::new(&cfg) {
             Ok(b) => b,
@@ -68,15 +78,12 @@ fn main() {
         };
         let s = bha.stability();
         println!(
-            "{:6}  {:17.3e}  {:13}  {:19.0}  {:17.0}  {:7.0}  ({:3}, {})            {:8.1}  {cpu:>7}",
+            "{:6}  {:17.3e}  {:13}  {:17.0}  {:7.0}  {:8.1}  {cpu:>7}",
             cfg.body_count(),
             bha.internal_step,
             (h / bha.internal_step - 1e-9).ceil(),
-            s.joint_omega,
             s.contact_omega,
             s.damping_rate,
-            s.limiting_body,
-            s.limiting_dof,
             sim_time / wall
         );
         let o = &bha.outputs;

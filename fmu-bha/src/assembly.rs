@@ -46,9 +46,6 @@ pub(crate) struct Assembly {
     /// The housing bodies alongside the power section (the rotor's nutation acts on them).
     pub(crate) power_section: std::ops::Range<usize>,
     pub(crate) top: Option<TopSprings>,
-    /// Per joint, the torsional damper taken implicitly in the kicks, about the body axes
-    /// [N·m·s/rad] (0 at a bearing); the loads carry only what the exact damper differs by.
-    pub(crate) spin_damping: Vec<f64>,
     /// Buoyed gravity, inertial [m/s²].
     pub(crate) gravity: Vec3,
     /// Port point and bit centre at the start, axial [m]: the port's and the bit's motion
@@ -149,10 +146,6 @@ impl Assembly {
             contact_first,
             joint_sections: (0..n.saturating_sub(1))
                 .map(|j| Section::of_joint(&props[j], &props[j + 1]))
-                .collect(),
-            spin_damping: joints
-                .iter()
-                .map(|j| if j.bearing { 0.0 } else { j.rotational_damping })
                 .collect(),
             joints,
             motor_spring,

@@ -2,14 +2,17 @@
 //! gravity, fluid damping, mud motor, the top connection and the bit loads, and `step(h)`.
 //!
 //! Integrator: leapfrog (kick–drift–kick, velocity Verlet) with the attitude drifted by the
-//! exact exponential map. It is symplectic, so with damping off the energy error stays bounded
-//! (second order) instead of drifting, and it costs one load evaluation per internal step. The
-//! torsional dampers (the joints' about the body axes and the top connection's) are the
-//! exception: taken implicitly in the kicks (see [`Bha::kick`]), since on the light drill-pipe
-//! bodies their rate alone would set the step. The internal step is fixed at build time just
-//! under the explicit stability limit of the stiffest mode (see [`crate::stability`]) and a
-//! communication step is split into equal sub-steps. Loads are evaluated into vectors sized
-//! once; `step` allocates nothing.
+//! exact exponential map, and the joints' springs implicit: the drift moves the bodies with
+//! A⁻¹ M v, A = M + (h²/4) K ([`crate::stiff_joints`]), the trapezoidal rule on the joints and
+//! the leapfrog on everything else. It stays symplectic, so with damping off the energy error
+//! stays bounded (second order) instead of drifting, and it costs one load evaluation and one
+//! block-tridiagonal solve per internal step. The torsional dampers (the joints' about the
+//! body axes and the top connection's) are taken implicitly in the kicks (see [`Bha::kick`]),
+//! since on the light drill-pipe bodies their rate alone would set the step. The internal
+//! step is fixed at build time just under the stability limit of what stays explicit (the
+//! contacts and the other dampers, see [`crate::stability`]) and a communication step is
+//! split into equal sub-steps. Loads are evaluated into vectors sized once; `step` allocates
+//! nothing.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,12 +21,12 @@ use crate::body::{BodyProps, BodyState};
 use crate::config::{Config, FrictionMode};
 use crate::fatigue::{self, JointFatigue};
 use crate::friction::{friction_force, FrictionState};
+use crate::implicit::{Anchors, Implicit};
 use crate::joint::{self, Side};
 use crate::math::{self, Mat3, Vec3, ZERO};
 use crate::mud_motor::{motor_torque, nutation_force, MotorMode, MudMotorState};
 use crate::outputs::{BodyOutput, Inputs, JointOutput, Outputs, ProbeOutput, SensorOutput};
 use crate::sensor;
-use crate::spin_dampers::SpinDampers;
 use crate::wall;
 use crate::BhaError;
 use fmi2::port::{HeldLoads, LoadExpansion};
@@ -41,10 +44,11 @@ pub struct Bha {
     pub(crate) stability: crate::stability::StabilityBound,
     pub state: State,
     pub(crate) loads: Loads,
-    /// The kicks' implicit dampers factored at the last half step: refactored whenever the
-    /// half step changes, so not saved (a restored BHA factors them again, to the same bits).
+    /// The chain's springs and dampers the integrator takes implicitly, factored at the last
+    /// internal step: made from the assembly, so not saved (a restored BHA makes them again on
+    /// its first step, to the same bits).
     #[serde(skip)]
-    pub(crate) spin_dampers: SpinDampers,
+    pub(crate) implicit: Implicit,
     pub inputs: Inputs,
     pub outputs: Outputs,
     pub(crate) adapter: crate::fmu::AdapterState,
@@ -171,7 +175,7 @@ impl Bha {
             assembly,
             internal_step: 0.0,
             stability: Default::default(),
-            spin_dampers: SpinDampers::default(),
+            implicit: Implicit::default(),
             inputs,
             outputs,
             adapter: Default::default(),
@@ -209,6 +213,8 @@ impl Bha {
             bha.settle()?;
             bha.assembly.config.mud_motor.mode = mode;
             bha.inputs = inputs;
+            // Made without the constant-speed motor's spring and damper, which the mode adds.
+            bha.implicit = Implicit::default();
         }
         for s in &mut bha.state.bodies {
             s.angular_velocity[2] = config.initial_spin;
@@ -288,6 +294,8 @@ impl Bha {
         if let Some((name, value)) = self.inputs.first_non_finite() {
             return Err(BhaError::NonFiniteInput { name, value });
         }
+        // A restored BHA makes its implicit chain here, before the first kick needs it.
+        self.ensure_implicit();
         let substeps = (h / self.internal_step - 1e-9).ceil().max(1.0) as usize;
         let dt = h / substeps as f64;
         let t0 = self.state.time;
@@ -326,11 +334,11 @@ impl Bha {
         }
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
+        // Kick–drift–kick, the second half kick of one internal step and the first of the next
+        // taken as one (the same loads: the leapfrog's own economy, one damper solve fewer).
         for k in 0..substeps {
             self.kick(0.5 * dt);
-            for s in &mut self.state.bodies {
-                s.drift(dt);
-            }
+            self.drift(dt);
             self.state.time = t0 + (k + 1) as f64 * dt;
             self.evaluate_internal(dt);
             self.evaluate_boundary();
@@ -386,11 +394,12 @@ impl Bha {
         (f, t)
     }
 
-    /// Half a kick: the loads explicitly, then the torsional dampers implicitly (backward Euler
-    /// over the half step, [`SpinDampers`]). Explicit, the joints' dampers (500 N·m·s/rad on the
-    /// 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s) held the default
-    /// scenario's internal step at 8.9e-5 s (now 1.19e-4 s) and the top link's (in a coupled run
-    /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s.
+    /// Half a kick: the loads explicitly, then the chain's dampers implicitly (backward Euler
+    /// over the half step, [`Implicit::damp`]). Explicit, the joints' torsional dampers
+    /// (500 N·m·s/rad on the 0.11 kg·m² drill-pipe bodies, between two joints: γ ≈ 1.8e4 /s)
+    /// held the default scenario's internal step at 8.9e-5 s, the top link's (in a coupled run
+    /// the string's last half segment, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub) at 2.7e-5 s,
+    /// and with the springs implicit the joints' lateral dampers still at 1.6e-4 s.
     fn kick(&mut self, h: f64) {
         for i in 0..self.state.bodies.len() {
             let (f, t) = self.total_load(i);
@@ -402,44 +411,45 @@ impl Bha {
                 self.assembly.config.gyroscopic,
             );
         }
-        let (c_top, w_top) = self.top_spin_damper();
-        if self.spin_dampers.step() != h {
-            let a = &self.assembly;
-            self.spin_dampers = SpinDampers::new(&a.props, &a.spin_damping, c_top, h);
-        }
-        let spin: fn(&mut BodyState) -> &mut f64 = |s| &mut s.angular_velocity[2];
-        self.spin_dampers.solve(&mut self.state.bodies, spin, w_top);
+        self.implicit
+            .damp(h, &mut self.state.bodies, &self.loads.rot);
     }
 
-    /// The top link's torsional damper and the speed it pulls the top body towards.
-    pub(crate) fn top_spin_damper(&self) -> (f64, f64) {
-        self.assembly
-            .top
-            .map_or((0.0, 0.0), |k| (k.torsion_damping, self.inputs.top_speed))
+    /// The drift: the bodies move with the velocities the implicit springs leave of the kicked
+    /// ones ([`Implicit::drift_velocities`]), their anchors (the port, the constant-speed
+    /// motor) moving on.
+    fn drift(&mut self, h: f64) {
+        let motor = &self.assembly.config.mud_motor;
+        let anchors = Anchors {
+            port_velocity: self.inputs.top_velocity,
+            port_speed: self.inputs.top_speed,
+            motor_speed: if motor.mode == MotorMode::ConstantSpeed {
+                motor.speed
+            } else {
+                0.0
+            },
+        };
+        let bodies = &mut self.state.bodies;
+        let drift = self
+            .implicit
+            .drift_velocities(h, bodies, &self.loads.rot, anchors);
+        for (s, w) in bodies.iter_mut().zip(drift) {
+            s.drift_with(h, [w[0], w[1], w[2]], [w[3], w[4], w[5]]);
+        }
     }
 
-    /// The torque about its axis that the implicit dampers put on body `i` at the current spins
-    /// (what the loads leave out).
-    fn spin_damper_torque(&self, i: usize) -> f64 {
-        let n = self.state.bodies.len();
-        let w = |k: usize| self.state.bodies[k].angular_velocity[2];
-        let mut t = 0.0;
-        if i > 0 {
-            t -= self.assembly.spin_damping[i - 1] * (w(i) - w(i - 1));
+    /// The chain's implicit springs and dampers, made again where they are not this BHA's
+    /// (built, restored, or the motor's mode changed).
+    fn ensure_implicit(&mut self) {
+        if self.implicit.bodies() != self.state.bodies.len() {
+            self.implicit = Implicit::new(&self.assembly);
         }
-        if i + 1 < n {
-            t -= self.assembly.spin_damping[i] * (w(i) - w(i + 1));
-        }
-        if i == n - 1 {
-            let (c, target) = self.top_spin_damper();
-            t += c * (target - w(i));
-        }
-        t
     }
 
     /// Loads that do not depend on the inputs, at the current state. `h` is the time the
     /// friction springs and the motor reference advance over (0: evaluate only).
     pub(crate) fn evaluate_internal(&mut self, h: f64) {
+        self.ensure_implicit();
         let a = &self.assembly;
         let cfg = &a.config;
         let n = self.state.bodies.len();
@@ -575,26 +585,17 @@ impl Bha {
                     props: &a.props[j],
                     state: &self.state.bodies[j],
                     rot: &self.loads.rot[j],
-                    omega: self.loads.omega[j],
                 },
                 &Side {
                     props: &a.props[j + 1],
                     state: &self.state.bodies[j + 1],
                     rot: &self.loads.rot[j + 1],
-                    omega: self.loads.omega[j + 1],
                 },
             );
             math::add_assign(&mut self.loads.force[j], loads.lower_force);
             math::add_assign(&mut self.loads.torque[j], loads.lower_torque);
             math::add_assign(&mut self.loads.force[j + 1], loads.upper_force);
             math::add_assign(&mut self.loads.torque[j + 1], loads.upper_torque);
-            // The torsional damper about the body axes is the kicks' (implicit); the loads keep
-            // what the exact damper, on the relative angular velocity, differs from it by.
-            let slip = a.spin_damping[j]
-                * (self.state.bodies[j].angular_velocity[2]
-                    - self.state.bodies[j + 1].angular_velocity[2]);
-            self.loads.torque[j][2] += slip;
-            self.loads.torque[j + 1][2] -= slip;
             let out = &mut self.outputs.joints[j];
             out.bending_moment = loads.bending_moment;
             out.axial_force = loads.axial_force;
@@ -616,7 +617,14 @@ impl Bha {
                 a.motor_spring,
                 h,
             );
-            let t_in = math::scale(torque, axis);
+            // The constant-speed damper on the relative spin is the kicks' (implicit, with the
+            // chain's): the loads keep the rest, its pull towards the set speed included.
+            let damper = if cfg.mud_motor.mode == MotorMode::ConstantSpeed {
+                -a.motor_spring.1 * rel.1
+            } else {
+                0.0
+            };
+            let t_in = math::scale(torque - damper, axis);
             math::add_assign(
                 &mut self.loads.torque[0],
                 math::mat_t_vec(&self.loads.rot[0], t_in),
@@ -651,6 +659,7 @@ impl Bha {
     /// Loads from the inputs: the top connection (port motion extrapolated from the start of
     /// the communication step) and the bit force and torque. Needs `rot` of the current state.
     pub(crate) fn evaluate_boundary(&mut self) {
+        self.ensure_implicit();
         let n = self.state.bodies.len();
         let inp = self.inputs;
         // Bit: WOB pushes the bit face uphole, TOB resists the spin (docs/PORTS.md signs). An
@@ -682,32 +691,29 @@ impl Bha {
             self.assembly.top_z0 + inp.top_position + inp.top_velocity * dt,
         ];
         let d = math::sub(math::add(s.position, lever), port);
+        // The top point's axial velocity, for the axial damper's share of the output.
         let w_in = math::mat_vec(r, s.angular_velocity);
-        let v = math::sub(
-            math::add(s.velocity, math::cross(w_in, lever)),
-            [0.0, 0.0, inp.top_velocity],
-        );
-        let pull = [
-            k.lateral * d[0] + k.lateral_damping * v[0],
-            k.lateral * d[1] + k.lateral_damping * v[1],
-            k.axial * d[2] + k.axial_damping * v[2],
+        let point_velocity = s.velocity[2] + math::cross(w_in, lever)[2];
+        // The springs here; the dampers (on the point's velocity relative to the port, and
+        // bending and torsion) are linear in the chain's coordinates and the kicks take them
+        // implicitly ([`Implicit::damp`]), all but the port's own motion, which pulls here.
+        let f = [
+            -k.lateral * d[0],
+            -k.lateral * d[1],
+            -k.axial * d[2] + k.axial_damping * inp.top_velocity,
         ];
-        let f = math::scale(-1.0, pull);
         let mut t = math::mat_t_vec(r, math::cross(lever, f));
         // Parasitic bending spring holding the top body's axis on the hole axis (potential
-        // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints), and its damper.
+        // 2 k_b (v_x² + v_y²) of the attitude quaternion, as in the joints).
         let q = s.attitude;
         let kv = [k.bending * q.v[0], k.bending * q.v[1], 0.0];
         math::sub_assign(
             &mut t,
             math::scale(2.0, math::add(math::scale(q.w, kv), math::cross(kv, q.v))),
         );
-        t[0] -= k.bending_damping * s.angular_velocity[0];
-        t[1] -= k.bending_damping * s.angular_velocity[1];
         let twist = inp.top_angle + inp.top_speed * dt - s.spin_angle;
-        // The spring acts through the loads, the damper in the kicks (implicit).
         let spring = k.torsion * twist;
-        t[2] += spring;
+        t[2] += spring + k.torsion_damping * inp.top_speed;
         self.loads.top = (f, t);
         // Compression positive: the string pushes the BHA downhole (f_z > 0). The dampers at
         // the rates of the last step (`stepped_port_rates`).
@@ -715,7 +721,7 @@ impl Bha {
             .state
             .stepped_port_rates
             .unwrap_or((inp.top_velocity, inp.top_speed));
-        self.outputs.top_force = f[2] + k.axial_damping * (v_step - inp.top_velocity);
+        self.outputs.top_force = -k.axial * d[2] - k.axial_damping * (point_velocity - v_step);
         self.outputs.top_torque = spring + k.torsion_damping * (w_step - s.angular_velocity[2]);
     }
 
@@ -797,8 +803,13 @@ impl Bha {
         let gravity = [0.0, -g * libm::sin(inc), g * libm::cos(inc)];
         for k in 0..self.outputs.sensors.len() {
             let i = self.outputs.sensors[k].placement.body;
-            let (f, mut t) = self.total_load(i);
-            t[2] += self.spin_damper_torque(i);
+            // With the dampers the kicks take implicitly, at the current velocities.
+            let (mut f, mut t) = self.total_load(i);
+            let (f_lin, t_lin) = self
+                .implicit
+                .damper_load(i, &self.state.bodies, &self.loads.rot);
+            math::add_assign(&mut f, f_lin);
+            math::add_assign(&mut t, t_lin);
             let (s, p) = (&self.state.bodies[i], &self.assembly.props[i]);
             let out = &mut self.outputs.sensors[k];
             let w = s.angular_velocity;
@@ -853,7 +864,6 @@ impl Bha {
             ("the body outputs", o.bodies.len(), n),
             ("the joints", a.joints.len(), joints),
             ("the joint moments", l.joint_moment.len(), joints),
-            ("the joint spin dampers", a.spin_damping.len(), joints),
             ("the joint sections", a.joint_sections.len(), joints),
             ("the fatigue counters", self.state.fatigue.len(), joints),
             ("the joint outputs", o.joints.len(), joints),

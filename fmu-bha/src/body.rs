@@ -69,6 +69,13 @@ impl BodyProps {
 }
 
 impl BodyProps {
+    /// The mass matrix's diagonal in the coordinates translation (x, y laterally, z axially)
+    /// then rotation (x, y, z): the lateral mass, the mass, the principal moments.
+    pub fn mass_diagonal(&self) -> [f64; 6] {
+        let (m, i) = (self.lateral_mass, self.inertia);
+        [m, m, self.mass, i[0], i[1], i[2]]
+    }
+
     /// The body in a fluid of density `rho` inside a hole of radius `hole`: laterally it drags
     /// the mud inside it along (ρ π r_i² Δz) and the annulus's added mass,
     /// C_m ρ π r_o² Δz with C_m = (r_w² + r_o²)/(r_w² − r_o²), the potential-flow coefficient of
@@ -150,10 +157,17 @@ impl BodyState {
     /// of the body-frame rotation over the step (stays unit; renormalised against round-off).
     #[inline(always)]
     pub fn drift(&mut self, h: f64) {
-        math::add_assign(&mut self.position, math::scale(h, self.velocity));
-        let dq = Quat::from_rotation_vector(math::scale(h, self.angular_velocity));
+        self.drift_with(h, self.velocity, self.angular_velocity);
+    }
+
+    /// The drift with other velocities than the body's own (inertial translation, body-frame
+    /// rotation): the ones the implicit joints leave (`crate::stiff_joints`).
+    #[inline(always)]
+    pub fn drift_with(&mut self, h: f64, velocity: Vec3, angular_velocity: Vec3) {
+        math::add_assign(&mut self.position, math::scale(h, velocity));
+        let dq = Quat::from_rotation_vector(math::scale(h, angular_velocity));
         self.attitude = self.attitude.compose(dq).normalized();
-        self.spin_angle += h * self.angular_velocity[2];
+        self.spin_angle += h * angular_velocity[2];
     }
 
     /// Translational plus rotational kinetic energy [J].

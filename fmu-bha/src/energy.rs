@@ -31,13 +31,11 @@ impl Bha {
                 props: &a.props[j],
                 state: &bodies[j],
                 rot: &rot[j],
-                omega: math::mat_vec(&rot[j], bodies[j].angular_velocity),
             };
             let upper = Side {
                 props: &a.props[j + 1],
                 state: &bodies[j + 1],
                 rot: &rot[j + 1],
-                omega: math::mat_vec(&rot[j + 1], bodies[j + 1].angular_velocity),
             };
             e += joint::evaluate(&a.joints[j], &lower, &upper).potential_energy;
         }

@@ -2,6 +2,9 @@
 //! length shear and axial springs between point A (top end of the lower body) and point B
 //! (bottom end of the upper body), bending and torsional springs on the relative rotation, all
 //! diagonal in the upper body's frame (body i+1 in the thesis), with parallel dampers (Appx C).
+//! The springs are evaluated here, exactly; the dampers, on the relative velocities of A and B
+//! (eq 5.8–5.9) and the relative angular velocity, are linear in the chain's coordinates and
+//! taken implicitly in the kicks ([`crate::implicit`]), so they are not here.
 //!
 //! The springs derive from one potential so the leapfrog conserves energy:
 //! U = ½ dᵀ K_t d  +  2 vᵀ K_r v,
@@ -24,7 +27,7 @@ pub struct JointParams {
     pub translational_stiffness: Vec3,
     /// Bending, bending, torsional stiffness [N·m/rad]; torsion 0 for a bearing.
     pub rotational_stiffness: Vec3,
-    /// Damper on the relative velocity of A and B [N·s/m].
+    /// Damper on the relative velocity of A and B [N·s/m] (the kicks', [`crate::implicit`]).
     pub translational_damping: f64,
     /// Damper on the relative angular velocity [N·m·s/rad] (bending only for a bearing).
     pub rotational_damping: f64,
@@ -92,8 +95,6 @@ pub struct Side<'a> {
     pub state: &'a BodyState,
     /// Rotation body → inertial of this state.
     pub rot: &'a Mat3,
-    /// Angular velocity in inertial components (R ω, computed once per body).
-    pub omega: Vec3,
 }
 
 /// Loads of one joint on its two bodies.
@@ -129,14 +130,9 @@ pub fn evaluate(p: &JointParams, lower: &Side, upper: &Side) -> JointLoads {
     );
     let gap_u = math::mat_t_vec(ru, gap);
     let spring_u = math::hadamard(p.translational_stiffness, gap_u);
-    // Relative velocity of A and B (eq 5.8–5.9), inertial.
-    let (w_l, w_u) = (lower.omega, upper.omega);
-    let v_a = math::add(lower.state.velocity, math::cross(w_l, r_a));
-    let v_b = math::add(upper.state.velocity, math::cross(w_u, r_b));
-    let damper = math::scale(p.translational_damping, math::sub(v_a, v_b));
     // Force F on the upper body at B, −F on the lower at A.
-    let force = math::add(math::mat_vec(ru, spring_u), damper);
-    let force_u = math::mat_t_vec(ru, force);
+    let force = math::mat_vec(ru, spring_u);
+    let force_u = spring_u;
     let force_l = math::mat_t_vec(rl, force);
     // Moments of the point forces, in body frames: (0,0,a) × f = (−a f_y, a f_x, 0).
     let mut torque_l = [-hl * force_l[1], hl * force_l[0], 0.0]; // (0,0,−hl) × (−f)
@@ -159,15 +155,6 @@ pub fn evaluate(p: &JointParams, lower: &Side, upper: &Side) -> JointLoads {
         Some((_, r0)) => math::add_assign(&mut torque_u, math::mat_vec(r0, rot_u)),
         None => math::add_assign(&mut torque_u, rot_u),
     }
-    // Rotational damper on the relative angular velocity (bending only for a bearing).
-    let mut w_rel = math::sub(w_l, w_u);
-    if p.bearing {
-        let axis = math::column_z(ru);
-        w_rel = math::sub(w_rel, math::scale(math::dot(w_rel, axis), axis));
-    }
-    let t_damp = math::scale(p.rotational_damping, w_rel);
-    math::sub_assign(&mut torque_l, math::mat_t_vec(rl, t_damp));
-    math::add_assign(&mut torque_u, math::mat_t_vec(ru, t_damp));
 
     let bending = 2.0 * w * (kv[0] * kv[0] + kv[1] * kv[1]).sqrt();
     JointLoads {
@@ -232,13 +219,11 @@ mod tests {
                     props: &a,
                     state: sl,
                     rot: &rl,
-                    omega: math::mat_vec(&rl, sl.angular_velocity),
                 },
                 &Side {
                     props: &b,
                     state: su,
                     rot: &ru,
-                    omega: math::mat_vec(&ru, su.angular_velocity),
                 },
             )
         };

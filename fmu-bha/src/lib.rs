@@ -15,6 +15,7 @@ mod energy;
 pub mod fatigue;
 pub mod fmu;
 pub mod friction;
+mod implicit;
 pub mod joint;
 pub mod math;
 pub mod modal;
@@ -23,7 +24,6 @@ pub mod outputs;
 pub mod parameters;
 pub mod rainflow;
 pub mod sensor;
-mod spin_dampers;
 pub mod stability;
 pub mod wall;
 

@@ -1,29 +1,24 @@
-//! The internal step: just under the explicit stability limit of the stiffest mode.
+//! The internal step: just under the stability limit of what the integrator keeps explicit.
 //!
-//! The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while h ≤ (√(4ω² + γ²) − γ)/ω²
-//! (2/ω undamped). ω_max² is the largest eigenvalue of M⁻¹K of the joints and the top
-//! connection, found by power iteration on finite differences of the loads around the
-//! straight BHA (one load evaluation per iteration, no matrix); the wall (k_w/m) and the stick
-//! springs (K (1/m + r_o²/I_z)) are added as bounds, since λ_max(A + B) ≤ λ_max(A) + λ_max(B).
-//! γ is found the same way from the dampers. The stiffest mode need not be the most damped one,
-//! so the limit is the smaller of the two candidates: (ω_max, γ of the stiffest mode) and
-//! (ω of the most damped mode, γ_max) — both maxima together would be 2× too conservative.
-//! That lower bound then brackets a probe: the linearised leapfrog with every body resting on
-//! the wall with its friction stuck (the worst contact state) is run at trial steps and the
-//! largest step that does not blow up is found by bisection. The internal step is 0.85 of it.
+//! The chain's springs and dampers — the joints', the top connection's and the constant-speed
+//! motor's — are implicit ([`crate::implicit`]): with A = M + (h²/4) K in the drift the scheme
+//! is stable for the explicit springs K_c exactly when h² K_c < 4 M, whatever K, and the
+//! kicks' backward Euler on C for any C. What stays explicit: the wall (k_w/m) and stick
+//! springs (K (1/m + r_o²/I_z)) and their dampers, the fluid's, and what the chain's linear
+//! loads differ from the exact ones by (the top connection's turned lever, bounded by
+//! [`top_lever_remainder`]). The leapfrog is stable for a mode ẍ + γ ẋ + ω² x = 0 while
+//! h ≤ (√(4ω² + γ²) − γ)/ω² (2/ω undamped); the explicit dampers' largest rate is found by
+//! power iteration on finite differences of the loads around the straight BHA (one load
+//! evaluation per iteration, no matrix), and the contacts are added as per-body bounds
+//! (λ_max(A + B) ≤ λ_max(A) + λ_max(B)). That lower bound then brackets a probe: the
+//! linearised scheme with every body resting on the wall with its friction stuck (the worst
+//! contact state) is run at trial steps and the largest step that does not blow up is found by
+//! bisection, up to [`MAX_INTERNAL_STEP`]. The internal step is 0.85 of it.
 //!
-//! The torsional dampers (the joints' about the body axes and the top connection's) are taken
-//! implicitly in the kicks ([`crate::spin_dampers::SpinDampers`]): they are not among the loads
-//! the power iterations see, and the probe's linearised leapfrog takes them as the kicks do.
-//!
-//! In the default scenario (coupled, the Table 5.3 BHA below the string) the stiffest mode is
-//! the shear–rocking mode of the 1 m motor-housing bodies next to the bit (ω ≈ 1.22e4 rad/s:
-//! κGA/Δz shear springs at ±Δz/2 against I_x); with the wall (k_w/m ≈ 1.9e7 s⁻²), its damper and
-//! the stick dampers the probe finds 1.40e-4 s, so the internal step is 1.19e-4 s and a 1e-3 s
-//! communication step takes nine 1.11e-4 s internal steps. Explicit, the joints' torsional
-//! dampers (500 N·m·s/rad on the 0.11 kg·m² drill-pipe bodies, between two joints:
-//! γ ≈ 1.8e4 /s) held the internal step at 8.9e-5 s, and the top link's (the string's
-//! half-segment damping, 1.4e4 N·m·s/rad on the 0.26 kg·m² top sub: γ = 5.6e4 /s) at 2.7e-5 s.
+//! In the default scenario (coupled, the Table 5.3 BHA below the string) that is the wall and
+//! stick springs and dampers on the 90 kg housing bodies: 1.94e-4 s, six internal steps per
+//! 1e-3 s communication step (with the joints explicit it was the shear–rocking of those
+//! bodies, 1.2e4 rad/s: 1.19e-4 s, nine).
 
 use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
@@ -61,8 +56,8 @@ pub fn describe_culprits(culprits: &[Culprit]) -> String {
     parts.join(", ")
 }
 
-/// The parameters that make the internal step short: each spring or damper of the contacts,
-/// the top connection and the joints on its own, as the per-body rate it adds (k/m or c/m, the
+/// The parameters that make the internal step short: each explicit spring or damper (the
+/// contacts'; the joints' and the top connection's are implicit) on its own, as the per-body rate it adds (k/m or c/m, the
 /// same bounds [`bound`] adds) and the step that alone would allow. Those below
 /// [`MIN_INTERNAL_STEP`] are returned, shortest first; if none is alone, the three shortest
 /// (their combination is). Cheap: no load evaluation.
@@ -72,8 +67,7 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     let min_of = |f: &dyn Fn(&crate::body::BodyProps) -> f64| {
         props.iter().map(f).fold(f64::INFINITY, f64::min)
     };
-    let (m_min, ix_min) = (min_of(&|p| p.mass), min_of(&|p| p.inertia[0]));
-    let top = props.last().expect("at least the bit");
+    let m_min = min_of(&|p| p.mass);
     // (field, value, unit, stiffness rate ω² [1/s²] or damping rate γ [1/s])
     let mut rates: Vec<(&'static str, f64, &'static str, f64, f64)> = Vec::new();
     if cfg.wall_contact {
@@ -120,85 +114,6 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             }
         }
     }
-    if let Some(t) = &bha.assembly.top {
-        let c = &cfg.top;
-        rates.push((
-            "top_axial_damping",
-            c.axial_damping,
-            "N.s/m",
-            0.0,
-            t.axial_damping / top.mass,
-        ));
-        rates.push((
-            "top.lateral_damping",
-            c.lateral_damping,
-            "N.s/m",
-            0.0,
-            t.lateral_damping / top.mass,
-        ));
-        rates.push((
-            "top.bending_damping",
-            c.bending_damping,
-            "N.m.s/rad",
-            0.0,
-            t.bending_damping / top.inertia[0],
-        ));
-        rates.push((
-            "top.axial_stiffness",
-            t.axial,
-            "N/m",
-            t.axial / top.mass,
-            0.0,
-        ));
-        rates.push((
-            "top.torsional_stiffness",
-            t.torsion,
-            "N.m/rad",
-            t.torsion / top.inertia[2],
-            0.0,
-        ));
-        rates.push((
-            "top.lateral_stiffness",
-            t.lateral,
-            "N/m",
-            t.lateral / top.mass,
-            0.0,
-        ));
-        rates.push((
-            "top.bending_stiffness",
-            t.bending,
-            "N.m/rad",
-            t.bending / top.inertia[0],
-            0.0,
-        ));
-    }
-    if props.len() > 1 {
-        // A body between two joints: Gershgorin's 2c/m.
-        rates.push((
-            "joint_damping",
-            cfg.joint_damping,
-            "N.s/m",
-            0.0,
-            2.0 * cfg.joint_damping / m_min,
-        ));
-        // Bending only: its torsional part is implicit.
-        rates.push((
-            "joint_rotational_damping",
-            cfg.joint_rotational_damping,
-            "N.m.s/rad",
-            0.0,
-            2.0 * cfg.joint_rotational_damping / ix_min,
-        ));
-        let joint_omega = bha.stability.joint_omega;
-        let joint_omega2 = joint_omega * joint_omega;
-        rates.push((
-            "material.youngs_modulus",
-            cfg.material.youngs_modulus,
-            "Pa",
-            joint_omega2,
-            0.0,
-        ));
-    }
     let limit =
         |omega2: f64, gamma: f64| 0.85 * 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
     let mut all: Vec<Culprit> = rates
@@ -210,6 +125,29 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
             step: limit(omega2, gamma),
         })
         .collect();
+    if let Some(t) = &bha.assembly.top {
+        let (k_rate, c_rate) = top_lever_remainder(bha, t);
+        let c = &cfg.top;
+        for (field, value, unit, omega2, gamma) in [
+            ("top.axial_stiffness", t.axial, "N/m", k_rate, 0.0),
+            ("top.lateral_stiffness", t.lateral, "N/m", k_rate, 0.0),
+            ("top_axial_damping", c.axial_damping, "N.s/m", 0.0, c_rate),
+            (
+                "top.lateral_damping",
+                c.lateral_damping,
+                "N.s/m",
+                0.0,
+                c_rate,
+            ),
+        ] {
+            all.push(Culprit {
+                field,
+                value,
+                unit,
+                step: limit(omega2, gamma),
+            });
+        }
+    }
     if let Some(cap) = cfg.max_internal_step {
         all.push(Culprit {
             field: "max_internal_step",
@@ -224,19 +162,33 @@ pub(crate) fn culprits(bha: &Bha) -> Vec<Culprit> {
     all
 }
 
+/// What the implicit chain leaves of the top connection's springs and dampers, as rates on the
+/// top body (k/m [1/s²], c/m [1/s]). The chain takes their lever along the hole axis
+/// ([`crate::implicit`]); on a body tilted by α the lever turns by α and couples the axial and
+/// lateral pulls with the tilt by α times each, explicitly. The hole bounds the tilt at
+/// clearance / half length.
+fn top_lever_remainder(bha: &Bha, t: &crate::assembly::TopSprings) -> (f64, f64) {
+    let Some(p) = bha.assembly.props.last() else {
+        return (0.0, 0.0);
+    };
+    let clearance = (bha.assembly.config.wellbore_radius - p.outer_radius).max(0.0);
+    let tilt = (clearance / p.half_length).min(1.0);
+    (
+        (t.axial + t.lateral) * tilt / p.mass,
+        (t.axial_damping + t.lateral_damping) * tilt / p.mass,
+    )
+}
+
+/// The longest internal step [s]: a communication step of 1e-3 s or less is one internal step.
+pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+
 /// What limits the internal step, and the step chosen.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StabilityBound {
-    /// Largest natural frequency of the joint and top springs [rad/s].
-    pub joint_omega: f64,
-    /// Bound added by the wall and stick springs: √(max k/m) [rad/s].
+    /// Bound of the wall and stick springs: √(max k/m) [rad/s].
     pub contact_omega: f64,
-    /// Largest damping rate γ of the dampers (joints, wall, stick, motor) [1/s].
+    /// Largest damping rate γ of the explicit dampers (wall, stick, fluid) [1/s].
     pub damping_rate: f64,
-    /// Body (0 = bit) and DOF (0–2 translation x, y, z; 3–5 rotation) with the largest share
-    /// of the stiffest joint mode.
-    pub limiting_body: usize,
-    pub limiting_dof: usize,
     /// The explicit stability limit and the internal step (0.85 of it) [s].
     pub critical_step: f64,
     pub step: f64,
@@ -268,16 +220,7 @@ pub(crate) fn mass_diagonal(bha: &Bha) -> Vec<f64> {
     bha.assembly
         .props
         .iter()
-        .flat_map(|p| {
-            [
-                p.lateral_mass,
-                p.lateral_mass,
-                p.mass,
-                p.inertia[0],
-                p.inertia[1],
-                p.inertia[2],
-            ]
-        })
+        .flat_map(|p| p.mass_diagonal())
         .collect()
 }
 
@@ -332,16 +275,6 @@ pub(crate) fn directional(
         out[k] = -(plus[k] - minus[k]) / (2.0 * eps);
     }
     bha.state.bodies.copy_from_slice(base);
-}
-
-/// Rayleigh quotient yᵀ M^{-1/2} A M^{-1/2} y of a unit `y`.
-fn rayleigh(bha: &mut Bha, y: &[f64], what: Perturb) -> f64 {
-    let base = bha.state.bodies.clone();
-    let m = mass_diagonal(bha);
-    let u: Vec<f64> = y.iter().zip(&m).map(|(y, m)| y / m.sqrt()).collect();
-    let mut au = vec![0.0; u.len()];
-    directional(bha, &base, &u, what, &mut au);
-    u.iter().zip(&au).map(|(u, a)| u * a).sum()
 }
 
 /// Largest eigenvalue of M^{-1/2} A M^{-1/2} (A = K or C) by power iteration; returns it with
@@ -455,22 +388,26 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
             .map(|k| 0.5 * (m[k] * v[k] * v[k] + u[k] * ku[k]))
             .sum::<f64>()
     };
-    // The kicks' implicit torsional dampers, as `Bha::kick` takes them (on perturbations: the
-    // top damper pulls towards 0).
-    let dampers = crate::spin_dampers::SpinDampers::new(
-        &bha.assembly.props,
-        &bha.assembly.spin_damping,
-        bha.top_spin_damper().0,
-        0.5 * h,
-    );
-    let mut spin = vec![0.0; dim / 6];
-    let mut damp = |v: &mut [f64]| {
-        for (i, w) in spin.iter_mut().enumerate() {
-            *w = v[6 * i + 5];
+    // The chain's implicit dampers and springs, as `Bha::kick` and `Bha::drift` take them (the
+    // straight start's body frames are the inertial one; on perturbations the anchors stand
+    // still).
+    let mut implicit = crate::implicit::Implicit::new(&bha.assembly);
+    let mut chain = vec![[0.0; 6]; dim / 6];
+    enum Solve {
+        Kick(f64),
+        Drift,
+    }
+    use Solve::{Drift, Kick};
+    let mut through = |v: &mut [f64], solve: Solve| {
+        for (c, v) in chain.iter_mut().zip(v.chunks_exact(6)) {
+            c.copy_from_slice(v);
         }
-        dampers.solve(&mut spin, |w| w, 0.0);
-        for (i, w) in spin.iter().enumerate() {
-            v[6 * i + 5] = *w;
+        match solve {
+            Drift => implicit.drift_of(h, &mut chain, Default::default()),
+            Kick(k) => implicit.damp_of(k, &mut chain),
+        }
+        for (c, v) in chain.iter().zip(v.chunks_exact_mut(6)) {
+            v.copy_from_slice(c);
         }
     };
     accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
@@ -479,15 +416,17 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        damp(&mut v);
+        through(&mut v, Kick(0.5 * h));
+        let mut w = v.clone();
+        through(&mut w, Drift);
         for k in 0..dim {
-            u[k] += h * v[k];
+            u[k] += h * w[k];
         }
         accel(bha, &u, &v, &mut ku, &mut cv, &mut a);
         for k in 0..dim {
             v[k] += 0.5 * h * a[k];
         }
-        damp(&mut v);
+        through(&mut v, Kick(0.5 * h));
         let e = energy(&u, &v, &ku);
         if !e.is_finite() {
             return true;
@@ -503,6 +442,14 @@ fn unstable(bha: &mut Bha, base: &[BodyState], c: &Contact, h: f64) -> bool {
 fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
     let base = bha.state.bodies.clone();
     let (mut lo, mut hi) = (stable, limit);
+    // A lower bound from sums of bounds, so stable but for what they leave out (the joints'
+    // departure from their linear part): checked, and halved where it is not.
+    for _ in 0..10 {
+        if !unstable(bha, &base, c, lo) {
+            break;
+        }
+        (hi, lo) = (lo, 0.5 * lo);
+    }
     if hi <= lo || !unstable(bha, &base, c, hi) {
         bha.state.bodies.copy_from_slice(&base);
         return hi.max(lo);
@@ -521,13 +468,10 @@ fn probe(bha: &mut Bha, c: &Contact, stable: f64, limit: f64) -> f64 {
 
 /// The stability bound of `bha` in its current (straight, resting) state.
 pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
-    let (lambda_k, mode) = largest(bha, Perturb::Displacement, 300);
-    let (lambda_c, damped) = largest(bha, Perturb::Velocity, 200);
-    let gamma_of_stiffest = rayleigh(bha, &mode, Perturb::Velocity).max(0.0);
-    let omega2_of_damped = rayleigh(bha, &damped, Perturb::Displacement).max(0.0);
+    let (lambda_c, _) = largest(bha, Perturb::Velocity, 200);
     let cfg = bha.assembly.config.clone();
     // Per-body bounds of the wall (lateral) and of the stick springs (contact point: lateral
-    // and spin), added to the joint operator.
+    // and spin): the explicit springs.
     let (mut k_wall, mut c_wall, mut k_stick, mut c_stick) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     if cfg.wall_contact {
         for (i, p) in bha.assembly.props.iter().enumerate() {
@@ -556,42 +500,32 @@ pub(crate) fn bound(bha: &mut Bha) -> StabilityBound {
     let (k_add, c_add) = (k_wall + k_stick, c_wall + c_stick);
     // (√(4ω² + γ²) − γ)/ω² written without the cancellation.
     let limit = |omega2: f64, gamma: f64| 4.0 / ((4.0 * omega2 + gamma * gamma).sqrt() + gamma);
-    // Candidates: the stiffest mode with everything a contact can add; the most damped joint
-    // mode (torsion, where the wall does not act but the stick spring does, through the spin).
-    let critical = limit(lambda_k + k_add, gamma_of_stiffest + c_add)
-        .min(limit(omega2_of_damped + k_stick, lambda_c + c_stick));
+    // The joints are implicit (`crate::stiff_joints`): what bounds the step is what is
+    // explicit, the contact springs and every damper but the torsional ones. Their sum bounds
+    // the limit from below; the probe finds the actual limit of the linearised scheme with
+    // every body on the wall and stuck, up to the longest internal step.
     let gamma = lambda_c + c_add;
-    // The two candidates bound the limit from below; the probe finds the actual limit of the
-    // linearised scheme with every body on the wall and stuck, between that and the undamped
-    // joint limit 2/ω_max.
     let contact = Contact {
         tangential: stick(&cfg, &cfg.tangential_friction),
         axial: stick(&cfg, &cfg.axial_friction),
         on: cfg.wall_contact,
     };
+    // The top connection's turned lever, which the straight probe does not see.
+    let (k_top, c_top) = bha
+        .assembly
+        .top
+        .map_or((0.0, 0.0), |t| top_lever_remainder(bha, &t));
     let critical = probe(
         bha,
         &contact,
-        critical,
-        1.05 * 2.0 / lambda_k.sqrt().max(1e-12),
-    );
-    let (arg, _) = mode
-        .iter()
-        .enumerate()
-        .fold((0, 0.0f64), |(ai, am), (k, x)| {
-            if x.abs() > am {
-                (k, x.abs())
-            } else {
-                (ai, am)
-            }
-        });
+        limit(k_add + k_top, gamma + c_top).min(MAX_INTERNAL_STEP),
+        MAX_INTERNAL_STEP / 0.85,
+    )
+    .min(limit(k_top, c_top));
     StabilityBound {
-        joint_omega: lambda_k.sqrt(),
         contact_omega: k_add.sqrt(),
         damping_rate: gamma,
-        limiting_body: arg / 6,
-        limiting_dof: arg % 6,
         critical_step: critical,
-        step: (0.85 * critical).min(1e-3),
+        step: (0.85 * critical).min(MAX_INTERNAL_STEP),
     }
 }

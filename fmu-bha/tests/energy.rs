@@ -67,9 +67,11 @@ fn free_bha_keeps_its_energy_in_smooth_motion() {
 #[test]
 fn free_bha_keeps_its_energy_when_every_mode_is_excited() {
     // Velocities that ignore the joints excite every mode up to the shear–rocking modes at
-    // 1.2e4 rad/s. Leapfrog's energy error is O((hω)²) per mode, large just under the
-    // stability limit: report it at the default step, require 0.1 % at 4e-5 s (a quarter of
-    // this free BHA's limit).
+    // 1.2e4 rad/s. The energy error is O((hω)²) per mode (the joints implicit, issue 26: the
+    // scheme keeps ½ pᵀ (M + h²K/4)⁻¹ p + U, so a stiff mode's kinetic energy reads off by
+    // h²ω²/4 / (1 + h²ω²/4)): report it at this free BHA's own step (1e-3 s, nothing explicit
+    // bounds it), require 0.1 % at 4e-5 s. Over longer runs it grows, as it did with the joints
+    // explicit (4e-5 s: 2.3e-2 then, 2.1e-2 now, after 8 s at 2.5e-4 s communication steps).
     let kick = |bha: &mut Bha| {
         let n = bha.state.bodies.len();
         for (i, s) in bha.state.bodies.iter_mut().enumerate() {
