@@ -519,7 +519,18 @@ pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), St
 pub fn digest(summary: &Value, shown: Shown) -> String {
     let num = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
     let mut out = format!("over the last {} s:\n", num(&summary["window_s"]));
-    if summary["coupling"]["holds"] == json!(false) {
+    let told = summary["coupling"]["unit_warnings"]
+        .as_array()
+        .filter(|w| !w.is_empty());
+    if let Some(told) = told {
+        for w in told {
+            out += &format!(
+                "  WARNING: the coupling does not hold, {} says: {}\n",
+                w["unit"].as_str().unwrap_or("a unit"),
+                w["message"].as_str().unwrap_or(""),
+            );
+        }
+    } else if summary["coupling"]["holds"] == json!(false) {
         out += &format!(
             "  WARNING: {} reverses from one record to the next (step alternation {:.3}): the bit bounces \
              on the coupling, not on the rock. The communication step is too large for this master type \
@@ -701,6 +712,18 @@ mod tests {
             Shown::default(),
         );
         assert!(!fine.contains("WARNING"), "{fine}");
+        // a unit's own warning is what the terminal shows, in place of the alternation's
+        let told = digest(
+            &json!({"window_s": 5.0, "coupling": {"signal": "bitrock.bit_force", "step_alternation": 1e-6, "holds": false,
+                "unit_warnings": [{"unit": "bha", "message": "the bit's motion strayed"}]}}),
+            Shown::default(),
+        );
+        assert!(
+            told.contains(
+                "WARNING: the coupling does not hold, bha says: the bit's motion strayed"
+            ) && !told.contains("reverses"),
+            "{told}"
+        );
     }
 
     /// 10 s at 10 ms of a bit whose speed and WOB are given per sample.

@@ -826,7 +826,20 @@ fn write_outputs(
     extra.insert("wall_time_s".into(), json!(r.wall_time));
     extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
     extra.insert("stopped".into(), json!(r.stopped));
-    let summary = results::summary(r, window, bit_length, intent, extra);
+    let mut summary = results::summary(r, window, bit_length, intent, extra);
+    // A unit that saw the coupling fail said so (docs/PORTS.md 6.4): the recorded WOB need not
+    // show it (a bit–rock unit's view of the bit off by 5 % wanders at 2.8 Hz, no alternation).
+    let told = master::coupling_warnings();
+    if let Some(coupling) = summary.get_mut("coupling").and_then(Value::as_object_mut) {
+        if !told.is_empty() {
+            coupling.insert("holds".into(), json!(false));
+        }
+        let told: Vec<Value> = told
+            .iter()
+            .map(|(unit, message)| json!({ "unit": unit, "message": message }))
+            .collect();
+        coupling.insert("unit_warnings".into(), json!(told));
+    }
     let text = serde_json::to_string_pretty(&summary).map_err(|e| format!("summary.json: {e}"))?;
     let path = args.out.join("summary.json");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;

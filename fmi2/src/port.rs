@@ -308,6 +308,63 @@ impl HeldLoads {
     }
 }
 
+/// How far the bit's motion strays, between two exchanges, from the line the bit–rock unit
+/// drills along: at the expansion's reference time the unit's view of the bit
+/// (`bit_reference_position`, `_velocity`: the motion it was sent, extrapolated) against where
+/// the bit is, as the force it is off by, F_x (x − x_r) + F_v (v − v_r). Its RMS over the last
+/// ~`EXTRAPOLATION_MEMORY` exchanges, counted once the bit has been on the rock without a break
+/// for as many, over the force's level there, is the share of the WOB the unit gets wrong, and
+/// of the hole it drills with it. Measured on the default scenario (20 s; the largest value
+/// after the first 2 s): 0.0015 with Gauss–Seidel at 1e-3 s, 0.0064 with Jacobi at 2e-3 s
+/// (WOB 0.30 % RMS off the monolithic run), 0.020 at 3.2e-3 s (0.98 %), 0.018 with top-down
+/// Gauss–Seidel at 3.2e-3 s, 0.0076 with bottom-up at 6.4e-3 s (0.74 %); 0.030–0.068 with
+/// Jacobi at 6.4e-3 s (4.9 %: the WOB wanders at 2.8 Hz, with no reversal from one exchange to
+/// the next for [`Alternation`] to see). The landing taps, off the rock in between, and the
+/// first, light touches (a shorter memory warned at 0.8 s with Gauss–Seidel at 1e-3 s) do not
+/// count.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ExtrapolationError {
+    on_rock: u32,
+    /// Exchanges averaged so far: the averages start at 0, and are read corrected for it.
+    averaged: u32,
+    square: f64,
+    level: f64,
+    warned: bool,
+}
+
+/// The exchanges the view's error is averaged over.
+pub const EXTRAPOLATION_MEMORY: f64 = 300.0;
+/// Above this RMS error of the bit–rock unit's view, over the force's level, the coupling does
+/// not hold.
+pub const EXTRAPOLATION_SHARE: f64 = 0.025;
+
+impl ExtrapolationError {
+    /// One exchange: the force the unit's view is off by, and the force. The first time the
+    /// share passes [`EXTRAPOLATION_SHARE`] the share and the mean force (once per run), else None.
+    pub fn record(&mut self, error: f64, force: f64) -> Option<(f64, f64)> {
+        if force <= 0.0 {
+            self.on_rock = 0;
+            return None;
+        }
+        self.on_rock = self.on_rock.saturating_add(1);
+        if f64::from(self.on_rock) <= EXTRAPOLATION_MEMORY {
+            return None;
+        }
+        let weight = 1.0 / EXTRAPOLATION_MEMORY;
+        self.square += weight * (error * error - self.square);
+        self.level += weight * (force - self.level);
+        self.averaged = self.averaged.saturating_add(1);
+        // Both averages are short of their value by the same factor while they fill.
+        let filled = 1.0 - (1.0 - weight).powi(self.averaged.min(10_000) as i32);
+        let share = (self.square / filled).sqrt() / (self.level / filled);
+        let full = f64::from(self.averaged) >= EXTRAPOLATION_MEMORY;
+        (full && !self.warned && share > EXTRAPOLATION_SHARE).then(|| {
+            self.warned = true;
+            (share, self.level / filled)
+        })
+    }
+}
+
 /// A contact force that keeps reversing from one communication point to the next, as a unit
 /// that receives it sees it: the sign of the force's change flips between successive exchanges,
 /// by more than a tenth of the force's level, at more than `ALTERNATION_SHARE` of the last
@@ -439,5 +496,28 @@ mod tests {
             .collect();
         assert_eq!(warned.len(), 1, "once");
         assert!(warned[0].0 > ALTERNATION_SHARE, "{:?}", warned[0]);
+    }
+
+    /// A view 1 % off warns not; 5 % off it warns once, after a memory on the rock; taps off
+    /// the rock in between (30 % off each) never fill the memory.
+    #[test]
+    fn extrapolation_error_warns_once_where_the_view_is_off() {
+        let wave = |n: u32| (0.7 * f64::from(n)).sin();
+        let mut close = ExtrapolationError::default();
+        assert!((0..5000).all(|n| close.record(1e3 * wave(n), 1e5).is_none()));
+        let mut taps = ExtrapolationError::default();
+        assert!((0..5000).all(|n| taps
+            .record(3e4 * wave(n), if n % 250 == 0 { 0.0 } else { 1e5 })
+            .is_none()));
+        let mut off = ExtrapolationError::default();
+        let warned: Vec<_> = (0..5000)
+            .filter_map(|n| off.record(5e3 * wave(n), 1e5).map(|w| (n, w)))
+            .collect();
+        assert_eq!(warned.len(), 1, "{warned:?}");
+        let (n, (share, level)) = warned[0];
+        assert!(
+            n >= 599 && (share - 0.05 / 2f64.sqrt()).abs() < 0.01 && (level - 1e5).abs() < 1.0,
+            "{warned:?}"
+        );
     }
 }

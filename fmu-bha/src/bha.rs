@@ -301,7 +301,6 @@ impl Bha {
         let t0 = self.state.time;
         self.state.step_start = t0;
         self.state.stepped_port_rates = Some((self.inputs.top_velocity, self.inputs.top_speed));
-        let bit = &self.state.bodies[0];
         self.state.bit_expansion = if self.inputs.bit_linearisation.is_active() {
             Some(self.inputs.bit_linearisation)
         } else {
@@ -312,10 +311,11 @@ impl Bha {
                 ),
                 (self.inputs.bit_force, self.inputs.bit_torque),
                 t0,
+                // The motion as sent to the bit–rock unit (the drift's rates, `update_outputs`).
                 (
-                    bit.position[2] - self.assembly.bit_z0,
-                    bit.velocity[2],
-                    bit.angular_velocity[2],
+                    self.outputs.bit_position,
+                    self.outputs.bit_velocity,
+                    self.outputs.bit_speed,
                 ),
             )
         };
@@ -334,6 +334,18 @@ impl Bha {
         }
         // The inputs changed at the communication point: refresh the boundary loads.
         self.evaluate_boundary();
+        // The bit–rock unit's view of the bit, checked at the instant it belongs to: the start
+        // of this step (Jacobi, a master that steps the BHA first) or its end (the bit–rock
+        // unit stepped first).
+        let view_at = self
+            .inputs
+            .bit_linearisation
+            .is_active()
+            .then_some(self.inputs.bit_linearisation.reference_time);
+        let at = |t: f64| view_at.is_some_and(|r| (r - t).abs() <= 1e-9 * h.max(1.0));
+        if at(t0) {
+            self.check_bit_view();
+        }
         // Kick–drift–kick, the second half kick of one internal step and the first of the next
         // taken as one (the same loads: the leapfrog's own economy, one damper solve fewer).
         for k in 0..substeps {
@@ -356,8 +368,32 @@ impl Bha {
             });
         }
         self.update_outputs();
+        // The bit's velocity and speed as its position and angle move: the drift's (the
+        // kicked ones are momenta over the bare mass; with a stiff joint above the bit they
+        // differ by its vibration, and a bit–rock unit extrapolating the bit's position with
+        // the kicked velocity over 6.4e-3 s got its WOB 1.6 % RMS wrong, against 0.74 %).
+        let anchors = self.anchors();
+        let w = self
+            .implicit
+            .drift_velocities(dt, &self.state.bodies, &self.loads.rot, anchors)[0];
+        self.outputs.bit_velocity = w[2];
+        self.outputs.bit_speed = w[5];
+        if at(self.state.time) {
+            self.check_bit_view();
+        }
         self.count_fatigue();
         Ok(())
+    }
+
+    /// The force the bit–rock unit's view of the bit (its reference position and velocity) is
+    /// off by at the bit's motion now, into the adapter's [`ExtrapolationError`].
+    fn check_bit_view(&mut self) {
+        let lin = &self.inputs.bit_linearisation;
+        let error = lin.force_d_position * (self.outputs.bit_position - lin.reference_position)
+            + lin.force_d_velocity * (self.outputs.bit_velocity - lin.reference_velocity);
+        if let Some(found) = self.adapter.bit_view.record(error, self.inputs.bit_force) {
+            self.adapter.bit_view_off = Some(found);
+        }
     }
 
     /// One sample of every joint's fibres into its rainflow counters: once per communication
@@ -419,8 +455,20 @@ impl Bha {
     /// ones ([`Implicit::drift_velocities`]), their anchors (the port, the constant-speed
     /// motor) moving on.
     fn drift(&mut self, h: f64) {
+        let anchors = self.anchors();
+        let bodies = &mut self.state.bodies;
+        let drift = self
+            .implicit
+            .drift_velocities(h, bodies, &self.loads.rot, anchors);
+        for (s, w) in bodies.iter_mut().zip(drift) {
+            s.drift_with(h, [w[0], w[1], w[2]], [w[3], w[4], w[5]]);
+        }
+    }
+
+    /// What the implicit springs' far ends move with: the port, the constant-speed motor.
+    fn anchors(&self) -> Anchors {
         let motor = &self.assembly.config.mud_motor;
-        let anchors = Anchors {
+        Anchors {
             port_velocity: self.inputs.top_velocity,
             port_speed: self.inputs.top_speed,
             motor_speed: if motor.mode == MotorMode::ConstantSpeed {
@@ -428,13 +476,6 @@ impl Bha {
             } else {
                 0.0
             },
-        };
-        let bodies = &mut self.state.bodies;
-        let drift = self
-            .implicit
-            .drift_velocities(h, bodies, &self.loads.rot, anchors);
-        for (s, w) in bodies.iter_mut().zip(drift) {
-            s.drift_with(h, [w[0], w[1], w[2]], [w[3], w[4], w[5]]);
         }
     }
 

@@ -5,7 +5,7 @@
 //! `exit_initialization` rebuilds the BHA from them (the internal step and the rest shape on
 //! the low side depend on them).
 
-use fmi2::port::Alternation;
+use fmi2::port::{Alternation, ExtrapolationError};
 use fmi2::{Implausible, Model, Plausible, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -86,6 +86,10 @@ pub(crate) struct AdapterState {
     /// The WOB's reversals from one communication point to the next, and the warning they
     /// gave, until the wrapper reports it.
     wob_alternation: Alternation,
+    /// How far the bit–rock unit's view of the bit strays (`Bha::check_bit_view`), and what it
+    /// found once, until the adapter words it.
+    pub(crate) bit_view: ExtrapolationError,
+    pub(crate) bit_view_off: Option<(f64, f64)>,
     coupling_warning: Option<String>,
 }
 
@@ -257,6 +261,12 @@ impl Model for Bha {
             self.adapter.coupling_warning = Some(format!(
                 "bit_force reversed its change at {}% of the last {} communication points, about a mean of {} N: the bit rings on the rock within a step of {} s and the coupling does not hold; these results are not the model's. Take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
                 (100.0 * share).round(), fmi2::port::ALTERNATION_MEMORY, fmi2::Shortest(mean.round()), fmi2::Shortest((step * 1e9).round() / 1e9)
+            ));
+        }
+        if let Some((share, mean)) = self.adapter.bit_view_off.take() {
+            self.adapter.coupling_warning.get_or_insert(format!(
+                "the bit's motion strayed from the line the bit-rock unit extrapolated it along by {}% of the WOB (RMS over the last {} communication points on the rock, about a mean of {} N) with a step of {} s: the coupling does not hold, and the WOB and the hole drilled are off by about as much; take a smaller communication step (docs/PORTS.md 6.4 gives the largest per master type)",
+                fmi2::Shortest((1000.0 * share).round() / 10.0), fmi2::port::EXTRAPOLATION_MEMORY, fmi2::Shortest(mean.round()), fmi2::Shortest((step * 1e9).round() / 1e9)
             ));
         }
         Ok(())

@@ -24,5 +24,6 @@ pub mod ssp_system;
 pub mod system;
 
 pub use algorithm::{run, settled_inputs, stop_on_ctrl_c, Options, Scheme};
+pub use logger::coupling_warnings;
 pub use observer::{Recording, Results};
 pub use system::System;

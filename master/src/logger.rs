@@ -28,6 +28,14 @@ extern "C" {
 static LAST_ERROR: LazyLock<Mutex<HashMap<String, String>>> =
     LazyLock::new(|| Mutex::new(HashMap::new()));
 
+/// The warnings, per instance, in which a unit says the coupling does not hold (docs/PORTS.md
+/// 6.4: each such unit warns once per run), taken by [`coupling_warnings`].
+static COUPLING_WARNINGS: LazyLock<Mutex<Vec<(String, String)>>> =
+    LazyLock::new(|| Mutex::new(Vec::new()));
+
+/// What a unit's coupling warning says, in every unit of this project (docs/PORTS.md 6.4).
+pub const COUPLING_DOES_NOT_HOLD: &str = "the coupling does not hold";
+
 /// How a status is printed: `None` for the ones the master does not show (OK is chatter, and a
 /// Discard is reported by the call that returns it).
 fn level(status: fmi2Status) -> Option<&'static str> {
@@ -63,6 +71,10 @@ fn record(instance: &str, status: fmi2Status, message: &str, out: &mut impl Writ
         if let Ok(mut map) = LAST_ERROR.lock() {
             map.insert(instance.to_string(), message.to_string());
         }
+    } else if message.contains(COUPLING_DOES_NOT_HOLD) {
+        if let Ok(mut list) = COUPLING_WARNINGS.lock() {
+            list.push((instance.to_string(), message.to_string()));
+        }
     }
     // A failed write to stderr is ignored: there is nowhere else to say it.
     let _ = writeln!(out, "[{level}] {instance}: {message}");
@@ -93,6 +105,16 @@ pub unsafe extern "C" fn drillsim_fmi2_log_message(
 /// The last error message the instance `name` logged, taken (so it is reported once).
 pub fn last_error(name: &str) -> Option<String> {
     LAST_ERROR.lock().ok().and_then(|mut map| map.remove(name))
+}
+
+/// The units' coupling warnings (instance, message) since the last call, taken: a run reads
+/// them once it has ended (runs in one process one after another; a sweep's parallel runs
+/// share the list, so they do not read it).
+pub fn coupling_warnings() -> Vec<(String, String)> {
+    COUPLING_WARNINGS
+        .lock()
+        .map(|mut list| std::mem::take(&mut *list))
+        .unwrap_or_default()
 }
 
 #[cfg(test)]

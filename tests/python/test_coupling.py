@@ -85,9 +85,17 @@ def test_the_largest_steps_of_the_contract_table_hold(full_set, tmp_path_factory
 
 
 def test_a_step_past_the_master_s_range_is_flagged_not_silent(full_set, tmp_path):
-    """Jacobi at 6.4e-3 s completes, with WOB alternating between 0 and twice its mean from one
-    step to the next; the summary says the coupling does not hold (and the terminal warns)."""
-    run = drillsim(full_set, tmp_path, stop=8.0, step=6.4e-3, scheme="jacobi")
+    """Jacobi at 6.4e-3 s, past its range, completes with the WOB 4.9 % RMS off over 20 s,
+    wandering at 2.8 Hz: no alternation from one step to the next, but the bit–rock unit's
+    view of the bit (the motion it was sent, extrapolated) is 3-7 % of the WOB off where the
+    bit is. The BHA says so (docs/PORTS.md 6.4) and the summary says the coupling does not
+    hold. Jacobi at 12.8e-3 s alternates, and is flagged by that too."""
+    run = drillsim(full_set, tmp_path / "6.4", stop=8.0, step=6.4e-3, scheme="jacobi")
+    coupling = run.summary["coupling"]
+    assert not coupling["holds"], coupling
+    told = [w for w in coupling["unit_warnings"] if w["unit"] == "bha" and "strayed from the line" in w["message"]]
+    assert len(told) == 1 and "0.0064 s" in told[0]["message"], coupling
+    run = drillsim(full_set, tmp_path / "12.8", stop=8.0, step=1.28e-2, scheme="jacobi")
     coupling = run.summary["coupling"]
     assert not coupling["holds"] and coupling["step_alternation"] > 0.1, coupling
 
@@ -103,24 +111,27 @@ def test_an_fmpy_jacobi_master_matches_the_monolithic_run(full_set, tmp_path_fac
 def test_without_the_linearisation_jacobi_pumps_the_bit_unless_the_bha_follows_the_held_loads(full_set, tmp_path_factory):
     """The finding the linearisation answers: an fmpy Jacobi master that does not connect the
     optional outputs holds the rock force over the step (the BHA's bit_contact_* are 0 unless
-    stated), and at 1e-4 s the bit's first taps on the rock pump it: over 2.5-3 s, as the weight
-    comes on, the mean WOB is 53.9 kN against the monolithic run's 11.0 kN. Told the scenario's
-    rock contact (docs/PORTS.md §6.3, what `drillsim ssp --replace bitrock=` sets) the BHA
-    follows the held loads and gets 11.0 kN. (The taps themselves are physical: WOB is 0 in
-    ~80 % of the samples over 1-2 s in the monolithic run too.)"""
+    stated), and the bit's taps on the rock pump it. At 2e-4 s, over 2-3 s as the weight comes
+    on, the WOB is 186 % RMS off the monolithic run about the right mean (7.4 against 7.5 kN):
+    it bounces. Told the scenario's rock contact (docs/PORTS.md §6.3, what `drillsim ssp
+    --replace bitrock=` sets) the BHA follows the held loads: 9 % RMS off (the taps themselves
+    are physical, WOB 0 in ~80 % of the samples over 1-2 s in the monolithic run, and 1 ms out
+    of phase on a 7.5 kN mean is that much). With the BHA's joints explicit the held loads
+    pumped the mean to 5 times the monolithic run's at 1e-4 s; with them implicit they bounce
+    from 1e-4 s (146 % over 20 s), 5e-5 s holds (docs/PORTS.md 6.4)."""
     ref = reference(full_set, tmp_path_factory)
-    window = (ref["time"] >= 2.5) & (ref["time"] < 3.0)
-    expected = np.mean(ref[WOB][window])
+    window = (ref["time"] >= 2.0) & (ref["time"] < 3.0)
+    ref_t, ref_wob = ref["time"][window], ref[WOB][window]
     stated = {"bha.bit_contact_stiffness": 1.16e9, "bha.bit_contact_damping": 1.5e5}
     for parameters, label in (({}, "held"), (stated, "followed")):
-        names, rows, _ = master.simulate(full_set, 3.0, 1e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
-        t = rows[:, 0]
-        mean = np.mean(rows[:, names.index(WOB)][(t >= 2.5) & (t < 3.0)])
-        print(f"{label}: mean WOB over 2.5-3 s {mean / 1e3:.1f} kN, monolithic {expected / 1e3:.1f} kN")
+        names, rows, _ = master.simulate(full_set, 3.0, 2e-4, motion=None, record=1e-3, scheme="jacobi", linearisation=False, parameters=parameters)
+        got = np.interp(ref_t, rows[:, 0], rows[:, names.index(WOB)])
+        off = math.sqrt(np.mean((got - ref_wob) ** 2)) / np.mean(ref_wob)
+        print(f"{label}: WOB over 2-3 s {100 * off:.2f} % RMS off the monolithic run, mean {np.mean(got):.0f} against {np.mean(ref_wob):.0f} N")
         if label == "held":
-            assert mean > 2.0 * expected, f"held: {mean:.0f} N against {expected:.0f} N"
+            assert off > 0.5, f"held: {100 * off:.2f} %"
         else:
-            assert mean == pytest.approx(expected, rel=0.1), f"followed: {mean:.0f} N against {expected:.0f} N"
+            assert off < 0.2, f"followed: {100 * off:.2f} %"
 
 
 @pytest.mark.parametrize("step", [1e-3, 2e-3])
@@ -141,14 +152,15 @@ def test_the_tools_users_run_match_the_monolithic_run_at_the_default_step(full_s
 
 
 def test_a_tool_past_the_range_gets_a_warning_from_the_unit_not_an_error(full_set, capfd):
-    """libcosim at 6.4e-3 s, past Jacobi's range: the bit rings on the rock within a step; the
-    BHA logs one fmi2Warning saying so and what to do, and the run completes (it ended in a
-    non-finite bit and fmi2Error at 9.7 s)."""
+    """libcosim at 6.4e-3 s, past Jacobi's range: the bit–rock unit's view of the bit strays
+    from the bit by 3-7 % of the WOB; the BHA logs one fmi2Warning saying so and what to do,
+    and the run completes (with the joints explicit the bit rang on the rock within a step, and
+    before that the run ended in a non-finite bit and fmi2Error at 9.7 s)."""
     times, values = tool_masters.run_libcosim(full_set / "drilling.ssp", 6.4e-3, 12.0, [WOB])
     assert times[-1] == pytest.approx(12.0) and np.all(np.isfinite(values[WOB]))
     log = capfd.readouterr()
     text = log.out + log.err
-    warnings = [line for line in text.splitlines() if "bit_force reversed its change at" in line]
+    warnings = [line for line in text.splitlines() if "the coupling does not hold" in line]
     assert len(warnings) == 1, text[-3000:]
     assert "0.0064 s" in warnings[0] and "docs/PORTS.md 6.4" in warnings[0], warnings[0]
 
