@@ -297,39 +297,52 @@ struct Thomas<T> {
     backward: Vec<T>,
 }
 
-impl Thomas<Mat2> {
-    fn new(diagonal: &[Mat2], lower: &[Mat2]) -> Self {
-        let n = diagonal.len();
-        let mut t = Thomas {
-            inv_pivot: Vec::with_capacity(n),
-            forward: Vec::with_capacity(n),
-            backward: Vec::with_capacity(n),
-        };
-        for i in 0..n {
-            let mut pivot = diagonal[i];
-            let forward = if i > 0 {
-                let e = mul2(&lower[i - 1], &t.inv_pivot[i - 1]);
-                let p = mul2(&e, &transpose2(&lower[i - 1]));
-                add2(&mut pivot, [[-p[0][0], -p[0][1]], [-p[1][0], -p[1][1]]]);
-                e
-            } else {
-                [[0.0; 2]; 2]
-            };
-            t.inv_pivot.push(inverse2(&pivot));
-            t.forward.push(forward);
-        }
-        for i in 0..n {
-            t.backward.push(match lower.get(i) {
-                Some(b) => mul2(&t.inv_pivot[i], &transpose2(b)),
-                None => [[0.0; 2]; 2],
-            });
-        }
-        t
+/// What the Thomas algorithm needs of a block: a 2×2 in the lateral chains, a number in the
+/// axial and spin chains.
+trait Block: Copy {
+    const ZERO: Self;
+    fn times(&self, b: &Self) -> Self;
+    fn minus(&self, b: &Self) -> Self;
+    fn transposed(&self) -> Self;
+    fn inverse(&self) -> Self;
+}
+
+impl Block for f64 {
+    const ZERO: f64 = 0.0;
+    fn times(&self, b: &f64) -> f64 {
+        self * b
+    }
+    fn minus(&self, b: &f64) -> f64 {
+        self - b
+    }
+    fn transposed(&self) -> f64 {
+        *self
+    }
+    fn inverse(&self) -> f64 {
+        1.0 / self
     }
 }
 
-impl Thomas<f64> {
-    fn new(diagonal: &[f64], lower: &[f64]) -> Self {
+impl Block for Mat2 {
+    const ZERO: Mat2 = [[0.0; 2]; 2];
+    fn times(&self, b: &Mat2) -> Mat2 {
+        mul2(self, b)
+    }
+    fn minus(&self, b: &Mat2) -> Mat2 {
+        let mut d = *self;
+        add2(&mut d, [[-b[0][0], -b[0][1]], [-b[1][0], -b[1][1]]]);
+        d
+    }
+    fn transposed(&self) -> Mat2 {
+        transpose2(self)
+    }
+    fn inverse(&self) -> Mat2 {
+        inverse2(self)
+    }
+}
+
+impl<T: Block> Thomas<T> {
+    fn new(diagonal: &[T], lower: &[T]) -> Self {
         let n = diagonal.len();
         let mut t = Thomas {
             inv_pivot: Vec::with_capacity(n),
@@ -337,17 +350,20 @@ impl Thomas<f64> {
             backward: Vec::with_capacity(n),
         };
         for i in 0..n {
-            let (mut pivot, mut forward) = (diagonal[i], 0.0);
+            let (mut pivot, mut forward) = (diagonal[i], T::ZERO);
             if i > 0 {
-                forward = lower[i - 1] * t.inv_pivot[i - 1];
-                pivot -= forward * lower[i - 1];
+                let b = &lower[i - 1];
+                forward = b.times(&t.inv_pivot[i - 1]);
+                pivot = pivot.minus(&forward.times(&b.transposed()));
             }
-            t.inv_pivot.push(1.0 / pivot);
+            t.inv_pivot.push(pivot.inverse());
             t.forward.push(forward);
         }
         for i in 0..n {
-            t.backward
-                .push(lower.get(i).map_or(0.0, |b| t.inv_pivot[i] * b));
+            let back = lower
+                .get(i)
+                .map_or(T::ZERO, |b| t.inv_pivot[i].times(&b.transposed()));
+            t.backward.push(back);
         }
         t
     }
