@@ -63,6 +63,40 @@ pub fn stepped<M: Model>(config: &M::Config, inputs: &[(&str, f64)], steps: usiz
     instance
 }
 
+/// What a master does over `steps` communication steps of `h` from `start`: set `inputs` by
+/// value reference, fmi2DoStep, fmi2GetReal of every Real output. The references and the
+/// output buffer are made before the first step: a caller counting allocations around this
+/// counts those 3 and the unit's.
+pub fn drive_and_read<M: Model>(
+    instance: &mut Instance<M>,
+    inputs: &[(&str, f64)],
+    start: f64,
+    h: f64,
+    steps: usize,
+) {
+    let set: Vec<(u32, f64)> = inputs
+        .iter()
+        .map(|(name, v)| (value_reference(instance, name), *v))
+        .collect();
+    // Sized at once: a collected filter grows by doubling (a reallocation each time).
+    let mut outputs = Vec::with_capacity(instance.variables.len());
+    outputs.extend((0..instance.variables.len() as u32).filter(|&vr| {
+        let v = &instance.variables[vr as usize];
+        v.causality == crate::model::Causality::Output
+            && <f64 as crate::instance::Scalar<M>>::is(&v.value)
+    }));
+    let mut values = vec![0.0; outputs.len()];
+    for k in 0..steps {
+        for (vr, v) in &set {
+            instance.set(&[*vr], &[*v]).expect("an input");
+        }
+        instance
+            .do_step(start + k as f64 * h, h)
+            .unwrap_or_else(|f| panic!("step {k}: {}", f.message));
+        instance.get(&outputs, &mut values).expect("the outputs");
+    }
+}
+
 /// The bytes of `instance`'s state now (fmi2GetFMUstate, then fmi2SerializeFMUstate).
 pub fn serialized<M: Model>(instance: &mut Instance<M>) -> Vec<u8> {
     let handle = instance.get_state(0).expect("state");

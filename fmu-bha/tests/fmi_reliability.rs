@@ -61,3 +61,33 @@ fn stiff_dampers_are_refused_at_exit_initialization_by_name_in_bounded_time() {
         instance.model.internal_step
     );
 }
+
+/// Nothing but physics in fmi2DoStep (issue 26: text was formatted and a backtrace captured
+/// during the run): a master's steps with the bit loads' linearisation set, its reads of every
+/// output, allocate nothing but the driver's three buffers.
+#[test]
+fn a_masters_steps_and_reads_allocate_nothing_in_the_bha() {
+    let inputs = [
+        ("top_speed", 5.2),
+        ("mud_flow_rate", 0.022),
+        ("bit_force", 5e4),
+        ("bit_torque", 1e3),
+        ("bit_force_d_position", 1.16e9),
+        ("bit_force_d_velocity", 1.5e5),
+        ("bit_torque_d_speed", -10.0),
+    ];
+    let mut instance = started::<Unit>(&fmu_bha::Config::default(), |_| {}).expect("default");
+    // The bit's reference where it is: the linearised rock holds it at 5e4 N.
+    let at = instance.model.outputs.bit_position;
+    let inputs: Vec<(&str, f64)> = inputs
+        .into_iter()
+        .chain([("bit_reference_position", at)])
+        .collect();
+    let h = 1e-3;
+    fmi2::testing::drive_and_read(&mut instance, &inputs, 0.0, h, 20);
+    let allocations = allocation_counter::measure(|| {
+        fmi2::testing::drive_and_read(&mut instance, &inputs, 20.0 * h, h, 500)
+    })
+    .count_total;
+    assert_eq!(allocations, 3, "500 steps and reads of the BHA");
+}

@@ -80,3 +80,26 @@ fn a_state_read_back_into_another_instance_continues_bitwise_with_and_without_th
         assert_eq!(enabled, oa.agitator_force != 0.0, "{}", oa.agitator_force);
     }
 }
+
+/// Nothing but physics in fmi2DoStep (issue 26): a master's steps and its reads of every
+/// output allocate nothing but the driver's three buffers.
+#[test]
+fn a_masters_steps_and_reads_allocate_nothing_in_the_string() {
+    let inputs = [
+        ("top_speed", 5.2),
+        ("top_velocity", -1e-3),
+        ("mud_flow_rate", 0.022),
+        ("bottom_force", -5e4),
+        ("bottom_torque", 1e3),
+    ];
+    let mut config = fmu_drillstring::Config::default();
+    config.agitator.enabled = true;
+    let mut instance = started::<Unit>(&config, |_| {}).expect("default");
+    let h = 1e-3;
+    fmi2::testing::drive_and_read(&mut instance, &inputs, 0.0, h, 20);
+    let allocations = allocation_counter::measure(|| {
+        fmi2::testing::drive_and_read(&mut instance, &inputs, 20.0 * h, h, 500)
+    })
+    .count_total;
+    assert_eq!(allocations, 3, "500 steps and reads of the string");
+}
