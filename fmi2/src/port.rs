@@ -386,6 +386,11 @@ pub struct Alternation {
 
 /// The exchanges the share is averaged over.
 pub const ALTERNATION_MEMORY: f64 = 100.0;
+/// A reversal smaller than this is not counted [N]: a bit landing touches the rock with tens of
+/// newtons, tapping from one exchange to the next (a vendor bit–rock unit in Jacobi at 1e-3 s:
+/// 40 % of the exchanges about a mean of 36 N, at 1.7 s), which is no coupling failing; the
+/// one this looks for alternates between 0 and twice a WOB of kilonewtons.
+pub const ALTERNATION_FLOOR: f64 = 100.0;
 /// Above this share of reversing exchanges the coupling does not hold.
 pub const ALTERNATION_SHARE: f64 = 0.4;
 
@@ -396,7 +401,7 @@ impl Alternation {
     pub fn record(&mut self, force: f64) -> Option<(f64, f64)> {
         let [a, b] = self.last;
         let (before, after) = (b - a, force - b);
-        let floor = 0.1 * (a.abs() + b.abs() + force.abs()) / 3.0;
+        let floor = (0.1 * (a.abs() + b.abs() + force.abs()) / 3.0).max(ALTERNATION_FLOOR);
         let reverses =
             self.count >= 2 && before * after < 0.0 && before.abs().min(after.abs()) > floor;
         let weight = 1.0 / ALTERNATION_MEMORY;
@@ -490,6 +495,11 @@ mod tests {
             };
             assert_eq!(landing.record(f), None, "at {n}");
         }
+        // a landing's light taps, every other exchange at tens of newtons
+        let mut tapping = Alternation::default();
+        assert!((0..5000).all(|n| tapping
+            .record(if n % 2 == 0 { 0.0 } else { 70.0 })
+            .is_none()));
         let mut bouncing = Alternation::default();
         let warned: Vec<_> = (0..5000)
             .filter_map(|n| bouncing.record(if n % 2 == 0 { 0.0 } else { 2e5 }))
