@@ -138,7 +138,7 @@ fn scramble(mut z: u64) -> u64 {
 
 /// Communication points within this much of each other are the same point (FMI masters compute
 /// `t + h` in floating point).
-fn same_time(a: f64, b: f64, step: f64) -> bool {
+pub fn same_time(a: f64, b: f64, step: f64) -> bool {
     (a - b).abs() <= 1e-9 * step.abs().max(1.0) + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }
 

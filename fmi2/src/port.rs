@@ -315,7 +315,9 @@ impl HeldLoads {
 /// ~`EXTRAPOLATION_MEMORY` exchanges, counted once the bit has been on the rock without a break
 /// for as many, over the force's level there, is the share of the WOB the unit gets wrong, and
 /// of the hole it drills with it. Measured on the default scenario (20 s; the largest value
-/// after the first 2 s): 0.0015 with Gauss–Seidel at 1e-3 s, 0.0064 with Jacobi at 2e-3 s
+/// after the first 2 s), from results.csv recorded at every communication point, the view
+/// taken as the last record's motion extrapolated (F_x (x_n − x_{n−1} − v_{n−1} h), this
+/// average over it): 0.0015 with Gauss–Seidel at 1e-3 s, 0.0064 with Jacobi at 2e-3 s
 /// (WOB 0.30 % RMS off the monolithic run), 0.020 at 3.2e-3 s (0.98 %), 0.018 with top-down
 /// Gauss–Seidel at 3.2e-3 s, 0.0076 with bottom-up at 6.4e-3 s (0.74 %); 0.030–0.068 with
 /// Jacobi at 6.4e-3 s (4.9 %: the WOB wanders at 2.8 Hz, with no reversal from one exchange to

@@ -63,37 +63,56 @@ pub fn stepped<M: Model>(config: &M::Config, inputs: &[(&str, f64)], steps: usiz
     instance
 }
 
-/// What a master does over `steps` communication steps of `h` from `start`: set `inputs` by
-/// value reference, fmi2DoStep, fmi2GetReal of every Real output. The references and the
-/// output buffer are made before the first step: a caller counting allocations around this
-/// counts those 3 and the unit's.
-pub fn drive_and_read<M: Model>(
-    instance: &mut Instance<M>,
-    inputs: &[(&str, f64)],
-    start: f64,
-    h: f64,
-    steps: usize,
-) {
-    let set: Vec<(u32, f64)> = inputs
-        .iter()
-        .map(|(name, v)| (value_reference(instance, name), *v))
-        .collect();
-    // Sized at once: a collected filter grows by doubling (a reallocation each time).
-    let mut outputs = Vec::with_capacity(instance.variables.len());
-    outputs.extend((0..instance.variables.len() as u32).filter(|&vr| {
-        let v = &instance.variables[vr as usize];
-        v.causality == crate::model::Causality::Output
-            && <f64 as crate::instance::Scalar<M>>::is(&v.value)
-    }));
-    let mut values = vec![0.0; outputs.len()];
-    for k in 0..steps {
-        for (vr, v) in &set {
-            instance.set(&[*vr], &[*v]).expect("an input");
+/// What a master does each communication step: set `inputs` by value reference, fmi2DoStep,
+/// fmi2GetReal of every Real output. The references and the output buffer are made by
+/// [`MasterLoop::new`], so a caller counting allocations around [`MasterLoop::steps`] counts
+/// the unit's alone.
+pub struct MasterLoop {
+    inputs: Vec<(u32, f64)>,
+    outputs: Vec<u32>,
+    values: Vec<f64>,
+}
+
+impl MasterLoop {
+    pub fn new<M: Model>(instance: &Instance<M>, inputs: &[(&str, f64)]) -> Self {
+        let inputs = inputs
+            .iter()
+            .map(|(name, v)| (value_reference(instance, name), *v))
+            .collect();
+        let outputs: Vec<u32> = (0..instance.variables.len() as u32)
+            .filter(|&vr| {
+                let v = &instance.variables[vr as usize];
+                v.causality == crate::model::Causality::Output
+                    && <f64 as crate::instance::Scalar<M>>::is(&v.value)
+            })
+            .collect();
+        let values = vec![0.0; outputs.len()];
+        MasterLoop {
+            inputs,
+            outputs,
+            values,
         }
-        instance
-            .do_step(start + k as f64 * h, h)
-            .unwrap_or_else(|f| panic!("step {k}: {}", f.message));
-        instance.get(&outputs, &mut values).expect("the outputs");
+    }
+
+    /// `steps` communication steps of `h` from `start`.
+    pub fn steps<M: Model>(
+        &mut self,
+        instance: &mut Instance<M>,
+        start: f64,
+        h: f64,
+        steps: usize,
+    ) {
+        for k in 0..steps {
+            for (vr, v) in &self.inputs {
+                instance.set(&[*vr], &[*v]).expect("an input");
+            }
+            instance
+                .do_step(start + k as f64 * h, h)
+                .unwrap_or_else(|f| panic!("step {k}: {}", f.message));
+            instance
+                .get(&self.outputs, &mut self.values)
+                .expect("the outputs");
+        }
     }
 }
 

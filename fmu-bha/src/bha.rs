@@ -342,7 +342,7 @@ impl Bha {
             .bit_linearisation
             .is_active()
             .then_some(self.inputs.bit_linearisation.reference_time);
-        let at = |t: f64| view_at.is_some_and(|r| (r - t).abs() <= 1e-9 * h.max(1.0));
+        let at = |t: f64| view_at.is_some_and(|r| fmi2::instance::same_time(r, t, h));
         if at(t0) {
             self.check_bit_view();
         }

@@ -64,7 +64,7 @@ fn stiff_dampers_are_refused_at_exit_initialization_by_name_in_bounded_time() {
 
 /// Nothing but physics in fmi2DoStep (issue 26: text was formatted and a backtrace captured
 /// during the run): a master's steps with the bit loads' linearisation set, its reads of every
-/// output, allocate nothing but the driver's three buffers.
+/// output, allocate nothing.
 #[test]
 fn a_masters_steps_and_reads_allocate_nothing_in_the_bha() {
     let inputs = [
@@ -84,10 +84,9 @@ fn a_masters_steps_and_reads_allocate_nothing_in_the_bha() {
         .chain([("bit_reference_position", at)])
         .collect();
     let h = 1e-3;
-    fmi2::testing::drive_and_read(&mut instance, &inputs, 0.0, h, 20);
-    let allocations = allocation_counter::measure(|| {
-        fmi2::testing::drive_and_read(&mut instance, &inputs, 20.0 * h, h, 500)
-    })
-    .count_total;
-    assert_eq!(allocations, 3, "500 steps and reads of the BHA");
+    let mut master = fmi2::testing::MasterLoop::new(&instance, &inputs);
+    master.steps(&mut instance, 0.0, h, 20);
+    let allocations =
+        allocation_counter::measure(|| master.steps(&mut instance, 20.0 * h, h, 500)).count_total;
+    assert_eq!(allocations, 0, "500 steps and reads of the BHA");
 }

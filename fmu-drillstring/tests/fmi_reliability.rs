@@ -82,7 +82,7 @@ fn a_state_read_back_into_another_instance_continues_bitwise_with_and_without_th
 }
 
 /// Nothing but physics in fmi2DoStep (issue 26): a master's steps and its reads of every
-/// output allocate nothing but the driver's three buffers.
+/// output allocate nothing.
 #[test]
 fn a_masters_steps_and_reads_allocate_nothing_in_the_string() {
     let inputs = [
@@ -96,10 +96,9 @@ fn a_masters_steps_and_reads_allocate_nothing_in_the_string() {
     config.agitator.enabled = true;
     let mut instance = started::<Unit>(&config, |_| {}).expect("default");
     let h = 1e-3;
-    fmi2::testing::drive_and_read(&mut instance, &inputs, 0.0, h, 20);
-    let allocations = allocation_counter::measure(|| {
-        fmi2::testing::drive_and_read(&mut instance, &inputs, 20.0 * h, h, 500)
-    })
-    .count_total;
-    assert_eq!(allocations, 3, "500 steps and reads of the string");
+    let mut master = fmi2::testing::MasterLoop::new(&instance, &inputs);
+    master.steps(&mut instance, 0.0, h, 20);
+    let allocations =
+        allocation_counter::measure(|| master.steps(&mut instance, 20.0 * h, h, 500)).count_total;
+    assert_eq!(allocations, 0, "500 steps and reads of the string");
 }
