@@ -6,9 +6,9 @@
 //!
 //! The depth is the bit–rock unit's `hole_depth` (the hole bottom's MD, which the bit is at
 //! while it drills); from a unit without one, the recorded ROP integrated from 0 (the depth
-//! drilled). Read from results.csv, every record in full precision: the run's in-memory
-//! history is decimated and single precision, 0.5 mm at 4 km, too coarse for a 40 s run that
-//! drills centimetres.
+//! drilled). Read from the results file, every record (CSV: in full precision; Parquet: the
+//! depth to 1 nm, `master::results_file::Precision`): the run's in-memory history is decimated
+//! and single precision, 0.5 mm at 4 km, too coarse for a 40 s run that drills centimetres.
 
 use std::path::Path;
 
@@ -224,11 +224,11 @@ pub fn interval_label(interval: f64, shown: Shown) -> String {
     format!("{text} {unit}")
 }
 
-/// The log of a run from its results.csv (`csv`), in bins of `interval` metres (None: the
-/// automatic interval for the depth drilled, in the unit system `shown`).
+/// The log of a run from its results file (`record`, CSV or Parquet), in bins of `interval`
+/// metres (None: the automatic interval for the depth drilled, in the unit system `shown`).
 pub fn read(
     results: &Results,
-    csv: &Path,
+    record: &Path,
     interval: Option<f64>,
     shown: Shown,
 ) -> Result<Outcome, String> {
@@ -254,7 +254,7 @@ pub fn read(
     // First pass: the depth drilled, which the bins are laid over.
     let (mut start, mut end, mut span) = (None, f64::NAN, (f64::NAN, f64::NAN));
     let mut depth = Depth::of(&source);
-    crate::results_csv::stream(csv, &["time".into(), depth_column.clone()], |r| {
+    master::results_file::stream(record, &["time".into(), depth_column.clone()], |r| {
         let d = depth.next(r[0], r[1]);
         if start.is_none() {
             start = Some(d);
@@ -266,7 +266,7 @@ pub fn read(
     let Some(start) = start else {
         return Ok(Outcome::NoLog(format!(
             "no depth log: {} holds no record",
-            csv.display()
+            record.display()
         )));
     };
     let drilled = end - start;
@@ -320,7 +320,7 @@ pub fn read(
     let mut depth = Depth::of(&source);
     let mut previous: Option<(f64, f64)> = None;
     let mut next_edge = 0;
-    crate::results_csv::stream(csv, &names, |r| {
+    master::results_file::stream(record, &names, |r| {
         let (t, d) = (r[0], depth.next(r[0], r[1]));
         // The hole bottom passes an edge between two records where it went from above it to
         // below it: linearly in between (the start: the last record before it deepened).
@@ -543,6 +543,30 @@ mod tests {
             "{rops:?}"
         );
         assert!((rops[2] - 0.02 / 6.0).abs() < 2e-5, "{rops:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// From a Parquet record the log is the one its values give in a CSV, to the bit: the
+    /// reader is the same for both.
+    #[test]
+    fn a_parquet_record_gives_the_log_its_values_give() {
+        let dir = std::env::temp_dir().join(format!("drillsim-log-pq-{}", std::process::id()));
+        let results = run(&dir, 11.0, |t| 0.01 + 0.005 * (3.0 * t).sin());
+        let units = ["s", "rad/s", "N", "m/s", "m"].map(String::from);
+        let (csv, parquet) =
+            crate::results::in_both_formats(&dir, &results.columns, &units, &results.rows);
+        let text = |record: &Path, name: &str| {
+            let Outcome::Log(log) = read(&results, record, Some(0.01), Shown::default()).unwrap()
+            else {
+                panic!("no log");
+            };
+            let path = dir.join(name);
+            write_csv(&log, &path, Shown::default()).unwrap();
+            std::fs::read_to_string(path).unwrap()
+        };
+        let (from_csv, from_parquet) = (text(&csv, "a.csv"), text(&parquet, "b.csv"));
+        assert!(from_csv.lines().count() > 10, "{from_csv}");
+        assert_eq!(from_csv, from_parquet);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

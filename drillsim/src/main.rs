@@ -24,7 +24,6 @@ mod plots;
 mod profiles;
 mod report;
 mod results;
-mod results_csv;
 mod risk;
 mod run;
 mod scenario;

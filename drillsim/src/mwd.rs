@@ -84,11 +84,11 @@ struct Second {
     shocks: [usize; 3],
 }
 
-/// Writes mwd.csv and mwd_summary.csv into `dir` from results.csv (`csv`) at `rate` [Hz], in
-/// the unit system `shown`; returns the files written. A run without a sensor is refused.
+/// Writes mwd.csv and mwd_summary.csv into `dir` from the results file (`record`, CSV or
+/// Parquet) at `rate` [Hz], in the unit system `shown`; returns the files written. A run without a sensor is refused.
 pub fn write(
     results: &Results,
-    csv: &Path,
+    record: &Path,
     dir: &Path,
     rate: f64,
     shown: Shown,
@@ -188,7 +188,7 @@ pub fn write(
     let mut second: Option<(i64, f64)> = None;
     let mut current = vec![Second::default(); list.len()];
     let mut error = None;
-    crate::results_csv::stream(csv, &names, |r| {
+    master::results_file::stream(record, &names, |r| {
         if error.is_some() {
             return;
         }
@@ -237,7 +237,7 @@ pub fn write(
                     .zip(&factors)
                     .map(|(s, k)| s / per_sample as f64 * k),
             );
-            if let Err(e) = master::observer::write_row(&mut samples, &row) {
+            if let Err(e) = master::results_file::write_row(&mut samples, &row) {
                 error = Some(fail(&channels_path, e));
             }
             sums.iter_mut().for_each(|s| *s = 0.0);
@@ -275,7 +275,7 @@ fn summary_row(
             row.extend(now.shocks.map(|c| c as f64));
         }
     }
-    master::observer::write_row(w, &row)
+    master::results_file::write_row(w, &row)
 }
 
 /// Why a run without a downhole sensor has no MWD channels.
@@ -351,6 +351,27 @@ mod tests {
             rows,
             ..Default::default()
         }
+    }
+
+    /// From a Parquet record mwd.csv and mwd_summary.csv are the ones its values give in a CSV,
+    /// to the bit.
+    #[test]
+    fn a_parquet_record_gives_the_channels_its_values_give() {
+        let dir = std::env::temp_dir().join(format!("drillsim-mwd-pq-{}", std::process::id()));
+        let mut results = gauge(&dir);
+        for (k, row) in results.rows.iter_mut().enumerate() {
+            row[1] += (0.37 * k as f64).sin(); // not on f32's grid
+        }
+        let (csv, parquet) =
+            crate::results::in_both_formats(&dir, &results.columns, &results.units, &results.rows);
+        let files = |record: &Path, into: &str| {
+            let out = dir.join(into);
+            std::fs::create_dir_all(&out).unwrap();
+            write(&results, record, &out, 100.0, Shown::default()).unwrap();
+            [CHANNELS_FILE, SUMMARY_FILE].map(|f| std::fs::read_to_string(out.join(f)).unwrap())
+        };
+        assert_eq!(files(&csv, "a"), files(&parquet, "b"));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

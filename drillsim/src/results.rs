@@ -1,5 +1,6 @@
-//! What `drillsim run` writes besides the plots: `results.csv` (every recorded variable, exact
-//! round-trip decimals) and `summary.json` (the indicators of issue 6).
+//! What `drillsim run` writes besides the plots: the results file (every recorded variable:
+//! `results.csv`, exact round-trip decimals, or Parquet, `master::results_file`), its copy in
+//! another unit system, and `summary.json` (the indicators of issue 6).
 
 use std::path::Path;
 
@@ -474,44 +475,74 @@ pub fn in_system(unit: &str, system: quantity::System) -> Option<(&'static str, 
     Some((shown.name, own.factor / shown.factor))
 }
 
-/// results.csv (`from`, SI) in the unit system `system`, written to `to`: each column in the
-/// system's unit of its SI unit, the header saying which (`bitrock.bit_speed [rpm]`).
+/// The results file `from` (SI) in the unit system `system`, written to `to` (CSV or Parquet,
+/// by its name): each column in the system's unit of its SI unit, the header saying which
+/// (`bitrock.bit_speed [rpm]`), a Parquet column at the precision of its SI unit
+/// (`master::results_file::Precision`).
 pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), String> {
-    use std::io::{BufRead, Write};
-    let failed = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
-    let input = std::io::BufReader::new(std::fs::File::open(from).map_err(|e| failed(from, e))?);
-    let mut output = std::io::BufWriter::new(std::fs::File::create(to).map_err(|e| failed(to, e))?);
-    let mut lines = input.lines();
-    let header = lines
-        .next()
-        .ok_or_else(|| format!("{}: empty", from.display()))?;
-    let header = header.map_err(|e| failed(from, e))?;
+    use master::results_file::{csv_column, Precision, Reader, Writer};
+    let reader = Reader::open(from)?;
     let mut factors = Vec::new();
-    let mut names = Vec::new();
-    for h in header.split(',') {
-        let (name, unit) = master::observer::csv_column(h);
+    let mut headers = Vec::new();
+    let mut precision = Vec::new();
+    for h in reader.headers() {
+        let (name, unit) = csv_column(h);
+        precision.push(Precision::of_unit(unit.unwrap_or("")));
         match unit.and_then(|u| in_system(u, system)) {
             Some((shown, factor)) => {
                 factors.push(factor);
-                names.push(format!("{name} [{shown}]"));
+                headers.push(format!("{name} [{shown}]"));
             }
             None => {
                 factors.push(1.0);
-                names.push(h.to_string());
+                headers.push(h.clone());
             }
         }
     }
-    writeln!(output, "{}", names.join(",")).map_err(|e| failed(to, e))?;
+    let mut writer = Writer::create(to, &headers, &precision)?;
+    let all: Vec<usize> = (0..headers.len()).collect();
     let mut row = Vec::with_capacity(factors.len());
-    for line in lines {
-        let line = line.map_err(|e| failed(from, e))?;
-        row.clear();
-        for (v, f) in line.split(',').zip(&factors) {
-            row.push(v.parse::<f64>().map_or(f64::NAN, |v| v * f));
+    let mut failed = None;
+    reader.for_each(&all, |r| {
+        if failed.is_none() {
+            row.clear();
+            row.extend(r.iter().zip(&factors).map(|(v, f)| v * f));
+            failed = writer.write(&row).err();
         }
-        master::observer::write_row(&mut output, &row).map_err(|e| failed(to, e))?;
+    })?;
+    match failed {
+        Some(e) => Err(e),
+        None => writer.finish(),
     }
-    output.flush().map_err(|e| failed(to, e))
+}
+
+/// The records `rows` of `columns` in `units` written into `dir` as `results.parquet` and as
+/// `kept.csv`, which holds each value as the Parquet file keeps it: what a reader makes of the
+/// two must be the same to the bit.
+#[cfg(test)]
+pub(crate) fn in_both_formats(
+    dir: &Path,
+    columns: &[String],
+    units: &[String],
+    rows: &[Vec<f64>],
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    use master::results_file::{Precision, Writer};
+    let (parquet, csv) = (dir.join("results.parquet"), dir.join("kept.csv"));
+    let precision: Vec<Precision> = units.iter().map(|u| Precision::of_unit(u)).collect();
+    let mut p = Writer::for_columns(&parquet, columns, units).expect("parquet");
+    let mut c = Writer::for_columns(&csv, columns, units).expect("csv");
+    for row in rows {
+        p.write(row).expect("written");
+        let kept: Vec<f64> = row
+            .iter()
+            .zip(&precision)
+            .map(|(x, p)| p.kept(*x))
+            .collect();
+        c.write(&kept).expect("written");
+    }
+    p.finish().expect("finished");
+    c.finish().expect("finished");
+    (csv, parquet)
 }
 
 /// The indicators of `summary.json` as a few lines for the terminal: what the engineer reads

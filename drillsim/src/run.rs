@@ -207,7 +207,7 @@ fn streamed(args: &RunArgs, stop: f64, profiles: Option<&ProfileRecording>) -> R
                 &p.roles,
             )
         }),
-        csv: Some(args.out.join("results.csv")),
+        file: Some(args.out.join("results.csv")),
         keep_last: Some(args.window.unwrap_or((0.5 * stop).min(5.0))),
         history: if args.plots {
             plots::columns()

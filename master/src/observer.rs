@@ -1,28 +1,29 @@
 //! The observer, its one job: recording. What is recorded of each unit (every Real output, the
 //! arrays only for probes and sensors, and every connected input) under which column, how often
-//! (every `record_interval`, in whole steps, which the loop decides), where it goes (a CSV file
-//! streamed as the run goes, the last seconds kept in memory, a whole-run [`History`] decimated
-//! to bounded memory) and what the caller gets back ([`Results`]). It reads the units; it never
+//! (every `record_interval`, in whole steps, which the loop decides), where it goes (a results
+//! file streamed as the run goes, CSV or Parquet: [`crate::results_file`]; the last seconds
+//! kept in memory, a whole-run [`History`] decimated to bounded memory) and what the caller gets back ([`Results`]). It reads the units; it never
 //! sets or steps them.
 
 use std::collections::VecDeque;
-use std::io::Write;
 use std::path::PathBuf;
 
+use crate::results_file::Writer;
 use crate::slave::{Kind, Slave};
 use crate::snapshots::SnapshotWriter;
 use crate::system::System;
 
 /// What the run keeps of its records. The default keeps every record in memory
 /// ([`Results::rows`]) and writes no file: short runs and tests. `drillsim run` streams every
-/// record to `csv` and keeps only the last `keep_last` seconds (what the indicators read) and
+/// record to `file` and keeps only the last `keep_last` seconds (what the indicators read) and
 /// a decimated [`History`] of the `history` columns (what the plots draw), so its memory does
 /// not grow with the length of the run.
 #[derive(Debug, Clone, Default)]
 pub struct Recording {
-    /// Write each record to this CSV file as it is taken (header: each column's name and its
-    /// unit as the FMU declares it, `bitrock.bit_speed [rad/s]`; see [`csv_header`]).
-    pub csv: Option<PathBuf>,
+    /// Write each record to this file as it is taken, CSV or Parquet by its name (columns: each
+    /// column's name and its unit as the FMU declares it, `bitrock.bit_speed [rad/s]`; see
+    /// [`crate::results_file`]).
+    pub file: Option<PathBuf>,
     /// Keep only the records of the last this many seconds in `Results::rows` (None: all).
     pub keep_last: Option<f64>,
     /// Keep a decimated whole-run history of these columns: `role.variable` names (the column
@@ -217,7 +218,7 @@ fn recorded(name: &str, causality: &str, connected_input: bool) -> bool {
         || connected_input
 }
 
-/// Where each record goes: the CSV file, the rows kept, the history; and what is read of each
+/// Where each record goes: the results file, the rows kept, the history; and what is read of each
 /// unit for it.
 pub(crate) struct Recorder {
     /// Per unit (in `System::slaves` order): the value references recorded, and their values.
@@ -226,7 +227,7 @@ pub(crate) struct Recorder {
     units: Vec<String>,
     descriptions: Vec<String>,
     roles: Vec<(String, String)>,
-    csv: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    file: Option<Writer>,
     keep_last: Option<f64>,
     /// Slack on `keep_last`, so the indicators' window finds the same first record whatever
     /// the rounding of its start [s].
@@ -238,7 +239,7 @@ pub(crate) struct Recorder {
 
 impl Recorder {
     /// The columns of `system` (`time`, then `unit.variable` unit by unit, in the order the
-    /// units list their variables) and the files `recording` asks for, opened (the CSV's header
+    /// units list their variables) and the files `recording` asks for, opened (a CSV's header
     /// written). Records come every `interval` seconds, `capacity` of them at most.
     pub(crate) fn new(
         system: &System,
@@ -280,15 +281,8 @@ impl Recorder {
             })
             .collect();
         let roles = system.roles();
-        let csv = match &recording.csv {
-            Some(path) => {
-                let file = std::fs::File::create(path)
-                    .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
-                let mut w = std::io::BufWriter::new(file);
-                writeln!(w, "{}", csv_header(&columns, &units))
-                    .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-                Some((path.clone(), w))
-            }
+        let file = match &recording.file {
+            Some(path) => Some(Writer::for_columns(path, &columns, &units)?),
             None => None,
         };
         let capacity = match recording.keep_last {
@@ -307,7 +301,7 @@ impl Recorder {
             units,
             descriptions,
             roles,
-            csv,
+            file,
             keep_last: recording.keep_last,
             margin: 2.0 * interval,
             rows: VecDeque::with_capacity(capacity),
@@ -335,8 +329,8 @@ impl Recorder {
             s.get_real(vrs, values)?;
             row.extend_from_slice(values);
         }
-        if let Some((path, w)) = &mut self.csv {
-            write_row(w, &row).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        if let Some(file) = &mut self.file {
+            file.write(&row)?;
         }
         if let Some(h) = &mut self.history {
             h.offer(&row);
@@ -349,15 +343,9 @@ impl Recorder {
     }
 
     /// What was recorded, as [`Results`] (the run's own figures left for the loop to fill),
-    /// with `stopped` set if the CSV file could not be written to the end.
+    /// with `stopped` set if the results file could not be written to the end.
     pub(crate) fn finish(mut self) -> Results {
-        let failed = match &mut self.csv {
-            Some((path, w)) => w
-                .flush()
-                .err()
-                .map(|e| format!("cannot write {}: {e}", path.display())),
-            None => None,
-        };
+        let failed = self.file.take().and_then(|f| f.finish().err());
         let failed = failed.or(self.snapshots.take().and_then(SnapshotWriter::finish));
         Results {
             columns: self.columns,
@@ -372,47 +360,11 @@ impl Recorder {
     }
 }
 
-/// The CSV header: `name [unit]` per column, the unit as the FMU declares it (`[1]` a pure
-/// number; a compound unit the FMU leaves unnamed, `""`, gives the name alone).
-pub fn csv_header(columns: &[String], units: &[String]) -> String {
-    columns
-        .iter()
-        .zip(units)
-        .map(|(c, u)| match u.as_str() {
-            "" => c.clone(),
-            u => format!("{c} [{u}]"),
-        })
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-/// A CSV header's column (`name [unit]`) as its name and unit.
-pub fn csv_column(header: &str) -> (&str, Option<&str>) {
-    let header = header.trim();
-    match header.strip_suffix(']').and_then(|h| h.rsplit_once(" [")) {
-        Some((name, unit)) => (name, Some(unit)),
-        None => (header, None),
-    }
-}
-
-/// One CSV line: each value in the shortest form that reads back exactly (NaN, inf as Rust
-/// writes them). Through zmij, several times faster than `{:e}` (measured on drillsim's
-/// default scenario: README "Benchmarks"; master/README.md).
-pub fn write_row(w: &mut impl Write, row: &[f64]) -> std::io::Result<()> {
-    let mut text = zmij::Buffer::new();
-    for (k, x) in row.iter().enumerate() {
-        if k > 0 {
-            w.write_all(b",")?;
-        }
-        w.write_all(text.format(*x).as_bytes())?;
-    }
-    w.write_all(b"\n")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mock::{self, SpringConfig};
+    use crate::results_file::{csv_column, csv_header, write_row};
     use crate::{run, Scheme};
 
     /// Every Real output (of the arrays only probes and sensors) and every connected input,
@@ -481,7 +433,7 @@ mod tests {
             run(&mut system, &options).expect("ran")
         };
         let r = run_with(Recording {
-            csv: Some(csv.clone()),
+            file: Some(csv.clone()),
             keep_last: Some(5.0),
             // by role: the component playing `bitrock` is the spring
             history: vec!["bitrock.bit_force".into()],

@@ -1,11 +1,11 @@
-//! `drillsim plot`: the same signals of several runs' results.csv overlaid, one panel per
-//! signal, each titled with the signal's unit (the CSV header's, scaled as asked).
+//! `drillsim plot`: the same signals of several runs' results files (CSV or Parquet) overlaid,
+//! one panel per signal, each titled with the signal's unit (the header's, scaled as asked).
 
 use std::path::{Path, PathBuf};
 
 use super::time_panels::{Curve, Panel, TimeFigure};
 
-/// Overlay the same signals of several runs' results.csv, one panel per signal (`drillsim
+/// Overlay the same signals of several runs' results files, one panel per signal (`drillsim
 /// plot`): e.g. bit speed and surface torque of the three control modes. `title`: over the
 /// panels (empty: the runs' labels).
 pub fn overlay(
@@ -20,14 +20,14 @@ pub fn overlay(
         .iter()
         .map(|(name, _)| Panel::new(name.clone(), String::new(), Vec::new()))
         .collect();
-    for (k, (label, csv)) in runs.iter().enumerate() {
-        let table = read_csv(csv)?;
+    for (k, (label, file)) in runs.iter().enumerate() {
+        let table = read_table(file)?;
         let find = |name: &str| {
             table
                 .columns
                 .iter()
                 .position(|(c, _)| c == name)
-                .ok_or_else(|| format!("{}: no column '{name}'", csv.display()))
+                .ok_or_else(|| format!("{}: no column '{name}'", file.display()))
         };
         let column = |name: &str| -> Result<Vec<f64>, String> {
             let i = find(name)?;
@@ -104,16 +104,12 @@ struct Table {
     rows: Vec<Vec<f64>>,
 }
 
-fn read_csv(path: &Path) -> Result<Table, String> {
-    let failed = |e: csv::Error| format!("{}: {e}", path.display());
-    let mut reader = csv::ReaderBuilder::new()
-        .flexible(true)
-        .from_path(path)
-        .map_err(failed)?;
+fn read_table(path: &Path) -> Result<Table, String> {
+    let reader = master::results_file::Reader::open(path)?;
     let mut factors = Vec::new();
     let mut columns = Vec::new();
-    for h in reader.headers().map_err(failed)? {
-        let (name, unit) = master::observer::csv_column(h);
+    for h in reader.headers() {
+        let (name, unit) = master::results_file::csv_column(h);
         let unit =
             match unit {
                 None => None,
@@ -125,22 +121,13 @@ fn read_csv(path: &Path) -> Result<Table, String> {
         let si = unit.and_then(|u| quantity::si_unit(u.dimension));
         columns.push((name.to_string(), si.map(|s| s.name)));
     }
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(failed)?;
-        if record.len() != columns.len() {
-            continue; // a row cut short by a run that was stopped
-        }
-        rows.push(
-            record
-                .iter()
-                .zip(&factors)
-                .map(|(v, f)| v.parse::<f64>().map_or(f64::NAN, |v| v * f))
-                .collect(),
-        );
-    }
     if columns.is_empty() {
         return Err(format!("{}: empty", path.display()));
     }
+    let mut rows = Vec::new();
+    let all: Vec<usize> = (0..columns.len()).collect();
+    reader.for_each(&all, |r| {
+        rows.push(r.iter().zip(&factors).map(|(v, f)| v * f).collect());
+    })?;
     Ok(Table { columns, rows })
 }
