@@ -85,7 +85,8 @@ enum Command {
         #[arg(long)]
         units: Option<String>,
     },
-    /// Export the FMUs and co-simulate them: results.csv, summary.json and plots in --out.
+    /// Export the FMUs and co-simulate them: results.csv (or --results), summary.json and plots
+    /// in --out.
     Run {
         scenario: Option<PathBuf>,
         #[command(flatten)]
@@ -115,6 +116,11 @@ enum Command {
         /// lateral shocks above 15, 25, 50 g.
         #[arg(long, value_name = "RATE")]
         mwd: Option<String>,
+        /// The results file, in --out (or a path elsewhere); its extension chooses the format:
+        /// .csv (text, every value exact) or .parquet (Apache Parquet: a ninth of the size,
+        /// time exact, metres and radians to 2^-30, the rest in single precision).
+        #[arg(long, value_name = "FILE", default_value = "results.csv")]
+        results: PathBuf,
     },
     /// Write drilling.ssp (SSP 1.0) from the unit FMUs in a directory.
     ///
@@ -212,10 +218,10 @@ enum Command {
     /// `drillsim plot --run stiff=out1/results.csv --run z=out2/results.csv
     /// --signal bitrock.bit_speed --signal topdrive.surface_torque:1e-3 --out fig.png`.
     Plot {
-        /// `label=results.csv` (repeatable).
+        /// `label=FILE`, a run's results file, CSV or Parquet (repeatable).
         #[arg(long, required = true)]
         run: Vec<String>,
-        /// A column of results.csv, optionally `:scale` (repeatable).
+        /// A column of the results files, optionally `:scale` (repeatable).
         #[arg(long, required = true)]
         signal: Vec<String>,
         #[arg(long, default_value = "")]
@@ -278,7 +284,7 @@ struct RunFlags {
     /// Leave a unit out of the chain (repeatable), e.g. --skip bha wires the string to the bit.
     #[arg(long)]
     skip: Vec<String>,
-    /// Output interval of results.csv [s].
+    /// Output interval of the results file [s].
     #[arg(long, default_value_t = 1e-3)]
     record: f64,
     /// Indicators over the last this many seconds (default: half the run, at most 5 s).
@@ -331,6 +337,7 @@ impl RunFlags {
             fmus: self.fmus,
             skip: self.skip,
             record: self.record,
+            results: PathBuf::from("results.csv"),
             window: self.window,
             plots,
             progress: std::io::stderr().is_terminal(),
@@ -386,7 +393,7 @@ fn plot(runs: &[String], signals: &[String], title: &str, out: &Path) -> Result<
         .map(|r| {
             r.split_once('=')
                 .map(|(l, p)| (l.to_string(), PathBuf::from(p)))
-                .ok_or_else(|| format!("--run {r}: expected label=results.csv"))
+                .ok_or_else(|| format!("--run {r}: expected label=FILE (results.csv, .parquet)"))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let signals = signals
@@ -421,6 +428,7 @@ fn main() -> ExitCode {
             profiles,
             log_interval,
             mwd,
+            results,
         } => {
             let with = run.with.clone();
             let quantity = |flag: &str, text: Option<String>, si: &str| {
@@ -432,6 +440,7 @@ fn main() -> ExitCode {
                     profiles,
                     log_interval,
                     mwd: quantity("--mwd", mwd, "Hz")?,
+                    results,
                     ..run.args(monolithic, !no_plots)
                 })
             });

@@ -146,16 +146,33 @@ pub fn write(dir: &Path, p: &Page) -> Result<PathBuf, String> {
     Ok(path)
 }
 
-/// The files of `dir` a report links when they are there: results, summaries, tables.
-pub fn files_in(dir: &Path) -> Vec<(String, &'static str)> {
-    [
-        (
-            "summary.json",
-            "the indicators, risk levels and warnings (SI)",
-        ),
-        ("results.csv", "the recorded time series (SI)"),
-        ("results-metric.csv", "the same in metric units"),
-        ("results-field.csv", "the same in field units"),
+/// The files of `dir` a report links when they are there: results (`results`, the run's
+/// results file, and its copies in other unit systems), summaries, tables.
+pub fn files_in(dir: &Path, results: &Path) -> Vec<(String, &'static str)> {
+    let name = |path: &Path| path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let stem = results
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned());
+    let extension = results
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned());
+    let copy = |system: &str| match (&stem, &extension) {
+        (Some(s), Some(e)) => format!("{s}-{system}.{e}"),
+        _ => String::new(),
+    };
+    let mut files = vec![(
+        "summary.json".to_string(),
+        "the indicators, risk levels and warnings (SI)",
+    )];
+    // Linked only when the run wrote it into `dir`.
+    if results.parent() == Some(dir) {
+        if let Some(n) = name(results) {
+            files.push((n, "the recorded time series (SI)"));
+            files.push((copy("metric"), "the same in metric units"));
+            files.push((copy("field"), "the same in field units"));
+        }
+    }
+    let others = [
         ("profiles.csv", "the along-string profiles"),
         (
             "depth_log.csv",
@@ -168,11 +185,12 @@ pub fn files_in(dir: &Path) -> Vec<(String, &'static str)> {
         ),
         ("sweep.csv", "one row per case"),
         ("source.json", "what the run was made from"),
-    ]
-    .into_iter()
-    .filter(|(name, _)| dir.join(name).exists())
-    .map(|(name, what)| (name.to_string(), what))
-    .collect()
+    ];
+    files.extend(others.map(|(n, what)| (n.to_string(), what)));
+    files
+        .into_iter()
+        .filter(|(name, _)| !name.is_empty() && dir.join(name).exists())
+        .collect()
 }
 
 #[cfg(test)]
@@ -193,7 +211,7 @@ mod tests {
             indicators: "stick-slip risk level 0 of 3",
             pictures: &pictures,
             notes: vec!["no depth log: the hole did not deepen".into()],
-            files: files_in(&dir),
+            files: files_in(&dir, &dir.join("results.csv")),
             table: Some((vec!["case".into()], vec![vec!["1".into()]])),
         };
         let path = write(&dir, &page).unwrap();
@@ -213,6 +231,15 @@ mod tests {
             !html.contains("results.csv"),
             "only files that exist are linked"
         );
+        // The run's results file by its name, and its copies in other unit systems.
+        for name in ["r.parquet", "r-field.parquet", "results.csv"] {
+            std::fs::write(dir.join(name), "").unwrap();
+        }
+        let linked: Vec<String> = files_in(&dir, &dir.join("r.parquet"))
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect();
+        assert_eq!(linked, ["summary.json", "r.parquet", "r-field.parquet"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -22,8 +22,11 @@ pub struct RunArgs {
     pub fmus: Option<PathBuf>,
     /// Units to leave out of the chain (e.g. `bha`: the string drives the bit directly).
     pub skip: Vec<String>,
-    /// Output interval of results.csv [s].
+    /// Output interval of the results file [s].
     pub record: f64,
+    /// `--results`: the results file, in `out` unless the path leads elsewhere; its extension
+    /// chooses the format (`.csv`, `.parquet`: `master::results_file`).
+    pub results: PathBuf,
     /// Indicators over the last this many seconds (default: half the run, at most 5 s).
     pub window: Option<f64>,
     pub plots: bool,
@@ -38,7 +41,7 @@ pub struct RunArgs {
     /// Which units run in a process of their own, and their watchdog.
     pub isolation: master::isolated::Isolation,
     /// `--units`: the unit system of the printed indicators and of a results export besides
-    /// results.csv (over the scenario's `[simulation] units`).
+    /// the results file (over the scenario's `[simulation] units`).
     pub units: Option<String>,
     /// `--profiles`: depth profiles every this many seconds into profiles.csv (over the
     /// scenario's `[simulation] profiles`; neither: none, and nothing read for them).
@@ -49,6 +52,13 @@ pub struct RunArgs {
     /// `--mwd`: write the BHA sensors' channels at this rate [Hz] into mwd.csv and their
     /// per-second summary into mwd_summary.csv (None: neither).
     pub mwd: Option<f64>,
+}
+
+impl RunArgs {
+    /// Where the results file goes.
+    pub fn results_file(&self) -> PathBuf {
+        self.out.join(&self.results)
+    }
 }
 
 /// Parse `unit.variable=value`.
@@ -133,6 +143,7 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
             ));
         }
     }
+    master::results_file::Format::of(&args.results).map_err(|e| format!("--results {e}"))?;
     if !(args.record > 0.0 && args.record.is_finite()) {
         return Err(format!(
             "--record {}: must be a positive number of seconds",
@@ -194,7 +205,7 @@ impl ProfileRecording {
     }
 }
 
-/// What `run` keeps: results.csv written as the run goes, in memory only the indicators'
+/// What `run` keeps: the results file written as the run goes, in memory only the indicators'
 /// window (the last `--window` seconds, by default half the run, at most 5 s) and the plots'
 /// decimated history, so a run's memory does not grow with its length; the depth profiles'
 /// snapshots into a file of their own when asked for.
@@ -207,7 +218,7 @@ fn streamed(args: &RunArgs, stop: f64, profiles: Option<&ProfileRecording>) -> R
                 &p.roles,
             )
         }),
-        file: Some(args.out.join("results.csv")),
+        file: Some(args.results_file()),
         keep_last: Some(args.window.unwrap_or((0.5 * stop).min(5.0))),
         history: if args.plots {
             plots::columns()
@@ -672,7 +683,12 @@ fn finish(
             "no --profiles",
         );
     }
-    let record = args.out.join("results.csv");
+    let record = args.results_file();
+    remove_stale(
+        &args.out,
+        &other_format(&args.results),
+        &format!("results in {} this time", args.results.display()),
+    );
     let log = match crate::depth_log::read(results, &record, about.log_interval, shown)? {
         crate::depth_log::Outcome::Log(log) => {
             let path = args.out.join(crate::depth_log::FILE_NAME);
@@ -740,16 +756,12 @@ fn finish(
         }
     }
     if shown.0 != quantity::System::Si && results.stopped.is_none() {
-        let name = format!("results-{}.csv", shown.0.name());
-        results::export(
-            &args.out.join("results.csv"),
-            &args.out.join(&name),
-            shown.0,
-        )?;
+        let copy = in_system(&record, shown.0.name());
+        results::export(&record, &copy, shown.0)?;
         eprintln!(
             "drillsim: results in {} units in {}",
             shown.0.name(),
-            args.out.join(name).display()
+            copy.display()
         );
     }
     eprintln!(
@@ -775,7 +787,7 @@ fn finish(
             .collect(),
         indicators: &digest,
         pictures: &pictures,
-        files: crate::report::files_in(&args.out),
+        files: crate::report::files_in(&args.out, &record),
         table: None,
     };
     let report = crate::report::write(&args.out, &page)?;
@@ -790,9 +802,38 @@ fn finish(
 
 /// Removes `names` from `dir` where an earlier run left them: they would read as this run's
 /// (`why`: what this run did not do).
-fn remove_stale(dir: &Path, names: &[&str], why: &str) {
+/// The results file's copy in the unit system `system` (`results-field.csv` beside
+/// `results.csv`).
+fn in_system(record: &Path, system: &str) -> PathBuf {
+    let stem = record
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("results");
+    let extension = record.extension().and_then(|e| e.to_str()).unwrap_or("csv");
+    record.with_file_name(format!("{stem}-{system}.{extension}"))
+}
+
+/// The results files of the format `results` is not in, which an earlier run into the same
+/// directory may have left (`results.csv` and its copies in other unit systems, for a run into
+/// `results.parquet`).
+fn other_format(results: &Path) -> Vec<String> {
+    let stem = results
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("results");
+    let other = match master::results_file::Format::of(results) {
+        Ok(master::results_file::Format::Parquet) => "csv",
+        _ => "parquet",
+    };
+    ["", "-metric", "-field"]
+        .iter()
+        .map(|system| format!("{stem}{system}.{other}"))
+        .collect()
+}
+
+fn remove_stale<S: AsRef<str>>(dir: &Path, names: &[S], why: &str) {
     for name in names {
-        let path = dir.join(name);
+        let path = dir.join(name.as_ref());
         if path.exists() && std::fs::remove_file(&path).is_ok() {
             eprintln!(
                 "drillsim: removed {} of an earlier run ({why} this time)",
@@ -1257,6 +1298,7 @@ mod tests {
             fmus: None,
             skip: Vec::new(),
             record: 0.01,
+            results: PathBuf::from("results.csv"),
             window: None,
             plots: false,
             progress: false,
@@ -1270,6 +1312,38 @@ mod tests {
             log_interval: None,
             mwd: None,
         }
+    }
+
+    /// `--results` names the format by its extension, checked before anything runs; the copy
+    /// in another unit system and the other format's files are named after it.
+    #[test]
+    fn the_results_file_name_chooses_the_format() {
+        let mut args = run_args(Path::new("out"), None);
+        args.results = PathBuf::from("r.xlsx");
+        let e = check_args(&args).unwrap_err();
+        assert!(
+            e.starts_with("--results r.xlsx: ") && e.contains(".parquet"),
+            "{e}"
+        );
+        args.results = PathBuf::from("r.parquet");
+        assert!(check_args(&args).is_ok());
+        assert_eq!(args.results_file(), Path::new("out/r.parquet"));
+        assert_eq!(
+            in_system(&args.results_file(), "field"),
+            Path::new("out/r-field.parquet")
+        );
+        assert_eq!(
+            other_format(&args.results),
+            ["r.csv", "r-metric.csv", "r-field.csv"]
+        );
+        assert_eq!(
+            other_format(Path::new("results.csv")),
+            [
+                "results.parquet",
+                "results-metric.parquet",
+                "results-field.parquet"
+            ]
+        );
     }
 
     /// The default scenario's four units in process for 0.2 s, recorded as `drillsim run`

@@ -372,7 +372,7 @@ pub fn sweep(scenario: &Scenario, run: &RunArgs, args: &SweepArgs) -> Result<(),
         indicators: "",
         pictures: &pictures,
         notes: Vec::new(),
-        files: crate::report::files_in(&run.out),
+        files: crate::report::files_in(&run.out, &run.out.join("results.csv")),
         table: Some(table),
     };
     let report = crate::report::write(&run.out, &page)?;
