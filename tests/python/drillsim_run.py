@@ -27,11 +27,15 @@ def table(path):
 
 
 class Run:
-    def __init__(self, out):
+    def __init__(self, out, results="results.csv"):
         self.out = pathlib.Path(out)
         self.summary = json.loads((self.out / "summary.json").read_text())
+        self.results = self.out / results
+        if self.results.suffix != ".csv":
+            self.data, self.names = None, []  # a Parquet file: read by the test itself
+            return
         # The header is `name [unit]` per column (SI, the FMUs' units): names without units.
-        data = table(self.out / "results.csv")
+        data = table(self.results)
         self.data = data
         self.names = list(data.dtype.names)
 
@@ -43,10 +47,11 @@ class Run:
         return self.data[name][t >= t[-1] - seconds]
 
 
-def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True, withs=(), extra=()):
+def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False, skip=(), sets=(), record=None, window=None, scheme=None, check=True, withs=(), extra=(), results="results.csv"):
     """`drillsim run` with the FMUs in fmu_dir (None: export them from the scenario into
-    out/fmus); scenario is a name in scenarios/ or a path; extra: further arguments. Returns
-    a Run with the run's stderr (or the CompletedProcess if check=False and it failed)."""
+    out/fmus); scenario is a name in scenarios/ or a path; results: the results file's name
+    (--results); extra: further arguments. Returns a Run with the run's stderr (or the
+    CompletedProcess if check=False and it failed)."""
     cmd = ["cargo", "run", "--release", "-q", "-p", "drillsim", "--", "run"]
     if scenario:
         path = pathlib.Path(scenario)
@@ -72,12 +77,14 @@ def drillsim(fmu_dir, out, scenario=None, stop=None, step=None, monolithic=False
         cmd += ["--set", s]
     for w in withs:
         cmd += ["--with", w]
+    if results != "results.csv":
+        cmd += ["--results", results]
     cmd += list(extra)
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:
         if check:
             raise AssertionError(f"{' '.join(cmd)} failed:\n{done.stderr[-3000:]}")
         return done
-    run = Run(out)
+    run = Run(out, results)
     run.stderr = done.stderr
     return run
