@@ -85,7 +85,8 @@ struct Second {
 }
 
 /// Writes mwd.csv and mwd_summary.csv into `dir` from the results file (`record`, CSV or
-/// Parquet) at `rate` [Hz], in the unit system `shown`; returns the files written. A run without a sensor is refused.
+/// Parquet) at `rate` [Hz], in the unit system `shown`; returns the files written. A run
+/// without a sensor is refused.
 pub fn write(
     results: &Results,
     record: &Path,

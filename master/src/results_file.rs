@@ -2,8 +2,10 @@
 //! formats chosen by the file name: `.csv`, text with every value in the shortest decimals that
 //! read back exactly, or `.parquet`, Apache Parquet, columnar and compressed (the default run's
 //! 40 s: 84.8 MB of CSV, 9.5 MB of Parquet). Both name each column `name [unit]`
-//! ([`headers`]), so pandas and polars see the same columns. A Parquet file is written in row groups of [`ROW_GROUP_BYTES`] at most, each to the disk as
-//! soon as it is full: its memory does not grow with the run.
+//! ([`headers`]), so pandas and polars see the same columns. A Parquet file is written in row
+//! groups of [`ROW_GROUP_BYTES`] at most, each to the disk as soon as it is full: the writer
+//! holds one group, and of the groups written only their descriptions for the file's footer
+//! (≈ 90 KB a group of the default scenario's 116 columns).
 
 use std::fs::File;
 use std::io::{BufRead, BufWriter, Write};
@@ -133,9 +135,9 @@ impl Precision {
     }
 }
 
-/// The most a Parquet writer holds of a row group before writing it out [bytes]: 16 k rows
-/// of the default scenario's 116 columns, 16 s at the default 1 ms record. Larger groups
-/// compress a little better (65 k rows: 0.3 % smaller), smaller ones worse (4 k rows: 2 %).
+/// The most a Parquet writer holds of a row group before writing it out [bytes]: 13 617 rows
+/// of the default scenario's 116 columns, 13.6 s at the default 1 ms record. Four times as
+/// much compresses the default 40 s run 2.4 % smaller (zstd 3).
 pub const ROW_GROUP_BYTES: usize = 8 << 20;
 
 /// zstd's level for Parquet pages. On the default 40 s run: 1 → 9.97 MB, 3 → 9.82 MB, 6 →
@@ -489,7 +491,8 @@ impl Reader {
                             read.map_err(|e| failed(&format!("column '{header}': {e}")))?;
                         if records != rows || values.len() != rows {
                             return Err(failed(&format!(
-                                "column '{header}': {} values in a row group of {rows} rows (a column with missing values is not a results file's)",
+                                "column '{header}': {} values in a row group of {rows} rows \
+                                 (a column with missing values is not a results file's)",
                                 values.len()
                             )));
                         }
