@@ -36,7 +36,7 @@ impl Format {
             Some("csv") => Ok(Format::Csv),
             Some("parquet") => Ok(Format::Parquet),
             _ => Err(format!(
-                "{}: results go to a .csv (text) or a .parquet (Apache Parquet) file, \
+                "{}: a results file is a .csv (text) or a .parquet (Apache Parquet) file, \
                  not {}",
                 path.display(),
                 extension.map_or("a name without an extension".into(), |e| format!(".{e}"))
