@@ -137,12 +137,13 @@ impl Precision {
 
 /// The most a Parquet writer holds of a row group before writing it out [bytes]: 13 617 rows
 /// of the default scenario's 116 columns, 13.6 s at the default 1 ms record. Four times as
-/// much compresses the default 40 s run 2.4 % smaller (zstd 3).
+/// much makes the default 40 s run 0.4 % smaller (9.50 against 9.54 MB) for four times the
+/// memory.
 pub const ROW_GROUP_BYTES: usize = 8 << 20;
 
 /// zstd's level for Parquet pages. On the default 40 s run: 1 → 9.97 MB, 3 → 9.82 MB, 6 →
 /// 9.54 MB, 9 → 9.56 MB, 12 → 9.22 MB; the run's CPU time the same from 1 to 9 (2.1 s, ±0.1),
-/// 0.25 s more at 12.
+/// 0.25 s more at 12 (`/usr/bin/time`, the machine's load not recorded: not a firm figure).
 const ZSTD_LEVEL: i32 = 6;
 
 /// A results file being written: [`Writer::create`], a [`Writer::write`] per record, then
