@@ -63,32 +63,31 @@ pub fn apply<S, P>(keys: &[Key<S>], table: &[Parameter<P>], scenario: &S, p: &mu
     }
 }
 
-/// Each key's value against its parameter's declared range: one message per key outside,
-/// naming the scenario key, the value, the range and the unit parameter.
+/// Each key's value against its parameter's declared range: the scenario key and one message
+/// per key outside, naming the key, the value, the range and the unit parameter.
 pub fn check<S, P>(
     unit: &str,
     keys: &[Key<S>],
     table: &[Parameter<P>],
     scenario: &S,
-) -> Vec<String> {
+) -> Vec<(&'static str, String)> {
     keys.iter()
         .filter_map(|k| {
             let value = (k.value)(scenario);
             parameter(table, k.parameter)
                 .check(value)
                 .err()
-                .map(|e| crate::section::keyed(&e, k.parameter, k.scenario, unit))
+                .map(|e| (k.scenario, crate::section::keyed(&e, k.scenario, unit)))
         })
         .collect()
 }
 
-/// The unit parameters the keys set.
-pub fn parameters() -> Vec<&'static str> {
-    DRILLSTRING
-        .iter()
-        .chain(&BHA)
-        .map(|k| k.parameter)
-        .collect()
+/// The parameters the keys set, each with the part of the unit it is in (docs/PORTS.md §3).
+pub fn parameters() -> Vec<(&'static str, &'static str)> {
+    let of = |part, keys: &[Key<Scenario>]| -> Vec<_> {
+        keys.iter().map(|k| (part, k.parameter)).collect()
+    };
+    [of("drillstring", &DRILLSTRING), of("bha", &BHA)].concat()
 }
 
 /// Every key of the scenario, for every unit, against the unit's declaration.
@@ -102,8 +101,11 @@ pub fn check_all(s: &Scenario) -> Vec<String> {
     problems.extend(check("bha", &BHA, &fmu_bha::parameters::PARAMETERS, s));
     // A key that sets two parameters (the hole radius: string and BHA) is said once.
     let mut said = std::collections::BTreeSet::new();
-    problems.retain(|p| said.insert(p.split(" = ").next().unwrap_or(p).to_string()));
     problems
+        .into_iter()
+        .filter(|(key, _)| said.insert(*key))
+        .map(|(_, message)| message)
+        .collect()
 }
 
 #[cfg(test)]

@@ -61,13 +61,10 @@ fn over(mut defaults: toml::Table, section: toml::Table) -> toml::Table {
     defaults
 }
 
-/// A unit parameter's range message (`parameter <name> = <v> …`, `fmi2::Parameter::check`)
-/// said of the scenario key that sets it: `<key> = <v> … (<unit> parameter <name>)`.
-pub fn keyed(message: &str, name: &str, key: &str, unit: &str) -> String {
-    let said = message
-        .trim_start_matches("parameter ")
-        .trim_start_matches(name);
-    format!("{key}{said} ({unit} parameter {name})")
+/// A unit parameter's range error (`fmi2::Parameter::check`) said of the scenario key that
+/// sets it: `<key> = <v> … (<unit> parameter <name>)`.
+pub fn keyed(e: &fmi2::ParameterError, key: &str, unit: &str) -> String {
+    format!("{key}{} ({unit} parameter {})", e.said(), e.parameter)
 }
 
 /// A TOML number as an f64 (an integer too); `None` for anything else.

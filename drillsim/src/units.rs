@@ -31,9 +31,9 @@ pub trait Registered {
     const PARAMETERS: &'static [Parameter<Self::Parameters>];
     /// Its configuration for the scenario.
     fn config(s: &Scenario) -> Result<Config<Self>, String>;
-    /// Everything the unit checks before it runs (what an export would refuse), one message
-    /// per problem.
-    fn problems(config: &Config<Self>) -> Vec<String>;
+    /// Everything the unit checks before it runs (what an export would refuse), one per
+    /// problem.
+    fn problems(config: &Config<Self>) -> Vec<Problem>;
 }
 
 /// A unit of the bit–rock part: a law, which `[bit_rock] law` names and whose parameters are
@@ -67,6 +67,33 @@ pub trait Law: Registered<Parameters = Config<Self>> {
     }
 }
 
+/// One problem of a unit's configuration, as the scenario names it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// The unit parameter whose range is refused (another section's key may set it, and have
+    /// said so already: `keys.rs`); `None` for anything that is not one parameter's range.
+    pub parameter: Option<&'static str>,
+    pub message: String,
+}
+
+impl Problem {
+    /// A problem that is not one parameter's range.
+    fn other(message: impl Into<String>) -> Self {
+        Problem {
+            parameter: None,
+            message: message.into(),
+        }
+    }
+
+    /// The range of `e`'s parameter, said as `message`.
+    fn range(e: &fmi2::ParameterError, message: String) -> Self {
+        Problem {
+            parameter: Some(e.parameter),
+            message,
+        }
+    }
+}
+
 /// One registry entry: [`Registered`] as plain function pointers.
 pub struct Unit {
     /// The FMU's model identifier; its file is `<id>.fmu`.
@@ -78,7 +105,7 @@ pub struct Unit {
     /// Its physics in this process, named by its part.
     pub in_process: fn(&Scenario) -> Result<Box<dyn Slave>, String>,
     /// Every problem of its configuration (`Registered::problems`).
-    pub check: fn(&Scenario) -> Vec<String>,
+    pub check: fn(&Scenario) -> Vec<Problem>,
     pub parameters: fn() -> String,
     pub parameter_names: fn() -> Vec<&'static str>,
     /// The value of item `item` of its enumeration parameter `parameter` (an error lists the
@@ -125,7 +152,7 @@ fn entry<R: Registered + 'static>() -> Unit {
         in_process: |s| Ok(Box::new(InProcess::<R::M>::new(R::PART, &R::config(s)?)?)),
         check: |s| match R::config(s) {
             Ok(c) => R::problems(&c),
-            Err(e) => e.lines().map(str::to_string).collect(),
+            Err(e) => e.lines().map(Problem::other).collect(),
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
@@ -312,11 +339,11 @@ pub fn problems(s: &Scenario) -> Vec<String> {
     }
     for unit in all().into_iter().filter(|u| (u.chosen)(s)) {
         for p in (unit.check)(s) {
-            let said = covered
-                .iter()
-                .any(|name| p.contains(&format!("parameter {name} = ")));
-            if !said && !problems.contains(&p) {
-                problems.push(p);
+            let said = p
+                .parameter
+                .is_some_and(|name| covered.contains(&(unit.part, name)));
+            if !said && !problems.contains(&p.message) {
+                problems.push(p.message);
             }
         }
     }
@@ -372,7 +399,6 @@ pub fn read_law<R: Law>(s: &Scenario) -> Result<Config<R>, String> {
                 Ok(()) => spec.set(&mut c, v),
                 Err(e) => problems.push(crate::section::keyed(
                     &e,
-                    name,
                     &format!("bit_rock.{key}"),
                     R::M::INFO.model_identifier,
                 )),
@@ -440,7 +466,7 @@ impl Registered for TopDrive {
     }
     /// Named as the scenario's `[top_drive]` holds them (its section is the unit's parameters),
     /// with the FMU parameter's name.
-    fn problems(c: &fmu_topdrive::fmu::TopDriveConfig) -> Vec<String> {
+    fn problems(c: &fmu_topdrive::fmu::TopDriveConfig) -> Vec<Problem> {
         use fmu_topdrive::ParamError as E;
         let key = |name: &str| {
             crate::section::key_of(&fmu_topdrive::parameters::PARAMETERS, name, &c.params)
@@ -453,18 +479,18 @@ impl Registered for TopDrive {
             .problems()
             .into_iter()
             .map(|e| match e {
-                E::Range { name, message } => {
-                    crate::section::keyed(&message, name, &key(name), "topdrive")
+                E::Range(e) => {
+                    Problem::range(&e, crate::section::keyed(&e, &key(e.parameter), "topdrive"))
                 }
                 E::Inconsistent {
                     name,
                     value,
                     reason,
-                } => format!(
+                } => Problem::other(format!(
                     "{} = {}: {reason} (topdrive parameter {name})",
                     key(name),
                     fmi2::Shortest(value)
-                ),
+                )),
             })
             .collect()
     }
@@ -482,7 +508,7 @@ impl Registered for DrillString {
         Ok(configs::drillstring_config(s))
     }
     /// Named as the scenario's `[string]` holds them, the survey as `[well]` does.
-    fn problems(c: &fmu_drillstring::config::Config) -> Vec<String> {
+    fn problems(c: &fmu_drillstring::config::Config) -> Vec<Problem> {
         use fmu_drillstring::config::ConfigError as E;
         c.problems()
             .into_iter()
@@ -491,9 +517,9 @@ impl Registered for DrillString {
                 | E::SurveyNotIncreasing { .. }
                 | E::SurveyReversal { .. }
                 | E::SurveyNotFinite { .. }
-                | E::SurveyTooShort { .. } => format!("well.{e}"),
-                E::Parameter(e) => format!("string: {e}"),
-                e => format!("string.{e}"),
+                | E::SurveyTooShort { .. } => Problem::other(format!("well.{e}")),
+                E::Parameter(e) => Problem::range(&e, format!("string: {e}")),
+                e => Problem::other(format!("string.{e}")),
             })
             .collect()
     }
@@ -510,7 +536,7 @@ impl Registered for Bha {
         configs::bha_config(s, bit_contact(s)?)
     }
     /// Named as the scenario's `[bha]` holds them (its section is the unit's configuration).
-    fn problems(c: &fmu_bha::Config) -> Vec<String> {
+    fn problems(c: &fmu_bha::Config) -> Vec<Problem> {
         c.problems()
             .into_iter()
             .map(|e| match e {
@@ -518,11 +544,9 @@ impl Registered for Bha {
                     field,
                     value,
                     reason,
-                } => {
-                    format!("bha.{field} = {value}: {reason}")
-                }
-                fmu_bha::BhaError::Parameter(e) => format!("bha: {e}"),
-                e => format!("bha: {e}"),
+                } => Problem::other(format!("bha.{field} = {value}: {reason}")),
+                fmu_bha::BhaError::Parameter(ref p) => Problem::range(p, format!("bha: {e}")),
+                e => Problem::other(format!("bha: {e}")),
             })
             .collect()
     }
@@ -539,8 +563,8 @@ impl Registered for BitRock {
     fn config(s: &Scenario) -> Result<fmu_bitrock::BitRockParams, String> {
         read_law::<Self>(s)
     }
-    fn problems(c: &fmu_bitrock::BitRockParams) -> Vec<String> {
-        c.validate().err().into_iter().collect()
+    fn problems(c: &fmu_bitrock::BitRockParams) -> Vec<Problem> {
+        c.validate().err().into_iter().map(Problem::other).collect()
     }
 }
 impl Law for BitRock {
@@ -580,8 +604,8 @@ impl Registered for BitRockRgd {
     fn config(s: &Scenario) -> Result<fmu_bitrock_rgd::RgdParams, String> {
         read_law::<Self>(s)
     }
-    fn problems(c: &fmu_bitrock_rgd::RgdParams) -> Vec<String> {
-        c.validate().err().into_iter().collect()
+    fn problems(c: &fmu_bitrock_rgd::RgdParams) -> Vec<Problem> {
+        c.validate().err().into_iter().map(Problem::other).collect()
     }
 }
 impl Law for BitRockRgd {
@@ -626,8 +650,8 @@ impl Registered for BitRockTable {
     fn config(s: &Scenario) -> Result<fmu_bitrock_table::TableParams, String> {
         read_law::<Self>(s)
     }
-    fn problems(c: &fmu_bitrock_table::TableParams) -> Vec<String> {
-        c.validate().err().into_iter().collect()
+    fn problems(c: &fmu_bitrock_table::TableParams) -> Vec<Problem> {
+        c.validate().err().into_iter().map(Problem::other).collect()
     }
 }
 impl Law for BitRockTable {

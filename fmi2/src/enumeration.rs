@@ -95,3 +95,67 @@ pub fn refusal(variable: &str, value: i32, ty: &EnumerationType) -> String {
         ty.allowed()
     )
 }
+
+/// Declares a unit's enum and its FMI enumeration type in one place: each variant with its
+/// item value (the discriminant), its item name — which is also its serde name, the word a
+/// scenario and the unit's configuration use — and the item's description. It expands to the
+/// enum (deriving `Debug, Clone, Copy, PartialEq, Eq` and serde's `Serialize, Deserialize`, with
+/// each variant's `#[serde(rename)]` its item name) and its [`Enumeration`] impl, so the names
+/// are written once. Attributes before the enum and before a variant are kept (docs,
+/// `#[derive(Default)]` with `#[default]`, `#[serde(alias = "…")]`). The calling crate depends on
+/// serde.
+///
+/// ```
+/// fmi2::enumeration! {
+///     /// Gearbox range.
+///     #[derive(Default)]
+///     pub enum Gear: "Gear", "Gearbox range" {
+///         /// For torque.
+///         #[default]
+///         Low = 1 => "low", "For torque",
+///         High = 4 => "high", "For speed",
+///     }
+/// }
+/// use fmi2::Enumeration;
+/// assert_eq!(Gear::ITEMS[1].name, "high");
+/// assert_eq!(Gear::from_value(4), Some(Gear::High));
+/// ```
+#[macro_export]
+macro_rules! enumeration {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $ty:ident: $name:literal, $description:literal {
+            $(
+                $(#[$variant_meta:meta])*
+                $variant:ident = $value:literal => $item:literal, $item_description:literal
+            ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+        $vis enum $ty {
+            $(
+                $(#[$variant_meta])*
+                #[serde(rename = $item)]
+                $variant = $value,
+            )+
+        }
+
+        impl $crate::Enumeration for $ty {
+            const NAME: &'static str = $name;
+            const DESCRIPTION: &'static str = $description;
+            const ITEMS: &'static [$crate::enumeration::Item<Self>] = &[
+                $(
+                    $crate::enumeration::Item {
+                        variant: $ty::$variant,
+                        name: $item,
+                        description: $item_description,
+                    },
+                )+
+            ];
+            fn value(self) -> i32 {
+                self as i32
+            }
+        }
+    };
+}

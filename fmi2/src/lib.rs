@@ -35,7 +35,7 @@ pub use enumeration::{EnumValue, Enumeration};
 pub use model::{Implausible, Model, Plausible, StepError, UnitInfo, Value, Variable};
 /// Reals in messages: the shortest text that reads back to the same f64.
 pub use model_description::Shortest;
-pub use parameter::Parameter;
+pub use parameter::{Parameter, ParameterError};
 
 #[allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 pub mod ffi;

@@ -148,22 +148,26 @@ impl<P> Parameter<P> {
     }
 
     /// `value` is finite, inside the range and, for an integer parameter, whole; for an
-    /// enumeration, an item's value. The message names the parameter, the value with its unit
+    /// enumeration, an item's value. The error names the parameter, the value with its unit
     /// and the range (the items).
-    pub fn check(&self, value: f64) -> Result<(), String> {
+    pub fn check(&self, value: f64) -> Result<(), ParameterError> {
+        let refused = |said: String| ParameterError {
+            parameter: self.name,
+            value,
+            said,
+        };
         if let Some(ty) = self.enumeration_type() {
             let item = (value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX))
                 .then(|| ty.item(value as i32))
                 .flatten();
             return match item {
                 Some(_) => Ok(()),
-                None => Err(format!(
-                    "parameter {} = {} is not an item of the enumeration {}; the items are {}",
-                    self.name,
+                None => Err(refused(format!(
+                    " = {} is not an item of the enumeration {}; the items are {}",
                     Shortest(value),
                     ty.name,
                     ty.allowed()
-                )),
+                ))),
             };
         }
         let whole = matches!(self.field, Field::Real(_)) || value.fract() == 0.0;
@@ -175,35 +179,63 @@ impl<P> Parameter<P> {
             u => format!(" {u}"),
         };
         let kind = if whole { "" } else { " (a whole number)" };
-        Err(format!(
-            "parameter {} = {}{unit} is outside its physical range [{}, {}]{kind}",
-            self.name,
+        Err(refused(format!(
+            " = {}{unit} is outside its physical range [{}, {}]{kind}",
             Shortest(value),
             Shortest(self.min),
             Shortest(self.max)
-        ))
+        )))
+    }
+}
+
+/// Why a unit cannot take a parameter's value: which parameter (its name in the table and the
+/// FMU), the value, and what it may be. Displayed as `parameter <name> = <value> <unit> is
+/// outside its physical range [min, max]` (or the enumeration's items); a caller that knows
+/// the parameter by another name (a scenario key) says it with [`ParameterError::said`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterError {
+    /// The parameter's name in its table.
+    pub parameter: &'static str,
+    /// The value refused (NaN for a field of the wrong enumeration type).
+    pub value: f64,
+    /// What follows the name: ` = <value> <unit> is outside …`.
+    said: String,
+}
+
+impl ParameterError {
+    /// What is wrong with the value, after the parameter's name: ` = -1 kg/m3 is outside its
+    /// physical range [0, inf]`.
+    pub fn said(&self) -> &str {
+        &self.said
+    }
+}
+
+impl std::fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "parameter {}{}", self.parameter, self.said)
+    }
+}
+
+impl std::error::Error for ParameterError {}
+
+/// A unit's `Model::new` reports in text (the FMI logger's message): `?` says the error there.
+impl From<ParameterError> for String {
+    fn from(e: ParameterError) -> String {
+        e.to_string()
     }
 }
 
 /// Every parameter of `table` in `p` is inside its range; the error names the first that is
 /// not. The unit's own validation adds what one value alone cannot say (one field against
 /// another, the structure).
-pub fn check<P: Clone>(table: &[Parameter<P>], p: &P) -> Result<(), String> {
+pub fn check<P: Clone>(table: &[Parameter<P>], p: &P) -> Result<(), ParameterError> {
     problems(table, p).into_iter().next().map_or(Ok(()), Err)
 }
 
-/// Every parameter of `table` in `p` that is outside its range, one message each. (An
+/// Every parameter of `table` in `p` that is outside its range, one error each. (An
 /// enumeration's value is always one of its items; here it is checked that the field is of
 /// the type the row names.)
-pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<String> {
-    named_problems(table, p)
-        .into_iter()
-        .map(|(_, m)| m)
-        .collect()
-}
-
-/// [`problems`], each with the name of the parameter it is about.
-pub fn named_problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<(&'static str, String)> {
+pub fn problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<ParameterError> {
     let mut p = p.clone();
     table
         .iter()
@@ -213,15 +245,16 @@ pub fn named_problems<P: Clone>(table: &[Parameter<P>], p: &P) -> Vec<(&'static 
             } = spec.field
             {
                 let actual = field(&mut p).enumeration_type().name;
-                return (actual != type_name).then(|| {
-                    (spec.name, format!(
-                        "parameter {}: the table names the enumeration {type_name}, the field is a {actual}",
-                        spec.name
-                    ))
+                return (actual != type_name).then(|| ParameterError {
+                    parameter: spec.name,
+                    value: f64::NAN,
+                    said: format!(
+                        ": the table names the enumeration {type_name}, the field is a {actual}"
+                    ),
                 });
             }
             let value = spec.get(&mut p);
-            spec.check(value).err().map(|m| (spec.name, m))
+            spec.check(value).err()
         })
         .collect()
 }
@@ -349,19 +382,26 @@ mod tests {
             ..good.clone()
         };
         assert_eq!(
-            check(&TABLE, &soft).unwrap_err(),
+            check(&TABLE, &soft).unwrap_err().to_string(),
             "parameter stiffness = 999 N/m is outside its physical range [1000, inf]"
         );
         let nan = Params {
             stiffness: f64::NAN,
             ..good.clone()
         };
-        assert!(check(&TABLE, &nan).unwrap_err().contains("stiffness = NaN"));
+        assert!(check(&TABLE, &nan)
+            .unwrap_err()
+            .to_string()
+            .contains("stiffness = NaN"));
         let none = Params { blades: 0, ..good };
-        assert!(check(&TABLE, &none).unwrap_err().contains("blades = 0 is"));
+        assert!(check(&TABLE, &none)
+            .unwrap_err()
+            .to_string()
+            .contains("blades = 0 is"));
         assert!(TABLE[1]
             .check(2.5)
             .unwrap_err()
+            .said()
             .contains("(a whole number)"));
     }
 

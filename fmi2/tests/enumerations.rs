@@ -3,36 +3,17 @@
 //! Integer calls by item value, and a value no item has is refused with fmi2Error naming the
 //! variable, the value and the items.
 
-use fmi2::enumeration::{Enumeration, Item};
 use fmi2::parameter::Parameter;
 use fmi2::status::Status;
 use fmi2::{Model, StepError, UnitInfo, Variable};
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-enum Gear {
-    #[default]
-    Low = 1,
-    High = 4,
-}
-
-impl Enumeration for Gear {
-    const NAME: &'static str = "Gear";
-    const DESCRIPTION: &'static str = "Gearbox range";
-    const ITEMS: &'static [Item<Self>] = &[
-        Item {
-            variant: Gear::Low,
-            name: "low",
-            description: "For torque",
-        },
-        Item {
-            variant: Gear::High,
-            name: "high",
-            description: "For speed",
-        },
-    ];
-    fn value(self) -> i32 {
-        self as i32
+fmi2::enumeration! {
+    #[derive(Default)]
+    enum Gear: "Gear", "Gearbox range" {
+        #[default]
+        Low = 1 => "low", "For torque",
+        High = 4 => "high", "For speed",
     }
 }
 
@@ -184,7 +165,7 @@ fn an_item_value_is_taken_through_set_integer_and_any_other_refused() {
     assert!(fail.message.contains("is not Real"), "{}", fail.message);
     // The table refuses the same value where a scenario gives it.
     assert_eq!(
-        PARAMETERS[0].check(2.0).unwrap_err(),
+        PARAMETERS[0].check(2.0).unwrap_err().to_string(),
         "parameter gear = 2 is not an item of the enumeration Gear; the items are 1 (low), 4 (high)"
     );
     assert_eq!(PARAMETERS[0].check(4.0), Ok(()));

@@ -44,7 +44,7 @@ use fmi2::Shortest;
 pub enum BhaError {
     /// Outside its declared range (`parameters::PARAMETERS`).
     #[error("invalid configuration: {0}")]
-    Parameter(String),
+    Parameter(fmi2::ParameterError),
     #[error("invalid configuration: {field} = {value}: {reason}")]
     Config {
         field: String,

@@ -8,7 +8,7 @@ use fmi2::Shortest;
 pub enum ConfigError {
     /// Outside its declared range (`parameters::PARAMETERS`).
     #[error("{0}")]
-    Parameter(String),
+    Parameter(fmi2::ParameterError),
     #[error("sections: the string has no sections")]
     NoSections,
     #[error("sections[{index}] ({name}).{field} = {}: {why}", Shortest(*value))]

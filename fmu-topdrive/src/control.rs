@@ -28,44 +28,20 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which control the top drive runs (`[top_drive] control.mode`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ControlMode {
-    /// The V/f drive's PI speed loop with its own (high) gains.
-    #[default]
-    Stiff = 0,
-    /// PI speed loop tuned to the string's impedance, with inertia compensation (SPE 119958).
-    SoftTorque = 1,
-    /// Speed set-point corrected by the torque fluctuation over Z (SPE/IADC 173037).
-    ZTorque = 2,
-}
-
-/// The FMU's `control_mode` (an FMI enumeration): the discriminants are the item values, the
-/// names the scenario's words.
-impl fmi2::Enumeration for ControlMode {
-    const NAME: &'static str = "ControlMode";
-    const DESCRIPTION: &'static str =
-        "Torsional-vibration control through the V/f drive's speed loop";
-    const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
-        fmi2::enumeration::Item {
-            variant: ControlMode::Stiff,
-            name: "stiff",
-            description: "The drive's own PI speed loop",
-        },
-        fmi2::enumeration::Item {
-            variant: ControlMode::SoftTorque,
-            name: "soft_torque",
-            description: "Speed loop tuned to the string impedance, SPE 119958",
-        },
-        fmi2::enumeration::Item {
-            variant: ControlMode::ZTorque,
-            name: "z_torque",
-            description: "Speed corrected by torque fluctuation / Z, SPE/IADC 173037",
-        },
-    ];
-    fn value(self) -> i32 {
-        self as i32
+fmi2::enumeration! {
+    /// Which control the top drive runs (`[top_drive] control.mode`; the FMU's `control_mode`,
+    /// an FMI enumeration: the discriminants are the item values, the names the scenario's
+    /// words).
+    #[derive(Default)]
+    pub enum ControlMode: "ControlMode",
+        "Torsional-vibration control through the V/f drive's speed loop" {
+        /// The V/f drive's PI speed loop with its own (high) gains.
+        #[default]
+        Stiff = 0 => "stiff", "The drive's own PI speed loop",
+        /// PI speed loop tuned to the string's impedance, with inertia compensation (SPE 119958).
+        SoftTorque = 1 => "soft_torque", "Speed loop tuned to the string impedance, SPE 119958",
+        /// Speed set-point corrected by the torque fluctuation over Z (SPE/IADC 173037).
+        ZTorque = 2 => "z_torque", "Speed corrected by torque fluctuation / Z, SPE/IADC 173037",
     }
 }
 

@@ -6,9 +6,9 @@ use thiserror::Error;
 /// A parameter the top drive cannot run with. Names the parameter and the value.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ParamError {
-    /// Outside its declared range (`parameters::PARAMETERS`); the message names it and the range.
-    #[error("{message}")]
-    Range { name: &'static str, message: String },
+    /// Outside its declared range (`parameters::PARAMETERS`); the error names it and the range.
+    #[error("{0}")]
+    Range(fmi2::ParameterError),
     /// Fine alone, wrong against another parameter (the reason names it and the rule).
     #[error("parameter `{name}` = {}: {reason}", Shortest(*value))]
     Inconsistent {

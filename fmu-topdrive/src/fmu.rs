@@ -152,7 +152,6 @@ impl Model for TopDriveFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControlMode;
     use crate::hoist::HoistMode;
     use crate::supply::DriveMode;
 
@@ -229,58 +228,13 @@ mod tests {
         assert!(fail.message.contains("cannot be set"), "{}", fail.message);
     }
 
-    /// Each enum's item names are the words a scenario and the FMU's configuration use for
-    /// it, and every variant is an item (a new variant fails to compile here until listed).
+    /// The default parameters are inside every declared range. (Each enum's item names are
+    /// its serde words by construction: `fmi2::enumeration!` declares both from one list.)
     #[test]
-    fn the_items_are_the_scenario_words_and_every_variant() {
-        use crate::hoist::AutoDrillerState;
-        use fmi2::Enumeration;
-        fn words<E: Enumeration + Serialize + serde::de::DeserializeOwned + std::fmt::Debug>(
-            every: &[E],
-        ) {
-            assert_eq!(E::ITEMS.len(), every.len(), "{}", E::NAME);
-            for (item, variant) in E::ITEMS.iter().zip(every) {
-                assert_eq!(item.variant, *variant, "{} in declaration order", E::NAME);
-                let word = serde_json::to_string(variant).unwrap();
-                assert_eq!(word, format!("\"{}\"", item.name));
-                let back: E = serde_json::from_str(&word).unwrap();
-                assert_eq!(E::from_value(back.value()), Some(*variant));
-            }
-        }
-        let drive = |d| match d {
-            DriveMode::DirectOnLine | DriveMode::VariableFrequency => d,
-        };
-        words(&[DriveMode::DirectOnLine, DriveMode::VariableFrequency].map(drive));
-        let control = |c| match c {
-            ControlMode::Stiff | ControlMode::SoftTorque | ControlMode::ZTorque => c,
-        };
-        words(
-            &[
-                ControlMode::Stiff,
-                ControlMode::SoftTorque,
-                ControlMode::ZTorque,
-            ]
-            .map(control),
-        );
-        let hoist = |h| match h {
-            HoistMode::PrescribedVelocity | HoistMode::Wob | HoistMode::Rop => h,
-        };
-        words(
-            &[
-                HoistMode::PrescribedVelocity,
-                HoistMode::Wob,
-                HoistMode::Rop,
-            ]
-            .map(hoist),
-        );
-        use AutoDrillerState as S;
-        let state = |s| match s {
-            S::Manual | S::WobControl | S::RopControl | S::WobLimited => s,
-        };
-        words(&[S::Manual, S::WobControl, S::RopControl, S::WobLimited].map(state));
+    fn the_default_parameters_are_in_range() {
         assert_eq!(
             fmi2::parameter::problems(&PARAMETERS, &Params::default()),
-            Vec::<String>::new()
+            Vec::new()
         );
     }
 

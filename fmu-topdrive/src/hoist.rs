@@ -57,92 +57,38 @@ impl HoistParams {
     }
 }
 
-/// What drives the drawworks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum HoistMode {
-    /// The drawworks follows `block_velocity_setpoint` (tripping, lowering to bottom).
-    #[default]
-    PrescribedVelocity = 0,
-    /// Auto-driller holds `wob_setpoint` while it is > 0; otherwise as `PrescribedVelocity`.
-    #[serde(rename = "auto_driller_wob")]
-    Wob = 1,
-    /// Auto-driller feeds at `rop_setpoint`, limited by `wob_setpoint` when that is > 0
-    /// (the lower demand wins, as in a rig's auto-driller).
-    #[serde(rename = "auto_driller_rop")]
-    Rop = 2,
-}
-
-/// The FMU's `hoist_mode` (an FMI enumeration): the discriminants are the item values, the
-/// names the scenario's words.
-impl fmi2::Enumeration for HoistMode {
-    const NAME: &'static str = "HoistMode";
-    const DESCRIPTION: &'static str = "What drives the drawworks";
-    const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
-        fmi2::enumeration::Item {
-            variant: HoistMode::PrescribedVelocity,
-            name: "prescribed_velocity",
-            description: "The drawworks follows block_velocity_setpoint",
-        },
-        fmi2::enumeration::Item {
-            variant: HoistMode::Wob,
-            name: "auto_driller_wob",
-            description: "Auto-driller holding wob_setpoint",
-        },
-        fmi2::enumeration::Item {
-            variant: HoistMode::Rop,
-            name: "auto_driller_rop",
-            description: "Auto-driller feeding at rop_setpoint, limited by wob_setpoint",
-        },
-    ];
-    fn value(self) -> i32 {
-        self as i32
+fmi2::enumeration! {
+    /// What drives the drawworks (the FMU's `hoist_mode`, an FMI enumeration: the discriminants
+    /// are the item values, the names the scenario's words).
+    #[derive(Default)]
+    pub enum HoistMode: "HoistMode", "What drives the drawworks" {
+        /// The drawworks follows `block_velocity_setpoint` (tripping, lowering to bottom).
+        #[default]
+        PrescribedVelocity = 0 => "prescribed_velocity",
+            "The drawworks follows block_velocity_setpoint",
+        /// Auto-driller holds `wob_setpoint` while it is > 0; otherwise as `PrescribedVelocity`.
+        Wob = 1 => "auto_driller_wob", "Auto-driller holding wob_setpoint",
+        /// Auto-driller feeds at `rop_setpoint`, limited by `wob_setpoint` when that is > 0
+        /// (the lower demand wins, as in a rig's auto-driller).
+        Rop = 2 => "auto_driller_rop",
+            "Auto-driller feeding at rop_setpoint, limited by wob_setpoint",
     }
 }
 
-/// What the auto-driller is doing (output `autodriller_state`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum AutoDrillerState {
-    /// Drawworks follows the prescribed block velocity.
-    #[default]
-    Manual = 0,
-    /// WOB loop in control.
-    WobControl = 1,
-    /// Feeding at the ROP setpoint.
-    RopControl = 2,
-    /// In ROP mode, the WOB limit has taken over.
-    WobLimited = 3,
-}
-
-/// The FMU's output `autodriller_state` (an FMI enumeration).
-impl fmi2::Enumeration for AutoDrillerState {
-    const NAME: &'static str = "AutoDrillerState";
-    const DESCRIPTION: &'static str = "What the auto-driller is doing";
-    const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
-        fmi2::enumeration::Item {
-            variant: AutoDrillerState::Manual,
-            name: "manual",
-            description: "The drawworks follows the prescribed block velocity",
-        },
-        fmi2::enumeration::Item {
-            variant: AutoDrillerState::WobControl,
-            name: "wob_control",
-            description: "WOB loop in control",
-        },
-        fmi2::enumeration::Item {
-            variant: AutoDrillerState::RopControl,
-            name: "rop_control",
-            description: "Feeding at the ROP setpoint",
-        },
-        fmi2::enumeration::Item {
-            variant: AutoDrillerState::WobLimited,
-            name: "wob_limited",
-            description: "ROP mode, the WOB limit has taken over",
-        },
-    ];
-    fn value(self) -> i32 {
-        self as i32
+fmi2::enumeration! {
+    /// What the auto-driller is doing (the FMU's output `autodriller_state`, an FMI
+    /// enumeration).
+    #[derive(Default)]
+    pub enum AutoDrillerState: "AutoDrillerState", "What the auto-driller is doing" {
+        /// Drawworks follows the prescribed block velocity.
+        #[default]
+        Manual = 0 => "manual", "The drawworks follows the prescribed block velocity",
+        /// WOB loop in control.
+        WobControl = 1 => "wob_control", "WOB loop in control",
+        /// Feeding at the ROP setpoint.
+        RopControl = 2 => "rop_control", "Feeding at the ROP setpoint",
+        /// In ROP mode, the WOB limit has taken over.
+        WobLimited = 3 => "wob_limited", "ROP mode, the WOB limit has taken over",
     }
 }
 

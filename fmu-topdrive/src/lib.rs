@@ -98,9 +98,9 @@ impl Params {
     /// is here.
     pub fn problems(&self) -> Vec<ParamError> {
         let mut problems: Vec<ParamError> =
-            fmi2::parameter::named_problems(&parameters::PARAMETERS, self)
+            fmi2::parameter::problems(&parameters::PARAMETERS, self)
                 .into_iter()
-                .map(|(name, message)| ParamError::Range { name, message })
+                .map(ParamError::Range)
                 .collect();
         let mut inconsistent = |name, value, reason: String| {
             problems.push(ParamError::Inconsistent {

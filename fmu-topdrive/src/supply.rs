@@ -10,37 +10,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::motor::MotorParams;
 
-/// How the motor is fed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DriveMode {
-    /// Fixed rated voltage and frequency from t = 0 (the thesis's run-up, Figs 3.15–3.20).
-    #[default]
-    DirectOnLine = 0,
-    /// V/f drive; the PI speed controller tracks the quill speed setpoint.
-    #[serde(alias = "vfd")]
-    VariableFrequency = 1,
-}
-
-/// The FMU's `drive_mode` (an FMI enumeration): the discriminants are the item values, the
-/// names the scenario's words.
-impl fmi2::Enumeration for DriveMode {
-    const NAME: &'static str = "DriveMode";
-    const DESCRIPTION: &'static str = "How the motor is fed";
-    const ITEMS: &'static [fmi2::enumeration::Item<Self>] = &[
-        fmi2::enumeration::Item {
-            variant: DriveMode::DirectOnLine,
-            name: "direct_on_line",
-            description: "Direct-on-line at the rated grid voltage and frequency (the thesis)",
-        },
-        fmi2::enumeration::Item {
-            variant: DriveMode::VariableFrequency,
-            name: "variable_frequency",
-            description: "V/f drive whose PI speed controller tracks speed_setpoint",
-        },
-    ];
-    fn value(self) -> i32 {
-        self as i32
+fmi2::enumeration! {
+    /// How the motor is fed (the FMU's `drive_mode`, an FMI enumeration: the discriminants are
+    /// the item values, the names the scenario's words).
+    #[derive(Default)]
+    pub enum DriveMode: "DriveMode", "How the motor is fed" {
+        /// Fixed rated voltage and frequency from t = 0 (the thesis's run-up, Figs 3.15–3.20).
+        #[default]
+        DirectOnLine = 0 => "direct_on_line",
+            "Direct-on-line at the rated grid voltage and frequency (the thesis)",
+        /// V/f drive; the PI speed controller tracks the quill speed setpoint.
+        #[serde(alias = "vfd")]
+        VariableFrequency = 1 => "variable_frequency",
+            "V/f drive whose PI speed controller tracks speed_setpoint",
     }
 }
 
