@@ -109,7 +109,7 @@ pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System
         places.insert(0, None);
     }
     slaves.extend(units);
-    master::system::connect(slaves, &places)
+    master::system::connect(slaves, &places).map_err(String::from)
 }
 
 #[cfg(test)]

@@ -261,7 +261,7 @@ fn check(fmu: &Path, role: Role, isolation: Isolation) -> Report {
             return report;
         }
         Err(e) => {
-            report.problems.push(e);
+            report.problems.push(e.into());
             return report;
         }
     }
@@ -358,13 +358,13 @@ fn check(fmu: &Path, role: Role, isolation: Isolation) -> Report {
 /// The path of this host's binary in the archive, or a problem naming what is there instead.
 fn binary_for_this_host(id: &str, entries: &[String], report: &mut Report) -> Option<String> {
     if let Err(e) = archive::library_name(id) {
-        report.problems.push(e);
+        report.problems.push(e.into());
         return None;
     }
     let (folder, extension) = match host_platform() {
         Ok(platform) => platform,
         Err(e) => {
-            report.problems.push(e);
+            report.problems.push(e.into());
             return None;
         }
     };
@@ -819,10 +819,10 @@ mod tests {
     #[test]
     fn the_fmi_version_is_read_before_the_schema() {
         assert_eq!(
-            fmi_version(r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="3.0"/>"#),
-            Ok(Some("3.0".into()))
+            fmi_version(r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="3.0"/>"#).ok(),
+            Some(Some("3.0".into()))
         );
-        assert_eq!(fmi_version("<x/>"), Ok(None));
+        assert_eq!(fmi_version("<x/>").ok(), Some(None));
     }
 
     /// A zip holding only a modelDescription.xml with the bit-rock ports, `bit_torque` in kN.m.

@@ -511,8 +511,8 @@ pub fn export(from: &Path, to: &Path, system: quantity::System) -> Result<(), St
         }
     })?;
     match failed {
-        Some(e) => Err(e),
-        None => writer.finish(),
+        Some(e) => Err(e.into()),
+        None => Ok(writer.finish()?),
     }
 }
 

@@ -115,7 +115,7 @@ pub fn simulate(
     if options.ports_only {
         system.keep_ports_only();
     }
-    master::run(&mut system, options)
+    master::run(&mut system, options).map_err(String::from)
 }
 
 /// What the command line gives that no unit checks: a window of positive length, units to
@@ -159,7 +159,7 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
             ));
         }
     }
-    args.isolation.check()
+    args.isolation.check().map_err(String::from)
 }
 
 pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {

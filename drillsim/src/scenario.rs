@@ -542,7 +542,10 @@ impl Scenario {
                 self.simulation.stop_time,
             );
             c.that(length.is_ok(), || {
-                format!("simulation: {}", length.clone().err().unwrap_or_default())
+                format!(
+                    "simulation: {}",
+                    length.clone().err().map(String::from).unwrap_or_default()
+                )
             });
         }
 

@@ -70,7 +70,7 @@ pub fn check(s: &Scenario) -> Result<(), String> {
         .collect();
     let units = crate::monolithic::units(s, &parts)?;
     let system = crate::chain::assemble(units, crate::chain::source_motion(s, &parts[0])?)?;
-    master::schedule::check(&system, &changes, 0.0, s.simulation.stop_time)
+    master::schedule::check(&system, &changes, 0.0, s.simulation.stop_time).map_err(String::from)
 }
 
 /// The bit force that counts as on bottom [N]: well above what an off-bottom bit–rock unit

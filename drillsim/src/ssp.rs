@@ -56,20 +56,27 @@ impl Slave for Described {
     fn variables(&self) -> &[VarInfo] {
         &self.vars
     }
-    fn enter_initialization(&mut self, _: f64, _: f64) -> Result<(), String> {
-        Err("description only".into())
+    fn enter_initialization(&mut self, _: f64, _: f64) -> Result<(), master::Error> {
+        Err(self.description_only("fmi2EnterInitializationMode"))
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        Err("description only".into())
+    fn exit_initialization(&mut self) -> Result<(), master::Error> {
+        Err(self.description_only("fmi2ExitInitializationMode"))
     }
-    fn set_real(&mut self, _: &[u32], _: &[f64]) -> Result<(), String> {
-        Err("description only".into())
+    fn set_real(&mut self, _: &[u32], _: &[f64]) -> Result<(), master::Error> {
+        Err(self.description_only("fmi2SetReal"))
     }
-    fn get_real(&mut self, _: &[u32], _: &mut [f64]) -> Result<(), String> {
-        Err("description only".into())
+    fn get_real(&mut self, _: &[u32], _: &mut [f64]) -> Result<(), master::Error> {
+        Err(self.description_only("fmi2GetReal"))
     }
-    fn do_step(&mut self, _: f64, _: f64) -> Result<(), String> {
-        Err("description only".into())
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), master::Error> {
+        Err(self.description_only("fmi2DoStep"))
+    }
+}
+
+impl Described {
+    /// Every call is refused: there is no unit behind the description.
+    fn description_only(&self, call: &str) -> master::Error {
+        master::Error::unit(&self.name, call, "description only")
     }
 }
 

@@ -214,7 +214,8 @@ fn check_axes(axes: &[Axis], dir: &Path, run: &RunArgs) -> Result<Vec<(String, S
             if !axis_units.iter().any(|(n, _)| *n == name) {
                 axis_units.push((name.clone(), declared));
             }
-            let refused = |e: String| format!("--grid {name}={value}: the unit refuses it: {e}");
+            let refused =
+                |e: master::Error| format!("--grid {name}={value}: the unit refuses it: {e}");
             unit.enter_initialization(0.0, 1.0).map_err(refused)?;
             for (_, var, x) in fixed.iter().filter(|(u, ..)| *u == axis.unit) {
                 apply_override(&mut unit, &axis.unit, var, *x).map_err(refused)?;

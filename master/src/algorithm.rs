@@ -27,6 +27,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Once;
 use std::time::Instant;
 
+use crate::error::Error;
 use crate::observer::{Recorder, Recording, Results};
 use crate::overrides;
 use crate::schedule::Schedule;
@@ -135,7 +136,7 @@ fn plan(system: &System) -> (Vec<Plan>, usize) {
     (plans, signals.len())
 }
 
-fn exchange_in(slave: &mut dyn Slave, p: &mut Plan, signals: &[f64]) -> Result<(), String> {
+fn exchange_in(slave: &mut dyn Slave, p: &mut Plan, signals: &[f64]) -> Result<(), Error> {
     if p.in_vrs.is_empty() {
         return Ok(());
     }
@@ -145,7 +146,7 @@ fn exchange_in(slave: &mut dyn Slave, p: &mut Plan, signals: &[f64]) -> Result<(
     slave.set_real(&p.in_vrs, &p.in_buf)
 }
 
-fn exchange_out(slave: &mut dyn Slave, p: &mut Plan, signals: &mut [f64]) -> Result<(), String> {
+fn exchange_out(slave: &mut dyn Slave, p: &mut Plan, signals: &mut [f64]) -> Result<(), Error> {
     if p.out_vrs.is_empty() {
         return Ok(());
     }
@@ -157,7 +158,7 @@ fn exchange_out(slave: &mut dyn Slave, p: &mut Plan, signals: &mut [f64]) -> Res
 }
 
 /// One Gauss–Seidel sweep without stepping, bottom up: inputs from the latest outputs.
-fn sweep(system: &mut System, plans: &mut [Plan], signals: &mut [f64]) -> Result<(), String> {
+fn sweep(system: &mut System, plans: &mut [Plan], signals: &mut [f64]) -> Result<(), Error> {
     for i in (0..system.slaves.len()).rev() {
         exchange_in(&mut *system.slaves[i], &mut plans[i], signals)?;
         exchange_out(&mut *system.slaves[i], &mut plans[i], signals)?;
@@ -172,25 +173,25 @@ pub const MAX_STEPS: f64 = 1e9;
 impl Options {
     /// The numbers a run needs to make sense: a positive finite step that fits between start
     /// and stop, at most [`MAX_STEPS`] of them, a positive finite record interval.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), Error> {
         let (step, span) = (self.step, self.stop - self.start);
         if !(step > 0.0 && step.is_finite()) {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "communication step {step} s: must be a positive number"
-            ));
+            )));
         }
         if !(span.is_finite() && self.start.is_finite()) || span < 0.0 {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "stop time {} s: must be a finite time after the start ({} s)",
                 self.stop, self.start
-            ));
+            )));
         }
         check_run_length(step, span)?;
         if !(self.record_interval > 0.0 && self.record_interval.is_finite()) {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "record interval {} s: must be a positive number",
                 self.record_interval
-            ));
+            )));
         }
         Ok(())
     }
@@ -198,17 +199,17 @@ impl Options {
 
 /// A step that fits the run at least once, and not more than [`MAX_STEPS`] times (shared with
 /// the scenario's own check).
-pub fn check_run_length(step: f64, span: f64) -> Result<(), String> {
+pub fn check_run_length(step: f64, span: f64) -> Result<(), Error> {
     if step > span * (1.0 + 1e-9) {
-        return Err(format!(
+        return Err(Error::options(format!(
             "the step {step} s is longer than the run ({span} s): not one step would be taken"
-        ));
+        )));
     }
     let steps = span / step;
     if steps > MAX_STEPS {
-        return Err(format!(
+        return Err(Error::options(format!(
             "{span} s at a step of {step} s is {steps:.3e} steps, more than the {MAX_STEPS:e} a run may take: use a larger step or a shorter run"
-        ));
+        )));
     }
     Ok(())
 }
@@ -217,7 +218,7 @@ pub fn check_run_length(step: f64, span: f64) -> Result<(), String> {
 /// a fixed point in initialization mode, so every unit starts from its neighbours' start
 /// values) and step to `options.stop`. A failed step or Ctrl-C ends the run with the results
 /// so far and the reason in `Results::stopped`; an error before the first step is an `Err`.
-pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
+pub fn run(system: &mut System, options: &Options) -> Result<Results, Error> {
     options.check()?;
     let schedule = Schedule::resolve(system, &options.schedule, options.start, options.stop)?;
     let (mut plans, n_signals) = plan(system);
@@ -235,7 +236,7 @@ pub fn run(system: &mut System, options: &Options) -> Result<Results, String> {
 pub fn settled_inputs(
     system: &mut System,
     options: &Options,
-) -> Result<Vec<(String, String, f64)>, String> {
+) -> Result<Vec<(String, String, f64)>, Error> {
     let (mut plans, n_signals) = plan(system);
     let mut signals = vec![0.0; n_signals];
     initialize(system, &mut plans, &mut signals, options)?;
@@ -263,7 +264,7 @@ fn initialize(
     plans: &mut [Plan],
     signals: &mut [f64],
     options: &Options,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     for s in system.slaves.iter_mut() {
         s.enter_initialization(options.start, options.stop)?;
     }
@@ -299,7 +300,7 @@ fn step_to_stop(
     mut signals: Vec<f64>,
     mut schedule: Schedule,
     options: &Options,
-) -> Result<Results, String> {
+) -> Result<Results, Error> {
     let grid = StepGrid::new(options.start, options.stop, options.step);
     let steps = grid.steps;
     let every = ((options.record_interval / options.step).round() as usize).max(1);
@@ -329,7 +330,7 @@ fn step_to_stop(
         }
         let (time, h) = grid.step(n);
         if let Err(e) = schedule.apply(system, time, h) {
-            stopped = Some(e);
+            stopped = Some(e.into());
             break;
         }
         let held = match options.scheme {
@@ -350,13 +351,13 @@ fn step_to_stop(
             unit_time.as_deref_mut(),
         );
         if let Err(e) = stepped {
-            stopped = Some(e);
+            stopped = Some(e.into());
             break;
         }
         done = n + 1;
         if done % every == 0 || done == steps {
             if let Err(e) = recorder.record(&mut system.slaves, grid.time(done), done == steps) {
-                stopped = Some(e);
+                stopped = Some(e.into());
                 break;
             }
         }
@@ -444,7 +445,7 @@ fn step(
     signals: &mut [f64],
     (time, h): (f64, f64),
     mut unit_time: Option<&mut [f64]>,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     let n = system.slaves.len();
     for k in 0..n {
         let i = if top_down { k } else { n - 1 - k };
@@ -654,7 +655,14 @@ mod tests {
         ) else {
             panic!("a massless unit ran")
         };
-        assert_eq!(e, "mass: exit initialization: mass = 0: must be positive");
+        assert_eq!(
+            e.to_string(),
+            "mass: exit initialization: mass = 0: must be positive"
+        );
+        assert!(
+            matches!(&e, Error::Unit { unit, call, .. } if unit == "mass" && call == "fmi2ExitInitializationMode"),
+            "{e:?}"
+        );
     }
 
     /// What the exporter writes as start values: every connected input at rest, the optional

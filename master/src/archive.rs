@@ -12,6 +12,8 @@
 use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};
 
+use crate::error::Error;
+
 const MB: u64 = 1 << 20;
 const DEFAULT_UNPACKED_MB: u64 = 2048;
 const DEFAULT_DESCRIPTION_MB: u64 = 64;
@@ -24,15 +26,15 @@ pub struct Limits {
 }
 
 impl Limits {
-    pub fn from_env() -> Result<Limits, String> {
-        let read = |name: &str, default: u64| -> Result<u64, String> {
+    pub fn from_env() -> Result<Limits, Error> {
+        let read = |name: &str, default: u64| -> Result<u64, Error> {
             match std::env::var(name) {
                 Err(_) => Ok(default * MB),
                 Ok(text) => match text.trim().parse::<u64>() {
                     Ok(mb) if mb > 0 => Ok(mb.saturating_mul(MB)),
-                    _ => Err(format!(
+                    _ => Err(Error::options(format!(
                         "{name}={text}: expected a whole number of megabytes > 0"
-                    )),
+                    ))),
                 },
             }
         };
@@ -52,11 +54,17 @@ impl Drop for Unpacked {
     }
 }
 
-fn open(archive: &Path) -> Result<zip::ZipArchive<std::fs::File>, String> {
-    let file = std::fs::File::open(archive)
-        .map_err(|e| format!("cannot open {}: {e}", archive.display()))?;
-    zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a zip archive: {e}", archive.display()))
+fn open(archive: &Path) -> Result<zip::ZipArchive<std::fs::File>, Error> {
+    let file = std::fs::File::open(archive).map_err(|e| {
+        let message = format!("cannot open {}: {e}", archive.display());
+        Error::io(archive, message, e)
+    })?;
+    zip::ZipArchive::new(file).map_err(|e| {
+        Error::archive(
+            archive,
+            format!("{} is not a zip archive: {e}", archive.display()),
+        )
+    })
 }
 
 fn unique() -> u64 {
@@ -89,30 +97,32 @@ fn entry_path(name: &str) -> Result<PathBuf, String> {
 /// written: its name (inside the archive, see [`entry_path`]), not a symbolic link, and the
 /// declared sizes against [`Limits::unpacked_bytes`]; while inflating, the bytes written are
 /// counted too, so an entry that lies about its size is stopped at the bound.
-pub fn unpack(archive: &Path) -> Result<Unpacked, String> {
+pub fn unpack(archive: &Path) -> Result<Unpacked, Error> {
     let limits = Limits::from_env()?;
     let mut zip = open(archive)?;
     let shown = archive.display();
+    let refused = |message: String| Error::archive(archive, message);
     let mut declared: u64 = 0;
     for i in 0..zip.len() {
         let entry = zip
             .by_index_raw(i)
-            .map_err(|e| format!("{shown}: entry {i}: {e}"))?;
+            .map_err(|e| refused(format!("{shown}: entry {i}: {e}")))?;
         let name = entry.name().to_string();
-        entry_path(&name).map_err(|why| format!("{shown}: entry '{name}' is refused: {why}"))?;
+        entry_path(&name)
+            .map_err(|why| refused(format!("{shown}: entry '{name}' is refused: {why}")))?;
         if entry.is_symlink() {
-            return Err(format!(
+            return Err(refused(format!(
                 "{shown}: entry '{name}' is refused: it is a symbolic link"
-            ));
+            )));
         }
         declared = declared.saturating_add(entry.size());
     }
     if declared > limits.unpacked_bytes {
-        return Err(format!(
+        return Err(refused(format!(
             "{shown} would unpack to {} MB, more than the {} MB allowed (DRILLSIM_MAX_UNPACKED_MB)",
             declared / MB,
             limits.unpacked_bytes / MB
-        ));
+        )));
     }
     let stem = archive
         .file_stem()
@@ -127,18 +137,24 @@ pub fn unpack(archive: &Path) -> Result<Unpacked, String> {
         std::process::id(),
         unique()
     ));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(|e| {
+        let message = format!("cannot create {}: {e}", dir.display());
+        Error::io(&dir, message, e)
+    })?;
     let unpacked = Unpacked(dir.clone());
     let mut budget = limits.unpacked_bytes;
     for i in 0..zip.len() {
         let mut entry = zip
             .by_index(i)
-            .map_err(|e| format!("{shown}: entry {i}: {e}"))?;
+            .map_err(|e| refused(format!("{shown}: entry {i}: {e}")))?;
         let name = entry.name().to_string();
-        let target =
-            dir.join(entry_path(&name).map_err(|why| format!("{shown}: entry '{name}': {why}"))?);
-        let written =
-            |e: std::io::Error| format!("cannot unpack {shown} into {}: {e}", dir.display());
+        let target = dir.join(
+            entry_path(&name).map_err(|why| refused(format!("{shown}: entry '{name}': {why}")))?,
+        );
+        let written = |e: std::io::Error| {
+            let message = format!("cannot unpack {shown} into {}: {e}", dir.display());
+            Error::io(&dir, message, e)
+        };
         if entry.is_dir() {
             std::fs::create_dir_all(&target).map_err(written)?;
             continue;
@@ -151,18 +167,22 @@ pub fn unpack(archive: &Path) -> Result<Unpacked, String> {
             .write(true)
             .create_new(true)
             .open(&target)
-            .map_err(|e| format!("{shown}: entry '{name}': {e}"))?;
+            .map_err(|e| {
+                let message = format!("{shown}: entry '{name}': {e}");
+                Error::io(&target, message, e)
+            })?;
         let copied = copy_bounded(&mut entry, &mut file, budget).map_err(|e| {
-            format!(
+            let message = format!(
                 "cannot unpack {shown} (entry '{name}') into {}: {e}",
                 dir.display()
-            )
+            );
+            Error::io(&dir, message, e)
         })?;
         let Some(copied) = copied else {
-            return Err(format!(
+            return Err(refused(format!(
                 "{shown}: entry '{name}' inflates past the {} MB allowed (DRILLSIM_MAX_UNPACKED_MB)",
                 limits.unpacked_bytes / MB
-            ));
+            )));
         };
         budget -= copied;
     }
@@ -186,14 +206,18 @@ fn copy_bounded(
 
 /// The text of one entry (a description: `modelDescription.xml`), read without unpacking the
 /// archive and refused past [`Limits::description_bytes`].
-pub fn read_text(archive: &Path, name: &str) -> Result<String, String> {
+pub fn read_text(archive: &Path, name: &str) -> Result<String, Error> {
     let limits = Limits::from_env()?;
     let mut zip = open(archive)?;
-    let entry = zip
-        .by_name(name)
-        .map_err(|_| format!("{}: no {name} at the top of the archive", archive.display()))?;
+    let shown = archive.display();
+    let entry = zip.by_name(name).map_err(|_| {
+        Error::archive(
+            archive,
+            format!("{shown}: no {name} at the top of the archive"),
+        )
+    })?;
     read_bounded(entry, name, limits.description_bytes)
-        .map_err(|e| format!("{}: {e}", archive.display()))
+        .map_err(|e| Error::archive(archive, format!("{shown}: {e}")))
 }
 
 fn read_bounded(from: impl Read, name: &str, bound: u64) -> Result<String, String> {
@@ -212,7 +236,11 @@ fn read_bounded(from: impl Read, name: &str, bound: u64) -> Result<String, Strin
 
 /// A path an archive's file names (an SSD's component `source`), resolved inside the unpacked
 /// `dir`: relative, without `..`, no URI scheme, and (after following any link) still inside.
-pub fn inside(dir: &Path, relative: &str) -> Result<PathBuf, String> {
+pub fn inside(dir: &Path, relative: &str) -> Result<PathBuf, Error> {
+    resolve_inside(dir, relative).map_err(|e| Error::archive(dir, e))
+}
+
+fn resolve_inside(dir: &Path, relative: &str) -> Result<PathBuf, String> {
     if let Some((scheme, _)) = relative.split_once(':') {
         if scheme.len() > 1
             && scheme
@@ -240,7 +268,7 @@ pub fn inside(dir: &Path, relative: &str) -> Result<PathBuf, String> {
 
 /// An FMU's `modelIdentifier` checked as the standard defines it (a C function prefix and a
 /// file name), so the library path made from it stays in `binaries/<platform>/`.
-pub fn library_name(model_identifier: &str) -> Result<&str, String> {
+pub fn library_name(model_identifier: &str) -> Result<&str, Error> {
     let mut chars = model_identifier.chars();
     let first_ok = chars
         .next()
@@ -248,10 +276,10 @@ pub fn library_name(model_identifier: &str) -> Result<&str, String> {
     if first_ok && chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
         Ok(model_identifier)
     } else {
-        Err(format!(
+        Err(Error::fmu(format!(
             "modelIdentifier \"{model_identifier}\" is not a C identifier (FMI 2.0 §2.2: it names the \
              functions and the binary), so no library is loaded from it"
-        ))
+        )))
     }
 }
 
@@ -290,6 +318,8 @@ mod tests {
             let zip = dir.join("a.zip");
             write_zip(&zip, &[("ok.txt", b"x"), (entry, b"y")], None);
             let e = unpack(&zip).err().expect("refused");
+            assert!(matches!(&e, Error::Archive { path, .. } if *path == zip));
+            let e = e.to_string();
             assert!(e.contains(entry) && e.contains(why), "{e}");
         }
         let zip = dir.join("link.zip");
@@ -301,7 +331,7 @@ mod tests {
                 &*dir.join("outside.txt").to_string_lossy(),
             )),
         );
-        let e = unpack(&zip).err().expect("refused");
+        let e = unpack(&zip).err().expect("refused").to_string();
         assert!(
             e.contains("resources/config.json") && e.contains("symbolic link"),
             "{e}"

@@ -17,10 +17,11 @@ use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
 
 use super::archive::{self, Unpacked};
 use super::slave::{Kind, Slave, VarInfo};
+use crate::error::{Error, Status};
 
 /// The FMI 2.0 platform this master runs on: the `binaries/` folder and the shared library's
 /// extension the standard gives it (FMI 2.0.4 §2.3).
-pub fn host_platform() -> Result<(&'static str, &'static str), String> {
+pub fn host_platform() -> Result<(&'static str, &'static str), Error> {
     if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
         Ok(("linux64", "so"))
     } else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
@@ -28,11 +29,11 @@ pub fn host_platform() -> Result<(&'static str, &'static str), String> {
     } else if cfg!(all(target_os = "macos", target_pointer_width = "64")) {
         Ok(("darwin64", "dylib"))
     } else {
-        Err(format!(
+        Err(Error::fmu(format!(
             "FMI 2.0 names no binaries/ folder for this host ({} {}): only linux64, win64, darwin64",
             std::env::consts::OS,
             std::env::consts::ARCH
-        ))
+        )))
     }
 }
 
@@ -183,8 +184,8 @@ fn platforms_in(binaries: &Path) -> String {
 }
 
 /// The `unit` of every `<ScalarVariable name=..><Real unit=../>` (fmi-schema 0.8 does not keep it).
-pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>, String> {
-    Ok(scan(xml)?.0)
+pub fn real_units(xml: &str) -> Result<std::collections::HashMap<String, String>, Error> {
+    Ok(scan(xml).map_err(Error::fmu)?.0)
 }
 
 /// What fmi-schema 0.8 does not keep, read with quick-xml: the `unit` of every `<Real>` and the
@@ -246,15 +247,15 @@ fn scan(xml: &str) -> Result<Scanned, String> {
 /// [`archive::read_text`]).
 pub fn read_description_with_units(
     fmu: &Path,
-) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
+) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), Error> {
     let xml = archive::read_text(fmu, "modelDescription.xml")?;
-    description_with_units(&xml).map_err(|e| format!("{}: {e}", fmu.display()))
+    description_with_units(&xml).map_err(|e| e.in_file(fmu))
 }
 
 /// [`read_description_with_units`] of the text itself.
-pub fn description_with_units(xml: &str) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), String> {
+pub fn description_with_units(xml: &str) -> Result<(Fmi2ModelDescription, Vec<VarInfo>), Error> {
     let md = parse_description(xml)?;
-    let (units, enumeration_starts) = scan(xml)?;
+    let (units, enumeration_starts) = scan(xml).map_err(Error::fmu)?;
     let mut vars = variables(&md);
     for v in &mut vars {
         if let Some(u) = units.get(&v.name) {
@@ -269,30 +270,33 @@ pub fn description_with_units(xml: &str) -> Result<(Fmi2ModelDescription, Vec<Va
 
 /// An FMI 2.0 Co-Simulation description: the version is checked before the schema is applied
 /// (a 1.0 or 3.0 description does not parse as 2.0, and the version is the clearer message).
-pub fn parse_description(xml: &str) -> Result<Fmi2ModelDescription, String> {
+pub fn parse_description(xml: &str) -> Result<Fmi2ModelDescription, Error> {
     use std::str::FromStr;
     match fmi_version(xml)? {
         Some(v) if v == "2.0" => {}
         Some(v) => {
-            return Err(format!(
+            return Err(Error::fmu(format!(
                 "modelDescription.xml: fmiVersion is \"{v}\", must be \"2.0\" (FMI 2.0)"
-            ))
+            )))
         }
         None => {
-            return Err("modelDescription.xml has no fmiVersion: not an FMI description".into())
+            return Err(Error::fmu(
+                "modelDescription.xml has no fmiVersion: not an FMI description",
+            ))
         }
     }
-    Fmi2ModelDescription::from_str(xml).map_err(|e| format!("modelDescription.xml: {e}"))
+    Fmi2ModelDescription::from_str(xml)
+        .map_err(|e| Error::fmu(format!("modelDescription.xml: {e}")))
 }
 
 /// The `fmiVersion` attribute of the root element.
-pub fn fmi_version(xml: &str) -> Result<Option<String>, String> {
+pub fn fmi_version(xml: &str) -> Result<Option<String>, Error> {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(xml);
     loop {
         match reader
             .read_event()
-            .map_err(|e| format!("modelDescription.xml: {e}"))?
+            .map_err(|e| Error::fmu(format!("modelDescription.xml: {e}")))?
         {
             Event::Start(e) | Event::Empty(e) => {
                 return Ok(e
@@ -356,25 +360,31 @@ pub struct Unit {
 
 /// Unpack `fmu` ([`archive::unpack`]: nothing in it reaches outside it), read its description
 /// (FMI 2.0 Co-Simulation) and find this host's library by its `modelIdentifier`.
-pub fn open(fmu: &Path) -> Result<Unit, String> {
+pub fn open(fmu: &Path) -> Result<Unit, Error> {
     let shown = fmu.display();
     // The description first, from the archive: a wrong one is refused before anything unpacks.
     let xml = archive::read_text(fmu, "modelDescription.xml")?;
-    let (description, vars) = description_with_units(&xml).map_err(|e| format!("{shown}: {e}"))?;
+    let (description, vars) = description_with_units(&xml).map_err(|e| e.in_file(fmu))?;
     let id = description
         .co_simulation
         .as_ref()
         .map(|c| c.model_identifier.clone())
-        .ok_or_else(|| format!("{shown}: no CoSimulation element (FMI 2.0 Co-Simulation only)"))?;
-    let id = archive::library_name(&id).map_err(|e| format!("{shown}: {e}"))?;
-    let (folder, extension) = host_platform().map_err(|e| format!("{shown}: {e}"))?;
+        .ok_or_else(|| {
+            Error::fmu(format!(
+                "{shown}: no CoSimulation element (FMI 2.0 Co-Simulation only)"
+            ))
+            .about(fmu)
+        })?;
+    let id = archive::library_name(&id).map_err(|e| e.in_file(fmu))?;
+    let (folder, extension) = host_platform().map_err(|e| e.in_file(fmu))?;
     let binary = format!("binaries/{folder}/{id}.{extension}");
     let dir = archive::unpack(fmu)?;
     if !dir.0.join(&binary).is_file() {
-        return Err(format!(
+        return Err(Error::fmu(format!(
             "{shown}: no {binary}, so no binary for this platform ({folder}); it has {}",
             platforms_in(&dir.0.join("binaries"))
-        ));
+        ))
+        .about(fmu));
     }
     Ok(Unit {
         dir,
@@ -402,23 +412,39 @@ pub struct FmuSlave {
     fatal: bool,
 }
 
-fn check(status: fmi2Status, what: &str, name: &str) -> Result<(), String> {
-    let label = match status {
-        ffi::fmi2OK | ffi::fmi2Warning => return Ok(()),
-        ffi::fmi2Discard => "fmi2Discard",
-        ffi::fmi2Error => "fmi2Error",
-        ffi::fmi2Fatal => "fmi2Fatal",
-        _ => "unknown status",
+/// The call `call` (at the step `(time, h)` for fmi2DoStep) of the instance `name` failed
+/// unless it returned fmi2OK or fmi2Warning; the error says why in the unit's logged words.
+fn check(
+    status: fmi2Status,
+    call: &str,
+    step: Option<(f64, f64)>,
+    name: &str,
+) -> Result<(), Error> {
+    let Some(failed) = Status::of(status) else {
+        return Ok(());
     };
-    let reason = super::logger::last_error(name)
+    let reason = super::logger::last_error(name);
+    let what = match step {
+        Some((time, h)) => format!("{call}(t = {time}, h = {h})"),
+        None => call.to_string(),
+    };
+    let said = reason
+        .as_ref()
         .map(|m| format!(": {m}"))
         .unwrap_or_default();
-    Err(format!("{name}: {what} returned {label}{reason}"))
+    Err(Error::Unit {
+        unit: name.to_string(),
+        call: call.to_string(),
+        time: step.map(|(time, _)| time),
+        status: Some(failed),
+        reason,
+        message: format!("{name}: {what} returned {failed}{said}"),
+    })
 }
 
 impl FmuSlave {
     /// Load `fmu` and instantiate it as `instance_name`, in this process.
-    pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, String> {
+    pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, Error> {
         let unit = open(fmu)?;
         let guid = unit.description.guid.clone();
         let dir = unit.dir.0.clone();
@@ -430,7 +456,7 @@ impl FmuSlave {
             instance_name,
             Some(unit.dir),
         )
-        .map_err(|e| format!("{}: {e}", fmu.display()))
+        .map_err(|e| e.in_file(fmu))
     }
 
     /// Load the library `binary` of the FMU unpacked in `dir` and instantiate it.
@@ -441,14 +467,15 @@ impl FmuSlave {
         vars: Vec<VarInfo>,
         instance_name: &str,
         owned: Option<Unpacked>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let library_path = dir.join(binary);
         // SAFETY: loading a shared library runs its initializers; that is what importing an FMU
         // means. The functions are resolved with the FMI 2.0 signatures (an FMI binary's).
         let (library, functions) = unsafe {
             let library = libloading::Library::new(&library_path)
-                .map_err(|e| format!("cannot load {binary}: {e}"))?;
-            let functions = Fmi2Functions::resolve(&library, Path::new(binary))?;
+                .map_err(|e| Error::fmu(format!("cannot load {binary}: {e}")))?;
+            let functions =
+                Fmi2Functions::resolve(&library, Path::new(binary)).map_err(Error::fmu)?;
             (library, functions)
         };
         let callbacks = Box::new(fmi2CallbackFunctions {
@@ -459,10 +486,11 @@ impl FmuSlave {
             componentEnvironment: std::ptr::null_mut(),
         });
         let name = CString::new(instance_name)
-            .map_err(|_| format!("instance name {instance_name:?} contains NUL"))?;
-        let guid = CString::new(guid).map_err(|_| "the GUID contains NUL".to_string())?;
-        let resources = CString::new(fmi2::resources::file_uri(&dir.join("resources"))?)
-            .map_err(|_| "resource path contains NUL".to_string())?;
+            .map_err(|_| Error::options(format!("instance name {instance_name:?} contains NUL")))?;
+        let guid = CString::new(guid).map_err(|_| Error::fmu("the GUID contains NUL"))?;
+        let resources = fmi2::resources::file_uri(&dir.join("resources")).map_err(Error::fmu)?;
+        let resources =
+            CString::new(resources).map_err(|_| Error::fmu("resource path contains NUL"))?;
         // SAFETY: every pointer is valid for the call; the callbacks outlive the instance (boxed,
         // dropped after it).
         let component = unsafe {
@@ -477,10 +505,19 @@ impl FmuSlave {
             )
         };
         if component.is_null() {
-            let reason = super::logger::last_error(instance_name)
+            let reason = super::logger::last_error(instance_name);
+            let said = reason
+                .as_ref()
                 .map(|m| format!(": {m}"))
                 .unwrap_or_default();
-            return Err(format!("fmi2Instantiate returned NULL{reason}"));
+            return Err(Error::Unit {
+                unit: instance_name.to_string(),
+                call: "fmi2Instantiate".into(),
+                time: None,
+                status: None,
+                reason,
+                message: format!("fmi2Instantiate returned NULL{said}"),
+            });
         }
         Ok(FmuSlave {
             name: instance_name.to_string(),
@@ -503,39 +540,43 @@ impl Slave for FmuSlave {
     fn variables(&self) -> &[VarInfo] {
         &self.vars
     }
-    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
+    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), Error> {
         // SAFETY: a live instance of the loaded library.
         check(
             unsafe { (self.functions.setup_experiment)(self.component, 0, 0.0, start, 1, stop) },
             "fmi2SetupExperiment",
+            None,
             &self.name,
         )?;
         check(
             unsafe { (self.functions.enter_initialization_mode)(self.component) },
             "fmi2EnterInitializationMode",
+            None,
             &self.name,
         )
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> Result<(), Error> {
         // SAFETY: a live instance of the loaded library.
         check(
             unsafe { (self.functions.exit_initialization_mode)(self.component) },
             "fmi2ExitInitializationMode",
+            None,
             &self.name,
         )?;
         self.initialized = true;
         Ok(())
     }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
         check(
             unsafe { (self.functions.set_real)(self.component, vrs.as_ptr(), n, values.as_ptr()) },
             "fmi2SetReal",
+            None,
             &self.name,
         )
     }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Error> {
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
         check(
@@ -543,10 +584,11 @@ impl Slave for FmuSlave {
                 (self.functions.set_integer)(self.component, vrs.as_ptr(), n, values.as_ptr())
             },
             "fmi2SetInteger",
+            None,
             &self.name,
         )
     }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Error> {
         let values: Vec<fmi2Boolean> = values.iter().map(|&b| fmi2Boolean::from(b)).collect();
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
@@ -555,10 +597,11 @@ impl Slave for FmuSlave {
                 (self.functions.set_boolean)(self.component, vrs.as_ptr(), n, values.as_ptr())
             },
             "fmi2SetBoolean",
+            None,
             &self.name,
         )
     }
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         let n = vrs.len().min(values.len());
         // SAFETY: both slices hold at least n elements.
         check(
@@ -566,21 +609,18 @@ impl Slave for FmuSlave {
                 (self.functions.get_real)(self.component, vrs.as_ptr(), n, values.as_mut_ptr())
             },
             "fmi2GetReal",
+            None,
             &self.name,
         )
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
         // SAFETY: a live instance of the loaded library.
         let status = unsafe { (self.functions.do_step)(self.component, time, step, 1) };
         if status == ffi::fmi2Error || status == ffi::fmi2Fatal {
             self.initialized = false;
             self.fatal = status == ffi::fmi2Fatal;
         }
-        check(
-            status,
-            &format!("fmi2DoStep(t = {time}, h = {step})"),
-            &self.name,
-        )
+        check(status, "fmi2DoStep", Some((time, step)), &self.name)
     }
 }
 
@@ -618,7 +658,7 @@ mod tests {
     #[test]
     fn this_host_is_linux64_on_x86_64_linux() {
         if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-            assert_eq!(host_platform(), Ok(("linux64", "so")));
+            assert_eq!(host_platform().ok(), Some(("linux64", "so")));
         }
     }
 
@@ -647,7 +687,7 @@ mod tests {
     fn load_error(fmu: &Path) -> String {
         match FmuSlave::load(fmu, "test") {
             Ok(_) => panic!("{} loaded", fmu.display()),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         }
     }
 

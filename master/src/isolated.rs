@@ -28,6 +28,7 @@ use std::time::{Duration, Instant};
 use super::archive::Unpacked;
 use super::fmu::{self, FmuSlave};
 use super::slave::{Slave, VarInfo};
+use crate::error::Error;
 
 /// Which units run in a process of their own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,20 +74,20 @@ impl Isolation {
         }
     }
     /// A positive, finite timeout.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), Error> {
         if self.call_timeout.is_finite() && self.call_timeout > 0.0 {
             Ok(())
         } else {
-            Err(format!(
+            Err(Error::options(format!(
                 "--unit-timeout {}: must be a positive number of seconds",
                 self.call_timeout
-            ))
+            )))
         }
     }
 }
 
 /// Load `fmu` as `name`, in this process or in its own as `isolation` says.
-pub fn load(fmu: &Path, name: &str, isolation: Isolation) -> Result<Box<dyn Slave>, String> {
+pub fn load(fmu: &Path, name: &str, isolation: Isolation) -> Result<Box<dyn Slave>, Error> {
     isolation.check()?;
     let unit = fmu::open(fmu)?;
     let own = match isolation.mode {
@@ -99,12 +100,12 @@ pub fn load(fmu: &Path, name: &str, isolation: Isolation) -> Result<Box<dyn Slav
     if own {
         let slave =
             FmuSlave::instantiate(&dir, &unit.binary, &guid, unit.vars, name, Some(unit.dir))
-                .map_err(|e| format!("{}: {e}", fmu.display()))?;
+                .map_err(|e| e.in_file(fmu))?;
         Ok(Box::new(slave))
     } else {
         let timeout = Duration::from_secs_f64(isolation.call_timeout);
         let slave = Isolated::start(unit.dir, &unit.binary, &guid, unit.vars, name, timeout)
-            .map_err(|e| format!("{}: {e}", fmu.display()))?;
+            .map_err(|e| e.in_file(fmu))?;
         Ok(Box::new(slave))
     }
 }
@@ -181,6 +182,26 @@ enum Reply {
     Error(String),
 }
 
+/// A call sent to the child: the FMI function, and the step of an `fmi2DoStep`.
+struct Pending {
+    call: &'static str,
+    step: Option<(f64, f64)>,
+}
+
+impl Pending {
+    fn of(call: &'static str) -> Pending {
+        Pending { call, step: None }
+    }
+
+    /// The call as errors name it: `fmi2DoStep(t = 0.2, h = 0.001)`, `fmi2GetReal`.
+    fn label(&self) -> String {
+        match self.step {
+            Some((time, h)) => format!("{}(t = {time}, h = {h})", self.call),
+            None => self.call.to_string(),
+        }
+    }
+}
+
 fn put_u32(out: &mut impl Write, v: u32) -> std::io::Result<()> {
     out.write_all(&v.to_le_bytes())
 }
@@ -246,9 +267,9 @@ pub struct Isolated {
     /// to the child, so the master's later reads of the same step (recording) cost nothing.
     read: Vec<u32>,
     /// The calls sent whose replies have not been read yet, oldest first.
-    outstanding: std::collections::VecDeque<String>,
+    outstanding: std::collections::VecDeque<Pending>,
     /// Set once the child is gone: every later call returns it.
-    gone: Option<String>,
+    gone: Option<Error>,
     /// Removed after the child has ended (Drop).
     _dir: Unpacked,
 }
@@ -261,10 +282,12 @@ impl Isolated {
         vars: Vec<VarInfo>,
         name: &str,
         timeout: Duration,
-    ) -> Result<Self, String> {
-        let exe = std::env::current_exe()
-            .map_err(|e| format!("cannot find the drillsim executable to host the unit: {e}"))?;
-        let mut child = Command::new(exe)
+    ) -> Result<Self, Error> {
+        let exe = std::env::current_exe().map_err(|e| {
+            let message = format!("cannot find the drillsim executable to host the unit: {e}");
+            Error::io_without_path(message, e)
+        })?;
+        let mut child = Command::new(&exe)
             .arg("unit-host")
             .arg(&dir.0)
             .arg(binary)
@@ -274,12 +297,23 @@ impl Isolated {
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
-            .map_err(|e| format!("cannot start a process for the unit: {e}"))?;
+            .map_err(|e| {
+                let message = format!("cannot start a process for the unit: {e}");
+                Error::io(&exe, message, e)
+            })?;
+        let no_pipe =
+            |message: &str| Error::io_without_path(message, std::io::ErrorKind::BrokenPipe.into());
         let to_child = Some(BufWriter::new(
-            child.stdin.take().ok_or("no pipe to the unit")?,
+            child
+                .stdin
+                .take()
+                .ok_or_else(|| no_pipe("no pipe to the unit"))?,
         ));
         let from_child = BufReader::new(Watched {
-            pipe: child.stdout.take().ok_or("no pipe from the unit")?,
+            pipe: child
+                .stdout
+                .take()
+                .ok_or_else(|| no_pipe("no pipe from the unit"))?,
             deadline: Instant::now() + timeout,
         });
         let mut unit = Isolated {
@@ -291,7 +325,7 @@ impl Isolated {
             timeout,
             cache: Default::default(),
             read: Vec::new(),
-            outstanding: ["fmi2Instantiate".to_string()].into(),
+            outstanding: [Pending::of("fmi2Instantiate")].into(),
             gone: None,
             _dir: dir,
         };
@@ -303,7 +337,7 @@ impl Isolated {
     /// Send what is buffered and read the replies of every outstanding call, in order; the
     /// values of the last. The first call that failed is the error; a crash, an exit or the
     /// watchdog (the time one reply may take) become an error naming the unit and the call.
-    fn answer(&mut self) -> Result<Vec<f64>, String> {
+    fn answer(&mut self) -> Result<Vec<f64>, Error> {
         if let Some(gone) = &self.gone {
             return Err(gone.clone());
         }
@@ -323,23 +357,28 @@ impl Isolated {
                 }
                 Ok(Reply::Error(message)) => {
                     if result.is_ok() {
-                        result = Err(message);
+                        // The child's text, as its FmuSlave made it: the status it names is
+                        // not carried apart.
+                        result = Err(self.failed(&call, message));
                     }
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::TimedOut => {
                     let _ = self.child.kill();
                     let _ = self.child.wait();
-                    return Err(self.end(format!(
-                        "{call} did not return within {} s (the unit hangs); its process was stopped",
+                    let what = format!(
+                        "{} did not return within {} s (the unit hangs); its process was stopped",
+                        call.label(),
                         self.timeout.as_secs_f64()
-                    )));
+                    );
+                    return Err(self.end(&call, what));
                 }
                 Err(_) => {
                     let how = match self.child.wait() {
                         Ok(status) => ended(status),
                         Err(e) => format!("ended ({e})"),
                     };
-                    return Err(self.end(format!("the unit's process {how} during {call}")));
+                    let what = format!("the unit's process {how} during {}", call.label());
+                    return Err(self.end(&call, what));
                 }
             }
         }
@@ -350,37 +389,50 @@ impl Isolated {
     /// get may change the outputs, so the cache goes.
     fn call(
         &mut self,
-        label: String,
+        pending: Pending,
         frame: impl FnOnce(&mut BufWriter<ChildStdin>) -> std::io::Result<()>,
     ) {
-        if label != "fmi2GetReal" {
+        if pending.call != "fmi2GetReal" {
             self.cache.clear();
         }
-        self.outstanding.push_back(label);
+        self.outstanding.push_back(pending);
         // A write to a child that is gone fails here; the wait that follows reports why.
         if let Some(pipe) = self.to_child.as_mut() {
             let _ = frame(pipe);
         }
     }
 
-    fn end(&mut self, what: String) -> String {
-        let message = format!("{}: {what}", self.name);
-        self.gone = Some(message.clone());
-        message
+    /// `call` failed, in the words `message`.
+    fn failed(&self, call: &Pending, message: String) -> Error {
+        Error::Unit {
+            unit: self.name.clone(),
+            call: call.call.to_string(),
+            time: call.step.map(|(time, _)| time),
+            status: None,
+            reason: None,
+            message,
+        }
+    }
+
+    /// The child is gone during `call` (`what` happened): this error, and every later call's.
+    fn end(&mut self, call: &Pending, what: String) -> Error {
+        let e = self.failed(call, format!("{}: {what}", self.name));
+        self.gone = Some(e.clone());
+        e
     }
 
     fn set<T: Copy>(
         &mut self,
-        (op, label): (u8, &str),
+        (op, call): (u8, &'static str),
         vrs: &[u32],
         values: &[T],
         put: fn(&mut BufWriter<ChildStdin>, T) -> std::io::Result<()>,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         if let Some(gone) = &self.gone {
             return Err(gone.clone());
         }
         let n = vrs.len().min(values.len());
-        self.call(label.to_string(), |out| {
+        self.call(Pending::of(call), |out| {
             out.write_all(&[op])?;
             put_u32(out, n as u32)?;
             for (vr, v) in vrs.iter().zip(values).take(n) {
@@ -508,16 +560,16 @@ impl Slave for Isolated {
     fn variables(&self) -> &[VarInfo] {
         &self.vars
     }
-    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
-        self.call("fmi2EnterInitializationMode".into(), |out| {
+    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), Error> {
+        self.call(Pending::of("fmi2EnterInitializationMode"), |out| {
             out.write_all(&[ENTER_INITIALIZATION])?;
             put_f64(out, start)?;
             put_f64(out, stop)
         });
         self.answer().map(drop)
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        self.call("fmi2ExitInitializationMode".into(), |out| {
+    fn exit_initialization(&mut self) -> Result<(), Error> {
+        self.call(Pending::of("fmi2ExitInitializationMode"), |out| {
             out.write_all(&[EXIT_INITIALIZATION])
         });
         self.answer().map(drop)
@@ -526,22 +578,22 @@ impl Slave for Isolated {
     // next call that returns something (a get, or initialization), and the first failure among
     // them is that call's error, naming the call that failed. One step of a unit with its
     // exchange of outputs is one round trip.
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         self.set((SET_REAL, "fmi2SetReal"), vrs, values, |out, v| {
             put_f64(out, v)
         })
     }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Error> {
         self.set((SET_INTEGER, "fmi2SetInteger"), vrs, values, |out, v| {
             out.write_all(&v.to_le_bytes())
         })
     }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Error> {
         self.set((SET_BOOLEAN, "fmi2SetBoolean"), vrs, values, |out, v| {
             out.write_all(&[u8::from(v)])
         })
     }
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         let n = vrs.len().min(values.len());
         let cached = vrs[..n].iter().map(|vr| self.cache.get(vr).copied());
         if let Some(found) = cached.collect::<Option<Vec<f64>>>() {
@@ -554,18 +606,19 @@ impl Slave for Isolated {
             }
         }
         let wanted = self.read.clone();
-        self.call("fmi2GetReal".into(), |out| {
+        self.call(Pending::of("fmi2GetReal"), |out| {
             out.write_all(&[GET_REAL])?;
             put_u32(out, wanted.len() as u32)?;
             wanted.iter().try_for_each(|vr| put_u32(out, *vr))
         });
         let got = self.answer()?;
         if got.len() != wanted.len() {
-            return Err(self.end(format!(
+            let what = format!(
                 "fmi2GetReal: the unit's process answered {} values for {}",
                 got.len(),
                 wanted.len()
-            )));
+            );
+            return Err(self.end(&Pending::of("fmi2GetReal"), what));
         }
         self.cache.extend(wanted.iter().copied().zip(got));
         for (value, vr) in values[..n].iter_mut().zip(vrs) {
@@ -573,11 +626,15 @@ impl Slave for Isolated {
         }
         Ok(())
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
         if let Some(gone) = &self.gone {
             return Err(gone.clone());
         }
-        self.call(format!("fmi2DoStep(t = {time}, h = {step})"), |out| {
+        let pending = Pending {
+            call: "fmi2DoStep",
+            step: Some((time, step)),
+        };
+        self.call(pending, |out| {
             out.write_all(&[DO_STEP])?;
             put_f64(out, time)?;
             put_f64(out, step)
@@ -687,7 +744,8 @@ fn serve(
     from: &mut impl Read,
     slave: &mut FmuSlave,
 ) -> std::io::Result<Result<Vec<f64>, String>> {
-    let none = |r: Result<(), String>| r.map(|()| Vec::new());
+    // What goes over the pipe is the error's text.
+    let none = |r: Result<(), Error>| r.map(|()| Vec::new()).map_err(String::from);
     Ok(match op {
         ENTER_INITIALIZATION => {
             let (start, stop) = (get_f64(from)?, get_f64(from)?);
@@ -731,7 +789,10 @@ fn serve(
                 .map(|_| get_u32(from))
                 .collect::<Result<Vec<_>, _>>()?;
             let mut values = vec![0.0; n];
-            slave.get_real(&vrs, &mut values).map(|()| values)
+            slave
+                .get_real(&vrs, &mut values)
+                .map(|()| values)
+                .map_err(String::from)
         }
         DO_STEP => {
             let (time, step) = (get_f64(from)?, get_f64(from)?);

@@ -9,6 +9,7 @@
 
 pub mod algorithm;
 pub mod archive;
+mod error;
 pub mod fmu;
 pub mod isolated;
 mod logger;
@@ -25,6 +26,7 @@ pub mod ssp_system;
 pub mod system;
 
 pub use algorithm::{run, settled_inputs, stop_on_ctrl_c, Options, Scheme};
+pub use error::{Error, Status};
 pub use logger::coupling_warnings;
 pub use observer::{Recording, Results};
 pub use system::System;

@@ -326,19 +326,19 @@ impl Slave for Clock {
     fn variables(&self) -> &[VarInfo] {
         &[]
     }
-    fn enter_initialization(&mut self, _start: f64, _stop: f64) -> Result<(), String> {
+    fn enter_initialization(&mut self, _start: f64, _stop: f64) -> Result<(), crate::Error> {
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> Result<(), crate::Error> {
         Ok(())
     }
-    fn set_real(&mut self, _vrs: &[u32], _values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, _vrs: &[u32], _values: &[f64]) -> Result<(), crate::Error> {
         Ok(())
     }
-    fn get_real(&mut self, _vrs: &[u32], _values: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, _vrs: &[u32], _values: &mut [f64]) -> Result<(), crate::Error> {
         Ok(())
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), crate::Error> {
         self.steps.borrow_mut().push((time, step));
         Ok(())
     }

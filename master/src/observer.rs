@@ -8,6 +8,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
+use crate::error::Error;
 use crate::results_file::Writer;
 use crate::slave::{Kind, Slave};
 use crate::snapshots::SnapshotWriter;
@@ -246,7 +247,7 @@ impl Recorder {
         recording: &Recording,
         interval: f64,
         capacity: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let mut columns = vec!["time".to_string()];
         let mut units = vec!["s".to_string()];
         let mut descriptions = vec!["simulated time".to_string()];
@@ -315,7 +316,7 @@ impl Recorder {
         slaves: &mut [Box<dyn Slave>],
         time: f64,
         last: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         // Reuse the oldest row's allocation once the kept window is full.
         let mut row = match (self.keep_last, self.rows.front()) {
             (Some(keep), Some(first)) if first[0] < time - keep - self.margin => {
@@ -353,7 +354,7 @@ impl Recorder {
             descriptions: self.descriptions,
             rows: self.rows.into(),
             history: self.history,
-            stopped: failed,
+            stopped: failed.map(String::from),
             roles: self.roles,
             ..Results::default()
         }

@@ -4,6 +4,7 @@
 //! before the ports are iterated to rest), never during the run; anything else is refused
 //! naming the unit and the variable.
 
+use crate::error::Error;
 use crate::slave::{Kind, Slave};
 use crate::system::System;
 
@@ -12,13 +13,15 @@ use crate::system::System;
 pub(crate) fn apply_all(
     system: &mut System,
     overrides: &[(String, String, f64)],
-) -> Result<(), String> {
+) -> Result<(), Error> {
     for (unit, var, value) in overrides {
         let slave = system
             .slaves
             .iter_mut()
             .find(|s| s.name() == unit)
-            .ok_or_else(|| format!("--set {unit}.{var}: no unit '{unit}' in this run"))?;
+            .ok_or_else(|| {
+                Error::options(format!("--set {unit}.{var}: no unit '{unit}' in this run"))
+            })?;
         apply_override(slave.as_mut(), unit, var, *value)?;
     }
     Ok(())
@@ -32,16 +35,18 @@ pub fn apply_override(
     unit: &str,
     var: &str,
     value: f64,
-) -> Result<(), String> {
-    let v = slave
-        .var(var)
-        .ok_or_else(|| format!("--set {unit}.{var}: {unit} has no variable '{var}'"))?;
+) -> Result<(), Error> {
+    let v = slave.var(var).ok_or_else(|| {
+        Error::options(format!(
+            "--set {unit}.{var}: {unit} has no variable '{var}'"
+        ))
+    })?;
     if !(v.causality == "input" || v.causality == "parameter") {
-        return Err(format!(
+        return Err(Error::options(format!(
             "--set {unit}.{var}: only inputs and parameters can be set, this is {} {}",
             if v.causality == "output" { "an" } else { "a" },
             v.causality
-        ));
+        )));
     }
     let vr = v.value_reference;
     match v.kind {
@@ -53,19 +58,19 @@ pub fn apply_override(
             slave.set_boolean(&[vr], &[value == 1.0])?
         }
         Kind::Integer | Kind::Boolean => {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "--set {unit}.{var} = {value}: {var} is {}",
                 if v.kind == Kind::Integer {
                     "an Integer: give a whole number"
                 } else {
                     "a Boolean: give 0 or 1"
                 }
-            ))
+            )))
         }
         Kind::Other => {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "--set {unit}.{var}: only Real, Integer and Boolean variables can be set"
-            ))
+            )))
         }
     }
     Ok(())
@@ -77,7 +82,7 @@ mod tests {
     use crate::{run, Results, Scheme};
 
     /// The pair for 0.1 s at 1e-3 s with `overrides`.
-    fn with(overrides: &[(&str, &str, f64)]) -> Result<Results, String> {
+    fn with(overrides: &[(&str, &str, f64)]) -> Result<Results, crate::Error> {
         let mut system = mock::pair(&SpringConfig::default());
         let options = crate::Options {
             overrides: overrides
@@ -92,7 +97,7 @@ mod tests {
     fn refused(overrides: &[(&str, &str, f64)]) -> String {
         match with(overrides) {
             Ok(_) => panic!("{overrides:?} accepted"),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         }
     }
 

@@ -20,6 +20,8 @@ use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
 
+use crate::error::Error;
+
 /// A results file's format, from its name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
@@ -30,16 +32,19 @@ pub enum Format {
 impl Format {
     /// The format `path`'s extension names (`.csv`, `.parquet`, in any case); another is
     /// refused naming the ones accepted.
-    pub fn of(path: &Path) -> Result<Format, String> {
+    pub fn of(path: &Path) -> Result<Format, Error> {
         let extension = path.extension().and_then(|e| e.to_str());
         match extension.map(str::to_ascii_lowercase).as_deref() {
             Some("csv") => Ok(Format::Csv),
             Some("parquet") => Ok(Format::Parquet),
-            _ => Err(format!(
-                "{}: a results file is a .csv (text) or a .parquet (Apache Parquet) file, \
-                 not {}",
-                path.display(),
-                extension.map_or("a name without an extension".into(), |e| format!(".{e}"))
+            _ => Err(Error::results(
+                path,
+                format!(
+                    "{}: a results file is a .csv (text) or a .parquet (Apache Parquet) file, \
+                     not {}",
+                    path.display(),
+                    extension.map_or("a name without an extension".into(), |e| format!(".{e}"))
+                ),
             )),
         }
     }
@@ -162,11 +167,7 @@ enum Sink {
 impl Writer {
     /// Creates `path` in the format its name says, with these columns (`name [unit]`, as
     /// [`headers`]) kept at these precisions (Parquet; see [`Precision`]).
-    pub fn create(
-        path: &Path,
-        headers: &[String],
-        precision: &[Precision],
-    ) -> Result<Self, String> {
+    pub fn create(path: &Path, headers: &[String], precision: &[Precision]) -> Result<Self, Error> {
         Writer::grouped(path, headers, precision, ROW_GROUP_BYTES)
     }
 
@@ -176,17 +177,22 @@ impl Writer {
         headers: &[String],
         precision: &[Precision],
         group_bytes: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let format = Format::of(path)?;
         if headers.len() != precision.len() {
-            return Err(format!(
-                "{}: {} columns, {} precisions",
-                path.display(),
-                headers.len(),
-                precision.len()
+            return Err(Error::results(
+                path,
+                format!(
+                    "{}: {} columns, {} precisions",
+                    path.display(),
+                    headers.len(),
+                    precision.len()
+                ),
             ));
         }
-        let failed = |e: &dyn std::fmt::Display| format!("cannot create {}: {e}", path.display());
+        let failed = |e: &dyn std::fmt::Display| {
+            Error::results(path, format!("cannot create {}: {e}", path.display()))
+        };
         let file = File::create(path).map_err(|e| failed(&e))?;
         let sink = match format {
             Format::Csv => {
@@ -205,7 +211,7 @@ impl Writer {
     }
 
     /// [`Writer::create`] with the headers and precisions of columns in these units.
-    pub fn for_columns(path: &Path, columns: &[String], units: &[String]) -> Result<Self, String> {
+    pub fn for_columns(path: &Path, columns: &[String], units: &[String]) -> Result<Self, Error> {
         let precision: Vec<Precision> = units.iter().map(|u| Precision::of_unit(u)).collect();
         Writer::create(path, &headers(columns, units), &precision)
     }
@@ -215,9 +221,11 @@ impl Writer {
     }
 
     /// Adds one record (a value per column).
-    pub fn write(&mut self, row: &[f64]) -> Result<(), String> {
-        let failed =
-            |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", self.path.display());
+    pub fn write(&mut self, row: &[f64]) -> Result<(), Error> {
+        let path = &self.path;
+        let failed = |e: &dyn std::fmt::Display| {
+            Error::results(path, format!("cannot write {}: {e}", path.display()))
+        };
         match &mut self.sink {
             Sink::Csv(w) => write_row(w, row).map_err(|e| failed(&e)),
             Sink::Parquet(p) => p.write(row).map_err(|e| failed(&e)),
@@ -225,9 +233,11 @@ impl Writer {
     }
 
     /// Writes what is held and closes the file (a Parquet file's last row group and footer).
-    pub fn finish(self) -> Result<(), String> {
-        let failed =
-            |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", self.path.display());
+    pub fn finish(self) -> Result<(), Error> {
+        let path = &self.path;
+        let failed = |e: &dyn std::fmt::Display| {
+            Error::results(path, format!("cannot write {}: {e}", path.display()))
+        };
         match self.sink {
             Sink::Csv(mut w) => w.flush().map_err(|e| failed(&e)),
             Sink::Parquet(p) => p.finish().map_err(|e| failed(&e)),
@@ -380,8 +390,9 @@ enum Source {
 }
 
 impl Reader {
-    pub fn open(path: &Path) -> Result<Reader, String> {
-        let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    pub fn open(path: &Path) -> Result<Reader, Error> {
+        let failed =
+            |e: &dyn std::fmt::Display| Error::results(path, format!("{}: {e}", path.display()));
         let format = Format::of(path)?;
         let file = File::open(path).map_err(|e| failed(&e))?;
         let (headers, source) = match format {
@@ -422,19 +433,22 @@ impl Reader {
     }
 
     /// The column whose name (its header less the unit) is `name`; refused by name.
-    pub fn column(&self, name: &str) -> Result<usize, String> {
+    pub fn column(&self, name: &str) -> Result<usize, Error> {
+        let path = &self.path;
         self.headers
             .iter()
             .position(|h| csv_column(h).0 == name)
-            .ok_or_else(|| format!("{}: no column '{name}'", self.path.display()))
+            .ok_or_else(|| Error::results(path, format!("{}: no column '{name}'", path.display())))
     }
 
     /// Calls `each` with the values of the columns `wanted` (indices into [`Reader::headers`],
     /// in that order) of every record, as the file holds them (f32 columns widened to f64).
     /// A CSV line cut short (a run stopped mid-write) is left out. Memory: a row group's
     /// wanted columns at most.
-    pub fn for_each(self, wanted: &[usize], mut each: impl FnMut(&[f64])) -> Result<(), String> {
-        let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", self.path.display());
+    pub fn for_each(self, wanted: &[usize], mut each: impl FnMut(&[f64])) -> Result<(), Error> {
+        let path = &self.path;
+        let failed =
+            |e: &dyn std::fmt::Display| Error::results(path, format!("{}: {e}", path.display()));
         if let Some(&i) = wanted.iter().find(|&&i| i >= self.headers.len()) {
             return Err(failed(&format!("no column {i}")));
         }
@@ -514,7 +528,7 @@ impl Reader {
 /// Calls `each` with the values of `names` (columns without their units, in that order) for
 /// every record of the results file `path`, in either format: [`Reader::for_each`]. A column
 /// the file does not have is refused by name.
-pub fn stream(path: &Path, names: &[String], each: impl FnMut(&[f64])) -> Result<(), String> {
+pub fn stream(path: &Path, names: &[String], each: impl FnMut(&[f64])) -> Result<(), Error> {
     let reader = Reader::open(path)?;
     let wanted = names
         .iter()
@@ -659,7 +673,9 @@ mod tests {
                 vec![vec![depth(4345.2), 0.0], vec![depth(4345.200001), 0.001]]
             };
             assert_eq!(read, expected, "{name}");
-            let e = stream(&path, &["bitrock.bit_speed".to_string()], |_| {}).unwrap_err();
+            let e = stream(&path, &["bitrock.bit_speed".to_string()], |_| {})
+                .unwrap_err()
+                .to_string();
             assert!(e.ends_with("no column 'bitrock.bit_speed'"), "{e}");
         }
         let torn = dir.join("torn.csv");
@@ -680,6 +696,7 @@ mod tests {
             Writer::create(&dir.join(name), &headers, &[Precision::Double])
                 .err()
                 .expect("refused")
+                .to_string()
         };
         let e = create("results.xlsx");
         assert!(
@@ -695,10 +712,18 @@ mod tests {
             e.starts_with("cannot create ") && e.contains("nowhere/results.parquet"),
             "{e}"
         );
-        assert_eq!(Format::of(Path::new("R.PARQUET")), Ok(Format::Parquet));
+        assert_eq!(
+            Format::of(Path::new("R.PARQUET")).ok(),
+            Some(Format::Parquet)
+        );
         let fake = dir.join("fake.parquet");
         std::fs::write(&fake, "time [s]\n0\n").expect("written");
         let e = Reader::open(&fake).err().expect("refused");
+        assert!(
+            matches!(&e, Error::Results { path, .. } if *path == fake),
+            "{e:?}"
+        );
+        let e = e.to_string();
         assert!(e.starts_with(&fake.display().to_string()), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -8,6 +8,7 @@
 //! [`Condition`] on a unit's variable (the bit on bottom: the bit–rock unit's force above a
 //! threshold): it starts at the first communication point where the condition holds.
 
+use crate::error::Error;
 use crate::slave::Kind;
 use crate::system::System;
 
@@ -48,7 +49,7 @@ impl std::fmt::Display for Condition {
 
 /// Whether `changes` can run on `system` from `start` to `stop` ([`Schedule::resolve`]'s
 /// checks, for a caller that checks before it runs).
-pub fn check(system: &System, changes: &[Change], start: f64, stop: f64) -> Result<(), String> {
+pub fn check(system: &System, changes: &[Change], start: f64, stop: f64) -> Result<(), Error> {
     Schedule::resolve(system, changes, start, stop).map(|_| ())
 }
 
@@ -79,7 +80,7 @@ impl Schedule {
         changes: &[Change],
         start: f64,
         stop: f64,
-    ) -> Result<Schedule, String> {
+    ) -> Result<Schedule, Error> {
         let mut problems = Vec::new();
         let mut resolved = Vec::new();
         for c in changes {
@@ -172,7 +173,7 @@ impl Schedule {
             }
         }
         if !problems.is_empty() {
-            return Err(problems.join("\n"));
+            return Err(Error::options(problems.join("\n")));
         }
         // In time order, so that of two changes of one variable the later one wins.
         resolved.sort_by(|a, b| a.change.at.total_cmp(&b.change.at));
@@ -181,7 +182,7 @@ impl Schedule {
 
     /// Set what the schedule says at the communication point `time` (the step `h` long that
     /// starts there): a change whose time has come, and every ramp under way.
-    pub(crate) fn apply(&mut self, system: &mut System, time: f64, h: f64) -> Result<(), String> {
+    pub(crate) fn apply(&mut self, system: &mut System, time: f64, h: f64) -> Result<(), Error> {
         // Within a millionth of a step, a time on the grid is reached (no rounding miss).
         let reached = |at: f64| time >= at - 1e-6 * h;
         for r in self
@@ -230,7 +231,12 @@ impl Schedule {
                 Kind::Boolean => slave.set_boolean(&[r.vr], &[value == 1.0]),
                 Kind::Other => Ok(()),
             };
-            set.map_err(|e| format!("schedule: {}.{} at t = {time} s: {e}", c.unit, c.variable))?;
+            set.map_err(|e| {
+                e.context(format_args!(
+                    "schedule: {}.{} at t = {time} s",
+                    c.unit, c.variable
+                ))
+            })?;
         }
         Ok(())
     }
@@ -254,7 +260,7 @@ mod tests {
     }
 
     /// The pair for 1 s at 0.01 s with `schedule`, under `scheme`.
-    fn with(schedule: Vec<Change>, scheme: Scheme) -> Result<Results, String> {
+    fn with(schedule: Vec<Change>, scheme: Scheme) -> Result<Results, crate::Error> {
         let mut system = mock::pair(&SpringConfig::default());
         let options = crate::Options {
             schedule,
@@ -363,8 +369,9 @@ mod tests {
             Scheme::GaussSeidel,
         )
         .unwrap_err();
+        assert!(matches!(e, crate::Error::Options { .. }), "{e:?}");
         assert_eq!(
-            e,
+            e.to_string(),
             "schedule: spring.push at 0.1 s: condition spring.colour > 0: spring has no variable 'colour'"
         );
     }
@@ -387,7 +394,8 @@ mod tests {
             ],
             Scheme::GaussSeidel,
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         let lines: Vec<&str> = e.lines().collect();
         assert_eq!(
             lines,

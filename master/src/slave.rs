@@ -3,7 +3,9 @@
 //! [`crate::fmu::FmuSlave`] (a `.fmu` loaded through its C API) and [`InProcess`] (a
 //! unit's `fmi2::Model` stepped in this process: the monolithic reference).
 
-use fmi2::{Model, Value, Variable};
+use fmi2::{Model, StepError, Value, Variable};
+
+use crate::error::{Error, Status};
 
 /// FMI 2.0 scalar types the master handles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,23 +32,32 @@ pub struct VarInfo {
     pub description: String,
 }
 
-/// A co-simulation slave. Errors name the slave and the call that failed.
+/// A co-simulation slave. Errors name the slave and the call that failed ([`Error::Unit`] for
+/// what the unit refuses).
 pub trait Slave {
     fn name(&self) -> &str;
     fn variables(&self) -> &[VarInfo];
     /// `fmi2SetupExperiment` + `fmi2EnterInitializationMode`.
-    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String>;
-    fn exit_initialization(&mut self) -> Result<(), String>;
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String>;
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String>;
+    fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), Error>;
+    fn exit_initialization(&mut self) -> Result<(), Error>;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error>;
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error>;
     /// Integer and Boolean values: parameters and inputs set before the run (modes, switches).
-    fn set_integer(&mut self, _vrs: &[u32], _values: &[i32]) -> Result<(), String> {
-        Err(format!("{}: takes no Integer values", self.name()))
+    fn set_integer(&mut self, _vrs: &[u32], _values: &[i32]) -> Result<(), Error> {
+        Err(Error::unit(
+            self.name(),
+            "fmi2SetInteger",
+            format!("{}: takes no Integer values", self.name()),
+        ))
     }
-    fn set_boolean(&mut self, _vrs: &[u32], _values: &[bool]) -> Result<(), String> {
-        Err(format!("{}: takes no Boolean values", self.name()))
+    fn set_boolean(&mut self, _vrs: &[u32], _values: &[bool]) -> Result<(), Error> {
+        Err(Error::unit(
+            self.name(),
+            "fmi2SetBoolean",
+            format!("{}: takes no Boolean values", self.name()),
+        ))
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error>;
 
     /// The variable called `name`, if the slave has it.
     fn var(&self, name: &str) -> Option<&VarInfo> {
@@ -65,8 +76,15 @@ pub struct InProcess<M: Model> {
 }
 
 impl<M: Model> InProcess<M> {
-    pub fn new(name: &str, config: &M::Config) -> Result<Self, String> {
-        let mut model = M::new(config).map_err(|e| format!("{name}: {e}"))?;
+    pub fn new(name: &str, config: &M::Config) -> Result<Self, Error> {
+        let mut model = M::new(config).map_err(|e| Error::Unit {
+            unit: name.to_string(),
+            call: "fmi2Instantiate".into(),
+            time: None,
+            status: None,
+            message: format!("{name}: {e}"),
+            reason: Some(e),
+        })?;
         let table = M::variables(config);
         let infos = table
             .iter()
@@ -114,14 +132,23 @@ impl<M: Model> InProcess<M> {
         })
     }
 
-    fn real(&mut self, vr: u32, call: &str) -> Result<&mut f64, String> {
-        let v = self
-            .table
-            .get(vr as usize)
-            .ok_or_else(|| format!("{}: {call}: unknown value reference {vr}", self.name))?;
+    /// A refusal of `call` (its FMI function `function`), in the words `message`.
+    fn refused(&self, function: &str, message: String) -> Error {
+        Error::unit(&self.name, function, message)
+    }
+
+    fn real(&mut self, vr: u32, (call, function): (&str, &str)) -> Result<&mut f64, Error> {
+        let Some(v) = self.table.get(vr as usize) else {
+            let message = format!("{}: {call}: unknown value reference {vr}", self.name);
+            return Err(self.refused(function, message));
+        };
         match &v.value {
             Value::Real { access, .. } => Ok(access(&mut self.model)),
-            _ => Err(format!("{}: {call}: '{}' is not a Real", self.name, v.name)),
+            _ => Err(Error::unit(
+                &self.name,
+                function,
+                format!("{}: {call}: '{}' is not a Real", self.name, v.name),
+            )),
         }
     }
 }
@@ -133,34 +160,44 @@ impl<M: Model> Slave for InProcess<M> {
     fn variables(&self) -> &[VarInfo] {
         &self.infos
     }
-    fn enter_initialization(&mut self, _start: f64, _stop: f64) -> Result<(), String> {
+    fn enter_initialization(&mut self, _start: f64, _stop: f64) -> Result<(), Error> {
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        self.model
-            .exit_initialization()
-            .map_err(|e| format!("{}: exit initialization: {e}", self.name))?;
+    fn exit_initialization(&mut self) -> Result<(), Error> {
+        self.model.exit_initialization().map_err(|e| Error::Unit {
+            unit: self.name.clone(),
+            call: "fmi2ExitInitializationMode".into(),
+            time: None,
+            status: None,
+            message: format!("{}: exit initialization: {e}", self.name),
+            reason: Some(e),
+        })?;
         self.model.calculate_outputs();
         self.stale = false;
         Ok(())
     }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         for (vr, value) in vrs.iter().zip(values) {
             if !value.is_finite() {
-                return Err(format!(
-                    "{}: set real: value reference {vr} = {value} is not finite",
-                    self.name
+                return Err(self.refused(
+                    "fmi2SetReal",
+                    format!(
+                        "{}: set real: value reference {vr} = {value} is not finite",
+                        self.name
+                    ),
                 ));
             }
-            *self.real(*vr, "set real")? = *value;
+            *self.real(*vr, ("set real", "fmi2SetReal"))? = *value;
         }
         self.stale = true;
         Ok(())
     }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Error> {
+        let refused = |name: &str, message| Error::unit(name, "fmi2SetInteger", message);
         for (vr, value) in vrs.iter().zip(values) {
             let v = self.table.get(*vr as usize).ok_or_else(|| {
-                format!("{}: set integer: unknown value reference {vr}", self.name)
+                let message = format!("{}: set integer: unknown value reference {vr}", self.name);
+                refused(&self.name, message)
             })?;
             match &v.value {
                 Value::Integer { access, .. } => *access(&mut self.model) = *value,
@@ -168,17 +205,20 @@ impl<M: Model> Slave for InProcess<M> {
                     let field = access(&mut self.model);
                     if !field.set_value(*value) {
                         let ty = field.enumeration_type();
-                        return Err(format!(
-                            "{}: set integer: {}",
-                            self.name,
-                            fmi2::enumeration::refusal(&v.name, *value, &ty)
+                        return Err(refused(
+                            &self.name,
+                            format!(
+                                "{}: set integer: {}",
+                                self.name,
+                                fmi2::enumeration::refusal(&v.name, *value, &ty)
+                            ),
                         ));
                     }
                 }
                 _ => {
-                    return Err(format!(
-                        "{}: set integer: '{}' is not an Integer",
-                        self.name, v.name
+                    return Err(refused(
+                        &self.name,
+                        format!("{}: set integer: '{}' is not an Integer", self.name, v.name),
                     ))
                 }
             }
@@ -186,17 +226,19 @@ impl<M: Model> Slave for InProcess<M> {
         self.stale = true;
         Ok(())
     }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Error> {
+        let refused = |name: &str, message| Error::unit(name, "fmi2SetBoolean", message);
         for (vr, value) in vrs.iter().zip(values) {
             let v = self.table.get(*vr as usize).ok_or_else(|| {
-                format!("{}: set boolean: unknown value reference {vr}", self.name)
+                let message = format!("{}: set boolean: unknown value reference {vr}", self.name);
+                refused(&self.name, message)
             })?;
             match &v.value {
                 Value::Boolean { access } => *access(&mut self.model) = *value,
                 _ => {
-                    return Err(format!(
-                        "{}: set boolean: '{}' is not a Boolean",
-                        self.name, v.name
+                    return Err(refused(
+                        &self.name,
+                        format!("{}: set boolean: '{}' is not a Boolean", self.name, v.name),
                     ))
                 }
             }
@@ -204,22 +246,34 @@ impl<M: Model> Slave for InProcess<M> {
         self.stale = true;
         Ok(())
     }
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         if self.stale {
             self.model.calculate_outputs();
             self.stale = false;
         }
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            *out = *self.real(*vr, "get real")?;
+            *out = *self.real(*vr, ("get real", "fmi2GetReal"))?;
         }
         Ok(())
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
         // No output refresh first, as in the FMU wrapper (fmi2 `do_step`): the step leaves the
         // outputs at t + h, so refreshing them for the inputs just set computed them twice.
-        self.model
-            .do_step(time, step)
-            .map_err(|e| format!("{}: step at t = {time} s: {e:?}", self.name))?;
+        self.model.do_step(time, step).map_err(|e| {
+            // The statuses the FMU wrapper returns for these.
+            let (status, reason) = match &e {
+                StepError::Discard(m) => (Status::Discard, m.clone()),
+                StepError::Error(m) => (Status::Error, m.clone()),
+            };
+            Error::Unit {
+                unit: self.name.clone(),
+                call: "fmi2DoStep".into(),
+                time: Some(time),
+                status: Some(status),
+                reason: Some(reason),
+                message: format!("{}: step at t = {time} s: {e:?}", self.name),
+            }
+        })?;
         self.stale = false;
         Ok(())
     }

@@ -8,6 +8,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use crate::error::Error;
 use crate::slave::{Kind, Slave};
 
 /// What to snapshot and where.
@@ -59,12 +60,12 @@ impl SnapshotWriter {
         slaves: &[Box<dyn Slave>],
         roles: &[(String, String)],
         record_interval: f64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         if !(spec.interval > 0.0 && spec.interval.is_finite()) {
-            return Err(format!(
+            return Err(Error::options(format!(
                 "snapshot interval {} s: must be a positive number of seconds",
                 spec.interval
-            ));
+            )));
         }
         let every = ((spec.interval / record_interval).round() as usize).max(1);
         let mut taps: Vec<(Vec<u32>, Vec<f64>)> =
@@ -77,9 +78,11 @@ impl SnapshotWriter {
                     cells.push(None);
                     continue;
                 };
-                let (head, tail) = name
-                    .split_once('.')
-                    .ok_or_else(|| format!("snapshot variable '{name}': expected unit.variable"))?;
+                let (head, tail) = name.split_once('.').ok_or_else(|| {
+                    Error::options(format!(
+                        "snapshot variable '{name}': expected unit.variable"
+                    ))
+                })?;
                 let component = roles
                     .iter()
                     .find(|(r, _)| r == head)
@@ -88,13 +91,17 @@ impl SnapshotWriter {
                     .iter()
                     .position(|s| s.name() == component)
                     .ok_or_else(|| {
-                        format!("snapshot variable '{name}': no unit '{component}' in the system")
+                        Error::options(format!(
+                            "snapshot variable '{name}': no unit '{component}' in the system"
+                        ))
                     })?;
                 let info = slaves[unit]
                     .var(tail)
                     .filter(|v| v.kind == Kind::Real)
                     .ok_or_else(|| {
-                        format!("snapshot variable '{name}': {component} has no Real '{tail}'")
+                        Error::options(format!(
+                            "snapshot variable '{name}': {component} has no Real '{tail}'"
+                        ))
                     })?;
                 let (vrs, values) = &mut taps[unit];
                 let at = match vrs.iter().position(|&vr| vr == info.value_reference) {
@@ -109,14 +116,22 @@ impl SnapshotWriter {
             }
             lines.push((line.labels.join(","), cells));
         }
-        let file = std::fs::File::create(&spec.csv)
-            .map_err(|e| format!("cannot create {}: {e}", spec.csv.display()))?;
+        let file = std::fs::File::create(&spec.csv).map_err(|e| {
+            Error::results(
+                &spec.csv,
+                format!("cannot create {}: {e}", spec.csv.display()),
+            )
+        })?;
         let mut out = std::io::BufWriter::new(file);
         let header: Vec<&str> = std::iter::once("time")
             .chain(spec.header.iter().map(String::as_str))
             .collect();
-        writeln!(out, "{}", header.join(","))
-            .map_err(|e| format!("cannot write {}: {e}", spec.csv.display()))?;
+        writeln!(out, "{}", header.join(",")).map_err(|e| {
+            Error::results(
+                &spec.csv,
+                format!("cannot write {}: {e}", spec.csv.display()),
+            )
+        })?;
         Ok(SnapshotWriter {
             path: spec.csv.clone(),
             out,
@@ -134,7 +149,7 @@ impl SnapshotWriter {
         slaves: &mut [Box<dyn Slave>],
         time: f64,
         last: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let due = self.seen.is_multiple_of(self.every);
         self.seen += 1;
         if !(due || last) || self.last_taken == Some(time) {
@@ -146,8 +161,12 @@ impl SnapshotWriter {
                 slave.get_real(vrs, values)?;
             }
         }
-        self.write(time)
-            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        self.write(time).map_err(|e| {
+            Error::results(
+                &self.path,
+                format!("cannot write {}: {e}", self.path.display()),
+            )
+        })
     }
 
     fn write(&mut self, time: f64) -> std::io::Result<()> {
@@ -172,11 +191,12 @@ impl SnapshotWriter {
     }
 
     /// Flushed; an error names the file.
-    pub(crate) fn finish(mut self) -> Option<String> {
-        self.out
-            .flush()
-            .err()
-            .map(|e| format!("cannot write {}: {e}", self.path.display()))
+    pub(crate) fn finish(mut self) -> Option<Error> {
+        let e = self.out.flush().err()?;
+        Some(Error::results(
+            &self.path,
+            format!("cannot write {}: {e}", self.path.display()),
+        ))
     }
 }
 
@@ -247,7 +267,9 @@ mod tests {
             },
             ..mock::options(1e-3, 0.05, 0.01, Scheme::GaussSeidel)
         };
-        let e = run(&mut system, &options).expect_err("no such variable");
+        let e = run(&mut system, &options)
+            .expect_err("no such variable")
+            .to_string();
         assert!(e.contains("mass has no Real 'no_such'"), "{e}");
     }
 }

@@ -6,6 +6,7 @@
 use fmi2::port::{MOTION, MUD_FLOW, MUD_FLOW_UNIT};
 
 use super::slave::{Kind, Slave, VarInfo};
+use crate::error::Error;
 
 /// What the source prescribes at the port it drives.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,30 +81,38 @@ impl Slave for Prescribed {
     fn variables(&self) -> &[VarInfo] {
         &self.vars
     }
-    fn enter_initialization(&mut self, start: f64, _stop: f64) -> Result<(), String> {
+    fn enter_initialization(&mut self, start: f64, _stop: f64) -> Result<(), Error> {
         self.time = start;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> Result<(), Error> {
         Ok(())
     }
-    fn set_real(&mut self, vrs: &[u32], _values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, vrs: &[u32], _values: &[f64]) -> Result<(), Error> {
         if vrs.is_empty() {
             Ok(())
         } else {
-            Err("source: has no inputs".into())
+            Err(Error::unit(
+                "source",
+                "fmi2SetReal",
+                "source: has no inputs",
+            ))
         }
     }
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             if *vr > 4 {
-                return Err(format!("source: unknown value reference {vr}"));
+                return Err(Error::unit(
+                    "source",
+                    "fmi2GetReal",
+                    format!("source: unknown value reference {vr}"),
+                ));
             }
             *out = self.value(*vr);
         }
         Ok(())
     }
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
         self.time = time + step;
         Ok(())
     }

@@ -17,6 +17,7 @@ use super::isolated::{self, Isolation};
 use super::schedule::Change;
 use super::slave::{Kind, Slave};
 use super::system::{Connection, System};
+use crate::error::Error;
 
 /// What `SystemStructure.ssd` says, before anything is loaded.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -95,7 +96,11 @@ fn change(e: &BytesStart) -> Result<Change, String> {
 /// `component.parameter` (SSP 1.0 hierarchical names: the layout drillsim wrote before its
 /// sets moved to the components); in a set bound at a component, the component's own variable
 /// names (with the binding's `prefix`, if any).
-pub fn parse(xml: &str) -> Result<Description, String> {
+pub fn parse(xml: &str) -> Result<Description, Error> {
+    parse_text(xml).map_err(Error::ssp)
+}
+
+fn parse_text(xml: &str) -> Result<Description, String> {
     let mut reader = Reader::from_str(xml);
     let mut d = Description::default();
     let (mut osp_step, mut oms_step) = (None, None);
@@ -342,17 +347,18 @@ pub struct Loaded {
 /// Load an SSP: unpack it ([`archive::unpack`]), check its structure ([`validate`]), load
 /// every component's FMU (host platform binary, from inside the archive) under its component
 /// name, in this process or its own ([`Isolation`]), and connect as the file says.
-pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
+pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, Error> {
     // The description is read and checked from the archive before anything is unpacked.
     let xml = archive::read_text(path, "SystemStructure.ssd")?;
-    let d = parse(&xml).map_err(|e| format!("{}: {e}", path.display()))?;
+    let d = parse(&xml).map_err(|e| e.in_file(path))?;
     let problems = validate(&d);
     if !problems.is_empty() {
-        return Err(format!(
+        return Err(Error::ssp(format!(
             "{}: SystemStructure.ssd is refused:\n  {}",
             path.display(),
             problems.join("\n  ")
-        ));
+        ))
+        .about(path));
     }
     let unpacked = archive::unpack(path)?;
     let dir = &unpacked.0;
@@ -360,10 +366,12 @@ pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
     let mut slaves: Vec<Box<dyn Slave>> = Vec::with_capacity(order.len());
     for &i in &order {
         let (name, source) = &d.components[i];
-        let fmu = archive::inside(dir, source)
-            .map_err(|e| format!("{}: component {name}: source {e}", path.display()))?;
+        let fmu = archive::inside(dir, source).map_err(|e| {
+            Error::ssp(format!("{}: component {name}: source {e}", path.display())).about(path)
+        })?;
         slaves.push(
-            isolated::load(&fmu, name, isolation).map_err(|e| format!("component {name}: {e}"))?,
+            isolated::load(&fmu, name, isolation)
+                .map_err(|e| e.context(format_args!("component {name}")))?,
         );
     }
     let slot = |name: &str| slaves.iter().position(|s| s.name() == name);
@@ -376,19 +384,21 @@ pub fn load(path: &Path, isolation: Isolation) -> Result<Loaded, String> {
             );
             continue;
         };
+        let unknown = |message: String| Error::ssp(message).about(path);
         let (from, to) = (
-            slot(a).ok_or_else(|| format!("a connection starts at unknown element {a}"))?,
-            slot(b).ok_or_else(|| format!("a connection ends at unknown element {b}"))?,
+            slot(a)
+                .ok_or_else(|| unknown(format!("a connection starts at unknown element {a}")))?,
+            slot(b).ok_or_else(|| unknown(format!("a connection ends at unknown element {b}")))?,
         );
         let real = |s: &dyn Slave, var: &str, causality: &str| {
             s.var(var)
                 .filter(|v| v.kind == Kind::Real && v.causality == causality)
                 .map(|v| v.value_reference)
                 .ok_or_else(|| {
-                    format!(
+                    Error::connect(format!(
                         "connection {a}.{from_var} → {b}.{to_var}: {}.{var} is not a Real {causality}",
                         s.name()
-                    )
+                    ))
                 })
         };
         connections.push(Connection {
@@ -479,7 +489,9 @@ mod tests {
         );
         let d = parse(&with_both).expect("parses");
         assert_eq!((d.step, d.stop_time), (Some(1e-3), Some(40.0)));
-        let e = parse(&with_both.replace("0.001", "-1")).unwrap_err();
+        let e = parse(&with_both.replace("0.001", "-1"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("baseStepSize") && e.contains("-1"), "{e}");
     }
 
@@ -496,7 +508,7 @@ mod tests {
     #[test]
     fn a_system_parameter_without_a_component_is_refused_by_name() {
         let bad = SSD.replace("rock.rock_stiffness", "rock_stiffness");
-        let e = parse(&bad).unwrap_err();
+        let e = parse(&bad).unwrap_err().to_string();
         assert!(
             e.contains("rock_stiffness") && e.contains("component"),
             "{e}"

@@ -2,6 +2,7 @@
 //! the master reads off it by port role (docs/PORTS.md), never by a unit's name.
 
 use super::slave::{Kind, Slave};
+use crate::error::Error;
 
 use fmi2::port::{self, End, MudFlow, Role, Side, MUD_FLOW, POSITION};
 
@@ -32,20 +33,20 @@ pub fn offered(slave: &dyn Slave, name: &str, causality: &str) -> bool {
         .is_some_and(|v| v.kind == Kind::Real && v.causality == causality)
 }
 
-pub fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, String> {
+pub fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, Error> {
     let v = slave.var(name).ok_or_else(|| {
-        format!(
+        Error::connect(format!(
             "{} has no variable '{name}' (docs/PORTS.md port contract)",
             slave.name()
-        )
+        ))
     })?;
     if v.kind != Kind::Real || v.causality != causality {
-        return Err(format!(
+        return Err(Error::connect(format!(
             "{}.{name} must be a Real {causality} (docs/PORTS.md), it is a {:?} {}",
             slave.name(),
             v.kind,
             v.causality
-        ));
+        )));
     }
     Ok(v.value_reference)
 }
@@ -83,13 +84,13 @@ pub fn plays(slave: &dyn Slave, role: &str) -> bool {
 /// [`fmi2::port::wires`] declares them — motion down, effort up, the optional extensions where
 /// both units offer them — and the mud flow runs from the top of the chain to every unit that
 /// takes it. A required variable missing or of another type or causality is an error naming it.
-pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<System, String> {
+pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<System, Error> {
     if slaves.len() != places.len() {
-        return Err(format!(
+        return Err(Error::connect(format!(
             "{} slaves for {} places",
             slaves.len(),
             places.len()
-        ));
+        )));
     }
     let mut connections = Vec::new();
     let mut wire = |from: usize, a: &str, to: usize, b: &str, optional: bool| {
@@ -105,7 +106,7 @@ pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<S
             to_vr: real_vr(&*slaves[to], b, "input")?,
             to_var: b.to_string(),
         });
-        Ok::<(), String>(())
+        Ok::<(), Error>(())
     };
     for upper in 0..slaves.len().saturating_sub(1) {
         let lower = upper + 1;
@@ -264,6 +265,8 @@ mod tests {
         )
         .err()
         .expect("refused");
+        assert!(matches!(e, Error::Connect { .. }), "{e:?}");
+        let e = e.to_string();
         assert!(e.contains("mass has no variable 'bottom_position'"), "{e}");
     }
 }
