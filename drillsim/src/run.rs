@@ -866,7 +866,10 @@ fn write_outputs(
     extra.insert("simulated_s".into(), json!(r.simulated));
     extra.insert("wall_time_s".into(), json!(r.wall_time));
     extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
-    extra.insert("stopped".into(), json!(r.stopped));
+    extra.insert(
+        "stopped".into(),
+        json!(r.stopped.as_ref().map(ToString::to_string)),
+    );
     let mut summary = results::summary(r, window, bit_length, intent, extra);
     // A unit that saw the coupling fail said so (docs/PORTS.md 6.4): the recorded WOB need not
     // show it (a bit–rock unit's view of the bit off by 5 % wanders at 2.8 Hz, no alternation).
@@ -1120,7 +1123,9 @@ fn largest_stable_step(
         };
         let verdict = match simulate(scenario, dir, skip, false, &o, isolation) {
             Err(e) => Err(e),
-            Ok(r) if r.stopped.is_some() => Err(r.stopped.clone().unwrap_or_default()),
+            Ok(r) if r.stopped.is_some() => {
+                Err(r.stopped.clone().map(String::from).unwrap_or_default())
+            }
             Ok(r) => {
                 let got = summary(&r);
                 let close = |a: Option<f64>, b: Option<f64>| match (a, b) {

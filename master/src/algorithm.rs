@@ -322,15 +322,12 @@ fn step_to_stop(
         .then(|| vec![0.0; system.slaves.len()]);
     for n in 0..steps {
         if STOP.load(Ordering::Relaxed) {
-            stopped = Some(format!(
-                "interrupted (Ctrl-C or SIGTERM) at t = {} s",
-                options.start + n as f64 * options.step
-            ));
+            stopped = Some(Error::interrupted(options.start + n as f64 * options.step));
             break;
         }
         let (time, h) = grid.step(n);
         if let Err(e) = schedule.apply(system, time, h) {
-            stopped = Some(e.into());
+            stopped = Some(e);
             break;
         }
         let held = match options.scheme {
@@ -351,13 +348,13 @@ fn step_to_stop(
             unit_time.as_deref_mut(),
         );
         if let Err(e) = stepped {
-            stopped = Some(e.into());
+            stopped = Some(e);
             break;
         }
         done = n + 1;
         if done % every == 0 || done == steps {
             if let Err(e) = recorder.record(&mut system.slaves, grid.time(done), done == steps) {
-                stopped = Some(e.into());
+                stopped = Some(e);
                 break;
             }
         }
@@ -636,7 +633,16 @@ mod tests {
             ..SpringConfig::default()
         };
         let r = pair_run(&spring, 1e-2, 1.0, Scheme::GaussSeidel);
-        let why = r.stopped.as_deref().expect("stopped");
+        let stopped = r.stopped.as_ref().expect("stopped");
+        assert!(
+            matches!(
+                stopped,
+                Error::Unit { unit, call, time: Some(t), status: Some(crate::Status::Error), .. }
+                    if unit == "spring" && call == "fmi2DoStep" && *t == 0.5
+            ),
+            "{stopped:?}"
+        );
+        let why = stopped.message();
         assert!(
             why.starts_with("spring: step at t = 0.5 s:") && why.contains("stretched past"),
             "{why}"

@@ -1,10 +1,10 @@
 //! The master's error: what went wrong, by what a caller can do about it — a unit that failed
 //! a call, an FMU or an archive that cannot be used, an SSP that does not hold, a system that
-//! cannot be connected, an option the run cannot take, the results file, the file system. Each
-//! variant keeps the fields a caller acts on, and its `message`: the text the error is shown as
-//! (`Display`), built where the error arose and prefixed on its way out with where it happened
-//! (`component bitrock: …`, the FMU's path), so a program that shows errors to people shows the
-//! same words whichever way it takes them.
+//! cannot be connected, an option the run cannot take, the results file, the file system, the
+//! user's Ctrl-C. Each variant keeps the fields a caller acts on, and its `message`: the text
+//! the error is shown as (`Display`), built where the error arose and prefixed on its way out
+//! with where it happened (`component bitrock: …`, the FMU's path), so a program that shows
+//! errors to people shows the same words whichever way it takes them.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -113,6 +113,13 @@ pub enum Error {
         #[source]
         source: Arc<std::io::Error>,
     },
+    /// The run was stopped by Ctrl-C or SIGTERM (the results hold the records so far).
+    #[error("{message}")]
+    Interrupted {
+        /// The communication point it stopped at.
+        time: f64,
+        message: String,
+    },
 }
 
 impl Error {
@@ -126,7 +133,8 @@ impl Error {
             | Error::Connect { message }
             | Error::Options { message }
             | Error::Results { message, .. }
-            | Error::Io { message, .. } => message,
+            | Error::Io { message, .. }
+            | Error::Interrupted { message, .. } => message,
         }
     }
 
@@ -139,7 +147,8 @@ impl Error {
             | Error::Connect { message }
             | Error::Options { message }
             | Error::Results { message, .. }
-            | Error::Io { message, .. } => message,
+            | Error::Io { message, .. }
+            | Error::Interrupted { message, .. } => message,
         }
     }
 
@@ -218,6 +227,13 @@ impl Error {
         }
     }
 
+    pub(crate) fn interrupted(time: f64) -> Error {
+        Error::Interrupted {
+            time,
+            message: format!("interrupted (Ctrl-C or SIGTERM) at t = {time} s"),
+        }
+    }
+
     /// The same error, its message prefixed with where it happened: `{prefix}: {message}`.
     pub(crate) fn context(mut self, prefix: impl fmt::Display) -> Error {
         let message = self.message_mut();
@@ -260,7 +276,8 @@ impl From<Error> for String {
             | Error::Connect { message }
             | Error::Options { message }
             | Error::Results { message, .. }
-            | Error::Io { message, .. } => message,
+            | Error::Io { message, .. }
+            | Error::Interrupted { message, .. } => message,
         }
     }
 }
@@ -280,6 +297,10 @@ mod tests {
         );
         assert!(matches!(&e, Error::Fmu { path: Some(p), .. } if p == Path::new("a/b.fmu")));
         assert_eq!(String::from(e.clone()), e.to_string());
+        assert_eq!(
+            Error::interrupted(0.25).to_string(),
+            "interrupted (Ctrl-C or SIGTERM) at t = 0.25 s"
+        );
         assert_eq!(Status::of(fmi2::ffi::fmi2Warning), None);
         assert_eq!(
             Status::of(fmi2::ffi::fmi2Discard).unwrap().to_string(),

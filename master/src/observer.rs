@@ -153,8 +153,9 @@ pub struct Results {
     pub rows: Vec<Vec<f64>>,
     /// The decimated whole-run history of `Recording::history`, when asked for.
     pub history: Option<History>,
-    /// Why the run ended early (Ctrl-C, a failed step), if it did.
-    pub stopped: Option<String>,
+    /// Why the run ended early (Ctrl-C: [`Error::Interrupted`]; a failed step; the results
+    /// file that could not be written), if it did.
+    pub stopped: Option<Error>,
     /// Wall-clock seconds of the stepping loop and the simulated time it covered.
     pub wall_time: f64,
     pub simulated: f64,
@@ -354,7 +355,7 @@ impl Recorder {
             descriptions: self.descriptions,
             rows: self.rows.into(),
             history: self.history,
-            stopped: failed.map(String::from),
+            stopped: failed,
             roles: self.roles,
             ..Results::default()
         }
