@@ -115,7 +115,7 @@ pub fn simulate(
     if options.ports_only {
         system.keep_ports_only();
     }
-    master::run(&mut system, options)
+    master::run(&mut system, options).map_err(String::from)
 }
 
 /// What the command line gives that no unit checks: a window of positive length, units to
@@ -159,7 +159,7 @@ pub fn check_args(args: &RunArgs) -> Result<(), String> {
             ));
         }
     }
-    args.isolation.check()
+    args.isolation.check().map_err(String::from)
 }
 
 pub fn options(scenario: &Scenario, args: &RunArgs) -> Result<Options, String> {
@@ -866,7 +866,10 @@ fn write_outputs(
     extra.insert("simulated_s".into(), json!(r.simulated));
     extra.insert("wall_time_s".into(), json!(r.wall_time));
     extra.insert("real_time_factor".into(), json!(r.real_time_factor()));
-    extra.insert("stopped".into(), json!(r.stopped));
+    extra.insert(
+        "stopped".into(),
+        json!(r.stopped.as_ref().map(ToString::to_string)),
+    );
     let mut summary = results::summary(r, window, bit_length, intent, extra);
     // A unit that saw the coupling fail said so (docs/PORTS.md 6.4): the recorded WOB need not
     // show it (a bit–rock unit's view of the bit off by 5 % wanders at 2.8 Hz, no alternation).
@@ -1120,7 +1123,9 @@ fn largest_stable_step(
         };
         let verdict = match simulate(scenario, dir, skip, false, &o, isolation) {
             Err(e) => Err(e),
-            Ok(r) if r.stopped.is_some() => Err(r.stopped.clone().unwrap_or_default()),
+            Ok(r) if r.stopped.is_some() => {
+                Err(r.stopped.clone().map(String::from).unwrap_or_default())
+            }
             Ok(r) => {
                 let got = summary(&r);
                 let close = |a: Option<f64>, b: Option<f64>| match (a, b) {

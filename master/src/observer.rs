@@ -8,6 +8,7 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
+use crate::error::Error;
 use crate::results_file::Writer;
 use crate::slave::{Kind, Slave};
 use crate::snapshots::SnapshotWriter;
@@ -152,8 +153,9 @@ pub struct Results {
     pub rows: Vec<Vec<f64>>,
     /// The decimated whole-run history of `Recording::history`, when asked for.
     pub history: Option<History>,
-    /// Why the run ended early (Ctrl-C, a failed step), if it did.
-    pub stopped: Option<String>,
+    /// Why the run ended early (Ctrl-C: [`Error::Interrupted`]; a failed step; the results
+    /// file that could not be written), if it did.
+    pub stopped: Option<Error>,
     /// Wall-clock seconds of the stepping loop and the simulated time it covered.
     pub wall_time: f64,
     pub simulated: f64,
@@ -246,7 +248,7 @@ impl Recorder {
         recording: &Recording,
         interval: f64,
         capacity: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let mut columns = vec!["time".to_string()];
         let mut units = vec!["s".to_string()];
         let mut descriptions = vec!["simulated time".to_string()];
@@ -315,7 +317,7 @@ impl Recorder {
         slaves: &mut [Box<dyn Slave>],
         time: f64,
         last: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         // Reuse the oldest row's allocation once the kept window is full.
         let mut row = match (self.keep_last, self.rows.front()) {
             (Some(keep), Some(first)) if first[0] < time - keep - self.margin => {
