@@ -786,6 +786,18 @@ impl Bha {
         let torque = inp.bit_torque
             + lin.torque_d_force * (force - inp.bit_force)
             + lin.torque_d_speed * (bit.angular_velocity[2] - lin.reference_speed);
+        // The rock resists the bit's turning, it never drives it: the expansion stops at 0
+        // rather than pass the torque's sign (as the force stops at 0). On a bit hammering the
+        // rock in Jacobi at 1.28e-2 s (WOB 550 kN, T_ω −900 N·m·s/rad) the falling slope
+        // carried the torque through 0 within the step: the default scenario's bit swung
+        // between −427 and 730 rad/s (with the contacts' dampers implicit it ran away to
+        // 1600 rad/s and a non-finite state); stopped at 0 it stays within 0–30 rad/s, and the
+        // run is flagged as past the coupling's range.
+        let torque = if inp.bit_torque >= 0.0 {
+            torque.max(0.0)
+        } else {
+            torque.min(0.0)
+        };
         (force, torque)
     }
 

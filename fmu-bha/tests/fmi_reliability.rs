@@ -90,3 +90,37 @@ fn a_masters_steps_and_reads_allocate_nothing_in_the_bha() {
         allocation_counter::measure(|| master.steps(&mut instance, 20.0 * h, h, 500)).count_total;
     assert_eq!(allocations, 0, "500 steps and reads of the BHA");
 }
+
+/// The rock resists the bit's turning and never drives it (docs/PORTS.md §6.1): an expansion
+/// whose falling slope would carry the torque past 0 within the step stops at 0. The bit's
+/// reference speed 10 or 1000 rad/s below its own, with T_ω = −500 N·m·s/rad on a held 1 kN·m,
+/// puts the expansion at −4 kN·m or −0.5 MN·m on the 0.29 kg·m² bit; stopped at 0, the two
+/// steps are the same one.
+#[test]
+fn the_bit_torque_stops_at_zero_rather_than_pass_its_sign() {
+    let bit_speed_after = |reference_below: f64| {
+        let mut instance = started::<Unit>(&fmu_bha::Config::default(), |_| {}).expect("default");
+        let (at, speed) = (
+            instance.model.outputs.bit_position,
+            instance.model.outputs.bit_speed,
+        );
+        for (name, value) in [
+            ("top_speed", 5.0),
+            ("bit_force", 5e4),
+            ("bit_torque", 1e3),
+            ("bit_force_d_position", 1.16e9),
+            ("bit_torque_d_speed", -500.0),
+            ("bit_reference_position", at),
+            ("bit_reference_speed", speed - reference_below),
+        ] {
+            fmi2::testing::set_real(&mut instance, name, value).expect("an input");
+        }
+        instance.do_step(0.0, 1e-2).expect("a step");
+        instance.model.outputs.bit_speed
+    };
+    let (near, far) = (bit_speed_after(10.0), bit_speed_after(1000.0));
+    assert!(
+        near.is_finite() && (near - far).abs() < 1e-9 * (1.0 + far.abs()),
+        "{near} rad/s against {far} rad/s"
+    );
+}
