@@ -20,7 +20,6 @@ use crate::assembly::Assembly;
 use crate::body::{BodyProps, BodyState};
 use crate::config::{Config, FrictionMode};
 use crate::fatigue::{self, JointFatigue};
-use crate::friction::{friction_force, FrictionState};
 use crate::implicit::{Anchors, Implicit};
 use crate::joint::{self, Side};
 use crate::math::{self, Mat3, Vec3, ZERO};
@@ -30,6 +29,7 @@ use crate::sensor;
 use crate::wall;
 use crate::BhaError;
 use fmi2::port::{HeldLoads, LoadExpansion};
+use stick_slip::{friction_force, FrictionState};
 
 /// The BHA model: what the build made, what the step advances, the loads it advanced by, the
 /// inputs and the outputs, in one plain-data value (the FMU's state is all of it).

@@ -5,11 +5,11 @@ use fmi2::Shortest;
 use serde::{Deserialize, Serialize};
 
 use crate::fatigue::SnCurve;
-use crate::friction::FrictionParams;
 use crate::mud_motor::MudMotorConfig;
 pub use crate::sensor::SensorSpec;
 use crate::wall::WallParams;
 use crate::BhaError;
+use stick_slip::FrictionParams;
 
 /// One component of the BHA, listed bit upward.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -15,8 +15,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::BodyProps;
 use crate::config::{ComponentKind, Config};
-use crate::friction::FrictionParams;
 use crate::wall::WallParams;
+use stick_slip::FrictionParams;
 
 /// One point that may touch the wall.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]

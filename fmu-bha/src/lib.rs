@@ -14,7 +14,6 @@ pub mod contact;
 mod energy;
 pub mod fatigue;
 pub mod fmu;
-pub mod friction;
 mod implicit;
 pub mod joint;
 pub mod math;

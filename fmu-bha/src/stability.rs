@@ -319,7 +319,7 @@ struct Contact {
     axial: (f64, f64),
 }
 
-fn stick(cfg: &crate::Config, f: &crate::friction::FrictionParams) -> (f64, f64) {
+fn stick(cfg: &crate::Config, f: &stick_slip::FrictionParams) -> (f64, f64) {
     if cfg.friction_mode == FrictionMode::Off {
         (0.0, 0.0)
     } else {

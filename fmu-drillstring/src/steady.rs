@@ -15,7 +15,7 @@
 //! (|v| below the stick band) carries no friction here: at rest the wall's share of a load is
 //! undetermined, and torque and drag takes it as 0 (the rotating hook load has no axial drag).
 
-use crate::friction::{ElementLaw, FrictionConfig, FrictionMode};
+use crate::friction::{FrictionConfig, FrictionMode};
 use crate::section::{Segment, Segments};
 
 /// How every node of the string moves.
@@ -69,20 +69,25 @@ const MAX_ITERATIONS: usize = 50;
 /// The friction force (axial, tangential) [N] of a contact sliding at (v, r ω) under `normal`,
 /// opposing the motion, by the element's own sliding law; 0 for a contact in the stick band.
 fn sliding_friction(friction: &FrictionConfig, normal: f64, v: f64, tangential: f64) -> (f64, f64) {
-    let law = |c| ElementLaw {
-        coefficients: c,
-        stiffness: friction.stick_stiffness,
-        damping: friction.stick_damping,
-        stick_velocity: friction.stick_velocity,
-    };
+    use stick_slip::sliding_force;
     match friction.mode {
         FrictionMode::Combined => {
-            let f = law(friction.combined).sliding_force(normal, [v, tangential]);
-            (f[0], f[1])
+            let f = sliding_force(
+                &friction.element(friction.combined),
+                normal,
+                [v, tangential],
+                2,
+            );
+            (-f[0], -f[1])
         }
         FrictionMode::Separate => (
-            law(friction.axial).sliding_force(normal, [v, 0.0])[0],
-            law(friction.rotating).sliding_force(normal, [tangential, 0.0])[0],
+            -sliding_force(&friction.element(friction.axial), normal, [v, 0.0], 1)[0],
+            -sliding_force(
+                &friction.element(friction.rotating),
+                normal,
+                [tangential, 0.0],
+                1,
+            )[0],
         ),
     }
 }

@@ -23,11 +23,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::agitator::{AgitatorConfig, AgitatorState};
 use crate::config::{Config, ConfigError, MIN_INTERNAL_STEP};
-use crate::friction::{ElementLaw, FrictionConfig, FrictionMode, StickSlip};
+use crate::friction::{FrictionConfig, FrictionMode};
 use crate::ports::{Inputs, Outputs};
 use crate::section::Segments;
 use crate::steady::Motion;
 use crate::tridiagonal::Tridiagonal;
+use stick_slip::{friction_force, FrictionState};
 
 /// A value went non-finite: which and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,8 +49,8 @@ struct State {
     theta: Vec<f64>,
     omega: Vec<f64>,
     /// stick-slip elements: axial (or the combined one) and tangential
-    axial_contact: Vec<StickSlip>,
-    tangential_contact: Vec<StickSlip>,
+    axial_contact: Vec<FrictionState>,
+    tangential_contact: Vec<FrictionState>,
     agitator: AgitatorState,
 }
 
@@ -122,8 +123,8 @@ impl DrillString {
                 v: zeros.clone(),
                 theta: zeros.clone(),
                 omega: zeros.clone(),
-                axial_contact: vec![StickSlip::new(); n],
-                tangential_contact: vec![StickSlip::new(); n],
+                axial_contact: vec![FrictionState::default(); n],
+                tangential_contact: vec![FrictionState::default(); n],
                 agitator: AgitatorState::default(),
             },
             x_ref: zeros.clone(),
@@ -328,8 +329,8 @@ impl DrillString {
             st.theta[i] = th;
             st.v[i] = self.inputs.top_velocity;
             st.omega[i] = self.inputs.top_speed;
-            st.axial_contact[i] = StickSlip::new();
-            st.tangential_contact[i] = StickSlip::new();
+            st.axial_contact[i] = FrictionState::default();
+            st.tangential_contact[i] = FrictionState::default();
         }
         self.x_ref.copy_from_slice(&st.x);
         self.theta_ref.copy_from_slice(&st.theta);
@@ -444,16 +445,10 @@ impl DrillString {
         self.link_forces(age, 4.0 * share);
         let q = self.inputs.mud_flow_rate;
         let agitator_force = self.state.agitator.force(&self.agitator);
-        let law = |c| ElementLaw {
-            coefficients: c,
-            stiffness: self.friction.stick_stiffness,
-            damping: self.friction.stick_damping,
-            stick_velocity: self.friction.stick_velocity,
-        };
         let (axial_law, rotating_law, combined_law) = (
-            law(self.friction.axial),
-            law(self.friction.rotating),
-            law(self.friction.combined),
+            self.friction.element(self.friction.axial),
+            self.friction.element(self.friction.rotating),
+            self.friction.element(self.friction.combined),
         );
         let combined = self.friction.mode == FrictionMode::Combined;
         let st = &mut self.state;
@@ -464,18 +459,35 @@ impl DrillString {
                     .contact
                     .normal_force(0.5 * (self.tension[i] + self.tension[i + 1]));
                 let tangential = w * s.outer_radius;
+                // The element gives the force on the segment; (ff, ft) oppose the motion.
                 if combined {
-                    let f = st.axial_contact[i].force(&combined_law, normal, [v, tangential], dt);
-                    (f[0], f[1])
-                } else {
-                    let fa = st.axial_contact[i].force(&axial_law, normal, [v, 0.0], dt);
-                    let fr = st.tangential_contact[i].force(
-                        &rotating_law,
+                    let f = friction_force(
+                        &combined_law,
+                        &mut st.axial_contact[i],
                         normal,
-                        [tangential, 0.0],
+                        [v, tangential],
+                        2,
                         dt,
                     );
-                    (fa[0], fr[0])
+                    (-f[0], -f[1])
+                } else {
+                    let fa = friction_force(
+                        &axial_law,
+                        &mut st.axial_contact[i],
+                        normal,
+                        [v, 0.0],
+                        1,
+                        dt,
+                    );
+                    let fr = friction_force(
+                        &rotating_law,
+                        &mut st.tangential_contact[i],
+                        normal,
+                        [tangential, 0.0],
+                        1,
+                        dt,
+                    );
+                    (-fa[0], -fr[0])
                 }
             } else {
                 (0.0, 0.0)
@@ -634,7 +646,7 @@ impl DrillString {
             };
             // friction_force and friction_torque are the last sub-step's (set there): computing
             // the elements' force again here, at the end state, cost as much as the sub-step's
-            o_stuck[i] = s.friction && axial[i].stuck && (combined || tangential[i].stuck);
+            o_stuck[i] = s.friction && !axial[i].sliding && (combined || !tangential[i].sliding);
         }
         o.velocity.copy_from_slice(&st.v);
         o.speed.copy_from_slice(&st.omega);

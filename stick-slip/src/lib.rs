@@ -1,5 +1,6 @@
 //! The self-contained stick-slip friction element of thesis §4.2 (Margolis-type C-element),
-//! in one or two dimensions.
+//! in one or two dimensions: the one element of the drill string's wall contacts and the
+//! BHA's. Plain physics: it knows nothing of FMI.
 //!
 //! Inside the stick band |v_rel| < v_threshold a stiff spring-damper (asperities) deforms with
 //! the relative velocity and its force is the friction; when that force reaches μ_s F_n its
@@ -105,6 +106,24 @@ pub fn friction_force(
         s.sliding = sliding;
     }
     [-trial[0], -trial[1]]
+}
+
+/// The force on the body of an element sliding at `v` under `normal_force` (μ_k F_n against
+/// the sliding velocity, its state not needed); 0 without contact or inside the stick band,
+/// where the element holds whatever its spring carries. What a steady balance (torque and
+/// drag) takes for each contact.
+pub fn sliding_force(p: &FrictionParams, normal_force: f64, v: [f64; 2], dims: usize) -> [f64; 2] {
+    let speed = if dims == 2 {
+        libm::hypot(v[0], v[1])
+    } else {
+        v[0].abs()
+    };
+    if normal_force <= 0.0 || speed < p.stick_velocity {
+        return [0.0; 2];
+    }
+    let kinetic = p.kinetic_coefficient * normal_force;
+    let dir = [v[0] / speed, if dims == 2 { v[1] / speed } else { 0.0 }];
+    [-kinetic * dir[0], -kinetic * dir[1]]
 }
 
 #[cfg(test)]
