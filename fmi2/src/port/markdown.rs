@@ -1,9 +1,10 @@
-//! The port tables of docs/PORTS.md §2, made from the declaration ([`super::contract`]):
-//! `drillsim ports` prints them, and a test keeps the file's copy current.
+//! The contract's tables in docs/PORTS.md (§2 the port variables, §3 the connections, §4.2 the
+//! direct feedthrough, §6.1 the interface linearisation), made from the declaration
+//! ([`super::contract`]): `drillsim ports` prints them, and a test keeps the file's copy current.
 
 use super::contract::{
-    End, Extension, Flow, MudFlow, Quantity, Role, Side, Wire, LINEARISATION, LINKS, MOTION_TIME,
-    MUD_FLOW, MUD_FLOW_UNIT, ROLES,
+    Direction, End, Extension, Flow, MudFlow, Quantity, Role, Side, Wire, BITROCK_BIT,
+    LINEARISATION, LINKS, MOTION_TIME, MUD_FLOW, MUD_FLOW_UNIT, ROLES,
 };
 
 /// The marks docs/PORTS.md puts around the tables.
@@ -199,10 +200,84 @@ pub fn connections_markdown() -> String {
     out
 }
 
+/// Variables of one port as `port_{a,b,…}` (one as itself).
+fn grouped(names: &[String]) -> String {
+    match names {
+        [one] => format!("`{one}`"),
+        _ => {
+            let (port, _) = names[0].split_once('_').unwrap_or((&names[0], ""));
+            let suffixes: Vec<&str> = names
+                .iter()
+                .map(|n| n.split_once('_').map_or(n.as_str(), |(_, s)| s))
+                .collect();
+            format!("`{port}_{{{}}}`", suffixes.join(","))
+        }
+    }
+}
+
+/// The table of docs/PORTS.md §4.2 between [`BEGIN`] and [`END`]: each unit's port outputs
+/// and the inputs they depend on at once (the declaration's `feedthrough`).
+pub fn feedthrough_markdown() -> String {
+    let mut out = String::from(BEGIN);
+    out += "\n| unit | port output | depends at once on |\n|---|---|---|\n";
+    for role in &ROLES {
+        for end in role.ends() {
+            let outputs: Vec<Quantity> = end
+                .quantities()
+                .into_iter()
+                .filter(|q| q.extension.is_none() && end.direction(q) == Direction::Output)
+                .collect();
+            let mut rest = outputs.as_slice();
+            while let Some(first) = rest.first() {
+                let on = end.feedthrough(first);
+                let same = rest.iter().take_while(|q| end.feedthrough(q) == on).count();
+                let names: Vec<String> = rest[..same].iter().map(|q| end.name(q)).collect();
+                let on = if on.is_empty() {
+                    "nothing (state only)".to_string()
+                } else {
+                    grouped(&on)
+                };
+                out += &format!("| {} | {} | {on} |\n", role.name, grouped(&names));
+                rest = &rest[same..];
+            }
+        }
+    }
+    out += "\n";
+    out += END;
+    out
+}
+
+/// The table of docs/PORTS.md §6.1 between [`BEGIN`] and [`END`]: the interface
+/// linearisation's variables under the bit port's names.
+pub fn linearisation_markdown() -> String {
+    let mut out = String::from(BEGIN);
+    out += "\n| variable | unit | meaning |\n|---|---|---|\n";
+    for q in &LINEARISATION {
+        let unit = match q.unit {
+            "" | "1" => "—",
+            u => u,
+        };
+        out += &format!(
+            "| `{}` | {unit} | {} |\n",
+            BITROCK_BIT.name(q),
+            meaning(q, BITROCK_BIT.point)
+        );
+    }
+    out += "\n";
+    out += END;
+    out
+}
+
 /// What docs/PORTS.md holds between its [`BEGIN`] and [`END`] marks, in order: §2's port
-/// tables ([`markdown`]) and §3's connections ([`connections_markdown`]).
-pub fn blocks() -> [String; 2] {
-    [markdown(), connections_markdown()]
+/// tables ([`markdown`]), §3's connections ([`connections_markdown`]), §4.2's feedthrough
+/// ([`feedthrough_markdown`]) and §6.1's linearisation ([`linearisation_markdown`]).
+pub fn blocks() -> [String; 4] {
+    [
+        markdown(),
+        connections_markdown(),
+        feedthrough_markdown(),
+        linearisation_markdown(),
+    ]
 }
 
 #[cfg(test)]
@@ -220,7 +295,7 @@ mod tests {
             .collect();
         assert!(
             found == blocks(),
-            "docs/PORTS.md's tables of §2 and §3 are stale: put the two blocks `cargo run --release -p drillsim -- ports` prints in place of them"
+            "docs/PORTS.md's tables of §2, §3, §4.2 and §6.1 are stale: put the four blocks `cargo run --release -p drillsim -- ports` prints in place of them"
         );
     }
 }
