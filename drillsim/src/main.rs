@@ -63,8 +63,9 @@ enum Command {
     /// Print docs/UNITS.md: every unit a scenario or survey file may use, and what each unit
     /// system shows.
     Units,
-    /// Print the tables of docs/PORTS.md §2 (the port variables) and §3 (the connections),
-    /// made from the port declaration (fmi2::port).
+    /// Print the tables of docs/PORTS.md §2 (the port variables), §3 (the connections), §4.2
+    /// (the direct feedthrough) and §6.1 (the interface linearisation), made from the port
+    /// declaration (fmi2::port).
     Ports,
     /// Build the FMU binaries (release) and write one .fmu per unit.
     Build {
