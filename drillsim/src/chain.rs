@@ -78,38 +78,61 @@ pub fn source_motion(s: &Scenario, first_unit: &str) -> Result<Motion, String> {
     })
 }
 
-/// Order `units` along the chain, add a source if the top drive is missing, and connect them
-/// by the port declaration (`master::system::connect`). `motion` is what the source
-/// prescribes.
-pub fn assemble(mut units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System, String> {
-    for u in &units {
-        if position(u.name()).is_none() {
-            return Err(format!(
-                "unknown unit '{}': the chain is {}",
-                u.name(),
-                ROLES.join(", ")
-            ));
-        }
+/// Where each unit of a chain sits: the chain's order of the given units (indices into
+/// them), the place of each (a source's first when the top drive is missing), and the port the
+/// source drives.
+pub struct Layout {
+    pub order: Vec<usize>,
+    pub places: Vec<Option<port::Role>>,
+    pub source: Option<&'static str>,
+}
+
+/// The chain of the units named `names` (each a role, docs/PORTS.md §3): ordered top to bottom,
+/// a source above the first when the top drive is missing.
+pub fn layout(names: &[&str]) -> Result<Layout, String> {
+    if let Some(unknown) = names.iter().find(|n| position(n).is_none()) {
+        return Err(format!(
+            "unknown unit '{unknown}': the chain is {}",
+            ROLES.join(", ")
+        ));
     }
-    units.sort_by_key(|u| position(u.name()));
-    if units.windows(2).any(|w| w[0].name() == w[1].name()) {
+    let mut order: Vec<usize> = (0..names.len()).collect();
+    order.sort_by_key(|&i| position(names[i]));
+    if order.windows(2).any(|w| names[w[0]] == names[w[1]]) {
         return Err("a unit appears twice".into());
     }
-    let mut places: Vec<Option<port::Role>> = units
+    let mut places: Vec<Option<port::Role>> = order
         .iter()
-        .filter_map(|u| port::role(u.name()).copied())
+        .filter_map(|&i| port::role(names[i]).copied())
         .map(Some)
         .collect();
     let Some(Some(first)) = places.first().copied() else {
         return Err("no units to simulate".into());
     };
-    let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
-    if let Some(upper) = first.upper {
-        slaves.push(Box::new(Prescribed::new(upper.port, motion)));
+    let source = first.upper.map(|upper| upper.port);
+    if source.is_some() {
         places.insert(0, None);
     }
-    slaves.extend(units);
-    master::system::connect(slaves, &places).map_err(String::from)
+    Ok(Layout {
+        order,
+        places,
+        source,
+    })
+}
+
+/// Order `units` along the chain, add a source if the top drive is missing ([`layout`]), and
+/// connect them by the port declaration (`master::system::connect`). `motion` is what the
+/// source prescribes.
+pub fn assemble(units: Vec<Box<dyn Slave>>, motion: Motion) -> Result<System, String> {
+    let names: Vec<&str> = units.iter().map(|u| u.name()).collect();
+    let layout = layout(&names)?;
+    let mut units: Vec<Option<Box<dyn Slave>>> = units.into_iter().map(Some).collect();
+    let mut slaves: Vec<Box<dyn Slave>> = Vec::new();
+    if let Some(port) = layout.source {
+        slaves.push(Box::new(Prescribed::new(port, motion)));
+    }
+    slaves.extend(layout.order.iter().filter_map(|&i| units[i].take()));
+    master::system::connect(slaves, &layout.places).map_err(String::from)
 }
 
 #[cfg(test)]

@@ -3,7 +3,8 @@
 //! - The components are the roles of docs/PORTS.md §3 (`topdrive`, `drillstring`, `bha`,
 //!   `bitrock`), each played by the FMU found for it by its ports, not by its file name
 //!   ([`find_units`]); `--replace ROLE=FILE.fmu` puts another FMU in a role.
-//! - The connections are the Rust master's ([`crate::chain::assemble`]): the optional §6 ones
+//! - The connections are the Rust master's (`crate::chain::layout`, then
+//!   `master::system::wiring` on the FMUs' descriptions as read): the optional §6 ones
 //!   only where both sides declare them. When the top of the chain is missing, the open port of
 //!   the first unit becomes a system input connector (what the Rust master's prescribed-motion
 //!   source drives).
@@ -29,8 +30,7 @@ use fmi2::Shortest;
 
 use master::fmu::read_description_with_units;
 use master::slave::{Kind, Slave, VarInfo};
-use master::system::{plays, ROLES};
-use master::System;
+use master::system::{Connection, Described, ROLES};
 
 use crate::check_fmu::{contract, Role};
 use crate::scenario::Scenario;
@@ -43,40 +43,21 @@ const OMS_NAMESPACE: &str =
 /// OSP's SSP annotation namespace (libcosim's and the OSP tools').
 const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 
-/// A unit known only by its description: enough to resolve the connections.
-struct Described {
-    name: String,
-    vars: Vec<VarInfo>,
+/// The SSP's system as plain data: each component's name and variables (its FMU's
+/// description as read; the master's source first when the top drive is missing) and the
+/// connections the Rust master makes between them (`master::system::wiring`).
+struct Wiring {
+    units: Vec<(String, Vec<VarInfo>)>,
+    connections: Vec<Connection>,
 }
 
-impl Slave for Described {
-    fn name(&self) -> &str {
-        &self.name
+impl Wiring {
+    fn name(&self, i: usize) -> &str {
+        &self.units[i].0
     }
-    fn variables(&self) -> &[VarInfo] {
-        &self.vars
-    }
-    fn enter_initialization(&mut self, _: f64, _: f64) -> Result<(), master::Error> {
-        Err(self.description_only("fmi2EnterInitializationMode"))
-    }
-    fn exit_initialization(&mut self) -> Result<(), master::Error> {
-        Err(self.description_only("fmi2ExitInitializationMode"))
-    }
-    fn set_real(&mut self, _: &[u32], _: &[f64]) -> Result<(), master::Error> {
-        Err(self.description_only("fmi2SetReal"))
-    }
-    fn get_real(&mut self, _: &[u32], _: &mut [f64]) -> Result<(), master::Error> {
-        Err(self.description_only("fmi2GetReal"))
-    }
-    fn do_step(&mut self, _: f64, _: f64) -> Result<(), master::Error> {
-        Err(self.description_only("fmi2DoStep"))
-    }
-}
 
-impl Described {
-    /// Every call is refused: there is no unit behind the description.
-    fn description_only(&self, call: &str) -> master::Error {
-        master::Error::unit(&self.name, call, "description only")
+    fn var(&self, i: usize, name: &str) -> Option<&VarInfo> {
+        self.units[i].1.iter().find(|v| v.name == name)
     }
 }
 
@@ -142,17 +123,13 @@ impl UnitFmu {
             .unwrap_or_default()
     }
 
-    fn described(&self, name: &str) -> Described {
-        Described {
-            name: name.to_string(),
-            vars: self.vars.clone(),
-        }
-    }
-
     /// The roles its ports fit (normally one).
     fn roles(&self) -> Vec<&'static str> {
-        let slave = self.described("unit");
-        ROLES.iter().copied().filter(|r| plays(&slave, r)).collect()
+        let unit = Described {
+            name: "unit",
+            variables: &self.vars,
+        };
+        ROLES.iter().copied().filter(|r| unit.plays(r)).collect()
     }
 
     /// Its parameters with a start value: what the SSP binds for a unit of ours.
@@ -207,15 +184,15 @@ impl<'a> Case<'a> {
 /// A connection by names: (from component, output, to component, input).
 type Link = (String, String, String, String);
 
-fn links(system: &System) -> Vec<Link> {
+fn links(system: &Wiring) -> Vec<Link> {
     system
         .connections
         .iter()
         .map(|c| {
             (
-                system.slaves[c.from].name().to_string(),
+                system.name(c.from).to_string(),
                 c.from_var.clone(),
-                system.slaves[c.to].name().to_string(),
+                system.name(c.to).to_string(),
                 c.to_var.clone(),
             )
         })
@@ -223,15 +200,16 @@ fn links(system: &System) -> Vec<Link> {
 }
 
 /// The connectors each component gets: (component, variable, kind), in connection order.
-fn connectors(system: &System) -> Vec<(String, String, &'static str)> {
+fn connectors(system: &Wiring) -> Vec<(String, String, &'static str)> {
     let mut list: Vec<(String, String, &'static str)> = Vec::new();
-    for (i, slave) in system.slaves.iter().enumerate() {
-        if slave.name() == "source" {
+    for i in 0..system.units.len() {
+        let name = system.name(i);
+        if name == "source" {
             continue;
         }
         for c in &system.connections {
             for (end, var, kind) in [(c.to, &c.to_var, "input"), (c.from, &c.from_var, "output")] {
-                let entry = (slave.name().to_string(), var.clone(), kind);
+                let entry = (name.to_string(), var.clone(), kind);
                 if end == i && !list.contains(&entry) {
                     list.push(entry);
                 }
@@ -244,11 +222,9 @@ fn connectors(system: &System) -> Vec<(String, String, &'static str)> {
 /// The connected system of `members` as the Rust master builds it (a source at the top when
 /// the top drive is missing). The source's motion does not reach the SSD, only which
 /// connectors it drives, so it prescribes none.
-fn assemble(members: &[(&'static str, &UnitFmu)]) -> Result<System, String> {
-    let described: Vec<Box<dyn Slave>> = members
-        .iter()
-        .map(|(role, fmu)| Box::new(fmu.described(role)) as Box<dyn Slave>)
-        .collect();
+fn assemble(members: &[(&'static str, &UnitFmu)]) -> Result<Wiring, String> {
+    let roles: Vec<&str> = members.iter().map(|(role, _)| *role).collect();
+    let layout = crate::chain::layout(&roles)?;
     let still = master::source::Motion {
         velocity: 0.0,
         speed: 0.0,
@@ -256,7 +232,25 @@ fn assemble(members: &[(&'static str, &UnitFmu)]) -> Result<System, String> {
         flow_amplitude: 0.0,
         flow_frequency: 0.0,
     };
-    crate::chain::assemble(described, still)
+    let source = layout
+        .source
+        .map(|port| master::source::Prescribed::new(port, still));
+    let mut units: Vec<(String, Vec<VarInfo>)> = source
+        .iter()
+        .map(|s| (s.name().to_string(), s.variables().to_vec()))
+        .collect();
+    units.extend(
+        layout
+            .order
+            .iter()
+            .map(|&i| (members[i].0.to_string(), members[i].1.vars.clone())),
+    );
+    let described: Vec<Described> = units
+        .iter()
+        .map(|(name, variables)| Described { name, variables })
+        .collect();
+    let connections = master::system::wiring(&described, &layout.places)?;
+    Ok(Wiring { units, connections })
 }
 
 type W = Writer<Vec<u8>>;
@@ -357,7 +351,7 @@ pub fn system_description(case: &Case, members: &[Member]) -> Result<String, Str
     String::from_utf8(w.into_inner()).map_err(|e| format!("SystemStructure.ssd: {e}"))
 }
 
-fn write_ssd(w: &mut W, case: &Case, system: &System, members: &[Member]) -> io::Result<()> {
+fn write_ssd(w: &mut W, case: &Case, system: &Wiring, members: &[Member]) -> io::Result<()> {
     let step = Shortest(case.step).to_string();
     let stop = Shortest(case.stop_time).to_string();
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
@@ -457,15 +451,12 @@ fn write_schedule(w: &mut W, schedule: &[Change]) -> io::Result<()> {
 fn write_system(
     w: &mut W,
     case: &Case,
-    system: &System,
+    system: &Wiring,
     members: &[Member],
     step: &str,
 ) -> io::Result<()> {
-    let source = system
-        .slaves
-        .first()
-        .filter(|s| s.name() == "source")
-        .map(|_| 0usize);
+    let source =
+        (system.units.first().map(|(name, _)| name.as_str()) == Some("source")).then_some(0usize);
     let open: Vec<_> = system
         .connections
         .iter()
@@ -478,8 +469,8 @@ fn write_system(
                 let mut written = BTreeSet::new();
                 for c in &open {
                     if written.insert(c.from_var.as_str()) {
-                        let unit = system.slaves[c.to]
-                            .var(&c.to_var)
+                        let unit = system
+                            .var(c.to, &c.to_var)
                             .map(|v| v.unit.clone())
                             .unwrap_or_default();
                         connector(w, &c.from_var, "input", &unit)?;
@@ -490,8 +481,8 @@ fn write_system(
     }
     let all_connectors = connectors(system);
     w.create_element("ssd:Elements").write_inner_content(|w| {
-        for slave in system.slaves.iter().filter(|s| s.name() != "source") {
-            let Some(member) = members.iter().find(|m| m.role == slave.name()) else {
+        for i in (0..system.units.len()).filter(|&i| system.name(i) != "source") {
+            let Some(member) = members.iter().find(|m| m.role == system.name(i)) else {
                 continue;
             };
             let source = member.source();
@@ -508,8 +499,10 @@ fn write_system(
                         w.create_element("ssd:Connectors")
                             .write_inner_content(|w| {
                                 for (_, var, kind) in &own {
-                                    let unit =
-                                        slave.var(var).map(|v| v.unit.clone()).unwrap_or_default();
+                                    let unit = system
+                                        .var(i, var)
+                                        .map(|v| v.unit.clone())
+                                        .unwrap_or_default();
                                     connector(w, var, kind, &unit)?;
                                 }
                                 Ok(())
@@ -527,13 +520,13 @@ fn write_system(
         w.create_element("ssd:Connections")
             .write_inner_content(|w| {
                 for c in &system.connections {
-                    let to = system.slaves[c.to].name();
+                    let to = system.name(c.to);
                     let element = if Some(c.from) == source {
                         w.create_element("ssd:Connection")
                             .with_attribute(("startConnector", c.from_var.as_str()))
                     } else {
                         w.create_element("ssd:Connection")
-                            .with_attribute(("startElement", system.slaves[c.from].name()))
+                            .with_attribute(("startElement", system.name(c.from)))
                             .with_attribute(("startConnector", c.from_var.as_str()))
                     };
                     element

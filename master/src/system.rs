@@ -1,7 +1,7 @@
 //! The connected set the loop steps: slaves (top of the chain first) and connections, and what
 //! the master reads off it by port role (docs/PORTS.md), never by a unit's name.
 
-use super::slave::{Kind, Slave};
+use super::slave::{Kind, Slave, VarInfo};
 use crate::error::Error;
 
 use fmi2::port::{self, End, MudFlow, Role, Side, MUD_FLOW, POSITION};
@@ -26,29 +26,63 @@ pub struct System {
     pub connections: Vec<Connection>,
 }
 
-/// Whether `slave` has a Real `name` of this causality (an optional port variable).
-pub fn offered(slave: &dyn Slave, name: &str, causality: &str) -> bool {
-    slave
-        .var(name)
-        .is_some_and(|v| v.kind == Kind::Real && v.causality == causality)
+/// A unit as the wiring sees it: its name and its variables (a slave's, or an FMU's
+/// description read without loading it).
+#[derive(Clone, Copy)]
+pub struct Described<'a> {
+    pub name: &'a str,
+    pub variables: &'a [VarInfo],
 }
 
-pub fn real_vr(slave: &dyn Slave, name: &str, causality: &str) -> Result<u32, Error> {
-    let v = slave.var(name).ok_or_else(|| {
-        Error::connect(format!(
-            "{} has no variable '{name}' (docs/PORTS.md port contract)",
-            slave.name()
-        ))
-    })?;
-    if v.kind != Kind::Real || v.causality != causality {
-        return Err(Error::connect(format!(
-            "{}.{name} must be a Real {causality} (docs/PORTS.md), it is a {:?} {}",
-            slave.name(),
-            v.kind,
-            v.causality
-        )));
+impl<'a> Described<'a> {
+    pub fn of(slave: &'a dyn Slave) -> Self {
+        Described {
+            name: slave.name(),
+            variables: slave.variables(),
+        }
     }
-    Ok(v.value_reference)
+
+    fn var(&self, name: &str) -> Option<&'a VarInfo> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Whether it has a Real `name` of this causality (an optional port variable).
+    pub fn offers(&self, name: &str, causality: &str) -> bool {
+        self.var(name)
+            .is_some_and(|v| v.kind == Kind::Real && v.causality == causality)
+    }
+
+    /// The value reference of its Real `name` of this causality; an error names what is
+    /// missing or wrong.
+    pub fn real_vr(&self, name: &str, causality: &str) -> Result<u32, Error> {
+        let v = self.var(name).ok_or_else(|| {
+            Error::connect(format!(
+                "{} has no variable '{name}' (docs/PORTS.md port contract)",
+                self.name
+            ))
+        })?;
+        if v.kind != Kind::Real || v.causality != causality {
+            return Err(Error::connect(format!(
+                "{}.{name} must be a Real {causality} (docs/PORTS.md), it is a {:?} {}",
+                self.name, v.kind, v.causality
+            )));
+        }
+        Ok(v.value_reference)
+    }
+
+    /// Whether it plays `role`, by its port variables (docs/PORTS.md §2), not by its name: it
+    /// offers the position of each of the role's ports the way the declaration has it (a
+    /// vendor's bit–rock unit is the one that takes `bit_position`, whatever it is called; a
+    /// BHA gives it). What else the role requires, [`wiring`] and `drillsim check-fmu` name
+    /// when it is missing. `source` is the master's prescribed-motion source.
+    pub fn plays(&self, role: &str) -> bool {
+        match port::role(role) {
+            Some(r) => r
+                .ends()
+                .all(|end| self.offers(&end.name(&POSITION), end.direction(&POSITION).as_str())),
+            None => self.name == "source",
+        }
+    }
 }
 
 /// The roles of docs/PORTS.md §3, top of the chain first (`fmi2::port::ROLES`' names).
@@ -59,56 +93,53 @@ pub const ROLES: [&str; 4] = [
     port::ROLES[3].name,
 ];
 
-/// Whether `slave` plays `role`, by its port variables (docs/PORTS.md §2), not by its name: it
-/// offers the position of each of the role's ports the way the declaration has it (a vendor's
-/// bit–rock unit is the one that takes `bit_position`, whatever it is called; a BHA gives it).
-/// What else the role requires, [`connect`] and `drillsim check-fmu` name when it is missing.
-/// `source` is the master's prescribed-motion source.
+/// Whether `slave` plays `role` ([`Described::plays`]).
 pub fn plays(slave: &dyn Slave, role: &str) -> bool {
-    match port::role(role) {
-        Some(r) => r.ends().all(|end| {
-            offered(
-                slave,
-                &end.name(&POSITION),
-                end.direction(&POSITION).as_str(),
-            )
-        }),
-        None => slave.name() == "source",
-    }
+    Described::of(slave).plays(role)
 }
 
-/// Connect `slaves`, top of the chain first, each at its place: the declared role it plays,
-/// or `None` for the master's prescribed-motion source, which drives the upper port of the
-/// unit below it and takes nothing back. Each unit's lower port is joined to the upper port of
-/// the next (a unit left out: its neighbours are joined directly), variable by variable as
+/// Connect `slaves`, top of the chain first, each at its place ([`wiring`]).
+pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<System, Error> {
+    let units: Vec<Described> = slaves.iter().map(|s| Described::of(&**s)).collect();
+    let connections = wiring(&units, places)?;
+    Ok(System {
+        slaves,
+        connections,
+    })
+}
+
+/// The connections of `units`, top of the chain first, each at its place: the declared role it
+/// plays, or `None` for the master's prescribed-motion source, which drives the upper port of
+/// the unit below it and takes nothing back. Each unit's lower port is joined to the upper port
+/// of the next (a unit left out: its neighbours are joined directly), variable by variable as
 /// [`fmi2::port::wires`] declares them — motion down, effort up, the optional extensions where
 /// both units offer them — and the mud flow runs from the top of the chain to every unit that
-/// takes it. A required variable missing or of another type or causality is an error naming it.
-pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<System, Error> {
-    if slaves.len() != places.len() {
+/// takes it. A required variable missing or of another type or causality is an error naming
+/// it. Plain data in, plain data out: an SSP writer wires FMUs it has only read.
+pub fn wiring(units: &[Described], places: &[Option<Role>]) -> Result<Vec<Connection>, Error> {
+    if units.len() != places.len() {
         return Err(Error::connect(format!(
-            "{} slaves for {} places",
-            slaves.len(),
+            "{} units for {} places",
+            units.len(),
             places.len()
         )));
     }
     let mut connections = Vec::new();
     let mut wire = |from: usize, a: &str, to: usize, b: &str, optional: bool| {
-        if optional && !(offered(&*slaves[from], a, "output") && offered(&*slaves[to], b, "input"))
-        {
+        if optional && !(units[from].offers(a, "output") && units[to].offers(b, "input")) {
             return Ok(());
         }
         connections.push(Connection {
             from,
-            from_vr: real_vr(&*slaves[from], a, "output")?,
+            from_vr: units[from].real_vr(a, "output")?,
             from_var: a.to_string(),
             to,
-            to_vr: real_vr(&*slaves[to], b, "input")?,
+            to_vr: units[to].real_vr(b, "input")?,
             to_var: b.to_string(),
         });
         Ok::<(), Error>(())
     };
-    for upper in 0..slaves.len().saturating_sub(1) {
+    for upper in 0..units.len().saturating_sub(1) {
         let lower = upper + 1;
         let Some(below) = places[lower].and_then(|r| r.upper) else {
             continue;
@@ -140,16 +171,13 @@ pub fn connect(slaves: Vec<Box<dyn Slave>>, places: &[Option<Role>]) -> Result<S
         }
     }
     // The mud flow: from the top of the chain (the top drive or the source) to every taker.
-    for to in 1..slaves.len() {
+    for to in 1..units.len() {
         let takes = places[to].is_some_and(|r| r.mud_flow == MudFlow::Takes);
-        if takes && offered(&*slaves[to], MUD_FLOW, "input") {
+        if takes && units[to].offers(MUD_FLOW, "input") {
             wire(0, MUD_FLOW, to, MUD_FLOW, false)?;
         }
     }
-    Ok(System {
-        slaves,
-        connections,
-    })
+    Ok(connections)
 }
 
 impl System {
