@@ -34,6 +34,11 @@ pub trait Registered {
     /// Everything the unit checks before it runs (what an export would refuse), one per
     /// problem.
     fn problems(config: &Config<Self>) -> Vec<Problem>;
+    /// What to say when its configuration cannot be built from the scenario (`config`'s
+    /// error `e`): each line.
+    fn unbuilt(_s: &Scenario, e: &str) -> Vec<Problem> {
+        e.lines().map(Problem::other).collect()
+    }
 }
 
 /// A unit of the bit–rock part: a law, which `[bit_rock] law` names and whose parameters are
@@ -152,7 +157,7 @@ fn entry<R: Registered + 'static>() -> Unit {
         in_process: |s| Ok(Box::new(InProcess::<R::M>::new(R::PART, &R::config(s)?)?)),
         check: |s| match R::config(s) {
             Ok(c) => R::problems(&c),
-            Err(e) => e.lines().map(Problem::other).collect(),
+            Err(e) => R::unbuilt(s, &e),
         },
         parameters: || fmi2::parameter::markdown(R::PARAMETERS),
         parameter_names: || R::PARAMETERS.iter().map(|p| p.name).collect(),
@@ -535,6 +540,15 @@ impl Registered for Bha {
     fn config(s: &Scenario) -> Result<fmu_bha::Config, String> {
         configs::bha_config(s, bit_contact(s)?)
     }
+    /// Its top link is made from the drill string's configuration: while that has problems,
+    /// they are the string's to name (its own check does, once), not the BHA's.
+    fn unbuilt(s: &Scenario, e: &str) -> Vec<Problem> {
+        if configs::drillstring_config(s).problems().is_empty() {
+            e.lines().map(Problem::other).collect()
+        } else {
+            Vec::new()
+        }
+    }
     /// Named as the scenario's `[bha]` holds them (its section is the unit's configuration).
     fn problems(c: &fmu_bha::Config) -> Vec<Problem> {
         c.problems()
@@ -745,6 +759,24 @@ mod tests {
         assert!(text.contains(from), "{from}");
         let s = Scenario::read(&text.replacen(from, to, 1), &[]).expect("reads");
         checked(s).expect_err("refused")
+    }
+
+    /// A key one section sets in other units (the hole radius: the string's and the BHA's
+    /// `wellbore_radius`) is named once, by its key, whichever units' checks meet it: the
+    /// string's own range check and the BHA's, whose top link is built from the string, say
+    /// nothing more of it.
+    #[test]
+    fn a_key_set_in_two_units_is_named_once() {
+        let e = problems_of_default_with("hole_radius = 0.10 ", "hole_radius = -0.1 ");
+        let said: Vec<&str> = e
+            .lines()
+            .filter(|l| l.contains("wellbore_radius"))
+            .collect();
+        assert_eq!(
+            said,
+            ["  well.hole_radius = -0.1 m is outside its physical range [0.01, inf] (drillstring parameter wellbore_radius)"],
+            "{e}"
+        );
     }
 
     #[test]
