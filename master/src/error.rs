@@ -267,18 +267,8 @@ impl Error {
 
 /// For a program whose errors end as text for its user (drillsim's String errors).
 impl From<Error> for String {
-    fn from(e: Error) -> String {
-        match e {
-            Error::Unit { message, .. }
-            | Error::Fmu { message, .. }
-            | Error::Archive { message, .. }
-            | Error::Ssp { message, .. }
-            | Error::Connect { message }
-            | Error::Options { message }
-            | Error::Results { message, .. }
-            | Error::Io { message, .. }
-            | Error::Interrupted { message, .. } => message,
-        }
+    fn from(mut e: Error) -> String {
+        std::mem::take(e.message_mut())
     }
 }
 

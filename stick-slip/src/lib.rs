@@ -41,6 +41,16 @@ pub struct FrictionState {
     pub sliding: bool,
 }
 
+/// The sliding speed of `v`'s first `dims` components.
+#[inline(always)]
+fn slip_speed(v: [f64; 2], dims: usize) -> f64 {
+    if dims == 2 {
+        libm::hypot(v[0], v[1])
+    } else {
+        v[0].abs()
+    }
+}
+
 /// Friction force on the body for relative (slip) velocity `v` of the body against the surface
 /// and normal force `normal_force` ≥ 0. `h` is the time the element advances (its spring
 /// integrates `v` over it); 0 evaluates without changing the state. `dims` is 1 or 2.
@@ -59,11 +69,7 @@ pub fn friction_force(
         }
         return [0.0; 2];
     }
-    let speed = if dims == 2 {
-        libm::hypot(v[0], v[1])
-    } else {
-        v[0].abs()
-    };
+    let speed = slip_speed(v, dims);
     let kinetic = p.kinetic_coefficient * normal_force;
     if speed >= p.stick_velocity {
         let dir = [v[0] / speed, if dims == 2 { v[1] / speed } else { 0.0 }];
@@ -113,11 +119,7 @@ pub fn friction_force(
 /// where the element holds whatever its spring carries. What a steady balance (torque and
 /// drag) takes for each contact.
 pub fn sliding_force(p: &FrictionParams, normal_force: f64, v: [f64; 2], dims: usize) -> [f64; 2] {
-    let speed = if dims == 2 {
-        libm::hypot(v[0], v[1])
-    } else {
-        v[0].abs()
-    };
+    let speed = slip_speed(v, dims);
     if normal_force <= 0.0 || speed < p.stick_velocity {
         return [0.0; 2];
     }

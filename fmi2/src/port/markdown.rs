@@ -127,9 +127,9 @@ pub fn markdown() -> String {
     out
 }
 
-/// `role.port_{a,b,…}` for the wires' variables `names` (from or to), a long list by its first
-/// and last.
-fn braced(role: &str, names: &[&String]) -> String {
+/// `{prefix}port_{a,b,…}` for variables `names` of one port (`prefix` the role and a dot, or
+/// nothing), one as itself, a long list by its first and last.
+fn braced(prefix: &str, names: &[&String]) -> String {
     let Some(first) = names.first() else {
         return String::new();
     };
@@ -139,11 +139,11 @@ fn braced(role: &str, names: &[&String]) -> String {
         .map(|n| n.split_once('_').map_or(n.as_str(), |(_, s)| s))
         .collect();
     match suffixes.as_slice() {
-        [one] => format!("`{role}.{port}_{one}`"),
+        [one] => format!("`{prefix}{port}_{one}`"),
         [first, .., last] if suffixes.len() > 4 => {
-            format!("`{role}.{port}_{first}` … `{port}_{last}`")
+            format!("`{prefix}{port}_{first}` … `{port}_{last}`")
         }
-        many => format!("`{role}.{port}_{{{}}}`", many.join(",")),
+        many => format!("`{prefix}{port}_{{{}}}`", many.join(",")),
     }
 }
 
@@ -177,8 +177,8 @@ pub fn connections_markdown() -> String {
             };
             out += &format!(
                 "| {name} | {} | {} | {note} |\n",
-                braced(from_role, &from),
-                braced(to_role, &to)
+                braced(&format!("{from_role}."), &from),
+                braced(&format!("{to_role}."), &to)
             );
             name = "";
         }
@@ -198,21 +198,6 @@ pub fn connections_markdown() -> String {
     out += "\n";
     out += END;
     out
-}
-
-/// Variables of one port as `port_{a,b,…}` (one as itself).
-fn grouped(names: &[String]) -> String {
-    match names {
-        [one] => format!("`{one}`"),
-        _ => {
-            let (port, _) = names[0].split_once('_').unwrap_or((&names[0], ""));
-            let suffixes: Vec<&str> = names
-                .iter()
-                .map(|n| n.split_once('_').map_or(n.as_str(), |(_, s)| s))
-                .collect();
-            format!("`{port}_{{{}}}`", suffixes.join(","))
-        }
-    }
 }
 
 /// The table of docs/PORTS.md §4.2 between [`BEGIN`] and [`END`]: each unit's port outputs
@@ -235,9 +220,10 @@ pub fn feedthrough_markdown() -> String {
                 let on = if on.is_empty() {
                     "nothing (state only)".to_string()
                 } else {
-                    grouped(&on)
+                    braced("", &on.iter().collect::<Vec<_>>())
                 };
-                out += &format!("| {} | {} | {on} |\n", role.name, grouped(&names));
+                let names: Vec<&String> = names.iter().collect();
+                out += &format!("| {} | {} | {on} |\n", role.name, braced("", &names));
                 rest = &rest[same..];
             }
         }
